@@ -1,0 +1,61 @@
+//! Segments, capsules, closest points and distances.
+//!
+//! A capsule is a segment swept by a ball; a sphere is a capsule whose segment has zero length.
+//! Every query here is exact (analytic) and robust for parallel, crossing and degenerate input.
+
+mod capsule_capsule;
+mod segment_segment;
+
+pub use capsule_capsule::{capsule_distance, CapsuleContact};
+pub use segment_segment::{segment_closest_points, SegmentClosest};
+
+use serde::{Deserialize, Serialize};
+
+/// 3-vector of the world frame (m, m/s, ...).
+pub type Vec3 = nalgebra::Vector3<f64>;
+
+/// The one length tolerance of the geometry queries (m): below it a segment is a point and two
+/// directions are parallel.
+pub const TOLERANCE: f64 = 1e-12;
+
+/// A straight segment from `a` to `b` (m); `a == b` is a point.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    /// First endpoint (m).
+    pub a: Vec3,
+    /// Second endpoint (m).
+    pub b: Vec3,
+}
+
+impl Segment {
+    /// Segment from its two endpoints.
+    pub fn new(a: Vec3, b: Vec3) -> Self {
+        Self { a, b }
+    }
+
+    /// Point at parameter `s` in [0, 1] (0 is `a`, 1 is `b`).
+    pub fn point_at(&self, s: f64) -> Vec3 {
+        self.a + (self.b - self.a) * s
+    }
+}
+
+/// A capsule: every point within `radius` (m) of `segment`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Capsule {
+    /// Axis segment (m).
+    pub segment: Segment,
+    /// Radius (m), non-negative.
+    pub radius: f64,
+}
+
+impl Capsule {
+    /// Capsule from axis endpoints and radius.
+    pub fn new(a: Vec3, b: Vec3, radius: f64) -> Self {
+        Self { segment: Segment::new(a, b), radius }
+    }
+
+    /// Sphere of `radius` around `center`: a capsule of zero length.
+    pub fn sphere(center: Vec3, radius: f64) -> Self {
+        Self::new(center, center, radius)
+    }
+}

@@ -1,0 +1,1 @@
+//! modelDescription.xml, generated from a model's variable table.

@@ -1,0 +1,1 @@
+//! Online identification of the human motion model (recursive least squares with forgetting).

@@ -1,0 +1,1 @@
+//! Safety index, criteria, safe-control constraints, the modification QP and the controller.
