@@ -1,1 +1,40 @@
 //! Safety index, criteria, safe-control constraints, the modification QP and the controller.
+//!
+//! The controller of the paper: for every robot/human capsule pair near the critical one it
+//! writes the set of safe control (eq. 9) as a linear constraint on `u`, adds input bounds
+//! (Omega) and joint limits (U_Gamma), and finds the minimally modified control (eq. 10).
+
+mod controller;
+mod distance_rate;
+mod gradient;
+mod index;
+mod io;
+mod limits;
+pub mod qp;
+mod settings;
+
+pub use controller::Controller;
+pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection, SegmentMotion};
+pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
+pub use index::{IndexValue, SafetyIndex};
+pub use io::{ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status};
+pub use settings::{Criterion, SafetySettings, VelocitySource};
+
+use thiserror::Error;
+
+/// Why a controller could not be built or reconfigured.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ControllerError {
+    /// A setting is out of range; the text names it.
+    #[error("invalid safety setting: {0}")]
+    Settings(String),
+    /// The QP could not be set up.
+    #[error("QP set-up: {0}")]
+    Qp(String),
+    /// The predictor could not be set up.
+    #[error("predictor set-up: {0}")]
+    Predictor(String),
+    /// A saved state does not fit this controller.
+    #[error("controller state: {0}")]
+    State(String),
+}

@@ -1,0 +1,574 @@
+//! The safety controller: configured once, then `step(inputs) -> outputs` without allocating.
+
+use crate::geometry::{capsule_distance, Capsule, CapsuleContact, Vec3};
+use crate::predict::{HumanPredictor, PredictorSettings};
+use crate::robot::{JointMatrix, JointVector, PointJacobian, Robot, MAX_DOF};
+
+use super::distance_rate::{distance_dot, pair_rate, SegmentDirection, SegmentMotion};
+use super::io::{ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status};
+use super::limits::{self, ControlMap};
+use super::qp::{LinearConstraint, QpSettings, SafeControlQp};
+use super::settings::{SafetySettings, VelocitySource};
+use super::ControllerError;
+
+/// A joint more than this beyond its limit (rad) is not a physical state.
+const JOINT_RANGE_SLACK: f64 = std::f64::consts::PI;
+/// A joint faster than this multiple of its speed limit is not a physical state.
+const JOINT_SPEED_FACTOR: f64 = 10.0;
+/// No human point is farther from the origin than this (m).
+const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
+/// No human point moves faster than this (m/s).
+const HUMAN_SPEED_LIMIT: f64 = 15.0;
+/// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in
+/// them, so the central difference is exact up to rounding.
+const VELOCITY_PROBE: f64 = 1.0;
+
+/// Robot capsule `i` at the current state: world capsule, endpoint Jacobians and the
+/// endpoint accelerations at zero joint acceleration (`J' dq`).
+#[derive(Clone, Copy, Debug)]
+struct RobotCapsuleState {
+    capsule: Capsule,
+    motion: SegmentMotion,
+    jac_a: PointJacobian,
+    jac_b: PointJacobian,
+    bias_a: Vec3,
+    bias_b: Vec3,
+}
+
+/// One candidate constraint: `phi' = c + a^T u` and the current phi of the pair.
+#[derive(Clone, Copy, Debug)]
+struct PairConstraint {
+    phi: f64,
+    rate_offset: f64,
+    rate_gain: JointVector,
+    /// How much the worst case over the velocity confidence set adds to phi, to the rate and to
+    /// the one-step prediction `phi + dt phi'`.
+    uncertainty: [f64; 3],
+}
+
+/// The safe set algorithm of Liu & Tomizuka for one robot and a list of human capsules.
+pub struct Controller {
+    robot: Robot,
+    settings: SafetySettings,
+    qp: SafeControlQp,
+    predictor: HumanPredictor,
+    robot_state: Vec<RobotCapsuleState>,
+    human: Vec<SegmentMotion>,
+    contacts: Vec<CapsuleContact>,
+    positions: Vec<Vec3>,
+    rows: Vec<LinearConstraint>,
+    safety_rhs: Vec<f64>,
+    last_invalid: Option<InvalidInput>,
+    outputs: ControllerOutputs,
+}
+
+impl Controller {
+    /// A controller for `robot` with `settings` (one entry per human capsule).
+    pub fn new(robot: Robot, settings: SafetySettings) -> Result<Self, ControllerError> {
+        settings.validate()?;
+        let n_human = settings.human_radius.len();
+        let n_robot = robot.capsule_count();
+        let max_rows = n_robot * n_human * 2 + 4 * robot.dof();
+        let qp = SafeControlQp::new(robot.dof(), max_rows, QpSettings::default())
+            .map_err(|e| ControllerError::Qp(e.to_string()))?;
+        let predictor = Self::make_predictor(n_human, &settings)?;
+        let empty = RobotCapsuleState {
+            capsule: Capsule::sphere(Vec3::zeros(), 0.0),
+            motion: SegmentMotion::default(),
+            jac_a: PointJacobian::zeros(),
+            jac_b: PointJacobian::zeros(),
+            bias_a: Vec3::zeros(),
+            bias_b: Vec3::zeros(),
+        };
+        let placeholder = capsule_distance(&empty.capsule, &empty.capsule);
+        Ok(Self {
+            robot_state: vec![empty; n_robot],
+            human: vec![SegmentMotion::default(); n_human],
+            contacts: vec![placeholder; n_robot * n_human],
+            positions: vec![Vec3::zeros(); 2 * n_human],
+            rows: Vec::with_capacity(max_rows),
+            safety_rhs: Vec::with_capacity(max_rows),
+            last_invalid: None,
+            outputs: ControllerOutputs::default(),
+            robot,
+            settings,
+            qp,
+            predictor,
+        })
+    }
+
+    fn make_predictor(
+        n_human: usize,
+        settings: &SafetySettings,
+    ) -> Result<HumanPredictor, ControllerError> {
+        let predictor_settings = PredictorSettings::default().dt(settings.dt);
+        HumanPredictor::new(2 * n_human, predictor_settings)
+            .map_err(|e| ControllerError::Predictor(e.to_string()))
+    }
+
+    /// The robot this controller protects.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+
+    /// The current settings.
+    pub fn settings(&self) -> &SafetySettings {
+        &self.settings
+    }
+
+    /// Replace the settings (tunable during the run); the old ones stay on error.
+    pub fn set_settings(&mut self, settings: SafetySettings) -> Result<(), ControllerError> {
+        settings.validate()?;
+        if settings.human_radius.len() != self.settings.human_radius.len() {
+            return Err(ControllerError::Settings("the number of human capsules is fixed".into()));
+        }
+        if settings.dt != self.settings.dt {
+            self.predictor = Self::make_predictor(self.human.len(), &settings)?;
+        }
+        self.settings = settings;
+        Ok(())
+    }
+
+    /// The online human motion predictor.
+    pub fn predictor(&self) -> &HumanPredictor {
+        &self.predictor
+    }
+
+    /// Why the last step answered status 4, if it did.
+    pub fn last_invalid_input(&self) -> Option<InvalidInput> {
+        self.last_invalid
+    }
+
+    /// The outputs of the last step.
+    pub fn outputs(&self) -> &ControllerOutputs {
+        &self.outputs
+    }
+
+    /// Forget the motion history (back to the state after construction).
+    pub fn reset(&mut self) {
+        self.predictor.reset();
+        self.last_invalid = None;
+        self.outputs = ControllerOutputs::default();
+    }
+
+    /// The state that evolves between steps (the predictor), as JSON bytes.
+    pub fn save_state(&self) -> Vec<u8> {
+        serde_json::to_vec(&self.predictor).expect("predictor state serializes")
+    }
+
+    /// Restore what [`Controller::save_state`] wrote; unchanged on error.
+    pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), ControllerError> {
+        let predictor: HumanPredictor =
+            serde_json::from_slice(bytes).map_err(|e| ControllerError::State(e.to_string()))?;
+        self.predictor = predictor;
+        Ok(())
+    }
+
+    /// Commit a sample: feed the human positions to the predictor (called once per step).
+    pub fn commit(&mut self, inputs: &ControllerInputs) {
+        if self.validate(inputs).is_err() {
+            return;
+        }
+        for (j, h) in inputs.human.iter().enumerate() {
+            self.positions[2 * j] = h.a;
+            self.positions[2 * j + 1] = h.b;
+        }
+        // A rejected sample only means a gap in the history; the step itself stays valid.
+        let _ = self.predictor.update(&self.positions);
+    }
+
+    /// Critical-pair search: forward kinematics and all capsule distances. Returns the 0-based
+    /// (robot, human) capsule indices of the pair with the smallest `d / dmin`, and its `d`.
+    pub fn critical_pair(&mut self, q: &JointVector) -> Option<(usize, usize, f64)> {
+        let kin = self.robot.forward_kinematics(q);
+        for i in 0..self.robot_state.len() {
+            self.robot_state[i].capsule = self.robot.capsule_world(&kin, i);
+        }
+        self.update_contacts();
+        self.argmin_normalized().map(|(i, j)| (i, j, self.contacts[i * self.human.len() + j].distance))
+    }
+
+    /// One safety step: the minimally modified safe control for these inputs.
+    pub fn step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
+        self.outputs = match self.validate(inputs) {
+            Err(bad) => {
+                self.last_invalid = Some(bad);
+                self.safe_stop(inputs, Status::InvalidInput)
+            }
+            Ok(()) => {
+                self.last_invalid = None;
+                self.safe_step(inputs)
+            }
+        };
+        self.outputs
+    }
+
+    fn safe_step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
+        let kin = self.robot.forward_kinematics(&inputs.q);
+        self.update_robot(&kin, &inputs.dq);
+        self.update_human(inputs);
+        self.update_contacts();
+        let Some(map) = ControlMap::new(&self.robot, &inputs.q, &inputs.dq) else {
+            return self.safe_stop(inputs, Status::NoFeasible);
+        };
+        let mut out = ControllerOutputs { u: inputs.u_ref, ..ControllerOutputs::default() };
+        let critical = self.argmin_normalized();
+        self.rows.clear();
+        self.safety_rhs.clear();
+        if let Some((ci, cj)) = critical {
+            self.push_safety_rows(inputs, &map, (ci, cj), &mut out);
+        }
+        let n_safety = self.rows.len();
+        let (mut lo, mut hi) = limits::input_box(&self.robot);
+        let dt = self.settings.dt;
+        let mut relaxed = match self.robot.input_kind() {
+            crate::robot::InputKind::Acceleration => limits::tighten_box_by_joint_limits(
+                &self.robot,
+                &inputs.q,
+                &inputs.dq,
+                dt,
+                &mut lo,
+                &mut hi,
+            ),
+            crate::robot::InputKind::Torque => {
+                limits::push_joint_limit_rows(&self.robot, &inputs.q, &inputs.dq, dt, &map, &mut self.rows);
+                false
+            }
+        };
+        let q_weight = self.weight(&inputs.q);
+        match self.solve_relaxing(&q_weight, &inputs.u_ref, n_safety, (&lo, &hi)) {
+            Some((u, relaxation)) => {
+                relaxed |= relaxation;
+                out.u = u;
+                out.active = (0..self.robot.dof()).any(|j| u[j] != inputs.u_ref[j]);
+                out.status = match (out.active, relaxed) {
+                    (false, _) => Status::PassThrough,
+                    (true, false) => Status::Modified,
+                    (true, true) => Status::Relaxed,
+                };
+                out
+            }
+            None => {
+                let mut stop = self.safe_stop(inputs, Status::NoFeasible);
+                (stop.phi, stop.d, stop.d_dot) = (out.phi, out.d, out.d_dot);
+                (stop.critical_robot, stop.critical_human) = (out.critical_robot, out.critical_human);
+                stop
+            }
+        }
+    }
+
+    /// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
+    fn weight(&self, q: &JointVector) -> JointMatrix {
+        let mut w = self.robot.mass_matrix(q).unwrap_or_else(|_| JointMatrix::identity());
+        for j in self.robot.dof()..MAX_DOF {
+            w[(j, j)] = 1.0;
+        }
+        w
+    }
+
+    /// Solve with the full margin, then with `eta` halved, then zero, then without joint-limit
+    /// rows. Returns the control and whether anything was relaxed.
+    fn solve_relaxing(
+        &mut self,
+        q_weight: &JointMatrix,
+        u_ref: &JointVector,
+        n_safety: usize,
+        limited_box: (&JointVector, &JointVector),
+    ) -> Option<(JointVector, bool)> {
+        let eta = self.settings.eta;
+        let attempts = self.settings.eta_relaxations + 2;
+        let (input_lo, input_hi) = limits::input_box(&self.robot);
+        for k in 0..=attempts {
+            let margin = if k >= attempts - 1 { 0.0 } else { eta * 0.5f64.powi(k as i32) };
+            // The last attempt keeps the human safe at the cost of the joint limits.
+            let (n_rows, lo, hi) = if k == attempts {
+                (n_safety, &input_lo, &input_hi)
+            } else {
+                (self.rows.len(), limited_box.0, limited_box.1)
+            };
+            for r in 0..n_safety {
+                self.rows[r].b = self.safety_rhs[r] - margin;
+            }
+            if let Ok(solution) = self.qp.solve(q_weight, u_ref, &self.rows[..n_rows], lo, hi) {
+                return Some((solution.u, k > 0));
+            }
+        }
+        None
+    }
+
+    fn safe_stop(&self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
+        let u = limits::brake(&self.robot, &inputs.q, &inputs.dq, self.settings.dt);
+        let dmin = (0..self.human.len()).map(|j| self.settings.capsule_dmin(j)).fold(0.0, f64::max);
+        ControllerOutputs {
+            u,
+            // No NaN reaches an output: report the index as at contact.
+            phi: dmin * dmin * (1.0 + self.settings.gamma),
+            d: 0.0,
+            d_dot: 0.0,
+            active: true,
+            critical_robot: 0,
+            critical_human: 0,
+            status,
+        }
+    }
+
+    fn update_robot(&mut self, kin: &crate::robot::Kinematics, dq: &JointVector) {
+        for i in 0..self.robot_state.len() {
+            let capsule = self.robot.capsule_world(kin, i);
+            let link = self.robot.capsule(i).link;
+            let (a, b) = (capsule.segment.a, capsule.segment.b);
+            let jac_a = self.robot.point_jacobian(kin, link, &a);
+            let jac_b = self.robot.point_jacobian(kin, link, &b);
+            let bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
+            let bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
+            let motion = SegmentMotion { a, b, va: jac_a * dq, vb: jac_b * dq };
+            self.robot_state[i] = RobotCapsuleState { capsule, motion, jac_a, jac_b, bias_a, bias_b };
+        }
+    }
+
+    fn update_human(&mut self, inputs: &ControllerInputs) {
+        let estimated = self.settings.velocity_source == VelocitySource::Estimated;
+        for (j, h) in inputs.human.iter().enumerate() {
+            let (va, vb) = if estimated {
+                (self.predictor.velocity(2 * j), self.predictor.velocity(2 * j + 1))
+            } else {
+                (h.va, h.vb)
+            };
+            self.human[j] = SegmentMotion { a: h.a, b: h.b, va, vb };
+        }
+    }
+
+    fn update_contacts(&mut self) {
+        let n_human = self.human.len();
+        for (i, r) in self.robot_state.iter().enumerate() {
+            for (j, h) in self.human.iter().enumerate() {
+                let capsule = Capsule::new(h.a, h.b, self.settings.human_radius[j]);
+                self.contacts[i * n_human + j] = capsule_distance(&r.capsule, &capsule);
+            }
+        }
+    }
+
+    /// The pair with the smallest `d / dmin` (eq. 6).
+    fn argmin_normalized(&self) -> Option<(usize, usize)> {
+        let n_human = self.human.len();
+        let mut best: Option<(usize, usize, f64)> = None;
+        for (k, c) in self.contacts.iter().enumerate() {
+            let j = k % n_human;
+            let ratio = c.distance / self.settings.capsule_dmin(j);
+            if best.is_none_or(|(_, _, r)| ratio < r) {
+                best = Some((k / n_human, j, ratio));
+            }
+        }
+        best.map(|(i, j, _)| (i, j))
+    }
+
+    /// Eq. (9) rows for every pair within the band of the critical pair that meets the
+    /// criterion; fills the critical pair's outputs.
+    fn push_safety_rows(
+        &mut self,
+        inputs: &ControllerInputs,
+        map: &ControlMap,
+        critical: (usize, usize),
+        out: &mut ControllerOutputs,
+    ) {
+        let n_human = self.human.len();
+        let critical_margin = self.margin(critical.0, critical.1);
+        let (dt, criterion) = (self.settings.dt, self.settings.criterion);
+        for i in 0..self.robot_state.len() {
+            for j in 0..n_human {
+                let is_critical = (i, j) == critical;
+                if !is_critical && self.margin(i, j) > critical_margin + self.settings.pair_band {
+                    continue;
+                }
+                let pair = self.pair_constraint(i, j, map);
+                if is_critical {
+                    let contact = &self.contacts[i * n_human + j];
+                    out.phi = pair.phi;
+                    out.d = contact.distance;
+                    out.d_dot = distance_dot(contact, &self.robot_state[i].motion, &self.human[j]);
+                    out.critical_robot = i as u32 + 1;
+                    out.critical_human = j as u32 + 1;
+                }
+                let [dev_phi, dev_rate, dev_next] = pair.uncertainty;
+                if criterion.reactive() && pair.phi + dev_phi >= 0.0 {
+                    self.push_row(pair.rate_gain, -pair.rate_offset - dev_rate);
+                }
+                let next = pair.phi + dt * (pair.rate_offset + pair.rate_gain.dot(&inputs.u_ref));
+                if criterion.forward() && next + dev_next >= 0.0 {
+                    // phi + dt (c + a u) <= -eta dt
+                    self.push_row(pair.rate_gain, -(pair.phi + dev_next) / dt - pair.rate_offset);
+                }
+            }
+        }
+    }
+
+    fn push_row(&mut self, a: JointVector, rhs_without_margin: f64) {
+        self.rows.push(LinearConstraint { a, b: rhs_without_margin });
+        self.safety_rhs.push(rhs_without_margin);
+    }
+
+    /// Distance beyond the pair's own minimum distance (m).
+    fn margin(&self, i: usize, j: usize) -> f64 {
+        self.contacts[i * self.human.len() + j].distance - self.settings.capsule_dmin(j)
+    }
+
+    /// `phi` of pair (i, j) and the affine rate `phi' = c + a^T u` (eq. 9).
+    fn pair_constraint(&self, i: usize, j: usize, map: &ControlMap) -> PairConstraint {
+        let contact = &self.contacts[i * self.human.len() + j];
+        let robot = &self.robot_state[i];
+        let human = &self.human[j];
+        let dmin = self.settings.capsule_dmin(j);
+        let index = self.settings.index;
+        let value = index.evaluate(contact.distance, distance_dot(contact, &robot.motion, human), dmin, self.settings.gamma);
+        let rate_offset = self.rate_offset(contact, robot, human, map, dmin);
+        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
+        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
+        let gain: JointVector = map.a.transpose() * (jac_c.transpose() * contact.normal);
+        let mut pair = PairConstraint {
+            phi: value.phi,
+            rate_offset,
+            rate_gain: gain * -value.dphi_ddot,
+            uncertainty: [0.0; 3],
+        };
+        if self.settings.velocity_source == VelocitySource::Estimated {
+            pair.uncertainty = self.velocity_uncertainty(j, contact, robot, human, map, dmin, value.dphi_ddot);
+        }
+        pair
+    }
+
+    /// The part of `phi'` that does not depend on `u`.
+    fn rate_offset(
+        &self,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        human: &SegmentMotion,
+        map: &ControlMap,
+        dmin: f64,
+    ) -> f64 {
+        let drift_a = robot.bias_a + robot.jac_a * map.b;
+        let drift_b = robot.bias_b + robot.jac_b * map.b;
+        let robot_dir = SegmentDirection {
+            rho_a: robot.motion.va,
+            rho_b: robot.motion.vb,
+            alpha_a: drift_a,
+            alpha_b: drift_b,
+        };
+        // Human accelerations are not measured: the model holds their velocity.
+        let human_dir = SegmentDirection {
+            rho_a: human.va,
+            rho_b: human.vb,
+            alpha_a: Vec3::zeros(),
+            alpha_b: Vec3::zeros(),
+        };
+        let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
+        let d_dot = distance_dot(contact, &robot.motion, human);
+        let value = self.settings.index.evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
+    }
+
+    /// Worst-case increase of phi, of its rate and of the one-step prediction over the
+    /// predictor's confidence set of the two endpoint velocities of human capsule `j` (Safe
+    /// Exploration): each linear in the velocities, so the worst case is closed form.
+    #[allow(clippy::too_many_arguments)]
+    fn velocity_uncertainty(
+        &self,
+        j: usize,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        human: &SegmentMotion,
+        map: &ControlMap,
+        dmin: f64,
+        dphi_ddot: f64,
+    ) -> [f64; 3] {
+        let mut grad_rate = [Vec3::zeros(); 2];
+        for (e, g) in grad_rate.iter_mut().enumerate() {
+            for k in 0..3 {
+                let probe = |h: f64| {
+                    let mut moved = *human;
+                    if e == 0 {
+                        moved.va[k] += h;
+                    } else {
+                        moved.vb[k] += h;
+                    }
+                    self.rate_offset(contact, robot, &moved, map, dmin)
+                };
+                g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
+            }
+        }
+        let grad_phi = [contact.normal * (dphi_ddot * (1.0 - contact.t)), contact.normal * (dphi_ddot * contact.t)];
+        let eps = 0.5 * self.settings.epsilon;
+        let dt = self.settings.dt;
+        let deviation = |g: [Vec3; 2]| -> f64 {
+            (0..2)
+                .map(|e| {
+                    let point = 2 * j + e;
+                    let v = self.predictor.velocity(point);
+                    self.predictor.worst_case_linear(point, &g[e], eps) - g[e].dot(&v)
+                })
+                .sum()
+        };
+        let next = [grad_phi[0] + grad_rate[0] * dt, grad_phi[1] + grad_rate[1] * dt];
+        [deviation(grad_phi), deviation(grad_rate), deviation(next)]
+    }
+
+    /// First bad input, if any.
+    fn validate(&self, inputs: &ControllerInputs) -> Result<(), InvalidInput> {
+        let n = self.robot.dof();
+        let (q_min, q_max, dq_max) = (self.robot.q_min(), self.robot.q_max(), self.robot.dq_max());
+        let bad = |signal, index, value, why| Err(InvalidInput { signal, index, value, why });
+        for j in 0..n {
+            let (q, dq, u) = (inputs.q[j], inputs.dq[j], inputs.u_ref[j]);
+            if !q.is_finite() {
+                return bad(Signal::Q, j, q, "not a finite number");
+            }
+            if q < q_min[j] - JOINT_RANGE_SLACK || q > q_max[j] + JOINT_RANGE_SLACK {
+                return bad(Signal::Q, j, q, "more than pi beyond the joint limit");
+            }
+            if !dq.is_finite() {
+                return bad(Signal::Dq, j, dq, "not a finite number");
+            }
+            if dq.abs() > JOINT_SPEED_FACTOR * dq_max[j] {
+                return bad(Signal::Dq, j, dq, "more than 10 times the joint speed limit");
+            }
+            if !u.is_finite() {
+                return bad(Signal::URef, j, u, "not a finite number");
+            }
+        }
+        if inputs.human.len() != self.human.len() {
+            return bad(Signal::HumanA, inputs.human.len(), f64::NAN, "wrong number of human capsules");
+        }
+        for (i, h) in inputs.human.iter().enumerate() {
+            let r = self.settings.human_radius[i];
+            if !(r.is_finite() && r >= 0.0) {
+                return bad(Signal::HumanRadius, i, r, "radius must be finite and >= 0");
+            }
+            check_human_point(Signal::HumanA, i, &h.a, HUMAN_POSITION_LIMIT)?;
+            check_human_point(Signal::HumanB, i, &h.b, HUMAN_POSITION_LIMIT)?;
+            check_human_point(Signal::HumanVa, i, &h.va, HUMAN_SPEED_LIMIT)?;
+            check_human_point(Signal::HumanVb, i, &h.vb, HUMAN_SPEED_LIMIT)?;
+        }
+        Ok(())
+    }
+}
+
+fn check_human_point(signal: Signal, index: usize, v: &Vec3, limit: f64) -> Result<(), InvalidInput> {
+    if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(InvalidInput { signal, index, value: x, why: "not a finite number" });
+    }
+    if v.norm() > limit {
+        let why = if limit == HUMAN_SPEED_LIMIT {
+            "faster than 15 m/s: not a human"
+        } else {
+            "farther than 1 km from the origin"
+        };
+        return Err(InvalidInput { signal, index, value: v.norm(), why });
+    }
+    Ok(())
+}
+
+impl HumanCapsuleInput {
+    /// Capsule input from endpoint arrays (m, m/s).
+    pub fn from_arrays(a: [f64; 3], b: [f64; 3], va: [f64; 3], vb: [f64; 3]) -> Self {
+        Self { a: a.into(), b: b.into(), va: va.into(), vb: vb.into() }
+    }
+}

@@ -1,0 +1,202 @@
+//! Parameters of the safety controller, set through a builder and validated once.
+
+use serde::{Deserialize, Serialize};
+
+use super::index::SafetyIndex;
+use super::ControllerError;
+
+/// When the control is modified (paper, section "criteria").
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Criterion {
+    /// (I) reactive: constrain `phi' <= -eta` while `phi(t) >= 0`.
+    Reactive = 1,
+    /// (II) forward-looking: constrain `phi(t + dt) < 0` when the baseline would reach
+    /// `phi(t + dt) >= 0`.
+    ForwardLooking = 2,
+    /// Both (the planar case study: `U1 ∩ U2`).
+    Both = 3,
+}
+
+impl Criterion {
+    /// From the FMU integer code (1, 2, 3).
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Self::Reactive),
+            2 => Some(Self::ForwardLooking),
+            3 => Some(Self::Both),
+            _ => None,
+        }
+    }
+
+    /// Whether the reactive rows are used.
+    pub fn reactive(self) -> bool {
+        matches!(self, Self::Reactive | Self::Both)
+    }
+
+    /// Whether the forward-looking rows are used.
+    pub fn forward(self) -> bool {
+        matches!(self, Self::ForwardLooking | Self::Both)
+    }
+}
+
+/// Where the human capsule endpoint velocities in eq. (9) come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VelocitySource {
+    /// The `va`/`vb` inputs (measured or exact).
+    Measured = 1,
+    /// The online predictor's estimate; eq. (9) must hold over its confidence set.
+    Estimated = 2,
+}
+
+impl VelocitySource {
+    /// From the FMU integer code (1, 2).
+    pub fn from_code(code: i32) -> Option<Self> {
+        match code {
+            1 => Some(Self::Measured),
+            2 => Some(Self::Estimated),
+            _ => None,
+        }
+    }
+}
+
+/// Parameters of the safety controller. Build with [`SafetySettings::new`] and the setters,
+/// then [`SafetySettings::validate`] (the controller does it for you).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SafetySettings {
+    /// Uniform minimum distance (m): the floor of every capsule's `d_min`.
+    pub dmin: f64,
+    /// Per-human-capsule minimum distances `d_ij,min` of eq. (6) (m); the effective one is
+    /// `max(dmin, min_distance[i])`.
+    pub min_distance: Vec<f64>,
+    /// Human capsule radii (m).
+    pub human_radius: Vec<f64>,
+    /// The safety index form and its gains.
+    pub index: SafetyIndex,
+    /// Margin `gamma > 0` of the safe set: `D = dmin^2 (1 + gamma)`.
+    pub gamma: f64,
+    /// Margin `eta > 0` of the set of safe control (eq. 9), in units of phi per second.
+    pub eta: f64,
+    /// Which criterion decides when to modify.
+    pub criterion: Criterion,
+    /// Controller sample time (s).
+    pub dt: f64,
+    /// Source of the human velocities.
+    pub velocity_source: VelocitySource,
+    /// Probability `epsilon` left outside the predictor's confidence set.
+    pub epsilon: f64,
+    /// Pairs farther than the critical distance plus this band (m) get no constraint row.
+    pub pair_band: f64,
+    /// How many times `eta` is halved before the controller gives up and brakes.
+    pub eta_relaxations: u32,
+}
+
+impl SafetySettings {
+    /// Defaults for `h` human capsules with the given radii and minimum distances.
+    pub fn new(human_radius: Vec<f64>, min_distance: Vec<f64>, dt: f64) -> Self {
+        Self {
+            dmin: 0.0,
+            min_distance,
+            human_radius,
+            index: SafetyIndex::Quadratic { k_d: 1.0 },
+            gamma: 0.1,
+            eta: 0.01,
+            criterion: Criterion::ForwardLooking,
+            dt,
+            velocity_source: VelocitySource::Measured,
+            epsilon: 0.05,
+            pair_band: 0.3,
+            eta_relaxations: 4,
+        }
+    }
+
+    /// Set the uniform minimum distance (m).
+    pub fn dmin(mut self, dmin: f64) -> Self {
+        self.dmin = dmin;
+        self
+    }
+
+    /// Set the safety index form.
+    pub fn index(mut self, index: SafetyIndex) -> Self {
+        self.index = index;
+        self
+    }
+
+    /// Set `gamma`.
+    pub fn gamma(mut self, gamma: f64) -> Self {
+        self.gamma = gamma;
+        self
+    }
+
+    /// Set `eta` (phi per second).
+    pub fn eta(mut self, eta: f64) -> Self {
+        self.eta = eta;
+        self
+    }
+
+    /// Set the criterion.
+    pub fn criterion(mut self, criterion: Criterion) -> Self {
+        self.criterion = criterion;
+        self
+    }
+
+    /// Set the velocity source.
+    pub fn velocity_source(mut self, source: VelocitySource) -> Self {
+        self.velocity_source = source;
+        self
+    }
+
+    /// Set the pair band (m).
+    pub fn pair_band(mut self, band: f64) -> Self {
+        self.pair_band = band;
+        self
+    }
+
+    /// Effective minimum distance of human capsule `i` (m).
+    pub fn capsule_dmin(&self, i: usize) -> f64 {
+        self.dmin.max(self.min_distance[i])
+    }
+
+    /// Check every value; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), ControllerError> {
+        let bad = |name: &str, value: f64, why: &str| {
+            Err(ControllerError::Settings(format!("{name} = {value}: {why}")))
+        };
+        if !(self.dmin.is_finite() && self.dmin >= 0.0) {
+            return bad("dmin", self.dmin, "must be finite and >= 0");
+        }
+        if self.min_distance.len() != self.human_radius.len() {
+            return Err(ControllerError::Settings(format!(
+                "{} minimum distances for {} human capsules",
+                self.min_distance.len(),
+                self.human_radius.len()
+            )));
+        }
+        for (i, (&m, &r)) in self.min_distance.iter().zip(&self.human_radius).enumerate() {
+            if !(m.is_finite() && m >= 0.0) {
+                return bad(&format!("human[{}].dmin", i + 1), m, "must be finite and >= 0");
+            }
+            if !(r.is_finite() && r >= 0.0) {
+                return bad(&format!("human[{}].radius", i + 1), r, "must be finite and >= 0");
+            }
+            if self.capsule_dmin(i) <= 0.0 {
+                return bad(&format!("human[{}].dmin", i + 1), m, "some minimum distance must be > 0");
+            }
+        }
+        if !(self.gamma.is_finite() && self.gamma > 0.0) {
+            return bad("gamma", self.gamma, "must be > 0");
+        }
+        if !(self.eta.is_finite() && self.eta > 0.0) {
+            return bad("eta", self.eta, "must be > 0");
+        }
+        if !(self.dt.is_finite() && self.dt > 0.0) {
+            return bad("dt", self.dt, "must be > 0");
+        }
+        if !(self.epsilon > 0.0 && self.epsilon < 1.0) {
+            return bad("epsilon", self.epsilon, "must be in (0, 1)");
+        }
+        if !(self.pair_band.is_finite() && self.pair_band >= 0.0) {
+            return bad("pair_band", self.pair_band, "must be finite and >= 0");
+        }
+        self.index.validate()
+    }
+}
