@@ -8,11 +8,16 @@ mod description;
 mod dynamics;
 mod kinematics;
 
+pub use builtin::BUILTIN_NAMES;
 pub use description::{DhJoint, InputKind, LinkCapsule, Planar2Dynamics, RobotDescription};
 pub use kinematics::Kinematics;
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Point3, SMatrix, SVector};
 use thiserror::Error;
+
+use crate::geometry::{Capsule, Vec3};
+use dynamics::Planar2Model;
+use kinematics::DhConstants;
 
 /// Largest number of joints a robot description may have.
 pub const MAX_DOF: usize = 8;
@@ -47,4 +52,233 @@ pub enum RobotError {
 #[derive(Clone, Debug)]
 pub struct Robot {
     description: RobotDescription,
+    /// Base position in the world (m).
+    base: Vec3,
+    /// DH constants of joints 1..=dof.
+    joints: Vec<DhConstants>,
+    /// Capsule endpoints in their link frames (m).
+    capsule_points: Vec<[Point3<f64>; 2]>,
+    /// Per-joint limits, zero past dof.
+    limits: JointLimits,
+    /// Home posture (rad), zero past dof.
+    home: JointVector,
+    /// Rigid-body model, present exactly when the input is torque.
+    dynamics: Option<Planar2Model>,
+}
+
+/// Per-joint bounds as joint vectors (zero past dof).
+#[derive(Clone, Copy, Debug)]
+struct JointLimits {
+    q_min: JointVector,
+    q_max: JointVector,
+    dq_max: JointVector,
+    u_max: JointVector,
+}
+
+impl JointLimits {
+    /// Limits gathered from the joints of a description.
+    fn new(joints: &[DhJoint]) -> Self {
+        let gather = |field: fn(&DhJoint) -> f64| {
+            let mut vector = JointVector::zeros();
+            for (k, joint) in joints.iter().enumerate() {
+                vector[k] = field(joint);
+            }
+            vector
+        };
+        Self {
+            q_min: gather(|j| j.q_min),
+            q_max: gather(|j| j.q_max),
+            dq_max: gather(|j| j.dq_max),
+            u_max: gather(|j| j.u_max),
+        }
+    }
+}
+
+impl Robot {
+    /// Validate `description` and precompute what the hot path needs.
+    pub fn new(description: RobotDescription) -> Result<Robot, RobotError> {
+        description.validate()?;
+        let joints = description
+            .joints
+            .iter()
+            .map(|j| DhConstants::new(j.d, j.a, j.alpha))
+            .collect();
+        let capsule_points = description
+            .capsules
+            .iter()
+            .map(|c| [Point3::from(c.p1), Point3::from(c.p2)])
+            .collect();
+        let mut home = JointVector::zeros();
+        home.rows_mut(0, description.home.len())
+            .copy_from_slice(&description.home);
+        let dynamics = match description.input {
+            InputKind::Torque => description
+                .dynamics
+                .as_ref()
+                .map(|d| Planar2Model::new(d.inertia_parameters())),
+            InputKind::Acceleration => None,
+        };
+        Ok(Robot {
+            base: Vec3::from(description.base),
+            joints,
+            capsule_points,
+            limits: JointLimits::new(&description.joints),
+            home,
+            dynamics,
+            description,
+        })
+    }
+
+    /// Parse and validate a JSON robot description.
+    pub fn from_json(text: &str) -> Result<Robot, RobotError> {
+        let description: RobotDescription =
+            serde_json::from_str(text).map_err(|e| RobotError::Json(e.to_string()))?;
+        Robot::new(description)
+    }
+
+    /// A built-in robot: `"m16ib"` or `"planar2"` (see [`BUILTIN_NAMES`]).
+    pub fn builtin(name: &str) -> Result<Robot, RobotError> {
+        let text =
+            builtin::builtin_json(name).ok_or_else(|| RobotError::UnknownBuiltin(name.into()))?;
+        Robot::from_json(text)
+    }
+
+    /// The validated description this robot was built from.
+    pub fn description(&self) -> &RobotDescription {
+        &self.description
+    }
+
+    /// Short identifier of the robot.
+    pub fn name(&self) -> &str {
+        &self.description.name
+    }
+
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// What the control input u is.
+    pub fn input_kind(&self) -> InputKind {
+        self.description.input
+    }
+
+    /// Controller sample time (s).
+    pub fn sample_time(&self) -> f64 {
+        self.description.sample_time
+    }
+
+    /// Number of collision capsules.
+    pub fn capsule_count(&self) -> usize {
+        self.description.capsules.len()
+    }
+
+    /// Capsule `index` (0-based) as described, in its link frame.
+    pub fn capsule(&self, index: usize) -> &LinkCapsule {
+        &self.description.capsules[index]
+    }
+
+    /// Lower joint limits (rad), zero past dof.
+    pub fn q_min(&self) -> JointVector {
+        self.limits.q_min
+    }
+
+    /// Upper joint limits (rad), zero past dof.
+    pub fn q_max(&self) -> JointVector {
+        self.limits.q_max
+    }
+
+    /// Joint speed limits (rad/s), zero past dof.
+    pub fn dq_max(&self) -> JointVector {
+        self.limits.dq_max
+    }
+
+    /// Input bounds (rad/s^2 or N.m), zero past dof.
+    pub fn u_max(&self) -> JointVector {
+        self.limits.u_max
+    }
+
+    /// Home posture (rad), zero past dof.
+    pub fn home(&self) -> JointVector {
+        self.home
+    }
+
+    /// World poses of the base (frame 0) and of frame i after joint i, at joint angles `q` (rad).
+    pub fn forward_kinematics(&self, q: &JointVector) -> Kinematics {
+        kinematics::chain_frames(&self.base, &self.joints, q)
+    }
+
+    /// Capsule `index` (0-based) in the world frame at the posture of `kin`.
+    pub fn capsule_world(&self, kin: &Kinematics, index: usize) -> Capsule {
+        let frame = &kin.frames[self.description.capsules[index].link];
+        let [p1, p2] = &self.capsule_points[index];
+        Capsule::new(
+            (frame * p1).coords,
+            (frame * p2).coords,
+            self.description.capsules[index].radius,
+        )
+    }
+
+    /// Tool point: origin of the last frame (m).
+    pub fn tool_point(&self, kin: &Kinematics) -> Vec3 {
+        kin.origin(self.dof())
+    }
+
+    /// Jacobian of the material point at `p_world` (m) fixed in frame `link` (0..=dof):
+    /// column i (0-based) is z_i x (p - o_i) for i < link, zero otherwise. Panics if link > dof.
+    pub fn point_jacobian(&self, kin: &Kinematics, link: usize, p_world: &Vec3) -> PointJacobian {
+        kinematics::point_jacobian(kin, link, p_world)
+    }
+
+    /// Time derivative of [`Robot::point_jacobian`] for the same material point moving with joint
+    /// speeds `dq` (rad/s). Panics if link > dof.
+    pub fn point_jacobian_dot(
+        &self,
+        kin: &Kinematics,
+        dq: &JointVector,
+        link: usize,
+        p_world: &Vec3,
+    ) -> PointJacobian {
+        kinematics::point_jacobian_dot(kin, dq, link, p_world)
+    }
+
+    /// The rigid-body model, or `NoDynamics` for an acceleration-driven robot.
+    fn rigid_body(&self) -> Result<&Planar2Model, RobotError> {
+        self.dynamics
+            .as_ref()
+            .ok_or_else(|| RobotError::NoDynamics(self.description.name.clone()))
+    }
+
+    /// Mass matrix M(q) (kg m^2) at joint angles `q` (rad); `NoDynamics` for acceleration input.
+    pub fn mass_matrix(&self, q: &JointVector) -> Result<JointMatrix, RobotError> {
+        Ok(self.rigid_body()?.mass_matrix(q))
+    }
+
+    /// Coriolis and centrifugal forces N(q, dq) (N.m); `NoDynamics` for acceleration input.
+    pub fn bias_forces(
+        &self,
+        q: &JointVector,
+        dq: &JointVector,
+    ) -> Result<JointVector, RobotError> {
+        Ok(self.rigid_body()?.bias_forces(q, dq))
+    }
+
+    /// Joint accelerations q'' (rad/s^2) under input `u`: u itself (zero past dof) for
+    /// acceleration input, M^-1 (u - N) for torque input.
+    pub fn forward_dynamics(
+        &self,
+        q: &JointVector,
+        dq: &JointVector,
+        u: &JointVector,
+    ) -> Result<JointVector, RobotError> {
+        match self.description.input {
+            InputKind::Acceleration => {
+                let mut ddq = JointVector::zeros();
+                ddq.rows_mut(0, self.dof())
+                    .copy_from(&u.rows(0, self.dof()));
+                Ok(ddq)
+            }
+            InputKind::Torque => Ok(self.rigid_body()?.forward_dynamics(q, dq, u)),
+        }
+    }
 }
