@@ -5,8 +5,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use corobot_safety::geometry::Vec3;
 use corobot_safety::robot::{
-    InputKind, JointVector, Kinematics, PointJacobian, Robot, RobotDescription, RobotError,
-    MAX_DOF,
+    InputKind, JointVector, Kinematics, PointJacobian, Robot, RobotDescription, RobotError, MAX_DOF,
 };
 use nalgebra::{Matrix2, Point3};
 use rand::rngs::StdRng;
@@ -163,7 +162,12 @@ fn m16ib_home_posture_by_hand() {
     let robot = m16ib();
     let kin = robot.forward_kinematics(&robot.home());
     let tol = 1e-12;
-    assert_vec_close(&robot.tool_point(&kin), [0.89, 0.0, 1.42], tol, "tool point");
+    assert_vec_close(
+        &robot.tool_point(&kin),
+        [0.89, 0.0, 1.42],
+        tol,
+        "tool point",
+    );
     assert_vec_close(&kin.z_axis(6), [0.0, 0.0, -1.0], tol, "tool axis");
     assert_vec_close(&kin.origin(1), [0.15, 0.0, 0.65], tol, "o1");
     assert_vec_close(&kin.origin(2), [0.15, 0.0, 1.42], tol, "o2");
@@ -186,11 +190,7 @@ fn planar2_home_by_hand() {
     let (q1, q2) = (0.5_f64, 0.8_f64);
     assert_eq!(robot.home().as_slice()[..2], [q1, q2]);
     let kin = robot.forward_kinematics(&robot.home());
-    let elbow = [
-        -0.3 + 0.32 * q1.cos(),
-        -0.3 + 0.32 * q1.sin(),
-        0.0,
-    ];
+    let elbow = [-0.3 + 0.32 * q1.cos(), -0.3 + 0.32 * q1.sin(), 0.0];
     let tool = [
         elbow[0] + 0.215 * (q1 + q2).cos(),
         elbow[1] + 0.215 * (q1 + q2).sin(),
@@ -285,9 +285,18 @@ fn point_jacobian_matches_central_differences() {
                         / (2.0 * h);
                     numeric.set_column(i, &column);
                 }
-                assert_relative(&jacobian, &numeric, 1e-6, &format!("{} link {link}", robot.name()));
+                assert_relative(
+                    &jacobian,
+                    &numeric,
+                    1e-6,
+                    &format!("{} link {link}", robot.name()),
+                );
                 for i in link..MAX_DOF {
-                    assert_eq!(jacobian.column(i).norm(), 0.0, "column {i} past link {link}");
+                    assert_eq!(
+                        jacobian.column(i).norm(),
+                        0.0,
+                        "column {i} past link {link}"
+                    );
                 }
             }
         }
@@ -313,7 +322,12 @@ fn point_jacobian_dot_matches_central_differences_along_a_trajectory() {
                 let rate = robot.point_jacobian_dot(&kin, &dq, link, &p_world);
                 let numeric =
                     (jacobian_at(h, link, &local) - jacobian_at(-h, link, &local)) / (2.0 * h);
-                assert_relative(&rate, &numeric, 1e-6, &format!("{} link {link}", robot.name()));
+                assert_relative(
+                    &rate,
+                    &numeric,
+                    1e-6,
+                    &format!("{} link {link}", robot.name()),
+                );
             }
         }
     }
@@ -326,7 +340,10 @@ fn base_frame_points_do_not_move() {
     let p = Vec3::new(0.3, -0.2, 0.1);
     let dq = joint_vector(&[1.0; 6]);
     assert_eq!(robot.point_jacobian(&kin, 0, &p), PointJacobian::zeros());
-    assert_eq!(robot.point_jacobian_dot(&kin, &dq, 0, &p), PointJacobian::zeros());
+    assert_eq!(
+        robot.point_jacobian_dot(&kin, &dq, 0, &p),
+        PointJacobian::zeros()
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -362,8 +379,8 @@ fn kinetic_energy_from_bodies(q: &JointVector, dq: &JointVector) -> f64 {
             0.5 * masses[k] * (vx * vx + vy * vy)
         })
         .sum();
-    let spin = 0.5 * LINK_INERTIA[0] * dq[0].powi(2)
-        + 0.5 * LINK_INERTIA[1] * (dq[0] + dq[1]).powi(2);
+    let spin =
+        0.5 * LINK_INERTIA[0] * dq[0].powi(2) + 0.5 * LINK_INERTIA[1] * (dq[0] + dq[1]).powi(2);
     translational + spin
 }
 
@@ -381,7 +398,11 @@ fn planar2_mass_matrix_is_symmetric_positive_definite() {
         assert_eq!(m, m.transpose());
         let block = Matrix2::new(m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
         let eigen = block.symmetric_eigenvalues();
-        assert!(eigen.min() > 0.0, "eigenvalues {eigen:?} at q = {:?}", q.as_slice());
+        assert!(
+            eigen.min() > 0.0,
+            "eigenvalues {eigen:?} at q = {:?}",
+            q.as_slice()
+        );
         let outside: f64 = (0..MAX_DOF)
             .flat_map(|r| (0..MAX_DOF).map(move |c| (r, c)))
             .filter(|&(r, c)| r >= 2 || c >= 2)
@@ -422,8 +443,7 @@ fn planar2_bias_forces_are_christoffel_coriolis_of_mass_matrix() {
                 let (mut plus, mut minus) = (q, q);
                 plus[k] += h;
                 minus[k] -= h;
-                (robot.mass_matrix(&plus).unwrap() - robot.mass_matrix(&minus).unwrap())
-                    / (2.0 * h)
+                (robot.mass_matrix(&plus).unwrap() - robot.mass_matrix(&minus).unwrap()) / (2.0 * h)
             })
             .collect();
         let bias = robot.bias_forces(&q, &dq).unwrap();
@@ -461,8 +481,14 @@ fn planar2_free_motion_conserves_energy_and_shoulder_momentum() {
     let h = 1e-3;
     for _ in 0..2000 {
         let (k1q, k1v) = (dq, accel(&q, &dq));
-        let (k2q, k2v) = (dq + k1v * (h / 2.0), accel(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))));
-        let (k3q, k3v) = (dq + k2v * (h / 2.0), accel(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))));
+        let (k2q, k2v) = (
+            dq + k1v * (h / 2.0),
+            accel(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
+        );
+        let (k3q, k3v) = (
+            dq + k2v * (h / 2.0),
+            accel(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
+        );
         let (k4q, k4v) = (dq + k3v * h, accel(&(q + k3q * h), &(dq + k3v * h)));
         q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
         dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
@@ -535,13 +561,22 @@ fn m16ib_description_is_the_reference_table() {
             [0.10, 0.0, 0.0],
         ]
     );
-    assert_eq!(robot.home(), joint_vector(&[0.0, FRAC_PI_2, 0.0, 0.0, -FRAC_PI_2, PI]));
+    assert_eq!(
+        robot.home(),
+        joint_vector(&[0.0, FRAC_PI_2, 0.0, 0.0, -FRAC_PI_2, PI])
+    );
     assert_eq!(
         robot.q_min(),
         joint_vector(&[-PI, 0.0, -PI, -PI, -FRAC_PI_2, -PI])
     );
-    assert_eq!(robot.q_max(), joint_vector(&[PI, PI, PI, PI, FRAC_PI_2, PI]));
-    assert_eq!(robot.dq_max(), joint_vector(&[1.0, 1.0, 1.0, 1.0, 0.5, 0.5]));
+    assert_eq!(
+        robot.q_max(),
+        joint_vector(&[PI, PI, PI, PI, FRAC_PI_2, PI])
+    );
+    assert_eq!(
+        robot.dq_max(),
+        joint_vector(&[1.0, 1.0, 1.0, 1.0, 0.5, 0.5])
+    );
     assert_eq!(robot.u_max(), joint_vector(&[10.0; 6]));
     assert_eq!(d.base, [0.0; 3]);
     assert_eq!(robot.sample_time(), 0.05);
@@ -623,7 +658,7 @@ fn rejects_joint_count_outside_range() {
     assert_invalid("m16ib", "joints", |d| d.joints.clear());
     assert_invalid("m16ib", "joints", |d| {
         let extra = d.joints[0].clone();
-        d.joints.extend(std::iter::repeat(extra).take(3));
+        d.joints.extend(std::iter::repeat_n(extra, 3));
         d.home.extend([0.0; 3]);
     });
 }
@@ -631,10 +666,18 @@ fn rejects_joint_count_outside_range() {
 #[test]
 fn rejects_non_finite_numbers() {
     assert_invalid("m16ib", "joints[2].d", |d| d.joints[2].d = f64::NAN);
-    assert_invalid("m16ib", "joints[0].alpha", |d| d.joints[0].alpha = f64::INFINITY);
-    assert_invalid("m16ib", "joints[1].q_max", |d| d.joints[1].q_max = f64::INFINITY);
-    assert_invalid("m16ib", "capsules[3].p2[1]", |d| d.capsules[3].p2[1] = f64::NAN);
-    assert_invalid("m16ib", "capsules[0].radius", |d| d.capsules[0].radius = f64::NAN);
+    assert_invalid("m16ib", "joints[0].alpha", |d| {
+        d.joints[0].alpha = f64::INFINITY
+    });
+    assert_invalid("m16ib", "joints[1].q_max", |d| {
+        d.joints[1].q_max = f64::INFINITY
+    });
+    assert_invalid("m16ib", "capsules[3].p2[1]", |d| {
+        d.capsules[3].p2[1] = f64::NAN
+    });
+    assert_invalid("m16ib", "capsules[0].radius", |d| {
+        d.capsules[0].radius = f64::NAN
+    });
     assert_invalid("m16ib", "base[2]", |d| d.base[2] = f64::NEG_INFINITY);
     assert_invalid("m16ib", "home[4]", |d| d.home[4] = f64::NAN);
     assert_invalid("m16ib", "sample_time", |d| d.sample_time = f64::NAN);
@@ -650,7 +693,9 @@ fn rejects_capsule_on_missing_frame() {
 
 #[test]
 fn rejects_negative_radius() {
-    assert_invalid("m16ib", "capsules[2].radius", |d| d.capsules[2].radius = -0.01);
+    assert_invalid("m16ib", "capsules[2].radius", |d| {
+        d.capsules[2].radius = -0.01
+    });
 }
 
 #[test]
@@ -660,7 +705,9 @@ fn rejects_missing_capsules() {
 
 #[test]
 fn rejects_empty_joint_range() {
-    assert_invalid("m16ib", "joints[3]: q_min", |d| d.joints[3].q_min = d.joints[3].q_max);
+    assert_invalid("m16ib", "joints[3]: q_min", |d| {
+        d.joints[3].q_min = d.joints[3].q_max
+    });
 }
 
 #[test]
@@ -703,7 +750,9 @@ fn rejects_planar_dynamics_on_wrong_chain() {
         d.home.push(0.0);
     });
     assert_invalid("planar2", "joints[1].alpha", |d| d.joints[1].alpha = 0.1);
-    assert_invalid("planar2", "dynamics.link_lengths[0]", |d| d.joints[0].a = 0.3);
+    assert_invalid("planar2", "dynamics.link_lengths[0]", |d| {
+        d.joints[0].a = 0.3
+    });
 }
 
 #[test]
@@ -736,7 +785,10 @@ fn rejects_bad_json() {
     assert!(matches!(Robot::from_json("{"), Err(RobotError::Json(_))));
     let text = serde_json::to_string(m16ib().description()).unwrap();
     let misspelt = text.replace("\"sample_time\"", "\"sampletime\"");
-    assert!(matches!(Robot::from_json(&misspelt), Err(RobotError::Json(_))));
+    assert!(matches!(
+        Robot::from_json(&misspelt),
+        Err(RobotError::Json(_))
+    ));
     let extra = text.replacen('{', "{\"bse\": [1, 2, 3], ", 1);
     match Robot::from_json(&extra) {
         Err(RobotError::Json(text)) => assert!(text.contains("bse"), "{text}"),
