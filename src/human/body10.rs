@@ -43,14 +43,46 @@ struct Limb {
 
 /// Limbs of capsules 3..10 in order.
 const LIMBS: [Limb; 8] = [
-    Limb { start: [0.0, -0.2, 1.2], tilt: PI - 0.3, length: 0.25 },
-    Limb { start: [0.0, -0.3, 0.88], tilt: PI - 0.3, length: 0.23 },
-    Limb { start: [0.0, 0.2, 1.2], tilt: PI + 0.3, length: 0.25 },
-    Limb { start: [0.0, 0.3, 0.88], tilt: PI + 0.3, length: 0.23 },
-    Limb { start: [0.0, -0.08, 0.65], tilt: PI - 0.2, length: 0.30 },
-    Limb { start: [0.0, -0.16, 0.30], tilt: PI - 0.2, length: 0.27 },
-    Limb { start: [0.0, 0.08, 0.65], tilt: PI + 0.2, length: 0.30 },
-    Limb { start: [0.0, 0.16, 0.30], tilt: PI + 0.2, length: 0.27 },
+    Limb {
+        start: [0.0, -0.2, 1.2],
+        tilt: PI - 0.3,
+        length: 0.25,
+    },
+    Limb {
+        start: [0.0, -0.3, 0.88],
+        tilt: PI - 0.3,
+        length: 0.23,
+    },
+    Limb {
+        start: [0.0, 0.2, 1.2],
+        tilt: PI + 0.3,
+        length: 0.25,
+    },
+    Limb {
+        start: [0.0, 0.3, 0.88],
+        tilt: PI + 0.3,
+        length: 0.23,
+    },
+    Limb {
+        start: [0.0, -0.08, 0.65],
+        tilt: PI - 0.2,
+        length: 0.30,
+    },
+    Limb {
+        start: [0.0, -0.16, 0.30],
+        tilt: PI - 0.2,
+        length: 0.27,
+    },
+    Limb {
+        start: [0.0, 0.08, 0.65],
+        tilt: PI + 0.2,
+        length: 0.30,
+    },
+    Limb {
+        start: [0.0, 0.16, 0.30],
+        tilt: PI + 0.2,
+        length: 0.27,
+    },
 ];
 
 /// Index in [`LIMBS`] of the right upper arm and right forearm.
@@ -68,7 +100,10 @@ pub(super) fn description() -> HumanDescription {
             min_distance: MIN_DISTANCE,
         })
         .collect();
-    HumanDescription { name: "body10".to_string(), capsules }
+    HumanDescription {
+        name: "body10".to_string(),
+        capsules,
+    }
 }
 
 fn vec(p: [f64; 3]) -> Vec3 {
@@ -89,7 +124,10 @@ struct BodyPoint {
 
 impl BodyPoint {
     fn fixed(p: Vec3) -> Self {
-        Self { p, dp_dreach: Vec3::zeros() }
+        Self {
+            p,
+            dp_dreach: Vec3::zeros(),
+        }
     }
 }
 
@@ -108,7 +146,8 @@ fn rotate_about(n: &Vec3, v: &Vec3, angle: f64) -> (Vec3, Vec3) {
 /// The whole arm turns about the shoulder by `angle = reach * pi/2` about the axis that takes
 /// the hanging direction `d0` to the forward direction +x (they are perpendicular). The forearm
 /// start slides from its table position (reach 0) to the elbow = upper arm end (reach 1), so the
-/// raised arm is one continuous 0.48 m segment pointing forward.
+/// raised arm is one continuous 0.48 m segment pointing forward; the hand's forward reach grows
+/// monotonically with `reach`.
 fn right_arm(reach: f64) -> [BodyPoint; 4] {
     let upper = &LIMBS[RIGHT_UPPER];
     let fore = &LIMBS[RIGHT_FORE];
@@ -119,16 +158,26 @@ fn right_arm(reach: f64) -> [BodyPoint; 4] {
     let dangle = FRAC_PI_2;
 
     let (dir, ddir) = rotate_about(&axis, &d0, angle);
-    let elbow = BodyPoint { p: shoulder + dir * upper.length, dp_dreach: ddir * (upper.length * dangle) };
+    let elbow = BodyPoint {
+        p: shoulder + dir * upper.length,
+        dp_dreach: ddir * (upper.length * dangle),
+    };
 
     // Forearm start relative to the shoulder, before rotation: blend of table start and elbow.
+    // The weight sin(angle) has zero slope at full reach, so the hand moves forward all the way
+    // although the table's forearm starts 0.085 m beyond the elbow.
     let table_offset = vec(fore.start) - shoulder;
     let elbow_offset = d0 * upper.length;
-    let offset = table_offset * (1.0 - reach) + elbow_offset * reach;
-    let doffset = elbow_offset - table_offset;
+    let weight = angle.sin();
+    let dweight = angle.cos() * dangle;
+    let offset = table_offset * (1.0 - weight) + elbow_offset * weight;
+    let doffset = (elbow_offset - table_offset) * dweight;
     let (rot_offset, drot_offset) = rotate_about(&axis, &offset, angle);
     let (rot_doffset, _) = rotate_about(&axis, &doffset, angle);
-    let fore_start = BodyPoint { p: shoulder + rot_offset, dp_dreach: drot_offset * dangle + rot_doffset };
+    let fore_start = BodyPoint {
+        p: shoulder + rot_offset,
+        dp_dreach: drot_offset * dangle + rot_doffset,
+    };
     // Forearm and upper arm share the tilt in the table, so the forearm runs along `dir` too.
     let fore_end = BodyPoint {
         p: fore_start.p + dir * fore.length,
@@ -141,7 +190,10 @@ fn right_arm(reach: f64) -> [BodyPoint; 4] {
 fn body_points(reach: f64) -> [[BodyPoint; 2]; 10] {
     let head = BodyPoint::fixed(vec(HEAD));
     let mut points = [[head, head]; 10];
-    points[1] = [BodyPoint::fixed(vec(TRUNK[0])), BodyPoint::fixed(vec(TRUNK[1]))];
+    points[1] = [
+        BodyPoint::fixed(vec(TRUNK[0])),
+        BodyPoint::fixed(vec(TRUNK[1])),
+    ];
     for (i, limb) in LIMBS.iter().enumerate() {
         let start = vec(limb.start);
         let end = start + limb_direction(limb.tilt) * limb.length;
@@ -154,7 +206,12 @@ fn body_points(reach: f64) -> [[BodyPoint; 2]; 10] {
 }
 
 /// World position and velocity of a body point under the planar pose and its rate.
-fn to_world(point: &BodyPoint, pose: &HumanPose, rate: &HumanPoseRate, reach_rate: f64) -> (Vec3, Vec3) {
+fn to_world(
+    point: &BodyPoint,
+    pose: &HumanPose,
+    rate: &HumanPoseRate,
+    reach_rate: f64,
+) -> (Vec3, Vec3) {
     let (s, c) = pose.yaw.sin_cos();
     let rotate = |v: &Vec3| Vec3::new(c * v.x - s * v.y, s * v.x + c * v.y, v.z);
     let rotated = rotate(&point.p);
@@ -171,7 +228,11 @@ fn to_world(point: &BodyPoint, pose: &HumanPose, rate: &HumanPoseRate, reach_rat
 /// reach is constant there). NaN in the pose propagates to NaN output, for downstream checks.
 pub fn body10_motion(pose: &HumanPose, rate: &HumanPoseRate) -> [CapsuleMotion; 10] {
     let reach = pose.arm_reach.clamp(0.0, 1.0);
-    let reach_rate = if pose.arm_reach < 0.0 || pose.arm_reach > 1.0 { 0.0 } else { rate.arm_reach };
+    let reach_rate = if pose.arm_reach < 0.0 || pose.arm_reach > 1.0 {
+        0.0
+    } else {
+        rate.arm_reach
+    };
     let points = body_points(reach);
     let mut out = [CapsuleMotion::default(); 10];
     for (motion, [pa, pb]) in out.iter_mut().zip(points.iter()) {

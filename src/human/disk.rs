@@ -15,7 +15,11 @@ pub const DISK_DEFAULT_MIN_DISTANCE: f64 = 0.05;
 pub(super) fn description(radius: f64, min_distance: f64) -> HumanDescription {
     HumanDescription {
         name: "disk".to_string(),
-        capsules: vec![HumanCapsuleSpec { part: "disk".to_string(), radius, min_distance }],
+        capsules: vec![HumanCapsuleSpec {
+            part: "disk".to_string(),
+            radius,
+            min_distance,
+        }],
     }
 }
 
@@ -23,5 +27,10 @@ pub(super) fn description(radius: f64, min_distance: f64) -> HumanDescription {
 pub fn disk_motion(x: f64, y: f64, vx: f64, vy: f64) -> CapsuleMotion {
     let p = Vec3::new(x, y, 0.0);
     let v = Vec3::new(vx, vy, 0.0);
-    CapsuleMotion { a: p, b: p, va: v, vb: v }
+    CapsuleMotion {
+        a: p,
+        b: p,
+        va: v,
+        vb: v,
+    }
 }

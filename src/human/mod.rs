@@ -78,7 +78,12 @@ pub struct HumanPoseRate {
 
 impl HumanPose {
     /// Pose with every field NaN: what an undefined time maps to, so downstream checks reject it.
-    pub const NAN: HumanPose = HumanPose { x: f64::NAN, y: f64::NAN, yaw: f64::NAN, arm_reach: f64::NAN };
+    pub const NAN: HumanPose = HumanPose {
+        x: f64::NAN,
+        y: f64::NAN,
+        yaw: f64::NAN,
+        arm_reach: f64::NAN,
+    };
 
     /// Planar speed of the body axis for this rate (m/s).
     pub fn planar_speed(rate: &HumanPoseRate) -> f64 {
@@ -88,10 +93,19 @@ impl HumanPose {
 
 impl HumanPoseRate {
     /// Standing still.
-    pub const ZERO: HumanPoseRate = HumanPoseRate { x: 0.0, y: 0.0, yaw: 0.0, arm_reach: 0.0 };
+    pub const ZERO: HumanPoseRate = HumanPoseRate {
+        x: 0.0,
+        y: 0.0,
+        yaw: 0.0,
+        arm_reach: 0.0,
+    };
     /// Every field NaN (see [`HumanPose::NAN`]).
-    pub const NAN: HumanPoseRate =
-        HumanPoseRate { x: f64::NAN, y: f64::NAN, yaw: f64::NAN, arm_reach: f64::NAN };
+    pub const NAN: HumanPoseRate = HumanPoseRate {
+        x: f64::NAN,
+        y: f64::NAN,
+        yaw: f64::NAN,
+        arm_reach: f64::NAN,
+    };
 }
 
 /// A moving capsule axis: segment endpoints (m) and their velocities (m/s), world frame.
@@ -139,7 +153,9 @@ pub enum HumanError {
         column: &'static str,
     },
     /// The header names a column this reader does not know (likely a typo).
-    #[error("trajectory CSV line {line}: unknown column `{column}` (known: time, x, y, yaw, arm_reach)")]
+    #[error(
+        "trajectory CSV line {line}: unknown column `{column}` (known: time, x, y, yaw, arm_reach)"
+    )]
     UnknownColumn {
         /// 1-based line number of the header.
         line: usize,

@@ -30,7 +30,11 @@ impl Default for EllipseParams {
     /// The authors' recorded run: `(2 cos(0.02 k), sin(0.02 k))` m at step k of 20 Hz, i.e.
     /// semi-axes (2, 1) m and 0.4 rad/s around the robot base at the origin.
     fn default() -> Self {
-        Self { center: [0.0, 0.0], semi_axes: [2.0, 1.0], angular_rate: 0.4 }
+        Self {
+            center: [0.0, 0.0],
+            semi_axes: [2.0, 1.0],
+            angular_rate: 0.4,
+        }
     }
 }
 
@@ -39,15 +43,29 @@ impl EllipseParams {
     /// 0.535 m): centred on the base, semi-axes (0.7, 0.35) m, so it passes 0.35 m from the base
     /// twice a lap, at 0.4 rad/s (at most 0.28 m/s).
     pub fn planar_crossing() -> Self {
-        Self { center: [-0.3, -0.3], semi_axes: [0.7, 0.35], angular_rate: 0.4 }
+        Self {
+            center: [-0.3, -0.3],
+            semi_axes: [0.7, 0.35],
+            angular_rate: 0.4,
+        }
     }
 
     fn sample(&self, t: f64) -> (HumanPose, HumanPoseRate) {
         let (s, c) = (self.angular_rate * t).sin_cos();
         let [a, b] = self.semi_axes;
         let w = self.angular_rate;
-        let pose = HumanPose { x: self.center[0] + a * c, y: self.center[1] + b * s, yaw: 0.0, arm_reach: 0.0 };
-        let rate = HumanPoseRate { x: -a * w * s, y: b * w * c, yaw: 0.0, arm_reach: 0.0 };
+        let pose = HumanPose {
+            x: self.center[0] + a * c,
+            y: self.center[1] + b * s,
+            yaw: 0.0,
+            arm_reach: 0.0,
+        };
+        let rate = HumanPoseRate {
+            x: -a * w * s,
+            y: b * w * c,
+            yaw: 0.0,
+            arm_reach: 0.0,
+        };
         (pose, rate)
     }
 }
@@ -98,13 +116,25 @@ impl Default for ApproachParams {
 }
 
 /// Check that `value` is finite and above (or at, with `allow_zero`) zero.
-pub(super) fn check_positive(name: &'static str, value: f64, allow_zero: bool) -> Result<(), HumanError> {
+pub(super) fn check_positive(
+    name: &'static str,
+    value: f64,
+    allow_zero: bool,
+) -> Result<(), HumanError> {
     let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
     if ok {
         Ok(())
     } else {
-        let reason = if allow_zero { "must be finite and >= 0" } else { "must be finite and > 0" };
-        Err(HumanError::InvalidParameter { name, value, reason })
+        let reason = if allow_zero {
+            "must be finite and >= 0"
+        } else {
+            "must be finite and > 0"
+        };
+        Err(HumanError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
     }
 }
 
@@ -113,7 +143,11 @@ pub(super) fn check_finite(name: &'static str, value: f64) -> Result<(), HumanEr
     if value.is_finite() {
         Ok(())
     } else {
-        Err(HumanError::InvalidParameter { name, value, reason: "must be finite" })
+        Err(HumanError::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite",
+        })
     }
 }
 
@@ -133,11 +167,19 @@ impl ApproachParams {
         check_finite("leave_distance", self.leave_distance)?;
         if self.start_distance < self.stop_distance {
             let reason = "must be >= stop_distance";
-            return Err(HumanError::InvalidParameter { name: "start_distance", value: self.start_distance, reason });
+            return Err(HumanError::InvalidParameter {
+                name: "start_distance",
+                value: self.start_distance,
+                reason,
+            });
         }
         if self.leave_distance < self.stop_distance {
             let reason = "must be >= stop_distance";
-            return Err(HumanError::InvalidParameter { name: "leave_distance", value: self.leave_distance, reason });
+            return Err(HumanError::InvalidParameter {
+                name: "leave_distance",
+                value: self.leave_distance,
+                reason,
+            });
         }
         Ok(())
     }
@@ -157,17 +199,36 @@ impl Approach {
     /// Validate the parameters and lay out the phases (walk in starts at t = 0).
     pub fn new(params: ApproachParams) -> Result<Self, HumanError> {
         params.validate()?;
-        let walk_in = SmoothMove::new(params.start_distance - params.stop_distance, params.walk_speed, params.ramp_time);
-        let walk_out = SmoothMove::new(params.leave_distance - params.stop_distance, params.walk_speed, params.ramp_time);
-        let durations =
-            [walk_in.duration(), params.reach_time, params.hold_time, params.reach_time, params.turn_time, walk_out.duration()];
+        let walk_in = SmoothMove::new(
+            params.start_distance - params.stop_distance,
+            params.walk_speed,
+            params.ramp_time,
+        );
+        let walk_out = SmoothMove::new(
+            params.leave_distance - params.stop_distance,
+            params.walk_speed,
+            params.ramp_time,
+        );
+        let durations = [
+            walk_in.duration(),
+            params.reach_time,
+            params.hold_time,
+            params.reach_time,
+            params.turn_time,
+            walk_out.duration(),
+        ];
         let mut phase_ends = [0.0; 6];
         let mut end = 0.0;
         for (slot, duration) in phase_ends.iter_mut().zip(durations) {
             end += duration;
             *slot = end;
         }
-        Ok(Self { params, walk_in, walk_out, phase_ends })
+        Ok(Self {
+            params,
+            walk_in,
+            walk_out,
+            phase_ends,
+        })
     }
 
     /// The parameters.
@@ -185,8 +246,18 @@ impl Approach {
         let (dy, dx) = p.from_direction.sin_cos();
         let facing_in = p.from_direction + PI;
         let at = |distance: f64, speed_out: f64, yaw: f64, yaw_rate: f64, reach: (f64, f64)| {
-            let pose = HumanPose { x: p.target[0] + distance * dx, y: p.target[1] + distance * dy, yaw, arm_reach: reach.0 };
-            let rate = HumanPoseRate { x: speed_out * dx, y: speed_out * dy, yaw: yaw_rate, arm_reach: reach.1 };
+            let pose = HumanPose {
+                x: p.target[0] + distance * dx,
+                y: p.target[1] + distance * dy,
+                yaw,
+                arm_reach: reach.0,
+            };
+            let rate = HumanPoseRate {
+                x: speed_out * dx,
+                y: speed_out * dy,
+                yaw: yaw_rate,
+                arm_reach: reach.1,
+            };
             (pose, rate)
         };
         // The arm-up smoothstep saturates at 1, so it also covers the hold phase.
@@ -201,11 +272,23 @@ impl Approach {
         }
         if t < lowered {
             let (r, dr) = smoothstep((t - held) / p.reach_time);
-            return at(p.stop_distance, 0.0, facing_in, 0.0, (1.0 - r, -dr / p.reach_time));
+            return at(
+                p.stop_distance,
+                0.0,
+                facing_in,
+                0.0,
+                (1.0 - r, -dr / p.reach_time),
+            );
         }
         if t < turned {
             let (u, du) = smoothstep((t - lowered) / p.turn_time);
-            return at(p.stop_distance, 0.0, facing_in - PI * u, -PI * du / p.turn_time, (0.0, 0.0));
+            return at(
+                p.stop_distance,
+                0.0,
+                facing_in - PI * u,
+                -PI * du / p.turn_time,
+                (0.0, 0.0),
+            );
         }
         let (s, v) = self.walk_out.eval(t - turned);
         at(p.stop_distance + s, v, p.from_direction, 0.0, (0.0, 0.0))
@@ -238,7 +321,10 @@ impl Scenario {
 
     /// The default approach towards the origin from +x.
     pub fn approach() -> Self {
-        Scenario::Approach(Approach::new(ApproachParams::default()).expect("default approach parameters are valid"))
+        Scenario::Approach(
+            Approach::new(ApproachParams::default())
+                .expect("default approach parameters are valid"),
+        )
     }
 
     /// Random goals around the origin for `seed`, over [`super::DEFAULT_HORIZON_S`].
@@ -257,7 +343,9 @@ impl Scenario {
             Scenario::Approach(a) => {
                 let mut params = a.params;
                 params.target = [params.target[0] + offset[0], params.target[1] + offset[1]];
-                Scenario::Approach(Approach::new(params).expect("translation keeps valid parameters valid"))
+                Scenario::Approach(
+                    Approach::new(params).expect("translation keeps valid parameters valid"),
+                )
             }
             Scenario::RandomGoals(g) => Scenario::RandomGoals(g.translated(offset)),
             Scenario::Replay(r) => Scenario::Replay(r.translated(offset)),
@@ -312,9 +400,11 @@ impl ScenarioSpec {
                 Scenario::Ellipse(*e)
             }
             ScenarioSpec::Approach(p) => Scenario::Approach(Approach::new(*p)?),
-            ScenarioSpec::RandomGoals { params, seed, horizon_s } => {
-                Scenario::RandomGoals(RandomGoals::with_params(*params, *seed, *horizon_s)?)
-            }
+            ScenarioSpec::RandomGoals {
+                params,
+                seed,
+                horizon_s,
+            } => Scenario::RandomGoals(RandomGoals::with_params(*params, *seed, *horizon_s)?),
             ScenarioSpec::ReplayCsv(text) => Scenario::Replay(Trajectory::from_csv(text)?),
         })
     }

@@ -21,7 +21,10 @@ pub(super) fn bump(u: f64) -> (f64, f64) {
     if u <= 0.0 || u >= 1.0 {
         (0.0, 0.0)
     } else {
-        ((1.0 - (2.0 * PI * u).cos()) / 2.0, PI * (2.0 * PI * u).sin())
+        (
+            (1.0 - (2.0 * PI * u).cos()) / 2.0,
+            PI * (2.0 * PI * u).sin(),
+        )
     }
 }
 
@@ -41,14 +44,29 @@ impl SmoothMove {
     /// validate. A zero distance is a zero-duration move.
     pub(super) fn new(distance: f64, max_speed: f64, ramp_time: f64) -> Self {
         if distance <= 0.0 {
-            return Self { distance: 0.0, peak_speed: 0.0, ramp_time: 0.0, cruise_time: 0.0 };
+            return Self {
+                distance: 0.0,
+                peak_speed: 0.0,
+                ramp_time: 0.0,
+                cruise_time: 0.0,
+            };
         }
         // Each ramp covers peak * ramp_time / 2.
         if distance >= max_speed * ramp_time {
             let cruise_time = (distance - max_speed * ramp_time) / max_speed;
-            Self { distance, peak_speed: max_speed, ramp_time, cruise_time }
+            Self {
+                distance,
+                peak_speed: max_speed,
+                ramp_time,
+                cruise_time,
+            }
         } else {
-            Self { distance, peak_speed: distance / ramp_time, ramp_time, cruise_time: 0.0 }
+            Self {
+                distance,
+                peak_speed: distance / ramp_time,
+                ramp_time,
+                cruise_time: 0.0,
+            }
         }
     }
 

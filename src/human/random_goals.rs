@@ -18,6 +18,9 @@ pub const DEFAULT_HORIZON_S: f64 = 3600.0;
 /// human stands still at its last goal.
 pub const MAX_HORIZON_S: f64 = 86_400.0;
 
+/// Shortest turn (s), even for a tiny change of heading.
+const MIN_TURN_TIME: f64 = 0.3;
+
 /// Parameters of the random-goal motion.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RandomGoalsParams {
@@ -74,11 +77,19 @@ impl RandomGoalsParams {
         check_finite("reach_radius", self.reach_radius)?;
         if self.outer_radius < self.inner_radius {
             let reason = "must be >= inner_radius";
-            return Err(HumanError::InvalidParameter { name: "outer_radius", value: self.outer_radius, reason });
+            return Err(HumanError::InvalidParameter {
+                name: "outer_radius",
+                value: self.outer_radius,
+                reason,
+            });
         }
         if self.max_pause < self.min_pause {
             let reason = "must be >= min_pause";
-            return Err(HumanError::InvalidParameter { name: "max_pause", value: self.max_pause, reason });
+            return Err(HumanError::InvalidParameter {
+                name: "max_pause",
+                value: self.max_pause,
+                reason,
+            });
         }
         Ok(())
     }
@@ -138,19 +149,33 @@ impl Leg {
         if tau < self.turn_time {
             let (u, du) = smoothstep(tau / self.turn_time);
             let yaw_rate = self.yaw_change * du / self.turn_time;
-            let rate = HumanPoseRate { yaw: yaw_rate, ..HumanPoseRate::ZERO };
+            let rate = HumanPoseRate {
+                yaw: yaw_rate,
+                ..HumanPoseRate::ZERO
+            };
             return (pose_at(0.0, self.yaw_from + self.yaw_change * u, 0.0), rate);
         }
         let tau = tau - self.turn_time;
         if tau < self.walk.duration() {
             let (s, v) = self.walk.eval(tau);
-            let rate = HumanPoseRate { x: v * self.direction[0], y: v * self.direction[1], ..HumanPoseRate::ZERO };
+            let rate = HumanPoseRate {
+                x: v * self.direction[0],
+                y: v * self.direction[1],
+                ..HumanPoseRate::ZERO
+            };
             return (pose_at(s, yaw_to, 0.0), rate);
         }
         let tau = tau - self.walk.duration();
         let (s, _) = self.walk.eval(self.walk.duration());
-        let (arm, darm) = if self.reach { bump(tau / self.pause_time) } else { (0.0, 0.0) };
-        let rate = HumanPoseRate { arm_reach: darm / self.pause_time, ..HumanPoseRate::ZERO };
+        let (arm, darm) = if self.reach {
+            bump(tau / self.pause_time)
+        } else {
+            (0.0, 0.0)
+        };
+        let rate = HumanPoseRate {
+            arm_reach: darm / self.pause_time,
+            ..HumanPoseRate::ZERO
+        };
         (pose_at(s, yaw_to, arm), rate)
     }
 }
@@ -178,16 +203,30 @@ impl RandomGoals {
     /// Default parameters for `seed` over `horizon_s` (s; NaN or negative means 0, above
     /// [`MAX_HORIZON_S`] is cut to it).
     pub fn new(seed: u64, horizon_s: f64) -> Self {
-        Self::with_params(RandomGoalsParams::default(), seed, horizon_s).expect("default parameters are valid")
+        Self::with_params(RandomGoalsParams::default(), seed, horizon_s)
+            .expect("default parameters are valid")
     }
 
     /// Validated parameters for `seed` over `horizon_s` (see [`RandomGoals::new`]).
-    pub fn with_params(params: RandomGoalsParams, seed: u64, horizon_s: f64) -> Result<Self, HumanError> {
+    pub fn with_params(
+        params: RandomGoalsParams,
+        seed: u64,
+        horizon_s: f64,
+    ) -> Result<Self, HumanError> {
         params.validate()?;
-        let horizon = if horizon_s.is_nan() || horizon_s < 0.0 { 0.0 } else { horizon_s.min(MAX_HORIZON_S) };
+        let horizon = if horizon_s.is_nan() || horizon_s < 0.0 {
+            0.0
+        } else {
+            horizon_s.min(MAX_HORIZON_S)
+        };
         let mut rng = SplitMix64(seed);
         let [x, y] = Self::draw_goal(&params, &mut rng);
-        let start = HumanPose { x, y, yaw: rng.uniform(-PI, PI), arm_reach: 0.0 };
+        let start = HumanPose {
+            x,
+            y,
+            yaw: rng.uniform(-PI, PI),
+            arm_reach: 0.0,
+        };
         let mut legs = Vec::new();
         let (mut time, mut from, mut yaw) = (0.0, [x, y], start.yaw);
         while time < horizon {
@@ -197,7 +236,12 @@ impl RandomGoals {
             from = Self::goal_of(&leg);
             legs.push(leg);
         }
-        Ok(Self { params, seed, start, legs })
+        Ok(Self {
+            params,
+            seed,
+            start,
+            legs,
+        })
     }
 
     /// The parameters.
@@ -222,27 +266,46 @@ impl RandomGoals {
 
     fn goal_of(leg: &Leg) -> [f64; 2] {
         let (s, _) = leg.walk.eval(leg.walk.duration());
-        [leg.from[0] + s * leg.direction[0], leg.from[1] + s * leg.direction[1]]
+        [
+            leg.from[0] + s * leg.direction[0],
+            leg.from[1] + s * leg.direction[1],
+        ]
     }
 
     /// Uniform over the annulus area.
     fn draw_goal(p: &RandomGoalsParams, rng: &mut SplitMix64) -> [f64; 2] {
-        let (r2_in, r2_out) = (p.inner_radius * p.inner_radius, p.outer_radius * p.outer_radius);
+        let (r2_in, r2_out) = (
+            p.inner_radius * p.inner_radius,
+            p.outer_radius * p.outer_radius,
+        );
         let radius = rng.uniform(r2_in, r2_out).sqrt();
         let (s, c) = rng.uniform(-PI, PI).sin_cos();
         [p.center[0] + radius * c, p.center[1] + radius * s]
     }
 
-    fn draw_leg(p: &RandomGoalsParams, rng: &mut SplitMix64, start_time: f64, from: [f64; 2], yaw: f64) -> Leg {
+    fn draw_leg(
+        p: &RandomGoalsParams,
+        rng: &mut SplitMix64,
+        start_time: f64,
+        from: [f64; 2],
+        yaw: f64,
+    ) -> Leg {
         let goal = Self::draw_goal(p, rng);
         let pause_time = rng.uniform(p.min_pause, p.max_pause);
         let (dx, dy) = (goal[0] - from[0], goal[1] - from[1]);
         let distance = dx.hypot(dy);
         // A goal on the spot: no turn, no walk, only the pause.
-        let (direction, yaw_change) =
-            if distance > 1e-9 { ([dx / distance, dy / distance], wrap_angle(dy.atan2(dx) - yaw)) } else { ([1.0, 0.0], 0.0) };
-        // The smoothstep's peak rate is pi/2 * change / duration.
-        let turn_time = yaw_change.abs() * PI / 2.0 / p.max_yaw_rate;
+        let (direction, yaw_change) = if distance > 1e-9 {
+            (
+                [dx / distance, dy / distance],
+                wrap_angle(dy.atan2(dx) - yaw),
+            )
+        } else {
+            ([1.0, 0.0], 0.0)
+        };
+        // The smoothstep's peak rate is pi/2 * change / duration; the floor bounds the angular
+        // acceleration of small turns.
+        let turn_time = (yaw_change.abs() * PI / 2.0 / p.max_yaw_rate).max(MIN_TURN_TIME);
         let goal_distance = (goal[0] - p.center[0]).hypot(goal[1] - p.center[1]);
         Leg {
             start_time,
@@ -259,7 +322,10 @@ impl RandomGoals {
 
     /// The same motion moved rigidly by `offset` (m).
     pub fn translated(mut self, offset: [f64; 2]) -> Self {
-        self.params.center = [self.params.center[0] + offset[0], self.params.center[1] + offset[1]];
+        self.params.center = [
+            self.params.center[0] + offset[0],
+            self.params.center[1] + offset[1],
+        ];
         self.start.x += offset[0];
         self.start.y += offset[1];
         for leg in &mut self.legs {
@@ -280,7 +346,10 @@ impl RandomGoals {
             let (pose, _) = last.sample(last.end_time());
             return (pose, HumanPoseRate::ZERO);
         }
-        let index = self.legs.partition_point(|leg| leg.start_time <= t).saturating_sub(1);
+        let index = self
+            .legs
+            .partition_point(|leg| leg.start_time <= t)
+            .saturating_sub(1);
         self.legs[index].sample(t)
     }
 }

@@ -47,14 +47,23 @@ impl Header {
         for (field, name) in text.split(',').map(str::trim).enumerate() {
             width += 1;
             let Some(column) = COLUMN_NAMES.iter().position(|c| *c == name) else {
-                return Err(HumanError::UnknownColumn { line, column: name.to_string() });
+                return Err(HumanError::UnknownColumn {
+                    line,
+                    column: name.to_string(),
+                });
             };
             if field_of[column].replace(field).is_some() {
-                return Err(HumanError::DuplicateColumn { line, column: name.to_string() });
+                return Err(HumanError::DuplicateColumn {
+                    line,
+                    column: name.to_string(),
+                });
             }
         }
         if let Some(missing) = (0..ARM_REACH).find(|c| field_of[*c].is_none()) {
-            return Err(HumanError::MissingColumn { line, column: COLUMN_NAMES[missing] });
+            return Err(HumanError::MissingColumn {
+                line,
+                column: COLUMN_NAMES[missing],
+            });
         }
         Ok(Header { field_of, width })
     }
@@ -70,7 +79,11 @@ impl Header {
                 found += 1;
             }
             if found != self.width {
-                return Err(HumanError::FieldCount { line, expected: self.width, found });
+                return Err(HumanError::FieldCount {
+                    line,
+                    expected: self.width,
+                    found,
+                });
             }
             fields
         };
@@ -82,19 +95,37 @@ impl Header {
         }
         let [time, x, y, yaw, arm_reach] = values;
         if !(0.0..=1.0).contains(&arm_reach) {
-            return Err(HumanError::ArmReachOutOfRange { line, value: arm_reach });
+            return Err(HumanError::ArmReachOutOfRange {
+                line,
+                value: arm_reach,
+            });
         }
-        Ok(TrajectorySample { time, pose: HumanPose { x, y, yaw, arm_reach } })
+        Ok(TrajectorySample {
+            time,
+            pose: HumanPose {
+                x,
+                y,
+                yaw,
+                arm_reach,
+            },
+        })
     }
 }
 
 fn parse_field(line: usize, column: &'static str, text: &str) -> Result<f64, HumanError> {
-    let value: f64 =
-        text.parse().map_err(|_| HumanError::NotANumber { line, column, text: text.to_string() })?;
+    let value: f64 = text.parse().map_err(|_| HumanError::NotANumber {
+        line,
+        column,
+        text: text.to_string(),
+    })?;
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(HumanError::NonFinite { line, column, value })
+        Err(HumanError::NonFinite {
+            line,
+            column,
+            value,
+        })
     }
 }
 
@@ -125,9 +156,14 @@ impl Trajectory {
             let mut sample = header.parse_sample(line, text)?;
             if let Some(previous) = samples.last() {
                 if sample.time <= previous.time {
-                    return Err(HumanError::NonMonotonicTime { line, time: sample.time, previous: previous.time });
+                    return Err(HumanError::NonMonotonicTime {
+                        line,
+                        time: sample.time,
+                        previous: previous.time,
+                    });
                 }
-                sample.pose.yaw = previous.pose.yaw + wrap_angle(sample.pose.yaw - previous.pose.yaw);
+                sample.pose.yaw =
+                    previous.pose.yaw + wrap_angle(sample.pose.yaw - previous.pose.yaw);
             }
             samples.push(sample);
         }
@@ -144,7 +180,11 @@ impl Trajectory {
         for s in &self.samples {
             let p = &s.pose;
             // Writing to a String cannot fail.
-            let _ = writeln!(out, "{:?},{:?},{:?},{:?},{:?}", s.time, p.x, p.y, p.yaw, p.arm_reach);
+            let _ = writeln!(
+                out,
+                "{:?},{:?},{:?},{:?},{:?}",
+                s.time, p.x, p.y, p.yaw, p.arm_reach
+            );
         }
         out
     }
