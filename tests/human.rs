@@ -316,7 +316,7 @@ fn approach_walks_at_iso_speed_stops_at_arms_length_reaches_and_leaves() {
     while (k as f64) * dt < ends[5] + 2.0 {
         let t = k as f64 * dt;
         let (pose, rate) = s.sample(t);
-        let speed = HumanPose::planar_speed(&rate);
+        let speed = rate.planar_speed();
         assert!(speed <= 1.6 + 1e-12, "t={t} speed {speed}");
         if t < ends[0] {
             peak_in = peak_in.max(speed);
@@ -396,7 +396,7 @@ fn random_goals_are_deterministic_bounded_and_seed_dependent() {
         let (pa, ra) = sa.sample(t);
         assert_eq!((pa, ra), sb.sample(t));
         differs |= sc.sample(t).0 != pa;
-        max_speed = max_speed.max(HumanPose::planar_speed(&ra));
+        max_speed = max_speed.max(ra.planar_speed());
         reached |= pa.arm_reach > 0.99;
         assert!((0.0..=1.0).contains(&pa.arm_reach));
     }

@@ -84,14 +84,14 @@ impl HumanPose {
         yaw: f64::NAN,
         arm_reach: f64::NAN,
     };
-
-    /// Planar speed of the body axis for this rate (m/s).
-    pub fn planar_speed(rate: &HumanPoseRate) -> f64 {
-        rate.x.hypot(rate.y)
-    }
 }
 
 impl HumanPoseRate {
+    /// Planar speed of the body axis (m/s).
+    pub fn planar_speed(&self) -> f64 {
+        self.x.hypot(self.y)
+    }
+
     /// Standing still.
     pub const ZERO: HumanPoseRate = HumanPoseRate {
         x: 0.0,

@@ -1,7 +1,9 @@
 //! Goal-seeking random motion: walk to random goals in an annulus, pause, repeat.
 //!
 //! The goals are drawn at construction for a horizon with a small deterministic PRNG
-//! (splitmix64), so sampling at any time is a binary search and allocates nothing.
+//! (splitmix64), so sampling at any time is a binary search and allocates nothing. The walk to a
+//! goal is a straight line, which may pass inside the inner radius (past the robot base): the
+//! annulus bounds where the human stops, not where it walks.
 
 use std::f64::consts::{PI, TAU};
 
