@@ -4,9 +4,11 @@
 //! Every query here is exact (analytic) and robust for parallel, crossing and degenerate input.
 
 mod capsule_capsule;
+mod point_segment;
 mod segment_segment;
 
-pub use capsule_capsule::{capsule_distance, CapsuleContact};
+pub use capsule_capsule::{capsule_distance, unit_perpendicular, CapsuleContact};
+pub use point_segment::{point_segment_closest, PointSegmentClosest};
 pub use segment_segment::{segment_closest_points, SegmentClosest};
 
 use serde::{Deserialize, Serialize};
@@ -17,6 +19,39 @@ pub type Vec3 = nalgebra::Vector3<f64>;
 /// The one length tolerance of the geometry queries (m): below it a segment is a point and two
 /// directions are parallel.
 pub const TOLERANCE: f64 = 1e-12;
+
+/// True when a segment of squared length `length_sq` (m^2) is shorter than [`TOLERANCE`].
+#[inline]
+pub(crate) fn is_point(length_sq: f64) -> bool {
+    length_sq <= TOLERANCE * TOLERANCE
+}
+
+/// True when two directions of squared lengths `len1_sq`, `len2_sq` with squared cross product
+/// `cross_sq` make an angle whose sine is at most [`TOLERANCE`] (scale-free test).
+#[inline]
+pub(crate) fn are_parallel(cross_sq: f64, len1_sq: f64, len2_sq: f64) -> bool {
+    cross_sq <= TOLERANCE * TOLERANCE * len1_sq * len2_sq
+}
+
+/// Cross product with every component accurate to ~1 ulp, also for nearly parallel inputs:
+/// the naive `a*d - b*c` loses all relative accuracy to cancellation there, which would tilt
+/// the common perpendicular by ~eps/sin(angle) and make near-parallel distances jitter.
+#[inline]
+pub(crate) fn cross_accurate(u: &Vec3, v: &Vec3) -> Vec3 {
+    Vec3::new(
+        difference_of_products(u.y, v.z, u.z, v.y),
+        difference_of_products(u.z, v.x, u.x, v.z),
+        difference_of_products(u.x, v.y, u.y, v.x),
+    )
+}
+
+/// `a * b - c * d` to within 1.5 ulp (Kahan's algorithm with fused multiply-adds).
+#[inline]
+fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
+    let cd = c * d;
+    let cd_error = (-c).mul_add(d, cd);
+    a.mul_add(b, -cd) + cd_error
+}
 
 /// A straight segment from `a` to `b` (m); `a == b` is a point.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -51,7 +86,10 @@ pub struct Capsule {
 impl Capsule {
     /// Capsule from axis endpoints and radius.
     pub fn new(a: Vec3, b: Vec3, radius: f64) -> Self {
-        Self { segment: Segment::new(a, b), radius }
+        Self {
+            segment: Segment::new(a, b),
+            radius,
+        }
     }
 
     /// Sphere of `radius` around `center`: a capsule of zero length.
