@@ -1,6 +1,6 @@
 //! Surface distance between two capsules.
 
-use super::{are_parallel, cross_accurate, is_point, segment_closest_points, Capsule, Segment};
+use super::{are_parallel, is_point, segment_closest_points, Capsule, Segment};
 use super::{Vec3, TOLERANCE};
 
 /// Distance between two capsules with the witness points and direction.
@@ -59,7 +59,7 @@ fn touching_normal(s1: &Segment, s2: &Segment) -> Vec3 {
         (true, false) => unit_perpendicular(&d2),
         (false, true) => unit_perpendicular(&d1),
         (false, false) => {
-            let n = cross_accurate(&d1, &d2);
+            let n = d1.cross(&d2);
             let n_sq = n.norm_squared();
             if are_parallel(n_sq, len1_sq, len2_sq) {
                 unit_perpendicular(&d1)

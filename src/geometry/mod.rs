@@ -16,8 +16,9 @@ use serde::{Deserialize, Serialize};
 /// 3-vector of the world frame (m, m/s, ...).
 pub type Vec3 = nalgebra::Vector3<f64>;
 
-/// The one length tolerance of the geometry queries (m): below it a segment is a point and two
-/// directions are parallel.
+/// The one tolerance of the geometry queries: a segment shorter than it (m) is a point, two
+/// directions whose angle has a sine below it are parallel, two axes closer than it (m) touch
+/// (their normal is then chosen by rule, see [`capsule_distance`]).
 pub const TOLERANCE: f64 = 1e-12;
 
 /// True when a segment of squared length `length_sq` (m^2) is shorter than [`TOLERANCE`].
@@ -31,26 +32,6 @@ pub(crate) fn is_point(length_sq: f64) -> bool {
 #[inline]
 pub(crate) fn are_parallel(cross_sq: f64, len1_sq: f64, len2_sq: f64) -> bool {
     cross_sq <= TOLERANCE * TOLERANCE * len1_sq * len2_sq
-}
-
-/// Cross product with every component accurate to ~1 ulp, also for nearly parallel inputs:
-/// the naive `a*d - b*c` loses all relative accuracy to cancellation there, which would tilt
-/// the common perpendicular by ~eps/sin(angle) and make near-parallel distances jitter.
-#[inline]
-pub(crate) fn cross_accurate(u: &Vec3, v: &Vec3) -> Vec3 {
-    Vec3::new(
-        difference_of_products(u.y, v.z, u.z, v.y),
-        difference_of_products(u.z, v.x, u.x, v.z),
-        difference_of_products(u.x, v.y, u.y, v.x),
-    )
-}
-
-/// `a * b - c * d` to within 1.5 ulp (Kahan's algorithm with fused multiply-adds).
-#[inline]
-fn difference_of_products(a: f64, b: f64, c: f64, d: f64) -> f64 {
-    let cd = c * d;
-    let cd_error = (-c).mul_add(d, cd);
-    a.mul_add(b, -cd) + cd_error
 }
 
 /// A straight segment from `a` to `b` (m); `a == b` is a point.

@@ -3,15 +3,18 @@
 //! Clamp-and-reproject (Ericson, "Real-Time Collision Detection", §5.1.9): the closest point of
 //! the infinite lines fixes `s`, clamped to [0, 1]; `t` is the exact projection of that point on
 //! segment 2; if `t` has to be clamped, `s` is re-projected from the clamped point. The line
-//! parameter is computed geometrically as the crossing of line 1 with the plane that contains
-//! line 2 and the common perpendicular, with an FMA-accurate cross product, so that rounding only
-//! tilts that plane by ~1 ulp and the distance stays exact (to rounding of the input) all the way
-//! down to parallel. Below the parallel tolerance any `s` on the overlap is optimal: `s = 0` is
-//! picked and the same reprojection makes the distance exact; the switch costs at most
-//! `TOLERANCE * length` (m), so the distance is continuous through parallel.
+//! parameter is computed geometrically, as the crossing of line 1 with the plane that contains
+//! line 2 and the common perpendicular `n = d1 x d2`, not from `a e - b^2` (which cancels
+//! catastrophically near parallel and makes the distance jump there). Rounding in `n` only tilts
+//! that plane about line 2: the crossing slides along line 1, but the distance error is second
+//! order in the tilt (or the slide is clamped to the segment, where the error is second order in
+//! `length * sin(angle)`), so it stays at the level of rounding the input (~1e-16 m per metre)
+//! all the way down to parallel. Below the parallel tolerance every `s` on the overlap is
+//! optimal: `s = 0` is picked and the same reprojection makes the distance exact; the switch
+//! costs at most `TOLERANCE * length` (m), so the distance is continuous through parallel.
 
 use super::point_segment::projection_parameter;
-use super::{are_parallel, cross_accurate, is_point, Segment, Vec3};
+use super::{are_parallel, is_point, Segment, Vec3};
 
 /// Closest points of two segments: `p = s1.point_at(s)`, `q = s2.point_at(t)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,9 +33,9 @@ pub struct SegmentClosest {
 
 /// Closest points between two segments (exact, robust for parallel and zero-length segments).
 ///
-/// A segment shorter than [`super::TOLERANCE`] is its first endpoint (parameter 0). When
-/// several pairs are closest (parallel overlap) the pair with the smallest `s` reachable from
-/// `s = 0` by one reprojection is returned, deterministically.
+/// A segment shorter than [`super::TOLERANCE`] is its first endpoint (parameter 0). When many
+/// pairs are closest (parallel overlap) the search starts from `s = 0` and reprojects, so the
+/// same input always gives the same pair.
 pub fn segment_closest_points(s1: &Segment, s2: &Segment) -> SegmentClosest {
     let d1 = s1.b - s1.a;
     let d2 = s2.b - s2.a;
@@ -85,7 +88,7 @@ fn line_parameter(
     len1_sq: f64,
     len2_sq: f64,
 ) -> f64 {
-    let n = cross_accurate(d1, d2);
+    let n = d1.cross(d2);
     if are_parallel(n.norm_squared(), len1_sq, len2_sq) {
         return 0.0;
     }
