@@ -1,0 +1,846 @@
+//! The exported FMI 2.0 functions (common and co-simulation). Each one turns its pointers into
+//! slices, checks them (NULL with a non-zero count is fmi2Error, NULL with zero is fine) and
+//! runs the instance method through [`guarded`], the one guard.
+//!
+//! Safety contract of every function, from the FMI 2.0 standard: `c` is NULL or a live instance
+//! from `fmi2Instantiate`, not used concurrently from another thread; arrays hold at least the
+//! given number of properly aligned elements; strings are NUL-terminated.
+
+use std::ffi::{c_char, CStr};
+
+use fmi_sys::fmi2::{
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2Status, fmi2StatusKind, fmi2StatusKind_fmi2DoStepStatus,
+    fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2PendingStatus,
+    fmi2StatusKind_fmi2Terminated, fmi2String, fmi2Type, fmi2ValueReference,
+};
+
+use super::call_state as allowed;
+use super::guard::{catch_panic, guarded, log_failure};
+use super::instance::{CallResult, Failure, Instance};
+use super::instantiate::{instantiate, logger_for, InstantiateRequest};
+use super::logging::{c_string_arg, Status};
+
+/// The slice behind an input array; empty for a zero count whatever the pointer.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to `n` valid, aligned elements for the call.
+unsafe fn input<'a, T>(ptr: *const T, n: usize, what: &str) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(ptr.is_null(), n, size_of::<T>(), what)?;
+    // SAFETY: non-NULL, and the importer guarantees `n` elements (FMI contract).
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// The slice behind an output array; empty for a zero count whatever the pointer.
+///
+/// # Safety
+/// A non-NULL `ptr` must point to `n` writable, aligned elements for the call.
+unsafe fn output<'a, T>(ptr: *mut T, n: usize, what: &str) -> Result<&'a mut [T], Failure> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    check_array(ptr.is_null(), n, size_of::<T>(), what)?;
+    // SAFETY: non-NULL, and the importer guarantees `n` writable elements (FMI contract).
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+fn check_array(is_null: bool, n: usize, size: usize, what: &str) -> Result<(), Failure> {
+    if is_null {
+        return Err(Failure::error(format!(
+            "{what} is NULL but its length is {n}"
+        )));
+    }
+    if n > isize::MAX as usize / size.max(1) {
+        return Err(Failure::error(format!(
+            "{what} length {n} is impossibly large"
+        )));
+    }
+    Ok(())
+}
+
+/// A single value the function writes through a pointer.
+///
+/// # Safety
+/// A non-NULL `ptr` must be valid for writes of one `T`.
+unsafe fn out_value<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure> {
+    // SAFETY: forwarded from the caller's contract.
+    unsafe { ptr.as_mut() }.ok_or_else(|| Failure::error(format!("{what} is NULL")))
+}
+
+fn not_supported(message: &str) -> CallResult {
+    Err(Failure::error(message))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Compile-time check of every signature against the official header types (fmi-sys bindgen).
+// ---------------------------------------------------------------------------------------------
+const _: () = {
+    use fmi_sys::fmi2 as h;
+    let _: h::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+    let _: h::fmi2GetVersionTYPE = Some(fmi2GetVersion);
+    let _: h::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+    let _: h::fmi2InstantiateTYPE = Some(fmi2Instantiate);
+    let _: h::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+    let _: h::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+    let _: h::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
+    let _: h::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
+    let _: h::fmi2TerminateTYPE = Some(fmi2Terminate);
+    let _: h::fmi2ResetTYPE = Some(fmi2Reset);
+    let _: h::fmi2GetRealTYPE = Some(fmi2GetReal);
+    let _: h::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+    let _: h::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+    let _: h::fmi2GetStringTYPE = Some(fmi2GetString);
+    let _: h::fmi2SetRealTYPE = Some(fmi2SetReal);
+    let _: h::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+    let _: h::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+    let _: h::fmi2SetStringTYPE = Some(fmi2SetString);
+    let _: h::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+    let _: h::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+    let _: h::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+    let _: h::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
+    let _: h::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+    let _: h::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
+    let _: h::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
+    let _: h::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
+    let _: h::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
+    let _: h::fmi2DoStepTYPE = Some(fmi2DoStep);
+    let _: h::fmi2CancelStepTYPE = Some(fmi2CancelStep);
+    let _: h::fmi2GetStatusTYPE = Some(fmi2GetStatus);
+    let _: h::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+    let _: h::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+    let _: h::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+    let _: h::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+};
+
+// ---------------------------------------------------------------------------------------------
+// Common functions
+// ---------------------------------------------------------------------------------------------
+
+/// `"default"`: the standard platform types.
+///
+/// # Safety
+/// None: no arguments; the string is static.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+    c"default".as_ptr()
+}
+
+/// `"2.0"`.
+///
+/// # Safety
+/// None: no arguments; the string is static.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
+    c"2.0".as_ptr()
+}
+
+/// Switch log categories; no categories means all of them.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetDebugLogging(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n_categories: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetDebugLogging", allowed::ALIVE, |inst| {
+            let names = input(categories, n_categories, "categories[]")?;
+            let names: Vec<_> = names.iter().map(|&p| c_string_arg(p)).collect();
+            inst.set_debug_logging(logging_on != 0, &names)
+        })
+    }
+}
+
+/// Create an instance; NULL (with a logged reason) on refusal.
+///
+/// # Safety
+/// Strings NULL or NUL-terminated; `functions` NULL or valid, its callbacks callable for the
+/// instance's lifetime.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Instantiate(
+    instance_name: fmi2String,
+    fmu_type: fmi2Type,
+    fmu_guid: fmi2String,
+    fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    let outcome = catch_panic(|| {
+        // SAFETY: see the function's contract; everything is copied before use.
+        let (name, functions, guid, location) = unsafe {
+            (
+                c_string_arg(instance_name),
+                functions.as_ref(),
+                c_string_arg(fmu_guid),
+                c_string_arg(fmu_resource_location),
+            )
+        };
+        let name_for_log = name.map_or(c"(null)".into(), |n| n.to_owned());
+        // SAFETY: the importer's callbacks, per the function's contract.
+        let logger = unsafe { logger_for(functions, name_for_log, logging_on != 0) };
+        let refuse = |why: &str| {
+            log_failure(&logger, "fmi2Instantiate", &Failure::error(why));
+            std::ptr::null_mut()
+        };
+        if name.is_none() {
+            return refuse("instanceName is NULL");
+        }
+        let guid = match guid.map(CStr::to_str) {
+            Some(Err(_)) => return refuse("fmuGUID is not UTF-8"),
+            Some(Ok(g)) => Some(g),
+            None => None,
+        };
+        let location = location
+            .and_then(|l| l.to_str().ok())
+            .filter(|l| !l.is_empty());
+        let request = InstantiateRequest {
+            fmu_type,
+            guid,
+            resource_location: location,
+        };
+        instantiate(&request, logger)
+    });
+    outcome.unwrap_or(std::ptr::null_mut())
+}
+
+/// Release an instance, its FMU states and its strings. Accepted in every state, `fatal`
+/// included (nothing else frees the memory then); NULL is ignored.
+///
+/// # Safety
+/// `c` NULL or a live instance; it must not be used afterwards.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
+    if c.is_null() {
+        return;
+    }
+    // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed exactly once.
+    let instance = unsafe { Box::from_raw(c.cast::<Instance>()) };
+    // A model left inconsistent by a panic could panic again while dropping.
+    let _ = catch_panic(move || drop(instance));
+}
+
+/// Set the start time; tolerance and stop time are accepted and not used.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetupExperiment(
+    c: fmi2Component,
+    _tolerance_defined: fmi2Boolean,
+    _tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    let stop = (stop_time_defined != 0).then_some(stop_time);
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetupExperiment", allowed::INSTANTIATED, |inst| {
+            inst.setup_experiment(start_time, stop)
+        })
+    }
+}
+
+/// Enter initialization mode.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(
+            c,
+            "fmi2EnterInitializationMode",
+            allowed::INSTANTIATED,
+            |inst| inst.enter_initialization(),
+        )
+    }
+}
+
+/// Leave initialization mode: the model checks its parameters.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(
+            c,
+            "fmi2ExitInitializationMode",
+            allowed::INITIALIZATION,
+            |inst| inst.exit_initialization(),
+        )
+    }
+}
+
+/// End the simulation run.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe { guarded(c, "fmi2Terminate", allowed::STEPPING, Instance::terminate) }
+}
+
+/// Back to the state right after instantiation.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe { guarded(c, "fmi2Reset", allowed::ALIVE, Instance::reset) }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Getters and setters
+// ---------------------------------------------------------------------------------------------
+
+/// Read Real variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2GetReal", allowed::GET_VALUES, |inst| {
+            inst.get_real(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Read Integer variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2GetInteger", allowed::GET_VALUES, |inst| {
+            inst.get_integer(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Read Boolean variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2GetBoolean", allowed::GET_VALUES, |inst| {
+            inst.get_boolean(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Read String variables; the strings stay valid until the next `fmi2GetString`.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2GetString", allowed::GET_VALUES, |inst| {
+            inst.get_string(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Write Real variables (inputs, parameters; the model decides what is settable when).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetReal", allowed::SET_VALUES, |inst| {
+            inst.set_real(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Write Integer variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetInteger", allowed::SET_VALUES, |inst| {
+            inst.set_integer(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Write Boolean variables.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetBoolean", allowed::SET_VALUES, |inst| {
+            inst.set_boolean(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
+        })
+    }
+}
+
+/// Write String variables (UTF-8; the text is copied).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetString", allowed::SET_VALUES, |inst| {
+            let vrs = input(vr, nvr, "vr[]")?;
+            let pointers = input(value, nvr, "value[]")?;
+            let mut texts = Vec::with_capacity(pointers.len());
+            for (i, &p) in pointers.iter().enumerate() {
+                let text =
+                    c_string_arg(p).ok_or_else(|| Failure::error(format!("value[{i}] is NULL")))?;
+                let text = text
+                    .to_str()
+                    .map_err(|_| Failure::error(format!("value[{i}] is not UTF-8")))?;
+                texts.push(text);
+            }
+            inst.set_string(vrs, &texts)
+        })
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// FMU state
+// ---------------------------------------------------------------------------------------------
+
+/// Save the instance state into `*fmu_state` (a new handle if it is NULL, else overwritten).
+///
+/// # Safety
+/// See the module documentation; `fmu_state` valid for reads and writes of one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetFMUstate(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2GetFMUstate", allowed::ALIVE, |inst| {
+            let slot = out_value(fmu_state, "FMUstate")?;
+            *slot = inst.get_fmu_state(*slot)?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// Restore a state saved by this instance.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SetFMUstate", allowed::ALIVE, |inst| {
+            if fmu_state.is_null() {
+                return Err(Failure::error("FMUstate is NULL"));
+            }
+            inst.set_fmu_state(fmu_state)
+        })
+    }
+}
+
+/// Free a state and set `*fmu_state` to NULL; a NULL state is ignored, an unknown one refused.
+///
+/// # Safety
+/// See the module documentation; `fmu_state` NULL or valid for reads and writes of one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2FreeFMUstate(
+    c: fmi2Component,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2FreeFMUstate", allowed::ALIVE, |inst| {
+            let Some(slot) = fmu_state.as_mut() else {
+                return Ok(Status::Ok);
+            };
+            if slot.is_null() {
+                return Ok(Status::Ok);
+            }
+            inst.free_fmu_state(*slot)?;
+            *slot = std::ptr::null_mut();
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// Size in bytes of the serialized form of a state.
+///
+/// # Safety
+/// See the module documentation; `size` valid for a write.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SerializedFMUstateSize", allowed::ALIVE, |inst| {
+            let size = out_value(size, "size")?;
+            *size = inst.serialized_size(fmu_state)?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// Copy a state into a byte buffer of at least `fmi2SerializedFMUstateSize` bytes.
+///
+/// # Safety
+/// See the module documentation; `serialized_state` writable for `size` bytes.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    fmu_state: fmi2FMUstate,
+    serialized_state: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2SerializeFMUstate", allowed::ALIVE, |inst| {
+            let buffer = output(serialized_state.cast::<u8>(), size, "serializedState[]")?;
+            inst.serialize(fmu_state, buffer)
+        })
+    }
+}
+
+/// Rebuild a state from bytes (magic, format version and GUID checked).
+///
+/// # Safety
+/// See the module documentation; `serialized_state` readable for `size` bytes, `fmu_state`
+/// valid for reads and writes of one pointer.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serialized_state: *const fmi2Byte,
+    size: usize,
+    fmu_state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2DeSerializeFMUstate", allowed::ALIVE, |inst| {
+            let bytes = input(serialized_state.cast::<u8>(), size, "serializedState[]")?;
+            let slot = out_value(fmu_state, "FMUstate")?;
+            *slot = inst.deserialize(bytes, *slot)?;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// Not supported (`providesDirectionalDerivative="false"`): fmi2Error.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+    c: fmi2Component,
+    _v_unknown_ref: *const fmi2ValueReference,
+    _n_unknown: usize,
+    _v_known_ref: *const fmi2ValueReference,
+    _n_known: usize,
+    _dv_known: *const fmi2Real,
+    _dv_unknown: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(
+            c,
+            "fmi2GetDirectionalDerivative",
+            allowed::GET_VALUES,
+            |_| {
+                not_supported(
+                    "not supported: this FMU declares providesDirectionalDerivative=\"false\"",
+                )
+            },
+        )
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Co-simulation
+// ---------------------------------------------------------------------------------------------
+
+/// Not supported (`canInterpolateInputs="false"`): fmi2Error.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *const fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(
+            c,
+            "fmi2SetRealInputDerivatives",
+            allowed::SET_VALUES,
+            |_| not_supported("not supported: this FMU declares canInterpolateInputs=\"false\""),
+        )
+    }
+}
+
+/// Not supported (`maxOutputDerivativeOrder="0"`): fmi2Error.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+    c: fmi2Component,
+    _vr: *const fmi2ValueReference,
+    _nvr: usize,
+    _order: *const fmi2Integer,
+    _value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(
+            c,
+            "fmi2GetRealOutputDerivatives",
+            allowed::OUTPUT_DERIVATIVES,
+            |_| not_supported("not supported: this FMU declares maxOutputDerivativeOrder=\"0\""),
+        )
+    }
+}
+
+/// Advance from `current_communication_point` (s) by `communication_step_size` (s).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2DoStep(
+    c: fmi2Component,
+    current_communication_point: fmi2Real,
+    communication_step_size: fmi2Real,
+    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2DoStep", allowed::STEPPING, |inst| {
+            inst.do_step(current_communication_point, communication_step_size)
+        })
+    }
+}
+
+/// Not supported: fmi2DoStep never returns fmi2Pending (`canRunAsynchronuously="false"`).
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        guarded(c, "fmi2CancelStep", allowed::ALIVE, |_| {
+            not_supported(
+                "nothing to cancel: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")",
+            )
+        })
+    }
+}
+
+fn unknown_kind(kind: fmi2StatusKind) -> Failure {
+    Failure::error(format!("unknown status kind {kind}"))
+}
+
+/// The standard's answer for a status kind that has no value of this type here.
+fn no_such_status(kind: fmi2StatusKind) -> Failure {
+    match kind {
+        fmi2StatusKind_fmi2DoStepStatus | fmi2StatusKind_fmi2PendingStatus => Failure::discard(
+            "only defined after fmi2DoStep returned fmi2Pending, which this FMU never does",
+        ),
+        fmi2StatusKind_fmi2LastSuccessfulTime | fmi2StatusKind_fmi2Terminated => {
+            Failure::discard("this status kind has a value of another type")
+        }
+        _ => unknown_kind(kind),
+    }
+}
+
+/// The guard of the status queries.
+///
+/// # Safety
+/// As [`guarded`].
+unsafe fn status_guard(
+    c: fmi2Component,
+    function: &'static str,
+    body: impl FnOnce(&mut Instance) -> CallResult,
+) -> fmi2Status {
+    // SAFETY: forwarded from this function's contract.
+    unsafe { guarded(c, function, allowed::STATUS, body) }
+}
+
+/// No fmi2Status-valued status exists here (no asynchronous steps): fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        status_guard(c, "fmi2GetStatus", |_| {
+            out_value(value, "value")?;
+            Err(no_such_status(kind))
+        })
+    }
+}
+
+/// `fmi2LastSuccessfulTime`: the current communication point (s); other kinds fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetRealStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        status_guard(c, "fmi2GetRealStatus", |inst| {
+            let value = out_value(value, "value")?;
+            if kind != fmi2StatusKind_fmi2LastSuccessfulTime {
+                return Err(no_such_status(kind));
+            }
+            *value = inst.time();
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// No Integer status exists in FMI 2.0: fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        status_guard(c, "fmi2GetIntegerStatus", |_| {
+            out_value(value, "value")?;
+            Err(no_such_status(kind))
+        })
+    }
+}
+
+/// `fmi2Terminated`: false, this FMU never asks to stop; other kinds fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        status_guard(c, "fmi2GetBooleanStatus", |_| {
+            let value = out_value(value, "value")?;
+            if kind != fmi2StatusKind_fmi2Terminated {
+                return Err(no_such_status(kind));
+            }
+            *value = 0;
+            Ok(Status::Ok)
+        })
+    }
+}
+
+/// No String status applies (no pending step): fmi2Discard.
+///
+/// # Safety
+/// See the module documentation.
+#[no_mangle]
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    // SAFETY: see the module documentation.
+    unsafe {
+        status_guard(c, "fmi2GetStringStatus", |_| {
+            out_value(value, "value")?;
+            Err(no_such_status(kind))
+        })
+    }
+}
