@@ -16,7 +16,7 @@ use fmi_sys::fmi2::{
 };
 
 use super::call_state as allowed;
-use super::guard::{catch_panic, guarded, log_failure};
+use super::guard::{catch_panic, guarded, install_panic_hook, log_failure};
 use super::instance::{CallResult, Failure, Instance};
 use super::instantiate::{instantiate, logger_for, InstantiateRequest};
 use super::logging::{c_string_arg, Status};
@@ -173,6 +173,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
+    install_panic_hook();
     let outcome = catch_panic(|| {
         // SAFETY: see the function's contract; everything is copied before use.
         let (name, functions, guid, location) = unsafe {

@@ -1,6 +1,6 @@
 //! The FMI 2.0 co-simulation C ABI: the only module with `unsafe` code.
 //!
-//! Layout: [`exports`] holds the `#[no_mangle]` functions, each a thin pointer-to-slice shim
+//! Layout: `exports` holds the `#[no_mangle]` functions, each a thin pointer-to-slice shim
 //! around one guarded call; `guard` is the single entry-point guard (NULL instance,
 //! call-sequence state machine, panic boundary, logging, status merging); `instance` is the safe
 //! Rust instance driving any [`crate::models::FmuModel`]; `fmu_state` the serializable FMU
@@ -24,7 +24,7 @@
 #![allow(non_snake_case, non_upper_case_globals)]
 
 mod call_state;
-pub mod exports;
+mod exports;
 mod fmu_state;
 mod guard;
 mod instance;
