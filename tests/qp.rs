@@ -1,0 +1,523 @@
+//! The modification QP against KKT conditions and an independent brute-force active-set oracle.
+
+use corobot_safety::robot::{JointMatrix, JointVector};
+use corobot_safety::safety::qp::{
+    LinearConstraint, QpError, QpPath, QpSettings, QpSolution, SafeControlQp,
+};
+use nalgebra::{DMatrix, DVector};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+const KKT_TOL: f64 = 1e-8;
+
+/// One random problem, with a known feasible point so it is feasible by construction.
+struct Problem {
+    n: usize,
+    q: JointMatrix,
+    u_ref: JointVector,
+    rows: Vec<LinearConstraint>,
+    lo: JointVector,
+    hi: JointVector,
+}
+
+fn random_spd(rng: &mut StdRng, n: usize) -> JointMatrix {
+    let mut b = JointMatrix::zeros();
+    for i in 0..n {
+        for j in 0..n {
+            b[(i, j)] = rng.gen_range(-1.0..1.0);
+        }
+    }
+    let mut q = b * b.transpose();
+    for i in 0..n {
+        q[(i, i)] += rng.gen_range(0.05..1.0);
+    }
+    q
+}
+
+fn random_problem(rng: &mut StdRng) -> Problem {
+    let n = rng.gen_range(1..=6);
+    let q = random_spd(rng, n);
+    let mut lo = JointVector::zeros();
+    let mut hi = JointVector::zeros();
+    let mut inside = JointVector::zeros();
+    let mut u_ref = JointVector::zeros();
+    for j in 0..n {
+        lo[j] = rng.gen_range(-3.0..-0.5);
+        hi[j] = rng.gen_range(0.5..3.0);
+        inside[j] = rng.gen_range(lo[j] * 0.5..hi[j] * 0.5);
+        u_ref[j] = rng.gen_range(-4.0..4.0);
+    }
+    let row_count = rng.gen_range(1..=6);
+    let rows = (0..row_count)
+        .map(|_| {
+            let mut a = JointVector::zeros();
+            for j in 0..n {
+                a[j] = rng.gen_range(-2.0..2.0);
+            }
+            let b = a.dot(&inside) + rng.gen_range(0.01..2.0);
+            LinearConstraint::new(a, b)
+        })
+        .collect();
+    Problem {
+        n,
+        q,
+        u_ref,
+        rows,
+        lo,
+        hi,
+    }
+}
+
+impl Problem {
+    fn cost(&self, u: &JointVector) -> f64 {
+        let d = (u - self.u_ref).rows(0, self.n).into_owned();
+        let qn = self.q.view((0, 0), (self.n, self.n));
+        (d.transpose() * qn * &d)[(0, 0)]
+    }
+
+    /// Every constraint (rows, upper bounds, lower bounds) as (a, b) with a^T u <= b.
+    fn all_constraints(&self) -> Vec<(DVector<f64>, f64)> {
+        let n = self.n;
+        let mut out: Vec<(DVector<f64>, f64)> = self
+            .rows
+            .iter()
+            .map(|r| (DVector::from_iterator(n, r.a.iter().take(n).copied()), r.b))
+            .collect();
+        for j in 0..n {
+            out.push((
+                DVector::from_fn(n, |k, _| if k == j { 1.0 } else { 0.0 }),
+                self.hi[j],
+            ));
+        }
+        for j in 0..n {
+            out.push((
+                DVector::from_fn(n, |k, _| if k == j { -1.0 } else { 0.0 }),
+                -self.lo[j],
+            ));
+        }
+        out
+    }
+
+    fn solve(&self, settings: QpSettings) -> Result<QpSolution, QpError> {
+        let mut qp = SafeControlQp::new(self.n, 8, settings).unwrap();
+        qp.solve(&self.q, &self.u_ref, &self.rows, &self.lo, &self.hi)
+    }
+}
+
+/// Brute force: subsets of constraints as equalities, by increasing size; the KKT point of the
+/// equality-constrained problem that is feasible, has non-negative multipliers and the lowest
+/// cost. The QP is strictly convex, so any such point is the global optimum: the search stops
+/// after the first size that has one. Returns (u, active set size).
+///
+/// On a set W the KKT system is solved through its Schur complement:
+/// `(A_W Q^-1 A_W^T) lambda = A_W u_ref - b_W`, `u = u_ref - Q^-1 A_W^T lambda`.
+fn oracle(p: &Problem) -> (DVector<f64>, usize) {
+    let n = p.n;
+    let cons = p.all_constraints();
+    let qn = DMatrix::from_fn(n, n, |i, j| p.q[(i, j)]);
+    let q_inv = qn.clone().try_inverse().expect("Q is SPD");
+    let uref = DVector::from_iterator(n, p.u_ref.iter().take(n).copied());
+    let steps: Vec<DVector<f64>> = cons.iter().map(|(a, _)| &q_inv * a).collect();
+    let gram = DMatrix::from_fn(cons.len(), cons.len(), |i, j| cons[i].0.dot(&steps[j]));
+    let excess: Vec<f64> = cons.iter().map(|(a, b)| a.dot(&uref) - b).collect();
+    let bound_joint = |i: usize| (i >= p.rows.len()).then(|| (i - p.rows.len()) % n);
+    for size in 0..=n {
+        let mut best: Option<(f64, DVector<f64>)> = None;
+        for_each_subset(cons.len(), size, &mut Vec::new(), 0, &mut |set| {
+            // Both bounds of one joint cannot be active (lo < hi).
+            let joints: Vec<usize> = set.iter().filter_map(|&i| bound_joint(i)).collect();
+            if (1..joints.len()).any(|k| joints[..k].contains(&joints[k])) {
+                return;
+            }
+            let Some(lambda) = solve_small(&gram, &excess, set) else {
+                return;
+            };
+            if lambda.iter().any(|&l| l < -1e-9) {
+                return;
+            }
+            let mut u = uref.clone();
+            for (r, &i) in set.iter().enumerate() {
+                u -= &steps[i] * lambda[r];
+            }
+            if cons.iter().any(|(a, b)| a.dot(&u) - b > 1e-9) {
+                return;
+            }
+            let d = &u - &uref;
+            let cost = d.dot(&(&qn * &d));
+            if best.as_ref().is_none_or(|(c, _)| cost < *c) {
+                best = Some((cost, u));
+            }
+        });
+        if let Some((_, u)) = best {
+            return (u, size);
+        }
+    }
+    panic!("feasible problem without a KKT point");
+}
+
+/// Calls `f` on every subset of 0..m of the given size (increasing indices).
+fn for_each_subset(
+    m: usize,
+    size: usize,
+    set: &mut Vec<usize>,
+    from: usize,
+    f: &mut dyn FnMut(&[usize]),
+) {
+    if set.len() == size {
+        f(set);
+        return;
+    }
+    for i in from..m {
+        set.push(i);
+        for_each_subset(m, size, set, i + 1, f);
+        set.pop();
+    }
+}
+
+/// Solves `gram[W, W] x = excess[W]` by Gaussian elimination with partial pivoting; `None` when
+/// (numerically) singular.
+fn solve_small(gram: &DMatrix<f64>, excess: &[f64], set: &[usize]) -> Option<[f64; 8]> {
+    let k = set.len();
+    let mut m = [[0.0f64; 9]; 8];
+    for (r, &i) in set.iter().enumerate() {
+        for (c, &j) in set.iter().enumerate() {
+            m[r][c] = gram[(i, j)];
+        }
+        m[r][8] = excess[i];
+    }
+    for col in 0..k {
+        let pivot = (col..k).max_by(|&a, &b| m[a][col].abs().total_cmp(&m[b][col].abs()))?;
+        if m[pivot][col].abs() < 1e-10 {
+            return None;
+        }
+        m.swap(col, pivot);
+        for r in col + 1..k {
+            let f = m[r][col] / m[col][col];
+            let pivot_row = m[col];
+            for (x, p) in m[r].iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
+            }
+        }
+    }
+    let mut x = [0.0; 8];
+    for r in (0..k).rev() {
+        let tail: f64 = (r + 1..k).map(|c| m[r][c] * x[c]).sum();
+        x[r] = (m[r][8] - tail) / m[r][r];
+    }
+    Some(x)
+}
+
+/// Primal feasibility, dual feasibility, stationarity and complementarity, all to KKT_TOL.
+fn assert_kkt(p: &Problem, s: &QpSolution) {
+    let n = p.n;
+    let u = &s.u;
+    let mut grad = p.q * (u - p.u_ref);
+    for (r, &lambda) in p.rows.iter().zip(s.row_multipliers()) {
+        let slack = r.b - r.a.rows(0, n).dot(&u.rows(0, n));
+        let scale = r.a.rows(0, n).norm().max(1.0);
+        assert!(slack >= -KKT_TOL * scale, "row violated by {slack}");
+        assert!(lambda >= 0.0, "negative row multiplier {lambda}");
+        assert!(
+            lambda * slack.abs() <= KKT_TOL * scale,
+            "complementarity {lambda} * {slack}"
+        );
+        grad += r.a * lambda;
+    }
+    for j in 0..n {
+        let (mu_hi, mu_lo) = (s.upper_multipliers[j], s.lower_multipliers[j]);
+        assert!(
+            u[j] <= p.hi[j] + KKT_TOL && u[j] >= p.lo[j] - KKT_TOL,
+            "bound {j} violated"
+        );
+        assert!(mu_hi >= 0.0 && mu_lo >= 0.0, "negative bound multiplier");
+        assert!(
+            mu_hi * (p.hi[j] - u[j]).abs() <= KKT_TOL,
+            "upper complementarity"
+        );
+        assert!(
+            mu_lo * (u[j] - p.lo[j]).abs() <= KKT_TOL,
+            "lower complementarity"
+        );
+        grad[j] += mu_hi - mu_lo;
+    }
+    let scale = (p.q * (u - p.u_ref)).norm().max(1.0);
+    assert!(
+        grad.rows(0, n).norm() <= KKT_TOL * scale,
+        "stationarity residual {}",
+        grad.norm()
+    );
+    assert!(
+        u.rows(n, 8 - n).iter().all(|&x| x == 0.0),
+        "padding must stay zero"
+    );
+}
+
+#[test]
+fn random_problems_satisfy_kkt_and_match_the_brute_force_oracle() {
+    let mut rng = StdRng::seed_from_u64(7);
+    let mut paths = [0usize; 3];
+    for _ in 0..600 {
+        let p = random_problem(&mut rng);
+        let s = p
+            .solve(QpSettings::default())
+            .expect("feasible by construction");
+        assert_kkt(&p, &s);
+        let (u_oracle, active) = oracle(&p);
+        let mut u_best = JointVector::zeros();
+        u_best.rows_mut(0, p.n).copy_from(&u_oracle);
+        let (c_ours, c_oracle) = (p.cost(&s.u), p.cost(&u_best));
+        assert!(
+            (c_ours - c_oracle).abs() <= KKT_TOL * c_oracle.max(1.0),
+            "cost {c_ours} vs oracle {c_oracle}"
+        );
+        assert!(
+            (s.u - u_best).norm() <= 1e-6,
+            "argmin differs from the oracle"
+        );
+        if active == 1 {
+            assert_eq!(
+                s.path,
+                QpPath::ClosedForm,
+                "one active constraint takes the closed form"
+            );
+        }
+        paths[s.path as usize] += 1;
+    }
+    eprintln!("paths (unconstrained, closed form, interior point): {paths:?}");
+    // The sample must exercise every path, or the test says little.
+    assert!(paths.iter().all(|&c| c >= 20), "path counts {paths:?}");
+}
+
+#[test]
+fn closed_form_equals_the_interior_point_answer() {
+    let mut rng = StdRng::seed_from_u64(11);
+    let mut compared = 0;
+    for _ in 0..400 {
+        let p = random_problem(&mut rng);
+        let closed = p.solve(QpSettings::default()).unwrap();
+        if closed.path != QpPath::ClosedForm {
+            continue;
+        }
+        let ipm = p.solve(QpSettings::default().closed_form(false)).unwrap();
+        assert_eq!(ipm.path, QpPath::InteriorPoint);
+        assert!(
+            (closed.u - ipm.u).norm() <= 1e-8,
+            "{} vs {}",
+            closed.u,
+            ipm.u
+        );
+        for (a, b) in closed.row_multipliers().iter().zip(ipm.row_multipliers()) {
+            assert!((a - b).abs() <= 1e-7 * a.abs().max(1.0));
+        }
+        compared += 1;
+    }
+    assert!(compared >= 30, "only {compared} closed-form cases");
+}
+
+#[test]
+fn unpolished_interior_point_is_still_kkt_to_tolerance() {
+    let mut rng = StdRng::seed_from_u64(13);
+    for _ in 0..100 {
+        let p = random_problem(&mut rng);
+        let settings = QpSettings::default().closed_form(false).polish(false);
+        let s = p.solve(settings).unwrap();
+        let (u_oracle, _) = oracle(&p);
+        let err = (s.u.rows(0, p.n) - u_oracle).norm();
+        assert!(err <= 1e-6, "unpolished answer off by {err}");
+    }
+}
+
+#[test]
+fn single_violated_row_with_free_bounds_takes_the_closed_form() {
+    let mut rng = StdRng::seed_from_u64(3);
+    for n in 1..=8 {
+        let q = random_spd(&mut rng, n);
+        let mut a = JointVector::zeros();
+        let mut u_ref = JointVector::zeros();
+        for j in 0..n {
+            a[j] = rng.gen_range(-1.0..1.0);
+            u_ref[j] = rng.gen_range(-1.0..1.0);
+        }
+        let b = a.dot(&u_ref) - 0.5;
+        let rows = [LinearConstraint::new(a, b)];
+        let (lo, hi) = (JointVector::repeat(-1e3), JointVector::repeat(1e3));
+        let mut qp = SafeControlQp::new(n, 4, QpSettings::default()).unwrap();
+        let s = qp.solve(&q, &u_ref, &rows, &lo, &hi).unwrap();
+        assert_eq!(s.path, QpPath::ClosedForm);
+        assert_eq!(s.iterations, 0);
+        // The constraint is active and the step is along Q^-1 a (Lagrange condition).
+        assert!((a.dot(&s.u) - b).abs() < 1e-12);
+        let step = q * (s.u - u_ref);
+        assert!((step + a * s.row_multipliers()[0]).norm() < 1e-10);
+    }
+}
+
+#[test]
+fn feasible_reference_is_returned_unchanged() {
+    let n = 3;
+    let mut a = JointVector::zeros();
+    a[0] = 1.0;
+    let rows = [LinearConstraint::new(a, 1.0)];
+    let u_ref = JointVector::from_column_slice(&[0.5, -2.0, 3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let (lo, hi) = (JointVector::repeat(-5.0), JointVector::repeat(5.0));
+    let mut qp = SafeControlQp::new(n, 2, QpSettings::default()).unwrap();
+    let s = qp
+        .solve(&JointMatrix::identity(), &u_ref, &rows, &lo, &hi)
+        .unwrap();
+    assert_eq!(s.path, QpPath::Unconstrained);
+    assert_eq!(s.u, u_ref);
+    assert!(!s.is_modified());
+    assert_eq!(s.row_multipliers(), &[0.0, 0.0]);
+}
+
+#[test]
+fn reused_solver_gives_the_same_answer_as_a_fresh_one() {
+    let mut rng = StdRng::seed_from_u64(21);
+    let problems: Vec<Problem> = (0..40).map(|_| random_problem(&mut rng)).collect();
+    let mut reused: Vec<SafeControlQp> = (1..=6)
+        .map(|n| SafeControlQp::new(n, 8, QpSettings::default().closed_form(false)).unwrap())
+        .collect();
+    for p in problems.iter().chain(problems.iter().rev()) {
+        let qp = &mut reused[p.n - 1];
+        let s = qp.solve(&p.q, &p.u_ref, &p.rows, &p.lo, &p.hi).unwrap();
+        let fresh = p.solve(QpSettings::default().closed_form(false)).unwrap();
+        assert!((s.u - fresh.u).norm() <= 1e-9);
+    }
+}
+
+#[test]
+fn infinite_bounds_mean_no_bound() {
+    let mut a = JointVector::zeros();
+    a[0] = 1.0;
+    a[1] = 1.0;
+    let rows = [LinearConstraint::new(a, -10.0)];
+    let lo = JointVector::repeat(f64::NEG_INFINITY);
+    let hi = JointVector::repeat(f64::INFINITY);
+    let mut qp = SafeControlQp::new(2, 1, QpSettings::default()).unwrap();
+    let s = qp
+        .solve(
+            &JointMatrix::identity(),
+            &JointVector::zeros(),
+            &rows,
+            &lo,
+            &hi,
+        )
+        .unwrap();
+    assert!((s.u[0] + 5.0).abs() < 1e-12 && (s.u[1] + 5.0).abs() < 1e-12);
+}
+
+#[test]
+fn contradictory_rows_are_infeasible() {
+    let mut rng = StdRng::seed_from_u64(5);
+    for _ in 0..20 {
+        let n = rng.gen_range(1..=6);
+        let mut a = JointVector::zeros();
+        for j in 0..n {
+            a[j] = rng.gen_range(0.1..1.0);
+        }
+        // a^T u <= -1 and a^T u >= 1.
+        let rows = [
+            LinearConstraint::new(a, -1.0),
+            LinearConstraint::new(-a, -1.0),
+        ];
+        let (lo, hi) = (JointVector::repeat(-100.0), JointVector::repeat(100.0));
+        let mut qp = SafeControlQp::new(n, 4, QpSettings::default()).unwrap();
+        let r = qp.solve(
+            &random_spd(&mut rng, n),
+            &JointVector::zeros(),
+            &rows,
+            &lo,
+            &hi,
+        );
+        assert_eq!(r.unwrap_err(), QpError::Infeasible);
+    }
+}
+
+#[test]
+fn row_outside_the_box_is_infeasible() {
+    let mut rng = StdRng::seed_from_u64(6);
+    for _ in 0..20 {
+        let n = rng.gen_range(1..=6);
+        let mut a = JointVector::zeros();
+        for j in 0..n {
+            a[j] = rng.gen_range(-1.0..1.0);
+        }
+        // min of a^T u over the box [-1, 1]^n is -sum |a_j|; ask for less.
+        let b = -a.abs().sum() - 0.1;
+        let rows = [LinearConstraint::new(a, b)];
+        let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+        let mut qp = SafeControlQp::new(n, 1, QpSettings::default()).unwrap();
+        let r = qp.solve(
+            &JointMatrix::identity(),
+            &JointVector::zeros(),
+            &rows,
+            &lo,
+            &hi,
+        );
+        assert_eq!(r.unwrap_err(), QpError::Infeasible);
+    }
+}
+
+#[test]
+fn crossed_bounds_and_impossible_zero_rows_are_infeasible() {
+    let mut qp = SafeControlQp::new(2, 1, QpSettings::default()).unwrap();
+    let (q, u) = (JointMatrix::identity(), JointVector::zeros());
+    let (lo, hi) = (JointVector::repeat(1.0), JointVector::repeat(-1.0));
+    assert_eq!(
+        qp.solve(&q, &u, &[], &lo, &hi).unwrap_err(),
+        QpError::Infeasible
+    );
+    let zero_row = [LinearConstraint::new(JointVector::zeros(), -1.0)];
+    let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+    assert_eq!(
+        qp.solve(&q, &u, &zero_row, &lo, &hi).unwrap_err(),
+        QpError::Infeasible
+    );
+    let harmless = [LinearConstraint::new(JointVector::zeros(), 1.0)];
+    assert_eq!(
+        qp.solve(&q, &u, &harmless, &lo, &hi).unwrap().path,
+        QpPath::Unconstrained
+    );
+}
+
+#[test]
+fn invalid_problems_are_rejected() {
+    assert!(matches!(
+        SafeControlQp::new(0, 4, QpSettings::default()),
+        Err(QpError::InvalidProblem(_))
+    ));
+    assert!(matches!(
+        SafeControlQp::new(9, 4, QpSettings::default()),
+        Err(QpError::InvalidProblem(_))
+    ));
+    assert!(matches!(
+        SafeControlQp::new(2, 4, QpSettings::default().tolerance(-1.0)),
+        Err(QpError::InvalidProblem(_))
+    ));
+    let mut qp = SafeControlQp::new(2, 1, QpSettings::default()).unwrap();
+    let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+    let u = JointVector::zeros();
+    let mut indefinite = JointMatrix::identity();
+    indefinite[(1, 1)] = -1.0;
+    let mut asymmetric = JointMatrix::identity();
+    asymmetric[(0, 1)] = 0.5;
+    for q in [indefinite, asymmetric] {
+        assert!(matches!(
+            qp.solve(&q, &u, &[], &lo, &hi),
+            Err(QpError::InvalidProblem(_))
+        ));
+    }
+    let mut nan_ref = u;
+    nan_ref[1] = f64::NAN;
+    let q = JointMatrix::identity();
+    assert!(matches!(
+        qp.solve(&q, &nan_ref, &[], &lo, &hi),
+        Err(QpError::InvalidProblem(_))
+    ));
+    let row = LinearConstraint::new(JointVector::zeros(), 1.0);
+    let too_many = [row, row];
+    assert!(matches!(
+        qp.solve(&q, &u, &too_many, &lo, &hi),
+        Err(QpError::InvalidProblem(_))
+    ));
+}
