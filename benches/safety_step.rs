@@ -1,1 +1,138 @@
-fn main() {}
+//! The four configurations of the paper's Table I: the full safety step and the critical-pair
+//! search, over a sequence of states in which the constraint is active in about half the steps.
+
+use std::hint::black_box;
+
+use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
+use corobot_safety::robot::{JointVector, Robot, RobotDescription};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, Criterion, HumanCapsuleInput, SafetySettings,
+};
+use criterion::{criterion_group, criterion_main, Criterion as Bench};
+
+/// Number of states in the benchmark sequence.
+const SAMPLES: usize = 256;
+
+/// The m16ib reduced to its first `dof` joints and the capsules they carry.
+fn m16ib_with(dof: usize) -> Robot {
+    let full = Robot::builtin("m16ib").unwrap();
+    let mut d: RobotDescription = full.description().clone();
+    d.name = format!("m16ib_{dof}dof");
+    d.joints.truncate(dof);
+    d.capsules.retain(|c| c.link <= dof);
+    d.home.truncate(dof);
+    Robot::new(d).unwrap()
+}
+
+/// Human capsule inputs: the body10 pose, optionally only its first `count` capsules, or every
+/// capsule shrunk to a sphere at its midpoint.
+fn human_inputs(
+    pose: &HumanPose,
+    rate: &HumanPoseRate,
+    count: usize,
+    spheres: bool,
+) -> Vec<HumanCapsuleInput> {
+    body10_motion(pose, rate)
+        .iter()
+        .take(count)
+        .map(|m| {
+            if spheres {
+                let (c, v) = ((m.a + m.b) * 0.5, (m.va + m.vb) * 0.5);
+                HumanCapsuleInput {
+                    a: c,
+                    b: c,
+                    va: v,
+                    vb: v,
+                }
+            } else {
+                HumanCapsuleInput {
+                    a: m.a,
+                    b: m.b,
+                    va: m.va,
+                    vb: m.vb,
+                }
+            }
+        })
+        .collect()
+}
+
+/// A controller and a state sequence where a walking human comes near the arm about half the time.
+fn scenario(
+    dof: usize,
+    capsules: usize,
+    spheres: bool,
+) -> (Controller, Vec<ControllerInputs>, f64) {
+    let robot = m16ib_with(dof);
+    let body = HumanDescription::body10();
+    let radius: Vec<f64> = body
+        .capsules
+        .iter()
+        .take(capsules)
+        .map(|c| c.radius)
+        .collect();
+    let settings =
+        SafetySettings::new(radius, vec![0.2; capsules], 0.05).criterion(Criterion::ForwardLooking);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let mut states = Vec::with_capacity(SAMPLES);
+    for k in 0..SAMPLES {
+        let phase = k as f64 / SAMPLES as f64 * std::f64::consts::TAU;
+        let mut q = robot.home();
+        q[0] = 0.3 * phase.sin();
+        let mut dq = JointVector::zeros();
+        dq[0] = 0.3 * phase.cos();
+        // Walks in and out along x in front of the arm: nearest at 1.0 m, farthest at 2.2 m.
+        let pose = HumanPose {
+            x: 1.6 - 0.6 * phase.cos(),
+            y: 0.1,
+            yaw: std::f64::consts::PI,
+            arm_reach: 0.0,
+        };
+        let rate = HumanPoseRate {
+            x: -0.5,
+            y: 0.0,
+            yaw: 0.0,
+            arm_reach: 0.0,
+        };
+        let mut inputs = ControllerInputs::new(capsules);
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref[1] = 2.0;
+        inputs.human = human_inputs(&pose, &rate, capsules, spheres);
+        states.push(inputs);
+    }
+    let active =
+        states.iter().filter(|s| controller.step(s).active).count() as f64 / SAMPLES as f64;
+    (controller, states, active)
+}
+
+fn table_one(c: &mut Bench) {
+    let configs = [
+        ("6dof_10capsules", 6, 10, false),
+        ("3dof_10capsules", 3, 10, false),
+        ("6dof_2capsules", 6, 2, false),
+        ("3dof_10spheres", 3, 10, true),
+    ];
+    for (name, dof, capsules, spheres) in configs {
+        let (mut controller, states, active) = scenario(dof, capsules, spheres);
+        eprintln!(
+            "{name}: constraint active in {:.0}% of the steps",
+            active * 100.0
+        );
+        let mut k = 0;
+        c.bench_function(&format!("full_step/{name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) % SAMPLES;
+                black_box(controller.step(black_box(&states[k])))
+            })
+        });
+        c.bench_function(&format!("critical_pair/{name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) % SAMPLES;
+                black_box(controller.critical_pair(black_box(&states[k])))
+            })
+        });
+    }
+}
+
+criterion_group!(benches, table_one);
+criterion_main!(benches);

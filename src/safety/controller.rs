@@ -5,7 +5,9 @@ use crate::predict::{HumanPredictor, PredictorSettings};
 use crate::robot::{JointMatrix, JointVector, PointJacobian, Robot, MAX_DOF};
 
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection, SegmentMotion};
-use super::io::{ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status};
+use super::io::{
+    ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status,
+};
 use super::limits::{self, ControlMap};
 use super::qp::{LinearConstraint, QpSettings, SafeControlQp};
 use super::settings::{SafetySettings, VelocitySource};
@@ -57,7 +59,8 @@ pub struct Controller {
     contacts: Vec<CapsuleContact>,
     positions: Vec<Vec3>,
     rows: Vec<LinearConstraint>,
-    safety_rhs: Vec<f64>,
+    /// Per safety row: the right-hand side without margin, and the relaxed one (`phi' <= 0`).
+    safety_rhs: Vec<(f64, f64)>,
     last_invalid: Option<InvalidInput>,
     outputs: ControllerOutputs,
 }
@@ -68,7 +71,13 @@ impl Controller {
         settings.validate()?;
         let n_human = settings.human_radius.len();
         let n_robot = robot.capsule_count();
-        let max_rows = n_robot * n_human * 2 + 4 * robot.dof();
+        // Up to one reactive and one forward-looking row per pair (the criterion is tunable).
+        let rows_per_pair = 2;
+        let limit_rows = match robot.input_kind() {
+            crate::robot::InputKind::Torque => 4 * robot.dof(),
+            crate::robot::InputKind::Acceleration => 0,
+        };
+        let max_rows = n_robot * n_human * rows_per_pair + limit_rows;
         let qp = SafeControlQp::new(robot.dof(), max_rows, QpSettings::default())
             .map_err(|e| ControllerError::Qp(e.to_string()))?;
         let predictor = Self::make_predictor(n_human, &settings)?;
@@ -120,7 +129,9 @@ impl Controller {
     pub fn set_settings(&mut self, settings: SafetySettings) -> Result<(), ControllerError> {
         settings.validate()?;
         if settings.human_radius.len() != self.settings.human_radius.len() {
-            return Err(ControllerError::Settings("the number of human capsules is fixed".into()));
+            return Err(ControllerError::Settings(
+                "the number of human capsules is fixed".into(),
+            ));
         }
         if settings.dt != self.settings.dt {
             self.predictor = Self::make_predictor(self.human.len(), &settings)?;
@@ -179,13 +190,15 @@ impl Controller {
 
     /// Critical-pair search: forward kinematics and all capsule distances. Returns the 0-based
     /// (robot, human) capsule indices of the pair with the smallest `d / dmin`, and its `d`.
-    pub fn critical_pair(&mut self, q: &JointVector) -> Option<(usize, usize, f64)> {
-        let kin = self.robot.forward_kinematics(q);
+    pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<(usize, usize, f64)> {
+        let kin = self.robot.forward_kinematics(&inputs.q);
         for i in 0..self.robot_state.len() {
             self.robot_state[i].capsule = self.robot.capsule_world(&kin, i);
         }
+        self.update_human(inputs);
         self.update_contacts();
-        self.argmin_normalized().map(|(i, j)| (i, j, self.contacts[i * self.human.len() + j].distance))
+        self.argmin_normalized()
+            .map(|(i, j)| (i, j, self.contacts[i * self.human.len() + j].distance))
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -211,7 +224,10 @@ impl Controller {
         let Some(map) = ControlMap::new(&self.robot, &inputs.q, &inputs.dq) else {
             return self.safe_stop(inputs, Status::NoFeasible);
         };
-        let mut out = ControllerOutputs { u: inputs.u_ref, ..ControllerOutputs::default() };
+        let mut out = ControllerOutputs {
+            u: inputs.u_ref,
+            ..ControllerOutputs::default()
+        };
         let critical = self.argmin_normalized();
         self.rows.clear();
         self.safety_rhs.clear();
@@ -231,7 +247,14 @@ impl Controller {
                 &mut hi,
             ),
             crate::robot::InputKind::Torque => {
-                limits::push_joint_limit_rows(&self.robot, &inputs.q, &inputs.dq, dt, &map, &mut self.rows);
+                limits::push_joint_limit_rows(
+                    &self.robot,
+                    &inputs.q,
+                    &inputs.dq,
+                    dt,
+                    &map,
+                    &mut self.rows,
+                );
                 false
             }
         };
@@ -251,7 +274,8 @@ impl Controller {
             None => {
                 let mut stop = self.safe_stop(inputs, Status::NoFeasible);
                 (stop.phi, stop.d, stop.d_dot) = (out.phi, out.d, out.d_dot);
-                (stop.critical_robot, stop.critical_human) = (out.critical_robot, out.critical_human);
+                (stop.critical_robot, stop.critical_human) =
+                    (out.critical_robot, out.critical_human);
                 stop
             }
         }
@@ -259,15 +283,19 @@ impl Controller {
 
     /// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
     fn weight(&self, q: &JointVector) -> JointMatrix {
-        let mut w = self.robot.mass_matrix(q).unwrap_or_else(|_| JointMatrix::identity());
+        let mut w = self
+            .robot
+            .mass_matrix(q)
+            .unwrap_or_else(|_| JointMatrix::identity());
         for j in self.robot.dof()..MAX_DOF {
             w[(j, j)] = 1.0;
         }
         w
     }
 
-    /// Solve with the full margin, then with `eta` halved, then zero, then without joint-limit
-    /// rows. Returns the control and whether anything was relaxed.
+    /// Solve with the full margin, then with `eta` halved, then zero; then with every pair only
+    /// required not to get worse (`phi' <= 0`); then without joint-limit rows. Returns the
+    /// control and whether anything was relaxed.
     fn solve_relaxing(
         &mut self,
         q_weight: &JointMatrix,
@@ -276,18 +304,28 @@ impl Controller {
         limited_box: (&JointVector, &JointVector),
     ) -> Option<(JointVector, bool)> {
         let eta = self.settings.eta;
-        let attempts = self.settings.eta_relaxations + 2;
+        let halvings = self.settings.eta_relaxations as usize;
         let (input_lo, input_hi) = limits::input_box(&self.robot);
-        for k in 0..=attempts {
-            let margin = if k >= attempts - 1 { 0.0 } else { eta * 0.5f64.powi(k as i32) };
+        for k in 0..halvings + 4 {
+            let strict = k <= halvings + 1;
+            let margin = if k <= halvings {
+                eta * 0.5f64.powi(k as i32)
+            } else {
+                0.0
+            };
             // The last attempt keeps the human safe at the cost of the joint limits.
-            let (n_rows, lo, hi) = if k == attempts {
+            let (n_rows, lo, hi) = if k == halvings + 3 {
                 (n_safety, &input_lo, &input_hi)
             } else {
                 (self.rows.len(), limited_box.0, limited_box.1)
             };
             for r in 0..n_safety {
-                self.rows[r].b = self.safety_rhs[r] - margin;
+                let (strict_rhs, relaxed_rhs) = self.safety_rhs[r];
+                self.rows[r].b = if strict {
+                    strict_rhs - margin
+                } else {
+                    relaxed_rhs
+                };
             }
             if let Ok(solution) = self.qp.solve(q_weight, u_ref, &self.rows[..n_rows], lo, hi) {
                 return Some((solution.u, k > 0));
@@ -298,7 +336,9 @@ impl Controller {
 
     fn safe_stop(&self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
         let u = limits::brake(&self.robot, &inputs.q, &inputs.dq, self.settings.dt);
-        let dmin = (0..self.human.len()).map(|j| self.settings.capsule_dmin(j)).fold(0.0, f64::max);
+        let dmin = (0..self.human.len())
+            .map(|j| self.settings.capsule_dmin(j))
+            .fold(0.0, f64::max);
         ControllerOutputs {
             u,
             // No NaN reaches an output: report the index as at contact.
@@ -321,8 +361,20 @@ impl Controller {
             let jac_b = self.robot.point_jacobian(kin, link, &b);
             let bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
             let bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
-            let motion = SegmentMotion { a, b, va: jac_a * dq, vb: jac_b * dq };
-            self.robot_state[i] = RobotCapsuleState { capsule, motion, jac_a, jac_b, bias_a, bias_b };
+            let motion = SegmentMotion {
+                a,
+                b,
+                va: jac_a * dq,
+                vb: jac_b * dq,
+            };
+            self.robot_state[i] = RobotCapsuleState {
+                capsule,
+                motion,
+                jac_a,
+                jac_b,
+                bias_a,
+                bias_b,
+            };
         }
     }
 
@@ -330,11 +382,19 @@ impl Controller {
         let estimated = self.settings.velocity_source == VelocitySource::Estimated;
         for (j, h) in inputs.human.iter().enumerate() {
             let (va, vb) = if estimated {
-                (self.predictor.velocity(2 * j), self.predictor.velocity(2 * j + 1))
+                (
+                    self.predictor.velocity(2 * j),
+                    self.predictor.velocity(2 * j + 1),
+                )
             } else {
                 (h.va, h.vb)
             };
-            self.human[j] = SegmentMotion { a: h.a, b: h.b, va, vb };
+            self.human[j] = SegmentMotion {
+                a: h.a,
+                b: h.b,
+                va,
+                vb,
+            };
         }
     }
 
@@ -390,21 +450,25 @@ impl Controller {
                     out.critical_human = j as u32 + 1;
                 }
                 let [dev_phi, dev_rate, dev_next] = pair.uncertainty;
+                // phi' = c + a u <= 0 in the worst case: the pair at least does not get worse.
+                let no_worse = -pair.rate_offset - dev_rate;
                 if criterion.reactive() && pair.phi + dev_phi >= 0.0 {
-                    self.push_row(pair.rate_gain, -pair.rate_offset - dev_rate);
+                    // phi' <= -eta
+                    self.push_row(pair.rate_gain, no_worse, no_worse);
                 }
                 let next = pair.phi + dt * (pair.rate_offset + pair.rate_gain.dot(&inputs.u_ref));
                 if criterion.forward() && next + dev_next >= 0.0 {
                     // phi + dt (c + a u) <= -eta dt
-                    self.push_row(pair.rate_gain, -(pair.phi + dev_next) / dt - pair.rate_offset);
+                    let strict = -(pair.phi + dev_next) / dt - pair.rate_offset;
+                    self.push_row(pair.rate_gain, strict, no_worse.max(strict));
                 }
             }
         }
     }
 
-    fn push_row(&mut self, a: JointVector, rhs_without_margin: f64) {
-        self.rows.push(LinearConstraint { a, b: rhs_without_margin });
-        self.safety_rhs.push(rhs_without_margin);
+    fn push_row(&mut self, a: JointVector, strict_rhs: f64, relaxed_rhs: f64) {
+        self.rows.push(LinearConstraint { a, b: strict_rhs });
+        self.safety_rhs.push((strict_rhs, relaxed_rhs));
     }
 
     /// Distance beyond the pair's own minimum distance (m).
@@ -419,7 +483,12 @@ impl Controller {
         let human = &self.human[j];
         let dmin = self.settings.capsule_dmin(j);
         let index = self.settings.index;
-        let value = index.evaluate(contact.distance, distance_dot(contact, &robot.motion, human), dmin, self.settings.gamma);
+        let value = index.evaluate(
+            contact.distance,
+            distance_dot(contact, &robot.motion, human),
+            dmin,
+            self.settings.gamma,
+        );
         let rate_offset = self.rate_offset(contact, robot, human, map, dmin);
         // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
         let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
@@ -431,7 +500,8 @@ impl Controller {
             uncertainty: [0.0; 3],
         };
         if self.settings.velocity_source == VelocitySource::Estimated {
-            pair.uncertainty = self.velocity_uncertainty(j, contact, robot, human, map, dmin, value.dphi_ddot);
+            pair.uncertainty =
+                self.velocity_uncertainty(j, contact, robot, human, map, dmin, value.dphi_ddot);
         }
         pair
     }
@@ -462,7 +532,10 @@ impl Controller {
         };
         let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
         let d_dot = distance_dot(contact, &robot.motion, human);
-        let value = self.settings.index.evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
         value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
     }
 
@@ -495,7 +568,10 @@ impl Controller {
                 g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
             }
         }
-        let grad_phi = [contact.normal * (dphi_ddot * (1.0 - contact.t)), contact.normal * (dphi_ddot * contact.t)];
+        let grad_phi = [
+            contact.normal * (dphi_ddot * (1.0 - contact.t)),
+            contact.normal * (dphi_ddot * contact.t),
+        ];
         let eps = 0.5 * self.settings.epsilon;
         let dt = self.settings.dt;
         let deviation = |g: [Vec3; 2]| -> f64 {
@@ -507,7 +583,10 @@ impl Controller {
                 })
                 .sum()
         };
-        let next = [grad_phi[0] + grad_rate[0] * dt, grad_phi[1] + grad_rate[1] * dt];
+        let next = [
+            grad_phi[0] + grad_rate[0] * dt,
+            grad_phi[1] + grad_rate[1] * dt,
+        ];
         [deviation(grad_phi), deviation(grad_rate), deviation(next)]
     }
 
@@ -515,7 +594,14 @@ impl Controller {
     fn validate(&self, inputs: &ControllerInputs) -> Result<(), InvalidInput> {
         let n = self.robot.dof();
         let (q_min, q_max, dq_max) = (self.robot.q_min(), self.robot.q_max(), self.robot.dq_max());
-        let bad = |signal, index, value, why| Err(InvalidInput { signal, index, value, why });
+        let bad = |signal, index, value, why| {
+            Err(InvalidInput {
+                signal,
+                index,
+                value,
+                why,
+            })
+        };
         for j in 0..n {
             let (q, dq, u) = (inputs.q[j], inputs.dq[j], inputs.u_ref[j]);
             if !q.is_finite() {
@@ -528,14 +614,24 @@ impl Controller {
                 return bad(Signal::Dq, j, dq, "not a finite number");
             }
             if dq.abs() > JOINT_SPEED_FACTOR * dq_max[j] {
-                return bad(Signal::Dq, j, dq, "more than 10 times the joint speed limit");
+                return bad(
+                    Signal::Dq,
+                    j,
+                    dq,
+                    "more than 10 times the joint speed limit",
+                );
             }
             if !u.is_finite() {
                 return bad(Signal::URef, j, u, "not a finite number");
             }
         }
         if inputs.human.len() != self.human.len() {
-            return bad(Signal::HumanA, inputs.human.len(), f64::NAN, "wrong number of human capsules");
+            return bad(
+                Signal::HumanA,
+                inputs.human.len(),
+                f64::NAN,
+                "wrong number of human capsules",
+            );
         }
         for (i, h) in inputs.human.iter().enumerate() {
             let r = self.settings.human_radius[i];
@@ -551,9 +647,19 @@ impl Controller {
     }
 }
 
-fn check_human_point(signal: Signal, index: usize, v: &Vec3, limit: f64) -> Result<(), InvalidInput> {
+fn check_human_point(
+    signal: Signal,
+    index: usize,
+    v: &Vec3,
+    limit: f64,
+) -> Result<(), InvalidInput> {
     if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(InvalidInput { signal, index, value: x, why: "not a finite number" });
+        return Err(InvalidInput {
+            signal,
+            index,
+            value: x,
+            why: "not a finite number",
+        });
     }
     if v.norm() > limit {
         let why = if limit == HUMAN_SPEED_LIMIT {
@@ -561,7 +667,12 @@ fn check_human_point(signal: Signal, index: usize, v: &Vec3, limit: f64) -> Resu
         } else {
             "farther than 1 km from the origin"
         };
-        return Err(InvalidInput { signal, index, value: v.norm(), why });
+        return Err(InvalidInput {
+            signal,
+            index,
+            value: v.norm(),
+            why,
+        });
     }
     Ok(())
 }
@@ -569,6 +680,11 @@ fn check_human_point(signal: Signal, index: usize, v: &Vec3, limit: f64) -> Resu
 impl HumanCapsuleInput {
     /// Capsule input from endpoint arrays (m, m/s).
     pub fn from_arrays(a: [f64; 3], b: [f64; 3], va: [f64; 3], vb: [f64; 3]) -> Self {
-        Self { a: a.into(), b: b.into(), va: va.into(), vb: vb.into() }
+        Self {
+            a: a.into(),
+            b: b.into(),
+            va: va.into(),
+            vb: vb.into(),
+        }
     }
 }

@@ -53,7 +53,9 @@ pub struct PairRate {
 
 /// `d'`: rate of the surface distance (m/s) of capsules moving as `p` (capsule 1) and `q`.
 pub fn distance_dot(contact: &CapsuleContact, p: &SegmentMotion, q: &SegmentMotion) -> f64 {
-    contact.normal.dot(&(q.velocity_at(contact.t) - p.velocity_at(contact.s)))
+    contact
+        .normal
+        .dot(&(q.velocity_at(contact.t) - p.velocity_at(contact.s)))
 }
 
 /// Derivatives of `d` and `d'` along the directions `dp` (capsule 1) and `dq` (capsule 2).

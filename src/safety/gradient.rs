@@ -64,14 +64,22 @@ fn geometry(state: &PairState) -> PairGeometry {
     let vb = robot.point_jacobian(&kin, link, &b) * state.dq;
     let human = Capsule::new(state.human.a, state.human.b, state.human_radius);
     let contact = capsule_distance(&capsule, &human);
-    PairGeometry { kin, link, motion: SegmentMotion { a, b, va, vb }, contact }
+    PairGeometry {
+        kin,
+        link,
+        motion: SegmentMotion { a, b, va, vb },
+        contact,
+    }
 }
 
 /// phi of one pair (eq. 7) at the given state.
 pub fn pair_phi(state: &PairState) -> f64 {
     let g = geometry(state);
     let d_dot = distance_dot(&g.contact, &g.motion, &state.human);
-    state.index.evaluate(g.contact.distance, d_dot, state.dmin, state.gamma).phi
+    state
+        .index
+        .evaluate(g.contact.distance, d_dot, state.dmin, state.gamma)
+        .phi
 }
 
 /// Exact gradient of [`pair_phi`], including the sliding of the closest points.
@@ -79,7 +87,9 @@ pub fn phi_gradient(state: &PairState) -> PhiGradient {
     let g = geometry(state);
     let robot = state.robot;
     let d_dot = distance_dot(&g.contact, &g.motion, &state.human);
-    let value = state.index.evaluate(g.contact.distance, d_dot, state.dmin, state.gamma);
+    let value = state
+        .index
+        .evaluate(g.contact.distance, d_dot, state.dmin, state.gamma);
     let along = |dp: SegmentDirection, dh: SegmentDirection| {
         let rate = pair_rate(&g.contact, &g.motion, &state.human, &dp, &dh);
         value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
@@ -104,7 +114,11 @@ pub fn phi_gradient(state: &PairState) -> PhiGradient {
             alpha_b: velocity_partial(&g.kin, g.link, &b, &state.dq, i),
         };
         grad.q[i] = along(moved, none);
-        let sped = SegmentDirection { alpha_a: jac_a.column(i).into(), alpha_b: jac_b.column(i).into(), ..none };
+        let sped = SegmentDirection {
+            alpha_a: jac_a.column(i).into(),
+            alpha_b: jac_b.column(i).into(),
+            ..none
+        };
         grad.dq[i] = along(sped, none);
     }
     for k in 0..3 {

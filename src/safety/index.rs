@@ -69,7 +69,9 @@ impl SafetyIndex {
     pub fn validate(&self) -> Result<(), ControllerError> {
         let ok = match *self {
             SafetyIndex::Quadratic { k_d } => k_d.is_finite() && k_d > 0.0,
-            SafetyIndex::General { c, k1 } => c.is_finite() && c > 1.0 && k1.is_finite() && k1 > 0.0,
+            SafetyIndex::General { c, k1 } => {
+                c.is_finite() && c > 1.0 && k1.is_finite() && k1 > 0.0
+            }
         };
         if ok {
             Ok(())

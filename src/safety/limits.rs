@@ -26,13 +26,19 @@ impl ControlMap {
                 for j in 0..n {
                     a[(j, j)] = 1.0;
                 }
-                Some(Self { a, b: JointVector::zeros() })
+                Some(Self {
+                    a,
+                    b: JointVector::zeros(),
+                })
             }
             InputKind::Torque => {
                 let m = robot.mass_matrix(q).ok()?;
                 let bias = robot.bias_forces(q, dq).ok()?;
                 let m_inv = invert_leading_block(&m, n)?;
-                Some(Self { a: m_inv, b: -(m_inv * bias) })
+                Some(Self {
+                    a: m_inv,
+                    b: -(m_inv * bias),
+                })
             }
         }
     }
@@ -46,7 +52,8 @@ fn invert_leading_block(m: &JointMatrix, n: usize) -> Option<JointMatrix> {
     }
     let inv = padded.cholesky()?.inverse();
     let mut out = JointMatrix::zeros();
-    out.view_mut((0, 0), (n, n)).copy_from(&inv.view((0, 0), (n, n)));
+    out.view_mut((0, 0), (n, n))
+        .copy_from(&inv.view((0, 0), (n, n)));
     Some(out)
 }
 
@@ -107,12 +114,24 @@ pub(super) fn push_joint_limit_rows(
         let a_row: JointVector = map.a.row(j).transpose();
         let b_j = map.b[j];
         // dq + dt (a u + b) <= dq_max  and  >= -dq_max
-        rows.push(LinearConstraint { a: a_row * dt, b: dq_max[j] - dq[j] - dt * b_j });
-        rows.push(LinearConstraint { a: -a_row * dt, b: dq_max[j] + dq[j] + dt * b_j });
+        rows.push(LinearConstraint {
+            a: a_row * dt,
+            b: dq_max[j] - dq[j] - dt * b_j,
+        });
+        rows.push(LinearConstraint {
+            a: -a_row * dt,
+            b: dq_max[j] + dq[j] + dt * b_j,
+        });
         // q + dt dq + dt^2/2 (a u + b) within [q_min, q_max]
         let reach = q[j] + dt * dq[j] + half_dt2 * b_j;
-        rows.push(LinearConstraint { a: a_row * half_dt2, b: q_max[j] - reach });
-        rows.push(LinearConstraint { a: -a_row * half_dt2, b: reach - q_min[j] });
+        rows.push(LinearConstraint {
+            a: a_row * half_dt2,
+            b: q_max[j] - reach,
+        });
+        rows.push(LinearConstraint {
+            a: -a_row * half_dt2,
+            b: reach - q_min[j],
+        });
     }
 }
 

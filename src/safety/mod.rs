@@ -17,7 +17,9 @@ pub use controller::Controller;
 pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection, SegmentMotion};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
-pub use io::{ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status};
+pub use io::{
+    ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status,
+};
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 
 use thiserror::Error;

@@ -159,7 +159,9 @@ impl SafetySettings {
     /// Check every value; the error names the first bad one.
     pub fn validate(&self) -> Result<(), ControllerError> {
         let bad = |name: &str, value: f64, why: &str| {
-            Err(ControllerError::Settings(format!("{name} = {value}: {why}")))
+            Err(ControllerError::Settings(format!(
+                "{name} = {value}: {why}"
+            )))
         };
         if !(self.dmin.is_finite() && self.dmin >= 0.0) {
             return bad("dmin", self.dmin, "must be finite and >= 0");
@@ -173,13 +175,25 @@ impl SafetySettings {
         }
         for (i, (&m, &r)) in self.min_distance.iter().zip(&self.human_radius).enumerate() {
             if !(m.is_finite() && m >= 0.0) {
-                return bad(&format!("human[{}].dmin", i + 1), m, "must be finite and >= 0");
+                return bad(
+                    &format!("human[{}].dmin", i + 1),
+                    m,
+                    "must be finite and >= 0",
+                );
             }
             if !(r.is_finite() && r >= 0.0) {
-                return bad(&format!("human[{}].radius", i + 1), r, "must be finite and >= 0");
+                return bad(
+                    &format!("human[{}].radius", i + 1),
+                    r,
+                    "must be finite and >= 0",
+                );
             }
             if self.capsule_dmin(i) <= 0.0 {
-                return bad(&format!("human[{}].dmin", i + 1), m, "some minimum distance must be > 0");
+                return bad(
+                    &format!("human[{}].dmin", i + 1),
+                    m,
+                    "some minimum distance must be > 0",
+                );
             }
         }
         if !(self.gamma.is_finite() && self.gamma > 0.0) {

@@ -1,0 +1,304 @@
+//! Closed-loop Rust runs of the paper's two case studies: with the safety controller the
+//! minimum distance never goes below `dmin`; the same loop with the controller bypassed does.
+
+use corobot_safety::geometry::{capsule_distance, Vec3};
+use corobot_safety::human::{
+    body10_motion, disk_motion, CapsuleMotion, EllipseParams, HumanDescription, Scenario,
+};
+use corobot_safety::robot::{JointVector, Robot};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, Criterion, HumanCapsuleInput, SafetySettings, Status,
+    VelocitySource,
+};
+
+/// What a run measured.
+#[derive(Debug)]
+struct RunSummary {
+    min_distance: f64,
+    steps: usize,
+    active_steps: usize,
+    statuses: [usize; 5],
+    goals_reached: usize,
+}
+
+fn to_input(m: &CapsuleMotion) -> HumanCapsuleInput {
+    HumanCapsuleInput {
+        a: m.a,
+        b: m.b,
+        va: m.va,
+        vb: m.vb,
+    }
+}
+
+fn min_distance(
+    robot: &Robot,
+    q: &JointVector,
+    human: &[CapsuleMotion],
+    spec: &HumanDescription,
+) -> f64 {
+    let kin = robot.forward_kinematics(q);
+    let mut best = f64::INFINITY;
+    for i in 0..robot.capsule_count() {
+        let c = robot.capsule_world(&kin, i);
+        for (h, s) in human.iter().zip(&spec.capsules) {
+            best = best.min(capsule_distance(&c, &h.capsule(s.radius)).distance);
+        }
+    }
+    best
+}
+
+fn settings_for(robot: &Robot, human: &HumanDescription) -> SafetySettings {
+    let radius = human.capsules.iter().map(|c| c.radius).collect();
+    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
+    SafetySettings::new(radius, dmin, robot.sample_time())
+}
+
+/// Case B: m16ib double integrator working on the +y side while the human walks the authors'
+/// ellipse around the base.
+fn run_m16ib(with_safety: bool, source: VelocitySource) -> RunSummary {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let human = HumanDescription::body10();
+    let settings = settings_for(&robot, &human)
+        .criterion(Criterion::ForwardLooking)
+        .velocity_source(source);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let scenario = Scenario::ellipse();
+    let dt = robot.sample_time();
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let mut inputs = ControllerInputs::new(human.capsules.len());
+    let mut summary = RunSummary {
+        min_distance: f64::INFINITY,
+        steps: 0,
+        active_steps: 0,
+        statuses: [0; 5],
+        goals_reached: 0,
+    };
+    for k in 0..400 {
+        let t = k as f64 * dt;
+        let (pose, rate) = scenario.sample(t);
+        let capsules = body10_motion(&pose, &rate);
+        summary.min_distance = summary
+            .min_distance
+            .min(min_distance(&robot, &q, &capsules, &human));
+        // Baseline: joint PD to a working posture facing +y, swinging joint 1.
+        let mut goal = robot.home();
+        goal[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
+        let u_ref = (goal - q) * 4.0 - dq * 4.0;
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = u_ref;
+        for (slot, c) in inputs.human.iter_mut().zip(&capsules) {
+            *slot = to_input(c);
+        }
+        let u = if with_safety {
+            let out = controller.step(&inputs);
+            controller.commit(&inputs);
+            assert!(
+                out.u.iter().all(|x| x.is_finite()) && out.phi.is_finite() && out.d.is_finite()
+            );
+            summary.statuses[out.status as usize] += 1;
+            summary.active_steps += out.active as usize;
+            out.u
+        } else {
+            let mut u = u_ref;
+            for j in 0..robot.dof() {
+                u[j] = u[j].clamp(-robot.u_max()[j], robot.u_max()[j]);
+            }
+            u
+        };
+        q += dq * dt + u * (0.5 * dt * dt);
+        dq += u * dt;
+        summary.steps += 1;
+    }
+    summary
+}
+
+/// Case A: planar arm, computed-torque baseline to alternating goals, disk human crossing the
+/// workspace; both criteria, Q = M(q).
+fn run_planar2(with_safety: bool) -> RunSummary {
+    let robot = Robot::builtin("planar2").unwrap();
+    let human = HumanDescription::disk_default();
+    let settings = settings_for(&robot, &human).criterion(Criterion::Both);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    // The disk walks back and forth across the arm's sweep, in and out of its reach, at up to
+    // 0.3 m/s: the arm has to wait or fold to let it pass.
+    let scenario = Scenario::Ellipse(EllipseParams {
+        center: [0.2, -0.6],
+        semi_axes: [0.05, 0.6],
+        angular_rate: 0.5,
+    });
+    let dt = robot.sample_time();
+    let goals = [
+        robot.home(),
+        JointVector::from_column_slice(&[-1.2, 1.0, 0., 0., 0., 0., 0., 0.]),
+    ];
+    let mut goal = 1;
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let mut inputs = ControllerInputs::new(1);
+    let mut summary = RunSummary {
+        min_distance: f64::INFINITY,
+        steps: 0,
+        active_steps: 0,
+        statuses: [0; 5],
+        goals_reached: 0,
+    };
+    for k in 0..800 {
+        let t = k as f64 * dt;
+        let (pose, rate) = scenario.sample(t);
+        let disk = [disk_motion(pose.x, pose.y, rate.x, rate.y)];
+        summary.min_distance = summary
+            .min_distance
+            .min(min_distance(&robot, &q, &disk, &human));
+        if (q - goals[goal]).norm() < 0.05 && dq.norm() < 0.05 {
+            goal = 1 - goal;
+            summary.goals_reached += 1;
+        }
+        let m = robot.mass_matrix(&q).unwrap();
+        let n = robot.bias_forces(&q, &dq).unwrap();
+        // Computed torque on a speed loop (commanded speed within the joint speed limit),
+        // saturated at the torque bounds, as a real baseline does.
+        let speed_cmd = ((goals[goal] - q) * 1.5).map(|v| v.clamp(-0.8, 0.8));
+        let mut u_ref = m * ((speed_cmd - dq) * 6.0) + n;
+        for j in 0..2 {
+            u_ref[j] = u_ref[j].clamp(-robot.u_max()[j], robot.u_max()[j]);
+        }
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = u_ref;
+        inputs.human[0] = to_input(&disk[0]);
+        let u = if with_safety {
+            let out = controller.step(&inputs);
+            controller.commit(&inputs);
+            summary.statuses[out.status as usize] += 1;
+            summary.active_steps += out.active as usize;
+            out.u
+        } else {
+            let mut u = u_ref;
+            for j in 0..2 {
+                u[j] = u[j].clamp(-robot.u_max()[j], robot.u_max()[j]);
+            }
+            u
+        };
+        // RK4 with 1 ms internal steps, torque held over the sample.
+        let h = 1e-3;
+        for _ in 0..(dt / h).round() as usize {
+            let f = |q: &JointVector, dq: &JointVector| robot.forward_dynamics(q, dq, &u).unwrap();
+            let (k1q, k1v) = (dq, f(&q, &dq));
+            let (k2q, k2v) = (
+                dq + k1v * (h / 2.0),
+                f(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
+            );
+            let (k3q, k3v) = (
+                dq + k2v * (h / 2.0),
+                f(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
+            );
+            let (k4q, k4v) = (dq + k3v * h, f(&(q + k3q * h), &(dq + k3v * h)));
+            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+            dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        }
+        summary.steps += 1;
+    }
+    summary
+}
+
+#[test]
+fn m16ib_ellipse_walk_keeps_dmin_and_bypass_does_not() {
+    let dmin = 0.2;
+    let safe = run_m16ib(true, VelocitySource::Measured);
+    let bypass = run_m16ib(false, VelocitySource::Measured);
+    println!("m16ib with safety: {safe:?}\nm16ib bypassed: {bypass:?}");
+    assert!(
+        bypass.min_distance < dmin,
+        "the scenario must be dangerous: {bypass:?}"
+    );
+    assert!(
+        safe.min_distance >= dmin,
+        "safety controller let the distance drop: {safe:?}"
+    );
+    assert!(
+        safe.active_steps > 0 && safe.active_steps < safe.steps / 2,
+        "{safe:?}"
+    );
+    assert_eq!(safe.statuses[Status::InvalidInput as usize], 0);
+}
+
+/// Safe Exploration: the velocities come from the online predictor (positions only) and eq. (9)
+/// must hold over its confidence set.
+#[test]
+fn m16ib_with_predicted_velocities_keeps_dmin() {
+    let safe = run_m16ib(true, VelocitySource::Estimated);
+    println!("m16ib with predicted velocities: {safe:?}");
+    assert!(safe.min_distance >= 0.2, "{safe:?}");
+    assert!(safe.active_steps < safe.steps * 7 / 10, "{safe:?}");
+}
+
+#[test]
+fn planar2_disk_crossing_keeps_dmin_and_bypass_does_not() {
+    let dmin = HumanDescription::disk_default().capsules[0].min_distance;
+    let safe = run_planar2(true);
+    let bypass = run_planar2(false);
+    println!("planar2 with safety: {safe:?}\nplanar2 bypassed: {bypass:?}");
+    assert!(
+        bypass.min_distance < dmin,
+        "the scenario must be dangerous: {bypass:?}"
+    );
+    assert!(
+        safe.min_distance >= dmin,
+        "safety controller let the distance drop: {safe:?}"
+    );
+    // The arm waits while the disk blocks its way, so it is active for long stretches.
+    assert!(
+        safe.active_steps > 0 && safe.active_steps * 10 < safe.steps * 7,
+        "{safe:?}"
+    );
+    assert!(
+        safe.goals_reached >= 2,
+        "the arm must still do its job: {safe:?}"
+    );
+}
+
+#[test]
+fn invalid_inputs_give_a_safe_stop_and_no_nan() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let human = HumanDescription::body10();
+    let mut controller = Controller::new(robot.clone(), settings_for(&robot, &human)).unwrap();
+    let mut inputs = ControllerInputs::new(10);
+    inputs.q = robot.home();
+    inputs.dq[0] = 0.5;
+    for h in inputs.human.iter_mut() {
+        h.a = Vec3::new(3.0, 0.0, 1.0);
+        h.b = Vec3::new(3.0, 0.0, 1.2);
+    }
+    let cases: Vec<(&str, Box<dyn Fn(&mut ControllerInputs)>)> = vec![
+        ("NaN joint", Box::new(|i| i.q[2] = f64::NAN)),
+        ("infinite speed", Box::new(|i| i.dq[1] = f64::INFINITY)),
+        ("NaN u_ref", Box::new(|i| i.u_ref[0] = f64::NAN)),
+        ("NaN human point", Box::new(|i| i.human[3].a.y = f64::NAN)),
+        ("human at 40 m/s", Box::new(|i| i.human[0].va.x = 40.0)),
+        ("joint far past its limit", Box::new(|i| i.q[4] = 9.0)),
+    ];
+    for (what, spoil) in cases {
+        let mut bad = inputs.clone();
+        spoil(&mut bad);
+        let out = controller.step(&bad);
+        assert_eq!(out.status, Status::InvalidInput, "{what}");
+        assert!(controller.last_invalid_input().is_some(), "{what}");
+        assert!(
+            out.u
+                .iter()
+                .chain([out.phi, out.d, out.d_dot].iter())
+                .all(|x| x.is_finite()),
+            "{what}: {out:?}"
+        );
+        assert!(
+            out.u
+                .iter()
+                .zip(robot.u_max().iter())
+                .all(|(u, m)| u.abs() <= *m),
+            "{what}"
+        );
+    }
+    let good = controller.step(&inputs);
+    assert_ne!(good.status, Status::InvalidInput);
+    assert!(controller.last_invalid_input().is_none());
+}
