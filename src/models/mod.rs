@@ -4,14 +4,24 @@
 //! layer ([`crate::fmi2`]) drives any [`FmuModel`] through the standard's call sequence, and the
 //! modelDescription.xml is generated from the same [`Variable`] table ([`description`]).
 
+pub mod baseline;
 pub mod config;
 pub mod description;
+pub mod human_source;
+pub mod plant;
+mod safety_controller;
+mod state;
 pub mod variables;
 
+pub use baseline::Baseline;
 pub use config::{FmuConfig, ModelKind};
-pub use variables::{Causality, Initial, ScalarType, Start, Variability, Variable};
+pub use human_source::HumanSource;
+pub use plant::ArmPlant;
+pub use variables::{Causality, Initial, ScalarType, Start, Variability, Variable, VariableTable};
 
 use thiserror::Error;
+
+use crate::human::HumanDescription;
 
 /// Why a model call was refused. The FMI layer turns it into `fmi2Error` plus a log line.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -25,7 +35,11 @@ pub enum ModelError {
     NotSettable { name: String, why: &'static str },
     /// The value is outside what the variable accepts.
     #[error("invalid value {value} for '{name}': {why}")]
-    InvalidValue { name: String, value: String, why: String },
+    InvalidValue {
+        name: String,
+        value: String,
+        why: String,
+    },
     /// The model could not be built or configured.
     #[error("configuration: {0}")]
     Config(String),
@@ -100,12 +114,33 @@ pub trait FmuModel: Send {
 }
 
 /// The configurations of every FMU the project ships (robots m16ib and planar2, humans body10
-/// and disk).
+/// and disk): for each robot a SafetyController, an ArmPlant and a Baseline, plus the two humans.
 pub fn builtin_configs() -> Vec<FmuConfig> {
-    todo!("models helper")
+    let robot = |name: &str| {
+        let robot = crate::robot::Robot::builtin(name).expect("built-in robot is valid");
+        Some(robot.description().clone())
+    };
+    let body10 = Some(HumanDescription::body10());
+    let disk = Some(HumanDescription::disk_default());
+    let config = |kind, robot, human| FmuConfig { kind, robot, human };
+    vec![
+        config(ModelKind::SafetyController, robot("m16ib"), body10.clone()),
+        config(ModelKind::ArmPlant, robot("m16ib"), None),
+        config(ModelKind::Baseline, robot("m16ib"), None),
+        config(ModelKind::SafetyController, robot("planar2"), disk.clone()),
+        config(ModelKind::ArmPlant, robot("planar2"), None),
+        config(ModelKind::Baseline, robot("planar2"), None),
+        config(ModelKind::Human, None, body10),
+        config(ModelKind::Human, None, disk),
+    ]
 }
 
+/// Build the model a configuration describes.
 fn build_model(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let _ = config;
-    todo!("models helper")
+    match config.kind {
+        ModelKind::SafetyController => safety_controller::build(config),
+        ModelKind::ArmPlant => plant::build(config),
+        ModelKind::Baseline => baseline::build(config),
+        ModelKind::Human => human_source::build(config),
+    }
 }

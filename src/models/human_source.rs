@@ -1,0 +1,454 @@
+//! Human motion source `Human_<human>`: capsule endpoints and their exact velocities from a
+//! scripted scenario, as functions of the communication time.
+//!
+//! Scenarios are defined around the origin and moved to (`center_x`, `center_y`); a replayed
+//! CSV is in world coordinates and is not moved.
+
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use super::state::{self, f64_bits, Values};
+use super::variables::{Causality, ScalarType, Variable, VariableTable};
+use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use crate::human::{
+    body10_motion, disk_motion, Approach, ApproachParams, CapsuleMotion, EllipseParams,
+    HumanDescription, RandomGoals, RandomGoalsParams, Scenario, Trajectory, DEFAULT_HORIZON_S,
+};
+
+/// Scenario numbers of the `scenario` parameter.
+pub mod scenario_id {
+    /// Walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s (the authors' run).
+    pub const ELLIPSE: i32 = 1;
+    /// Walk up to the centre at 1.6 m/s, reach in with the arm, turn and leave.
+    pub const APPROACH: i32 = 2;
+    /// Walk to random goals around the centre (deterministic for `seed`).
+    pub const RANDOM_GOALS: i32 = 3;
+    /// Replay the CSV file `replay_file` (columns time,x,y,yaw[,arm_reach]).
+    pub const REPLAY: i32 = 4;
+}
+
+/// Angular rate of the ellipse scenario (rad/s): the authors' 0.02 rad per 20 Hz step.
+const ELLIPSE_RATE: f64 = 0.4;
+
+/// Which capsule model the source drives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Body {
+    /// The 10-capsule standing human.
+    Body10,
+    /// One sphere at z = 0 (planar case).
+    Disk,
+}
+
+/// Value references of one capsule's outputs.
+#[derive(Clone, Debug)]
+struct CapsuleVrs {
+    a: Range<u32>,
+    b: Range<u32>,
+    va: Range<u32>,
+    vb: Range<u32>,
+}
+
+/// Value references of the source's variables.
+#[derive(Clone, Debug)]
+struct HumanVrs {
+    capsules: Vec<CapsuleVrs>,
+    scenario: u32,
+    seed: u32,
+    replay_file: u32,
+    center_x: u32,
+    center_y: u32,
+    radius: u32,
+}
+
+/// Everything that changes while the source runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct HumanState {
+    values: Values,
+    /// Current time (s).
+    #[serde(with = "f64_bits")]
+    time: f64,
+    /// The replay CSV as read at initialization, so a restored state needs no file.
+    replay_text: Option<String>,
+    /// Whether initialization has been left (the scenario of the parameters is active).
+    initialized: bool,
+}
+
+/// The human motion source FMU model.
+pub struct HumanSource {
+    body: Body,
+    table: VariableTable,
+    vr: HumanVrs,
+    scenario: Scenario,
+    initial: HumanState,
+    state: HumanState,
+}
+
+impl HumanSource {
+    /// Source for `human` (`body10` or `disk`), showing the default ellipse at t = 0.
+    pub fn new(human: &HumanDescription) -> Result<Self, ModelError> {
+        let body = match human.name.as_str() {
+            "body10" if human.capsules.len() == 10 => Body::Body10,
+            "disk" if human.capsules.len() == 1 => Body::Disk,
+            other => {
+                return Err(ModelError::Config(format!(
+                    "no motion model for human '{other}' with {} capsules (known: body10, disk)",
+                    human.capsules.len()
+                )))
+            }
+        };
+        let (table, vr) = human_table(body, human);
+        let values = Values::from_starts(&table);
+        let initial = HumanState {
+            values,
+            time: 0.0,
+            replay_text: None,
+            initialized: false,
+        };
+        let mut source = HumanSource {
+            body,
+            table,
+            vr,
+            scenario: Scenario::ellipse(),
+            state: initial.clone(),
+            initial,
+        };
+        source.scenario = source.build_scenario()?;
+        source.write_outputs();
+        source.initial = source.state.clone();
+        Ok(source)
+    }
+
+    /// The scenario the current parameters select (reads the replay file if not yet read).
+    fn build_scenario(&mut self) -> Result<Scenario, ModelError> {
+        let values = &self.state.values;
+        let id = values.integers[self.vr.scenario as usize];
+        let seed = values.integers[self.vr.seed as usize];
+        let center = [
+            values.reals[self.vr.center_x as usize],
+            values.reals[self.vr.center_y as usize],
+        ];
+        let radius = values.reals[self.vr.radius as usize];
+        let invalid = |name: &str, value: String, why: String| ModelError::InvalidValue {
+            name: name.into(),
+            value,
+            why,
+        };
+        let scenario = match id {
+            scenario_id::ELLIPSE => Scenario::Ellipse(EllipseParams {
+                center: [0.0, 0.0],
+                semi_axes: [2.0 * radius, radius],
+                angular_rate: ELLIPSE_RATE,
+            }),
+            scenario_id::APPROACH => {
+                let approach = Approach::new(approach_params(self.body))
+                    .map_err(|e| invalid("scenario", id.to_string(), e.to_string()))?;
+                Scenario::Approach(approach)
+            }
+            scenario_id::RANDOM_GOALS => {
+                let goals = RandomGoals::with_params(
+                    random_goal_params(self.body),
+                    seed as u32 as u64,
+                    DEFAULT_HORIZON_S,
+                )
+                .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
+                Scenario::RandomGoals(goals)
+            }
+            scenario_id::REPLAY => {
+                let text = self.replay_text()?;
+                let trajectory = Trajectory::from_csv(&text).map_err(|e| {
+                    let file = &self.state.values.strings[self.vr.replay_file as usize];
+                    invalid("replay_file", file.clone(), e.to_string())
+                })?;
+                self.state.replay_text = Some(text);
+                return Ok(Scenario::Replay(trajectory));
+            }
+            other => {
+                return Err(invalid(
+                    "scenario",
+                    other.to_string(),
+                    "must be 1, 2, 3 or 4".into(),
+                ))
+            }
+        };
+        Ok(scenario.translated(center))
+    }
+
+    /// The replay CSV: the text read before (restored state) or the file named by `replay_file`.
+    fn replay_text(&self) -> Result<String, ModelError> {
+        if let Some(text) = &self.state.replay_text {
+            return Ok(text.clone());
+        }
+        let file = &self.state.values.strings[self.vr.replay_file as usize];
+        if file.is_empty() {
+            return Err(ModelError::InvalidValue {
+                name: "replay_file".into(),
+                value: String::new(),
+                why: "scenario 4 (replay) needs a CSV file path".into(),
+            });
+        }
+        std::fs::read_to_string(file).map_err(|e| ModelError::InvalidValue {
+            name: "replay_file".into(),
+            value: file.clone(),
+            why: format!("cannot read: {e}"),
+        })
+    }
+
+    /// The capsule motions at the current time.
+    fn motions(&self, out: &mut [CapsuleMotion; 10]) -> usize {
+        let (pose, rate) = self.scenario.sample(self.state.time);
+        match self.body {
+            Body::Body10 => {
+                *out = body10_motion(&pose, &rate);
+                10
+            }
+            Body::Disk => {
+                out[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
+                1
+            }
+        }
+    }
+
+    /// Write the outputs for the current time.
+    fn write_outputs(&mut self) {
+        let mut motions = [CapsuleMotion::default(); 10];
+        let count = self.motions(&mut motions);
+        let values = &mut self.state.values;
+        for (vrs, m) in self.vr.capsules.iter().zip(&motions[..count]) {
+            values.write_reals(&vrs.a, m.a.as_slice());
+            values.write_reals(&vrs.b, m.b.as_slice());
+            values.write_reals(&vrs.va, m.va.as_slice());
+            values.write_reals(&vrs.vb, m.vb.as_slice());
+        }
+    }
+}
+
+/// The approach scenario of each body, towards the origin from +x at 1.6 m/s.
+fn approach_params(body: Body) -> ApproachParams {
+    match body {
+        Body::Body10 => ApproachParams::default(),
+        // The disk has no arm: it walks into the planar arm's workspace (reach 0.535 m) and
+        // stops 0.25 m from the base, then leaves.
+        Body::Disk => ApproachParams {
+            start_distance: 1.5,
+            stop_distance: 0.25,
+            leave_distance: 1.5,
+            ..ApproachParams::default()
+        },
+    }
+}
+
+/// The random-goal scenario of each body, around the origin.
+fn random_goal_params(body: Body) -> RandomGoalsParams {
+    match body {
+        Body::Body10 => RandomGoalsParams::default(),
+        // Goals over the planar arm's workspace, at a hand's pace; no arm to reach with.
+        Body::Disk => RandomGoalsParams {
+            inner_radius: 0.15,
+            outer_radius: 0.8,
+            max_speed: 0.5,
+            reach_radius: 0.0,
+            ..RandomGoalsParams::default()
+        },
+    }
+}
+
+/// Variables of the source: capsule outputs and the scenario parameters.
+fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs) {
+    let mut t = VariableTable::new();
+    let axis = ["x", "y", "z"];
+    let mut capsules = Vec::with_capacity(human.capsules.len());
+    for (i, spec) in human.capsules.iter().enumerate() {
+        let part = &spec.part;
+        let mut output = |field: &str, unit: &'static str, what: &str| {
+            t.real_vector_with(
+                &format!("human[{}].{field}", i + 1),
+                3,
+                Causality::Output,
+                unit,
+                |k| {
+                    format!(
+                        "{} of {what} of the {part} capsule axis (world frame)",
+                        axis[k - 1]
+                    )
+                },
+            )
+        };
+        let a = output("a", "m", "endpoint a");
+        let b = output("b", "m", "endpoint b");
+        let va = output("va", "m/s", "the velocity of endpoint a");
+        let vb = output("vb", "m/s", "the velocity of endpoint b");
+        capsules.push(CapsuleVrs { a, b, va, vb });
+    }
+    let scenario = t.integer(
+        "scenario",
+        Causality::Parameter,
+        "1",
+        "motion: 1 ellipse walk, 2 approach at 1.6 m/s with arm reach, 3 random goals, 4 replay CSV",
+    );
+    t.set_integer_start(scenario, scenario_id::ELLIPSE);
+    t.set_bounds(ScalarType::Integer, scenario..scenario + 1, &[(1.0, 4.0)]);
+    let seed = t.integer(
+        "seed",
+        Causality::Parameter,
+        "1",
+        "seed of the random-goal scenario",
+    );
+    t.set_integer_start(seed, 1);
+    t.set_bounds(
+        ScalarType::Integer,
+        seed..seed + 1,
+        &[(0.0, f64::from(i32::MAX))],
+    );
+    let replay_file = t.string_parameter(
+        "replay_file",
+        "",
+        "CSV file replayed by scenario 4 (header time,x,y,yaw[,arm_reach]; world coordinates)",
+    );
+    // Defaults: the authors' ellipse around the m16ib base; for the disk, an ellipse around the
+    // planar arm's base (-0.3, -0.3) that crosses its 0.535 m workspace twice a lap.
+    let (center, radius) = match body {
+        Body::Body10 => ([0.0, 0.0], 1.0),
+        Body::Disk => ([-0.3, -0.3], 0.35),
+    };
+    let center_x = t.real(
+        "center_x",
+        Causality::Parameter,
+        "m",
+        "x of the centre of the scripted motion",
+    );
+    let center_y = t.real(
+        "center_y",
+        Causality::Parameter,
+        "m",
+        "y of the centre of the scripted motion",
+    );
+    t.set_real_starts(center_x..center_y + 1, &center);
+    let radius_vr = t.real(
+        "radius",
+        Causality::Parameter,
+        "m",
+        "size of the ellipse scenario: semi-axes (2 radius, radius)",
+    );
+    t.set_real_starts(radius_vr..radius_vr + 1, &[radius]);
+    t.set_bounds(
+        ScalarType::Real,
+        radius_vr..radius_vr + 1,
+        &[(0.0, f64::INFINITY)],
+    );
+    let vr = HumanVrs {
+        capsules,
+        scenario,
+        seed,
+        replay_file,
+        center_x,
+        center_y,
+        radius: radius_vr,
+    };
+    (t, vr)
+}
+
+impl FmuModel for HumanSource {
+    fn variables(&self) -> &[Variable] {
+        self.table.variables()
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
+        self.state.values.get_real(&self.table, vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_real(&self.table, vr, value, phase)
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
+        self.state.values.get_integer(&self.table, vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_integer(&self.table, vr, value, phase)
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
+        self.state.values.get_boolean(&self.table, vr)
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_boolean(&self.table, vr, value, phase)
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
+        self.state.values.get_string(&self.table, vr)
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
+        self.state
+            .values
+            .set_string(&self.table, vr, value, phase)?;
+        // A new path must be read again.
+        self.state.replay_text = None;
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.state.replay_text = None;
+        self.scenario = self.build_scenario()?;
+        self.state.time = start_time;
+        self.state.initialized = true;
+        self.write_outputs();
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        self.state.time = time + step;
+        self.write_outputs();
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.state = self.initial.clone();
+        self.scenario = Scenario::ellipse();
+        if let Ok(scenario) = self.build_scenario() {
+            self.scenario = scenario;
+        }
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        state::to_bytes(&self.state)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let restored: HumanState = state::from_bytes(bytes)?;
+        restored.values.check_shape(&self.table)?;
+        let previous = std::mem::replace(&mut self.state, restored);
+        if !self.state.initialized {
+            // Before initialization the outputs show the start-value scenario, or the default
+            // ellipse when that cannot be built yet (e.g. a replay file not set).
+            self.scenario = self
+                .build_scenario()
+                .unwrap_or_else(|_| Scenario::ellipse());
+            return Ok(());
+        }
+        match self.build_scenario() {
+            Ok(scenario) => {
+                self.scenario = scenario;
+                Ok(())
+            }
+            Err(e) => {
+                self.state = previous;
+                Err(e)
+            }
+        }
+    }
+
+    fn drain_log(&mut self, _sink: &mut dyn FnMut(LogCategory, &str)) {}
+}
+
+/// Build the human source of a configuration (which must name a human).
+pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
+    let human = config
+        .human
+        .as_ref()
+        .ok_or_else(|| ModelError::Config("Human needs a human description".into()))?;
+    Ok(Box::new(HumanSource::new(human)?))
+}

@@ -1,0 +1,272 @@
+//! ArmPlant: the robot itself, driven by its input u.
+//!
+//! Acceleration robots are a double integrator per joint, stepped exactly with u held over the
+//! communication step. Torque robots integrate M(q) q'' + N(q, q') = tau with fixed-step RK4 and
+//! internal steps of at most [`MAX_INTERNAL_STEP`].
+
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use super::state::{self, f64_bits, Values};
+use super::variables::{Causality, ScalarType, Variable, VariableTable};
+use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use crate::robot::{InputKind, JointVector, Robot};
+
+/// Longest internal RK4 step of a torque-driven plant (s).
+pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+
+/// Value references of the plant's variables.
+#[derive(Clone, Debug)]
+struct PlantVrs {
+    u: Range<u32>,
+    q: Range<u32>,
+    dq: Range<u32>,
+    q0: Range<u32>,
+    dq0: Range<u32>,
+}
+
+/// Everything that changes while the plant runs (the variable values hold q, dq and u).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct PlantState {
+    values: Values,
+    /// Current time (s).
+    #[serde(with = "f64_bits")]
+    time: f64,
+}
+
+/// The robot plant FMU model `ArmPlant_<robot>`.
+pub struct ArmPlant {
+    robot: Robot,
+    table: VariableTable,
+    vr: PlantVrs,
+    initial: PlantState,
+    state: PlantState,
+}
+
+impl ArmPlant {
+    /// Plant of `robot`, initial state home posture at rest.
+    pub fn new(robot: Robot) -> Self {
+        let (table, vr) = plant_table(&robot);
+        let initial = PlantState {
+            values: Values::from_starts(&table),
+            time: 0.0,
+        };
+        let mut plant = ArmPlant {
+            robot,
+            table,
+            vr,
+            state: initial.clone(),
+            initial,
+        };
+        plant.copy_initial_state();
+        plant.initial = plant.state.clone();
+        plant
+    }
+
+    /// Current time (s).
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// The state outputs start from the parameters q0, dq0 (they are `calculated` from them).
+    fn copy_initial_state(&mut self) {
+        let values = &mut self.state.values;
+        for (from, to) in [(&self.vr.q0, &self.vr.q), (&self.vr.dq0, &self.vr.dq)] {
+            for (src, dst) in from.clone().zip(to.clone()) {
+                values.reals[dst as usize] = values.reals[src as usize];
+            }
+        }
+    }
+
+    fn joint_vector(&self, vrs: &Range<u32>) -> JointVector {
+        let mut v = JointVector::zeros();
+        self.state.values.read_reals(vrs, v.as_mut_slice());
+        v
+    }
+
+    /// Advance (q, dq) by `step` seconds with the current input held.
+    fn integrate(&mut self, step: f64) -> Result<(), ModelError> {
+        let mut q = self.joint_vector(&self.vr.q);
+        let mut dq = self.joint_vector(&self.vr.dq);
+        let u = self.joint_vector(&self.vr.u);
+        match self.robot.input_kind() {
+            InputKind::Acceleration => {
+                // Exact for a double integrator with piecewise-constant input.
+                q += dq * step + u * (0.5 * step * step);
+                dq += u * step;
+            }
+            InputKind::Torque => {
+                let n = (step / MAX_INTERNAL_STEP).ceil().max(1.0) as usize;
+                let h = step / n as f64;
+                for _ in 0..n {
+                    (q, dq) = self.rk4_step(&q, &dq, &u, h)?;
+                }
+            }
+        }
+        let n = self.robot.dof();
+        if q.iter().chain(dq.iter()).any(|x| !x.is_finite()) {
+            return Err(ModelError::InvalidValue {
+                name: "q".into(),
+                value: "non-finite".into(),
+                why: "the plant state diverged".into(),
+            });
+        }
+        self.state
+            .values
+            .write_reals(&self.vr.q, &q.as_slice()[..n]);
+        self.state
+            .values
+            .write_reals(&self.vr.dq, &dq.as_slice()[..n]);
+        Ok(())
+    }
+
+    /// One classical Runge-Kutta step of (q, dq)' = (dq, q'') over `h` seconds.
+    fn rk4_step(
+        &self,
+        q: &JointVector,
+        dq: &JointVector,
+        u: &JointVector,
+        h: f64,
+    ) -> Result<(JointVector, JointVector), ModelError> {
+        let accel = |q: &JointVector, dq: &JointVector| {
+            self.robot
+                .forward_dynamics(q, dq, u)
+                .map_err(|e| ModelError::Config(e.to_string()))
+        };
+        let k1v = *dq;
+        let k1a = accel(q, dq)?;
+        let k2v = dq + k1a * (0.5 * h);
+        let k2a = accel(&(q + k1v * (0.5 * h)), &k2v)?;
+        let k3v = dq + k2a * (0.5 * h);
+        let k3a = accel(&(q + k2v * (0.5 * h)), &k3v)?;
+        let k4v = dq + k3a * h;
+        let k4a = accel(&(q + k3v * h), &k4v)?;
+        let q_next = q + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        let dq_next = dq + (k1a + k2a * 2.0 + k3a * 2.0 + k4a) * (h / 6.0);
+        Ok((q_next, dq_next))
+    }
+}
+
+/// Variables of the plant: inputs u, state outputs q, dq, initial-state parameters q0, dq0.
+fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
+    let n = robot.dof();
+    let (u_unit, u_what) = match robot.input_kind() {
+        InputKind::Acceleration => ("rad/s2", "commanded acceleration of joint"),
+        InputKind::Torque => ("N.m", "applied torque of joint"),
+    };
+    let mut t = VariableTable::new();
+    let u = t.real_vector("u", n, Causality::Input, u_unit, u_what);
+    let q = t.real_vector("q", n, Causality::Output, "rad", "position of joint");
+    let dq = t.real_vector("dq", n, Causality::Output, "rad/s", "speed of joint");
+    let q0 = t.real_vector(
+        "q0",
+        n,
+        Causality::Parameter,
+        "rad",
+        "initial position of joint",
+    );
+    let dq0 = t.real_vector(
+        "dq0",
+        n,
+        Causality::Parameter,
+        "rad/s",
+        "initial speed of joint",
+    );
+    t.set_real_starts(q0.clone(), &robot.home().as_slice()[..n]);
+    let limits: Vec<(f64, f64)> = (0..n)
+        .map(|j| (robot.q_min()[j], robot.q_max()[j]))
+        .collect();
+    t.set_bounds(ScalarType::Real, q0.clone(), &limits);
+    // q and dq are states: they depend on no input directly (u acts through the integration).
+    (t, PlantVrs { u, q, dq, q0, dq0 })
+}
+
+impl FmuModel for ArmPlant {
+    fn variables(&self) -> &[Variable] {
+        self.table.variables()
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
+        self.state.values.get_real(&self.table, vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_real(&self.table, vr, value, phase)?;
+        let is_initial = self.vr.q0.contains(&vr) || self.vr.dq0.contains(&vr);
+        if is_initial && phase != Phase::Running {
+            self.copy_initial_state();
+        }
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
+        self.state.values.get_integer(&self.table, vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_integer(&self.table, vr, value, phase)
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
+        self.state.values.get_boolean(&self.table, vr)
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_boolean(&self.table, vr, value, phase)
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
+        self.state.values.get_string(&self.table, vr)
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_string(&self.table, vr, value, phase)
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.copy_initial_state();
+        self.state.time = start_time;
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(ModelError::InvalidValue {
+                name: "communication step".into(),
+                value: step.to_string(),
+                why: "must be positive and finite".into(),
+            });
+        }
+        self.integrate(step)?;
+        self.state.time = time + step;
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.state = self.initial.clone();
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        state::to_bytes(&self.state)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let restored: PlantState = state::from_bytes(bytes)?;
+        restored.values.check_shape(&self.table)?;
+        self.state = restored;
+        Ok(())
+    }
+
+    fn drain_log(&mut self, _sink: &mut dyn FnMut(LogCategory, &str)) {}
+}
+
+/// Build the plant of a configuration (which must name a robot).
+pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
+    let description = config
+        .robot
+        .clone()
+        .ok_or_else(|| ModelError::Config("ArmPlant needs a robot description".into()))?;
+    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
+    Ok(Box::new(ArmPlant::new(robot)))
+}

@@ -1,0 +1,201 @@
+//! Saved model state: the values of every variable plus each model's own state, as JSON.
+//!
+//! Reals are stored as their IEEE bit patterns, so a round trip is exact for every value
+//! (including NaN and infinities, which plain JSON numbers cannot hold).
+
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+
+use super::variables::{ScalarType, Start, VariableTable};
+use super::{ModelError, Phase};
+
+/// Serialize a state struct to bytes.
+pub(crate) fn to_bytes<T: Serialize>(state: &T) -> Vec<u8> {
+    serde_json::to_vec(state).expect("model state serializes")
+}
+
+/// Parse bytes written by [`to_bytes`].
+pub(crate) fn from_bytes<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ModelError> {
+    serde_json::from_slice(bytes).map_err(|e| ModelError::State(format!("cannot restore: {e}")))
+}
+
+/// Serde adapter: an `f64` as its `u64` bit pattern.
+pub(crate) mod f64_bits {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Write the bit pattern.
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        x.to_bits().serialize(s)
+    }
+
+    /// Read the bit pattern.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        u64::deserialize(d).map(f64::from_bits)
+    }
+}
+
+/// Serde adapter: a `Vec<f64>` as `u64` bit patterns.
+pub(crate) mod vec_f64_bits {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Write the bit patterns.
+    pub fn serialize<S: Serializer>(xs: &[f64], s: S) -> Result<S::Ok, S::Error> {
+        let bits: Vec<u64> = xs.iter().map(|x| x.to_bits()).collect();
+        bits.serialize(s)
+    }
+
+    /// Read the bit patterns.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+        Vec::<u64>::deserialize(d).map(|v| v.into_iter().map(f64::from_bits).collect())
+    }
+}
+
+/// The current value of every variable, indexed by value reference per scalar type.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub(crate) struct Values {
+    /// Real values (bit-exact in the saved state).
+    #[serde(with = "vec_f64_bits")]
+    pub reals: Vec<f64>,
+    /// Integer values.
+    pub integers: Vec<i32>,
+    /// Boolean values.
+    pub booleans: Vec<bool>,
+    /// String values.
+    pub strings: Vec<String>,
+}
+
+impl Values {
+    /// Start values of a table; calculated variables (no start) begin at zero.
+    pub fn from_starts(table: &VariableTable) -> Self {
+        let mut values = Values {
+            reals: vec![0.0; table.count(ScalarType::Real)],
+            integers: vec![0; table.count(ScalarType::Integer)],
+            booleans: vec![false; table.count(ScalarType::Boolean)],
+            strings: vec![String::new(); table.count(ScalarType::String)],
+        };
+        for var in table.variables() {
+            let vr = var.value_reference as usize;
+            match &var.start {
+                Start::Real(x) => values.reals[vr] = x.unwrap_or(0.0),
+                Start::Integer(x) => values.integers[vr] = x.unwrap_or(0),
+                Start::Boolean(x) => values.booleans[vr] = x.unwrap_or(false),
+                Start::String(x) => values.strings[vr] = x.clone().unwrap_or_default(),
+            }
+        }
+        values
+    }
+
+    /// Check that saved values fit a table (same number of variables of each type).
+    pub fn check_shape(&self, table: &VariableTable) -> Result<(), ModelError> {
+        let same = self.reals.len() == table.count(ScalarType::Real)
+            && self.integers.len() == table.count(ScalarType::Integer)
+            && self.booleans.len() == table.count(ScalarType::Boolean)
+            && self.strings.len() == table.count(ScalarType::String);
+        if same {
+            Ok(())
+        } else {
+            Err(ModelError::State(
+                "saved variables do not match this model".into(),
+            ))
+        }
+    }
+
+    /// Copy consecutive Reals into a joint-style array (entries past the range untouched).
+    pub fn read_reals(&self, vrs: &std::ops::Range<u32>, out: &mut [f64]) {
+        for (o, vr) in out.iter_mut().zip(vrs.clone()) {
+            *o = self.reals[vr as usize];
+        }
+    }
+
+    /// Write consecutive Reals from a slice.
+    pub fn write_reals(&mut self, vrs: &std::ops::Range<u32>, values: &[f64]) {
+        for (vr, &x) in vrs.clone().zip(values) {
+            self.reals[vr as usize] = x;
+        }
+    }
+}
+
+impl Values {
+    /// Read a Real by value reference.
+    pub fn get_real(&self, table: &VariableTable, vr: u32) -> Result<f64, ModelError> {
+        table.lookup(ScalarType::Real, vr)?;
+        Ok(self.reals[vr as usize])
+    }
+
+    /// Write a Real input or parameter; non-finite values are refused, nothing is clamped.
+    pub fn set_real(
+        &mut self,
+        table: &VariableTable,
+        vr: u32,
+        x: f64,
+        phase: Phase,
+    ) -> Result<(), ModelError> {
+        let var = table.check_set(ScalarType::Real, vr, phase, Some(x))?;
+        if !x.is_finite() {
+            return Err(ModelError::InvalidValue {
+                name: var.name.clone(),
+                value: x.to_string(),
+                why: "not a finite number".into(),
+            });
+        }
+        self.reals[vr as usize] = x;
+        Ok(())
+    }
+
+    /// Read an Integer by value reference.
+    pub fn get_integer(&self, table: &VariableTable, vr: u32) -> Result<i32, ModelError> {
+        table.lookup(ScalarType::Integer, vr)?;
+        Ok(self.integers[vr as usize])
+    }
+
+    /// Write an Integer input or parameter.
+    pub fn set_integer(
+        &mut self,
+        table: &VariableTable,
+        vr: u32,
+        x: i32,
+        phase: Phase,
+    ) -> Result<(), ModelError> {
+        table.check_set(ScalarType::Integer, vr, phase, Some(f64::from(x)))?;
+        self.integers[vr as usize] = x;
+        Ok(())
+    }
+
+    /// Read a Boolean by value reference.
+    pub fn get_boolean(&self, table: &VariableTable, vr: u32) -> Result<bool, ModelError> {
+        table.lookup(ScalarType::Boolean, vr)?;
+        Ok(self.booleans[vr as usize])
+    }
+
+    /// Write a Boolean input or parameter.
+    pub fn set_boolean(
+        &mut self,
+        table: &VariableTable,
+        vr: u32,
+        x: bool,
+        phase: Phase,
+    ) -> Result<(), ModelError> {
+        table.check_set(ScalarType::Boolean, vr, phase, None)?;
+        self.booleans[vr as usize] = x;
+        Ok(())
+    }
+
+    /// Read a String by value reference.
+    pub fn get_string(&self, table: &VariableTable, vr: u32) -> Result<&str, ModelError> {
+        table.lookup(ScalarType::String, vr)?;
+        Ok(&self.strings[vr as usize])
+    }
+
+    /// Write a String input or parameter.
+    pub fn set_string(
+        &mut self,
+        table: &VariableTable,
+        vr: u32,
+        x: &str,
+        phase: Phase,
+    ) -> Result<(), ModelError> {
+        table.check_set(ScalarType::String, vr, phase, None)?;
+        x.clone_into(&mut self.strings[vr as usize]);
+        Ok(())
+    }
+}
