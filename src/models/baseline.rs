@@ -706,28 +706,15 @@ pub fn hermite5(tau: f64) -> [[f64; 6]; 3] {
 }
 
 /// Joint angles putting the tool point at `target` (m), starting from `start`: damped least
-/// squares on the tool Jacobian, with the redundancy pulled toward the home posture, within the
-/// joint limits. The solution is a function of the target, so a closed path gives a closed
-/// joint path.
+/// squares on the tool Jacobian, with the redundancy pulled toward the home posture; a joint
+/// that a step would push past its limit is locked for that step. The solution is a function of
+/// the target, so a closed path gives a closed joint path.
 fn solve_ik(robot: &Robot, start: &JointVector, target: &Vec3) -> Result<JointVector, ModelError> {
     let n = robot.dof();
-    let (q_min, q_max, home) = (robot.q_min(), robot.q_max(), robot.home());
+    let (q_min, q_max) = (robot.q_min(), robot.q_max());
     let mut q = *start;
     for _ in 0..IK_MAX_ITERATIONS {
-        let kin = robot.forward_kinematics(&q);
-        let tool = robot.tool_point(&kin);
-        let mut error = target - tool;
-        if error.norm() > IK_MAX_STEP {
-            error *= IK_MAX_STEP / error.norm();
-        }
-        let jac = robot.point_jacobian(&kin, n, &tool);
-        let gram = jac * jac.transpose() + Matrix3::identity() * (IK_DAMPING * IK_DAMPING);
-        let Some(gram_inv) = gram.try_inverse() else {
-            break;
-        };
-        let pinv = jac.transpose() * gram_inv;
-        let posture = (home - q) * IK_POSTURE_GAIN;
-        let step = pinv * error + posture - pinv * (jac * posture);
+        let step = ik_step(robot, &q, target);
         let next = q + step;
         let mut clamped = next;
         for j in 0..n {
@@ -747,6 +734,50 @@ fn solve_ik(robot: &Robot, start: &JointVector, target: &Vec3) -> Result<JointVe
         )));
     }
     Ok(q)
+}
+
+/// One IK step from `q`. A joint the step would push past a limit is moved exactly onto the
+/// limit and the other joints are solved again for the remaining error.
+fn ik_step(robot: &Robot, q: &JointVector, target: &Vec3) -> JointVector {
+    let n = robot.dof();
+    let (q_min, q_max, home) = (robot.q_min(), robot.q_max(), robot.home());
+    let kin = robot.forward_kinematics(q);
+    let tool = robot.tool_point(&kin);
+    let mut error = target - tool;
+    if error.norm() > IK_MAX_STEP {
+        error *= IK_MAX_STEP / error.norm();
+    }
+    let full_jacobian = robot.point_jacobian(&kin, n, &tool);
+    // Steps of the joints locked on a limit (NaN: the joint is free).
+    let mut locked = JointVector::repeat(f64::NAN);
+    let mut step = JointVector::zeros();
+    for _ in 0..=n {
+        let mut jac = full_jacobian;
+        let mut posture = (home - q) * IK_POSTURE_GAIN;
+        let mut remaining = error;
+        for j in (0..n).filter(|&j| !locked[j].is_nan()) {
+            remaining -= full_jacobian.column(j) * locked[j];
+            jac.column_mut(j).fill(0.0);
+            posture[j] = 0.0;
+        }
+        let gram = jac * jac.transpose() + Matrix3::identity() * (IK_DAMPING * IK_DAMPING);
+        let Some(gram_inv) = gram.try_inverse() else {
+            return JointVector::zeros();
+        };
+        let pinv = jac.transpose() * gram_inv;
+        step = pinv * remaining + posture - pinv * (jac * posture);
+        for j in (0..n).filter(|&j| !locked[j].is_nan()) {
+            step[j] = locked[j];
+        }
+        let outside = (0..n)
+            .filter(|&j| locked[j].is_nan())
+            .find(|&j| q[j] + step[j] < q_min[j] || q[j] + step[j] > q_max[j]);
+        match outside {
+            Some(j) => locked[j] = (q[j] + step[j]).clamp(q_min[j], q_max[j]) - q[j],
+            None => break,
+        }
+    }
+    step
 }
 
 impl FmuModel for Baseline {
