@@ -755,3 +755,66 @@ fn path_joint_trajectory_is_smooth_periodic_and_starts_at_home() {
     let (b, _, _) = trajectory.sample(4.2 + 3.0 * 8.0);
     assert!((a - b).amax() < 1e-9);
 }
+
+#[test]
+fn declared_dependencies_match_the_feedthrough() {
+    // Plant: q, dq are states; a new u changes nothing until the step.
+    let mut plant = build(ModelKind::ArmPlant, "planar2");
+    let p = plant.as_mut();
+    p.exit_initialization(0.0).unwrap();
+    let before = get_vector(p, "q", 2);
+    set(p, "u[1]", 3.0, Phase::Running);
+    assert_eq!(get_vector(p, "q", 2), before);
+    assert!(p
+        .variables()
+        .iter()
+        .filter(|v| v.name.starts_with('q'))
+        .all(|v| v.depends_on.is_none()));
+    p.do_step(0.0, 0.05).unwrap();
+    assert_ne!(get_vector(p, "q", 2), before);
+
+    // Baseline: u_ref responds to q and dq at once, as declared.
+    for robot in ["planar2", "m16ib"] {
+        let mut baseline = build(ModelKind::Baseline, robot);
+        let b = baseline.as_mut();
+        b.exit_initialization(0.0).unwrap();
+        let declared = b
+            .variables()
+            .iter()
+            .find(|v| v.name == "u_ref[1]")
+            .unwrap()
+            .depends_on
+            .clone()
+            .unwrap();
+        let coupled = robot == "planar2";
+        let mut expected: Vec<u32> = vec![vr(b, "q[1]"), vr(b, "dq[1]")];
+        if coupled {
+            expected.extend([vr(b, "q[2]"), vr(b, "dq[2]")]);
+        }
+        expected.sort();
+        let mut declared_sorted = declared.clone();
+        declared_sorted.sort();
+        assert_eq!(declared_sorted, expected, "{robot}");
+        // Start unsaturated: at the current goal (planar2) or at home on the path (m16ib).
+        let target = match robot {
+            "planar2" => get_vector(b, "goal", 2),
+            _ => Robot::builtin(robot).unwrap().home(),
+        };
+        let n = Robot::builtin(robot).unwrap().dof();
+        set_vector(
+            b,
+            "q",
+            &(target + JointVector::repeat(0.01)),
+            n,
+            Phase::Running,
+        );
+        for name in ["q[1]", "dq[1]", "q[2]", "dq[2]"] {
+            let u0 = get(b, "u_ref[1]");
+            let x = get(b, name);
+            set(b, name, x + 0.01, Phase::Running);
+            let responds = get(b, "u_ref[1]") != u0;
+            let declared_here = declared.contains(&vr(b, name));
+            assert_eq!(responds, declared_here, "{robot}: u_ref[1] and {name}");
+        }
+    }
+}

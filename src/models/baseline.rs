@@ -90,8 +90,8 @@ impl Baseline {
         let mut t = VariableTable::new();
         let common = common_table(&mut t, &robot);
         let strategy = match robot.input_kind() {
-            InputKind::Torque => Strategy::Goals(goal_table(&mut t, &robot)),
-            InputKind::Acceleration => Strategy::Path(path_table(&mut t, n), None),
+            InputKind::Torque => Strategy::Goals(goal_table(&mut t, &robot, &common)),
+            InputKind::Acceleration => Strategy::Path(path_table(&mut t, n, &common), None),
         };
         let initial = BaselineState {
             values: Values::from_starts(&t),
@@ -271,7 +271,19 @@ fn common_table(t: &mut VariableTable, robot: &Robot) -> CommonVrs {
         "measured speed of joint",
     );
     let u_ref = t.real_vector("u_ref", n, Causality::Output, u_unit, u_what);
-    t.set_depends_on(ScalarType::Real, u_ref.clone(), &[q.clone(), dq.clone()]);
+    match robot.input_kind() {
+        // Computed torque couples the joints through M(q) and N(q, dq).
+        InputKind::Torque => {
+            t.set_depends_on(ScalarType::Real, u_ref.clone(), &[q.clone(), dq.clone()]);
+        }
+        // Independent joint loops: u_ref[j] depends on q[j] and dq[j] only.
+        InputKind::Acceleration => {
+            for j in 0..n as u32 {
+                let own = |r: &Range<u32>| r.start + j..r.start + j + 1;
+                t.set_depends_on(ScalarType::Real, own(&u_ref), &[own(&q), own(&dq)]);
+            }
+        }
+    }
     let kp = tunable_gain(
         t,
         "Kp",
@@ -326,7 +338,7 @@ fn fixed_real(
 }
 
 /// Goal outputs and parameters of the computed-torque baseline.
-fn goal_table(t: &mut VariableTable, robot: &Robot) -> GoalVrs {
+fn goal_table(t: &mut VariableTable, robot: &Robot, common: &CommonVrs) -> GoalVrs {
     let n = robot.dof();
     let goal = t.real_vector(
         "goal",
@@ -336,12 +348,16 @@ fn goal_table(t: &mut VariableTable, robot: &Robot) -> GoalVrs {
         "current goal position of joint",
     );
     t.set_variability(ScalarType::Real, goal.clone(), Variability::Discrete);
+    // The goal switches as soon as the measured state reaches the old one.
+    let inputs = [common.q.clone(), common.dq.clone()];
+    t.set_depends_on(ScalarType::Real, goal.clone(), &inputs);
     let goal_index = t.integer(
         "goal_index",
         Causality::Output,
         "1",
         "index of the current goal in the goal sequence (0-based)",
     );
+    t.set_depends_on(ScalarType::Integer, goal_index..goal_index + 1, &inputs);
     let goal_seed = t.integer(
         "goal_seed",
         Causality::Parameter,
@@ -375,7 +391,7 @@ fn goal_table(t: &mut VariableTable, robot: &Robot) -> GoalVrs {
 }
 
 /// Path outputs and parameters of the tracking baseline.
-fn path_table(t: &mut VariableTable, n: usize) -> PathVrs {
+fn path_table(t: &mut VariableTable, n: usize, common: &CommonVrs) -> PathVrs {
     let q_d = t.real_vector(
         "q_d",
         n,
@@ -389,6 +405,8 @@ fn path_table(t: &mut VariableTable, n: usize) -> PathVrs {
         "m",
         "distance of the tool point from the desired path point",
     );
+    let error_vr = tracking_error..tracking_error + 1;
+    t.set_depends_on(ScalarType::Real, error_vr, std::slice::from_ref(&common.q));
     let axis = ["x", "y", "z"];
     let center = t.real_vector_with("path_center", 3, Causality::Parameter, "m", |k| {
         format!(
