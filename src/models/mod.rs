@@ -35,11 +35,7 @@ pub enum ModelError {
     NotSettable { name: String, why: &'static str },
     /// The value is outside what the variable accepts.
     #[error("invalid value {value} for '{name}': {why}")]
-    InvalidValue {
-        name: String,
-        value: String,
-        why: String,
-    },
+    InvalidValue { name: String, value: String, why: String },
     /// The model could not be built or configured.
     #[error("configuration: {0}")]
     Config(String),
