@@ -257,6 +257,9 @@ fn planar2_disk_crossing_keeps_dmin_and_bypass_does_not() {
     );
 }
 
+/// A way to spoil valid inputs.
+type Spoiler = Box<dyn Fn(&mut ControllerInputs)>;
+
 #[test]
 fn invalid_inputs_give_a_safe_stop_and_no_nan() {
     let robot = Robot::builtin("m16ib").unwrap();
@@ -269,7 +272,7 @@ fn invalid_inputs_give_a_safe_stop_and_no_nan() {
         h.a = Vec3::new(3.0, 0.0, 1.0);
         h.b = Vec3::new(3.0, 0.0, 1.2);
     }
-    let cases: Vec<(&str, Box<dyn Fn(&mut ControllerInputs)>)> = vec![
+    let cases: Vec<(&str, Spoiler)> = vec![
         ("NaN joint", Box::new(|i| i.q[2] = f64::NAN)),
         ("infinite speed", Box::new(|i| i.dq[1] = f64::INFINITY)),
         ("NaN u_ref", Box::new(|i| i.u_ref[0] = f64::NAN)),

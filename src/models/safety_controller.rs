@@ -1,7 +1,738 @@
-use super::{FmuConfig, FmuModel, ModelError};
+//! SafetyController: the safe set algorithm as an FMU model (`SafetyController_<robot>`).
+//!
+//! Outputs are direct feedthrough: they are recomputed from the inputs on the first get after
+//! a set. `do_step` commits the sample (the predictor learns the human motion) and advances
+//! time. An input that is not a finite, physical value is stored as it is, so the next
+//! evaluation answers the safe stop of status 4 and says why through the log.
 
-pub(super) fn build(_config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    Err(ModelError::Config(
-        "safety controller model not linked in this build".into(),
-    ))
+use std::fmt::Write as _;
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use super::state::{self, f64_bits, Values};
+use super::variables::{Causality, ScalarType, Variability, Variable, VariableTable};
+use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use crate::human::HumanDescription;
+use crate::robot::{InputKind, Robot, RobotDescription};
+use crate::safety::{
+    Controller, ControllerInputs, ControllerOutputs, Criterion, SafetyIndex, SafetySettings,
+    Status, VelocitySource,
+};
+
+/// Value references of one human capsule's inputs and parameters.
+#[derive(Clone, Debug)]
+struct HumanVrs {
+    a: Range<u32>,
+    b: Range<u32>,
+    va: Range<u32>,
+    vb: Range<u32>,
+    radius: u32,
+    dmin: u32,
+}
+
+/// Value references of the controller's variables, declared once.
+#[derive(Clone, Debug)]
+struct ControllerVrs {
+    q: Range<u32>,
+    dq: Range<u32>,
+    u_ref: Range<u32>,
+    human: Vec<HumanVrs>,
+    u: Range<u32>,
+    phi: u32,
+    d: u32,
+    d_dot: u32,
+    active: u32,
+    critical_robot: u32,
+    critical_human: u32,
+    status: u32,
+    dmin: u32,
+    gamma: u32,
+    k_d: u32,
+    c: u32,
+    k1: u32,
+    eta: u32,
+    dt: u32,
+    epsilon: u32,
+    pair_band: u32,
+    criterion: u32,
+    velocity_source: u32,
+    index_form: u32,
+    u_max: Range<u32>,
+    q_min: Range<u32>,
+    q_max: Range<u32>,
+    dq_max: Range<u32>,
+}
+
+/// Everything that changes while the controller runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct ControllerState {
+    values: Values,
+    #[serde(with = "f64_bits")]
+    time: f64,
+    /// Saved predictor state of the controller.
+    predictor: Vec<u8>,
+    /// Status of the last evaluation (for logging changes).
+    last_status: i32,
+}
+
+/// The safety controller FMU model.
+pub struct SafetyControllerModel {
+    description: RobotDescription,
+    table: VariableTable,
+    vr: ControllerVrs,
+    controller: Controller,
+    inputs: ControllerInputs,
+    state: ControllerState,
+    initial: ControllerState,
+    dirty: bool,
+    log: Vec<(LogCategory, String)>,
+    /// The rejected input logged last, so a bad input is reported once, not every step.
+    last_invalid: Option<crate::safety::InvalidInput>,
+}
+
+impl SafetyControllerModel {
+    /// Controller of `robot` protecting the capsules of `human`, parameters at their defaults.
+    pub fn new(robot: Robot, human: &HumanDescription) -> Result<Self, ModelError> {
+        let (table, vr) = controller_table(&robot, human);
+        let values = Values::from_starts(&table);
+        let settings = settings_from(&values, &vr, human.capsules.len())?;
+        let controller = Controller::new(robot.clone(), settings).map_err(config_error)?;
+        let initial = ControllerState {
+            values,
+            time: 0.0,
+            predictor: controller.save_state(),
+            last_status: Status::PassThrough as i32,
+        };
+        Ok(Self {
+            description: robot.description().clone(),
+            table,
+            inputs: ControllerInputs::new(human.capsules.len()),
+            controller,
+            state: initial.clone(),
+            initial,
+            vr,
+            dirty: true,
+            log: Vec::new(),
+            last_invalid: None,
+        })
+    }
+
+    /// Recompute the outputs from the inputs when something changed since the last time.
+    fn evaluate(&mut self) {
+        if !self.dirty {
+            return;
+        }
+        self.dirty = false;
+        self.read_inputs();
+        let out = self.controller.step(&self.inputs);
+        self.write_outputs(&out);
+        self.log_status(&out);
+    }
+
+    fn read_inputs(&mut self) {
+        let values = &self.state.values;
+        values.read_reals(&self.vr.q, self.inputs.q.as_mut_slice());
+        values.read_reals(&self.vr.dq, self.inputs.dq.as_mut_slice());
+        values.read_reals(&self.vr.u_ref, self.inputs.u_ref.as_mut_slice());
+        for (h, vrs) in self.inputs.human.iter_mut().zip(&self.vr.human) {
+            values.read_reals(&vrs.a, h.a.as_mut_slice());
+            values.read_reals(&vrs.b, h.b.as_mut_slice());
+            values.read_reals(&vrs.va, h.va.as_mut_slice());
+            values.read_reals(&vrs.vb, h.vb.as_mut_slice());
+        }
+    }
+
+    fn write_outputs(&mut self, out: &ControllerOutputs) {
+        let n = self.vr.u.len();
+        let values = &mut self.state.values;
+        values.write_reals(&self.vr.u, &out.u.as_slice()[..n]);
+        values.reals[self.vr.phi as usize] = out.phi;
+        values.reals[self.vr.d as usize] = out.d;
+        values.reals[self.vr.d_dot as usize] = out.d_dot;
+        values.booleans[self.vr.active as usize] = out.active;
+        values.integers[self.vr.critical_robot as usize] = out.critical_robot as i32;
+        values.integers[self.vr.critical_human as usize] = out.critical_human as i32;
+        values.integers[self.vr.status as usize] = out.status as i32;
+    }
+
+    /// One log line when the status changes or an input is rejected.
+    fn log_status(&mut self, out: &ControllerOutputs) {
+        let status = out.status as i32;
+        let t = self.state.time;
+        let invalid = self.controller.last_invalid_input();
+        if let Some(bad) = invalid.filter(|bad| self.last_invalid != Some(*bad)) {
+            self.log.push((
+                LogCategory::Error,
+                format!("t = {t} s: {bad}; safe stop (status 4)"),
+            ));
+        } else if invalid.is_none() && status != self.state.last_status {
+            let mut text = format!(
+                "t = {t} s: status {} -> {status} ({}), critical pair robot capsule {} / human capsule {}, d = {:.4} m, phi = {:.4}",
+                self.state.last_status,
+                status_name(out.status),
+                out.critical_robot,
+                out.critical_human,
+                out.d,
+                out.phi
+            );
+            if out.status == Status::NoFeasible {
+                let _ = write!(text, "; no feasible safe control, braking");
+            }
+            self.log.push((LogCategory::SafetyIntervention, text));
+        }
+        self.state.last_status = status;
+        self.last_invalid = invalid;
+    }
+
+    /// Apply the tunable parameters to the running controller; unchanged on error.
+    fn apply_settings(&mut self) -> Result<(), ModelError> {
+        let settings = settings_from(&self.state.values, &self.vr, self.inputs.human.len())?;
+        self.controller.set_settings(settings).map_err(config_error)
+    }
+
+    /// Rebuild the controller from the fixed parameters (limits) and the tunable ones.
+    fn rebuild(&mut self) -> Result<(), ModelError> {
+        let values = &self.state.values;
+        let mut description = self.description.clone();
+        for (j, joint) in description.joints.iter_mut().enumerate() {
+            let at = |r: &Range<u32>| values.reals[r.start as usize + j];
+            joint.u_max = at(&self.vr.u_max);
+            joint.q_min = at(&self.vr.q_min);
+            joint.q_max = at(&self.vr.q_max);
+            joint.dq_max = at(&self.vr.dq_max);
+        }
+        let robot = Robot::new(description).map_err(config_error)?;
+        let settings = settings_from(values, &self.vr, self.inputs.human.len())?;
+        self.controller = Controller::new(robot, settings).map_err(config_error)?;
+        Ok(())
+    }
+
+    fn is_input(&self, vr: u32) -> bool {
+        let v = &self.vr;
+        v.q.contains(&vr)
+            || v.dq.contains(&vr)
+            || v.u_ref.contains(&vr)
+            || v.human.iter().any(|h| {
+                h.a.contains(&vr) || h.b.contains(&vr) || h.va.contains(&vr) || h.vb.contains(&vr)
+            })
+    }
+
+    fn is_output_real(&self, vr: u32) -> bool {
+        self.vr.u.contains(&vr) || [self.vr.phi, self.vr.d, self.vr.d_dot].contains(&vr)
+    }
+}
+
+fn status_name(status: Status) -> &'static str {
+    match status {
+        Status::PassThrough => "pass-through",
+        Status::Modified => "modified",
+        Status::Relaxed => "modified with relaxed margin",
+        Status::NoFeasible => "safe stop",
+        Status::InvalidInput => "invalid input",
+    }
+}
+
+fn config_error(e: impl std::fmt::Display) -> ModelError {
+    ModelError::Config(e.to_string())
+}
+
+/// The controller settings that the parameter values describe.
+fn settings_from(
+    values: &Values,
+    vr: &ControllerVrs,
+    n_human: usize,
+) -> Result<SafetySettings, ModelError> {
+    let real = |v: u32| values.reals[v as usize];
+    let int = |v: u32| values.integers[v as usize];
+    let criterion = Criterion::from_code(int(vr.criterion))
+        .ok_or_else(|| bad_code("criterion", int(vr.criterion), "1, 2 or 3"))?;
+    let source = VelocitySource::from_code(int(vr.velocity_source))
+        .ok_or_else(|| bad_code("velocity_source", int(vr.velocity_source), "1 or 2"))?;
+    let index = match int(vr.index_form) {
+        1 => SafetyIndex::Quadratic { k_d: real(vr.k_d) },
+        2 => SafetyIndex::General {
+            c: real(vr.c),
+            k1: real(vr.k1),
+        },
+        other => return Err(bad_code("index_form", other, "1 or 2")),
+    };
+    let radius = (0..n_human).map(|i| real(vr.human[i].radius)).collect();
+    let dmin = (0..n_human).map(|i| real(vr.human[i].dmin)).collect();
+    let mut settings = SafetySettings::new(radius, dmin, real(vr.dt))
+        .dmin(real(vr.dmin))
+        .gamma(real(vr.gamma))
+        .eta(real(vr.eta))
+        .index(index)
+        .criterion(criterion)
+        .velocity_source(source)
+        .pair_band(real(vr.pair_band));
+    settings.epsilon = real(vr.epsilon);
+    settings.validate().map_err(config_error)?;
+    Ok(settings)
+}
+
+fn bad_code(name: &str, value: i32, allowed: &str) -> ModelError {
+    ModelError::InvalidValue {
+        name: name.into(),
+        value: value.to_string(),
+        why: format!("must be {allowed}"),
+    }
+}
+
+/// The variable table of the DESIGN.md contract.
+fn controller_table(robot: &Robot, human: &HumanDescription) -> (VariableTable, ControllerVrs) {
+    let n = robot.dof();
+    let u_unit = match robot.input_kind() {
+        InputKind::Acceleration => "rad/s2",
+        InputKind::Torque => "N.m",
+    };
+    let mut t = VariableTable::new();
+    let q = t.real_vector(
+        "q",
+        n,
+        Causality::Input,
+        "rad",
+        "measured position of joint",
+    );
+    t.set_real_starts(q.clone(), &robot.home().as_slice()[..n]);
+    let dq = t.real_vector(
+        "dq",
+        n,
+        Causality::Input,
+        "rad/s",
+        "measured speed of joint",
+    );
+    let u_ref = t.real_vector(
+        "u_ref",
+        n,
+        Causality::Input,
+        u_unit,
+        "baseline control of joint",
+    );
+    let mut humans = Vec::new();
+    for (i, spec) in human.capsules.iter().enumerate() {
+        let i1 = i + 1;
+        let part = &spec.part;
+        let mut coord = |name: &str, unit: &'static str, what: &str| {
+            t.real_vector_with(
+                &format!("human[{i1}].{name}"),
+                3,
+                Causality::Input,
+                unit,
+                |k| {
+                    format!(
+                        "{what} of human capsule {i1} ({part}), world {}",
+                        ["x", "y", "z"][k - 1]
+                    )
+                },
+            )
+        };
+        let a = coord("a", "m", "segment endpoint a");
+        let b = coord("b", "m", "segment endpoint b");
+        let va = coord("va", "m/s", "velocity of endpoint a");
+        let vb = coord("vb", "m/s", "velocity of endpoint b");
+        humans.push(HumanVrs {
+            a,
+            b,
+            va,
+            vb,
+            radius: 0,
+            dmin: 0,
+        });
+    }
+    // Every input (q, dq, u_ref, human capsules) is one consecutive block of value references.
+    let all_inputs = q.start..humans.last().map_or(u_ref.end, |h| h.vb.end);
+    let inputs = std::slice::from_ref(&all_inputs);
+    let u = t.real_vector("u", n, Causality::Output, u_unit, "safe control of joint");
+    let phi = t.real(
+        "phi",
+        Causality::Output,
+        "1",
+        "safety index of the critical pair",
+    );
+    let d = t.real(
+        "d",
+        Causality::Output,
+        "m",
+        "surface distance of the critical pair (negative: overlap)",
+    );
+    let d_dot = t.real(
+        "d_dot",
+        Causality::Output,
+        "m/s",
+        "rate of the critical distance",
+    );
+    let active = t.boolean(
+        "active",
+        Causality::Output,
+        "true when u differs from u_ref",
+    );
+    let critical_robot = t.integer(
+        "critical_robot",
+        Causality::Output,
+        "1",
+        "robot capsule of the critical pair (1-based, 0 none)",
+    );
+    let critical_human = t.integer(
+        "critical_human",
+        Causality::Output,
+        "1",
+        "human capsule of the critical pair (1-based, 0 none)",
+    );
+    let status = t.integer(
+        "status",
+        Causality::Output,
+        "1",
+        "0 pass-through, 1 modified, 2 relaxed margin, 3 no feasible safe control (safe stop), 4 invalid input (safe stop)",
+    );
+    for out in [u.clone(), phi..phi + 1, d..d + 1, d_dot..d_dot + 1] {
+        t.set_depends_on(ScalarType::Real, out, inputs);
+    }
+    t.set_depends_on(ScalarType::Boolean, active..active + 1, inputs);
+    t.set_depends_on(ScalarType::Integer, critical_robot..status + 1, inputs);
+    t.set_variability(
+        ScalarType::Integer,
+        critical_robot..status + 1,
+        Variability::Discrete,
+    );
+    t.set_variability(
+        ScalarType::Boolean,
+        active..active + 1,
+        Variability::Discrete,
+    );
+
+    let defaults = SafetySettings::new(Vec::new(), Vec::new(), robot.sample_time());
+    let uniform = human
+        .capsules
+        .iter()
+        .map(|c| c.min_distance)
+        .fold(f64::INFINITY, f64::min);
+    let mut param = |name: &str, unit: &'static str, what: &str, start: f64, tunable: bool| {
+        let vr = t.real(name, Causality::Parameter, unit, what);
+        t.set_real_starts(vr..vr + 1, &[start]);
+        if tunable {
+            t.set_variability(ScalarType::Real, vr..vr + 1, Variability::Tunable);
+        }
+        vr
+    };
+    let (k_d_start, c_start, k1_start) = (1.0, 2.0, 1.0);
+    let dmin = param(
+        "dmin",
+        "m",
+        "uniform minimum distance: floor of every human[i].dmin",
+        uniform,
+        true,
+    );
+    let gamma = param(
+        "gamma",
+        "1",
+        "margin of the safe set, D = dmin^2 (1 + gamma)",
+        defaults.gamma,
+        true,
+    );
+    let k_d = param(
+        "k_d",
+        "s",
+        "weight of d_dot in phi = D - d^2 - k_d d_dot",
+        k_d_start,
+        true,
+    );
+    let c = param(
+        "c",
+        "1",
+        "exponent c of the general safety index (index_form 2)",
+        c_start,
+        true,
+    );
+    let k1 = param(
+        "k1",
+        "s",
+        "gain k1 of the general safety index (index_form 2)",
+        k1_start,
+        true,
+    );
+    let eta = param(
+        "eta",
+        "1/s",
+        "margin of the set of safe control, phi' <= -eta",
+        defaults.eta,
+        true,
+    );
+    let dt = param(
+        "dt",
+        "s",
+        "controller sample time",
+        robot.sample_time(),
+        false,
+    );
+    let epsilon = param(
+        "epsilon",
+        "1",
+        "probability left outside the predictor's confidence set",
+        defaults.epsilon,
+        true,
+    );
+    let pair_band = param(
+        "pair_band",
+        "m",
+        "pairs within this band of the critical one get a constraint",
+        defaults.pair_band,
+        true,
+    );
+    for (i, (h, spec)) in humans.iter_mut().zip(&human.capsules).enumerate() {
+        let i1 = i + 1;
+        h.radius = param(
+            &format!("human[{i1}].radius"),
+            "m",
+            &format!("radius of human capsule {i1} ({})", spec.part),
+            spec.radius,
+            true,
+        );
+        h.dmin = param(
+            &format!("human[{i1}].dmin"),
+            "m",
+            &format!(
+                "minimum distance to human capsule {i1} ({}), eq. (6)",
+                spec.part
+            ),
+            spec.min_distance,
+            true,
+        );
+    }
+    let joint_param =
+        |t: &mut VariableTable, name: &str, unit: &'static str, what: &str, starts: &[f64]| {
+            let vrs = t.real_vector(name, n, Causality::Parameter, unit, what);
+            t.set_real_starts(vrs.clone(), starts);
+            vrs
+        };
+    let limits = |v: crate::robot::JointVector| v.as_slice()[..n].to_vec();
+    let u_max = joint_param(
+        &mut t,
+        "u_max",
+        u_unit,
+        "input bound of joint",
+        &limits(robot.u_max()),
+    );
+    let q_min = joint_param(
+        &mut t,
+        "q_min",
+        "rad",
+        "lower position limit of joint",
+        &limits(robot.q_min()),
+    );
+    let q_max = joint_param(
+        &mut t,
+        "q_max",
+        "rad",
+        "upper position limit of joint",
+        &limits(robot.q_max()),
+    );
+    let dq_max = joint_param(
+        &mut t,
+        "dq_max",
+        "rad/s",
+        "speed limit of joint",
+        &limits(robot.dq_max()),
+    );
+    let default_criterion = match robot.input_kind() {
+        InputKind::Acceleration => Criterion::ForwardLooking,
+        InputKind::Torque => Criterion::Both,
+    };
+    let mut int_param = |name: &str, what: &str, start: i32| {
+        let vr = t.integer(name, Causality::Parameter, "1", what);
+        t.set_integer_start(vr, start);
+        t.set_variability(ScalarType::Integer, vr..vr + 1, Variability::Tunable);
+        vr
+    };
+    let criterion = int_param(
+        "criterion",
+        "when to modify: 1 reactive, 2 forward-looking, 3 both",
+        default_criterion as i32,
+    );
+    let velocity_source = int_param(
+        "velocity_source",
+        "human velocities: 1 the va/vb inputs, 2 the online predictor",
+        1,
+    );
+    let index_form = int_param(
+        "index_form",
+        "safety index: 1 phi = D - d^2 - k_d d_dot, 2 general eq. (7)",
+        1,
+    );
+    let vr = ControllerVrs {
+        q,
+        dq,
+        u_ref,
+        human: humans,
+        u,
+        phi,
+        d,
+        d_dot,
+        active,
+        critical_robot,
+        critical_human,
+        status,
+        dmin,
+        gamma,
+        k_d,
+        c,
+        k1,
+        eta,
+        dt,
+        epsilon,
+        pair_band,
+        criterion,
+        velocity_source,
+        index_form,
+        u_max,
+        q_min,
+        q_max,
+        dq_max,
+    };
+    (t, vr)
+}
+
+impl FmuModel for SafetyControllerModel {
+    fn variables(&self) -> &[Variable] {
+        self.table.variables()
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
+        if self.is_output_real(vr) {
+            self.evaluate();
+        }
+        self.state.values.get_real(&self.table, vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
+        if self.is_input(vr) {
+            // Stored even when not finite: the controller answers it with a safe stop.
+            self.table.check_set(ScalarType::Real, vr, phase, None)?;
+            self.state.values.reals[vr as usize] = value;
+            self.dirty = true;
+            return Ok(());
+        }
+        let old = self.state.values.get_real(&self.table, vr)?;
+        self.state.values.set_real(&self.table, vr, value, phase)?;
+        if phase == Phase::Running {
+            if let Err(e) = self.apply_settings() {
+                self.state.values.reals[vr as usize] = old;
+                return Err(e);
+            }
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
+        self.evaluate();
+        self.state.values.get_integer(&self.table, vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
+        let old = self.state.values.get_integer(&self.table, vr)?;
+        self.state
+            .values
+            .set_integer(&self.table, vr, value, phase)?;
+        if phase == Phase::Running {
+            if let Err(e) = self.apply_settings() {
+                self.state.values.integers[vr as usize] = old;
+                return Err(e);
+            }
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
+        self.evaluate();
+        self.state.values.get_boolean(&self.table, vr)
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_boolean(&self.table, vr, value, phase)
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
+        self.state.values.get_string(&self.table, vr)
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
+        self.state.values.set_string(&self.table, vr, value, phase)
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.rebuild()?;
+        self.state.time = start_time;
+        self.dirty = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(ModelError::InvalidValue {
+                name: "communication step".into(),
+                value: step.to_string(),
+                why: "must be positive and finite".into(),
+            });
+        }
+        self.evaluate();
+        self.controller.commit(&self.inputs);
+        self.state.time = time + step;
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.state = self.initial.clone();
+        // The initial parameters always build (they did at construction).
+        let _ = self.rebuild();
+        self.controller.reset();
+        self.dirty = true;
+        self.log.clear();
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        let mut saved = self.state.clone();
+        saved.predictor = self.controller.save_state();
+        state::to_bytes(&saved)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let restored: ControllerState = state::from_bytes(bytes)?;
+        restored.values.check_shape(&self.table)?;
+        let previous = std::mem::replace(&mut self.state, restored);
+        let rebuilt = self.rebuild().and_then(|()| {
+            self.controller
+                .load_state(&self.state.predictor)
+                .map_err(|e| ModelError::State(e.to_string()))
+        });
+        if let Err(e) = rebuilt {
+            self.state = previous;
+            let _ = self.rebuild();
+            return Err(e);
+        }
+        self.dirty = true;
+        Ok(())
+    }
+
+    fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
+        for (category, text) in self.log.drain(..) {
+            sink(category, &text);
+        }
+    }
+}
+
+/// Build the safety controller of a configuration (robot and human required).
+pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
+    let description = config
+        .robot
+        .clone()
+        .ok_or_else(|| ModelError::Config("SafetyController needs a robot description".into()))?;
+    let human = config
+        .human
+        .as_ref()
+        .ok_or_else(|| ModelError::Config("SafetyController needs a human description".into()))?;
+    let robot = Robot::new(description).map_err(config_error)?;
+    Ok(Box::new(SafetyControllerModel::new(robot, human)?))
 }

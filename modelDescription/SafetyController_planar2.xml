@@ -1,0 +1,553 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription
+  fmiVersion="2.0"
+  modelName="SafetyController_planar2"
+  guid="{084b7d85-d4a5-fcec-7552-d10c48353459}"
+  description="Safe set algorithm safety controller (Liu &amp; Tomizuka) for robot planar2 and human disk"
+  generationTool="corobot_safety 0.1.0"
+  variableNamingConvention="structured"
+  numberOfEventIndicators="0">
+  <CoSimulation
+    modelIdentifier="SafetyController_planar2"
+    needsExecutionTool="false"
+    canHandleVariableCommunicationStepSize="true"
+    canInterpolateInputs="false"
+    maxOutputDerivativeOrder="0"
+    canRunAsynchronuously="false"
+    canBeInstantiatedOnlyOncePerProcess="false"
+    canNotUseMemoryManagementFunctions="true"
+    canGetAndSetFMUstate="true"
+    canSerializeFMUstate="true"
+    providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
+    <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
+    <Category name="logAll" description="Everything else (debug)"/>
+    <Category name="logSafetyIntervention" description="The safety controller modified the control or changed its status"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stepSize="0.05"/>
+  <ModelVariables>
+    <!-- index 1 -->
+    <ScalarVariable
+      name="q[1]"
+      valueReference="0"
+      description="measured position of joint 1"
+      causality="input"
+      variability="continuous">
+      <Real unit="rad" start="0.5"/>
+    </ScalarVariable>
+    <!-- index 2 -->
+    <ScalarVariable
+      name="q[2]"
+      valueReference="1"
+      description="measured position of joint 2"
+      causality="input"
+      variability="continuous">
+      <Real unit="rad" start="0.8"/>
+    </ScalarVariable>
+    <!-- index 3 -->
+    <ScalarVariable
+      name="dq[1]"
+      valueReference="2"
+      description="measured speed of joint 1"
+      causality="input"
+      variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 4 -->
+    <ScalarVariable
+      name="dq[2]"
+      valueReference="3"
+      description="measured speed of joint 2"
+      causality="input"
+      variability="continuous">
+      <Real unit="rad/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 5 -->
+    <ScalarVariable
+      name="u_ref[1]"
+      valueReference="4"
+      description="baseline control of joint 1"
+      causality="input"
+      variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 6 -->
+    <ScalarVariable
+      name="u_ref[2]"
+      valueReference="5"
+      description="baseline control of joint 2"
+      causality="input"
+      variability="continuous">
+      <Real unit="N.m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 7 -->
+    <ScalarVariable
+      name="human[1].a[1]"
+      valueReference="6"
+      description="segment endpoint a of human capsule 1 (disk), world x"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 8 -->
+    <ScalarVariable
+      name="human[1].a[2]"
+      valueReference="7"
+      description="segment endpoint a of human capsule 1 (disk), world y"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 9 -->
+    <ScalarVariable
+      name="human[1].a[3]"
+      valueReference="8"
+      description="segment endpoint a of human capsule 1 (disk), world z"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 10 -->
+    <ScalarVariable
+      name="human[1].b[1]"
+      valueReference="9"
+      description="segment endpoint b of human capsule 1 (disk), world x"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 11 -->
+    <ScalarVariable
+      name="human[1].b[2]"
+      valueReference="10"
+      description="segment endpoint b of human capsule 1 (disk), world y"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 12 -->
+    <ScalarVariable
+      name="human[1].b[3]"
+      valueReference="11"
+      description="segment endpoint b of human capsule 1 (disk), world z"
+      causality="input"
+      variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 13 -->
+    <ScalarVariable
+      name="human[1].va[1]"
+      valueReference="12"
+      description="velocity of endpoint a of human capsule 1 (disk), world x"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 14 -->
+    <ScalarVariable
+      name="human[1].va[2]"
+      valueReference="13"
+      description="velocity of endpoint a of human capsule 1 (disk), world y"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 15 -->
+    <ScalarVariable
+      name="human[1].va[3]"
+      valueReference="14"
+      description="velocity of endpoint a of human capsule 1 (disk), world z"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 16 -->
+    <ScalarVariable
+      name="human[1].vb[1]"
+      valueReference="15"
+      description="velocity of endpoint b of human capsule 1 (disk), world x"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 17 -->
+    <ScalarVariable
+      name="human[1].vb[2]"
+      valueReference="16"
+      description="velocity of endpoint b of human capsule 1 (disk), world y"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 18 -->
+    <ScalarVariable
+      name="human[1].vb[3]"
+      valueReference="17"
+      description="velocity of endpoint b of human capsule 1 (disk), world z"
+      causality="input"
+      variability="continuous">
+      <Real unit="m/s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable
+      name="u[1]"
+      valueReference="18"
+      description="safe control of joint 1"
+      causality="output"
+      variability="continuous"
+      initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 20 -->
+    <ScalarVariable
+      name="u[2]"
+      valueReference="19"
+      description="safe control of joint 2"
+      causality="output"
+      variability="continuous"
+      initial="calculated">
+      <Real unit="N.m"/>
+    </ScalarVariable>
+    <!-- index 21 -->
+    <ScalarVariable
+      name="phi"
+      valueReference="20"
+      description="safety index of the critical pair"
+      causality="output"
+      variability="continuous"
+      initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <!-- index 22 -->
+    <ScalarVariable
+      name="d"
+      valueReference="21"
+      description="surface distance of the critical pair (negative: overlap)"
+      causality="output"
+      variability="continuous"
+      initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <!-- index 23 -->
+    <ScalarVariable
+      name="d_dot"
+      valueReference="22"
+      description="rate of the critical distance"
+      causality="output"
+      variability="continuous"
+      initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <!-- index 24 -->
+    <ScalarVariable
+      name="active"
+      valueReference="0"
+      description="true when u differs from u_ref"
+      causality="output"
+      variability="discrete"
+      initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
+    <!-- index 25 -->
+    <ScalarVariable
+      name="critical_robot"
+      valueReference="0"
+      description="robot capsule of the critical pair (1-based, 0 none)"
+      causality="output"
+      variability="discrete"
+      initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 26 -->
+    <ScalarVariable
+      name="critical_human"
+      valueReference="1"
+      description="human capsule of the critical pair (1-based, 0 none)"
+      causality="output"
+      variability="discrete"
+      initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 27 -->
+    <ScalarVariable
+      name="status"
+      valueReference="2"
+      description="0 pass-through, 1 modified, 2 relaxed margin, 3 no feasible safe control (safe stop), 4 invalid input (safe stop)"
+      causality="output"
+      variability="discrete"
+      initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <!-- index 28 -->
+    <ScalarVariable
+      name="dmin"
+      valueReference="23"
+      description="uniform minimum distance: floor of every human[i].dmin"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 29 -->
+    <ScalarVariable
+      name="gamma"
+      valueReference="24"
+      description="margin of the safe set, D = dmin^2 (1 + gamma)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 30 -->
+    <ScalarVariable
+      name="k_d"
+      valueReference="25"
+      description="weight of d_dot in phi = D - d^2 - k_d d_dot"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 31 -->
+    <ScalarVariable
+      name="c"
+      valueReference="26"
+      description="exponent c of the general safety index (index_form 2)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 32 -->
+    <ScalarVariable
+      name="k1"
+      valueReference="27"
+      description="gain k1 of the general safety index (index_form 2)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 33 -->
+    <ScalarVariable
+      name="eta"
+      valueReference="28"
+      description="margin of the set of safe control, phi&apos; &lt;= -eta"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1/s" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 34 -->
+    <ScalarVariable
+      name="dt"
+      valueReference="29"
+      description="controller sample time"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="s" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 35 -->
+    <ScalarVariable
+      name="epsilon"
+      valueReference="30"
+      description="probability left outside the predictor&apos;s confidence set"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 36 -->
+    <ScalarVariable
+      name="pair_band"
+      valueReference="31"
+      description="pairs within this band of the critical one get a constraint"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.3"/>
+    </ScalarVariable>
+    <!-- index 37 -->
+    <ScalarVariable
+      name="human[1].radius"
+      valueReference="32"
+      description="radius of human capsule 1 (disk)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 38 -->
+    <ScalarVariable
+      name="human[1].dmin"
+      valueReference="33"
+      description="minimum distance to human capsule 1 (disk), eq. (6)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 39 -->
+    <ScalarVariable
+      name="u_max[1]"
+      valueReference="34"
+      description="input bound of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="N.m" start="5.0"/>
+    </ScalarVariable>
+    <!-- index 40 -->
+    <ScalarVariable
+      name="u_max[2]"
+      valueReference="35"
+      description="input bound of joint 2"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="N.m" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 41 -->
+    <ScalarVariable
+      name="q_min[1]"
+      valueReference="36"
+      description="lower position limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="-3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 42 -->
+    <ScalarVariable
+      name="q_min[2]"
+      valueReference="37"
+      description="lower position limit of joint 2"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="-3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable
+      name="q_max[1]"
+      valueReference="38"
+      description="upper position limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 44 -->
+    <ScalarVariable
+      name="q_max[2]"
+      valueReference="39"
+      description="upper position limit of joint 2"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 45 -->
+    <ScalarVariable
+      name="dq_max[1]"
+      valueReference="40"
+      description="speed limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 46 -->
+    <ScalarVariable
+      name="dq_max[2]"
+      valueReference="41"
+      description="speed limit of joint 2"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 47 -->
+    <ScalarVariable
+      name="criterion"
+      valueReference="3"
+      description="when to modify: 1 reactive, 2 forward-looking, 3 both"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Integer start="3"/>
+    </ScalarVariable>
+    <!-- index 48 -->
+    <ScalarVariable
+      name="velocity_source"
+      valueReference="4"
+      description="human velocities: 1 the va/vb inputs, 2 the online predictor"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <!-- index 49 -->
+    <ScalarVariable
+      name="index_form"
+      valueReference="5"
+      description="safety index: 1 phi = D - d^2 - k_d d_dot, 2 general eq. (7)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="20" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="21" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="22" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="23" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="24" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="25" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="26" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="27" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="19"/>
+      <Unknown index="20"/>
+      <Unknown index="21"/>
+      <Unknown index="22"/>
+      <Unknown index="23"/>
+      <Unknown index="24"/>
+      <Unknown index="25"/>
+      <Unknown index="26"/>
+      <Unknown index="27"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
