@@ -2,9 +2,11 @@
 //! search, over a sequence of states in which the constraint is active in about half the steps.
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
 use corobot_safety::robot::{JointVector, Robot, RobotDescription};
+use corobot_safety::safety::qp::QpPath;
 use corobot_safety::safety::{
     Controller, ControllerInputs, Criterion, HumanCapsuleInput, SafetySettings,
 };
@@ -80,9 +82,9 @@ fn scenario(
         q[0] = 0.3 * phase.sin();
         let mut dq = JointVector::zeros();
         dq[0] = 0.3 * phase.cos();
-        // Walks in and out along x in front of the arm: nearest at 1.0 m, farthest at 2.2 m.
+        // Walks in and out along x in front of the arm: nearest at 1.1 m, farthest at 2.7 m.
         let pose = HumanPose {
-            x: 1.6 - 0.6 * phase.cos(),
+            x: 1.9 - 0.8 * phase.cos(),
             y: 0.1,
             yaw: std::f64::consts::PI,
             arm_reach: 0.0,
@@ -105,6 +107,48 @@ fn scenario(
     (controller, states, active)
 }
 
+/// Per-step timing over the whole sequence: criterion reports means over batches, the target
+/// is a median over individual steps. Also counts how each step's QP was solved.
+fn per_step_statistics(name: &str, controller: &mut Controller, states: &[ControllerInputs]) {
+    let rounds = 40;
+    let mut full = Vec::with_capacity(rounds * states.len());
+    let mut search = Vec::with_capacity(rounds * states.len());
+    let mut paths = [0usize; 5];
+    for _ in 0..rounds {
+        for s in states {
+            let t0 = Instant::now();
+            black_box(controller.step(black_box(s)));
+            full.push(t0.elapsed().as_nanos() as f64);
+            let t1 = Instant::now();
+            black_box(controller.critical_pair(black_box(s)));
+            search.push(t1.elapsed().as_nanos() as f64);
+            let slot = match controller.last_solve().0 {
+                Some(QpPath::Unconstrained) => 0,
+                Some(QpPath::ClosedForm) => 1,
+                Some(QpPath::ActiveSet) => 2,
+                Some(QpPath::InteriorPoint) => 3,
+                None => 4,
+            };
+            paths[slot] += 1;
+        }
+    }
+    let quantile = |v: &mut Vec<f64>, q: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * q) as usize] / 1000.0
+    };
+    eprintln!(
+        "{name}: full step median {:.2} us (p90 {:.2} us), critical-pair search median {:.2} us; QP paths: {} pass, {} closed form, {} active set, {} interior point, {} none",
+        quantile(&mut full, 0.5),
+        quantile(&mut full, 0.9),
+        quantile(&mut search, 0.5),
+        paths[0] / rounds,
+        paths[1] / rounds,
+        paths[2] / rounds,
+        paths[3] / rounds,
+        paths[4] / rounds
+    );
+}
+
 fn table_one(c: &mut Bench) {
     let configs = [
         ("6dof_10capsules", 6, 10, false),
@@ -118,6 +162,7 @@ fn table_one(c: &mut Bench) {
             "{name}: constraint active in {:.0}% of the steps",
             active * 100.0
         );
+        per_step_statistics(name, &mut controller, &states);
         let mut k = 0;
         c.bench_function(&format!("full_step/{name}"), |b| {
             b.iter(|| {

@@ -305,3 +305,45 @@ fn invalid_inputs_give_a_safe_stop_and_no_nan() {
     assert_ne!(good.status, Status::InvalidInput);
     assert!(controller.last_invalid_input().is_none());
 }
+
+/// The critical-pair search skips pairs proven far by bounding spheres; it must still find the
+/// pair a brute-force search over every pair finds.
+#[test]
+fn culled_critical_pair_search_equals_brute_force() {
+    use rand::{Rng, SeedableRng};
+    let robot = Robot::builtin("m16ib").unwrap();
+    let human = HumanDescription::body10();
+    let mut controller = Controller::new(robot.clone(), settings_for(&robot, &human)).unwrap();
+    let mut rng = rand::rngs::StdRng::seed_from_u64(3);
+    let mut inputs = ControllerInputs::new(10);
+    for _ in 0..500 {
+        for j in 0..6 {
+            inputs.q[j] = rng.gen_range(robot.q_min()[j]..robot.q_max()[j]);
+        }
+        let pose = corobot_safety::human::HumanPose {
+            x: rng.gen_range(-2.0..2.0),
+            y: rng.gen_range(-2.0..2.0),
+            yaw: rng.gen_range(-3.0..3.0),
+            arm_reach: rng.gen_range(0.0..1.0),
+        };
+        let capsules = corobot_safety::human::body10_capsules(&pose);
+        for (slot, c) in inputs.human.iter_mut().zip(&capsules) {
+            *slot = to_input(c);
+        }
+        let (i, j, d) = controller.critical_pair(&inputs).unwrap();
+        let kin = robot.forward_kinematics(&inputs.q);
+        let mut best = (0, 0, f64::INFINITY);
+        for ri in 0..robot.capsule_count() {
+            for (hj, (c, spec)) in capsules.iter().zip(&human.capsules).enumerate() {
+                let dist =
+                    capsule_distance(&robot.capsule_world(&kin, ri), &c.capsule(spec.radius))
+                        .distance;
+                if dist < best.2 {
+                    best = (ri, hj, dist);
+                }
+            }
+        }
+        assert_eq!(d, best.2, "distance of the critical pair");
+        assert_eq!((i, j), (best.0, best.1));
+    }
+}

@@ -255,13 +255,18 @@ fn assert_kkt(p: &Problem, s: &QpSolution) {
 #[test]
 fn random_problems_satisfy_kkt_and_match_the_brute_force_oracle() {
     let mut rng = StdRng::seed_from_u64(7);
-    let mut paths = [0usize; 3];
+    let mut paths = [0usize; 4];
     for _ in 0..600 {
         let p = random_problem(&mut rng);
         let s = p
             .solve(QpSettings::default())
             .expect("feasible by construction");
         assert_kkt(&p, &s);
+        // The interior-point solver alone must satisfy KKT on every problem too.
+        let ipm = p
+            .solve(QpSettings::default().closed_form(false))
+            .expect("feasible by construction");
+        assert_kkt(&p, &ipm);
         let (u_oracle, active) = oracle(&p);
         let mut u_best = JointVector::zeros();
         u_best.rows_mut(0, p.n).copy_from(&u_oracle);
@@ -283,9 +288,10 @@ fn random_problems_satisfy_kkt_and_match_the_brute_force_oracle() {
         }
         paths[s.path as usize] += 1;
     }
-    eprintln!("paths (unconstrained, closed form, interior point): {paths:?}");
-    // The sample must exercise every path, or the test says little.
-    assert!(paths.iter().all(|&c| c >= 20), "path counts {paths:?}");
+    eprintln!("paths (unconstrained, closed form, active set, interior point): {paths:?}");
+    // The sample must exercise every fast path, or the test says little (the interior-point
+    // solver is checked on every problem above).
+    assert!(paths[..3].iter().all(|&c| c >= 20), "path counts {paths:?}");
 }
 
 #[test]

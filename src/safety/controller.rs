@@ -2,14 +2,14 @@
 
 use crate::geometry::{capsule_distance, Capsule, CapsuleContact, Vec3};
 use crate::predict::{HumanPredictor, PredictorSettings};
-use crate::robot::{JointMatrix, JointVector, PointJacobian, Robot, MAX_DOF};
+use crate::robot::{JointMatrix, JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
 
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection, SegmentMotion};
 use super::io::{
     ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status,
 };
 use super::limits::{self, ControlMap};
-use super::qp::{LinearConstraint, QpSettings, SafeControlQp};
+use super::qp::{LinearConstraint, QpPath, QpSettings, SafeControlQp};
 use super::settings::{SafetySettings, VelocitySource};
 use super::ControllerError;
 
@@ -21,6 +21,9 @@ const JOINT_SPEED_FACTOR: f64 = 10.0;
 const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
 /// No human point moves faster than this (m/s).
 const HUMAN_SPEED_LIMIT: f64 = 15.0;
+/// Bound on how fast the closing speed of a pair can grow (m/s^2), used only to decide which
+/// pairs are far enough to skip: 10 rad/s^2 at a 2 m lever plus a stumbling human.
+const MAX_CLOSING_ACCELERATION: f64 = 30.0;
 /// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in
 /// them, so the central difference is exact up to rounding.
 const VELOCITY_PROBE: f64 = 1.0;
@@ -57,12 +60,25 @@ pub struct Controller {
     robot_state: Vec<RobotCapsuleState>,
     human: Vec<SegmentMotion>,
     contacts: Vec<CapsuleContact>,
+    /// Bounding-sphere lower bounds of the pair distances (m).
+    lower_bounds: Vec<f64>,
+    /// Whether `robot_state[i]` holds the bias accelerations of the current step.
+    bias_ready: Vec<bool>,
+    /// Fastest endpoint of each robot capsule (m/s).
+    robot_speed: Vec<f64>,
+    /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
+    human_speed: Vec<f64>,
+    /// Pairs that get a constraint row if they meet the criterion: those within the band of the
+    /// critical pair and those whose phi could reach zero within a sample.
+    candidate: Vec<bool>,
     positions: Vec<Vec3>,
     rows: Vec<LinearConstraint>,
     /// Per safety row: the right-hand side without margin, and the relaxed one (`phi' <= 0`).
     safety_rhs: Vec<(f64, f64)>,
     last_invalid: Option<InvalidInput>,
     outputs: ControllerOutputs,
+    /// How the last step's QP was solved and how many solves it took (diagnostics).
+    last_solve: (Option<QpPath>, u32),
 }
 
 impl Controller {
@@ -94,11 +110,17 @@ impl Controller {
             robot_state: vec![empty; n_robot],
             human: vec![SegmentMotion::default(); n_human],
             contacts: vec![placeholder; n_robot * n_human],
+            lower_bounds: vec![0.0; n_robot * n_human],
+            bias_ready: vec![false; n_robot],
+            robot_speed: vec![0.0; n_robot],
+            human_speed: vec![0.0; n_human],
+            candidate: vec![false; n_robot * n_human],
             positions: vec![Vec3::zeros(); 2 * n_human],
             rows: Vec::with_capacity(max_rows),
             safety_rhs: Vec::with_capacity(max_rows),
             last_invalid: None,
             outputs: ControllerOutputs::default(),
+            last_solve: (None, 0),
             robot,
             settings,
             qp,
@@ -150,6 +172,12 @@ impl Controller {
         self.last_invalid
     }
 
+    /// How the last step's QP was solved (`None`: no QP, e.g. a safe stop) and how many solves
+    /// the margin relaxation took.
+    pub fn last_solve(&self) -> (Option<QpPath>, u32) {
+        self.last_solve
+    }
+
     /// The outputs of the last step.
     pub fn outputs(&self) -> &ControllerOutputs {
         &self.outputs
@@ -192,9 +220,7 @@ impl Controller {
     /// (robot, human) capsule indices of the pair with the smallest `d / dmin`, and its `d`.
     pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<(usize, usize, f64)> {
         let kin = self.robot.forward_kinematics(&inputs.q);
-        for i in 0..self.robot_state.len() {
-            self.robot_state[i].capsule = self.robot.capsule_world(&kin, i);
-        }
+        self.update_robot(&kin, &inputs.dq);
         self.update_human(inputs);
         self.update_contacts();
         self.argmin_normalized()
@@ -232,7 +258,7 @@ impl Controller {
         self.rows.clear();
         self.safety_rhs.clear();
         if let Some((ci, cj)) = critical {
-            self.push_safety_rows(inputs, &map, (ci, cj), &mut out);
+            self.push_safety_rows(inputs, &kin, &map, (ci, cj), &mut out);
         }
         let n_safety = self.rows.len();
         let (mut lo, mut hi) = limits::input_box(&self.robot);
@@ -306,7 +332,9 @@ impl Controller {
         let eta = self.settings.eta;
         let halvings = self.settings.eta_relaxations as usize;
         let (input_lo, input_hi) = limits::input_box(&self.robot);
+        self.last_solve = (None, 0);
         for k in 0..halvings + 4 {
+            self.last_solve.1 += 1;
             let strict = k <= halvings + 1;
             let margin = if k <= halvings {
                 eta * 0.5f64.powi(k as i32)
@@ -327,7 +355,15 @@ impl Controller {
                     relaxed_rhs
                 };
             }
+            // A row that no input in the box satisfies makes the attempt hopeless: skip the solver.
+            if !self.rows[..n_rows]
+                .iter()
+                .all(|r| satisfiable_in_box(r, lo, hi))
+            {
+                continue;
+            }
             if let Ok(solution) = self.qp.solve(q_weight, u_ref, &self.rows[..n_rows], lo, hi) {
+                self.last_solve.0 = Some(solution.path);
                 return Some((solution.u, k > 0));
             }
         }
@@ -352,30 +388,39 @@ impl Controller {
         }
     }
 
-    fn update_robot(&mut self, kin: &crate::robot::Kinematics, dq: &JointVector) {
+    /// World capsules of the robot and their endpoint velocities; the bias accelerations
+    /// (`J' dq`) are computed later, only for pairs that get a constraint.
+    fn update_robot(&mut self, kin: &Kinematics, dq: &JointVector) {
         for i in 0..self.robot_state.len() {
             let capsule = self.robot.capsule_world(kin, i);
             let link = self.robot.capsule(i).link;
+            let state = &mut self.robot_state[i];
             let (a, b) = (capsule.segment.a, capsule.segment.b);
-            let jac_a = self.robot.point_jacobian(kin, link, &a);
-            let jac_b = self.robot.point_jacobian(kin, link, &b);
-            let bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
-            let bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
-            let motion = SegmentMotion {
+            state.capsule = capsule;
+            state.jac_a = self.robot.point_jacobian(kin, link, &a);
+            state.jac_b = self.robot.point_jacobian(kin, link, &b);
+            state.motion = SegmentMotion {
                 a,
                 b,
-                va: jac_a * dq,
-                vb: jac_b * dq,
+                va: state.jac_a * dq,
+                vb: state.jac_b * dq,
             };
-            self.robot_state[i] = RobotCapsuleState {
-                capsule,
-                motion,
-                jac_a,
-                jac_b,
-                bias_a,
-                bias_b,
-            };
+            self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
+            self.bias_ready[i] = false;
         }
+    }
+
+    /// Bias accelerations `J' dq` of robot capsule `i`'s endpoints.
+    fn ensure_robot_bias(&mut self, i: usize, kin: &Kinematics, dq: &JointVector) {
+        if self.bias_ready[i] {
+            return;
+        }
+        let link = self.robot.capsule(i).link;
+        let state = &mut self.robot_state[i];
+        let (a, b) = (state.motion.a, state.motion.b);
+        state.bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
+        state.bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
+        self.bias_ready[i] = true;
     }
 
     fn update_human(&mut self, inputs: &ControllerInputs) {
@@ -395,17 +440,95 @@ impl Controller {
                 va,
                 vb,
             };
+            let mut speed = va.norm().max(vb.norm());
+            if estimated {
+                // Largest deviation inside the confidence ellipsoid: scale * sqrt(largest
+                // eigenvalue), bounded by the trace.
+                let scale = HumanPredictor::confidence_scale(0.5 * self.settings.epsilon);
+                let spread = |p: usize| {
+                    self.predictor
+                        .velocity_covariance(p)
+                        .trace()
+                        .max(0.0)
+                        .sqrt()
+                };
+                speed += scale * spread(2 * j).max(spread(2 * j + 1));
+            }
+            self.human_speed[j] = speed;
         }
     }
 
+    /// Exact distances of every pair that can be critical or within the band; the others, proven
+    /// far by their bounding spheres, get an infinite distance.
     fn update_contacts(&mut self) {
         let n_human = self.human.len();
+        let spheres = |c: &Capsule| {
+            let (a, b) = (c.segment.a, c.segment.b);
+            ((a + b) * 0.5, (b - a).norm() * 0.5 + c.radius)
+        };
+        let human_capsule =
+            |j: usize, h: &SegmentMotion| Capsule::new(h.a, h.b, self.settings.human_radius[j]);
+        // Lower bounds first, and the exact distance of the pair with the smallest one.
+        let mut first = (0, f64::INFINITY);
         for (i, r) in self.robot_state.iter().enumerate() {
+            let (ci, ri) = spheres(&r.capsule);
             for (j, h) in self.human.iter().enumerate() {
-                let capsule = Capsule::new(h.a, h.b, self.settings.human_radius[j]);
-                self.contacts[i * n_human + j] = capsule_distance(&r.capsule, &capsule);
+                let (cj, rj) = spheres(&human_capsule(j, h));
+                let k = i * n_human + j;
+                self.lower_bounds[k] = (ci - cj).norm() - ri - rj;
+                let ratio = self.lower_bounds[k] / self.settings.capsule_dmin(j);
+                if ratio < first.1 {
+                    first = (k, ratio);
+                }
             }
         }
+        let exact = |this: &Self, k: usize| {
+            let (i, j) = (k / n_human, k % n_human);
+            capsule_distance(
+                &this.robot_state[i].capsule,
+                &human_capsule(j, &this.human[j]),
+            )
+        };
+        let seed = exact(self, first.0);
+        let seed_j = first.0 % n_human;
+        let ratio_bound = seed.distance / self.settings.capsule_dmin(seed_j);
+        let margin_bound =
+            seed.distance - self.settings.capsule_dmin(seed_j) + self.settings.pair_band;
+        for k in 0..self.contacts.len() {
+            let (i, j) = (k / n_human, k % n_human);
+            let dmin = self.settings.capsule_dmin(j);
+            let lb = self.lower_bounds[k];
+            let near = lb / dmin <= ratio_bound || lb - dmin <= margin_bound;
+            let closing = self.robot_speed[i] + self.human_speed[j];
+            self.candidate[k] = near || self.phi_could_reach_zero(lb, closing, j);
+            self.contacts[k] = if k == first.0 {
+                seed
+            } else if self.candidate[k] {
+                exact(self, k)
+            } else {
+                CapsuleContact {
+                    distance: f64::INFINITY,
+                    ..seed
+                }
+            };
+        }
+    }
+
+    /// Whether phi of a pair at least `lower_bound` apart (m), closing at most at
+    /// `closing_speed` (m/s), could be `>= 0` now or one sample ahead.
+    fn phi_could_reach_zero(&self, lower_bound: f64, closing_speed: f64, j: usize) -> bool {
+        // The closing speed can grow within a sample: allow one sample of the largest growth.
+        let speed = closing_speed + MAX_CLOSING_ACCELERATION * self.settings.dt;
+        let nearest = lower_bound - speed * self.settings.dt;
+        if nearest <= 0.0 {
+            return true;
+        }
+        let dmin = self.settings.capsule_dmin(j);
+        let index = self
+            .settings
+            .index
+            .evaluate(nearest, -speed, dmin, self.settings.gamma);
+        index.phi >= 0.0
     }
 
     /// The pair with the smallest `d / dmin` (eq. 6).
@@ -427,19 +550,20 @@ impl Controller {
     fn push_safety_rows(
         &mut self,
         inputs: &ControllerInputs,
+        kin: &Kinematics,
         map: &ControlMap,
         critical: (usize, usize),
         out: &mut ControllerOutputs,
     ) {
         let n_human = self.human.len();
-        let critical_margin = self.margin(critical.0, critical.1);
         let (dt, criterion) = (self.settings.dt, self.settings.criterion);
         for i in 0..self.robot_state.len() {
             for j in 0..n_human {
                 let is_critical = (i, j) == critical;
-                if !is_critical && self.margin(i, j) > critical_margin + self.settings.pair_band {
+                if !is_critical && !self.candidate[i * n_human + j] {
                     continue;
                 }
+                self.ensure_robot_bias(i, kin, &inputs.dq);
                 let pair = self.pair_constraint(i, j, map);
                 if is_critical {
                     let contact = &self.contacts[i * n_human + j];
@@ -469,11 +593,6 @@ impl Controller {
     fn push_row(&mut self, a: JointVector, strict_rhs: f64, relaxed_rhs: f64) {
         self.rows.push(LinearConstraint { a, b: strict_rhs });
         self.safety_rhs.push((strict_rhs, relaxed_rhs));
-    }
-
-    /// Distance beyond the pair's own minimum distance (m).
-    fn margin(&self, i: usize, j: usize) -> f64 {
-        self.contacts[i * self.human.len() + j].distance - self.settings.capsule_dmin(j)
     }
 
     /// `phi` of pair (i, j) and the affine rate `phi' = c + a^T u` (eq. 9).
@@ -645,6 +764,15 @@ impl Controller {
         }
         Ok(())
     }
+}
+
+/// Whether some `u` in `[lo, hi]` satisfies `a^T u <= b` (the minimum of a linear function
+/// over a box is at a vertex).
+fn satisfiable_in_box(row: &LinearConstraint, lo: &JointVector, hi: &JointVector) -> bool {
+    let lowest: f64 = (0..MAX_DOF)
+        .map(|j| (row.a[j] * lo[j]).min(row.a[j] * hi[j]))
+        .sum();
+    lowest <= row.b
 }
 
 fn check_human_point(

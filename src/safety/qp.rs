@@ -144,6 +144,9 @@ pub enum QpPath {
     Unconstrained,
     /// One active constraint: exact Q-metric projection.
     ClosedForm,
+    /// A few active constraints: exact KKT solve on a small working set (primal active set),
+    /// accepted only when the KKT conditions hold.
+    ActiveSet,
     /// Interior-point solve (Clarabel), polished on its active set when possible.
     InteriorPoint,
 }
@@ -243,15 +246,31 @@ impl Metric {
     }
 }
 
-/// The safe-control modification QP with a prebuilt interior-point solver and buffers.
+/// A prebuilt interior-point solver for up to `capacity` general rows plus the 2n bound rows.
+struct SizedSolver {
+    capacity: usize,
+    solver: DefaultSolver<f64>,
+    a_values: Vec<f64>,
+    b_values: Vec<f64>,
+}
+
+/// General-row capacities of the prebuilt solvers below `max_rows`: the solver's cost grows
+/// with its rows, and most problems have few.
+const SOLVER_CAPACITIES: [usize; 2] = [4, 16];
+
+/// The safe-control modification QP with prebuilt interior-point solvers and buffers.
 pub struct SafeControlQp {
     n: usize,
     max_rows: usize,
     settings: QpSettings,
     rows: RowSet,
-    solver: DefaultSolver<f64>,
+    /// General rows of the current problem.
+    n_general: usize,
+    /// Solvers by increasing capacity; the last one holds `max_rows`.
+    solvers: Vec<SizedSolver>,
+    /// Which solver the last interior-point solve used.
+    current: usize,
     p_values: Vec<f64>,
-    a_values: Vec<f64>,
 }
 
 impl std::fmt::Debug for SafeControlQp {
@@ -280,16 +299,29 @@ impl SafeControlQp {
         settings.validate()?;
         let total = max_rows + 2 * n;
         let p_values = identity_upper_values(n);
-        let a_values = vec![0.0; total * n];
-        let solver = build_solver(n, total, &p_values, &settings)?;
+        let mut solvers = Vec::new();
+        for capacity in SOLVER_CAPACITIES
+            .into_iter()
+            .filter(|&c| c < max_rows)
+            .chain([max_rows])
+        {
+            let rows = capacity + 2 * n;
+            solvers.push(SizedSolver {
+                capacity,
+                solver: build_solver(n, rows, &p_values, &settings)?,
+                a_values: vec![0.0; rows * n],
+                b_values: vec![UNUSED_ROW_RHS; rows],
+            });
+        }
         Ok(Self {
             n,
             max_rows,
             settings,
             rows: RowSet::new(total),
-            solver,
+            n_general: 0,
+            solvers,
+            current: 0,
             p_values,
-            a_values,
         })
     }
 
@@ -332,6 +364,9 @@ impl SafeControlQp {
         if self.settings.closed_form {
             if let Some(du) = self.try_closed_form(&metric, candidate, tol) {
                 return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
+            }
+            if let Some((du, steps)) = self.try_active_set(&metric, candidate, tol) {
+                return Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps));
             }
         }
         let (du, iterations) = self.solve_interior_point(q, &metric)?;
@@ -408,6 +443,7 @@ impl SafeControlQp {
             return Err(QpError::Infeasible);
         }
         let tol = self.settings.tolerance;
+        self.n_general = rows.len();
         for i in 0..self.max_rows {
             match rows.get(i) {
                 Some(row) => self.load_general_row(i, row, u_ref, tol)?,
@@ -503,9 +539,10 @@ impl SafeControlQp {
         metric: &Metric,
     ) -> Result<(JointVector, u32), QpError> {
         let q_scale = self.load_solver_data(q)?;
-        self.solver.solve();
-        let status = self.solver.solution.status;
-        let iterations = self.solver.solution.iterations;
+        let sized = &mut self.solvers[self.current];
+        sized.solver.solve();
+        let status = sized.solver.solution.status;
+        let iterations = sized.solver.solution.iterations;
         match status {
             SolverStatus::Solved | SolverStatus::AlmostSolved => {}
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
@@ -515,10 +552,12 @@ impl SafeControlQp {
         }
         let mut du = JointVector::zeros();
         du.rows_mut(0, self.n)
-            .copy_from_slice(&self.solver.solution.x);
-        for i in 0..self.rows.len() {
+            .copy_from_slice(&sized.solver.solution.x);
+        self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
+        for r in 0..sized.b_values.len() {
+            let i = self.row_of(r);
             // Clarabel solved with Q / q_scale: scale its duals back to the unit-row problem.
-            let z = self.solver.solution.z[i].max(0.0) * q_scale;
+            let z = self.solvers[self.current].solver.solution.z[r].max(0.0) * q_scale;
             self.rows.multiplier[i] = if self.rows.is_used(i) { z } else { 0.0 };
         }
         if self.settings.polish {
@@ -542,16 +581,25 @@ impl SafeControlQp {
                 k += 1;
             }
         }
-        let total = self.rows.len();
-        for col in 0..n {
-            for row in 0..total {
-                self.a_values[col * total + row] = self.rows.dir[row][col];
+        self.current = self
+            .solvers
+            .iter()
+            .position(|sz| sz.capacity >= self.n_general)
+            .unwrap_or(self.solvers.len() - 1);
+        let rows_in_solver = self.solvers[self.current].b_values.len();
+        for r in 0..rows_in_solver {
+            let i = self.row_of(r);
+            let sized = &mut self.solvers[self.current];
+            sized.b_values[r] = self.rows.rhs[i];
+            for col in 0..n {
+                sized.a_values[col * rows_in_solver + r] = self.rows.dir[i][col];
             }
         }
         let update = |e: clarabel::solver::DataUpdateError| QpError::SolverFailed(e.to_string());
-        self.solver.update_P(&self.p_values).map_err(update)?;
-        self.solver.update_A(&self.a_values).map_err(update)?;
-        self.solver.update_b(&self.rows.rhs).map_err(update)?;
+        let sized = &mut self.solvers[self.current];
+        sized.solver.update_P(&self.p_values).map_err(update)?;
+        sized.solver.update_A(&sized.a_values).map_err(update)?;
+        sized.solver.update_b(&sized.b_values).map_err(update)?;
         Ok(q_scale)
     }
 
@@ -563,9 +611,10 @@ impl SafeControlQp {
         let tol = self.settings.tolerance;
         let mut active = [0usize; MAX_DOF];
         let mut count = 0;
-        for i in 0..self.rows.len() {
-            let z = self.solver.solution.z[i];
-            if self.rows.is_used(i) && z > self.solver.solution.s[i] {
+        let solution = &self.solvers[self.current].solver.solution;
+        for r in 0..solution.z.len() {
+            let i = self.row_of(r);
+            if self.rows.is_used(i) && solution.z[r] > solution.s[r] {
                 if count == self.n {
                     return None;
                 }
@@ -574,6 +623,28 @@ impl SafeControlQp {
             }
         }
         let active = &active[..count];
+        let (du, lambda) = self.solve_working_set(metric, active)?;
+        if lambda.iter().take(count).any(|&l| l < -tol) {
+            return None;
+        }
+        if (0..self.rows.len()).any(|k| self.rows.violation(k, &du) > tol) {
+            return None;
+        }
+        self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
+        for (r, &i) in active.iter().enumerate() {
+            self.rows.multiplier[i] = lambda[r].max(0.0);
+        }
+        Some(du)
+    }
+
+    /// Minimum of `du^T Q du` with the rows of `active` held as equalities: `du = -sum w_i l_i`,
+    /// `w_i = Q^-1 a_i`, from the Schur complement `S l = -rhs`. `None` when `S` is singular.
+    fn solve_working_set(
+        &self,
+        metric: &Metric,
+        active: &[usize],
+    ) -> Option<(JointVector, JointVector)> {
+        let count = active.len();
         let mut schur = JointMatrix::identity();
         let mut rhs = JointVector::zeros();
         let mut w = [JointVector::zeros(); MAX_DOF];
@@ -587,21 +658,73 @@ impl SafeControlQp {
             }
         }
         let lambda = Cholesky::new(schur)?.solve(&rhs);
-        if lambda.iter().take(count).any(|&l| l < -tol) {
-            return None;
-        }
         let mut du = JointVector::zeros();
         for (r, wr) in w.iter().enumerate().take(count) {
             du -= wr * lambda[r];
         }
-        if (0..self.rows.len()).any(|k| self.rows.violation(k, &du) > tol) {
-            return None;
+        // A nearly singular Schur complement (dependent or contradictory rows) solves to
+        // multipliers that do not hold the rows: reject it.
+        let tol = self.settings.tolerance;
+        let holds = active
+            .iter()
+            .all(|&i| (self.rows.dir[i].dot(&du) - self.rows.rhs[i]).abs() <= tol);
+        (holds && lambda.iter().all(|l| l.is_finite())).then_some((du, lambda))
+    }
+
+    /// Primal active set from the most violated row: add the most violated row, drop a row with
+    /// a negative multiplier, until the KKT conditions hold. `None` (hand over to the
+    /// interior-point solver) when the working set would exceed `n` rows, degenerates, or the
+    /// iteration budget runs out.
+    fn try_active_set(
+        &mut self,
+        metric: &Metric,
+        first: usize,
+        tol: f64,
+    ) -> Option<(JointVector, u32)> {
+        let mut active = [0usize; MAX_DOF];
+        active[0] = first;
+        let mut count = 1;
+        for step in 1..=(3 * self.n as u32) {
+            let (du, lambda) = self.solve_working_set(metric, &active[..count])?;
+            let most_negative = (0..count)
+                .filter(|&r| lambda[r] < -tol)
+                .min_by(|&a, &b| lambda[a].total_cmp(&lambda[b]));
+            if let Some(r) = most_negative {
+                active.copy_within(r + 1..count, r);
+                count -= 1;
+                continue;
+            }
+            let worst = (0..self.rows.len())
+                .filter(|k| !active[..count].contains(k))
+                .map(|k| (k, self.rows.violation(k, &du)))
+                .filter(|&(_, v)| v > tol)
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            match worst {
+                None => {
+                    self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
+                    for (r, &i) in active[..count].iter().enumerate() {
+                        self.rows.multiplier[i] = lambda[r].max(0.0);
+                    }
+                    return Some((du, step));
+                }
+                Some(_) if count == self.n => return None,
+                Some((k, _)) => {
+                    active[count] = k;
+                    count += 1;
+                }
+            }
         }
-        self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
-        for (r, &i) in active.iter().enumerate() {
-            self.rows.multiplier[i] = lambda[r].max(0.0);
+        None
+    }
+
+    /// Row set index of row `r` of the current solver: its general rows, then the bound rows.
+    fn row_of(&self, r: usize) -> usize {
+        let capacity = self.solvers[self.current].capacity;
+        if r < capacity {
+            r
+        } else {
+            self.max_rows + (r - capacity)
         }
-        Some(du)
     }
 
     /// Moves tiny bound violations of the interior-point answer onto the bounds.

@@ -104,7 +104,7 @@ impl SafetySettings {
             dt,
             velocity_source: VelocitySource::Measured,
             epsilon: 0.05,
-            pair_band: 0.3,
+            pair_band: 0.15,
             eta_relaxations: 4,
         }
     }
