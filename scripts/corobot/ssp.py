@@ -169,6 +169,8 @@ def write_ssd(system: System, path: str | Path, comment: str | None = None) -> N
         ET.register_namespace(prefix, uri)
     root = ET.Element(_q("ssd", "SystemStructureDescription"), {"version": "1.0", "name": system.name})
     if comment:
+        if "--" in comment:
+            raise SspError("an XML comment cannot contain '--'")
         root.append(ET.Comment(f" {comment} "))
     sys_el = ET.SubElement(root, _q("ssd", "System"), {"name": system.name})
     elements = ET.SubElement(sys_el, _q("ssd", "Elements"))

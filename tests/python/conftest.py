@@ -1,0 +1,37 @@
+"""Shared fixtures of the Python FMU tests: where the packaged FMUs are, and helpers."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO_ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(REPO_ROOT / "scripts"))
+
+FMU_DIR = REPO_ROOT / "target" / "fmu"
+PACKAGE_HINT = (
+    "build and package the FMUs first: cargo build --release && "
+    "cargo run --release --bin package_fmus (scripts/test.sh does both)"
+)
+ALL_FMUS = [
+    "SafetyController_m16ib", "SafetyController_planar2", "ArmPlant_m16ib", "ArmPlant_planar2",
+    "Baseline_m16ib", "Baseline_planar2", "Human_body10", "Human_disk",
+]
+
+
+def fmu_path(name: str) -> Path:
+    """Path of a packaged FMU; fails the test (not skips) when it is missing."""
+    path = FMU_DIR / f"{name}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: {PACKAGE_HINT}", pytrace=False)
+    return path
+
+
+@pytest.fixture
+def fmu_dir() -> Path:
+    """The directory of the packaged FMUs (all of them must be there)."""
+    for name in ALL_FMUS:
+        fmu_path(name)
+    return FMU_DIR
