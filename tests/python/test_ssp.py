@@ -47,7 +47,7 @@ def test_fmpy_reads_the_same_connections(tmp_path, key):
     assert ours_conns == theirs_conns
     assert {c.name: c.source for c in ours.components} == {e.name: e.source for e in theirs.system.elements}
     n, h = case.joints, case.capsules
-    assert len(ours.connections) == 4 * n + 12 * h + n  # q,dq twice; u_ref; u; 12 per capsule
+    assert len(ours.connections) == 6 * n + 12 * h  # per joint q, dq to two; u_ref; u. 12 per capsule
 
 
 def test_parameter_set_types_round_trip(tmp_path):
