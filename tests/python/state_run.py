@@ -1,0 +1,26 @@
+"""The deterministic stepping shared by test_state.py and its child processes."""
+
+import numpy as np
+
+from helpers import controller_inputs, generic_inputs, get_outputs, m16ib_robot, set_reals
+
+H = 0.05  # s, the 20 Hz of both case studies
+#: Parameters that give each FMU internal state worth restoring.
+PARAMETERS = {
+    "SafetyController_m16ib": {"velocity_source": 2},  # the online predictor keeps history
+    "Human_body10": {"scenario": 3, "seed": 5},  # random goals: generator state
+    "Human_disk": {"scenario": 3, "seed": 9},
+}
+
+
+def step_outputs(inst, name: str, first: int, steps: int) -> np.ndarray:
+    """Steps `first`..`first + steps - 1`: set inputs, record every output, fmi2DoStep."""
+    robot = m16ib_robot() if name == "SafetyController_m16ib" else None
+    rows = []
+    for k in range(first, first + steps):
+        values = controller_inputs(robot, k, H) if robot is not None else generic_inputs(inst, k)
+        if values:
+            set_reals(inst, values)
+        rows.append(get_outputs(inst))
+        inst.fmu.doStep(k * H, H)
+    return np.array(rows)

@@ -1,0 +1,99 @@
+"""Issue 4 acceptance: the two case studies through the Python master, with and without the
+safety controller, and a tiny validation campaign."""
+
+import numpy as np
+import pytest
+
+from corobot import campaign, cases, plots
+from corobot.geometry import Capsule, load_robot, min_capsule_distance
+
+DURATION = {"A": 40.0, "B": 20.0}
+
+
+@pytest.fixture(scope="module")
+def runs():
+    from conftest import FMU_DIR, fmu_path
+
+    for name in ("SafetyController", "ArmPlant", "Baseline"):
+        for robot in ("planar2", "m16ib"):
+            fmu_path(f"{name}_{robot}")
+    out = {}
+    for key in ("A", "B"):
+        case = cases.CASES[key]
+        out[key] = {mode: cases.run_case(case, FMU_DIR, bypass=(mode == "bypass"), duration=DURATION[key]) for mode in ("safe", "bypass")}
+    return out
+
+
+@pytest.mark.parametrize("key", ["A", "B"])
+def test_with_the_controller_the_distance_stays_above_dmin(runs, key):
+    m = cases.metrics(runs[key]["safe"])
+    assert m["steps_below_dmin"] == 0, m
+    assert m["min_d"] >= m["dmin"], m
+
+
+@pytest.mark.parametrize("key", ["A", "B"])
+def test_without_the_controller_the_human_gets_too_close(runs, key):
+    m = cases.metrics(runs[key]["bypass"])
+    assert m["min_d"] < m["dmin"], m
+
+
+@pytest.mark.parametrize("key", ["A", "B"])
+def test_controller_acts_only_part_of_the_time(runs, key):
+    m = cases.metrics(runs[key]["safe"])
+    assert 0.0 < m["share_active"] < 0.6, m
+
+
+def test_case_a_reaches_goals(runs):
+    assert cases.goals_reached(runs["A"]["safe"]) >= 2
+
+
+def test_case_b_tracks_the_path_when_the_human_is_far(runs):
+    safe = runs["B"]["safe"]
+    assert cases.far_mask(safe).sum() > 20, "the human should be far for a while"
+    assert cases.rms_tracking_error_far(safe) < 0.02
+
+
+@pytest.mark.parametrize("key", ["A", "B"])
+def test_recorded_distance_matches_numpy_geometry(runs, key):
+    """The master wires the controller by name: its d must be the distance of the recorded
+    plant posture to the recorded human capsules (Gauss-Seidel: no step of delay)."""
+    from conftest import FMU_DIR
+
+    result = runs[key]["safe"]
+    robot = load_robot(FMU_DIR / f"SafetyController_{cases.CASES[key].robot}.fmu")
+    d = result.role("SafetyController", "d")
+    for step in np.linspace(0, len(d) - 1, 25).astype(int):
+        rc = plots.robot_capsules(result, robot, step)
+        hc = [Capsule(c.a, c.b, c.radius) for c in plots.human_capsules(result, step)]
+        assert abs(min_capsule_distance(rc, hc)[0] - d[step]) < 1e-9
+
+
+def test_bypass_feeds_the_baseline_to_the_plant(runs):
+    """In bypass the plant follows u_ref: its trajectory differs from the safe run once the
+    controller has acted, and the safe run's u differs from u_ref exactly where active."""
+    safe, bypass = runs["A"]["safe"], runs["A"]["bypass"]
+    active = safe.role("SafetyController", "active") != 0
+    u, u_ref = safe.role("SafetyController", "u[1]"), safe.role("Baseline", "u_ref[1]")
+    assert np.all(u[~active] == u_ref[~active])
+    first = int(np.argmax(active))
+    q_safe, q_bypass = safe.role("ArmPlant", "q[1]"), bypass.role("ArmPlant", "q[1]")
+    assert np.array_equal(q_safe[: first + 1], q_bypass[: first + 1])
+    assert not np.array_equal(q_safe, q_bypass)
+
+
+def test_tiny_campaign_produces_the_table(tmp_path):
+    from conftest import FMU_DIR
+
+    results = campaign.run_campaign(["A", "B"], n=4, seed=0, duration=8.0, jobs=2, fmu_dir=FMU_DIR, progress=False)
+    assert len(results) == 2 * 2 * 4
+    md, csv_path = campaign.write_reports(results, tmp_path, n=4, seed=0)
+    text = md.read_text()
+    assert "with safety controller" in text and "without (bypass)" in text
+    rows = campaign.aggregate(results)
+    assert {(r["case"], r["runs"]) for r in rows} == {("A", 4), ("B", 4)}
+    safe_rows = [r for r in rows if r["mode"] == "with safety controller"]
+    assert all(r["runs_below"] == 0 for r in safe_rows), safe_rows
+    assert len(csv_path.read_text().splitlines()) == 1 + 16
+    # Different seeds are different scenarios.
+    min_ds = {r["min_d"] for r in results if r["case"] == "B" and r["mode"] == "bypass"}
+    assert len(min_ds) > 1
