@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Build everything and run the demonstrations: both case studies (with and without the safety
+# controller) and a small validation campaign. Results go to out/. Runnable from any cwd.
+# Environment: CAMPAIGN_N (default 20) scenarios per case, JOBS (default 2) worker processes.
+set -euo pipefail
+
+repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$repo_root"
+target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
+
+echo "== setup"
+bash scripts/setup.sh
+
+echo "== cargo build --release"
+cargo build --release
+
+echo "== package FMUs into target/fmu"
+cargo run --release --bin package_fmus -- --out target/fmu --lib "$target_dir/release/libcorobot_safety.so"
+
+echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
+.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out
+
+echo "== validation campaign (out/campaign.md, out/campaign.csv)"
+(cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-20}" \
+    --jobs "${JOBS:-2}" --seed 0 --duration 20 --fmu-dir ../target/fmu --out ../out)
+
+echo "== done: see out/"
