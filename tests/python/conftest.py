@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 
@@ -10,7 +11,8 @@ import pytest
 REPO_ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO_ROOT / "scripts"))
 
-FMU_DIR = REPO_ROOT / "target" / "fmu"
+#: Packaged FMUs; COROBOT_FMU_DIR overrides (e.g. FMUs packaged elsewhere).
+FMU_DIR = Path(os.environ.get("COROBOT_FMU_DIR", REPO_ROOT / "target" / "fmu"))
 PACKAGE_HINT = (
     "build and package the FMUs first: cargo build --release && "
     "cargo run --release --bin package_fmus (scripts/test.sh does both)"

@@ -64,8 +64,17 @@ def controller_inputs(robot, step: int, h: float) -> dict[str, float]:
 
 
 def generic_inputs(inst: Instance, step: int) -> dict[str, float]:
-    """Deterministic smooth Real inputs for any FMU (for state round trips)."""
-    return {name: 0.3 * math.sin(0.05 * step + 0.7 * i) for i, name in enumerate(names_of(inst, "input"))}
+    """Deterministic smooth Real inputs for any FMU (for state round trips). A goal-seeking
+    baseline is told every other step that the arm stands on its current goal, so it walks
+    through its goal sequence (state worth restoring)."""
+    values = {name: 0.3 * math.sin(0.05 * step + 0.7 * i) for i, name in enumerate(names_of(inst, "input"))}
+    if "goal[1]" in inst.variables and step % 2 == 1:
+        for name in list(values):
+            if name.startswith("q["):
+                values[name] = inst.get("goal" + name[1:])
+            elif name.startswith("dq["):
+                values[name] = 0.0
+    return values
 
 
 def m16ib_robot():
