@@ -148,22 +148,27 @@ def _draw(ax, caps: list[Capsule], dims: tuple[int, int], colour: str, highlight
 
 
 def snapshot_figure(title: str, result: CoSimResult, robot: Robot, steps: list[int], path: str | Path) -> Path:
-    """Robot (blue) and human (orange) capsules at `steps`: top and side views; the critical
-    pair is outlined in red and d is given per snapshot."""
-    fig, axes = plt.subplots(len(steps), 2, figsize=(9, 3.6 * len(steps)), squeeze=False)
-    views = [((0, 1), "top view", "x (m)", "y (m)"), ((0, 2), "side view", "x (m)", "z (m)")]
+    """Robot (blue) and human (orange) capsules at `steps`: top and side views (top only when
+    everything lies in one horizontal plane); the critical pair is outlined in red, d and the
+    status are given per snapshot. All snapshots share the axis ranges."""
+    scenes = [(step, robot_capsules(result, robot, step), human_capsules(result, step)) for step in steps]
+    every = [c for _, rc, hc in scenes for c in rc + hc]
+    z = np.array([p[2] for c in every for p in (c.a, c.b)])
+    views = [((0, 1), "top view", "x (m)", "y (m)")]
+    if np.ptp(z) > 1e-9:
+        views.append(((0, 2), "side view", "x (m)", "z (m)"))
+    fig, axes = plt.subplots(len(steps), len(views), figsize=(4.6 * len(views), 3.8 * len(steps)), squeeze=False)
     ctrl_d = result.role("SafetyController", "d")
     cr = result.role("SafetyController", "critical_robot")
     ch = result.role("SafetyController", "critical_human")
     status = result.role("SafetyController", "status")
-    for row, step in enumerate(steps):
-        rcaps, hcaps = robot_capsules(result, robot, step), human_capsules(result, step)
+    rad = max(c.radius for c in every)
+    for row, (step, rcaps, hcaps) in enumerate(scenes):
         for col, (dims, name, xl, yl) in enumerate(views):
             ax = axes[row][col]
             _draw(ax, rcaps, dims, "tab:blue", int(cr[step]))
             _draw(ax, hcaps, dims, "tab:orange", int(ch[step]))
-            pts = np.array([p[list(dims)] for c in rcaps + hcaps for p in (c.a, c.b)])
-            rad = max(c.radius for c in rcaps + hcaps)
+            pts = np.array([p[list(dims)] for c in every for p in (c.a, c.b)])
             lo, hi = pts.min(axis=0) - rad - 0.05, pts.max(axis=0) + rad + 0.05
             ax.set_xlim(lo[0], hi[0])
             ax.set_ylim(lo[1], hi[1])
