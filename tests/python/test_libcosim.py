@@ -28,8 +28,8 @@ def test_controller_runs_in_libcosim_with_the_plant():
     cv, pv = variables(execution, ctrl), variables(execution, plant)
     for j in range(1, 7):
         for sig in ("q", "dq"):
-            assert execution.connect_real_variables(plant, pv[f"{sig}[{j}]"], ctrl, cv[f"{sig}[{j}]"])
-        assert execution.connect_real_variables(ctrl, cv[f"u[{j}]"], plant, pv[f"u[{j}]"])
+            assert execution.connect_real_variables(plant, pv[f"{sig}[{j}]"], ctrl, cv[f"{sig}[{j}]"]) == 0
+        assert execution.connect_real_variables(ctrl, cv[f"u[{j}]"], plant, pv[f"u[{j}]"]) == 0  # libcosim success
     for name, value in walking_human(3.0, speed=0.0).items():
         execution.real_initial_value(ctrl, cv[name], value)
     manipulator = CosimManipulator.create_override()
