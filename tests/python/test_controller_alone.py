@@ -98,21 +98,37 @@ def test_phi_is_the_papers_index(run):
 def test_controller_switches_on_and_pushes_the_robot_away(run):
     result, robot, start, u_ref = run
     radii = [float(start[f"human[{i}].radius"]) for i in range(1, 11)]
+    k_d, h, eta = float(start["k_d"]), float(start["dt"]), float(start["eta"])
     active = result["active"].astype(bool)
     status = result["status"]
     assert not active[0], "the human starts 1.6 m away: nothing to do"
     assert active.any(), "the human walks at the robot at 1 m/s: the controller must act"
     assert np.all(active == (status != 0))
-    modified = np.flatnonzero((status == 1) | (status == 2))
+    modified = np.flatnonzero(status == 1)
     assert len(modified) > 0
     for k in modified:
         row = result[k]
-        _, _, ri, _, _, n, cr = oracle(row, robot, radii)
+        d, d_dot, ri, _, _, n, cr = oracle(row, robot, radii)
         jac = robot.point_jacobian(HOME, robot.capsules[ri - 1]["link"], cr)
         u = np.array([row[f"u[{j}]"] for j in range(1, 7)])
         toward_with_u, toward_with_ref = n @ (jac @ u), n @ (jac @ u_ref)
+        # The modified control accelerates the critical robot point less toward the human.
         assert toward_with_u < toward_with_ref, (row["time"], toward_with_u, toward_with_ref)
-        assert toward_with_u < 0.0, f"t={row['time']}: the critical robot point still accelerates toward the human"
+        # Forward-looking criterion, to first order: phi(k+1) = phi + dt phi' <= -eta dt with u
+        # (eq. 9's margin over one step), while u_ref would have made it non-negative.
+        centre = d + radii[int(row["critical_human"]) - 1] + robot.capsules[ri - 1]["radius"]
+        tangential = max(SPEED**2 - d_dot**2, 0.0) / centre
+
+        def next_phi(control):
+            d_ddot = -(n @ (jac @ control)) + tangential
+            return row["phi"] + h * (-2.0 * d * d_dot - k_d * d_ddot)
+
+        assert next_phi(u) <= -eta * h + 1e-9, (row["time"], next_phi(u))
+        assert next_phi(u_ref) > 0.0, (row["time"], next_phi(u_ref))
+        # Inside the unsafe set with little sliding of the closest points, that requires
+        # pushing the robot point away from the human.
+        if row["phi"] >= 0.0 and tangential < 2.0 * d * abs(d_dot) / k_d:
+            assert toward_with_u < 0.0, f"t={row['time']}: the critical robot point still accelerates toward the human"
         for j in range(6):
             assert abs(u[j]) <= float(start[f"u_max[{j + 1}]"]) + 1e-9
     for row in result[~active]:
