@@ -14,6 +14,7 @@ import argparse
 import csv
 import multiprocessing as mp
 import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -60,10 +61,12 @@ def run_campaign(case_keys, n: int, seed: int, duration: float | None, jobs: int
                 results.append(run_task(t))
                 bar.update()
         else:
-            # spawn: every worker is a fresh interpreter that loads its own FMU instances.
-            with mp.get_context("spawn").Pool(jobs) as pool:
-                for r in pool.imap_unordered(run_task, tasks):
-                    results.append(r)
+            # spawn: every worker is a fresh interpreter that loads its own FMU instances. A
+            # process pool executor (unlike multiprocessing.Pool) fails with BrokenProcessPool
+            # instead of hanging when a worker dies.
+            with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as pool:
+                for future in as_completed([pool.submit(run_task, t) for t in tasks]):
+                    results.append(future.result())
                     bar.update()
     finally:
         bar.close()
