@@ -129,7 +129,8 @@ def write_reports(results: list[dict], out_dir: Path, n: int, seed: int) -> tupl
              f"{n} random-goal human scenarios per case (Human scenario {RANDOM_GOALS_SCENARIO}, seeds {seed}..{seed + n - 1}), "
              "each run with and without the safety controller.", ""]
     for key in sorted({r["case"] for r in rows}):
-        parts += [f"## {cases.CASES[key].title}", "", cases.format_table([r for r in rows if r["case"] == key], COLUMNS), ""]
+        case = cases.CASES[key]
+        parts += [f"## Case {key}: {case.robot} with the {case.human} human on random goals", "", cases.format_table([r for r in rows if r["case"] == key], COLUMNS), ""]
     md = out_dir / "campaign.md"
     md.write_text("\n".join(parts))
     fields = ["case", "mode", "seed", "dmin", "min_d", "steps", "steps_below_dmin", "share_active", "share_modified",
