@@ -9,6 +9,7 @@
 pub mod geometry;
 pub mod human;
 pub mod models;
+pub mod packaging;
 pub mod predict;
 pub mod robot;
 pub mod safety;

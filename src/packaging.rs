@@ -1,0 +1,507 @@
+//! Packaging: turns FMU configurations and the built cdylib into `.fmu` archives and the
+//! committed modelDescription copies. The `package_fmus` binary is a thin CLI over this; tests
+//! use it to package FMUs they then import.
+
+use std::fs;
+use std::io::{Cursor, Write};
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, ZipWriter};
+
+use crate::human::HumanDescription;
+use crate::models::description::{check_variable_table, model_description_xml, DescriptionError};
+use crate::models::{FmuConfig, ModelError, ModelKind};
+use crate::robot::{InputKind, RobotDescription};
+
+/// Everything that can stop packaging, each with the file or FMU concerned.
+#[derive(Debug, Error)]
+pub enum PackageError {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A robot description file is not valid JSON for a [`RobotDescription`].
+    #[error("robot description {path}: {source}")]
+    RobotJson {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: serde_json::Error,
+    },
+    /// The built-in human a user robot is paired with is not among the configurations.
+    #[error("no built-in human '{human}' to pair with robot '{robot}'")]
+    MissingHuman {
+        /// The human's name.
+        human: &'static str,
+        /// The robot's name.
+        robot: String,
+    },
+    /// A model identifier that is not a C identifier.
+    #[error("model identifier '{0}' must be non-empty ASCII letters, digits and '_', not starting with a digit")]
+    BadIdentifier(String),
+    /// Two configurations would produce the same FMU file.
+    #[error("two configurations have the model identifier {0}")]
+    Duplicate(String),
+    /// The model of a configuration could not be built.
+    #[error("{id}: the model could not be built: {source}")]
+    Build {
+        /// Model identifier.
+        id: String,
+        /// Why.
+        source: ModelError,
+    },
+    /// The model's variable table breaks the standard's rules.
+    #[error("{id}: {source}")]
+    Table {
+        /// Model identifier.
+        id: String,
+        /// Why.
+        source: DescriptionError,
+    },
+    /// The cdylib to embed does not exist.
+    #[error("the FMU binary {0} does not exist: run `cargo build --release` or pass --lib PATH")]
+    MissingLib(PathBuf),
+    /// A file or directory could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// The file or directory.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The zip archive could not be built.
+    #[error("cannot build the archive {path}: {source}")]
+    Zip {
+        /// The archive.
+        path: PathBuf,
+        /// Why.
+        source: zip::result::ZipError,
+    },
+}
+
+/// Platform directory and shared-library naming of the FMI 2.0 `binaries/` layout.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Platform {
+    /// `binaries/<dir>`, e.g. `linux64`.
+    pub dir: &'static str,
+    /// File name prefix cargo gives a cdylib (`lib` on Unix).
+    pub lib_prefix: &'static str,
+    /// Shared-library extension without the dot, e.g. `so`.
+    pub lib_ext: &'static str,
+}
+
+/// The platform this crate is compiled for.
+pub fn platform() -> Platform {
+    let (dir, lib_prefix, lib_ext) = if cfg!(target_os = "windows") {
+        ("win64", "", "dll")
+    } else if cfg!(target_os = "macos") {
+        ("darwin64", "lib", "dylib")
+    } else {
+        ("linux64", "lib", "so")
+    };
+    Platform {
+        dir,
+        lib_prefix,
+        lib_ext,
+    }
+}
+
+/// File name cargo gives this crate's cdylib, e.g. `libcorobot_safety.so`.
+pub fn cdylib_file_name() -> String {
+    let p = platform();
+    format!("{}corobot_safety.{}", p.lib_prefix, p.lib_ext)
+}
+
+/// The built-in human a user robot's safety controller is paired with.
+pub fn default_human_name(robot: &RobotDescription) -> &'static str {
+    match robot.input {
+        InputKind::Acceleration => "body10",
+        InputKind::Torque => "disk",
+    }
+}
+
+/// SafetyController, ArmPlant and Baseline configurations for a user robot, shaped like the
+/// built-in configuration of the same kind (which decides whether the model gets a human).
+pub fn robot_configs(
+    robot: &RobotDescription,
+    builtins: &[FmuConfig],
+) -> Result<Vec<FmuConfig>, PackageError> {
+    let human_name = default_human_name(robot);
+    let human: HumanDescription = builtins
+        .iter()
+        .filter(|c| c.kind == ModelKind::Human)
+        .filter_map(|c| c.human.clone())
+        .find(|h| h.name == human_name)
+        .ok_or_else(|| PackageError::MissingHuman {
+            human: human_name,
+            robot: robot.name.clone(),
+        })?;
+    let kinds = [
+        ModelKind::SafetyController,
+        ModelKind::ArmPlant,
+        ModelKind::Baseline,
+    ];
+    Ok(kinds
+        .into_iter()
+        .map(|kind| {
+            let template = builtins.iter().filter(|c| c.kind == kind);
+            let same_input = template
+                .clone()
+                .find(|c| c.robot.as_ref().is_some_and(|r| r.input == robot.input));
+            let wants_human = match same_input.or_else(|| template.clone().next()) {
+                Some(t) => t.human.is_some(),
+                None => kind == ModelKind::SafetyController,
+            };
+            FmuConfig {
+                kind,
+                robot: Some(robot.clone()),
+                human: wants_human.then(|| human.clone()),
+            }
+        })
+        .collect())
+}
+
+/// Read a robot description (JSON) from a file.
+pub fn read_robot(path: &Path) -> Result<RobotDescription, PackageError> {
+    let text = fs::read_to_string(path).map_err(|source| PackageError::Read {
+        path: path.into(),
+        source,
+    })?;
+    serde_json::from_str(&text).map_err(|source| PackageError::RobotJson {
+        path: path.into(),
+        source,
+    })
+}
+
+/// A modelIdentifier is a C symbol prefix and a file name: keep it a C identifier.
+pub fn check_identifier(id: &str) -> Result<(), PackageError> {
+    let mut chars = id.chars();
+    let first_ok = chars
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_');
+    if first_ok && chars.all(|c| c.is_ascii_alphanumeric() || c == '_') {
+        Ok(())
+    } else {
+        Err(PackageError::BadIdentifier(id.to_owned()))
+    }
+}
+
+/// One FMU ready to be written: its configuration, model identifier and modelDescription.xml.
+#[derive(Clone, Debug)]
+pub struct PreparedFmu {
+    /// What the FMU is.
+    pub config: FmuConfig,
+    /// Its modelIdentifier.
+    pub id: String,
+    /// Its modelDescription.xml.
+    pub xml: String,
+}
+
+/// Build the model of `config`, check its variable table and generate its modelDescription.
+pub fn prepare(config: FmuConfig) -> Result<PreparedFmu, PackageError> {
+    let id = config.model_identifier();
+    check_identifier(&id)?;
+    let model = config.build().map_err(|source| PackageError::Build {
+        id: id.clone(),
+        source,
+    })?;
+    let variables = model.variables();
+    check_variable_table(variables).map_err(|source| PackageError::Table {
+        id: id.clone(),
+        source,
+    })?;
+    let xml = model_description_xml(&config, variables);
+    Ok(PreparedFmu { config, id, xml })
+}
+
+/// [`prepare`] every configuration; two with the same model identifier are an error.
+pub fn prepare_all(configs: Vec<FmuConfig>) -> Result<Vec<PreparedFmu>, PackageError> {
+    let mut prepared: Vec<PreparedFmu> = Vec::with_capacity(configs.len());
+    for config in configs {
+        let fmu = prepare(config)?;
+        if prepared.iter().any(|p| p.id == fmu.id) {
+            return Err(PackageError::Duplicate(fmu.id));
+        }
+        prepared.push(fmu);
+    }
+    Ok(prepared)
+}
+
+fn pretty<T: serde::Serialize>(value: &T) -> String {
+    serde_json::to_string_pretty(value).expect("descriptions serialize")
+}
+
+/// The `.fmu` archive of one FMU, in memory: modelDescription.xml,
+/// `binaries/<platform>/<id>.<ext>` (a copy of `lib`), resources/config.json (read by
+/// fmi2Instantiate) and, for information, resources/robot.json and resources/human.json.
+pub fn fmu_bytes(fmu: &PreparedFmu, lib: &[u8]) -> Result<Vec<u8>, zip::result::ZipError> {
+    let p = platform();
+    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
+    let mut entries: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), fmu.xml.clone().into_bytes()),
+        (
+            format!("binaries/{}/{}.{}", p.dir, fmu.id, p.lib_ext),
+            lib.to_vec(),
+        ),
+        (
+            "resources/config.json".into(),
+            fmu.config.to_json().into_bytes(),
+        ),
+    ];
+    if let Some(robot) = &fmu.config.robot {
+        entries.push(("resources/robot.json".into(), pretty(robot).into_bytes()));
+    }
+    if let Some(human) = &fmu.config.human {
+        entries.push(("resources/human.json".into(), pretty(human).into_bytes()));
+    }
+    let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
+    for (name, bytes) in entries {
+        let mode = if name.starts_with("binaries/") {
+            0o755
+        } else {
+            0o644
+        };
+        zip.start_file(name, options.unix_permissions(mode))?;
+        zip.write_all(&bytes)?;
+    }
+    Ok(zip.finish()?.into_inner())
+}
+
+fn write_file(path: &Path, bytes: &[u8]) -> Result<(), PackageError> {
+    if let Some(dir) = path.parent() {
+        fs::create_dir_all(dir).map_err(|source| PackageError::Write {
+            path: dir.into(),
+            source,
+        })?;
+    }
+    fs::write(path, bytes).map_err(|source| PackageError::Write {
+        path: path.into(),
+        source,
+    })
+}
+
+/// Read the cdylib to embed; a missing file is [`PackageError::MissingLib`].
+pub fn read_lib(lib_path: &Path) -> Result<Vec<u8>, PackageError> {
+    if !lib_path.is_file() {
+        return Err(PackageError::MissingLib(lib_path.into()));
+    }
+    fs::read(lib_path).map_err(|source| PackageError::Read {
+        path: lib_path.into(),
+        source,
+    })
+}
+
+/// Write `<dir>/<modelIdentifier>.xml` of one FMU; returns the path.
+pub fn write_model_description(fmu: &PreparedFmu, dir: &Path) -> Result<PathBuf, PackageError> {
+    let path = dir.join(format!("{}.xml", fmu.id));
+    write_file(&path, fmu.xml.as_bytes())?;
+    Ok(path)
+}
+
+/// Write `<out>/<modelIdentifier>.fmu` of one FMU embedding `lib`; returns the path.
+pub fn write_fmu(fmu: &PreparedFmu, lib: &[u8], out: &Path) -> Result<PathBuf, PackageError> {
+    let path = out.join(format!("{}.fmu", fmu.id));
+    let bytes = fmu_bytes(fmu, lib).map_err(|source| PackageError::Zip {
+        path: path.clone(),
+        source,
+    })?;
+    write_file(&path, &bytes)?;
+    Ok(path)
+}
+
+/// Package every configuration into `out` with the cdylib at `lib_path`; returns the paths of
+/// the `.fmu` files in configuration order. Nothing is written unless every configuration
+/// prepares and the library exists.
+pub fn package(
+    configs: Vec<FmuConfig>,
+    lib_path: &Path,
+    out: &Path,
+) -> Result<Vec<PathBuf>, PackageError> {
+    let prepared = prepare_all(configs)?;
+    let lib = read_lib(lib_path)?;
+    prepared
+        .iter()
+        .map(|fmu| write_fmu(fmu, &lib, out))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use std::io::Read;
+
+    use crate::human::HumanCapsuleSpec;
+    use crate::robot::DhJoint;
+
+    use super::*;
+
+    fn robot(name: &str, input: InputKind) -> RobotDescription {
+        let joint = DhJoint {
+            d: 0.0,
+            a: 1.0,
+            alpha: 0.0,
+            q_min: -1.0,
+            q_max: 1.0,
+            dq_max: 1.0,
+            u_max: 1.0,
+        };
+        RobotDescription {
+            name: name.into(),
+            description: String::new(),
+            base: [0.0; 3],
+            joints: vec![joint],
+            capsules: vec![],
+            input,
+            dynamics: None,
+            home: vec![0.0],
+            sample_time: 0.01,
+        }
+    }
+
+    fn human(name: &str) -> HumanDescription {
+        HumanDescription {
+            name: name.into(),
+            capsules: vec![HumanCapsuleSpec {
+                part: "body".into(),
+                radius: 0.3,
+                min_distance: 0.05,
+            }],
+        }
+    }
+
+    fn builtins() -> Vec<FmuConfig> {
+        let config = |kind, robot: Option<RobotDescription>, human: Option<HumanDescription>| {
+            FmuConfig { kind, robot, human }
+        };
+        vec![
+            config(
+                ModelKind::SafetyController,
+                Some(robot("big", InputKind::Acceleration)),
+                Some(human("body10")),
+            ),
+            config(
+                ModelKind::ArmPlant,
+                Some(robot("big", InputKind::Acceleration)),
+                None,
+            ),
+            config(ModelKind::Human, None, Some(human("body10"))),
+            config(ModelKind::Human, None, Some(human("disk"))),
+        ]
+    }
+
+    #[test]
+    fn user_robots_get_the_human_matching_their_input() {
+        let torque = robot_configs(&robot("mine", InputKind::Torque), &builtins()).unwrap();
+        let kinds: Vec<_> = torque.iter().map(|c| c.kind).collect();
+        assert_eq!(
+            kinds,
+            [
+                ModelKind::SafetyController,
+                ModelKind::ArmPlant,
+                ModelKind::Baseline
+            ]
+        );
+        assert_eq!(torque[0].human.as_ref().unwrap().name, "disk");
+        assert!(torque[1].human.is_none(), "the built-in plant has no human");
+        assert!(
+            torque[2].human.is_none(),
+            "no built-in baseline: only the controller gets one"
+        );
+        assert!(torque
+            .iter()
+            .all(|c| c.robot.as_ref().unwrap().name == "mine"));
+        let acc = robot_configs(&robot("mine", InputKind::Acceleration), &builtins()).unwrap();
+        assert_eq!(acc[0].human.as_ref().unwrap().name, "body10");
+        assert_eq!(acc[0].model_identifier(), "SafetyController_mine");
+
+        let no_disk: Vec<_> = builtins().into_iter().take(3).collect();
+        assert!(matches!(
+            robot_configs(&robot("r", InputKind::Torque), &no_disk),
+            Err(PackageError::MissingHuman { human: "disk", .. })
+        ));
+    }
+
+    #[test]
+    fn identifiers_must_be_c_identifiers() {
+        assert!(check_identifier("SafetyController_m16ib").is_ok());
+        for bad in ["", "9lives", "Arm Plant", "Arm-Plant", "Bäse"] {
+            assert!(check_identifier(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn duplicate_identifiers_are_refused() {
+        let configs = crate::models::builtin_configs();
+        let twice = vec![configs[0].clone(), configs[0].clone()];
+        assert!(matches!(
+            prepare_all(twice),
+            Err(PackageError::Duplicate(id)) if id == "SafetyController_m16ib"
+        ));
+    }
+
+    #[test]
+    fn a_missing_library_writes_nothing() {
+        let out = std::env::temp_dir().join(format!("corobot_pkg_missing_{}", std::process::id()));
+        let configs = crate::models::builtin_configs();
+        let err = package(configs, &out.join("no-such-lib.so"), &out).unwrap_err();
+        assert!(matches!(err, PackageError::MissingLib(_)), "{err}");
+        assert!(
+            !out.exists(),
+            "nothing is written before the library is read"
+        );
+    }
+
+    #[test]
+    fn the_archive_has_the_fmi_layout() {
+        let config = FmuConfig {
+            kind: ModelKind::SafetyController,
+            robot: Some(robot("r1", InputKind::Torque)),
+            human: Some(human("disk")),
+        };
+        let fmu = PreparedFmu {
+            id: config.model_identifier(),
+            xml: "<fmiModelDescription/>".into(),
+            config,
+        };
+        let lib = b"\x7fELF not really a library".to_vec();
+        let bytes = fmu_bytes(&fmu, &lib).unwrap();
+        let mut archive = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
+        let mut read = |name: &str| {
+            let mut text = Vec::new();
+            archive
+                .by_name(name)
+                .unwrap_or_else(|e| panic!("{name}: {e}"))
+                .read_to_end(&mut text)
+                .unwrap();
+            text
+        };
+        let p = platform();
+        assert_eq!(
+            read(&format!(
+                "binaries/{}/SafetyController_r1.{}",
+                p.dir, p.lib_ext
+            )),
+            lib
+        );
+        assert_eq!(read("modelDescription.xml"), b"<fmiModelDescription/>");
+        let config =
+            FmuConfig::from_json(std::str::from_utf8(&read("resources/config.json")).unwrap())
+                .unwrap();
+        assert_eq!(
+            config, fmu.config,
+            "fmi2Instantiate reads back exactly the packaged config"
+        );
+        let robot: RobotDescription =
+            serde_json::from_slice(&read("resources/robot.json")).unwrap();
+        assert_eq!(robot.name, "r1");
+        let human: HumanDescription =
+            serde_json::from_slice(&read("resources/human.json")).unwrap();
+        assert_eq!(human.name, "disk");
+        assert_eq!(archive.len(), 5);
+    }
+}
