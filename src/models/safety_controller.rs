@@ -16,8 +16,8 @@ use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::human::HumanDescription;
 use crate::robot::{InputKind, Robot, RobotDescription};
 use crate::safety::{
-    Controller, ControllerInputs, ControllerOutputs, Criterion, SafetyIndex, SafetySettings,
-    Status, VelocitySource,
+    Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
+    SafetySettings, Status, VelocitySource,
 };
 
 /// Value references of one human capsule's inputs and parameters.
@@ -88,7 +88,7 @@ pub struct SafetyControllerModel {
     dirty: bool,
     log: Vec<(LogCategory, String)>,
     /// The rejected input logged last, so a bad input is reported once, not every step.
-    last_invalid: Option<crate::safety::InvalidInput>,
+    last_invalid: Option<InvalidInput>,
 }
 
 impl SafetyControllerModel {
@@ -161,7 +161,13 @@ impl SafetyControllerModel {
         let status = out.status as i32;
         let t = self.state.time;
         let invalid = self.controller.last_invalid_input();
-        if let Some(bad) = invalid.filter(|bad| self.last_invalid != Some(*bad)) {
+        // Same input, same reason: already reported. Not `==` on the value: NaN != NaN.
+        let reported = |bad: &InvalidInput| {
+            self.last_invalid.is_some_and(|last| {
+                (last.signal, last.index, last.why) == (bad.signal, bad.index, bad.why)
+            })
+        };
+        if let Some(bad) = invalid.filter(|bad| !reported(bad)) {
             self.log.push((
                 LogCategory::Error,
                 format!("t = {t} s: {bad}; safe stop (status 4)"),
@@ -690,6 +696,7 @@ impl FmuModel for SafetyControllerModel {
         self.controller.reset();
         self.dirty = true;
         self.log.clear();
+        self.last_invalid = None;
     }
 
     fn save_state(&self) -> Vec<u8> {
