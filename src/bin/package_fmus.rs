@@ -26,8 +26,9 @@ OPTIONS:
                                     'body10' for an acceleration-input robot and 'disk' for a
                                     torque-input robot.
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
-    --lib PATH                      the FMU binary to embed (default: the release cdylib next to
-                                    this executable, libcorobot_safety.so on Linux)
+    --lib PATH                      the FMU binary to embed (default: the cdylib next to this
+                                    executable or in its deps/ directory, whichever is newer;
+                                    libcorobot_safety.so on Linux)
     -h, --help                      this text
 
 Each FMU holds modelDescription.xml, binaries/<platform>/<modelIdentifier>.<ext> (a copy of
@@ -81,12 +82,24 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
     Ok(options)
 }
 
+/// The cdylib next to this executable, or in `deps/` below it: `cargo run --bin package_fmus`
+/// compiles the library there without copying it up (only `cargo build` does). The newer of
+/// the two wins, so a stale copied-up library does not shadow the one just built.
 fn default_lib() -> PathBuf {
     let name = cdylib_file_name();
-    std::env::current_exe()
+    let Some(dir) = std::env::current_exe()
         .ok()
-        .and_then(|exe| exe.parent().map(|dir| dir.join(&name)))
-        .unwrap_or_else(|| Path::new("target/release").join(name))
+        .and_then(|exe| exe.parent().map(Path::to_path_buf))
+    else {
+        return Path::new("target/release").join(name);
+    };
+    let modified = |p: &Path| p.metadata().and_then(|m| m.modified()).ok();
+    let (top, deps) = (dir.join(&name), dir.join("deps").join(&name));
+    match (modified(&top), modified(&deps)) {
+        (Some(t), Some(d)) if d > t => deps,
+        (None, Some(_)) => deps,
+        _ => top,
+    }
 }
 
 fn run(options: &Options) -> Result<(), PackageError> {
