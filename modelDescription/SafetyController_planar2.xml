@@ -393,7 +393,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact">
-      <Real unit="m" start="0.3"/>
+      <Real unit="m" start="0.15"/>
     </ScalarVariable>
     <!-- index 37 -->
     <ScalarVariable

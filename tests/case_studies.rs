@@ -19,6 +19,8 @@ struct RunSummary {
     active_steps: usize,
     statuses: [usize; 5],
     goals_reached: usize,
+    /// Largest joint speed over its limit, max_j |dq_j| / dq_max_j.
+    speed_ratio: f64,
 }
 
 fn to_input(m: &CapsuleMotion) -> HumanCapsuleInput {
@@ -72,6 +74,7 @@ fn run_m16ib(with_safety: bool, source: VelocitySource) -> RunSummary {
         active_steps: 0,
         statuses: [0; 5],
         goals_reached: 0,
+        speed_ratio: 0.0,
     };
     for k in 0..400 {
         let t = k as f64 * dt;
@@ -108,6 +111,9 @@ fn run_m16ib(with_safety: bool, source: VelocitySource) -> RunSummary {
         };
         q += dq * dt + u * (0.5 * dt * dt);
         dq += u * dt;
+        for j in 0..robot.dof() {
+            summary.speed_ratio = summary.speed_ratio.max(dq[j].abs() / robot.dq_max()[j]);
+        }
         summary.steps += 1;
     }
     summary
@@ -141,6 +147,7 @@ fn run_planar2(with_safety: bool) -> RunSummary {
         active_steps: 0,
         statuses: [0; 5],
         goals_reached: 0,
+        speed_ratio: 0.0,
     };
     for k in 0..800 {
         let t = k as f64 * dt;
@@ -196,6 +203,9 @@ fn run_planar2(with_safety: bool) -> RunSummary {
             q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
             dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
         }
+        for j in 0..2 {
+            summary.speed_ratio = summary.speed_ratio.max(dq[j].abs() / robot.dq_max()[j]);
+        }
         summary.steps += 1;
     }
     summary
@@ -220,6 +230,11 @@ fn m16ib_ellipse_walk_keeps_dmin_and_bypass_does_not() {
         "{safe:?}"
     );
     assert_eq!(safe.statuses[Status::InvalidInput as usize], 0);
+    // The baseline's own swing stays within the speed limits; the modified control must too.
+    assert!(
+        safe.speed_ratio <= 1.0 + 1e-9,
+        "joint speed limit exceeded: {safe:?}"
+    );
 }
 
 /// Safe Exploration: the velocities come from the online predictor (positions only) and eq. (9)

@@ -605,3 +605,26 @@ fn scenario_spec_serializes_and_validates() {
     let (p, r) = Scenario::ellipse().sample(f64::NAN);
     assert!(p.x.is_nan() && r.x.is_nan());
 }
+
+/// Regression: straight legs between random goals used to cut through the inner circle, where
+/// the robot's base stands, so no controller could keep its distance.
+#[test]
+fn random_goal_walks_stay_out_of_the_inner_circle() {
+    use corobot_safety::human::{RandomGoals, RandomGoalsParams};
+    let params = RandomGoalsParams {
+        inner_radius: 0.9,
+        ..RandomGoalsParams::default()
+    };
+    for seed in 0..20 {
+        let walk = RandomGoals::with_params(params, seed, 300.0).unwrap();
+        let scenario = corobot_safety::human::Scenario::RandomGoals(walk);
+        for k in 0..6000 {
+            let (pose, _) = scenario.sample(k as f64 * 0.05);
+            let r = (pose.x - params.center[0]).hypot(pose.y - params.center[1]);
+            assert!(
+                r >= params.inner_radius - 1e-9,
+                "seed {seed}: at {r} m from the centre at step {k}"
+            );
+        }
+    }
+}

@@ -428,7 +428,23 @@ fn human_outputs_follow_the_library_scenarios() {
     let cases: [(&str, i32, Scenario, usize); 5] = [
         ("body10", 1, Scenario::ellipse(), 10),
         ("body10", 2, Scenario::approach(), 10),
-        ("body10", 3, Scenario::random_goals(5), 10),
+        // The body10 source keeps its walker 0.9 m from the base axis.
+        (
+            "body10",
+            3,
+            Scenario::RandomGoals(
+                corobot_safety::human::RandomGoals::with_params(
+                    corobot_safety::human::RandomGoalsParams {
+                        inner_radius: 0.9,
+                        ..Default::default()
+                    },
+                    5,
+                    corobot_safety::human::DEFAULT_HORIZON_S,
+                )
+                .unwrap(),
+            ),
+            10,
+        ),
         ("disk", 1, Scenario::planar_crossing(), 1),
         ("disk", 3, Scenario::random_goals(5), 1),
     ];

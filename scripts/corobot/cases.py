@@ -32,6 +32,8 @@ class Case:
     duration: float
     human_scenario: int
     title: str
+    #: Controller parameters the case sets (beyond the FMU's defaults).
+    controller_parameters: tuple = ()
 
     @property
     def ssd(self) -> Path:
@@ -42,7 +44,11 @@ class Case:
 CASES = {
     "A": Case("A", "planar2", "disk", 2, 1, 60.0, 1, "Case A: planar 2-link arm, disk human"),
     # One lap of the ellipse at 0.4 rad/s takes 15.7 s: 30 s is about two laps.
-    "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk"),
+    # k_d = 0.5 and gamma = 1: with the paper's k_d = 1 the index reacts to the walker's closing
+    # speed so strongly that the arm, limited to 1 rad/s per joint, evades sideways along with
+    # the human instead of away; a wider margin (gamma) and less weight on d_dot keep 0.2 m.
+    "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk",
+              (("k_d", 0.5), ("gamma", 1.0))),
 }
 
 #: Component names used in the case systems.
@@ -70,7 +76,7 @@ def case_system(case: Case) -> ssp.System:
         ssp.Component(PLANT, f"ArmPlant_{case.robot}.fmu", real(["u" + j for j in joints], "input") + real([s + j for s in ("q", "dq") for j in joints], "output")),
         ssp.Component(HUMAN, f"Human_{case.human}.fmu", real(human_vars, "output"), {"scenario": case.human_scenario}),
         ssp.Component(BASELINE, f"Baseline_{case.robot}.fmu", real([s + j for s in ("q", "dq") for j in joints], "input") + real(["u_ref" + j for j in joints], "output")),
-        ssp.Component(CONTROLLER, f"SafetyController_{case.robot}.fmu", real([s + j for s in ("q", "dq", "u_ref") for j in joints] + human_vars, "input") + real(["u" + j for j in joints], "output")),
+        ssp.Component(CONTROLLER, f"SafetyController_{case.robot}.fmu", real([s + j for s in ("q", "dq", "u_ref") for j in joints] + human_vars, "input") + real(["u" + j for j in joints], "output"), dict(case.controller_parameters)),
     ]
     return ssp.System(f"case_{case.key.lower()}_{case.robot}", components, conns, 0.0, case.duration)
 

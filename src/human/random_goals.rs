@@ -192,6 +192,26 @@ pub struct RandomGoals {
 }
 
 /// Wrap an angle to (-pi, pi].
+/// How many goals are drawn at most for a leg that keeps out of the inner circle.
+const GOAL_TRIES: usize = 32;
+
+/// Whether the segment `from`-`to` stays at least `radius` from `center` (m).
+fn segment_clears_circle(from: [f64; 2], to: [f64; 2], center: [f64; 2], radius: f64) -> bool {
+    let d = [to[0] - from[0], to[1] - from[1]];
+    let w = [center[0] - from[0], center[1] - from[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let t = if len2 > 0.0 {
+        ((w[0] * d[0] + w[1] * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let closest = [
+        from[0] + t * d[0] - center[0],
+        from[1] + t * d[1] - center[1],
+    ];
+    closest[0].hypot(closest[1]) >= radius
+}
+
 fn wrap_angle(angle: f64) -> f64 {
     let wrapped = angle.rem_euclid(TAU);
     if wrapped > PI {
@@ -292,7 +312,15 @@ impl RandomGoals {
         from: [f64; 2],
         yaw: f64,
     ) -> Leg {
-        let goal = Self::draw_goal(p, rng);
+        // Walks are straight: draw again while a leg would cut through the inner circle (where
+        // the robot's base stands); after a few tries take the goal anyway.
+        let mut goal = Self::draw_goal(p, rng);
+        for _ in 0..GOAL_TRIES {
+            if segment_clears_circle(from, goal, p.center, p.inner_radius) {
+                break;
+            }
+            goal = Self::draw_goal(p, rng);
+        }
         let pause_time = rng.uniform(p.min_pause, p.max_pause);
         let (dx, dy) = (goal[0] - from[0], goal[1] - from[1]);
         let distance = dx.hypot(dy);

@@ -241,10 +241,16 @@ fn approach_params(body: Body) -> ApproachParams {
 /// The random-goal scenario of each body, around the origin.
 fn random_goal_params(body: Body) -> RandomGoalsParams {
     match body {
-        Body::Body10 => RandomGoalsParams::default(),
-        // Goals over the planar arm's workspace, at a hand's pace; no arm to reach with.
+        // The robot's base column cannot move out of the way: the human keeps 0.9 m from its
+        // axis (base capsule 0.15 m + arm span 0.37 m + dmin 0.2 m, and some room).
+        Body::Body10 => RandomGoalsParams {
+            inner_radius: 0.9,
+            ..RandomGoalsParams::default()
+        },
+        // Goals over the planar arm's workspace, at a hand's pace; no arm to reach with. The
+        // disk keeps 0.2 m from the base joint (link 0.04 m + disk 0.05 m + dmin 0.05 m).
         Body::Disk => RandomGoalsParams {
-            inner_radius: 0.15,
+            inner_radius: 0.2,
             outer_radius: 0.8,
             max_speed: 0.5,
             reach_radius: 0.0,

@@ -24,6 +24,9 @@ const HUMAN_SPEED_LIMIT: f64 = 15.0;
 /// Bound on how fast the closing speed of a pair can grow (m/s^2), used only to decide which
 /// pairs are far enough to skip: 10 rad/s^2 at a 2 m lever plus a stumbling human.
 const MAX_CLOSING_ACCELERATION: f64 = 30.0;
+/// How far above the least achievable value a best-effort row is put (phi per second), so
+/// that several such rows leave the QP a feasible interior.
+const BEST_EFFORT_SLACK: f64 = 1e-6;
 /// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in
 /// them, so the central difference is exact up to rounding.
 const VELOCITY_PROBE: f64 = 1.0;
@@ -51,6 +54,15 @@ struct PairConstraint {
     uncertainty: [f64; 3],
 }
 
+/// What a safety row asks of `phi' = c + a^T u`, its right-hand side set per relaxation level.
+#[derive(Clone, Copy, Debug)]
+enum SafetyRow {
+    /// Criterion I: `phi' <= -margin`; `rate_offset` is `c` (worst case).
+    Reactive { rate_offset: f64 },
+    /// Criterion II: `phi + dt phi' <= target`; `phi` and `rate_offset` as in the worst case.
+    Forward { phi: f64, rate_offset: f64 },
+}
+
 /// The safe set algorithm of Liu & Tomizuka for one robot and a list of human capsules.
 pub struct Controller {
     robot: Robot,
@@ -73,8 +85,8 @@ pub struct Controller {
     candidate: Vec<bool>,
     positions: Vec<Vec3>,
     rows: Vec<LinearConstraint>,
-    /// Per safety row: the right-hand side without margin, and the relaxed one (`phi' <= 0`).
-    safety_rhs: Vec<(f64, f64)>,
+    /// What each safety row asks, so its right-hand side can be relaxed level by level.
+    safety_rhs: Vec<SafetyRow>,
     last_invalid: Option<InvalidInput>,
     outputs: ControllerOutputs,
     /// How the last step's QP was solved and how many solves it took (diagnostics).
@@ -319,55 +331,97 @@ impl Controller {
         w
     }
 
-    /// Solve with the full margin, then with `eta` halved, then zero; then with every pair only
-    /// required not to get worse (`phi' <= 0`); then without joint-limit rows. Returns the
-    /// control and whether anything was relaxed.
+    /// Solve with the full margin first (status 1), then relax it level by level (status 2):
+    /// reactive rows ask `phi' <= -eta / 2^L`, forward-looking rows `phi(t + dt) <= rho_L phi`
+    /// with `rho_L = 1 - 2^-L` (a pair already inside the unsafe set must still get better),
+    /// then only that no pair gets worse, and last, where even that is out of reach within the
+    /// bounds, the least growth of phi the bounds allow. Joint limits are never dropped: a drive
+    /// cannot exceed them. `None`: brake (status 3).
     fn solve_relaxing(
         &mut self,
         q_weight: &JointMatrix,
         u_ref: &JointVector,
         n_safety: usize,
-        limited_box: (&JointVector, &JointVector),
+        bounds: (&JointVector, &JointVector),
     ) -> Option<(JointVector, bool)> {
-        let eta = self.settings.eta;
-        let halvings = self.settings.eta_relaxations as usize;
-        let (input_lo, input_hi) = limits::input_box(&self.robot);
+        let (eta, dt) = (self.settings.eta, self.settings.dt);
+        let halvings = self.settings.eta_relaxations as i32;
+        let (no_worse, best_effort) = (halvings + 1, halvings + 2);
         self.last_solve = (None, 0);
-        for k in 0..halvings + 4 {
-            self.last_solve.1 += 1;
-            let strict = k <= halvings + 1;
-            let margin = if k <= halvings {
-                eta * 0.5f64.powi(k as i32)
-            } else {
+        for level in 0..=best_effort {
+            let margin = if level >= no_worse {
                 0.0
-            };
-            // The last attempt keeps the human safe at the cost of the joint limits.
-            let (n_rows, lo, hi) = if k == halvings + 3 {
-                (n_safety, &input_lo, &input_hi)
             } else {
-                (self.rows.len(), limited_box.0, limited_box.1)
+                eta * 0.5f64.powi(level)
+            };
+            let rho = if level >= no_worse {
+                1.0
+            } else {
+                1.0 - 0.5f64.powi(level)
             };
             for r in 0..n_safety {
-                let (strict_rhs, relaxed_rhs) = self.safety_rhs[r];
-                self.rows[r].b = if strict {
-                    strict_rhs - margin
-                } else {
-                    relaxed_rhs
+                self.rows[r].b = match self.safety_rhs[r] {
+                    SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
+                    SafetyRow::Forward { phi, rate_offset } => {
+                        let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
+                        (target - phi) / dt - rate_offset - margin
+                    }
                 };
+                if level >= best_effort {
+                    // Where no input keeps the pair from getting worse, ask for the least growth
+                    // of phi that any input in the box gives.
+                    let least =
+                        lowest_in_box(&self.rows[r], bounds.0, bounds.1) + BEST_EFFORT_SLACK;
+                    self.rows[r].b = self.rows[r].b.max(least);
+                }
             }
             // A row that no input in the box satisfies makes the attempt hopeless: skip the solver.
-            if !self.rows[..n_rows]
+            if self
+                .rows
                 .iter()
-                .all(|r| satisfiable_in_box(r, lo, hi))
+                .any(|r| lowest_in_box(r, bounds.0, bounds.1) > r.b)
             {
                 continue;
             }
-            if let Ok(solution) = self.qp.solve(q_weight, u_ref, &self.rows[..n_rows], lo, hi) {
-                self.last_solve.0 = Some(solution.path);
-                return Some((solution.u, k > 0));
+            if let Some(found) = self.solve_rows(q_weight, u_ref, bounds, level > 0) {
+                return Some(found);
             }
         }
-        None
+        // Best-effort rows that contradict each other: the worst pair's row alone, with the
+        // joint-limit rows that follow the safety rows.
+        let worst = self.worst_safety_row(n_safety)?;
+        self.rows.swap(0, worst);
+        self.rows.drain(1..n_safety);
+        self.solve_rows(q_weight, u_ref, bounds, true)
+    }
+
+    /// One QP solve of the current rows; counts the solve.
+    fn solve_rows(
+        &mut self,
+        q_weight: &JointMatrix,
+        u_ref: &JointVector,
+        bounds: (&JointVector, &JointVector),
+        relaxed: bool,
+    ) -> Option<(JointVector, bool)> {
+        self.last_solve.1 += 1;
+        let solution = self
+            .qp
+            .solve(q_weight, u_ref, &self.rows, bounds.0, bounds.1)
+            .ok()?;
+        self.last_solve.0 = Some(solution.path);
+        Some((solution.u, relaxed))
+    }
+
+    /// The safety row of the pair deepest in trouble: the largest phi one sample ahead.
+    fn worst_safety_row(&self, n_safety: usize) -> Option<usize> {
+        let dt = self.settings.dt;
+        let severity = |row: &SafetyRow| match *row {
+            SafetyRow::Reactive { rate_offset } => rate_offset * dt,
+            SafetyRow::Forward { phi, rate_offset } => phi + rate_offset * dt,
+        };
+        (0..n_safety).max_by(|&a, &b| {
+            severity(&self.safety_rhs[a]).total_cmp(&severity(&self.safety_rhs[b]))
+        })
     }
 
     fn safe_stop(&self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
@@ -574,25 +628,24 @@ impl Controller {
                     out.critical_human = j as u32 + 1;
                 }
                 let [dev_phi, dev_rate, dev_next] = pair.uncertainty;
-                // phi' = c + a u <= 0 in the worst case: the pair at least does not get worse.
-                let no_worse = -pair.rate_offset - dev_rate;
                 if criterion.reactive() && pair.phi + dev_phi >= 0.0 {
-                    // phi' <= -eta
-                    self.push_row(pair.rate_gain, no_worse, no_worse);
+                    // phi' = c + a u <= -eta in the worst case
+                    let rate_offset = pair.rate_offset + dev_rate;
+                    self.push_row(pair.rate_gain, SafetyRow::Reactive { rate_offset });
                 }
                 let next = pair.phi + dt * (pair.rate_offset + pair.rate_gain.dot(&inputs.u_ref));
                 if criterion.forward() && next + dev_next >= 0.0 {
-                    // phi + dt (c + a u) <= -eta dt
-                    let strict = -(pair.phi + dev_next) / dt - pair.rate_offset;
-                    self.push_row(pair.rate_gain, strict, no_worse.max(strict));
+                    // phi + dt (c + a u) <= -eta dt in the worst case
+                    let (phi, rate_offset) = (pair.phi + dev_next, pair.rate_offset);
+                    self.push_row(pair.rate_gain, SafetyRow::Forward { phi, rate_offset });
                 }
             }
         }
     }
 
-    fn push_row(&mut self, a: JointVector, strict_rhs: f64, relaxed_rhs: f64) {
-        self.rows.push(LinearConstraint { a, b: strict_rhs });
-        self.safety_rhs.push((strict_rhs, relaxed_rhs));
+    fn push_row(&mut self, a: JointVector, row: SafetyRow) {
+        self.rows.push(LinearConstraint { a, b: 0.0 });
+        self.safety_rhs.push(row);
     }
 
     /// `phi` of pair (i, j) and the affine rate `phi' = c + a^T u` (eq. 9).
@@ -766,13 +819,11 @@ impl Controller {
     }
 }
 
-/// Whether some `u` in `[lo, hi]` satisfies `a^T u <= b` (the minimum of a linear function
-/// over a box is at a vertex).
-fn satisfiable_in_box(row: &LinearConstraint, lo: &JointVector, hi: &JointVector) -> bool {
-    let lowest: f64 = (0..MAX_DOF)
+/// The least `a^T u` over the box `[lo, hi]` (at a vertex).
+fn lowest_in_box(row: &LinearConstraint, lo: &JointVector, hi: &JointVector) -> f64 {
+    (0..MAX_DOF)
         .map(|j| (row.a[j] * lo[j]).min(row.a[j] * hi[j]))
-        .sum();
-    lowest <= row.b
+        .sum()
 }
 
 fn check_human_point(
