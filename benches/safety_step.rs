@@ -82,9 +82,9 @@ fn scenario(
         q[0] = 0.3 * phase.sin();
         let mut dq = JointVector::zeros();
         dq[0] = 0.3 * phase.cos();
-        // Walks in and out along x in front of the arm: nearest at 1.1 m, farthest at 2.7 m.
+        // Walks in and out along x in front of the arm: nearest at 1.45 m (no contact), farthest at 2.75 m.
         let pose = HumanPose {
-            x: 1.9 - 0.8 * phase.cos(),
+            x: 2.1 - 0.65 * phase.cos(),
             y: 0.1,
             yaw: std::f64::consts::PI,
             arm_reach: 0.0,

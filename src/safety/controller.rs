@@ -21,9 +21,8 @@ const JOINT_SPEED_FACTOR: f64 = 10.0;
 const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
 /// No human point moves faster than this (m/s).
 const HUMAN_SPEED_LIMIT: f64 = 15.0;
-/// Bound on how fast the closing speed of a pair can grow (m/s^2), used only to decide which
-/// pairs are far enough to skip: 10 rad/s^2 at a 2 m lever plus a stumbling human.
-const MAX_CLOSING_ACCELERATION: f64 = 30.0;
+/// Pairs whose pessimistic distance one sample ahead is below this (m) always get evaluated.
+const NEAR_PAIR_FLOOR: f64 = 0.01;
 /// How far above the least achievable value a best-effort row is put (phi per second), so
 /// that several such rows leave the QP a feasible interior.
 const BEST_EFFORT_SLACK: f64 = 1e-6;
@@ -74,8 +73,8 @@ pub struct Controller {
     contacts: Vec<CapsuleContact>,
     /// Bounding-sphere lower bounds of the pair distances (m).
     lower_bounds: Vec<f64>,
-    /// Whether `robot_state[i]` holds the bias accelerations of the current step.
-    bias_ready: Vec<bool>,
+    /// Bound on the endpoint accelerations of each robot capsule under `u_ref` (m/s^2).
+    robot_accel: Vec<f64>,
     /// Fastest endpoint of each robot capsule (m/s).
     robot_speed: Vec<f64>,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
@@ -123,7 +122,7 @@ impl Controller {
             human: vec![SegmentMotion::default(); n_human],
             contacts: vec![placeholder; n_robot * n_human],
             lower_bounds: vec![0.0; n_robot * n_human],
-            bias_ready: vec![false; n_robot],
+            robot_accel: vec![0.0; n_robot],
             robot_speed: vec![0.0; n_robot],
             human_speed: vec![0.0; n_human],
             candidate: vec![false; n_robot * n_human],
@@ -231,12 +230,21 @@ impl Controller {
     /// Critical-pair search: forward kinematics and all capsule distances. Returns the 0-based
     /// (robot, human) capsule indices of the pair with the smallest `d / dmin`, and its `d`.
     pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<(usize, usize, f64)> {
-        let kin = self.robot.forward_kinematics(&inputs.q);
-        self.update_robot(&kin, &inputs.dq);
-        self.update_human(inputs);
-        self.update_contacts();
+        self.prepare(inputs)?;
         self.argmin_normalized()
             .map(|(i, j)| (i, j, self.contacts[i * self.human.len() + j].distance))
+    }
+
+    /// Control map, robot and human motion and the pair distances of a step; `None` when the
+    /// mass matrix is singular.
+    fn prepare(&mut self, inputs: &ControllerInputs) -> Option<ControlMap> {
+        let kin = self.robot.forward_kinematics(&inputs.q);
+        let map = ControlMap::new(&self.robot, &inputs.q, &inputs.dq)?;
+        let ddq_ref = map.a * inputs.u_ref + map.b;
+        self.update_robot(&kin, &inputs.dq, &ddq_ref);
+        self.update_human(inputs);
+        self.update_contacts();
+        Some(map)
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -255,11 +263,7 @@ impl Controller {
     }
 
     fn safe_step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        let kin = self.robot.forward_kinematics(&inputs.q);
-        self.update_robot(&kin, &inputs.dq);
-        self.update_human(inputs);
-        self.update_contacts();
-        let Some(map) = ControlMap::new(&self.robot, &inputs.q, &inputs.dq) else {
+        let Some(map) = self.prepare(inputs) else {
             return self.safe_stop(inputs, Status::NoFeasible);
         };
         let mut out = ControllerOutputs {
@@ -270,7 +274,7 @@ impl Controller {
         self.rows.clear();
         self.safety_rhs.clear();
         if let Some((ci, cj)) = critical {
-            self.push_safety_rows(inputs, &kin, &map, (ci, cj), &mut out);
+            self.push_safety_rows(inputs, &map, (ci, cj), &mut out);
         }
         let n_safety = self.rows.len();
         let (mut lo, mut hi) = limits::input_box(&self.robot);
@@ -442,9 +446,9 @@ impl Controller {
         }
     }
 
-    /// World capsules of the robot and their endpoint velocities; the bias accelerations
-    /// (`J' dq`) are computed later, only for pairs that get a constraint.
-    fn update_robot(&mut self, kin: &Kinematics, dq: &JointVector) {
+    /// World capsules of the robot, their endpoint velocities, Jacobians and bias accelerations
+    /// (`J' dq`), and a bound on their endpoint accelerations under the baseline control.
+    fn update_robot(&mut self, kin: &Kinematics, dq: &JointVector, ddq_ref: &JointVector) {
         for i in 0..self.robot_state.len() {
             let capsule = self.robot.capsule_world(kin, i);
             let link = self.robot.capsule(i).link;
@@ -453,6 +457,8 @@ impl Controller {
             state.capsule = capsule;
             state.jac_a = self.robot.point_jacobian(kin, link, &a);
             state.jac_b = self.robot.point_jacobian(kin, link, &b);
+            state.bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
+            state.bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
             state.motion = SegmentMotion {
                 a,
                 b,
@@ -460,21 +466,10 @@ impl Controller {
                 vb: state.jac_b * dq,
             };
             self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
-            self.bias_ready[i] = false;
+            let accel_a = state.bias_a + state.jac_a * ddq_ref;
+            let accel_b = state.bias_b + state.jac_b * ddq_ref;
+            self.robot_accel[i] = accel_a.norm().max(accel_b.norm());
         }
-    }
-
-    /// Bias accelerations `J' dq` of robot capsule `i`'s endpoints.
-    fn ensure_robot_bias(&mut self, i: usize, kin: &Kinematics, dq: &JointVector) {
-        if self.bias_ready[i] {
-            return;
-        }
-        let link = self.robot.capsule(i).link;
-        let state = &mut self.robot_state[i];
-        let (a, b) = (state.motion.a, state.motion.b);
-        state.bias_a = self.robot.point_jacobian_dot(kin, dq, link, &a) * dq;
-        state.bias_b = self.robot.point_jacobian_dot(kin, dq, link, &b) * dq;
-        self.bias_ready[i] = true;
     }
 
     fn update_human(&mut self, inputs: &ControllerInputs) {
@@ -554,7 +549,8 @@ impl Controller {
             let lb = self.lower_bounds[k];
             let near = lb / dmin <= ratio_bound || lb - dmin <= margin_bound;
             let closing = self.robot_speed[i] + self.human_speed[j];
-            self.candidate[k] = near || self.phi_could_reach_zero(lb, closing, j);
+            self.candidate[k] =
+                near || self.phi_could_reach_zero(lb, closing, self.robot_accel[i], j);
             self.contacts[k] = if k == first.0 {
                 seed
             } else if self.candidate[k] {
@@ -569,14 +565,23 @@ impl Controller {
     }
 
     /// Whether phi of a pair at least `lower_bound` apart (m), closing at most at
-    /// `closing_speed` (m/s), could be `>= 0` now or one sample ahead.
-    fn phi_could_reach_zero(&self, lower_bound: f64, closing_speed: f64, j: usize) -> bool {
-        // The closing speed can grow within a sample: allow one sample of the largest growth.
-        let speed = closing_speed + MAX_CLOSING_ACCELERATION * self.settings.dt;
-        let nearest = lower_bound - speed * self.settings.dt;
-        if nearest <= 0.0 {
+    /// `closing_speed` (m/s) with the robot side accelerating at most at `robot_accel` (m/s^2),
+    /// could be `>= 0` now or one sample ahead (the human holds its velocity, as in eq. 9).
+    fn phi_could_reach_zero(
+        &self,
+        lower_bound: f64,
+        closing_speed: f64,
+        robot_accel: f64,
+        j: usize,
+    ) -> bool {
+        let dt = self.settings.dt;
+        let nearest = lower_bound - closing_speed * dt - 0.5 * robot_accel * dt * dt;
+        if nearest <= NEAR_PAIR_FLOOR {
             return true;
         }
+        // The rate of d' also holds the turning of the witness direction, at most v^2 / L.
+        let turning = closing_speed * closing_speed / nearest;
+        let speed = closing_speed + (robot_accel + turning) * dt;
         let dmin = self.settings.capsule_dmin(j);
         let index = self
             .settings
@@ -604,7 +609,6 @@ impl Controller {
     fn push_safety_rows(
         &mut self,
         inputs: &ControllerInputs,
-        kin: &Kinematics,
         map: &ControlMap,
         critical: (usize, usize),
         out: &mut ControllerOutputs,
@@ -617,7 +621,6 @@ impl Controller {
                 if !is_critical && !self.candidate[i * n_human + j] {
                     continue;
                 }
-                self.ensure_robot_bias(i, kin, &inputs.dq);
                 let pair = self.pair_constraint(i, j, map);
                 if is_critical {
                     let contact = &self.contacts[i * n_human + j];

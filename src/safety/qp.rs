@@ -229,10 +229,6 @@ impl RowSet {
     fn violation(&self, i: usize, du: &JointVector) -> f64 {
         self.dir[i].dot(du) - self.rhs[i]
     }
-
-    fn len(&self) -> usize {
-        self.rhs.len()
-    }
 }
 
 /// Factorised metric `Q` (leading `n x n` block, identity padding so the 8x8 factor exists).
@@ -443,12 +439,14 @@ impl SafeControlQp {
             return Err(QpError::Infeasible);
         }
         let tol = self.settings.tolerance;
+        // Only rows the previous problem used can be stale: clear those, load the new ones.
+        let previous = self.n_general;
         self.n_general = rows.len();
-        for i in 0..self.max_rows {
-            match rows.get(i) {
-                Some(row) => self.load_general_row(i, row, u_ref, tol)?,
-                None => self.rows.set_unused(i),
-            }
+        for i in rows.len()..previous.max(rows.len()) {
+            self.rows.set_unused(i);
+        }
+        for (i, row) in rows.iter().enumerate() {
+            self.load_general_row(i, row, u_ref, tol)?;
         }
         for j in 0..n {
             self.load_bound_row(self.max_rows + j, j, 1.0, hi[j] - u_ref[j]);
@@ -503,7 +501,7 @@ impl SafeControlQp {
     fn violated_row_farthest_in_metric(&self, metric: &Metric) -> Option<usize> {
         let tol = self.settings.tolerance;
         let mut best: Option<(usize, f64)> = None;
-        for i in 0..self.rows.len() {
+        for i in self.live_rows() {
             let violation = -self.rows.rhs[i];
             if !self.rows.is_used(i) || violation <= tol {
                 continue;
@@ -524,7 +522,9 @@ impl SafeControlQp {
         let gain = self.rows.dir[i].dot(&w);
         let rhs = self.rows.rhs[i];
         let du = w * (rhs / gain);
-        let feasible = (0..self.rows.len()).all(|k| k == i || self.rows.violation(k, &du) <= tol);
+        let feasible = self
+            .live_rows()
+            .all(|k| k == i || self.rows.violation(k, &du) <= tol);
         if !feasible {
             return None;
         }
@@ -627,7 +627,7 @@ impl SafeControlQp {
         if lambda.iter().take(count).any(|&l| l < -tol) {
             return None;
         }
-        if (0..self.rows.len()).any(|k| self.rows.violation(k, &du) > tol) {
+        if self.live_rows().any(|k| self.rows.violation(k, &du) > tol) {
             return None;
         }
         self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
@@ -694,7 +694,8 @@ impl SafeControlQp {
                 count -= 1;
                 continue;
             }
-            let worst = (0..self.rows.len())
+            let worst = self
+                .live_rows()
                 .filter(|k| !active[..count].contains(k))
                 .map(|k| (k, self.rows.violation(k, &du)))
                 .filter(|&(_, v)| v > tol)
@@ -715,6 +716,11 @@ impl SafeControlQp {
             }
         }
         None
+    }
+
+    /// The rows of the current problem: its general rows, then the 2n bound rows.
+    fn live_rows(&self) -> impl Iterator<Item = usize> {
+        (0..self.n_general).chain(self.max_rows..self.max_rows + 2 * self.n)
     }
 
     /// Row set index of row `r` of the current solver: its general rows, then the bound rows.
@@ -740,7 +746,8 @@ impl SafeControlQp {
 
     fn check_feasible(&self, du: &JointVector) -> Result<(), QpError> {
         let tol = self.settings.tolerance;
-        let worst = (0..self.rows.len())
+        let worst = self
+            .live_rows()
             .map(|i| self.rows.violation(i, du))
             .fold(0.0, f64::max);
         if worst > tol {
