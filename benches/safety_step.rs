@@ -82,9 +82,11 @@ fn scenario(
         q[0] = 0.3 * phase.sin();
         let mut dq = JointVector::zeros();
         dq[0] = 0.3 * phase.cos();
-        // Walks in and out along x in front of the arm: nearest at 1.45 m (no contact), farthest at 2.75 m.
+        // Walks in and out along x in front of the arm, never touching it: the full arm reaches
+        // 1.0 m, the first three links 0.5 m.
+        let (centre, swing) = if dof >= 6 { (2.1, 0.65) } else { (1.3, 0.65) };
         let pose = HumanPose {
-            x: 2.1 - 0.65 * phase.cos(),
+            x: centre - swing * phase.cos(),
             y: 0.1,
             yaw: std::f64::consts::PI,
             arm_reach: 0.0,

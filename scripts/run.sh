@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build everything and run the demonstrations: both case studies (with and without the safety
 # controller) and a small validation campaign. Results go to out/. Runnable from any cwd.
-# Environment: CAMPAIGN_N (default 20) scenarios per case, JOBS (default 2) worker processes.
+# Environment: CAMPAIGN_N (default 200) scenarios per case, JOBS (default 2) worker processes.
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,7 +21,7 @@ echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
 .venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out
 
 echo "== validation campaign (out/campaign.md, out/campaign.csv)"
-(cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-20}" \
+(cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-200}" \
     --jobs "${JOBS:-2}" --seed 0 --duration 20 --fmu-dir ../target/fmu --out ../out)
 
 echo "== done: see out/"

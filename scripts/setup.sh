@@ -28,7 +28,6 @@ wanted="$(sha256sum "$requirements" | cut -d' ' -f1)"
 have="$(cat "$stamp" 2>/dev/null || true)"
 if [ "$wanted" != "$have" ]; then
     echo "setup: installing Python requirements into .venv"
-    "$venv/bin/python" -m pip install --quiet --upgrade pip
     "$venv/bin/python" -m pip install --quiet -r "$requirements"
     echo "$wanted" > "$stamp"
 else

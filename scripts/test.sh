@@ -10,6 +10,10 @@ target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
 echo "== setup"
 bash scripts/setup.sh
 
+echo "== cargo fmt --check and cargo clippy (warnings are errors)"
+cargo fmt --check
+cargo clippy --all-targets -- -D warnings
+
 echo "== cargo test"
 cargo test
 
