@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variability, Variable, VariableTable};
-use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::geometry::Vec3;
 use crate::robot::{InputKind, JointVector, Robot};
 
@@ -852,6 +852,7 @@ impl FmuModel for Baseline {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        check_step(step)?;
         // Commit the goal switch the outputs at `time` already showed.
         self.evaluate()?;
         if let Strategy::Goals(vrs) = &self.strategy {

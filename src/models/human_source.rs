@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variable, VariableTable};
-use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::human::{
     body10_motion, disk_motion, Approach, ApproachParams, CapsuleMotion, EllipseParams,
     HumanDescription, RandomGoals, RandomGoalsParams, Scenario, Trajectory, DEFAULT_HORIZON_S,
@@ -406,6 +406,7 @@ impl FmuModel for HumanSource {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        check_step(step)?;
         self.state.time = time + step;
         self.write_outputs();
         Ok(())

@@ -113,6 +113,20 @@ pub trait FmuModel: Send {
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str));
 }
 
+/// A communication step must be positive and finite (the FMI layer checks it too; a model used
+/// directly from Rust gets the same answer).
+pub(crate) fn check_step(step: f64) -> Result<(), ModelError> {
+    if step > 0.0 && step.is_finite() {
+        Ok(())
+    } else {
+        Err(ModelError::InvalidValue {
+            name: "communication step".into(),
+            value: step.to_string(),
+            why: "must be positive and finite".into(),
+        })
+    }
+}
+
 /// The configurations of every FMU the project ships (robots m16ib and planar2, humans body10
 /// and disk): for each robot a SafetyController, an ArmPlant and a Baseline, plus the two humans.
 pub fn builtin_configs() -> Vec<FmuConfig> {

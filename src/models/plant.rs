@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variable, VariableTable};
-use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::robot::{InputKind, JointVector, Robot};
 
 /// Longest internal RK4 step of a torque-driven plant (s).
@@ -231,13 +231,7 @@ impl FmuModel for ArmPlant {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(ModelError::InvalidValue {
-                name: "communication step".into(),
-                value: step.to_string(),
-                why: "must be positive and finite".into(),
-            });
-        }
+        check_step(step)?;
         self.integrate(step)?;
         self.state.time = time + step;
         Ok(())

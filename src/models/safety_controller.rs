@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variability, Variable, VariableTable};
-use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::human::HumanDescription;
 use crate::robot::{InputKind, Robot, RobotDescription};
 use crate::safety::{
@@ -676,13 +676,7 @@ impl FmuModel for SafetyControllerModel {
     }
 
     fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(ModelError::InvalidValue {
-                name: "communication step".into(),
-                value: step.to_string(),
-                why: "must be positive and finite".into(),
-            });
-        }
+        check_step(step)?;
         self.evaluate();
         self.controller.commit(&self.inputs);
         self.state.time = time + step;
