@@ -1,5 +1,7 @@
 //! The safety controller: configured once, then `step(inputs) -> outputs` without allocating.
 
+use serde::{Deserialize, Serialize};
+
 use crate::geometry::{capsule_distance, Capsule, CapsuleContact, Vec3};
 use crate::predict::{HumanPredictor, PredictorSettings};
 use crate::robot::{JointMatrix, JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
@@ -19,6 +21,9 @@ const JOINT_RANGE_SLACK: f64 = std::f64::consts::PI;
 const JOINT_SPEED_FACTOR: f64 = 10.0;
 /// No human point is farther from the origin than this (m).
 const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
+/// Human accelerations estimated from velocity changes are bounded by this (m/s^2): a sprint
+/// start, a stumble.
+const HUMAN_ACCELERATION_LIMIT: f64 = 10.0;
 /// No human point moves faster than this (m/s).
 const HUMAN_SPEED_LIMIT: f64 = 15.0;
 /// Pairs whose pessimistic distance one sample ahead is below this (m) always get evaluated.
@@ -53,6 +58,80 @@ struct PairConstraint {
     uncertainty: [f64; 3],
 }
 
+/// Human endpoint velocities at the last committed sample and the accelerations they imply.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct HumanHistory {
+    /// Per capsule, the velocities of `a` and `b` at the last sample (m/s), as bit patterns so a
+    /// saved state restores exactly.
+    velocity: Vec<[u64; 6]>,
+    /// Per capsule, the accelerations of `a` and `b` (m/s^2), bit patterns.
+    acceleration: Vec<[u64; 6]>,
+    /// Whether `velocity` holds a sample yet.
+    started: bool,
+}
+
+impl HumanHistory {
+    fn new(n_human: usize) -> Self {
+        Self {
+            velocity: vec![[0; 6]; n_human],
+            acceleration: vec![[0; 6]; n_human],
+            started: false,
+        }
+    }
+
+    /// Take the velocities of a committed sample; the acceleration is their change over `dt`,
+    /// bounded by what a human can do.
+    fn record(&mut self, human: &[SegmentMotion], dt: f64) {
+        for (j, h) in human.iter().enumerate() {
+            let now = [h.va, h.vb];
+            let before = unpack(&self.velocity[j]);
+            let accel = if self.started {
+                [0, 1].map(|e| {
+                    let a = (now[e] - before[e]) / dt;
+                    a * (HUMAN_ACCELERATION_LIMIT / a.norm().max(HUMAN_ACCELERATION_LIMIT))
+                })
+            } else {
+                [Vec3::zeros(); 2]
+            };
+            self.velocity[j] = pack(&now);
+            self.acceleration[j] = pack(&accel);
+        }
+        self.started = true;
+    }
+
+    /// Largest endpoint acceleration of human capsule `j` (m/s^2).
+    fn peak_acceleration(&self, j: usize) -> f64 {
+        let [a, b] = self.acceleration(j);
+        a.norm().max(b.norm())
+    }
+
+    /// Accelerations of the endpoints of human capsule `j` (m/s^2).
+    fn acceleration(&self, j: usize) -> [Vec3; 2] {
+        unpack(&self.acceleration[j])
+    }
+}
+
+fn pack(v: &[Vec3; 2]) -> [u64; 6] {
+    std::array::from_fn(|k| v[k / 3][k % 3].to_bits())
+}
+
+fn unpack(bits: &[u64; 6]) -> [Vec3; 2] {
+    [0, 1].map(|e| {
+        Vec3::new(
+            f64::from_bits(bits[3 * e]),
+            f64::from_bits(bits[3 * e + 1]),
+            f64::from_bits(bits[3 * e + 2]),
+        )
+    })
+}
+
+/// What the controller carries from one step to the next.
+#[derive(Serialize, Deserialize)]
+struct SavedState {
+    predictor: HumanPredictor,
+    human_history: HumanHistory,
+}
+
 /// What a safety row asks of `phi' = c + a^T u`, its right-hand side set per relaxation level.
 #[derive(Clone, Copy, Debug)]
 enum SafetyRow {
@@ -79,6 +158,8 @@ pub struct Controller {
     robot_speed: Vec<f64>,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
     human_speed: Vec<f64>,
+    /// Human endpoint velocities and accelerations between committed samples.
+    human_history: HumanHistory,
     /// Pairs that get a constraint row if they meet the criterion: those within the band of the
     /// critical pair and those whose phi could reach zero within a sample.
     candidate: Vec<bool>,
@@ -125,6 +206,7 @@ impl Controller {
             robot_accel: vec![0.0; n_robot],
             robot_speed: vec![0.0; n_robot],
             human_speed: vec![0.0; n_human],
+            human_history: HumanHistory::new(n_human),
             candidate: vec![false; n_robot * n_human],
             positions: vec![Vec3::zeros(); 2 * n_human],
             rows: Vec::with_capacity(max_rows),
@@ -197,20 +279,31 @@ impl Controller {
     /// Forget the motion history (back to the state after construction).
     pub fn reset(&mut self) {
         self.predictor.reset();
+        self.human_history = HumanHistory::new(self.human.len());
         self.last_invalid = None;
         self.outputs = ControllerOutputs::default();
     }
 
     /// The state that evolves between steps (the predictor), as JSON bytes.
     pub fn save_state(&self) -> Vec<u8> {
-        serde_json::to_vec(&self.predictor).expect("predictor state serializes")
+        let state = SavedState {
+            predictor: self.predictor.clone(),
+            human_history: self.human_history.clone(),
+        };
+        serde_json::to_vec(&state).expect("controller state serializes")
     }
 
     /// Restore what [`Controller::save_state`] wrote; unchanged on error.
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), ControllerError> {
-        let predictor: HumanPredictor =
+        let state: SavedState =
             serde_json::from_slice(bytes).map_err(|e| ControllerError::State(e.to_string()))?;
-        self.predictor = predictor;
+        if state.human_history.velocity.len() != self.human.len() {
+            return Err(ControllerError::State(
+                "saved human history has the wrong size".into(),
+            ));
+        }
+        self.predictor = state.predictor;
+        self.human_history = state.human_history;
         Ok(())
     }
 
@@ -225,6 +318,7 @@ impl Controller {
         }
         // A rejected sample only means a gap in the history; the step itself stays valid.
         let _ = self.predictor.update(&self.positions);
+        self.human_history.record(&self.human, self.settings.dt);
     }
 
     /// Critical-pair search: forward kinematics and all capsule distances. Returns the 0-based
@@ -428,8 +522,14 @@ impl Controller {
         })
     }
 
-    fn safe_stop(&self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
-        let u = limits::brake(&self.robot, &inputs.q, &inputs.dq, self.settings.dt);
+    fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
+        let u = limits::brake(
+            &self.robot,
+            &inputs.q,
+            &inputs.dq,
+            self.settings.dt,
+            &mut self.qp,
+        );
         let dmin = (0..self.human.len())
             .map(|j| self.settings.capsule_dmin(j))
             .fold(0.0, f64::max);
@@ -549,8 +649,13 @@ impl Controller {
             let lb = self.lower_bounds[k];
             let near = lb / dmin <= ratio_bound || lb - dmin <= margin_bound;
             let closing = self.robot_speed[i] + self.human_speed[j];
-            self.candidate[k] =
-                near || self.phi_could_reach_zero(lb, closing, self.robot_accel[i], j);
+            self.candidate[k] = near
+                || self.phi_could_reach_zero(
+                    lb,
+                    closing,
+                    self.robot_accel[i] + self.human_history.peak_acceleration(j),
+                    j,
+                );
             self.contacts[k] = if k == first.0 {
                 seed
             } else if self.candidate[k] {
@@ -664,7 +769,7 @@ impl Controller {
             dmin,
             self.settings.gamma,
         );
-        let rate_offset = self.rate_offset(contact, robot, human, map, dmin);
+        let rate_offset = self.rate_offset(contact, robot, human, map, j);
         // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
         let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
         let gain: JointVector = map.a.transpose() * (jac_c.transpose() * contact.normal);
@@ -676,7 +781,7 @@ impl Controller {
         };
         if self.settings.velocity_source == VelocitySource::Estimated {
             pair.uncertainty =
-                self.velocity_uncertainty(j, contact, robot, human, map, dmin, value.dphi_ddot);
+                self.velocity_uncertainty(j, contact, robot, human, map, value.dphi_ddot);
         }
         pair
     }
@@ -688,8 +793,9 @@ impl Controller {
         robot: &RobotCapsuleState,
         human: &SegmentMotion,
         map: &ControlMap,
-        dmin: f64,
+        j: usize,
     ) -> f64 {
+        let dmin = self.settings.capsule_dmin(j);
         let drift_a = robot.bias_a + robot.jac_a * map.b;
         let drift_b = robot.bias_b + robot.jac_b * map.b;
         let robot_dir = SegmentDirection {
@@ -698,12 +804,13 @@ impl Controller {
             alpha_a: drift_a,
             alpha_b: drift_b,
         };
-        // Human accelerations are not measured: the model holds their velocity.
+        // Human accelerations: the change of the velocities over the last sample.
+        let [alpha_a, alpha_b] = self.human_history.acceleration(j);
         let human_dir = SegmentDirection {
             rho_a: human.va,
             rho_b: human.vb,
-            alpha_a: Vec3::zeros(),
-            alpha_b: Vec3::zeros(),
+            alpha_a,
+            alpha_b,
         };
         let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
         let d_dot = distance_dot(contact, &robot.motion, human);
@@ -717,7 +824,6 @@ impl Controller {
     /// Worst-case increase of phi, of its rate and of the one-step prediction over the
     /// predictor's confidence set of the two endpoint velocities of human capsule `j` (Safe
     /// Exploration): each linear in the velocities, so the worst case is closed form.
-    #[allow(clippy::too_many_arguments)]
     fn velocity_uncertainty(
         &self,
         j: usize,
@@ -725,7 +831,6 @@ impl Controller {
         robot: &RobotCapsuleState,
         human: &SegmentMotion,
         map: &ControlMap,
-        dmin: f64,
         dphi_ddot: f64,
     ) -> [f64; 3] {
         let mut grad_rate = [Vec3::zeros(); 2];
@@ -738,7 +843,7 @@ impl Controller {
                     } else {
                         moved.vb[k] += h;
                     }
-                    self.rate_offset(contact, robot, &moved, map, dmin)
+                    self.rate_offset(contact, robot, &moved, map, j)
                 };
                 g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
             }

@@ -5,7 +5,7 @@
 
 use crate::robot::{InputKind, JointMatrix, JointVector, Robot};
 
-use super::qp::LinearConstraint;
+use super::qp::{LinearConstraint, SafeControlQp};
 
 /// `q'' = a u + b`: identity for acceleration input, `M^-1 (u - N)` for torque input.
 #[derive(Clone, Copy, Debug)]
@@ -136,25 +136,35 @@ pub(super) fn push_joint_limit_rows(
 }
 
 /// Safe stop: the input that brings the joints to rest within one sample as far as the input
-/// bounds allow; zero where the state is not finite.
-pub(super) fn brake(robot: &Robot, q: &JointVector, dq: &JointVector, dt: f64) -> JointVector {
+/// bounds allow; zero where the state is not finite. For a torque robot the bounded torque is
+/// the one whose acceleration is closest to the braking one in the inertia metric (a small QP):
+/// clamping joint by joint would let the coupling speed up another joint.
+pub(super) fn brake(
+    robot: &Robot,
+    q: &JointVector,
+    dq: &JointVector,
+    dt: f64,
+    qp: &mut SafeControlQp,
+) -> JointVector {
     let n = robot.dof();
     let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
     if !finite {
         return JointVector::zeros();
     }
     let accel = -dq / dt;
-    let wanted = match robot.input_kind() {
-        InputKind::Acceleration => accel,
-        InputKind::Torque => match (robot.mass_matrix(q), robot.bias_forces(q, dq)) {
-            (Ok(m), Ok(bias)) => m * accel + bias,
-            _ => JointVector::zeros(),
-        },
-    };
-    let u_max = robot.u_max();
-    let mut u = JointVector::zeros();
-    for j in 0..n {
-        u[j] = wanted[j].clamp(-u_max[j], u_max[j]);
+    let (lo, hi) = input_box(robot);
+    let clamped = |wanted: JointVector| wanted.zip_zip_map(&lo, &hi, |w, l, h| w.clamp(l, h));
+    match robot.input_kind() {
+        InputKind::Acceleration => clamped(accel),
+        InputKind::Torque => {
+            let (Some(map), Ok(m)) = (ControlMap::new(robot, q, dq), robot.mass_matrix(q)) else {
+                return JointVector::zeros();
+            };
+            let wanted = m * (accel - map.b);
+            match qp.solve(&map.a, &wanted, &[], &lo, &hi) {
+                Ok(solution) => solution.u,
+                Err(_) => clamped(wanted),
+            }
+        }
     }
-    u
 }
