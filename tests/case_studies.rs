@@ -362,3 +362,40 @@ fn culled_critical_pair_search_equals_brute_force() {
         assert_eq!((i, j), (best.0, best.1));
     }
 }
+
+/// Regression: braking a torque robot by clamping each joint's torque let the coupling of the
+/// arm drive the elbow from 1.0 to 1.9 rad/s during a safe stop. The bounded braking torque must
+/// slow every joint down.
+#[test]
+fn braking_a_torque_robot_slows_every_joint() {
+    let robot = Robot::builtin("planar2").unwrap();
+    let human = HumanDescription::disk_default();
+    let mut controller = Controller::new(robot.clone(), settings_for(&robot, &human)).unwrap();
+    let mut inputs = ControllerInputs::new(1);
+    inputs.q = JointVector::from_column_slice(&[-3.13, 0.06, 0., 0., 0., 0., 0., 0.]);
+    inputs.dq = JointVector::from_column_slice(&[-1.0, 1.0, 0., 0., 0., 0., 0., 0.]);
+    inputs.human[0].a = Vec3::new(f64::NAN, 0.0, 0.0);
+    let out = controller.step(&inputs);
+    assert_eq!(out.status, Status::InvalidInput);
+    assert!(
+        out.u[0].abs() <= 5.0 && out.u[1].abs() <= 2.0,
+        "{:?}",
+        out.u
+    );
+    // One sample of the braking torque, integrated finely.
+    let (mut q, mut dq) = (inputs.q, inputs.dq);
+    let h = 1e-4;
+    for _ in 0..500 {
+        let ddq = robot.forward_dynamics(&q, &dq, &out.u).unwrap();
+        q += dq * h;
+        dq += ddq * h;
+    }
+    for j in 0..2 {
+        assert!(
+            dq[j].abs() < inputs.dq[j].abs(),
+            "joint {j} sped up: {} -> {}",
+            inputs.dq[j],
+            dq[j]
+        );
+    }
+}
