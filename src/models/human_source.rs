@@ -248,9 +248,10 @@ fn random_goal_params(body: Body) -> RandomGoalsParams {
             ..RandomGoalsParams::default()
         },
         // Goals over the planar arm's workspace, at a hand's pace; no arm to reach with. The
-        // disk keeps 0.2 m from the base joint (link 0.04 m + disk 0.05 m + dmin 0.05 m).
+        // disk keeps 0.3 m from the base joint: link 1 (0.32 m) turns about it and cannot get
+        // out of the way of a disk that passes over the pivot.
         Body::Disk => RandomGoalsParams {
-            inner_radius: 0.2,
+            inner_radius: 0.3,
             outer_radius: 0.8,
             max_speed: 0.5,
             reach_radius: 0.0,
