@@ -419,12 +419,15 @@ impl Controller {
 
     /// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
     fn weight(&self, q: &JointVector) -> JointMatrix {
-        let mut w = self
-            .robot
-            .mass_matrix(q)
-            .unwrap_or_else(|_| JointMatrix::identity());
-        for j in self.robot.dof()..MAX_DOF {
-            w[(j, j)] = 1.0;
+        let mut w = JointMatrix::identity();
+        // Only a torque robot has a mass matrix; asking an acceleration robot for one would
+        // build an error (and allocate) every step.
+        if self.robot.input_kind() == crate::robot::InputKind::Torque {
+            if let Ok(m) = self.robot.mass_matrix(q) {
+                let n = self.robot.dof();
+                w.view_mut((0, 0), (n, n))
+                    .copy_from(&m.view((0, 0), (n, n)));
+            }
         }
         w
     }

@@ -1,0 +1,152 @@
+//! The safety step allocates nothing after construction: a counting global allocator watches
+//! a closed loop of the m16ib case study.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
+use corobot_safety::robot::{JointVector, Robot};
+use corobot_safety::safety::qp::QpPath;
+use corobot_safety::safety::{Controller, ControllerInputs, HumanCapsuleInput, SafetySettings};
+
+/// Counts every allocation of the test process.
+struct CountingAllocator;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+/// The counter is global: the tests of this file take turns.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+#[test]
+fn safety_steps_allocate_nothing_after_construction() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    let robot = Robot::builtin("m16ib").unwrap();
+    let human = HumanDescription::body10();
+    let radius = human.capsules.iter().map(|c| c.radius).collect();
+    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
+    let mut controller =
+        Controller::new(robot.clone(), SafetySettings::new(radius, dmin, 0.05)).unwrap();
+    let scenario = Scenario::ellipse();
+    let mut inputs = ControllerInputs::new(10);
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let (mut modified, mut interior, mut fast_path_allocations) = (0, 0, 0);
+    for k in 0..400 {
+        let t = k as f64 * 0.05;
+        let (pose, rate) = scenario.sample(t);
+        for (slot, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
+            *slot = HumanCapsuleInput {
+                a: m.a,
+                b: m.b,
+                va: m.va,
+                vb: m.vb,
+            };
+        }
+        let mut goal = robot.home();
+        goal[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = (goal - q) * 4.0 - dq * 4.0;
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let out = controller.step(&inputs);
+        controller.commit(&inputs);
+        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let (path, solves) = controller.last_solve();
+        modified += out.active as usize;
+        if path == Some(QpPath::InteriorPoint) || solves > 1 {
+            // Clarabel's own solve may allocate; everything else must not.
+            interior += 1;
+        } else {
+            fast_path_allocations += allocated;
+        }
+        q += dq * 0.05 + out.u * (0.5 * 0.05 * 0.05);
+        dq += out.u * 0.05;
+    }
+    println!("{modified} modified steps, {interior} through Clarabel or several levels");
+    assert!(
+        modified > 50,
+        "the loop must exercise the constraints: {modified} modified steps"
+    );
+    assert_eq!(
+        fast_path_allocations, 0,
+        "allocations in steps that did not need Clarabel"
+    );
+}
+
+#[test]
+fn torque_robot_safety_steps_allocate_nothing_after_construction() {
+    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
+    use corobot_safety::human::{disk_motion, EllipseParams};
+    let robot = Robot::builtin("planar2").unwrap();
+    let human = HumanDescription::disk_default();
+    let radius = human.capsules.iter().map(|c| c.radius).collect();
+    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
+    let settings =
+        SafetySettings::new(radius, dmin, 0.05).criterion(corobot_safety::safety::Criterion::Both);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let scenario = Scenario::Ellipse(EllipseParams {
+        center: [0.2, -0.6],
+        semi_axes: [0.05, 0.6],
+        angular_rate: 0.5,
+    });
+    let mut inputs = ControllerInputs::new(1);
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let goal = JointVector::from_column_slice(&[-1.2, 1.0, 0., 0., 0., 0., 0., 0.]);
+    let (mut modified, mut fast_path_allocations) = (0, 0);
+    for k in 0..400 {
+        let (pose, rate) = scenario.sample(k as f64 * 0.05);
+        let m = disk_motion(pose.x, pose.y, rate.x, rate.y);
+        inputs.human[0] = HumanCapsuleInput {
+            a: m.a,
+            b: m.b,
+            va: m.va,
+            vb: m.vb,
+        };
+        let mass = robot.mass_matrix(&q).unwrap();
+        let bias = robot.bias_forces(&q, &dq).unwrap();
+        let mut u_ref = mass * ((goal - q) * 4.0 - dq * 4.0) + bias;
+        for j in 0..2 {
+            u_ref[j] = u_ref[j].clamp(-robot.u_max()[j], robot.u_max()[j]);
+        }
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = u_ref;
+        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let out = controller.step(&inputs);
+        controller.commit(&inputs);
+        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let (path, solves) = controller.last_solve();
+        modified += out.active as usize;
+        if !(path == Some(QpPath::InteriorPoint) || solves > 1) {
+            fast_path_allocations += allocated;
+        }
+        for _ in 0..50 {
+            let ddq = robot.forward_dynamics(&q, &dq, &out.u).unwrap();
+            q += dq * 1e-3;
+            dq += ddq * 1e-3;
+        }
+    }
+    assert!(
+        modified > 50,
+        "the loop must exercise the constraints: {modified} modified steps"
+    );
+    assert_eq!(
+        fast_path_allocations, 0,
+        "allocations in steps that did not need Clarabel"
+    );
+}
