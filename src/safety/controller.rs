@@ -7,9 +7,7 @@ use crate::predict::{HumanPredictor, PredictorSettings};
 use crate::robot::{JointMatrix, JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
 
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection, SegmentMotion};
-use super::io::{
-    ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status,
-};
+use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
 use super::limits::{self, ControlMap};
 use super::qp::{LinearConstraint, QpPath, QpSettings, SafeControlQp};
 use super::settings::{SafetySettings, VelocitySource};
@@ -965,16 +963,4 @@ fn check_human_point(
         });
     }
     Ok(())
-}
-
-impl HumanCapsuleInput {
-    /// Capsule input from endpoint arrays (m, m/s).
-    pub fn from_arrays(a: [f64; 3], b: [f64; 3], va: [f64; 3], vb: [f64; 3]) -> Self {
-        Self {
-            a: a.into(),
-            b: b.into(),
-            va: va.into(),
-            vb: vb.into(),
-        }
-    }
 }

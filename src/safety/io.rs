@@ -18,6 +18,18 @@ pub struct HumanCapsuleInput {
     pub vb: Vec3,
 }
 
+impl HumanCapsuleInput {
+    /// Capsule input from endpoint arrays (m, m/s).
+    pub fn from_arrays(a: [f64; 3], b: [f64; 3], va: [f64; 3], vb: [f64; 3]) -> Self {
+        Self {
+            a: a.into(),
+            b: b.into(),
+            va: va.into(),
+            vb: vb.into(),
+        }
+    }
+}
+
 /// Inputs of one safety step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ControllerInputs {
