@@ -23,6 +23,20 @@ struct RunSummary {
     speed_ratio: f64,
 }
 
+impl RunSummary {
+    /// Nothing measured yet.
+    fn new() -> Self {
+        Self {
+            min_distance: f64::INFINITY,
+            steps: 0,
+            active_steps: 0,
+            statuses: [0; 5],
+            goals_reached: 0,
+            speed_ratio: 0.0,
+        }
+    }
+}
+
 fn to_input(m: &CapsuleMotion) -> HumanCapsuleInput {
     HumanCapsuleInput {
         a: m.a,
@@ -68,14 +82,7 @@ fn run_m16ib(with_safety: bool, source: VelocitySource) -> RunSummary {
     let dt = robot.sample_time();
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let mut inputs = ControllerInputs::new(human.capsules.len());
-    let mut summary = RunSummary {
-        min_distance: f64::INFINITY,
-        steps: 0,
-        active_steps: 0,
-        statuses: [0; 5],
-        goals_reached: 0,
-        speed_ratio: 0.0,
-    };
+    let mut summary = RunSummary::new();
     for k in 0..400 {
         let t = k as f64 * dt;
         let (pose, rate) = scenario.sample(t);
@@ -141,14 +148,7 @@ fn run_planar2(with_safety: bool) -> RunSummary {
     let mut goal = 1;
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let mut inputs = ControllerInputs::new(1);
-    let mut summary = RunSummary {
-        min_distance: f64::INFINITY,
-        steps: 0,
-        active_steps: 0,
-        statuses: [0; 5],
-        goals_reached: 0,
-        speed_ratio: 0.0,
-    };
+    let mut summary = RunSummary::new();
     for k in 0..800 {
         let t = k as f64 * dt;
         let (pose, rate) = scenario.sample(t);
