@@ -2,21 +2,32 @@
 //! a closed loop of the m16ib case study.
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
 use corobot_safety::safety::{Controller, ControllerInputs, HumanCapsuleInput, SafetySettings};
 
-/// Counts every allocation of the test process.
+/// Counts every allocation, per thread.
 struct CountingAllocator;
 
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread. Per thread, because the test harness's own thread
+    /// allocates (reporting a finished test) while the next test runs; a process-wide count
+    /// made this test fail at random.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far by the calling thread.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for CountingAllocator {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        // `try_with`: a thread being torn down may still allocate; it is not counted.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
         // SAFETY: forwarded unchanged to the system allocator.
         unsafe { System.alloc(layout) }
     }
@@ -30,12 +41,32 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
-/// The counter is global: the tests of this file take turns.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+#[test]
+fn counter_sees_allocations_of_this_thread_only() {
+    let before = allocations();
+    let boxed = std::hint::black_box(Box::new(7_u64));
+    assert_eq!(allocations(), before + 1, "one box is one allocation");
+    drop(boxed);
+    // What this thread pays for spawning must not depend on what the other thread allocates.
+    let cost_of_spawning_one_that_allocates = |boxes: usize| {
+        let before = allocations();
+        std::thread::spawn(move || {
+            (0..boxes)
+                .map(|k| *std::hint::black_box(Box::new(k)))
+                .sum::<usize>()
+        })
+        .join()
+        .unwrap();
+        allocations() - before
+    };
+    assert_eq!(
+        cost_of_spawning_one_that_allocates(1),
+        cost_of_spawning_one_that_allocates(200)
+    );
+}
 
 #[test]
 fn safety_steps_allocate_nothing_after_construction() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let robot = Robot::builtin("m16ib").unwrap();
     let human = HumanDescription::body10();
     let radius = human.capsules.iter().map(|c| c.radius).collect();
@@ -62,10 +93,10 @@ fn safety_steps_allocate_nothing_after_construction() {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = (goal - q) * 4.0 - dq * 4.0;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let out = controller.step(&inputs);
         controller.commit(&inputs);
-        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let allocated = allocations() - before;
         let (path, solves) = controller.last_solve();
         modified += out.active as usize;
         if path == Some(QpPath::InteriorPoint) || solves > 1 {
@@ -90,7 +121,6 @@ fn safety_steps_allocate_nothing_after_construction() {
 
 #[test]
 fn torque_robot_safety_steps_allocate_nothing_after_construction() {
-    let _turn = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use corobot_safety::human::{disk_motion, EllipseParams};
     let robot = Robot::builtin("planar2").unwrap();
     let human = HumanDescription::disk_default();
@@ -126,10 +156,10 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = u_ref;
-        let before = ALLOCATIONS.load(Ordering::Relaxed);
+        let before = allocations();
         let out = controller.step(&inputs);
         controller.commit(&inputs);
-        let allocated = ALLOCATIONS.load(Ordering::Relaxed) - before;
+        let allocated = allocations() - before;
         let (path, solves) = controller.last_solve();
         modified += out.active as usize;
         if !(path == Some(QpPath::InteriorPoint) || solves > 1) {
