@@ -399,3 +399,121 @@ fn braking_a_torque_robot_slows_every_joint() {
         );
     }
 }
+
+/// The two recorded controller inputs of `tests/data/hopeless_pair_step.json`.
+fn hopeless_pair_fixture() -> Vec<ControllerInputs> {
+    let text = include_str!("data/hopeless_pair_step.json");
+    let doc: serde_json::Value = serde_json::from_str(text).unwrap();
+    let vec3 = |v: &serde_json::Value| Vec3::from_iterator((0..3).map(|k| v[k].as_f64().unwrap()));
+    let joints = |v: &serde_json::Value| {
+        let mut out = JointVector::zeros();
+        for j in 0..6 {
+            out[j] = v[j].as_f64().unwrap();
+        }
+        out
+    };
+    doc["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|step| {
+            let mut inputs = ControllerInputs::new(10);
+            inputs.q = joints(&step["q"]);
+            inputs.dq = joints(&step["dq"]);
+            inputs.u_ref = joints(&step["u_ref"]);
+            for (slot, h) in inputs
+                .human
+                .iter_mut()
+                .zip(step["human"].as_array().unwrap())
+            {
+                *slot = HumanCapsuleInput {
+                    a: vec3(&h["a"]),
+                    b: vec3(&h["b"]),
+                    va: vec3(&h["va"]),
+                    vb: vec3(&h["vb"]),
+                };
+            }
+            inputs
+        })
+        .collect()
+}
+
+/// Distance (m) of robot capsule `i` at `q` to human capsule `j` moved on by `t` seconds at
+/// its endpoint velocities.
+fn pair_distance_after(
+    robot: &Robot,
+    q: &JointVector,
+    inputs: &ControllerInputs,
+    (i, j): (usize, usize),
+    radius: f64,
+    t: f64,
+) -> f64 {
+    let kin = robot.forward_kinematics(q);
+    let h = &inputs.human[j];
+    let human = corobot_safety::geometry::Capsule::new(h.a + h.va * t, h.b + h.vb * t, radius);
+    capsule_distance(&robot.capsule_world(&kin, i), &human).distance
+}
+
+/// phi = D - d^2 - k_d d' of pair (i, j) one sample after applying `u` to the double
+/// integrator, by exact geometry and a central difference in time (independent of the
+/// controller's analytic rates).
+fn phi_one_sample_later(
+    robot: &Robot,
+    inputs: &ControllerInputs,
+    u: &JointVector,
+    pair: (usize, usize),
+    (radius, dmin, gamma, k_d): (f64, f64, f64, f64),
+) -> f64 {
+    let dt = 0.05;
+    let q1 = inputs.q + inputs.dq * dt + u * (0.5 * dt * dt);
+    let dq1 = inputs.dq + u * dt;
+    let h = 1e-6;
+    let d = pair_distance_after(robot, &q1, inputs, pair, radius, dt);
+    let d_plus = pair_distance_after(robot, &(q1 + dq1 * h), inputs, pair, radius, dt + h);
+    let d_minus = pair_distance_after(robot, &(q1 - dq1 * h), inputs, pair, radius, dt - h);
+    let d_dot = (d_plus - d_minus) / (2.0 * h);
+    dmin * dmin * (1.0 + gamma) - d * d - k_d * d_dot
+}
+
+/// Regression: a pair the robot cannot keep from getting worse (the walker heading for the
+/// base) made every relaxation level hopeless; the fallback then kept that pair's row alone,
+/// which the baseline already met, and passed `u_ref` through: joint 1 accelerated at
+/// 10 rad/s^2 into the walker's torso and the campaign run went 0.33 m deep. The critical pair
+/// must still be protected.
+#[test]
+fn a_pair_the_robot_cannot_help_does_not_release_the_baseline_into_the_critical_pair() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let human = HumanDescription::body10();
+    let (dmin, gamma, k_d) = (0.2, 1.0, 0.5);
+    let settings = settings_for(&robot, &human)
+        .dmin(dmin)
+        .gamma(gamma)
+        .index(corobot_safety::safety::SafetyIndex::Quadratic { k_d });
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let steps = hopeless_pair_fixture();
+    controller.step(&steps[0]);
+    controller.commit(&steps[0]);
+    let inputs = &steps[1];
+    let out = controller.step(inputs);
+    let pair = (
+        out.critical_robot as usize - 1,
+        out.critical_human as usize - 1,
+    );
+    let radius = human.capsules[pair.1].radius;
+    let dmin_pair = dmin.max(human.capsules[pair.1].min_distance);
+    let params = (radius, dmin_pair, gamma, k_d);
+    let phi_ref = phi_one_sample_later(&robot, inputs, &inputs.u_ref, pair, params);
+    let phi_safe = phi_one_sample_later(&robot, inputs, &out.u, pair, params);
+    assert!(
+        phi_ref > 0.1,
+        "the fixture no longer tests the bug: {phi_ref}"
+    );
+    assert_ne!(out.status, Status::PassThrough);
+    // The forward-looking criterion for the critical pair: phi(t + dt) <= 0 (the first-order
+    // prediction the controller uses is met exactly; the second-order remainder is small).
+    assert!(
+        phi_safe < 2e-3,
+        "critical pair {pair:?}: phi one sample later {phi_safe} (u_ref would give {phi_ref}), u = {:?}",
+        out.u.as_slice()
+    );
+}

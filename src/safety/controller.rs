@@ -139,6 +139,14 @@ enum SafetyRow {
     Forward { phi: f64, rate_offset: f64 },
 }
 
+/// A safety row's request and how close its pair is.
+#[derive(Clone, Copy, Debug)]
+struct SafetyRequest {
+    row: SafetyRow,
+    /// Distance of the row's pair over its `d_min` (the measure of the critical pair).
+    closeness: f64,
+}
+
 /// The safe set algorithm of Liu & Tomizuka for one robot and a list of human capsules.
 pub struct Controller {
     robot: Robot,
@@ -164,7 +172,7 @@ pub struct Controller {
     positions: Vec<Vec3>,
     rows: Vec<LinearConstraint>,
     /// What each safety row asks, so its right-hand side can be relaxed level by level.
-    safety_rhs: Vec<SafetyRow>,
+    safety_rhs: Vec<SafetyRequest>,
     last_invalid: Option<InvalidInput>,
     outputs: ControllerOutputs,
     /// How the last step's QP was solved and how many solves it took (diagnostics).
@@ -433,9 +441,11 @@ impl Controller {
     /// Solve with the full margin first (status 1), then relax it level by level (status 2):
     /// reactive rows ask `phi' <= -eta / 2^L`, forward-looking rows `phi(t + dt) <= rho_L phi`
     /// with `rho_L = 1 - 2^-L` (a pair already inside the unsafe set must still get better),
-    /// then only that no pair gets worse, and last, where even that is out of reach within the
-    /// bounds, the least growth of phi the bounds allow. Joint limits are never dropped: a drive
-    /// cannot exceed them. `None`: brake (status 3).
+    /// and last only that no pair gets worse. Each row takes the strictest of these, from the
+    /// current level on, that some input in the box meets, so one pair the robot cannot help
+    /// does not relax the others. Where the rows still contradict each other, the critical
+    /// pair's rows alone (the single constraint of the paper). Joint limits are never dropped:
+    /// a drive cannot exceed them. `None`: brake (status 3).
     fn solve_relaxing(
         &mut self,
         q_weight: &JointMatrix,
@@ -443,55 +453,129 @@ impl Controller {
         n_safety: usize,
         bounds: (&JointVector, &JointVector),
     ) -> Option<(JointVector, bool)> {
-        let (eta, dt) = (self.settings.eta, self.settings.dt);
-        let halvings = self.settings.eta_relaxations as i32;
-        let (no_worse, best_effort) = (halvings + 1, halvings + 2);
         self.last_solve = (None, 0);
-        for level in 0..=best_effort {
-            let margin = if level >= no_worse {
-                0.0
-            } else {
-                eta * 0.5f64.powi(level)
-            };
-            let rho = if level >= no_worse {
-                1.0
-            } else {
-                1.0 - 0.5f64.powi(level)
-            };
+        if let Some(found) = self.relaxation_ladder(q_weight, u_ref, n_safety, bounds) {
+            return Some(found);
+        }
+        let kept = self.keep_closest_pair_rows(n_safety);
+        self.relaxation_ladder(q_weight, u_ref, kept, bounds)
+            .map(|(u, _)| (u, true))
+    }
+
+    /// The levels of [`Self::solve_relaxing`] over the first `n_safety` rows.
+    fn relaxation_ladder(
+        &mut self,
+        q_weight: &JointMatrix,
+        u_ref: &JointVector,
+        n_safety: usize,
+        bounds: (&JointVector, &JointVector),
+    ) -> Option<(JointVector, bool)> {
+        // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
+        // one, no level helps.
+        if self.rows[n_safety..]
+            .iter()
+            .any(|r| lowest_in_box(r, bounds.0, bounds.1) > r.b)
+        {
+            return None;
+        }
+        let closest = self.safety_rhs[..n_safety]
+            .iter()
+            .map(|r| r.closeness)
+            .fold(f64::INFINITY, f64::min);
+        for level in 0..=self.no_worse_level() {
+            let (mut relaxed, mut changed) = (level > 0, level == 0);
             for r in 0..n_safety {
-                self.rows[r].b = match self.safety_rhs[r] {
-                    SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
-                    SafetyRow::Forward { phi, rate_offset } => {
-                        let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
-                        (target - phi) / dt - rate_offset - margin
-                    }
-                };
-                if level >= best_effort {
-                    // Where no input keeps the pair from getting worse, ask for the least growth
-                    // of phi that any input in the box gives.
-                    let least =
-                        lowest_in_box(&self.rows[r], bounds.0, bounds.1) + BEST_EFFORT_SLACK;
-                    self.rows[r].b = self.rows[r].b.max(least);
-                }
+                let (b, row_relaxed) = self.row_bound(r, level, u_ref, bounds, closest);
+                changed |= b != self.rows[r].b;
+                self.rows[r].b = b;
+                relaxed |= row_relaxed;
             }
-            // A row that no input in the box satisfies makes the attempt hopeless: skip the solver.
-            if self
-                .rows
-                .iter()
-                .any(|r| lowest_in_box(r, bounds.0, bounds.1) > r.b)
-            {
+            // Rows already at their own strictest reachable level: this level asks the same.
+            if !changed {
                 continue;
             }
-            if let Some(found) = self.solve_rows(q_weight, u_ref, bounds, level > 0) {
+            if let Some(found) = self.solve_rows(q_weight, u_ref, bounds, relaxed) {
                 return Some(found);
             }
         }
-        // Best-effort rows that contradict each other: the worst pair's row alone, with the
-        // joint-limit rows that follow the safety rows.
-        let worst = self.worst_safety_row(n_safety)?;
-        self.rows.swap(0, worst);
-        self.rows.drain(1..n_safety);
-        self.solve_rows(q_weight, u_ref, bounds, true)
+        None
+    }
+
+    /// The last relaxation level: no pair gets worse.
+    fn no_worse_level(&self) -> i32 {
+        self.settings.eta_relaxations as i32 + 1
+    }
+
+    /// Right-hand side of safety row `r` at relaxation `level`.
+    fn level_bound(&self, r: usize, level: i32) -> f64 {
+        let (eta, dt) = (self.settings.eta, self.settings.dt);
+        let no_worse = level >= self.no_worse_level();
+        let margin = if no_worse {
+            0.0
+        } else {
+            eta * 0.5f64.powi(level)
+        };
+        let rho = if no_worse {
+            1.0
+        } else {
+            1.0 - 0.5f64.powi(level)
+        };
+        match self.safety_rhs[r].row {
+            SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
+            SafetyRow::Forward { phi, rate_offset } => {
+                let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
+                (target - phi) / dt - rate_offset - margin
+            }
+        }
+    }
+
+    /// Right-hand side of safety row `r`: the strictest level from `level` on that some input
+    /// in the box meets, and whether that is a relaxation. Where even "no worse" is out of
+    /// reach, the pair closest to the human (`closeness <= closest`) asks the least growth of
+    /// phi the box allows; any other pair only that the modification not make it worse than
+    /// `u_ref` would.
+    fn row_bound(
+        &self,
+        r: usize,
+        level: i32,
+        u_ref: &JointVector,
+        bounds: (&JointVector, &JointVector),
+        closest: f64,
+    ) -> (f64, bool) {
+        let row = &self.rows[r];
+        let lowest = lowest_in_box(row, bounds.0, bounds.1);
+        for l in level..=self.no_worse_level() {
+            let b = self.level_bound(r, l);
+            if lowest <= b {
+                return (b, l > 0);
+            }
+        }
+        let least = if self.safety_rhs[r].closeness <= closest {
+            lowest
+        } else {
+            row.a.dot(u_ref).max(lowest)
+        };
+        (least + BEST_EFFORT_SLACK, true)
+    }
+
+    /// Keeps only the safety rows of the closest pair (moved to the front, joint-limit rows
+    /// after them); returns how many there are.
+    fn keep_closest_pair_rows(&mut self, n_safety: usize) -> usize {
+        let closest = self.safety_rhs[..n_safety]
+            .iter()
+            .map(|r| r.closeness)
+            .fold(f64::INFINITY, f64::min);
+        let mut kept = 0;
+        for r in 0..n_safety {
+            if self.safety_rhs[r].closeness <= closest {
+                self.rows.swap(kept, r);
+                self.safety_rhs.swap(kept, r);
+                kept += 1;
+            }
+        }
+        self.rows.drain(kept..n_safety);
+        self.safety_rhs.truncate(kept);
+        kept
     }
 
     /// One QP solve of the current rows; counts the solve.
@@ -509,18 +593,6 @@ impl Controller {
             .ok()?;
         self.last_solve.0 = Some(solution.path);
         Some((solution.u, relaxed))
-    }
-
-    /// The safety row of the pair deepest in trouble: the largest phi one sample ahead.
-    fn worst_safety_row(&self, n_safety: usize) -> Option<usize> {
-        let dt = self.settings.dt;
-        let severity = |row: &SafetyRow| match *row {
-            SafetyRow::Reactive { rate_offset } => rate_offset * dt,
-            SafetyRow::Forward { phi, rate_offset } => phi + rate_offset * dt,
-        };
-        (0..n_safety).max_by(|&a, &b| {
-            severity(&self.safety_rhs[a]).total_cmp(&severity(&self.safety_rhs[b]))
-        })
     }
 
     fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
@@ -728,6 +800,8 @@ impl Controller {
                     continue;
                 }
                 let pair = self.pair_constraint(i, j, map);
+                let closeness =
+                    self.contacts[i * n_human + j].distance / self.settings.capsule_dmin(j);
                 if is_critical {
                     let contact = &self.contacts[i * n_human + j];
                     out.phi = pair.phi;
@@ -740,21 +814,23 @@ impl Controller {
                 if criterion.reactive() && pair.phi + dev_phi >= 0.0 {
                     // phi' = c + a u <= -eta in the worst case
                     let rate_offset = pair.rate_offset + dev_rate;
-                    self.push_row(pair.rate_gain, SafetyRow::Reactive { rate_offset });
+                    let row = SafetyRow::Reactive { rate_offset };
+                    self.push_row(pair.rate_gain, SafetyRequest { row, closeness });
                 }
                 let next = pair.phi + dt * (pair.rate_offset + pair.rate_gain.dot(&inputs.u_ref));
                 if criterion.forward() && next + dev_next >= 0.0 {
                     // phi + dt (c + a u) <= -eta dt in the worst case
                     let (phi, rate_offset) = (pair.phi + dev_next, pair.rate_offset);
-                    self.push_row(pair.rate_gain, SafetyRow::Forward { phi, rate_offset });
+                    let row = SafetyRow::Forward { phi, rate_offset };
+                    self.push_row(pair.rate_gain, SafetyRequest { row, closeness });
                 }
             }
         }
     }
 
-    fn push_row(&mut self, a: JointVector, row: SafetyRow) {
+    fn push_row(&mut self, a: JointVector, request: SafetyRequest) {
         self.rows.push(LinearConstraint { a, b: 0.0 });
-        self.safety_rhs.push(row);
+        self.safety_rhs.push(request);
     }
 
     /// `phi` of pair (i, j) and the affine rate `phi' = c + a^T u` (eq. 9).
