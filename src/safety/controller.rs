@@ -139,6 +139,15 @@ enum SafetyRow {
     Forward { phi: f64, rate_offset: f64 },
 }
 
+/// The fixed terms of one step's QP: weight, baseline control and input box.
+#[derive(Clone, Copy)]
+struct QpTerms<'a> {
+    weight: &'a JointMatrix,
+    u_ref: &'a JointVector,
+    lo: &'a JointVector,
+    hi: &'a JointVector,
+}
+
 /// A safety row's request and how close its pair is.
 #[derive(Clone, Copy, Debug)]
 struct SafetyRequest {
@@ -401,7 +410,13 @@ impl Controller {
             }
         };
         let q_weight = self.weight(&inputs.q);
-        match self.solve_relaxing(&q_weight, &inputs.u_ref, n_safety, (&lo, &hi)) {
+        let terms = QpTerms {
+            weight: &q_weight,
+            u_ref: &inputs.u_ref,
+            lo: &lo,
+            hi: &hi,
+        };
+        match self.solve_relaxing(terms, n_safety) {
             Some((u, relaxation)) => {
                 relaxed |= relaxation;
                 out.u = u;
@@ -446,46 +461,34 @@ impl Controller {
     /// does not relax the others. Where the rows still contradict each other, the critical
     /// pair's rows alone (the single constraint of the paper). Joint limits are never dropped:
     /// a drive cannot exceed them. `None`: brake (status 3).
-    fn solve_relaxing(
-        &mut self,
-        q_weight: &JointMatrix,
-        u_ref: &JointVector,
-        n_safety: usize,
-        bounds: (&JointVector, &JointVector),
-    ) -> Option<(JointVector, bool)> {
+    fn solve_relaxing(&mut self, terms: QpTerms, n_safety: usize) -> Option<(JointVector, bool)> {
         self.last_solve = (None, 0);
-        if let Some(found) = self.relaxation_ladder(q_weight, u_ref, n_safety, bounds) {
+        if let Some(found) = self.relaxation_ladder(terms, n_safety) {
             return Some(found);
         }
         let kept = self.keep_closest_pair_rows(n_safety);
-        self.relaxation_ladder(q_weight, u_ref, kept, bounds)
-            .map(|(u, _)| (u, true))
+        self.relaxation_ladder(terms, kept).map(|(u, _)| (u, true))
     }
 
     /// The levels of [`Self::solve_relaxing`] over the first `n_safety` rows.
     fn relaxation_ladder(
         &mut self,
-        q_weight: &JointMatrix,
-        u_ref: &JointVector,
+        terms: QpTerms,
         n_safety: usize,
-        bounds: (&JointVector, &JointVector),
     ) -> Option<(JointVector, bool)> {
         // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
         // one, no level helps.
         if self.rows[n_safety..]
             .iter()
-            .any(|r| lowest_in_box(r, bounds.0, bounds.1) > r.b)
+            .any(|r| lowest_in_box(r, terms.lo, terms.hi) > r.b)
         {
             return None;
         }
-        let closest = self.safety_rhs[..n_safety]
-            .iter()
-            .map(|r| r.closeness)
-            .fold(f64::INFINITY, f64::min);
+        let closest = self.closest_closeness(n_safety);
         for level in 0..=self.no_worse_level() {
             let (mut relaxed, mut changed) = (level > 0, level == 0);
             for r in 0..n_safety {
-                let (b, row_relaxed) = self.row_bound(r, level, u_ref, bounds, closest);
+                let (b, row_relaxed) = self.row_bound(r, level, terms, closest);
                 changed |= b != self.rows[r].b;
                 self.rows[r].b = b;
                 relaxed |= row_relaxed;
@@ -494,7 +497,7 @@ impl Controller {
             if !changed {
                 continue;
             }
-            if let Some(found) = self.solve_rows(q_weight, u_ref, bounds, relaxed) {
+            if let Some(found) = self.solve_rows(terms, relaxed) {
                 return Some(found);
             }
         }
@@ -534,16 +537,9 @@ impl Controller {
     /// reach, the pair closest to the human (`closeness <= closest`) asks the least growth of
     /// phi the box allows; any other pair only that the modification not make it worse than
     /// `u_ref` would.
-    fn row_bound(
-        &self,
-        r: usize,
-        level: i32,
-        u_ref: &JointVector,
-        bounds: (&JointVector, &JointVector),
-        closest: f64,
-    ) -> (f64, bool) {
+    fn row_bound(&self, r: usize, level: i32, terms: QpTerms, closest: f64) -> (f64, bool) {
         let row = &self.rows[r];
-        let lowest = lowest_in_box(row, bounds.0, bounds.1);
+        let lowest = lowest_in_box(row, terms.lo, terms.hi);
         for l in level..=self.no_worse_level() {
             let b = self.level_bound(r, l);
             if lowest <= b {
@@ -553,7 +549,7 @@ impl Controller {
         let least = if self.safety_rhs[r].closeness <= closest {
             lowest
         } else {
-            row.a.dot(u_ref).max(lowest)
+            row.a.dot(terms.u_ref).max(lowest)
         };
         (least + BEST_EFFORT_SLACK, true)
     }
@@ -561,10 +557,7 @@ impl Controller {
     /// Keeps only the safety rows of the closest pair (moved to the front, joint-limit rows
     /// after them); returns how many there are.
     fn keep_closest_pair_rows(&mut self, n_safety: usize) -> usize {
-        let closest = self.safety_rhs[..n_safety]
-            .iter()
-            .map(|r| r.closeness)
-            .fold(f64::INFINITY, f64::min);
+        let closest = self.closest_closeness(n_safety);
         let mut kept = 0;
         for r in 0..n_safety {
             if self.safety_rhs[r].closeness <= closest {
@@ -578,18 +571,20 @@ impl Controller {
         kept
     }
 
+    /// The smallest `closeness` among the first `n_safety` safety rows.
+    fn closest_closeness(&self, n_safety: usize) -> f64 {
+        self.safety_rhs[..n_safety]
+            .iter()
+            .map(|r| r.closeness)
+            .fold(f64::INFINITY, f64::min)
+    }
+
     /// One QP solve of the current rows; counts the solve.
-    fn solve_rows(
-        &mut self,
-        q_weight: &JointMatrix,
-        u_ref: &JointVector,
-        bounds: (&JointVector, &JointVector),
-        relaxed: bool,
-    ) -> Option<(JointVector, bool)> {
+    fn solve_rows(&mut self, terms: QpTerms, relaxed: bool) -> Option<(JointVector, bool)> {
         self.last_solve.1 += 1;
         let solution = self
             .qp
-            .solve(q_weight, u_ref, &self.rows, bounds.0, bounds.1)
+            .solve(terms.weight, terms.u_ref, &self.rows, terms.lo, terms.hi)
             .ok()?;
         self.last_solve.0 = Some(solution.path);
         Some((solution.u, relaxed))
