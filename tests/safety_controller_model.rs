@@ -707,6 +707,9 @@ fn reset_returns_to_the_construction_values_and_behaviour() {
         let inputs = recorded_inputs(&fixture, 20);
         let mut fresh = fixture.model();
         let construction = all_values(fresh.as_mut());
+        // Reading the outputs evaluated the default inputs, which may have been logged; the
+        // comparison below is of the runs that follow.
+        fresh.drain_log(&mut |_, _| {});
         // Start values are the table's: the model begins where its description says.
         for (var, (name, bits)) in fresh.variables().iter().zip(&construction) {
             if let Start::Real(Some(x)) = var.start {

@@ -284,3 +284,33 @@ fn sliding_closest_points_change_the_rate_of_d_dot() {
         rate.d_dot
     );
 }
+
+/// Regression: the quadratic index `D - d^2 - k_d d'` fell again once capsules overlapped
+/// (d < 0), so a robot already touching the human could push deeper with the constraint met
+/// (campaign case A, status 1 at d = -0.05 m with the arm closing in). Both forms must fall
+/// monotonically in `d` through contact, with `dphi/dd` matching finite differences.
+#[test]
+fn index_keeps_growing_as_overlapping_capsules_go_deeper() {
+    let (dmin, gamma, d_dot) = (0.2, 1.0, -0.3);
+    for index in [
+        SafetyIndex::Quadratic { k_d: 0.5 },
+        SafetyIndex::General { c: 2.0, k1: 0.5 },
+        SafetyIndex::General { c: 1.5, k1: 1.0 },
+    ] {
+        let phi = |d: f64| index.evaluate(d, d_dot, dmin, gamma).phi;
+        let mut previous = phi(-0.3);
+        for k in 1..=600 {
+            let d = -0.3 + k as f64 * 1e-3;
+            assert!(phi(d) < previous, "{index:?}: phi not falling at d = {d}");
+            previous = phi(d);
+            if d.abs() > 1e-3 {
+                let numeric = central(|e| phi(d + e), 1e-7);
+                let analytic = index.evaluate(d, d_dot, dmin, gamma).dphi_dd;
+                assert!(
+                    (analytic - numeric).abs() < 1e-6,
+                    "{index:?} at d = {d}: dphi/dd {analytic} vs {numeric}"
+                );
+            }
+        }
+    }
+}

@@ -10,7 +10,9 @@ use super::ControllerError;
 /// Form and gains of the safety index.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum SafetyIndex {
-    /// `phi = D - d^2 - k_d d'`, `D = dmin^2 (1 + gamma)` (both case studies of the paper).
+    /// `phi = D - d |d| - k_d d'`, `D = dmin^2 (1 + gamma)` (both case studies of the paper,
+    /// which write `d^2` for `d >= 0`; the signed square keeps phi growing as overlapping
+    /// capsules go deeper).
     Quadratic {
         /// Weight of `d'` (s).
         k_d: f64,
@@ -40,8 +42,8 @@ impl SafetyIndex {
     pub fn evaluate(&self, d: f64, d_dot: f64, dmin: f64, gamma: f64) -> IndexValue {
         match *self {
             SafetyIndex::Quadratic { k_d } => IndexValue {
-                phi: dmin * dmin * (1.0 + gamma) - d * d - k_d * d_dot,
-                dphi_dd: -2.0 * d,
+                phi: dmin * dmin * (1.0 + gamma) - d * d.abs() - k_d * d_dot,
+                dphi_dd: -2.0 * d.abs(),
                 dphi_ddot: -k_d,
             },
             SafetyIndex::General { c, k1 } => {

@@ -91,7 +91,8 @@ def test_phi_is_the_papers_index(run):
     for row in result:
         hi = int(row["critical_human"])
         dmin = float(start.get(f"human[{hi}].dmin", start["dmin"]))
-        phi = dmin**2 * (1 + gamma) - row["d"] ** 2 - k_d * row["d_dot"]
+        # The signed square d |d| is the paper's d^2 for d >= 0 and keeps growing with overlap.
+        phi = dmin**2 * (1 + gamma) - row["d"] * abs(row["d"]) - k_d * row["d_dot"]
         assert abs(row["phi"] - phi) < 1e-9, (row["time"], row["phi"], phi)
 
 
@@ -121,7 +122,7 @@ def test_controller_switches_on_and_pushes_the_robot_away(run):
 
         def next_phi(control):
             d_ddot = -(n @ (jac @ control)) + tangential
-            return row["phi"] + h * (-2.0 * d * d_dot - k_d * d_ddot)
+            return row["phi"] + h * (-2.0 * abs(d) * d_dot - k_d * d_ddot)
 
         assert next_phi(u) <= -eta * h + 1e-9, (row["time"], next_phi(u))
         assert next_phi(u_ref) > 0.0, (row["time"], next_phi(u_ref))
