@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import multiprocessing as mp
 import sys
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -20,9 +21,36 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cases
+from . import cases, geometry, plots
+from .cosim import CoSimResult
 
 RANDOM_GOALS_SCENARIO = 3
+
+#: A step counts as the robot closing in when its own motion over the sample, the human held
+#: where it was, shrinks the distance by more than this (m).
+CLOSING_TOLERANCE_M = 1e-3
+
+
+def robot_closing_steps(result: CoSimResult, robot: geometry.Robot, dmin: float) -> int:
+    """Steps below `dmin` in which the robot's own motion brings it closer to the human.
+
+    Separates what the controller could have prevented from the human walking into the arm:
+    for each step k with d < dmin, the distance of the robot at k + 1 to the human as it stood
+    at k, against the distance at k."""
+    d = result.role("SafetyController", "d")
+    count = 0
+    for k in np.flatnonzero(d[:-1] < dmin):
+        human = plots.human_capsules(result, k)
+        now = geometry.min_capsule_distance(plots.robot_capsules(result, robot, k), human)[0]
+        moved = geometry.min_capsule_distance(plots.robot_capsules(result, robot, k + 1), human)[0]
+        count += moved < now - CLOSING_TOLERANCE_M
+    return int(count)
+
+
+@functools.lru_cache(maxsize=None)
+def controller_robot(fmu_dir: str, robot: str) -> geometry.Robot:
+    """The robot description shipped in a SafetyController FMU (read once per process)."""
+    return geometry.load_robot(Path(fmu_dir) / f"SafetyController_{robot}.fmu")
 
 
 @dataclass(frozen=True)
@@ -42,8 +70,10 @@ def run_task(task: Task) -> dict:
     result = cases.run_case(case, task.fmu_dir, bypass=task.bypass, duration=task.duration,
                             parameters={cases.HUMAN: {"scenario": RANDOM_GOALS_SCENARIO, "seed": task.seed}})
     m = cases.metrics(result)
+    robot = controller_robot(task.fmu_dir, case.robot)
     m.update(case=task.case, seed=task.seed, mode="bypass" if task.bypass else "safe",
-             safety_us=result.safety_step_ns / 1e3)
+             safety_us=result.safety_step_ns / 1e3,
+             steps_robot_closing=robot_closing_steps(result, robot, m["dmin"]))
     return m
 
 
@@ -95,6 +125,7 @@ def aggregate(results: list[dict]) -> list[dict]:
                 "min_d_median": float(np.median(min_d)),
                 "runs_below": int(np.count_nonzero(below)),
                 "steps_below": int(below.sum()),
+                "steps_closing": int(sum(r["steps_robot_closing"] for r in rs)),
                 "steps": int(sum(r["steps"] for r in rs)),
                 "share_active": float(np.mean([r["share_active"] for r in rs])),
                 "goals_median": float(np.median(goals)) if goals else None,
@@ -112,6 +143,7 @@ COLUMNS = [
     ("min_d_median", "min d, median run (m)", "{:.3f}"),
     ("runs_below", "runs with d < dmin", "{}"),
     ("steps_below", "steps with d < dmin", "{}"),
+    ("steps_closing", "of those, robot closing in", "{}"),
     ("steps", "steps", "{}"),
     ("share_active", "share of steps active", "{:.1%}"),
     ("goals_median", "goals reached (median)", "{:.1f}"),
@@ -127,13 +159,15 @@ def write_reports(results: list[dict], out_dir: Path, n: int, seed: int) -> tupl
     rows = aggregate(results)
     parts = ["# Validation campaign", "",
              f"{n} random-goal human scenarios per case (Human scenario {RANDOM_GOALS_SCENARIO}, seeds {seed}..{seed + n - 1}), "
-             "each run with and without the safety controller.", ""]
+             "each run with and without the safety controller. \"Robot closing in\": steps below dmin in which the robot's own "
+             f"motion over the sample (the human held where it stood) shrank the distance by more than {CLOSING_TOLERANCE_M * 1e3:g} mm; "
+             "in the other steps below dmin the human walked into the arm.", ""]
     for key in sorted({r["case"] for r in rows}):
         case = cases.CASES[key]
         parts += [f"## Case {key}: {case.robot} with the {case.human} human on random goals", "", cases.format_table([r for r in rows if r["case"] == key], COLUMNS), ""]
     md = out_dir / "campaign.md"
     md.write_text("\n".join(parts))
-    fields = ["case", "mode", "seed", "dmin", "min_d", "steps", "steps_below_dmin", "share_active", "share_modified",
+    fields = ["case", "mode", "seed", "dmin", "min_d", "steps", "steps_below_dmin", "steps_robot_closing", "share_active", "share_modified",
               "goals_reached", "rms_tracking_far", "safety_us_mean", "safety_us_median", "safety_us_p99", "safety_us_max"]
     path = out_dir / "campaign.csv"
     with path.open("w", newline="") as f:

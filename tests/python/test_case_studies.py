@@ -81,6 +81,27 @@ def test_bypass_feeds_the_baseline_to_the_plant(runs):
     assert not np.array_equal(q_safe, q_bypass)
 
 
+def test_robot_closing_counts_the_robots_own_motion_only(runs):
+    """The bypassed baseline tracks its path into the walker: the robot closes in below dmin.
+    The same record with the arm frozen in place has the human alone moving: no step counts."""
+    import dataclasses
+
+    from conftest import FMU_DIR
+
+    result = runs["B"]["bypass"]
+    robot = load_robot(FMU_DIR / "SafetyController_m16ib.fmu")
+    dmin = float(result.parameter("SafetyController", "dmin"))
+    below = cases.metrics(result)["steps_below_dmin"]
+    closing = campaign.robot_closing_steps(result, robot, dmin)
+    assert 0 < closing <= below, (closing, below)
+    frozen = dict(result.signals)
+    for j in range(1, robot.n + 1):
+        key = f"{result.roles['ArmPlant']}.q[{j}]"
+        frozen[key] = np.full_like(frozen[key], frozen[key][0])
+    still = dataclasses.replace(result, signals=frozen)
+    assert campaign.robot_closing_steps(still, robot, dmin) == 0
+
+
 def test_tiny_campaign_produces_the_table(tmp_path):
     from conftest import FMU_DIR
 
@@ -97,6 +118,7 @@ def test_tiny_campaign_produces_the_table(tmp_path):
         by_mode = {r["mode"]: r for r in rows if r["case"] == key}
         assert by_mode["with safety controller"]["steps_below"] < by_mode["without (bypass)"]["steps_below"], by_mode
     assert len(csv_path.read_text().splitlines()) == 1 + 16
+    assert "robot closing in" in text
     # Different seeds are different scenarios.
     min_ds = {r["min_d"] for r in results if r["case"] == "B" and r["mode"] == "bypass"}
     assert len(min_ds) > 1
