@@ -99,7 +99,7 @@ impl Problem {
     }
 
     fn solve(&self, settings: QpSettings) -> Result<QpSolution, QpError> {
-        let mut qp = SafeControlQp::new(self.n, 8, settings).unwrap();
+        let mut qp = SafeControlQp::new(self.n, self.rows.len().max(8), settings).unwrap();
         qp.solve(&self.q, &self.u_ref, &self.rows, &self.lo, &self.hi)
     }
 }
@@ -526,4 +526,54 @@ fn invalid_problems_are_rejected() {
         qp.solve(&q, &u, &too_many, &lo, &hi),
         Err(QpError::InvalidProblem(_))
     ));
+}
+
+/// Random problems with up to 20 rows, duplicated directions (as a pair's reactive and
+/// forward-looking rows are) and right-hand sides that may contradict each other or the box.
+fn random_maybe_infeasible_problem(rng: &mut StdRng) -> Problem {
+    let mut p = random_problem(rng);
+    let n = p.n;
+    let count = rng.gen_range(1..=20);
+    p.rows = (0..count)
+        .map(|_| {
+            let mut a = JointVector::zeros();
+            for j in 0..n {
+                a[j] = rng.gen_range(-2.0..2.0);
+            }
+            LinearConstraint::new(a, rng.gen_range(-3.0..1.0))
+        })
+        .collect();
+    for k in 0..count / 3 {
+        let twin = LinearConstraint::new(p.rows[k].a, p.rows[k].b + rng.gen_range(-0.5..0.5));
+        p.rows.push(twin);
+    }
+    p
+}
+
+/// The dual active set proves infeasibility itself (no interior-point solve): its verdict must
+/// be the interior-point solver's, and where both solve, the answers must agree and be KKT.
+#[test]
+fn dual_active_set_agrees_with_the_interior_point_solver_on_feasibility() {
+    let mut rng = StdRng::seed_from_u64(17);
+    let (mut infeasible, mut solved) = (0, 0);
+    for _ in 0..1500 {
+        let p = random_maybe_infeasible_problem(&mut rng);
+        let fast = p.solve(QpSettings::default());
+        let ipm = p.solve(QpSettings::default().closed_form(false));
+        match (&fast, &ipm) {
+            (Err(QpError::Infeasible), Err(QpError::Infeasible)) => infeasible += 1,
+            (Ok(a), Ok(b)) => {
+                assert_kkt(&p, a);
+                assert!((a.u - b.u).norm() <= 1e-6, "{} vs {}", a.u, b.u);
+                solved += 1;
+            }
+            // Clarabel may stop short of a verdict on a nearly degenerate problem.
+            (_, Err(QpError::SolverFailed(_))) => {}
+            _ => panic!("verdicts differ: {fast:?} vs {ipm:?}"),
+        }
+    }
+    assert!(
+        infeasible > 200 && solved > 200,
+        "{infeasible} infeasible, {solved} solved"
+    );
 }

@@ -9,9 +9,12 @@
 //! 1. `u_ref` already feasible: returned unchanged ([`QpPath::Unconstrained`]);
 //! 2. exactly one constraint active at the optimum: the Q-metric projection onto that half-space
 //!    in closed form ([`QpPath::ClosedForm`]);
-//! 3. otherwise the interior-point solver Clarabel ([`QpPath::InteriorPoint`]), built once with a
-//!    fixed dense sparsity pattern and only fed new data each solve, followed by an active-set
-//!    polish that makes the KKT conditions hold to rounding error.
+//! 3. otherwise the dual active-set method of Goldfarb and Idnani ([`QpPath::ActiveSet`]), exact
+//!    and finite for positive definite `Q`, which also proves infeasibility without a solver;
+//! 4. should it run out of iterations, the interior-point solver Clarabel
+//!    ([`QpPath::InteriorPoint`]), built once with a fixed dense sparsity pattern and only fed
+//!    new data each solve, followed by an active-set polish that makes the KKT conditions hold
+//!    to rounding error.
 //!
 //! Every row is normalised to a unit direction before solving, so the feasibility tolerance is a
 //! distance in the units of `u`. Only the first `n` entries of every vector and the leading
@@ -144,8 +147,7 @@ pub enum QpPath {
     Unconstrained,
     /// One active constraint: exact Q-metric projection.
     ClosedForm,
-    /// A few active constraints: exact KKT solve on a small working set (primal active set),
-    /// accepted only when the KKT conditions hold.
+    /// Several active constraints: the dual active-set method (Goldfarb-Idnani).
     ActiveSet,
     /// Interior-point solve (Clarabel), polished on its active set when possible.
     InteriorPoint,
@@ -228,6 +230,43 @@ impl RowSet {
     /// `dir_i^T du - rhs_i`: positive means violated (units of `u`).
     fn violation(&self, i: usize, du: &JointVector) -> f64 {
         self.dir[i].dot(du) - self.rhs[i]
+    }
+}
+
+/// Relative size below which a row counts as depending on the working set (and a dual
+/// direction entry as zero) in the dual active-set method.
+const DEPENDENCE_TOLERANCE: f64 = 1e-12;
+
+/// What the dual active-set method found.
+enum DualOutcome {
+    /// The optimal modification and the iterations it took.
+    Solved(JointVector, u32),
+    /// The rows contradict each other or the bounds.
+    Infeasible,
+    /// Out of iterations or numerically stuck: ask the interior-point solver.
+    GaveUp,
+}
+
+/// The rows held active by the dual active-set method, with their multipliers (at most `n`:
+/// a row joins only when independent of the others).
+#[derive(Default)]
+struct WorkingSet {
+    rows: [usize; MAX_DOF],
+    multiplier: [f64; MAX_DOF],
+    count: usize,
+}
+
+impl WorkingSet {
+    fn push(&mut self, row: usize, multiplier: f64) {
+        self.rows[self.count] = row;
+        self.multiplier[self.count] = multiplier;
+        self.count += 1;
+    }
+
+    fn remove(&mut self, k: usize) {
+        self.rows.copy_within(k + 1..self.count, k);
+        self.multiplier.copy_within(k + 1..self.count, k);
+        self.count -= 1;
     }
 }
 
@@ -361,8 +400,12 @@ impl SafeControlQp {
             if let Some(du) = self.try_closed_form(&metric, candidate, tol) {
                 return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
             }
-            if let Some((du, steps)) = self.try_active_set(&metric, candidate, tol) {
-                return Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps));
+            match self.try_dual_active_set(&metric, tol) {
+                DualOutcome::Solved(du, steps) => {
+                    return Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
+                }
+                DualOutcome::Infeasible => return Err(QpError::Infeasible),
+                DualOutcome::GaveUp => {}
             }
         }
         let (du, iterations) = self.solve_interior_point(q, &metric)?;
@@ -671,51 +714,115 @@ impl SafeControlQp {
         (holds && lambda.iter().all(|l| l.is_finite())).then_some((du, lambda))
     }
 
-    /// Primal active set from the most violated row: add the most violated row, drop a row with
-    /// a negative multiplier, until the KKT conditions hold. `None` (hand over to the
-    /// interior-point solver) when the working set would exceed `n` rows, degenerates, or the
-    /// iteration budget runs out.
-    fn try_active_set(
-        &mut self,
-        metric: &Metric,
-        first: usize,
-        tol: f64,
-    ) -> Option<(JointVector, u32)> {
-        let mut active = [0usize; MAX_DOF];
-        active[0] = first;
-        let mut count = 1;
-        for step in 1..=(3 * self.n as u32) {
-            let (du, lambda) = self.solve_working_set(metric, &active[..count])?;
-            let most_negative = (0..count)
-                .filter(|&r| lambda[r] < -tol)
-                .min_by(|&a, &b| lambda[a].total_cmp(&lambda[b]));
-            if let Some(r) = most_negative {
-                active.copy_within(r + 1..count, r);
-                count -= 1;
-                continue;
-            }
-            let worst = self
-                .live_rows()
-                .filter(|k| !active[..count].contains(k))
-                .map(|k| (k, self.rows.violation(k, &du)))
-                .filter(|&(_, v)| v > tol)
-                .max_by(|a, b| a.1.total_cmp(&b.1));
-            match worst {
-                None => {
-                    self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
-                    for (r, &i) in active[..count].iter().enumerate() {
-                        self.rows.multiplier[i] = lambda[r].max(0.0);
+    /// Dual active set of Goldfarb and Idnani: from the unconstrained optimum `du = 0`, add the
+    /// most violated row and step primal and dual together, dropping a row whose multiplier
+    /// would turn negative, until no row is violated. Exact and finite for a positive definite
+    /// `Q`, and it proves infeasibility: a violated row that depends on the working set with no
+    /// positive multiplier to trade. [`DualOutcome::GaveUp`] (hand over to the interior-point
+    /// solver) only when the iteration budget runs out.
+    fn try_dual_active_set(&mut self, metric: &Metric, tol: f64) -> DualOutcome {
+        let mut working = WorkingSet::default();
+        let mut du = JointVector::zeros();
+        let budget = 4 * (self.n_general + 2 * self.n) as u32 + 10;
+        let mut steps = 0;
+        while let Some(p) = self.most_violated_outside(&working, &du, tol) {
+            let mut added = 0.0;
+            loop {
+                steps += 1;
+                if steps > budget {
+                    return DualOutcome::GaveUp;
+                }
+                let Some((z, r)) = self.dual_step_directions(metric, &working, p) else {
+                    return DualOutcome::GaveUp;
+                };
+                // Largest dual step before an active multiplier reaches zero.
+                let blocking = (0..working.count)
+                    .filter(|&k| r[k] > DEPENDENCE_TOLERANCE)
+                    .map(|k| (k, working.multiplier[k] / r[k]))
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                let curvature = -self.rows.dir[p].dot(&z);
+                let w_p = metric.solve(&self.rows.dir[p]);
+                let dependent = curvature <= DEPENDENCE_TOLERANCE * self.rows.dir[p].dot(&w_p);
+                let full = if dependent {
+                    f64::INFINITY
+                } else {
+                    self.rows.violation(p, &du).max(0.0) / curvature
+                };
+                let partial = blocking.map_or(f64::INFINITY, |(_, t)| t);
+                if dependent && blocking.is_none() {
+                    return DualOutcome::Infeasible;
+                }
+                let t = full.min(partial);
+                if !dependent {
+                    du += z * t;
+                }
+                for k in 0..working.count {
+                    working.multiplier[k] = (working.multiplier[k] - t * r[k]).max(0.0);
+                }
+                added += t;
+                if full <= partial {
+                    // Independent rows number at most n; one more means rounding hid a
+                    // dependence.
+                    if working.count == self.n {
+                        return DualOutcome::GaveUp;
                     }
-                    return Some((du, step));
+                    working.push(p, added);
+                    break;
                 }
-                Some(_) if count == self.n => return None,
-                Some((k, _)) => {
-                    active[count] = k;
-                    count += 1;
-                }
+                working.remove(blocking.map_or(0, |(k, _)| k));
             }
         }
-        None
+        self.rows.multiplier.iter_mut().for_each(|m| *m = 0.0);
+        for k in 0..working.count {
+            self.rows.multiplier[working.rows[k]] = working.multiplier[k];
+        }
+        DualOutcome::Solved(du, steps)
+    }
+
+    /// The most violated live row not in the working set, if any is violated beyond `tol`.
+    fn most_violated_outside(
+        &self,
+        working: &WorkingSet,
+        du: &JointVector,
+        tol: f64,
+    ) -> Option<usize> {
+        self.live_rows()
+            .filter(|&i| self.rows.is_used(i) && !working.rows[..working.count].contains(&i))
+            .map(|i| (i, self.rows.violation(i, du)))
+            .filter(|&(_, v)| v > tol)
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(i, _)| i)
+    }
+
+    /// Primal direction `z` (the change of `du` per unit of row `p`'s multiplier, keeping the
+    /// working rows active) and dual direction `r` (the change of the working multipliers).
+    /// `None` when the working set's Schur complement is not positive definite.
+    fn dual_step_directions(
+        &self,
+        metric: &Metric,
+        working: &WorkingSet,
+        p: usize,
+    ) -> Option<(JointVector, JointVector)> {
+        let count = working.count;
+        let w_p = metric.solve(&self.rows.dir[p]);
+        let mut w = [JointVector::zeros(); MAX_DOF];
+        let mut schur = JointMatrix::identity();
+        let mut coupling = JointVector::zeros();
+        for (k, &i) in working.rows[..count].iter().enumerate() {
+            w[k] = metric.solve(&self.rows.dir[i]);
+            coupling[k] = w[k].dot(&self.rows.dir[p]);
+        }
+        for k in 0..count {
+            for c in 0..count {
+                schur[(k, c)] = self.rows.dir[working.rows[k]].dot(&w[c]);
+            }
+        }
+        let r = Cholesky::new(schur)?.solve(&coupling);
+        let mut z = -w_p;
+        for (k, wk) in w.iter().enumerate().take(count) {
+            z += wk * r[k];
+        }
+        Some((z, r))
     }
 
     /// The rows of the current problem: its general rows, then the 2n bound rows.
