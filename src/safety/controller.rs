@@ -485,23 +485,56 @@ impl Controller {
             return None;
         }
         let closest = self.closest_closeness(n_safety);
-        for level in 0..=self.no_worse_level() {
-            let (mut relaxed, mut changed) = (level > 0, level == 0);
-            for r in 0..n_safety {
-                let (b, row_relaxed) = self.row_bound(r, level, terms, closest);
-                changed |= b != self.rows[r].b;
-                self.rows[r].b = b;
-                relaxed |= row_relaxed;
-            }
-            // Rows already at their own strictest reachable level: this level asks the same.
-            if !changed {
-                continue;
-            }
-            if let Some(found) = self.solve_rows(terms, relaxed) {
-                return Some(found);
+        // The closest pair beyond help is held to the least growth the box allows, a corner of
+        // the box that leaves no room for other rows: go straight to that pair alone.
+        let mut closest_hopeless = false;
+        let mut others = false;
+        for r in 0..n_safety {
+            let is_closest = self.safety_rhs[r].closeness <= closest;
+            closest_hopeless |= is_closest && self.beyond_help(r, terms);
+            others |= !is_closest;
+        }
+        if closest_hopeless && others {
+            return None;
+        }
+        // Feasibility only grows with the level: strict first, then "no worse", then bisect
+        // for the strictest level in between, so contradictory rows cost two solves, not six.
+        if let Some(found) = self.solve_level(terms, n_safety, 0, closest) {
+            return Some(found);
+        }
+        let mut best = self.solve_level(terms, n_safety, self.no_worse_level(), closest)?;
+        let (mut infeasible, mut feasible) = (0, self.no_worse_level());
+        while feasible - infeasible > 1 {
+            let mid = (infeasible + feasible) / 2;
+            match self.solve_level(terms, n_safety, mid, closest) {
+                Some(found) => (best, feasible) = (found, mid),
+                None => infeasible = mid,
             }
         }
-        None
+        Some(best)
+    }
+
+    /// One solve with every safety row at its strictest reachable level from `level` on.
+    fn solve_level(
+        &mut self,
+        terms: QpTerms,
+        n_safety: usize,
+        level: i32,
+        closest: f64,
+    ) -> Option<(JointVector, bool)> {
+        let mut relaxed = level > 0;
+        for r in 0..n_safety {
+            let (b, row_relaxed) = self.row_bound(r, level, terms, closest);
+            self.rows[r].b = b;
+            relaxed |= row_relaxed;
+        }
+        self.solve_rows(terms, relaxed)
+    }
+
+    /// Whether no input in the box keeps the pair of safety row `r` from getting worse.
+    fn beyond_help(&self, r: usize, terms: QpTerms) -> bool {
+        lowest_in_box(&self.rows[r], terms.lo, terms.hi)
+            > self.level_bound(r, self.no_worse_level())
     }
 
     /// The last relaxation level: no pair gets worse.
