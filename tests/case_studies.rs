@@ -1,6 +1,8 @@
 //! Closed-loop Rust runs of the paper's two case studies: with the safety controller the
 //! minimum distance never goes below `dmin`; the same loop with the controller bypassed does.
 
+mod common;
+
 use corobot_safety::geometry::{capsule_distance, Vec3};
 use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, EllipseParams, HumanDescription, Scenario,
@@ -400,44 +402,6 @@ fn braking_a_torque_robot_slows_every_joint() {
     }
 }
 
-/// The two recorded controller inputs of `tests/data/hopeless_pair_step.json`.
-fn hopeless_pair_fixture() -> Vec<ControllerInputs> {
-    let text = include_str!("data/hopeless_pair_step.json");
-    let doc: serde_json::Value = serde_json::from_str(text).unwrap();
-    let vec3 = |v: &serde_json::Value| Vec3::from_iterator((0..3).map(|k| v[k].as_f64().unwrap()));
-    let joints = |v: &serde_json::Value| {
-        let mut out = JointVector::zeros();
-        for j in 0..6 {
-            out[j] = v[j].as_f64().unwrap();
-        }
-        out
-    };
-    doc["steps"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|step| {
-            let mut inputs = ControllerInputs::new(10);
-            inputs.q = joints(&step["q"]);
-            inputs.dq = joints(&step["dq"]);
-            inputs.u_ref = joints(&step["u_ref"]);
-            for (slot, h) in inputs
-                .human
-                .iter_mut()
-                .zip(step["human"].as_array().unwrap())
-            {
-                *slot = HumanCapsuleInput {
-                    a: vec3(&h["a"]),
-                    b: vec3(&h["b"]),
-                    va: vec3(&h["va"]),
-                    vb: vec3(&h["vb"]),
-                };
-            }
-            inputs
-        })
-        .collect()
-}
-
 /// Distance (m) of robot capsule `i` at `q` to human capsule `j` moved on by `t` seconds at
 /// its endpoint velocities.
 fn pair_distance_after(
@@ -484,13 +448,9 @@ fn phi_one_sample_later(
 fn a_pair_the_robot_cannot_help_does_not_release_the_baseline_into_the_critical_pair() {
     let robot = Robot::builtin("m16ib").unwrap();
     let human = HumanDescription::body10();
-    let (dmin, gamma, k_d) = (0.2, 1.0, 0.5);
-    let settings = settings_for(&robot, &human)
-        .dmin(dmin)
-        .gamma(gamma)
-        .index(corobot_safety::safety::SafetyIndex::Quadratic { k_d });
-    let mut controller = Controller::new(robot.clone(), settings).unwrap();
-    let steps = hopeless_pair_fixture();
+    let (dmin, gamma, k_d) = common::HOPELESS_PAIR_INDEX;
+    let mut controller = common::hopeless_pair_controller();
+    let steps = common::hopeless_pair_fixture();
     controller.step(&steps[0]);
     controller.commit(&steps[0]);
     let inputs = &steps[1];

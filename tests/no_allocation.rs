@@ -1,6 +1,8 @@
 //! The safety step allocates nothing after construction: a counting global allocator watches
 //! a closed loop of the m16ib case study.
 
+mod common;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -77,6 +79,7 @@ fn safety_steps_allocate_nothing_after_construction() {
     let mut inputs = ControllerInputs::new(10);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let (mut modified, mut interior, mut fast_path_allocations) = (0, 0, 0);
+    let mut relaxed_steps = 0;
     for k in 0..400 {
         let t = k as f64 * 0.05;
         let (pose, rate) = scenario.sample(t);
@@ -99,8 +102,10 @@ fn safety_steps_allocate_nothing_after_construction() {
         let allocated = allocations() - before;
         let (path, solves) = controller.last_solve();
         modified += out.active as usize;
-        if path == Some(QpPath::InteriorPoint) || solves > 1 {
-            // Clarabel's own solve may allocate; everything else must not.
+        relaxed_steps += (solves > 1) as usize;
+        if path == Some(QpPath::InteriorPoint) {
+            // Clarabel's own solve may allocate; everything else must not, relaxation included
+            // (its infeasible attempts end in the dual active set, not in Clarabel).
             interior += 1;
         } else {
             fast_path_allocations += allocated;
@@ -108,7 +113,7 @@ fn safety_steps_allocate_nothing_after_construction() {
         q += dq * 0.05 + out.u * (0.5 * 0.05 * 0.05);
         dq += out.u * 0.05;
     }
-    println!("{modified} modified steps, {interior} through Clarabel or several levels");
+    println!("{modified} modified steps, {relaxed_steps} relaxed, {interior} through Clarabel");
     assert!(
         modified > 50,
         "the loop must exercise the constraints: {modified} modified steps"
@@ -137,7 +142,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
     let mut inputs = ControllerInputs::new(1);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let goal = JointVector::from_column_slice(&[-1.2, 1.0, 0., 0., 0., 0., 0., 0.]);
-    let (mut modified, mut fast_path_allocations) = (0, 0);
+    let (mut modified, mut fast_path_allocations, mut relaxed_steps) = (0, 0, 0);
     for k in 0..400 {
         let (pose, rate) = scenario.sample(k as f64 * 0.05);
         let m = disk_motion(pose.x, pose.y, rate.x, rate.y);
@@ -162,7 +167,8 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         let allocated = allocations() - before;
         let (path, solves) = controller.last_solve();
         modified += out.active as usize;
-        if !(path == Some(QpPath::InteriorPoint) || solves > 1) {
+        relaxed_steps += (solves > 1) as usize;
+        if path != Some(QpPath::InteriorPoint) {
             fast_path_allocations += allocated;
         }
         for _ in 0..50 {
@@ -171,6 +177,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
             dq += ddq * 1e-3;
         }
     }
+    println!("{modified} modified steps, {relaxed_steps} relaxed");
     assert!(
         modified > 50,
         "the loop must exercise the constraints: {modified} modified steps"
@@ -179,4 +186,25 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         fast_path_allocations, 0,
         "allocations in steps that did not need Clarabel"
     );
+}
+
+/// The relaxation ladder and its fallback (several QP solves, infeasible ones proved by the dual
+/// active set) allocate nothing either: the recorded step where a pair beyond help forced both.
+#[test]
+fn relaxed_safety_steps_allocate_nothing() {
+    let mut controller = common::hopeless_pair_controller();
+    let steps = common::hopeless_pair_fixture();
+    controller.step(&steps[0]);
+    controller.commit(&steps[0]);
+    let before = allocations();
+    let out = controller.step(&steps[1]);
+    let allocated = allocations() - before;
+    let (path, solves) = controller.last_solve();
+    assert!(
+        solves > 1,
+        "the fixture must need relaxation: {solves} solve(s)"
+    );
+    assert_ne!(path, Some(QpPath::InteriorPoint));
+    assert!(out.active);
+    assert_eq!(allocated, 0, "allocations in a relaxed step");
 }
