@@ -44,11 +44,7 @@ class Case:
 CASES = {
     "A": Case("A", "planar2", "disk", 2, 1, 60.0, 1, "Case A: planar 2-link arm, disk human"),
     # One lap of the ellipse at 0.4 rad/s takes 15.7 s: 30 s is about two laps.
-    # k_d = 0.5 and gamma = 1: with the paper's k_d = 1 the index reacts to the walker's closing
-    # speed so strongly that the arm, limited to 1 rad/s per joint, evades sideways along with
-    # the human instead of away; a wider margin (gamma) and less weight on d_dot keep 0.2 m.
-    "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk",
-              (("k_d", 0.5), ("gamma", 1.0))),
+    "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk"),
 }
 
 #: Component names used in the case systems.
