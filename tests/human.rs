@@ -383,6 +383,9 @@ fn random_goals_are_deterministic_bounded_and_seed_dependent() {
         );
     }
     assert!(a.end_time() >= 300.0);
+    // The walk starts on the outer circle: it enters the goal region, never appears in it.
+    let start = Scenario::RandomGoals(a.clone()).sample(0.0).0;
+    assert!((start.x.hypot(start.y) - params.outer_radius).abs() < 1e-9);
     let (sa, sb, sc) = (
         Scenario::RandomGoals(a),
         Scenario::RandomGoals(b),

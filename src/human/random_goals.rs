@@ -1,5 +1,9 @@
 //! Goal-seeking random motion: walk to random goals in an annulus, pause, repeat.
 //!
+//! The human starts on the annulus's outer circle, entering the goal region from its edge: a
+//! start drawn inside it could put the human on top of the robot at time zero, where no
+//! controller has a say.
+//!
 //! The goals are drawn at construction for a horizon with a small deterministic PRNG
 //! (splitmix64), so sampling at any time is a binary search and allocates nothing. The walk to a
 //! goal is a straight line, which may pass inside the inner radius (past the robot base): the
@@ -242,7 +246,7 @@ impl RandomGoals {
             horizon_s.min(MAX_HORIZON_S)
         };
         let mut rng = SplitMix64(seed);
-        let [x, y] = Self::draw_goal(&params, &mut rng);
+        let [x, y] = Self::draw_start(&params, &mut rng);
         let start = HumanPose {
             x,
             y,
@@ -291,6 +295,15 @@ impl RandomGoals {
         [
             leg.from[0] + s * leg.direction[0],
             leg.from[1] + s * leg.direction[1],
+        ]
+    }
+
+    /// Uniform over the annulus's outer circle.
+    fn draw_start(p: &RandomGoalsParams, rng: &mut SplitMix64) -> [f64; 2] {
+        let (s, c) = rng.uniform(-PI, PI).sin_cos();
+        [
+            p.center[0] + p.outer_radius * c,
+            p.center[1] + p.outer_radius * s,
         ]
     }
 

@@ -105,7 +105,8 @@ def test_robot_closing_counts_the_robots_own_motion_only(runs):
 def test_tiny_campaign_produces_the_table(tmp_path):
     from conftest import FMU_DIR
 
-    results = campaign.run_campaign(["A", "B"], n=4, seed=0, duration=8.0, jobs=2, fmu_dir=FMU_DIR, progress=False)
+    # 20 s: the walkers enter from the edge of their goal region and need time to reach the arm.
+    results = campaign.run_campaign(["A", "B"], n=4, seed=0, duration=20.0, jobs=2, fmu_dir=FMU_DIR, progress=False)
     assert len(results) == 2 * 2 * 4
     md, csv_path = campaign.write_reports(results, tmp_path, n=4, seed=0)
     text = md.read_text()
