@@ -680,6 +680,29 @@ impl SafeControlQp {
         Some(du)
     }
 
+    /// `w_i = Q^-1 a_i` of the rows of `active` and the factor of their Schur complement
+    /// `S_ij = a_i^T Q^-1 a_j` (identity-padded; `None` when not positive definite).
+    fn schur_complement(
+        &self,
+        metric: &Metric,
+        active: &[usize],
+    ) -> (
+        [JointVector; MAX_DOF],
+        Option<Cholesky<f64, nalgebra::Const<MAX_DOF>>>,
+    ) {
+        let mut w = [JointVector::zeros(); MAX_DOF];
+        for (r, &i) in active.iter().enumerate() {
+            w[r] = metric.solve(&self.rows.dir[i]);
+        }
+        let mut schur = JointMatrix::identity();
+        for (r, &i) in active.iter().enumerate() {
+            for (c, wc) in w.iter().enumerate().take(active.len()) {
+                schur[(r, c)] = self.rows.dir[i].dot(wc);
+            }
+        }
+        (w, Cholesky::new(schur))
+    }
+
     /// Minimum of `du^T Q du` with the rows of `active` held as equalities: `du = -sum w_i l_i`,
     /// `w_i = Q^-1 a_i`, from the Schur complement `S l = -rhs`. `None` when `S` is singular.
     fn solve_working_set(
@@ -688,19 +711,12 @@ impl SafeControlQp {
         active: &[usize],
     ) -> Option<(JointVector, JointVector)> {
         let count = active.len();
-        let mut schur = JointMatrix::identity();
         let mut rhs = JointVector::zeros();
-        let mut w = [JointVector::zeros(); MAX_DOF];
         for (r, &i) in active.iter().enumerate() {
-            w[r] = metric.solve(&self.rows.dir[i]);
             rhs[r] = -self.rows.rhs[i];
         }
-        for (r, &i) in active.iter().enumerate() {
-            for (c, wc) in w.iter().enumerate().take(count) {
-                schur[(r, c)] = self.rows.dir[i].dot(wc);
-            }
-        }
-        let lambda = Cholesky::new(schur)?.solve(&rhs);
+        let (w, schur) = self.schur_complement(metric, active);
+        let lambda = schur?.solve(&rhs);
         let mut du = JointVector::zeros();
         for (r, wr) in w.iter().enumerate().take(count) {
             du -= wr * lambda[r];
@@ -719,7 +735,8 @@ impl SafeControlQp {
     /// would turn negative, until no row is violated. Exact and finite for a positive definite
     /// `Q`, and it proves infeasibility: a violated row that depends on the working set with no
     /// positive multiplier to trade. [`DualOutcome::GaveUp`] (hand over to the interior-point
-    /// solver) only when the iteration budget runs out.
+    /// solver) when the iteration budget runs out or rounding breaks the working set's
+    /// independence.
     fn try_dual_active_set(&mut self, metric: &Metric, tol: f64) -> DualOutcome {
         let mut working = WorkingSet::default();
         let mut du = JointVector::zeros();
@@ -727,12 +744,14 @@ impl SafeControlQp {
         let mut steps = 0;
         while let Some(p) = self.most_violated_outside(&working, &du, tol) {
             let mut added = 0.0;
+            let w_p = metric.solve(&self.rows.dir[p]);
+            let p_gain = self.rows.dir[p].dot(&w_p);
             loop {
                 steps += 1;
                 if steps > budget {
                     return DualOutcome::GaveUp;
                 }
-                let Some((z, r)) = self.dual_step_directions(metric, &working, p) else {
+                let Some((z, r)) = self.dual_step_directions(metric, &working, p, &w_p) else {
                     return DualOutcome::GaveUp;
                 };
                 // Largest dual step before an active multiplier reaches zero.
@@ -741,8 +760,7 @@ impl SafeControlQp {
                     .map(|k| (k, working.multiplier[k] / r[k]))
                     .min_by(|a, b| a.1.total_cmp(&b.1));
                 let curvature = -self.rows.dir[p].dot(&z);
-                let w_p = metric.solve(&self.rows.dir[p]);
-                let dependent = curvature <= DEPENDENCE_TOLERANCE * self.rows.dir[p].dot(&w_p);
+                let dependent = curvature <= DEPENDENCE_TOLERANCE * p_gain;
                 let full = if dependent {
                     f64::INFINITY
                 } else {
@@ -795,29 +813,23 @@ impl SafeControlQp {
     }
 
     /// Primal direction `z` (the change of `du` per unit of row `p`'s multiplier, keeping the
-    /// working rows active) and dual direction `r` (the change of the working multipliers).
+    /// working rows active) and dual direction `r` (the change of the working multipliers);
+    /// `w_p = Q^-1 a_p`.
     /// `None` when the working set's Schur complement is not positive definite.
     fn dual_step_directions(
         &self,
         metric: &Metric,
         working: &WorkingSet,
         p: usize,
+        w_p: &JointVector,
     ) -> Option<(JointVector, JointVector)> {
         let count = working.count;
-        let w_p = metric.solve(&self.rows.dir[p]);
-        let mut w = [JointVector::zeros(); MAX_DOF];
-        let mut schur = JointMatrix::identity();
+        let (w, schur) = self.schur_complement(metric, &working.rows[..count]);
         let mut coupling = JointVector::zeros();
-        for (k, &i) in working.rows[..count].iter().enumerate() {
-            w[k] = metric.solve(&self.rows.dir[i]);
-            coupling[k] = w[k].dot(&self.rows.dir[p]);
+        for (k, wk) in w.iter().enumerate().take(count) {
+            coupling[k] = wk.dot(&self.rows.dir[p]);
         }
-        for k in 0..count {
-            for c in 0..count {
-                schur[(k, c)] = self.rows.dir[working.rows[k]].dot(&w[c]);
-            }
-        }
-        let r = Cholesky::new(schur)?.solve(&coupling);
+        let r = schur?.solve(&coupling);
         let mut z = -w_p;
         for (k, wk) in w.iter().enumerate().take(count) {
             z += wk * r[k];
