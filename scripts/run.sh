@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Build everything and run the demonstrations: both case studies (with and without the safety
 # controller) and a small validation campaign. Results go to out/. Runnable from any cwd.
-# Environment: CAMPAIGN_N (default 200) scenarios per case, JOBS (default 2) worker processes.
+# Environment: CAMPAIGN_N (default 200) scenarios per case, SWEEP_N (default 10) per case and
+# configuration of the sweep, JOBS (default 2) worker processes.
 set -euo pipefail
 
 repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -20,8 +21,13 @@ cargo run --release --bin package_fmus -- --out target/fmu --lib "$target_dir/re
 echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
 .venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out
 
-echo "== validation campaign (out/campaign.md, out/campaign.csv)"
+echo "== validation campaign on an embedded Dask cluster (out/campaign.md, .csv, .png)"
 (cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-200}" \
     --jobs "${JOBS:-2}" --seed 0 --duration 20 --fmu-dir ../target/fmu --out ../out)
+
+echo "== parameter sweep, k_d x eta (out/sweep/campaign.md, .csv, .png)"
+(cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${SWEEP_N:-10}" \
+    --jobs "${JOBS:-2}" --seed 0 --duration 20 --fmu-dir ../target/fmu --out ../out/sweep \
+    --sweep k_d=0.5,1,2 --sweep eta=0.01,0.1)
 
 echo "== done: see out/"

@@ -21,11 +21,31 @@ from corobot.geometry import load_robot  # noqa: E402
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES), help="which cases to run")
-    parser.add_argument("--fmu-dir", type=Path, default=cases.DEFAULT_FMU_DIR, help="directory with the packaged FMUs (default: target/fmu)")
-    parser.add_argument("--out", type=Path, default=cases.REPO_ROOT / "out", help="output directory (default: out/)")
-    parser.add_argument("--duration", type=float, default=None, help="simulated time per run, s (default: per case, 60 s for A, 30 s for B)")
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument(
+        "--cases",
+        nargs="+",
+        default=["A", "B"],
+        choices=sorted(cases.CASES),
+        help="which cases to run",
+    )
+    parser.add_argument(
+        "--fmu-dir",
+        type=Path,
+        default=cases.DEFAULT_FMU_DIR,
+        help="directory with the packaged FMUs (default: target/fmu)",
+    )
+    parser.add_argument(
+        "--out", type=Path, default=cases.REPO_ROOT / "out", help="output directory (default: out/)"
+    )
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="simulated time per run, s (default: per case, 60 s for A, 30 s for B)",
+    )
     parser.add_argument("--no-plots", action="store_true", help="skip the figures")
     args = parser.parse_args(argv)
 
@@ -38,8 +58,18 @@ def main(argv=None) -> int:
         for mode, bypass in (("safe", False), ("bypass", True)):
             t0 = time.perf_counter()
             runs[mode] = cases.run_case(case, args.fmu_dir, bypass=bypass, duration=args.duration)
-            print(f"  {mode:6s}: {len(runs[mode].time)} steps in {time.perf_counter() - t0:.1f} s wall", flush=True)
-            rows.append({"case": key, "mode": "with safety controller" if mode == "safe" else "without (bypass)", **cases.metrics(runs[mode])})
+            print(
+                f"  {mode:6s}: {len(runs[mode].time)} steps "
+                f"in {time.perf_counter() - t0:.1f} s wall",
+                flush=True,
+            )
+            rows.append(
+                {
+                    "case": key,
+                    "mode": "with safety controller" if mode == "safe" else "without (bypass)",
+                    **cases.metrics(runs[mode]),
+                }
+            )
         stem = f"case_{key.lower()}"
         runs["safe"].write_csv(args.out / f"{stem}.csv")
         runs["bypass"].write_csv(args.out / f"{stem}_bypass.csv")
@@ -47,16 +77,28 @@ def main(argv=None) -> int:
             plots.case_figure(case.title, runs["safe"], runs["bypass"], args.out / f"{stem}.png")
             robot = load_robot(args.fmu_dir / f"SafetyController_{case.robot}.fmu")
             steps = plots.snapshot_steps(runs["safe"])
-            plots.snapshot_figure(f"{case.title}: snapshots (with safety controller)", runs["safe"], robot, steps, args.out / f"{stem}_snapshots.png")
+            plots.snapshot_figure(
+                f"{case.title}: snapshots (with safety controller)",
+                runs["safe"],
+                robot,
+                steps,
+                args.out / f"{stem}_snapshots.png",
+            )
             steps_b = plots.snapshot_steps(runs["bypass"])[-1:]
-            plots.snapshot_figure(f"{case.title}: closest approach without the safety controller", runs["bypass"], robot, steps_b, args.out / f"{stem}_bypass_snapshot.png")
+            plots.snapshot_figure(
+                f"{case.title}: closest approach without the safety controller",
+                runs["bypass"],
+                robot,
+                steps_b,
+                args.out / f"{stem}_bypass_snapshot.png",
+            )
     table = cases.format_table(rows, cases.SUMMARY_COLUMNS)
     notes = (
         "\n\nsteps d < dmin counts steps whose minimum capsule distance is below the controller's "
         "`dmin` parameter. Goals reached = goal switches of the baseline. The RMS tracking "
         f"error is over steps where d stayed above {cases.FAR_DISTANCE_M} m with the controller "
-        f"passive for the previous {cases.FAR_SETTLE_S} s. The safety step time is the wall time of "
-        "the controller's fmi2Set* + fmi2Get* calls through fmpy/ctypes per step.\n"
+        f"passive for the previous {cases.FAR_SETTLE_S} s. The safety step time is the wall time "
+        "of the controller's fmi2Set* + fmi2Get* calls through fmpy/ctypes per step.\n"
     )
     (args.out / "summary.md").write_text("# Case studies\n\n" + table + notes)
     print()

@@ -10,6 +10,10 @@ target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
 echo "== setup"
 bash scripts/setup.sh
 
+echo "== ruff check and ruff format --check (scripts/, tests/python; config in ruff.toml)"
+.venv/bin/ruff check scripts tests/python
+.venv/bin/ruff format --check scripts tests/python
+
 echo "== cargo fmt --check and cargo clippy (warnings are errors)"
 cargo fmt --check
 cargo clippy --all-targets -- -D warnings

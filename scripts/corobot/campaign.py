@@ -1,197 +1,183 @@
 """Validation campaign: N seeded random human scenarios per case, with and without the safety
-controller, run in parallel worker processes.
+controller, for every configuration of a parameter grid, on a Dask cluster.
 
-Each run uses the Human FMU's scenario 3 (random goals) with `seed` = base seed + run index.
-Each worker process loads its own FMU instances. Writes a Markdown table per case
-(`campaign.md`) and one CSV row per run (`campaign.csv`).
+Each run uses the Human FMU's random-goal scenario with `seed` = base seed + run index. By
+default the runs go to an embedded cluster of `--jobs` worker processes; `--scheduler ADDRESS`
+sends them to an existing cluster (`dask scheduler`, `dask worker ADDRESS`), which needs no
+copy of the project: the client ships the package and the FMUs. `--sweep NAME=V1,V2,...`
+(repeatable) runs the full grid of the named SafetyController or Human parameters. Writes
+`campaign.md` (a table per case and configuration), `campaign.csv` (one row per run, with every
+parameter of the run) and the figures `campaign_min_d.png`, `campaign_tradeoff.png`.
 
-    python -m corobot.campaign --cases A B --n 200 --jobs 2 --seed 0 --duration 20
+    python -m corobot.campaign --cases A B --n 200 --seed 0 --duration 20
+    python -m corobot.campaign --cases A --n 20 --sweep gamma=0.1,1 --sweep eta=0.05,0.2 \\
+        --scheduler tcp://scheduler-host:8786 --out out/sweep
 """
 
 from __future__ import annotations
 
 import argparse
-import csv
-import functools
-import multiprocessing as mp
 import sys
-from concurrent.futures import ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+import time
 from pathlib import Path
 
-import numpy as np
+from . import campaign_plots, campaign_report, cases, cluster, enumerations, sweep
+from .campaign_runs import RANDOM_GOALS, Task
+from .progress import Progress
 
-from . import cases, geometry, plots
-from .cosim import CoSimResult
-
-RANDOM_GOALS_SCENARIO = 3
-
-#: A step counts as the robot closing in when its own motion over the sample, the human held
-#: where it was, shrinks the distance by more than this (m).
-CLOSING_TOLERANCE_M = 1e-3
+#: FMU files of a case (robot and human named by the case).
+CASE_FMUS = ("SafetyController_{robot}", "ArmPlant_{robot}", "Baseline_{robot}", "Human_{human}")
 
 
-def robot_closing_steps(result: CoSimResult, robot: geometry.Robot, dmin: float) -> int:
-    """Steps below `dmin` in which the robot's own motion brings it closer to the human.
-
-    Separates what the controller could have prevented from the human walking into the arm:
-    for each step k with d < dmin, the distance of the robot at k + 1 to the human as it stood
-    at k, against the distance at k."""
-    d = result.role("SafetyController", "d")
-    count = 0
-    for k in np.flatnonzero(d[:-1] < dmin):
-        human = plots.human_capsules(result, k)
-        now = geometry.min_capsule_distance(plots.robot_capsules(result, robot, k), human)[0]
-        moved = geometry.min_capsule_distance(plots.robot_capsules(result, robot, k + 1), human)[0]
-        count += moved < now - CLOSING_TOLERANCE_M
-    return int(count)
-
-
-@functools.lru_cache(maxsize=None)
-def controller_robot(fmu_dir: str, robot: str) -> geometry.Robot:
-    """The robot description shipped in a SafetyController FMU (read once per process)."""
-    return geometry.load_robot(Path(fmu_dir) / f"SafetyController_{robot}.fmu")
-
-
-@dataclass(frozen=True)
-class Task:
-    """One run of the campaign."""
-
-    case: str
-    seed: int
-    bypass: bool
-    duration: float
-    fmu_dir: str
-
-
-def run_task(task: Task) -> dict:
-    """Run one seeded scenario; returns its metrics and the per-step safety times (µs)."""
-    case = cases.CASES[task.case]
-    result = cases.run_case(case, task.fmu_dir, bypass=task.bypass, duration=task.duration,
-                            parameters={cases.HUMAN: {"scenario": RANDOM_GOALS_SCENARIO, "seed": task.seed}})
-    m = cases.metrics(result)
-    robot = controller_robot(task.fmu_dir, case.robot)
-    m.update(case=task.case, seed=task.seed, mode="bypass" if task.bypass else "safe",
-             safety_us=result.safety_step_ns / 1e3,
-             steps_robot_closing=robot_closing_steps(result, robot, m["dmin"]))
-    return m
-
-
-def run_campaign(case_keys, n: int, seed: int, duration: float | None, jobs: int, fmu_dir, progress: bool = True) -> list[dict]:
-    """All runs of the campaign (safe and bypass for every seed and case), in `jobs` processes."""
-    tasks = [Task(k, seed + i, bypass, duration if duration is not None else cases.CASES[k].duration, str(fmu_dir))
-             for k in case_keys for i in range(n) for bypass in (False, True)]
-    from tqdm import tqdm
-
-    bar = tqdm(total=len(tasks), desc="campaign", unit="run", disable=not progress, file=sys.stderr)
-    results = []
-    try:
-        if jobs <= 1:
-            for t in tasks:
-                results.append(run_task(t))
-                bar.update()
-        else:
-            # spawn: every worker is a fresh interpreter that loads its own FMU instances. A
-            # process pool executor (unlike multiprocessing.Pool) fails with BrokenProcessPool
-            # instead of hanging when a worker dies.
-            with ProcessPoolExecutor(max_workers=jobs, mp_context=mp.get_context("spawn")) as pool:
-                for future in as_completed([pool.submit(run_task, t) for t in tasks]):
-                    results.append(future.result())
-                    bar.update()
-    finally:
-        bar.close()
-    results.sort(key=lambda r: (r["case"], r["mode"], r["seed"]))
-    return results
-
-
-def aggregate(results: list[dict]) -> list[dict]:
-    """One row per (case, mode): distances over runs, violations, activity, efficiency, timing."""
-    rows = []
-    for key in sorted({r["case"] for r in results}):
-        for mode in ("safe", "bypass"):
-            rs = [r for r in results if r["case"] == key and r["mode"] == mode]
-            if not rs:
-                continue
-            min_d = np.array([r["min_d"] for r in rs])
-            below = np.array([r["steps_below_dmin"] for r in rs])
-            us = np.concatenate([r["safety_us"] for r in rs])
-            goals = [r["goals_reached"] for r in rs if r["goals_reached"] is not None]
-            track = [r["rms_tracking_far"] for r in rs if r["rms_tracking_far"] is not None and np.isfinite(r["rms_tracking_far"])]
-            rows.append({
-                "case": key,
-                "mode": "with safety controller" if mode == "safe" else "without (bypass)",
-                "runs": len(rs),
-                "min_d_min": float(min_d.min()),
-                "min_d_median": float(np.median(min_d)),
-                "runs_below": int(np.count_nonzero(below)),
-                "steps_below": int(below.sum()),
-                "steps_closing": int(sum(r["steps_robot_closing"] for r in rs)),
-                "steps": int(sum(r["steps"] for r in rs)),
-                "share_active": float(np.mean([r["share_active"] for r in rs])),
-                "goals_median": float(np.median(goals)) if goals else None,
-                "track_median": float(np.median(track)) if track else None,
-                "us_median": float(np.median(us)),
-                "us_p99": float(np.percentile(us, 99)),
-            })
-    return rows
-
-
-COLUMNS = [
-    ("mode", "mode", ""),
-    ("runs", "runs", "{}"),
-    ("min_d_min", "min d, worst run (m)", "{:.3f}"),
-    ("min_d_median", "min d, median run (m)", "{:.3f}"),
-    ("runs_below", "runs with d < dmin", "{}"),
-    ("steps_below", "steps with d < dmin", "{}"),
-    ("steps_closing", "of those, robot closing in", "{}"),
-    ("steps", "steps", "{}"),
-    ("share_active", "share of steps active", "{:.1%}"),
-    ("goals_median", "goals reached (median)", "{:.1f}"),
-    ("track_median", "RMS tracking error, human far (median, m)", "{:.4f}"),
-    ("us_median", "safety step median (µs)", "{:.1f}"),
-    ("us_p99", "safety step p99 (µs)", "{:.1f}"),
-]
-
-
-def write_reports(results: list[dict], out_dir: Path, n: int, seed: int) -> tuple[Path, Path]:
-    """campaign.md (a table per case) and campaign.csv (one row per run)."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    rows = aggregate(results)
-    parts = ["# Validation campaign", "",
-             f"{n} random-goal human scenarios per case (Human scenario {RANDOM_GOALS_SCENARIO}, seeds {seed}..{seed + n - 1}), "
-             "each run with and without the safety controller. \"Robot closing in\": steps below dmin in which the robot's own "
-             f"motion over the sample (the human held where it stood) shrank the distance by more than {CLOSING_TOLERANCE_M * 1e3:g} mm; "
-             "in the other steps below dmin the human walked into the arm.", ""]
-    for key in sorted({r["case"] for r in rows}):
+def case_fmus(case_keys: list[str], fmu_dir: Path) -> list[Path]:
+    """The FMU files the cases run; a missing one is an error saying how to make it."""
+    paths = []
+    for key in case_keys:
         case = cases.CASES[key]
-        parts += [f"## Case {key}: {case.robot} with the {case.human} human on random goals", "", cases.format_table([r for r in rows if r["case"] == key], COLUMNS), ""]
-    md = out_dir / "campaign.md"
-    md.write_text("\n".join(parts))
-    fields = ["case", "mode", "seed", "dmin", "min_d", "steps", "steps_below_dmin", "steps_robot_closing", "share_active", "share_modified",
-              "goals_reached", "rms_tracking_far", "safety_us_mean", "safety_us_median", "safety_us_p99", "safety_us_max"]
-    path = out_dir / "campaign.csv"
-    with path.open("w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(results)
-    return md, path
+        for pattern in CASE_FMUS:
+            path = Path(fmu_dir) / (pattern.format(robot=case.robot, human=case.human) + ".fmu")
+            if not path.is_file():
+                raise FileNotFoundError(
+                    f"{path} not found: build and package the FMUs first "
+                    "(cargo build --release && cargo run --release --bin package_fmus)"
+                )
+            paths.append(path)
+    return sorted(set(paths))
+
+
+def make_tasks(
+    case_keys: list[str],
+    n: int,
+    seed: int,
+    duration: float | None,
+    configurations: list[sweep.Configuration],
+    fmu_dir: Path,
+) -> list[Task]:
+    """Every run: configurations x cases x seeds x (with, without the safety controller)."""
+    tasks = []
+    for configuration in configurations:
+        for key in case_keys:
+            case = cases.CASES[key]
+            parameters = sweep.resolve(
+                configuration,
+                Path(fmu_dir) / f"SafetyController_{case.robot}.fmu",
+                Path(fmu_dir) / f"Human_{case.human}.fmu",
+            )
+            run_time = duration if duration is not None else case.duration
+            tasks += [
+                Task(key, seed + i, bypass, run_time, parameters, configuration.label)
+                for i in range(n)
+                for bypass in (False, True)
+            ]
+    return tasks
+
+
+def random_goals_code(case_keys: list[str], fmu_dir: Path) -> int:
+    """The code of the random-goal scenario, from the cases' Human FMUs (which must agree)."""
+    codes = {
+        enumerations.of_variable(Path(fmu_dir) / f"Human_{cases.CASES[k].human}.fmu", "scenario")[
+            RANDOM_GOALS
+        ].value
+        for k in case_keys
+    }
+    if len(codes) != 1:
+        raise enumerations.EnumerationError(f"the Human FMUs disagree on {RANDOM_GOALS}: {codes}")
+    return codes.pop()
+
+
+def run_campaign(
+    case_keys: list[str],
+    n: int,
+    seed: int,
+    duration: float | None,
+    fmu_dir: Path,
+    jobs: int = 2,
+    scheduler: str | None = None,
+    axes: list[sweep.SweepAxis] | None = None,
+    progress: bool = True,
+) -> tuple[list[dict], dict]:
+    """All runs of the campaign in task order, and a summary (runs, wall time, workers)."""
+    tasks = make_tasks(case_keys, n, seed, duration, sweep.grid(axes or []), fmu_dir)
+    report = Progress(len(tasks)) if progress else None
+    start = time.monotonic()
+    with cluster.connect(scheduler, jobs) as client:
+        worker_count = len(cluster.workers(client))
+        results, lost = cluster.run_tasks(client, tasks, case_fmus(case_keys, fmu_dir), report)
+    wall_s = time.monotonic() - start
+    summary = {
+        "runs": len(results),
+        "wall_s": wall_s,
+        "workers": worker_count,
+        "workers_lost": lost,
+    }
+    return results, summary
+
+
+def summary_line(summary: dict, where: str) -> str:
+    """ "campaign: 80 runs in 27.5 s (2.9 runs/s) on 2 workers (embedded cluster)"."""
+    line = (
+        f"campaign: {summary['runs']} runs in {summary['wall_s']:.1f} s "
+        f"({summary['runs'] / max(summary['wall_s'], 1e-9):.1f} runs/s) "
+        f"on {summary['workers']} workers ({where})"
+    )
+    if summary["workers_lost"]:
+        line += f"; {summary['workers_lost']} worker(s) lost, their runs were run again"
+    return line
+
+
+def parser() -> argparse.ArgumentParser:
+    """The command line of the campaign."""
+    p = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    p.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES))
+    p.add_argument("--n", type=int, default=200, help="scenarios per case and configuration")
+    p.add_argument("--jobs", type=int, default=2, help="worker processes of the embedded cluster")
+    p.add_argument("--scheduler", help="address of an existing Dask scheduler (tcp://host:port)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first scenario")
+    p.add_argument("--duration", type=float, default=None, help="simulated time per run, s")
+    p.add_argument("--fmu-dir", type=Path, default=cases.DEFAULT_FMU_DIR)
+    p.add_argument("--out", type=Path, default=cases.REPO_ROOT / "out")
+    p.add_argument(
+        "--sweep",
+        action="append",
+        default=[],
+        metavar="NAME=V1,V2,...",
+        help="sweep a SafetyController or Human parameter (repeatable: the full grid runs)",
+    )
+    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-plots", action="store_true", help="skip the figures")
+    return p
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES))
-    parser.add_argument("--n", type=int, default=200, help="scenarios per case")
-    parser.add_argument("--jobs", type=int, default=2, help="worker processes")
-    parser.add_argument("--seed", type=int, default=0, help="seed of the first scenario")
-    parser.add_argument("--duration", type=float, default=None, help="simulated time per run, s (default: the case's)")
-    parser.add_argument("--fmu-dir", type=Path, default=cases.DEFAULT_FMU_DIR)
-    parser.add_argument("--out", type=Path, default=cases.REPO_ROOT / "out")
-    parser.add_argument("--no-progress", action="store_true")
-    args = parser.parse_args(argv)
-    results = run_campaign(args.cases, args.n, args.seed, args.duration, args.jobs, args.fmu_dir, not args.no_progress)
-    md, path = write_reports(results, args.out, args.n, args.seed)
+    """Run the campaign of the command line; print the Markdown report and the summary."""
+    p = parser()
+    args = p.parse_args(argv)
+    try:
+        axes = [sweep.parse_axis(text) for text in args.sweep]
+        code = random_goals_code(args.cases, args.fmu_dir)
+        results, summary = run_campaign(
+            args.cases,
+            args.n,
+            args.seed,
+            args.duration,
+            args.fmu_dir,
+            args.jobs,
+            args.scheduler,
+            axes,
+            not args.no_progress,
+        )
+    except (sweep.SweepError, enumerations.EnumerationError, FileNotFoundError) as e:
+        p.error(str(e))
+    md, path = campaign_report.write_reports(results, args.out, args.n, args.seed, code)
+    written = [md, path]
+    if not args.no_plots:
+        written += campaign_plots.write_figures(results, args.out)
     print(md.read_text())
-    print(f"wrote {md} and {path}")
+    where = f"scheduler {args.scheduler}" if args.scheduler else "embedded cluster"
+    print(summary_line(summary, where))
+    print("wrote " + ", ".join(str(w) for w in written))
     return 0
 
 

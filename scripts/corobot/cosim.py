@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 from fmpy import extract, read_model_description
+from fmpy.fmi1 import calloc, free
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -38,9 +39,8 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
-from fmpy.fmi1 import calloc, free
 
-from . import ssp
+from . import enumerations, ssp
 
 #: Evaluation order of the roles within one communication step.
 ROLE_ORDER = ("ArmPlant", "Human", "Baseline", "SafetyController")
@@ -51,6 +51,11 @@ _NP_TYPES = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
 
 class WiringError(ValueError):
     """The system cannot be wired: missing variable names, type or causality mismatches."""
+
+
+def access_type(variable) -> str:
+    """The FMI type a variable is read and written with: an Enumeration goes through fmi2Integer."""
+    return "Integer" if variable.type == "Enumeration" else variable.type
 
 
 # ---------------------------------------------------------------- extraction cache
@@ -93,9 +98,14 @@ def make_callbacks(sink: list[LogRecord]):
     Keep the returned object alive as long as the instance lives."""
 
     def log(_env, instance, status, category, message):
-        sink.append(LogRecord(
-            (instance or b"").decode("utf-8", "replace"), int(status),
-            (category or b"").decode("utf-8", "replace"), (message or b"").decode("utf-8", "replace")))
+        sink.append(
+            LogRecord(
+                (instance or b"").decode("utf-8", "replace"),
+                int(status),
+                (category or b"").decode("utf-8", "replace"),
+                (message or b"").decode("utf-8", "replace"),
+            )
+        )
 
     callbacks = fmi2CallbackFunctions()
     callbacks.logger = fmi2CallbackLoggerTYPE(log)
@@ -129,25 +139,51 @@ class Instance:
         self._instantiated = False
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
         self._instantiated = True
-        self.outputs = {t: [v for v in self.md.modelVariables if v.causality == "output" and v.type == t] for t in _C_TYPES}
+        self.outputs = {
+            t: [
+                v for v in self.md.modelVariables if v.causality == "output" and access_type(v) == t
+            ]
+            for t in _C_TYPES
+        }
         self._out_vr = {t: _vr_array(vs) for t, vs in self.outputs.items()}
         self._out_buf = {t: (_C_TYPES[t] * len(vs))() for t, vs in self.outputs.items()}
-        self.output_values = {t: np.frombuffer(self._out_buf[t], dtype=_NP_TYPES[t]) if vs else np.zeros(0, _NP_TYPES[t]) for t, vs in self.outputs.items()}
+        self.output_values = {
+            t: np.frombuffer(self._out_buf[t], dtype=_NP_TYPES[t])
+            if vs
+            else np.zeros(0, _NP_TYPES[t])
+            for t, vs in self.outputs.items()
+        }
 
     def variable(self, name: str):
         """The model variable called `name`, or a WiringError naming the FMU."""
         try:
             return self.variables[name]
         except KeyError:
-            raise WiringError(f"{self.name} ({self.fmu_path.name}) has no variable '{name}'") from None
+            raise WiringError(
+                f"{self.name} ({self.fmu_path.name}) has no variable '{name}'"
+            ) from None
 
     def set_parameter(self, name: str, value) -> None:
-        """Set a parameter (before initialization) by name, typed by the modelDescription."""
+        """Set a parameter (before initialization) by name, typed by the modelDescription.
+
+        An enumeration parameter takes an item name or a code; a name needs the variable's
+        declared type."""
         v = self.variable(name)
         if v.causality != "parameter":
             raise WiringError(f"{self.name}.{name} is a {v.causality}, not a parameter")
-        setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[v.type]
-        cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[v.type]
+        kind = access_type(v)
+        declared = v.declaredType
+        if (declared is not None and declared.type == "Enumeration") or (
+            isinstance(value, str) and kind == "Integer"
+        ):
+            value = enumerations.item_value(enumerations.of_variable(self.md, name), value)
+        setter = {
+            "Real": self.fmu.setReal,
+            "Integer": self.fmu.setInteger,
+            "Boolean": self.fmu.setBoolean,
+            "String": self.fmu.setString,
+        }[kind]
+        cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[kind]
         setter([v.valueReference], [cast(value)])
 
     def initialize(self, start_time: float, parameters: dict) -> None:
@@ -168,17 +204,31 @@ class Instance:
     def get(self, name: str):
         """One variable's current value by name (slow path, for parameters and tests)."""
         v = self.variable(name)
-        getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[v.type]
+        getter = {
+            "Real": self.fmu.getReal,
+            "Integer": self.fmu.getInteger,
+            "Boolean": self.fmu.getBoolean,
+            "String": self.fmu.getString,
+        }[access_type(v)]
         return getter([v.valueReference])[0]
 
     def parameter_values(self) -> dict:
         """Every Real, Integer and Boolean parameter by name, read from the instance."""
         out = {}
         for t in ("Real", "Integer", "Boolean"):
-            vs = [v for v in self.md.modelVariables if v.causality == "parameter" and v.type == t]
+            vs = [
+                v
+                for v in self.md.modelVariables
+                if v.causality == "parameter" and access_type(v) == t
+            ]
             if vs:
-                getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Boolean": self.fmu.getBoolean}[t]
-                out.update(zip([v.name for v in vs], getter([v.valueReference for v in vs])))
+                getter = {
+                    "Real": self.fmu.getReal,
+                    "Integer": self.fmu.getInteger,
+                    "Boolean": self.fmu.getBoolean,
+                }[t]
+                values = getter([v.valueReference for v in vs])
+                out.update(zip([v.name for v in vs], values, strict=True))
         return out
 
     def free(self) -> None:
@@ -215,7 +265,7 @@ class _InputPlan:
         for dst, src, idx in self.groups:
             self.values[dst] = src[idx]
 
-    def send(self, inst: "Instance") -> None:
+    def send(self, inst: Instance) -> None:
         """fmi2Set<Type> of the gathered values."""
         setter = getattr(inst.fmu, f"fmi2Set{self.type}")
         setter(inst.fmu.component, self.vr, len(self.values), self.buf)
@@ -232,6 +282,12 @@ class CoSimResult:
     parameters: dict[str, dict]
     parameter_values: dict[str, dict] = field(default_factory=dict)
     logs: list[LogRecord] = field(default_factory=list)
+    #: fmpy model description of each component, by component name.
+    model_descriptions: dict[str, object] = field(default_factory=dict)
+
+    def enumeration(self, role: str, variable: str):
+        """The IntEnum of the codes of `variable` of the component with `role` (declared type)."""
+        return enumerations.of_variable(self.model_descriptions[self.roles[role]], variable)
 
     def parameter(self, role: str, name: str):
         """Value of parameter `name` of the component with `role`, as read after initialization."""
@@ -248,7 +304,11 @@ class CoSimResult:
     def write_csv(self, path: str | Path) -> None:
         """CSV: time, every recorded signal, safety_step_us; full double precision."""
         names = list(self.signals)
-        cols = [self.time] + [self.signals[n].astype(float) for n in names] + [self.safety_step_ns / 1e3]
+        cols = (
+            [self.time]
+            + [self.signals[n].astype(float) for n in names]
+            + [self.safety_step_ns / 1e3]
+        )
         data = np.column_stack(cols)
         header = ",".join(["time", *names, "safety_step_us"])
         np.savetxt(path, data, delimiter=",", header=header, comments="", fmt="%.17g")
@@ -275,7 +335,9 @@ class CoSimulation:
             self.parameters[comp].update(values)
         try:
             for comp in system.components:
-                self.instances[comp.name] = Instance(comp.name, Path(fmu_dir) / comp.source, logging_on)
+                self.instances[comp.name] = Instance(
+                    comp.name, Path(fmu_dir) / comp.source, logging_on
+                )
             self.order = self._evaluation_order()
             self.roles = {inst.role: inst.name for inst in self.order}
             self._plans = self._wire()
@@ -286,7 +348,10 @@ class CoSimulation:
     def _evaluation_order(self) -> list[Instance]:
         for inst in self.instances.values():
             if inst.role not in ROLE_ORDER:
-                raise WiringError(f"{inst.name}: unknown role '{inst.role}' (model {inst.model_identifier}); known: {ROLE_ORDER}")
+                raise WiringError(
+                    f"{inst.name}: unknown role '{inst.role}' (model {inst.model_identifier}); "
+                    f"known: {ROLE_ORDER}"
+                )
         roles = [i.role for i in self.instances.values()]
         if len(set(roles)) != len(roles):
             raise WiringError(f"one component per role expected, got {roles}")
@@ -302,8 +367,14 @@ class CoSimulation:
             raise WiringError("bypass needs a SafetyController and a Baseline component")
         out = []
         for c in conns:
-            if c.start_element == ctrl and c.start_connector.startswith("u[") and self.instances[c.end_element].role == "ArmPlant":
-                c = ssp.Connection(base, "u_ref" + c.start_connector[1:], c.end_element, c.end_connector)
+            if (
+                c.start_element == ctrl
+                and c.start_connector.startswith("u[")
+                and self.instances[c.end_element].role == "ArmPlant"
+            ):
+                c = ssp.Connection(
+                    base, "u_ref" + c.start_connector[1:], c.end_element, c.end_connector
+                )
             out.append(c)
         return out
 
@@ -317,14 +388,24 @@ class CoSimulation:
             sv, dv = src.variables.get(c.start_connector), dst.variables.get(c.end_connector)
             if sv is None or dv is None:
                 if sv is None:
-                    problems.append(f"{src.name} ({src.model_identifier}) has no variable '{c.start_connector}'")
+                    problems.append(
+                        f"{src.name} ({src.model_identifier}) has no variable '{c.start_connector}'"
+                    )
                 if dv is None:
-                    problems.append(f"{dst.name} ({dst.model_identifier}) has no variable '{c.end_connector}'")
+                    problems.append(
+                        f"{dst.name} ({dst.model_identifier}) has no variable '{c.end_connector}'"
+                    )
                 continue
             if sv.causality != "output" or dv.causality != "input":
-                problems.append(f"{src.name}.{sv.name} ({sv.causality}) -> {dst.name}.{dv.name} ({dv.causality}): must be output -> input")
-            elif sv.type != dv.type:
-                problems.append(f"{src.name}.{sv.name} ({sv.type}) -> {dst.name}.{dv.name} ({dv.type}): types differ")
+                problems.append(
+                    f"{src.name}.{sv.name} ({sv.causality}) -> {dst.name}.{dv.name} "
+                    f"({dv.causality}): must be output -> input"
+                )
+            elif access_type(sv) != access_type(dv):
+                problems.append(
+                    f"{src.name}.{sv.name} ({sv.type}) -> {dst.name}.{dv.name} ({dv.type}): "
+                    "types differ"
+                )
             elif dv.name in feeds[dst.name]:
                 problems.append(f"{dst.name}.{dv.name} is connected twice")
             else:
@@ -340,8 +421,11 @@ class CoSimulation:
             early, late = {}, {}
             for dname, (src, sv) in feeds[inst.name].items():
                 bucket = early if position[src.name] < position[inst.name] else late
-                src_index = [v.name for v in src.outputs[sv.type]].index(sv.name)
-                bucket.setdefault(sv.type, []).append((inst.variables[dname], src.output_values[sv.type], src_index))
+                kind = access_type(sv)
+                src_index = [v.name for v in src.outputs[kind]].index(sv.name)
+                bucket.setdefault(kind, []).append(
+                    (inst.variables[dname], src.output_values[kind], src_index)
+                )
             plans[inst.name] = (_make_plans(early), _make_plans(late))
         return plans
 
@@ -366,7 +450,12 @@ class CoSimulation:
         self._parameter_values = {inst.name: inst.parameter_values() for inst in self.order}
         h = self.step_size()
         n_steps = int(round((stop_time - start_time) / h))
-        tables = {(inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t]) for inst in self.order for t, vs in inst.outputs.items() if vs}
+        tables = {
+            (inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t])
+            for inst in self.order
+            for t, vs in inst.outputs.items()
+            if vs
+        }
         times = start_time + h * np.arange(n_steps + 1)
         safety_ns = np.zeros(n_steps + 1, dtype=np.int64)
         ctrl = self.roles.get("SafetyController")
@@ -399,7 +488,17 @@ class CoSimulation:
                 for k, v in enumerate(vs):
                     record[f"{inst.name}.{v.name}"] = tables[(inst.name, t_type)][:, k]
         logs = [r for inst in self.order for r in inst.log]
-        return CoSimResult(times, record, safety_ns, dict(self.roles), self.parameters, self._parameter_values, logs)
+        descriptions = {inst.name: inst.md for inst in self.order}
+        return CoSimResult(
+            times,
+            record,
+            safety_ns,
+            dict(self.roles),
+            self.parameters,
+            self._parameter_values,
+            logs,
+            descriptions,
+        )
 
     def free(self) -> None:
         """Free every instance (idempotent)."""
@@ -416,9 +515,15 @@ def _make_plans(by_type: dict) -> list[_InputPlan]:
             groups.setdefault(id(arr), (arr, [], []))
             groups[id(arr)][1].append(i)
             groups[id(arr)][2].append(k)
-        plans.append(_InputPlan(
-            t, _vr_array([v for v, _, _ in items]), buf, np.frombuffer(buf, dtype=_NP_TYPES[t]),
-            [(np.array(dst), arr, np.array(idx)) for arr, dst, idx in groups.values()]))
+        plans.append(
+            _InputPlan(
+                t,
+                _vr_array([v for v, _, _ in items]),
+                buf,
+                np.frombuffer(buf, dtype=_NP_TYPES[t]),
+                [(np.array(dst), arr, np.array(idx)) for arr, dst, idx in groups.values()],
+            )
+        )
     return plans
 
 

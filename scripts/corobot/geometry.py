@@ -132,7 +132,7 @@ class Robot:
         return len(self.joints)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Robot":
+    def from_dict(cls, data: dict) -> Robot:
         """Build from the JSON object of a robot description."""
         return cls(
             name=data.get("name", "robot"),
@@ -143,11 +143,13 @@ class Robot:
         )
 
     def frames(self, q) -> list[tuple[np.ndarray, np.ndarray]]:
-        """Frames 0..n as (R, o): frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)]."""
+        """Frames 0..n as (R, o).
+
+        Frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)]."""
         rot = np.eye(3)
         origin = self.base.copy()
         out = [(rot, origin)]
-        for qi, joint in zip(q, self.joints):
+        for qi, joint in zip(q, self.joints, strict=True):
             a, d, alpha = joint["a"], joint["d"], joint["alpha"]
             local_t = np.array([a * math.cos(qi), a * math.sin(qi), d])
             origin = origin + rot @ local_t
@@ -162,7 +164,11 @@ class Robot:
         for c in self.capsules:
             rot, origin = frames[c["link"]]
             caps.append(
-                Capsule(origin + rot @ np.asarray(c["p1"], float), origin + rot @ np.asarray(c["p2"], float), float(c["radius"]))
+                Capsule(
+                    origin + rot @ np.asarray(c["p1"], float),
+                    origin + rot @ np.asarray(c["p2"], float),
+                    float(c["radius"]),
+                )
             )
         return caps
 
@@ -192,7 +198,9 @@ def load_robot(fmu: str | Path) -> Robot:
                 continue
             data = data["robot"]
         return Robot.from_dict(data)
-    raise FileNotFoundError(f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)")
+    raise FileNotFoundError(
+        f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)"
+    )
 
 
 def _read_member(fmu: Path, member: str) -> str | None:

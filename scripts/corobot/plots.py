@@ -21,13 +21,28 @@ from matplotlib.patches import Patch, Polygon  # noqa: E402
 
 from .cosim import CoSimResult  # noqa: E402
 from .geometry import Capsule, Robot  # noqa: E402
+from .scene import human_capsules, robot_capsules  # noqa: E402
 
-STATUS_COLOURS = {1: "tab:orange", 2: "tab:purple", 3: "tab:red", 4: "black"}
-STATUS_NAMES = {1: "modified", 2: "relaxed margin", 3: "safe stop (infeasible)", 4: "safe stop (invalid input)"}
+#: Colour and legend of each item of the controller's `Status` enumeration (by item name).
+STATUS_COLOURS = {
+    "modified": "tab:orange",
+    "relaxed": "tab:purple",
+    "no_feasible": "tab:red",
+    "invalid_input": "black",
+}
+STATUS_LABELS = {
+    "modified": "modified",
+    "relaxed": "relaxed margin",
+    "no_feasible": "safe stop (infeasible)",
+    "invalid_input": "safe stop (invalid input)",
+}
 
 
-def status_runs(time: np.ndarray, status: np.ndarray) -> dict[int, list[tuple[float, float]]]:
-    """Contiguous runs of each non-zero status as (start, width) in s; a sample covers [t, t+h)."""
+def status_runs(
+    time: np.ndarray, status: np.ndarray, passive: int
+) -> dict[int, list[tuple[float, float]]]:
+    """Contiguous runs of each status other than `passive` as (start, width) in s; a sample
+    covers [t, t+h)."""
     h = float(time[1] - time[0]) if len(time) > 1 else 1.0
     runs: dict[int, list[tuple[float, float]]] = {}
     k = 0
@@ -36,23 +51,43 @@ def status_runs(time: np.ndarray, status: np.ndarray) -> dict[int, list[tuple[fl
         j = k
         while j + 1 < len(status) and status[j + 1] == s:
             j += 1
-        if s != 0:
+        if s != passive:
             runs.setdefault(s, []).append((float(time[k]), float(time[j] - time[k] + h)))
         k = j + 1
     return runs
 
 
-def case_figure(title: str, safe: CoSimResult, bypass: CoSimResult | None, path: str | Path) -> Path:
+def case_figure(
+    title: str, safe: CoSimResult, bypass: CoSimResult | None, path: str | Path
+) -> Path:
     """Multi-panel time plot of one case (safe run, optional bypass overlay) written as PNG."""
     t = safe.time
     has_goal = safe.has("Baseline", "goal[1]")
     has_track = safe.has("Baseline", "tracking_error")
     panels = 3 + int(has_goal or has_track)
-    fig, axes = plt.subplots(panels, 1, figsize=(10, 2.1 * panels + 0.6), sharex=True,
-                             gridspec_kw={"height_ratios": [1.2, 2, *([1.4] if panels == 4 else []), 0.5]})
+    fig, axes = plt.subplots(
+        panels,
+        1,
+        figsize=(10, 2.1 * panels + 0.6),
+        sharex=True,
+        gridspec_kw={"height_ratios": [1.2, 2, *([1.4] if panels == 4 else []), 0.5]},
+    )
     ax = axes[0]
-    ax.step(t, safe.role("SafetyController", "critical_robot"), where="post", label="robot capsule", color="tab:blue")
-    ax.step(t, safe.role("SafetyController", "critical_human"), where="post", label="human capsule", color="tab:orange", alpha=0.8)
+    ax.step(
+        t,
+        safe.role("SafetyController", "critical_robot"),
+        where="post",
+        label="robot capsule",
+        color="tab:blue",
+    )
+    ax.step(
+        t,
+        safe.role("SafetyController", "critical_human"),
+        where="post",
+        label="human capsule",
+        color="tab:orange",
+        alpha=0.8,
+    )
     ax.set_ylabel("critical\ncapsule")
     ax.yaxis.get_major_locator().set_params(integer=True)
     ax.legend(loc="upper right", fontsize=8, ncol=2)
@@ -60,10 +95,23 @@ def case_figure(title: str, safe: CoSimResult, bypass: CoSimResult | None, path:
     ax = axes[1]
     dmin = float(safe.parameter("SafetyController", "dmin"))
     d = safe.role("SafetyController", "d")
-    lo = min(0.0, float(np.min(d)), float(np.min(bypass.role("SafetyController", "d"))) if bypass else 0.0)
-    ax.axhspan(lo - 0.05, dmin, color="tab:red", alpha=0.12, label=f"danger zone d < dmin = {dmin:.2f} m")
+    lo = min(
+        0.0,
+        float(np.min(d)),
+        float(np.min(bypass.role("SafetyController", "d"))) if bypass else 0.0,
+    )
+    ax.axhspan(
+        lo - 0.05, dmin, color="tab:red", alpha=0.12, label=f"danger zone d < dmin = {dmin:.2f} m"
+    )
     if bypass is not None:
-        ax.plot(bypass.time, bypass.role("SafetyController", "d"), color="0.45", ls="--", lw=1.2, label="without safety controller")
+        ax.plot(
+            bypass.time,
+            bypass.role("SafetyController", "d"),
+            color="0.45",
+            ls="--",
+            lw=1.2,
+            label="without safety controller",
+        )
     ax.plot(t, d, color="tab:blue", lw=1.5, label="with safety controller")
     ax.set_ylabel("distance d (m)")
     ax.set_ylim(lo - 0.05, None)
@@ -74,26 +122,56 @@ def case_figure(title: str, safe: CoSimResult, bypass: CoSimResult | None, path:
         if has_goal:
             ax.plot(t, distance_to_goal(safe), color="tab:blue", label="with safety controller")
             if bypass is not None:
-                ax.plot(bypass.time, distance_to_goal(bypass), color="0.45", ls="--", label="without")
+                ax.plot(
+                    bypass.time, distance_to_goal(bypass), color="0.45", ls="--", label="without"
+                )
             ax.set_ylabel("distance to\ngoal (rad)")
         else:
-            ax.plot(t, safe.role("Baseline", "tracking_error"), color="tab:blue", label="with safety controller")
+            ax.plot(
+                t,
+                safe.role("Baseline", "tracking_error"),
+                color="tab:blue",
+                label="with safety controller",
+            )
             if bypass is not None:
-                ax.plot(bypass.time, bypass.role("Baseline", "tracking_error"), color="0.45", ls="--", label="without")
+                ax.plot(
+                    bypass.time,
+                    bypass.role("Baseline", "tracking_error"),
+                    color="0.45",
+                    ls="--",
+                    label="without",
+                )
             ax.set_ylabel("tracking\nerror (m)")
         ax.legend(loc="upper right", fontsize=8)
 
     ax = axes[-1]
-    runs = status_runs(t, safe.role("SafetyController", "status"))
-    for s, spans in sorted(runs.items()):
-        ax.broken_barh(spans, (0, 1), color=STATUS_COLOURS.get(s, "gray"))
+    status_type = safe.enumeration("SafetyController", "status")
+    runs = {
+        status_type(s).name: spans
+        for s, spans in sorted(
+            status_runs(
+                t, safe.role("SafetyController", "status"), status_type.pass_through
+            ).items()
+        )
+    }
+    for name, spans in runs.items():
+        ax.broken_barh(spans, (0, 1), color=STATUS_COLOURS.get(name, "gray"))
     ax.set_yticks([])
     ax.set_ylabel("safety\nactive", rotation=0, ha="right", va="center")
     ax.set_xlabel("time (s)")
     ax.set_xlim(t[0], t[-1])
-    handles = [Patch(color=STATUS_COLOURS.get(s, "gray"), label=STATUS_NAMES.get(s, f"status {s}")) for s in sorted(runs)]
+    handles = [
+        Patch(color=STATUS_COLOURS.get(name, "gray"), label=STATUS_LABELS.get(name, name))
+        for name in runs
+    ]
     if handles:
-        ax.legend(handles=handles, loc="upper right", fontsize=7, ncol=len(handles), bbox_to_anchor=(1.0, 1.9))
+        ax.legend(
+            handles=handles,
+            loc="upper right",
+            fontsize=7,
+            ncol=len(handles),
+            bbox_to_anchor=(1.0, 1.9),
+        )
     fig.suptitle(title)
     fig.tight_layout()
     path = Path(path)
@@ -110,24 +188,6 @@ def distance_to_goal(result: CoSimResult) -> np.ndarray:
     return np.linalg.norm(q - g, axis=1)
 
 
-def human_capsules(result: CoSimResult, step: int) -> list[Capsule]:
-    """Human capsules at `step` from the recorded human outputs and the controller's radii."""
-    caps = []
-    i = 1
-    while result.has("Human", f"human[{i}].a[1]"):
-        a = np.array([result.role("Human", f"human[{i}].a[{k}]")[step] for k in (1, 2, 3)])
-        b = np.array([result.role("Human", f"human[{i}].b[{k}]")[step] for k in (1, 2, 3)])
-        caps.append(Capsule(a, b, float(result.parameter("SafetyController", f"human[{i}].radius"))))
-        i += 1
-    return caps
-
-
-def robot_capsules(result: CoSimResult, robot: Robot, step: int) -> list[Capsule]:
-    """Robot capsules at `step` from the recorded plant joint angles."""
-    q = [result.role("ArmPlant", f"q[{j}]")[step] for j in range(1, robot.n + 1)]
-    return robot.capsules_world(q)
-
-
 def stadium(a2: np.ndarray, b2: np.ndarray, radius: float, points: int = 24) -> np.ndarray:
     """Outline of the 2D capsule (segment a2-b2 swept by a disk), as a closed polygon."""
     axis = b2 - a2
@@ -135,33 +195,52 @@ def stadium(a2: np.ndarray, b2: np.ndarray, radius: float, points: int = 24) -> 
     base = math.atan2(axis[1], axis[0]) if length > 1e-12 else 0.0
     arc = np.linspace(-math.pi / 2, math.pi / 2, points)
     end_b = b2 + radius * np.column_stack([np.cos(base + arc), np.sin(base + arc)])
-    end_a = a2 + radius * np.column_stack([np.cos(base + math.pi + arc), np.sin(base + math.pi + arc)])
+    end_a = a2 + radius * np.column_stack(
+        [np.cos(base + math.pi + arc), np.sin(base + math.pi + arc)]
+    )
     return np.vstack([end_b, end_a])
 
 
-def _draw(ax, caps: list[Capsule], dims: tuple[int, int], colour: str, highlight: int | None) -> None:
+def _draw(
+    ax, caps: list[Capsule], dims: tuple[int, int], colour: str, highlight: int | None
+) -> None:
     for idx, c in enumerate(caps, start=1):
         poly = stadium(c.a[list(dims)], c.b[list(dims)], c.radius)
         hot = idx == highlight
-        ax.add_patch(Polygon(poly, closed=True, facecolor=colour, alpha=0.35 if not hot else 0.6,
-                             edgecolor="tab:red" if hot else colour, lw=2.0 if hot else 0.8))
+        ax.add_patch(
+            Polygon(
+                poly,
+                closed=True,
+                facecolor=colour,
+                alpha=0.35 if not hot else 0.6,
+                edgecolor="tab:red" if hot else colour,
+                lw=2.0 if hot else 0.8,
+            )
+        )
 
 
-def snapshot_figure(title: str, result: CoSimResult, robot: Robot, steps: list[int], path: str | Path) -> Path:
+def snapshot_figure(
+    title: str, result: CoSimResult, robot: Robot, steps: list[int], path: str | Path
+) -> Path:
     """Robot (blue) and human (orange) capsules at `steps`: top and side views (top only when
     everything lies in one horizontal plane); the critical pair is outlined in red, d and the
     status are given per snapshot. All snapshots share the axis ranges."""
-    scenes = [(step, robot_capsules(result, robot, step), human_capsules(result, step)) for step in steps]
+    scenes = [
+        (step, robot_capsules(result, robot, step), human_capsules(result, step)) for step in steps
+    ]
     every = [c for _, rc, hc in scenes for c in rc + hc]
     z = np.array([p[2] for c in every for p in (c.a, c.b)])
     views = [((0, 1), "top view", "x (m)", "y (m)")]
     if np.ptp(z) > 1e-9:
         views.append(((0, 2), "side view", "x (m)", "z (m)"))
-    fig, axes = plt.subplots(len(steps), len(views), figsize=(4.6 * len(views), 3.8 * len(steps)), squeeze=False)
+    fig, axes = plt.subplots(
+        len(steps), len(views), figsize=(4.6 * len(views), 3.8 * len(steps)), squeeze=False
+    )
     ctrl_d = result.role("SafetyController", "d")
     cr = result.role("SafetyController", "critical_robot")
     ch = result.role("SafetyController", "critical_human")
     status = result.role("SafetyController", "status")
+    status_type = result.enumeration("SafetyController", "status")
     rad = max(c.radius for c in every)
     for row, (step, rcaps, hcaps) in enumerate(scenes):
         for col, (dims, name, xl, yl) in enumerate(views):
@@ -176,7 +255,11 @@ def snapshot_figure(title: str, result: CoSimResult, robot: Robot, steps: list[i
             ax.grid(alpha=0.3)
             ax.set_xlabel(xl)
             ax.set_ylabel(yl)
-            ax.set_title(f"t = {result.time[step]:.2f} s, {name}: d = {ctrl_d[step]:.3f} m, status {int(status[step])}", fontsize=9)
+            ax.set_title(
+                f"t = {result.time[step]:.2f} s, {name}: d = {ctrl_d[step]:.3f} m, "
+                f"{status_type(int(status[step])).name}",
+                fontsize=9,
+            )
     fig.suptitle(title)
     fig.tight_layout()
     path = Path(path)
@@ -190,7 +273,7 @@ def snapshot_steps(result: CoSimResult, count: int = 3) -> list[int]:
     d = result.role("SafetyController", "d")
     status = result.role("SafetyController", "status")
     closest = int(np.argmin(d))
-    active = np.flatnonzero(status != 0)
+    active = np.flatnonzero(status != result.enumeration("SafetyController", "status").pass_through)
     first = int(active[0]) if len(active) else max(0, closest - 20)
     steps = sorted({first, (first + closest) // 2, closest})
     return steps[:count]

@@ -10,8 +10,9 @@ the tests):
 - parameters per component through `<ssd:ParameterBindings>`: a `<ssd:ParameterBinding>`
   either with inline `<ssd:ParameterValues><ssv:ParameterSet>` or with `source="file.ssv"`
   (relative to the .ssd), holding `<ssv:Parameter name=...>` with one `<ssv:Real value=>`,
-  `<ssv:Integer>`, `<ssv:Boolean>` or `<ssv:String>`; `prefix` and parameter mappings are not
-  supported and are refused;
+  `<ssv:Integer>`, `<ssv:Boolean>`, `<ssv:String>` or `<ssv:Enumeration>` (an item name, mapped
+  to its code by the FMU's declared type when the parameter is set); `prefix` and parameter
+  mappings are not supported and are refused;
 - `<ssd:DefaultExperiment startTime= stopTime=>`.
 """
 
@@ -27,7 +28,21 @@ NS = {
     "ssv": "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
 }
 
-_VALUE_TYPES = {"Real": float, "Integer": int, "Boolean": None, "String": str}
+
+class EnumerationItem(str):
+    """An enumeration parameter value: the item name, whose code the FMU's declared type gives."""
+
+    def __repr__(self) -> str:
+        return f"EnumerationItem({str(self)!r})"
+
+
+_VALUE_TYPES = {
+    "Real": float,
+    "Integer": int,
+    "Boolean": None,
+    "String": str,
+    "Enumeration": EnumerationItem,
+}
 
 
 class SspError(ValueError):
@@ -50,7 +65,7 @@ class Component:
     name: str
     source: str
     connectors: list[Connector] = field(default_factory=list)
-    parameters: dict[str, float | int | bool | str] = field(default_factory=dict)
+    parameters: dict[str, float | int | bool | str | EnumerationItem] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -118,7 +133,13 @@ def parse_ssd(path: str | Path) -> System:
     if exp is not None:
         start_time = float(exp.get("startTime", "0"))
         stop_time = float(exp.get("stopTime")) if exp.get("stopTime") else None
-    return System(root.get("name", system_el.get("name", path.stem)), components, connections, start_time, stop_time)
+    return System(
+        root.get("name", system_el.get("name", path.stem)),
+        components,
+        connections,
+        start_time,
+        stop_time,
+    )
 
 
 def _parse_component(el: ET.Element, ssd_path: Path) -> Component:
@@ -135,7 +156,9 @@ def _parse_component(el: ET.Element, ssd_path: Path) -> Component:
     bindings = el.find("ssd:ParameterBindings", NS)
     for binding in [] if bindings is None else bindings.findall("ssd:ParameterBinding", NS):
         if binding.get("prefix") or binding.find("ssd:ParameterMapping", NS) is not None:
-            raise SspError(f"{ssd_path}: component '{name}': prefix and parameter mappings are not supported")
+            raise SspError(
+                f"{ssd_path}: component '{name}': prefix and parameter mappings are not supported"
+            )
         if binding.get("source"):
             set_el = ET.parse(ssd_path.parent / binding.get("source")).getroot()
         else:
@@ -160,14 +183,18 @@ def _parameter_value(p: ET.Element, ssd_path: Path, comp: str):
                 raise SspError(f"{ssd_path}: {comp}.{p.get('name')}: bad Boolean '{text}'")
             return text in ("true", "1")
         return _VALUE_TYPES[tname](text)
-    raise SspError(f"{ssd_path}: {comp}.{p.get('name')}: no Real/Integer/Boolean/String value")
+    raise SspError(
+        f"{ssd_path}: {comp}.{p.get('name')}: no Real/Integer/Boolean/String/Enumeration value"
+    )
 
 
 def write_ssd(system: System, path: str | Path, comment: str | None = None) -> None:
     """Write `system` as an SSP 1.0 `.ssd` (inline parameter sets, connectors declared)."""
     for prefix, uri in NS.items():
         ET.register_namespace(prefix, uri)
-    root = ET.Element(_q("ssd", "SystemStructureDescription"), {"version": "1.0", "name": system.name})
+    root = ET.Element(
+        _q("ssd", "SystemStructureDescription"), {"version": "1.0", "name": system.name}
+    )
     if comment:
         if "--" in comment:
             raise SspError("an XML comment cannot contain '--'")
@@ -175,25 +202,45 @@ def write_ssd(system: System, path: str | Path, comment: str | None = None) -> N
     sys_el = ET.SubElement(root, _q("ssd", "System"), {"name": system.name})
     elements = ET.SubElement(sys_el, _q("ssd", "Elements"))
     for comp in system.components:
-        c_el = ET.SubElement(elements, _q("ssd", "Component"), {"name": comp.name, "source": comp.source, "type": "application/x-fmu-sharedlibrary"})
+        c_el = ET.SubElement(
+            elements,
+            _q("ssd", "Component"),
+            {"name": comp.name, "source": comp.source, "type": "application/x-fmu-sharedlibrary"},
+        )
         if comp.connectors:
             cons = ET.SubElement(c_el, _q("ssd", "Connectors"))
             for con in comp.connectors:
-                con_el = ET.SubElement(cons, _q("ssd", "Connector"), {"name": con.name, "kind": con.kind})
+                con_el = ET.SubElement(
+                    cons, _q("ssd", "Connector"), {"name": con.name, "kind": con.kind}
+                )
                 ET.SubElement(con_el, _q("ssc", con.type))
         if comp.parameters:
             bindings = ET.SubElement(c_el, _q("ssd", "ParameterBindings"))
-            values = ET.SubElement(ET.SubElement(bindings, _q("ssd", "ParameterBinding")), _q("ssd", "ParameterValues"))
-            pset = ET.SubElement(values, _q("ssv", "ParameterSet"), {"version": "1.0", "name": f"{comp.name}_parameters"})
+            values = ET.SubElement(
+                ET.SubElement(bindings, _q("ssd", "ParameterBinding")), _q("ssd", "ParameterValues")
+            )
+            pset = ET.SubElement(
+                values,
+                _q("ssv", "ParameterSet"),
+                {"version": "1.0", "name": f"{comp.name}_parameters"},
+            )
             params = ET.SubElement(pset, _q("ssv", "Parameters"))
             for pname, value in comp.parameters.items():
                 p_el = ET.SubElement(params, _q("ssv", "Parameter"), {"name": pname})
                 ET.SubElement(p_el, _q("ssv", _ssv_type(value)), {"value": _ssv_text(value)})
-    conns = ET.SubElement(sys_el, _q("ssd", "Connections"))
+    # SSP 1.0 allows no empty <Connections>: a system without connections has none.
+    conns = ET.SubElement(sys_el, _q("ssd", "Connections")) if system.connections else None
     for c in system.connections:
-        ET.SubElement(conns, _q("ssd", "Connection"), {
-            "startElement": c.start_element, "startConnector": c.start_connector,
-            "endElement": c.end_element, "endConnector": c.end_connector})
+        ET.SubElement(
+            conns,
+            _q("ssd", "Connection"),
+            {
+                "startElement": c.start_element,
+                "startConnector": c.start_connector,
+                "endElement": c.end_element,
+                "endConnector": c.end_connector,
+            },
+        )
     exp_attrs = {"startTime": repr(system.start_time)}
     if system.stop_time is not None:
         exp_attrs["stopTime"] = repr(system.stop_time)
@@ -209,6 +256,8 @@ def _ssv_type(value) -> str:
         return "Integer"
     if isinstance(value, float):
         return "Real"
+    if isinstance(value, EnumerationItem):
+        return "Enumeration"
     return "String"
 
 

@@ -18,8 +18,14 @@ PACKAGE_HINT = (
     "cargo run --release --bin package_fmus (scripts/test.sh does both)"
 )
 ALL_FMUS = [
-    "SafetyController_m16ib", "SafetyController_planar2", "ArmPlant_m16ib", "ArmPlant_planar2",
-    "Baseline_m16ib", "Baseline_planar2", "Human_body10", "Human_disk",
+    "SafetyController_m16ib",
+    "SafetyController_planar2",
+    "ArmPlant_m16ib",
+    "ArmPlant_planar2",
+    "Baseline_m16ib",
+    "Baseline_planar2",
+    "Human_body10",
+    "Human_disk",
 ]
 
 

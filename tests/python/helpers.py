@@ -12,7 +12,12 @@ from corobot.cosim import Instance
 from corobot.geometry import body10_capsules, load_robot
 
 
-def instance(name: str, parameters: dict | None = None, instance_name: str | None = None, initialize: bool = True) -> Instance:
+def instance(
+    name: str,
+    parameters: dict | None = None,
+    instance_name: str | None = None,
+    initialize: bool = True,
+) -> Instance:
     """An instance of a packaged FMU (logging on), initialized with `parameters` unless told not."""
     inst = Instance(instance_name or name, fmu_path(name), logging_on=True)
     if initialize:
@@ -34,7 +39,9 @@ def set_reals(inst: Instance, values: dict[str, float]) -> None:
 def get_outputs(inst: Instance) -> np.ndarray:
     """Every output (Real, Integer, Boolean) as one float array, modelDescription order."""
     inst.read_outputs()
-    return np.concatenate([inst.output_values[t].astype(float) for t in ("Real", "Integer", "Boolean")])
+    return np.concatenate(
+        [inst.output_values[t].astype(float) for t in ("Real", "Integer", "Boolean")]
+    )
 
 
 def walking_human(x: float, speed: float = 1.0, y: float = 0.0) -> dict[str, float]:
@@ -67,7 +74,10 @@ def generic_inputs(inst: Instance, step: int) -> dict[str, float]:
     """Deterministic smooth Real inputs for any FMU (for state round trips). A goal-seeking
     baseline is told every other step that the arm stands on its current goal, so it walks
     through its goal sequence (state worth restoring)."""
-    values = {name: 0.3 * math.sin(0.05 * step + 0.7 * i) for i, name in enumerate(names_of(inst, "input"))}
+    values = {
+        name: 0.3 * math.sin(0.05 * step + 0.7 * i)
+        for i, name in enumerate(names_of(inst, "input"))
+    }
     if "goal[1]" in inst.variables and step % 2 == 1:
         for name in list(values):
             if name.startswith("q["):

@@ -28,11 +28,24 @@ class Raw:
         self.unzip, self.md = extracted(fmu_path(NAME))
         self.log = []
         self.callbacks = make_callbacks(self.log)
-        self.fmu = FMU2Slave(guid=self.md.guid, unzipDirectory=str(self.unzip), modelIdentifier=NAME, instanceName="misuse")
+        self.fmu = FMU2Slave(
+            guid=self.md.guid,
+            unzipDirectory=str(self.unzip),
+            modelIdentifier=NAME,
+            instanceName="misuse",
+        )
         self.dll = self.fmu.dll
         self.vars = {v.name: v for v in self.md.modelVariables}
         resource = (Path(self.unzip) / "resources").as_uri().encode()
-        self.c = self.dll.fmi2Instantiate(b"misuse", 1, (guid or self.md.guid).encode(), resource, ctypes.byref(self.callbacks), 0, 1)
+        self.c = self.dll.fmi2Instantiate(
+            b"misuse",
+            1,
+            (guid or self.md.guid).encode(),
+            resource,
+            ctypes.byref(self.callbacks),
+            0,
+            1,
+        )
         if self.c and initialize:
             assert self.dll.fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0) == 0
             assert self.dll.fmi2EnterInitializationMode(self.c) == 0
@@ -65,7 +78,11 @@ class Raw:
 
 
 def fixed_parameter(raw):
-    return next(v.name for v in raw.md.modelVariables if v.causality == "parameter" and v.variability == "fixed" and v.type == "Real")
+    return next(
+        v.name
+        for v in raw.md.modelVariables
+        if v.causality == "parameter" and v.variability == "fixed" and v.type == "Real"
+    )
 
 
 def case_do_step_before_init(raw):
@@ -113,22 +130,33 @@ def case_terminate_twice(raw):
 def case_null_instance(raw):
     vr = (ctypes.c_uint * 1)(0)
     val = (ctypes.c_double * 1)()
-    return [raw.dll.fmi2DoStep(None, 0.0, H, 1), raw.dll.fmi2GetReal(None, vr, 1, val),
-            raw.dll.fmi2SetReal(None, vr, 1, val), raw.dll.fmi2Terminate(None),
-            raw.dll.fmi2EnterInitializationMode(None)], {"no_log": True}
+    return [
+        raw.dll.fmi2DoStep(None, 0.0, H, 1),
+        raw.dll.fmi2GetReal(None, vr, 1, val),
+        raw.dll.fmi2SetReal(None, vr, 1, val),
+        raw.dll.fmi2Terminate(None),
+        raw.dll.fmi2EnterInitializationMode(None),
+    ], {"no_log": True}
 
 
 def case_null_arrays(raw):
-    return [raw.dll.fmi2GetReal(raw.c, None, 3, None), raw.dll.fmi2SetReal(raw.c, None, 2, None),
-            raw.dll.fmi2GetInteger(raw.c, None, 1, None), raw.dll.fmi2GetBoolean(raw.c, None, 1, None)], {}
+    return [
+        raw.dll.fmi2GetReal(raw.c, None, 3, None),
+        raw.dll.fmi2SetReal(raw.c, None, 2, None),
+        raw.dll.fmi2GetInteger(raw.c, None, 1, None),
+        raw.dll.fmi2GetBoolean(raw.c, None, 1, None),
+    ], {}
 
 
 def case_unknown_value_reference(raw):
     vr = (ctypes.c_uint * 1)(999_999)
     val = (ctypes.c_double * 1)(0.0)
     ival = (ctypes.c_int * 1)(0)
-    return [raw.dll.fmi2GetReal(raw.c, vr, 1, val), raw.dll.fmi2SetReal(raw.c, vr, 1, val),
-            raw.dll.fmi2GetInteger(raw.c, vr, 1, ival)], {}
+    return [
+        raw.dll.fmi2GetReal(raw.c, vr, 1, val),
+        raw.dll.fmi2SetReal(raw.c, vr, 1, val),
+        raw.dll.fmi2GetInteger(raw.c, vr, 1, ival),
+    ], {}
 
 
 def case_wrong_guid(_raw):
@@ -144,8 +172,13 @@ def _invalid_input(raw, name, value):
     get_status, values = raw.get_real(outs)
     _, controller_status = raw.get_integer("status")
     step = raw.dll.fmi2DoStep(raw.c, 0.0, H, 1)
-    return [], {"set_status": status, "get_status": get_status, "finite": all(math.isfinite(v) for v in values),
-                "controller_status": controller_status, "step_status": step}
+    return [], {
+        "set_status": status,
+        "get_status": get_status,
+        "finite": all(math.isfinite(v) for v in values),
+        "controller_status": controller_status,
+        "step_status": step,
+    }
 
 
 def case_nan_input(raw):
@@ -184,7 +217,10 @@ def case_double_free_of_state(raw):
     assert raw.dll.fmi2GetFMUstate(raw.c, ctypes.byref(state)) == 0
     stale = fmi2FMUstate(state.value)
     first = raw.dll.fmi2FreeFMUstate(raw.c, ctypes.byref(state))
-    return [raw.dll.fmi2FreeFMUstate(raw.c, ctypes.byref(stale))], {"first": first, "nulled": state.value is None}
+    return [raw.dll.fmi2FreeFMUstate(raw.c, ctypes.byref(stale))], {
+        "first": first,
+        "nulled": state.value is None,
+    }
 
 
 def case_set_freed_state(raw):
@@ -206,7 +242,13 @@ def case_truncated_serialized_state(raw):
     return [raw.dll.fmi2DeSerializeFMUstate(raw.c, buf, size.value // 2, ctypes.byref(out))], {}
 
 
-UNINITIALIZED = {"do_step_before_init", "exit_init_without_enter", "enter_init_twice", "get_before_init", "nan_parameter"}
+UNINITIALIZED = {
+    "do_step_before_init",
+    "exit_init_without_enter",
+    "enter_init_twice",
+    "get_before_init",
+    "nan_parameter",
+}
 CASES = {name[5:]: f for name, f in globals().items() if name.startswith("case_")}
 
 

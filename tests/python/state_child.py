@@ -12,8 +12,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from state_run import PARAMETERS, step_outputs  # noqa: E402
 from helpers import instance  # noqa: E402
+from state_run import PARAMETERS, step_outputs  # noqa: E402
 
 
 def main(argv):

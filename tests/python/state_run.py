@@ -7,9 +7,10 @@ from helpers import controller_inputs, generic_inputs, get_outputs, m16ib_robot,
 H = 0.05  # s, the 20 Hz of both case studies
 #: Parameters that give each FMU internal state worth restoring.
 PARAMETERS = {
-    "SafetyController_m16ib": {"velocity_source": 2},  # the online predictor keeps history
-    "Human_body10": {"scenario": 3, "seed": 5},  # random goals: generator state
-    "Human_disk": {"scenario": 3, "seed": 9},
+    # Enumeration items by name (the instance maps them to codes through the declared types).
+    "SafetyController_m16ib": {"velocity_source": "estimated"},  # the predictor keeps history
+    "Human_body10": {"scenario": "random_goals", "seed": 5},  # random goals: generator state
+    "Human_disk": {"scenario": "random_goals", "seed": 9},
 }
 
 

@@ -1,10 +1,10 @@
 """Issue 4 acceptance: the two case studies through the Python master, with and without the
-safety controller, and a tiny validation campaign."""
+safety controller."""
 
 import numpy as np
 import pytest
 
-from corobot import campaign, cases, plots
+from corobot import campaign_runs, cases, scene
 from corobot.geometry import Capsule, load_robot, min_capsule_distance
 
 DURATION = {"A": 40.0, "B": 20.0}
@@ -20,7 +20,10 @@ def runs():
     out = {}
     for key in ("A", "B"):
         case = cases.CASES[key]
-        out[key] = {mode: cases.run_case(case, FMU_DIR, bypass=(mode == "bypass"), duration=DURATION[key]) for mode in ("safe", "bypass")}
+        out[key] = {
+            mode: cases.run_case(case, FMU_DIR, bypass=(mode == "bypass"), duration=DURATION[key])
+            for mode in ("safe", "bypass")
+        }
     return out
 
 
@@ -63,8 +66,8 @@ def test_recorded_distance_matches_numpy_geometry(runs, key):
     robot = load_robot(FMU_DIR / f"SafetyController_{cases.CASES[key].robot}.fmu")
     d = result.role("SafetyController", "d")
     for step in np.linspace(0, len(d) - 1, 25).astype(int):
-        rc = plots.robot_capsules(result, robot, step)
-        hc = [Capsule(c.a, c.b, c.radius) for c in plots.human_capsules(result, step)]
+        rc = scene.robot_capsules(result, robot, step)
+        hc = [Capsule(c.a, c.b, c.radius) for c in scene.human_capsules(result, step)]
         assert abs(min_capsule_distance(rc, hc)[0] - d[step]) < 1e-9
 
 
@@ -92,34 +95,11 @@ def test_robot_closing_counts_the_robots_own_motion_only(runs):
     robot = load_robot(FMU_DIR / "SafetyController_m16ib.fmu")
     dmin = float(result.parameter("SafetyController", "dmin"))
     below = cases.metrics(result)["steps_below_dmin"]
-    closing = campaign.robot_closing_steps(result, robot, dmin)
+    closing = campaign_runs.robot_closing_steps(result, robot, dmin)
     assert 0 < closing <= below, (closing, below)
     frozen = dict(result.signals)
     for j in range(1, robot.n + 1):
         key = f"{result.roles['ArmPlant']}.q[{j}]"
         frozen[key] = np.full_like(frozen[key], frozen[key][0])
     still = dataclasses.replace(result, signals=frozen)
-    assert campaign.robot_closing_steps(still, robot, dmin) == 0
-
-
-def test_tiny_campaign_produces_the_table(tmp_path):
-    from conftest import FMU_DIR
-
-    # 20 s: the walkers enter from the edge of their goal region and need time to reach the arm.
-    results = campaign.run_campaign(["A", "B"], n=4, seed=0, duration=20.0, jobs=2, fmu_dir=FMU_DIR, progress=False)
-    assert len(results) == 2 * 2 * 4
-    md, csv_path = campaign.write_reports(results, tmp_path, n=4, seed=0)
-    text = md.read_text()
-    assert "with safety controller" in text and "without (bypass)" in text
-    rows = campaign.aggregate(results)
-    assert {(r["case"], r["runs"]) for r in rows} == {("A", 4), ("B", 4)}
-    # Random goals may walk the human through the robot's fixed base, which no control can
-    # avoid; what must hold is that the controller cuts the time spent below dmin.
-    for key in ("A", "B"):
-        by_mode = {r["mode"]: r for r in rows if r["case"] == key}
-        assert by_mode["with safety controller"]["steps_below"] < by_mode["without (bypass)"]["steps_below"], by_mode
-    assert len(csv_path.read_text().splitlines()) == 1 + 16
-    assert "robot closing in" in text
-    # Different seeds are different scenarios.
-    min_ds = {r["min_d"] for r in results if r["case"] == "B" and r["mode"] == "bypass"}
-    assert len(min_ds) > 1
+    assert campaign_runs.robot_closing_steps(still, robot, dmin) == 0

@@ -9,6 +9,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 
 from conftest import fmu_path
+from corobot import enumerations
 from corobot.geometry import Capsule, body10_capsules, closest_points_segments, load_robot
 from helpers import walking_human
 
@@ -42,14 +43,30 @@ def run():
     signals = np.array(rows, dtype=[("time", np.float64)] + [(n, np.float64) for n in inputs])
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     # Record the inputs too: every row then holds exactly the inputs its outputs answer.
-    result = simulate_fmu(str(path), start_time=0.0, stop_time=times[-1], step_size=h, output_interval=h,
-                          input=signals, output=outputs + inputs, start_values={"velocity_source": 1})
+    result = simulate_fmu(
+        str(path),
+        start_time=0.0,
+        stop_time=times[-1],
+        step_size=h,
+        output_interval=h,
+        input=signals,
+        output=outputs + inputs,
+        start_values={
+            "velocity_source": int(enumerations.of_variable(md, "velocity_source").measured)
+        },
+    )
     return result, robot, start, u_ref
 
 
 def human_caps(row, radii):
-    return [Capsule(np.array([row[f"human[{i}].a[{k}]"] for k in (1, 2, 3)]),
-                    np.array([row[f"human[{i}].b[{k}]"] for k in (1, 2, 3)]), radii[i - 1]) for i in range(1, 11)]
+    return [
+        Capsule(
+            np.array([row[f"human[{i}].a[{k}]"] for k in (1, 2, 3)]),
+            np.array([row[f"human[{i}].b[{k}]"] for k in (1, 2, 3)]),
+            radii[i - 1],
+        )
+        for i in range(1, 11)
+    ]
 
 
 def oracle(row, robot, radii):
@@ -102,10 +119,11 @@ def test_controller_switches_on_and_pushes_the_robot_away(run):
     k_d, h, eta = float(start["k_d"]), float(start["dt"]), float(start["eta"])
     active = result["active"].astype(bool)
     status = result["status"]
+    codes = enumerations.of_variable(fmu_path("SafetyController_m16ib"), "status")
     assert not active[0], "the human starts 1.6 m away: nothing to do"
     assert active.any(), "the human walks at the robot at 1 m/s: the controller must act"
-    assert np.all(active == (status != 0))
-    modified = np.flatnonzero(status == 1)
+    assert np.all(active == (status != codes.pass_through))
+    modified = np.flatnonzero(status == codes.modified)
     assert len(modified) > 0
     for k in modified:
         row = result[k]
@@ -129,7 +147,9 @@ def test_controller_switches_on_and_pushes_the_robot_away(run):
         # Inside the unsafe set with little sliding of the closest points, that requires
         # pushing the robot point away from the human.
         if row["phi"] >= 0.0 and tangential < 2.0 * d * abs(d_dot) / k_d:
-            assert toward_with_u < 0.0, f"t={row['time']}: the critical robot point still accelerates toward the human"
+            assert toward_with_u < 0.0, (
+                f"t={row['time']}: the critical robot point still accelerates toward the human"
+            )
         for j in range(6):
             assert abs(u[j]) <= float(start[f"u_max[{j + 1}]"]) + 1e-9
     for row in result[~active]:

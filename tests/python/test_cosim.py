@@ -24,7 +24,9 @@ def test_unconnected_input_is_reported(fmu_dir):
 
 
 def test_unknown_parameter_is_reported(fmu_dir):
-    sim = CoSimulation(cases.case_system(cases.CASES["A"]), fmu_dir, parameters={"human": {"no_such_parameter": 1}})
+    sim = CoSimulation(
+        cases.case_system(cases.CASES["A"]), fmu_dir, parameters={"human": {"no_such_parameter": 1}}
+    )
     try:
         with pytest.raises(WiringError, match="no variable 'no_such_parameter'"):
             sim.run(0.1)

@@ -6,7 +6,12 @@ import math
 import numpy as np
 
 from corobot.geometry import (
-    Capsule, Robot, body10_capsules, capsule_distance, segment_distance, segment_distance_brute,
+    Capsule,
+    Robot,
+    body10_capsules,
+    capsule_distance,
+    segment_distance,
+    segment_distance_brute,
 )
 
 
@@ -38,15 +43,22 @@ def test_closed_form_cases():
 
 
 def test_forward_kinematics_of_a_planar_arm():
-    robot = Robot.from_dict({
-        "base": [-0.3, -0.3, 0.0],
-        "joints": [{"a": 0.32, "d": 0.0, "alpha": 0.0}, {"a": 0.215, "d": 0.0, "alpha": 0.0}],
-        "capsules": [{"link": 2, "p1": [0, 0, 0], "p2": [0, 0, 0], "radius": 0.0}],
-    })
+    robot = Robot.from_dict(
+        {
+            "base": [-0.3, -0.3, 0.0],
+            "joints": [{"a": 0.32, "d": 0.0, "alpha": 0.0}, {"a": 0.215, "d": 0.0, "alpha": 0.0}],
+            "capsules": [{"link": 2, "p1": [0, 0, 0], "p2": [0, 0, 0], "radius": 0.0}],
+        }
+    )
     q = [0.4, -1.1]
     tip = robot.frames(q)[2][1]
-    expected = np.array([-0.3 + 0.32 * math.cos(0.4) + 0.215 * math.cos(-0.7),
-                         -0.3 + 0.32 * math.sin(0.4) + 0.215 * math.sin(-0.7), 0.0])
+    expected = np.array(
+        [
+            -0.3 + 0.32 * math.cos(0.4) + 0.215 * math.cos(-0.7),
+            -0.3 + 0.32 * math.sin(0.4) + 0.215 * math.sin(-0.7),
+            0.0,
+        ]
+    )
     assert np.allclose(tip, expected, atol=1e-15)
 
 
@@ -60,12 +72,16 @@ def test_point_jacobian_matches_finite_differences():
     q = robot.home + 0.3 * rng.normal(size=robot.n)
     local = np.array([0.1, -0.05, 0.2])
     for link in range(1, robot.n + 1):
-        def point(qq):
+
+        def point(qq, link=link):
             rot, origin = robot.frames(qq)[link]
             return origin + rot @ local
+
         jac = robot.point_jacobian(q, link, point(q))
         eps = 1e-6
-        fd = np.column_stack([(point(q + eps * e) - point(q - eps * e)) / (2 * eps) for e in np.eye(robot.n)])
+        fd = np.column_stack(
+            [(point(q + eps * e) - point(q - eps * e)) / (2 * eps) for e in np.eye(robot.n)]
+        )
         assert np.allclose(jac, fd, atol=1e-8)
 
 

@@ -11,6 +11,7 @@ from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 from conftest import fmu_path
+from corobot import enumerations
 from helpers import walking_human
 
 STEP_NS = 50_000_000  # 0.05 s
@@ -23,13 +24,24 @@ def variables(execution, index):
 
 def test_controller_runs_in_libcosim_with_the_plant():
     execution = CosimExecution.from_step_size(STEP_NS)
-    ctrl = execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu_path("SafetyController_m16ib")), instance_name="controller"))
-    plant = execution.add_local_slave(CosimLocalSlave(fmu_path=str(fmu_path("ArmPlant_m16ib")), instance_name="plant"))
+    ctrl = execution.add_local_slave(
+        CosimLocalSlave(
+            fmu_path=str(fmu_path("SafetyController_m16ib")), instance_name="controller"
+        )
+    )
+    plant = execution.add_local_slave(
+        CosimLocalSlave(fmu_path=str(fmu_path("ArmPlant_m16ib")), instance_name="plant")
+    )
     cv, pv = variables(execution, ctrl), variables(execution, plant)
     for j in range(1, 7):
         for sig in ("q", "dq"):
-            assert execution.connect_real_variables(plant, pv[f"{sig}[{j}]"], ctrl, cv[f"{sig}[{j}]"]) == 0
-        assert execution.connect_real_variables(ctrl, cv[f"u[{j}]"], plant, pv[f"u[{j}]"]) == 0  # libcosim success
+            assert (
+                execution.connect_real_variables(plant, pv[f"{sig}[{j}]"], ctrl, cv[f"{sig}[{j}]"])
+                == 0
+            )
+        assert (
+            execution.connect_real_variables(ctrl, cv[f"u[{j}]"], plant, pv[f"u[{j}]"]) == 0
+        )  # libcosim success
     for name, value in walking_human(3.0, speed=0.0).items():
         execution.real_initial_value(ctrl, cv[name], value)
     manipulator = CosimManipulator.create_override()
@@ -43,7 +55,9 @@ def test_controller_runs_in_libcosim_with_the_plant():
     q_start = np.array(observer.last_real_values(plant, [pv[f"q[{j}]"] for j in range(1, 7)]))
     assert execution.step(STEPS - 1)
     q_end = np.array(observer.last_real_values(plant, [pv[f"q[{j}]"] for j in range(1, 7)]))
-    outs = observer.last_real_values(ctrl, [cv[n] for n in ("d", "phi", "d_dot")] + [cv[f"u[{j}]"] for j in range(1, 7)])
+    outs = observer.last_real_values(
+        ctrl, [cv[n] for n in ("d", "phi", "d_dot")] + [cv[f"u[{j}]"] for j in range(1, 7)]
+    )
     status = execution.status()
 
     assert all(math.isfinite(v) for v in [*q_end, *outs])
@@ -52,4 +66,5 @@ def test_controller_runs_in_libcosim_with_the_plant():
     assert outs[0] > 0.5, "the human is far: d is large and positive"
     # No safe stop: the inputs are valid and a safe control exists.
     integer_status = observer.last_integer_values(ctrl, [variables(execution, ctrl)["status"]])[0]
-    assert integer_status in (0, 1, 2), integer_status
+    codes = enumerations.of_variable(fmu_path("SafetyController_m16ib"), "status")
+    assert integer_status in (codes.pass_through, codes.modified, codes.relaxed), integer_status

@@ -24,7 +24,10 @@ def run(inst, robot, barrier=None):
 
 def test_concurrent_instances_match_sequential_runs():
     robot = m16ib_robot()
-    params = [{"dmin": 0.2, "velocity_source": 2}, {"dmin": 0.35, "velocity_source": 2}]
+    params = [
+        {"dmin": 0.2, "velocity_source": "estimated"},
+        {"dmin": 0.35, "velocity_source": "estimated"},
+    ]
     alone = []
     for p in params:
         inst = instance("SafetyController_m16ib", p)
@@ -33,7 +36,10 @@ def test_concurrent_instances_match_sequential_runs():
         finally:
             inst.free()
     assert not np.array_equal(alone[0], alone[1]), "different dmin must change the outputs"
-    insts = [instance("SafetyController_m16ib", p, instance_name=f"thread{i}") for i, p in enumerate(params)]
+    insts = [
+        instance("SafetyController_m16ib", p, instance_name=f"thread{i}")
+        for i, p in enumerate(params)
+    ]
     results = [None, None]
     errors = []
     barrier = threading.Barrier(2)

@@ -19,7 +19,12 @@ def test_fmpy_validate_fmu_finds_no_problem(name):
 @pytest.mark.parametrize("name", ALL_FMUS)
 def test_fmutool_check_passes(name):
     fmutool = Path(sys.executable).with_name("fmutool")
-    proc = subprocess.run([str(fmutool), "-input", str(fmu_path(name)), "-check"], capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [str(fmutool), "-input", str(fmu_path(name)), "-check"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output
     assert "ERROR" not in output, output

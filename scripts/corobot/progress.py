@@ -1,0 +1,57 @@
+"""Progress of a long campaign on one line: runs done, runs per second, expected end."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+from datetime import datetime, timedelta
+
+
+def progress_line(done: int, total: int, elapsed_s: float, now: datetime) -> str:
+    """ "campaign: 37/80 runs, 2.9 runs/s, expected end 06:55:12 (in 15 s)"."""
+    rate = done / elapsed_s if elapsed_s > 0 else 0.0
+    line = f"campaign: {done}/{total} runs, {rate:.1f} runs/s"
+    if done >= total:
+        return f"{line}, done in {elapsed_s:.0f} s"
+    if rate <= 0:
+        return f"{line}, expected end unknown"
+    remaining_s = (total - done) / rate
+    end = now + timedelta(seconds=remaining_s)
+    return f"{line}, expected end {end:%H:%M:%S} (in {remaining_s:.0f} s)"
+
+
+class Progress:
+    """Prints `progress_line` to `stream` at most every `interval_s` and at the last run;
+    on a terminal it rewrites one line, elsewhere it writes a line each time."""
+
+    def __init__(
+        self,
+        total: int,
+        stream=sys.stderr,
+        interval_s: float = 2.0,
+        clock: Callable[[], float] = time.monotonic,
+    ):
+        self.total = total
+        self.stream = stream
+        self.interval_s = interval_s
+        self.clock = clock
+        self.start = clock()
+        self._last_print = -float("inf")
+        self._tty = bool(getattr(stream, "isatty", lambda: False)())
+
+    def elapsed_s(self) -> float:
+        """Seconds since the campaign started."""
+        return self.clock() - self.start
+
+    def __call__(self, done: int) -> None:
+        """Report that `done` runs have finished."""
+        t = self.clock()
+        if done < self.total and t - self._last_print < self.interval_s:
+            return
+        self._last_print = t
+        line = progress_line(done, self.total, t - self.start, datetime.now())
+        end = "\n" if done >= self.total or not self._tty else ""
+        # On a terminal: back to the line start, and clear what a longer line left behind.
+        self.stream.write(("\r" + line + "\x1b[K" if self._tty else line) + end)
+        self.stream.flush()
