@@ -5,13 +5,13 @@ values), a manipulator overrides u_ref; a last-value observer reads the results.
 import math
 
 import numpy as np
+from fmpy import read_model_description
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimManipulator import CosimManipulator
 from libcosimpy.CosimObserver import CosimObserver
 from libcosimpy.CosimSlave import CosimLocalSlave
 
 from conftest import fmu_path
-from corobot import enumerations
 from helpers import walking_human
 
 STEP_NS = 50_000_000  # 0.05 s
@@ -64,7 +64,17 @@ def test_controller_runs_in_libcosim_with_the_plant():
     assert status.current_time == STEPS * STEP_NS
     assert np.linalg.norm(q_end - q_start) > 0.1, "the plant should follow u_ref"
     assert outs[0] > 0.5, "the human is far: d is large and positive"
-    # No safe stop: the inputs are valid and a safe control exists.
-    integer_status = observer.last_integer_values(ctrl, [variables(execution, ctrl)["status"]])[0]
-    codes = enumerations.of_variable(fmu_path("SafetyController_m16ib"), "status")
-    assert integer_status in (codes.pass_through, codes.modified, codes.relaxed), integer_status
+    # Whether the controller stopped safely shows in `status`, which libcosim cannot read: see
+    # the test below (fmpy runs check the status codes).
+
+
+def test_libcosim_sees_every_variable_but_the_enumerations():
+    """libcosim 0.0.6 ignores FMI 2.0 Enumeration variables (status, criterion, ...): in OSP
+    their codes cannot be read or set; everything else is there with its value reference."""
+    path = fmu_path("SafetyController_m16ib")
+    execution = CosimExecution.from_step_size(STEP_NS)
+    ctrl = execution.add_local_slave(CosimLocalSlave(fmu_path=str(path), instance_name="c"))
+    md = read_model_description(str(path))
+    expected = {v.name: v.valueReference for v in md.modelVariables if v.type != "Enumeration"}
+    assert variables(execution, ctrl) == expected
+    assert {"status", "criterion"} <= {v.name for v in md.modelVariables if v.type == "Enumeration"}
