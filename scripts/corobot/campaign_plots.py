@@ -86,16 +86,15 @@ def tradeoff_figure(results: list[dict], path: Path) -> Path:
         for i, c in enumerate(configurations):
             on_task, below, closing = _rates(_by(results, key, c, "safe"))
             _, bypass_below, bypass_closing = _rates(_by(results, key, c, "bypass"))
-            first = i == 0
             ax.plot([on_task, on_task], [closing, below], color="0.7", lw=1, zorder=1)
-            ax.scatter(on_task, below, color="tab:blue", label="steps d < dmin" if first else None)
-            ax.scatter(
-                on_task,
-                closing,
-                color="tab:orange",
-                marker="x",
-                label="of those, robot closing in" if first else None,
+            points = (
+                (on_task, below, "tab:blue", "o", "steps d < dmin"),
+                (on_task, closing, "tab:orange", "x", "of those, robot closing in"),
+                (1.0, bypass_below, "0.5", "s", "without controller"),
+                (1.0, bypass_closing, "0.5", "x", "without: robot closing in"),
             )
+            for x, y, colour, marker, legend in points:
+                ax.scatter(x, y, color=colour, marker=marker, label=legend if i == 0 else None)
             # Staggered labels: configurations with equal numbers stand on one point.
             ax.annotate(
                 c,
@@ -103,20 +102,6 @@ def tradeoff_figure(results: list[dict], path: Path) -> Path:
                 textcoords="offset points",
                 xytext=(5, 4 + 10 * (i % 4)),
                 fontsize=7,
-            )
-            ax.scatter(
-                1.0,
-                bypass_below,
-                color="0.5",
-                marker="s",
-                label="without controller" if first else None,
-            )
-            ax.scatter(
-                1.0,
-                bypass_closing,
-                color="0.5",
-                marker="x",
-                label="without: robot closing in" if first else None,
             )
         ax.set_xlabel("share of steps on task (controller passes the baseline through)")
         ax.set_ylabel("steps per 1000 (linear below 1)")

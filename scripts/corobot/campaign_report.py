@@ -85,17 +85,16 @@ COLUMNS = [
     ("us_p99", "safety step p99 (µs)", "{:.1f}"),
 ]
 
+_COLUMN = {column[0]: column for column in COLUMNS}
+
 #: The configurations side by side (with the safety controller): safety against productivity.
 COMPARISON_COLUMNS = [
     ("configuration", "configuration", ""),
-    ("min_d_min", "min d, worst run (m)", "{:.3f}"),
-    ("min_d_median", "min d, median run (m)", "{:.3f}"),
-    ("runs_below", "runs with d < dmin", "{}"),
-    ("steps_below", "steps with d < dmin", "{}"),
-    ("steps_closing", "of those, robot closing in", "{}"),
+    *(_COLUMN[k] for k in ("min_d_min", "min_d_median", "runs_below", "steps_below")),
+    _COLUMN["steps_closing"],
     ("share_on_task", "share of steps on task", "{:.1%}"),
-    ("goals_median", "goals reached (median)", "{:.1f}"),
-    ("track_median", "RMS tracking error, human far (median, m)", "{:.4f}"),
+    _COLUMN["goals_median"],
+    _COLUMN["track_median"],
 ]
 
 #: CSV columns before the parameter columns; the rest of a run's keys follow in run order.
