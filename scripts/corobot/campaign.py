@@ -74,12 +74,8 @@ def make_tasks(
 
 def random_goals_code(case_keys: list[str], fmu_dir: Path) -> int:
     """The code of the random-goal scenario, from the cases' Human FMUs (which must agree)."""
-    codes = {
-        enumerations.of_variable(Path(fmu_dir) / f"Human_{cases.CASES[k].human}.fmu", "scenario")[
-            RANDOM_GOALS
-        ].value
-        for k in case_keys
-    }
+    humans = {Path(fmu_dir) / f"Human_{cases.CASES[k].human}.fmu" for k in case_keys}
+    codes = {enumerations.of_variable(h, "scenario")[RANDOM_GOALS].value for h in humans}
     if len(codes) != 1:
         raise enumerations.EnumerationError(f"the Human FMUs disagree on {RANDOM_GOALS}: {codes}")
     return codes.pop()
