@@ -10,13 +10,14 @@ import subprocess
 import sys
 import threading
 import time
+import zipfile
 from datetime import datetime
 
 import numpy as np
 import pytest
 
 from conftest import FMU_DIR, fmu_path
-from corobot import campaign, campaign_report, campaign_runs, sweep
+from corobot import campaign, campaign_report, campaign_runs, cluster, sweep
 from corobot.progress import Progress, progress_line
 
 #: CSV columns that are measured wall times, not results of the simulation.
@@ -153,6 +154,24 @@ def test_sweep_takes_enumeration_items_by_name_and_code():
     assert values[0]["controller"]["criterion"] != values[1]["controller"]["criterion"]
 
 
+def test_fmu_archive_is_named_after_its_contents(tmp_path):
+    fmus = []
+    for name, data in (("A.fmu", b"one"), ("B.fmu", b"two")):
+        fmus.append(tmp_path / name)
+        fmus[-1].write_bytes(data)
+    (tmp_path / "x").mkdir()
+    (tmp_path / "y").mkdir()
+    first = cluster.fmu_archive(fmus, tmp_path / "x")
+    assert cluster.fmu_archive(list(reversed(fmus)), tmp_path / "y").name == first.name
+    fmus[1].write_bytes(b"changed")
+    assert cluster.fmu_archive(fmus, tmp_path / "y").name != first.name
+    with zipfile.ZipFile(first) as zf:
+        assert sorted(zf.namelist()) == ["A.fmu", "B.fmu"] and zf.read("A.fmu") == b"one"
+    with zipfile.ZipFile(cluster.package_archive(tmp_path)) as zf:
+        names = set(zf.namelist())
+    assert {"corobot/__init__.py", "corobot/campaign.py", "corobot/cluster.py"} <= names
+
+
 def test_progress_line_counts_rate_and_expected_end():
     now = datetime(2026, 1, 1, 12, 0, 0)
     assert progress_line(30, 90, 10.0, now) == (
@@ -251,16 +270,16 @@ def test_cluster_campaign_survives_a_killed_worker(tmp_path):
     home.mkdir()
     out = tmp_path / "out"
     n, duration = 4, 8.0
-    cluster = Cluster(home, ["wA", "wB"])
+    local_cluster = Cluster(home, ["wA", "wB"])
     try:
-        with Client(cluster.address, timeout="60s") as monitor:
+        with Client(local_cluster.address, timeout="60s") as monitor:
             monitor.wait_for_workers(2, timeout=60)
             names = {
                 info["name"]: addr for addr, info in monitor.scheduler_info()["workers"].items()
             }
             cmd = [sys.executable, "-m", "corobot.campaign", "--cases", "A", "--n", str(n)]
             cmd += ["--seed", "3", "--duration", str(duration), "--fmu-dir", str(FMU_DIR)]
-            cmd += ["--out", str(out), "--scheduler", cluster.address, "--no-plots"]
+            cmd += ["--out", str(out), "--scheduler", local_cluster.address, "--no-plots"]
             scripts = str(campaign.cases.REPO_ROOT / "scripts")
             stdout_file = open(tmp_path / "stdout.txt", "w+")
             client = subprocess.Popen(
@@ -277,7 +296,7 @@ def test_cluster_campaign_survives_a_killed_worker(tmp_path):
             while not killed and client.poll() is None and time.monotonic() < deadline:
                 busy = monitor.processing().get(names["wA"], [])
                 if progress_lines and any(str(k).startswith("corobot-run-") for k in busy):
-                    cluster.kill("wA")
+                    local_cluster.kill("wA")
                     killed = True
                 time.sleep(0.02)
             client.wait(timeout=180)
@@ -287,8 +306,14 @@ def test_cluster_campaign_survives_a_killed_worker(tmp_path):
             stdout_file.close()
         assert killed, "the campaign ended before wA could be killed mid-run"
         assert client.returncode == 0, stdout + "".join(progress_lines)
+        # wB ran most of the tasks and unpacked the shipped FMUs once.
+        unpacked = [p for p in (home / "wB").rglob("corobot_fmus_*") if p.is_dir()]
+        assert len(unpacked) == 1, unpacked
+        assert {p.name for p in unpacked[0].iterdir()} == {
+            p.name for p in campaign.case_fmus(["A"], FMU_DIR)
+        }
     finally:
-        cluster.close()
+        local_cluster.close()
     assert "1 worker(s) lost" in stdout, stdout
     assert any(line.startswith(f"campaign: {2 * n}/{2 * n} runs") for line in progress_lines)
     # Every run is back, in task order, with the numbers the runs give in this process.
