@@ -22,23 +22,24 @@ def progress_line(done: int, total: int, elapsed_s: float, now: datetime) -> str
 
 
 class Progress:
-    """Prints `progress_line` to `stream` at most every `interval_s` and at the last run;
-    on a terminal it rewrites one line, elsewhere it writes a line each time."""
+    """Prints `progress_line` to `stream` at most every `interval_s` and at the last run; on a
+    terminal it rewrites one line (default every 1 s), elsewhere it writes a line each time
+    (default every 10 s, so that logs stay short)."""
 
     def __init__(
         self,
         total: int,
         stream=sys.stderr,
-        interval_s: float = 2.0,
+        interval_s: float | None = None,
         clock: Callable[[], float] = time.monotonic,
     ):
         self.total = total
         self.stream = stream
-        self.interval_s = interval_s
         self.clock = clock
         self.start = clock()
         self._last_print = -float("inf")
         self._tty = bool(getattr(stream, "isatty", lambda: False)())
+        self.interval_s = interval_s if interval_s is not None else (1.0 if self._tty else 10.0)
 
     def elapsed_s(self) -> float:
         """Seconds since the campaign started."""
