@@ -4,12 +4,11 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use corobot_safety::geometry::CapsuleMotion;
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
 use corobot_safety::robot::{JointVector, Robot, RobotDescription};
 use corobot_safety::safety::qp::QpPath;
-use corobot_safety::safety::{
-    Controller, ControllerInputs, Criterion, HumanCapsuleInput, SafetySettings,
-};
+use corobot_safety::safety::{Controller, ControllerInputs, Criterion, SafetySettings};
 use criterion::{criterion_group, criterion_main, Criterion as Bench};
 
 /// Number of states in the benchmark sequence.
@@ -33,26 +32,21 @@ fn human_inputs(
     rate: &HumanPoseRate,
     count: usize,
     spheres: bool,
-) -> Vec<HumanCapsuleInput> {
+) -> Vec<CapsuleMotion> {
     body10_motion(pose, rate)
         .iter()
         .take(count)
         .map(|m| {
             if spheres {
                 let (c, v) = ((m.a + m.b) * 0.5, (m.va + m.vb) * 0.5);
-                HumanCapsuleInput {
+                CapsuleMotion {
                     a: c,
                     b: c,
                     va: v,
                     vb: v,
                 }
             } else {
-                HumanCapsuleInput {
-                    a: m.a,
-                    b: m.b,
-                    va: m.va,
-                    vb: m.vb,
-                }
+                *m
             }
         })
         .collect()
@@ -124,7 +118,7 @@ fn per_step_statistics(name: &str, controller: &mut Controller, states: &[Contro
             let t1 = Instant::now();
             black_box(controller.critical_pair(black_box(s)));
             search.push(t1.elapsed().as_nanos() as f64);
-            let slot = match controller.last_solve().0 {
+            let slot = match controller.last_solve().path {
                 Some(QpPath::Unconstrained) => 0,
                 Some(QpPath::ClosedForm) => 1,
                 Some(QpPath::ActiveSet) => 2,

@@ -9,8 +9,7 @@ use corobot_safety::human::{
 };
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::{
-    Controller, ControllerInputs, Criterion, HumanCapsuleInput, SafetySettings, Status,
-    VelocitySource,
+    Controller, ControllerInputs, Criterion, SafetySettings, Status, VelocitySource,
 };
 
 /// What a run measured.
@@ -36,15 +35,6 @@ impl RunSummary {
             goals_reached: 0,
             speed_ratio: 0.0,
         }
-    }
-}
-
-fn to_input(m: &CapsuleMotion) -> HumanCapsuleInput {
-    HumanCapsuleInput {
-        a: m.a,
-        b: m.b,
-        va: m.va,
-        vb: m.vb,
     }
 }
 
@@ -100,7 +90,7 @@ fn run_m16ib(with_safety: bool, source: VelocitySource) -> RunSummary {
         inputs.dq = dq;
         inputs.u_ref = u_ref;
         for (slot, c) in inputs.human.iter_mut().zip(&capsules) {
-            *slot = to_input(c);
+            *slot = *c;
         }
         let u = if with_safety {
             let out = controller.step(&inputs);
@@ -174,7 +164,7 @@ fn run_planar2(with_safety: bool) -> RunSummary {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = u_ref;
-        inputs.human[0] = to_input(&disk[0]);
+        inputs.human[0] = disk[0];
         let u = if with_safety {
             let out = controller.step(&inputs);
             controller.commit(&inputs);
@@ -345,9 +335,10 @@ fn culled_critical_pair_search_equals_brute_force() {
         };
         let capsules = corobot_safety::human::body10_capsules(&pose);
         for (slot, c) in inputs.human.iter_mut().zip(&capsules) {
-            *slot = to_input(c);
+            *slot = *c;
         }
-        let (i, j, d) = controller.critical_pair(&inputs).unwrap();
+        let critical = controller.critical_pair(&inputs).unwrap();
+        let (i, j, d) = (critical.robot, critical.human, critical.distance);
         let kin = robot.forward_kinematics(&inputs.q);
         let mut best = (0, 0, f64::INFINITY);
         for ri in 0..robot.capsule_count() {

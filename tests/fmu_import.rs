@@ -13,7 +13,7 @@ use corobot_safety::models::{builtin_configs, FmuConfig, ModelKind};
 use corobot_safety::packaging::{self, cdylib_file_name};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::{
-    Controller, ControllerInputs, ControllerOutputs, Criterion, HumanCapsuleInput, SafetySettings,
+    Controller, ControllerInputs, ControllerOutputs, Criterion, SafetySettings,
 };
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -262,22 +262,14 @@ fn assert_close(got: &ControllerOutputs, want: &ControllerOutputs, n: usize, wha
 }
 
 /// The human standing in front of the robot (facing it, at rest).
-fn standing_human() -> Vec<HumanCapsuleInput> {
+fn standing_human() -> Vec<CapsuleMotion> {
     let pose = HumanPose {
         x: 1.65,
         y: 0.1,
         yaw: std::f64::consts::PI,
         arm_reach: 0.0,
     };
-    body10_capsules(&pose)
-        .iter()
-        .map(|m: &CapsuleMotion| HumanCapsuleInput {
-            a: m.a,
-            b: m.b,
-            va: m.va,
-            vb: m.vb,
-        })
-        .collect()
+    body10_capsules(&pose).to_vec()
 }
 
 /// The library controller with the defaults of the m16ib SafetyController FMU (and `dmin`).

@@ -6,10 +6,11 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
+use corobot_safety::geometry::CapsuleMotion;
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
-use corobot_safety::safety::{Controller, ControllerInputs, HumanCapsuleInput, SafetySettings};
+use corobot_safety::safety::{Controller, ControllerInputs, SafetySettings, SolveRecord};
 
 /// Counts every allocation, per thread.
 struct CountingAllocator;
@@ -84,7 +85,7 @@ fn safety_steps_allocate_nothing_after_construction() {
         let t = k as f64 * 0.05;
         let (pose, rate) = scenario.sample(t);
         for (slot, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
-            *slot = HumanCapsuleInput {
+            *slot = CapsuleMotion {
                 a: m.a,
                 b: m.b,
                 va: m.va,
@@ -100,7 +101,7 @@ fn safety_steps_allocate_nothing_after_construction() {
         let out = controller.step(&inputs);
         controller.commit(&inputs);
         let allocated = allocations() - before;
-        let (path, solves) = controller.last_solve();
+        let SolveRecord { path, solves } = controller.last_solve();
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
         if path == Some(QpPath::InteriorPoint) {
@@ -146,7 +147,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
     for k in 0..400 {
         let (pose, rate) = scenario.sample(k as f64 * 0.05);
         let m = disk_motion(pose.x, pose.y, rate.x, rate.y);
-        inputs.human[0] = HumanCapsuleInput {
+        inputs.human[0] = CapsuleMotion {
             a: m.a,
             b: m.b,
             va: m.va,
@@ -165,7 +166,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         let out = controller.step(&inputs);
         controller.commit(&inputs);
         let allocated = allocations() - before;
-        let (path, solves) = controller.last_solve();
+        let SolveRecord { path, solves } = controller.last_solve();
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
         if path != Some(QpPath::InteriorPoint) {
@@ -199,7 +200,7 @@ fn relaxed_safety_steps_allocate_nothing() {
     let before = allocations();
     let out = controller.step(&steps[1]);
     let allocated = allocations() - before;
-    let (path, solves) = controller.last_solve();
+    let SolveRecord { path, solves } = controller.last_solve();
     assert!(
         solves > 1,
         "the fixture must need relaxation: {solves} solve(s)"

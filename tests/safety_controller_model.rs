@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use corobot_safety::geometry::{capsule_distance, Capsule};
 use corobot_safety::human::{
-    body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
+    body10_motion, disk_motion, HumanDescription, HumanPose, HumanPoseRate,
 };
 use corobot_safety::models::{
     builtin_configs, FmuConfig, FmuModel, LogCategory, ModelError, ModelKind, Phase, ScalarType,
@@ -14,8 +14,8 @@ use corobot_safety::models::{
 };
 use corobot_safety::robot::{InputKind, JointVector, Robot};
 use corobot_safety::safety::{
-    Controller, ControllerInputs, ControllerOutputs, Criterion, HumanCapsuleInput, SafetySettings,
-    Status, VelocitySource,
+    Controller, ControllerInputs, ControllerOutputs, Criterion, SafetySettings, Status,
+    VelocitySource,
 };
 
 /// One SafetyController FMU and the descriptions it was built from.
@@ -189,15 +189,6 @@ fn assert_same_outputs(got: &ControllerOutputs, want: &ControllerOutputs, what: 
     );
 }
 
-fn to_input(m: &CapsuleMotion) -> HumanCapsuleInput {
-    HumanCapsuleInput {
-        a: m.a,
-        b: m.b,
-        va: m.va,
-        vb: m.vb,
-    }
-}
-
 /// A closed loop where the human comes close: the robot (simulated here, exactly) is driven
 /// by a joint PD baseline towards a posture reaching at the human.
 struct Scenario {
@@ -269,7 +260,7 @@ impl Scenario {
                     .iter_mut()
                     .zip(body10_motion(&pose, &rate))
                 {
-                    *slot = to_input(&m);
+                    *slot = m;
                 }
             }
             InputKind::Torque => {
@@ -278,7 +269,7 @@ impl Scenario {
                 let walked = (t - 1.0).max(0.0);
                 let v = if t < 1.0 { 0.0 } else { 1.0 };
                 let m = disk_motion(0.55 + vx * walked, 0.45 + vy * walked, v * vx, v * vy);
-                self.inputs.human[0] = to_input(&m);
+                self.inputs.human[0] = m;
             }
         }
         &self.inputs

@@ -1,11 +1,10 @@
 //! The safety index, its gradients and the rate of a capsule pair's distance, against central
 //! finite differences of the exact distance function.
 
-use corobot_safety::geometry::{capsule_distance, Capsule, Vec3};
+use corobot_safety::geometry::{capsule_distance, Capsule, CapsuleMotion, Vec3};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::{
     distance_dot, pair_phi, pair_rate, phi_gradient, PairState, SafetyIndex, SegmentDirection,
-    SegmentMotion,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -40,7 +39,7 @@ fn random_pair<'a>(rng: &mut StdRng, robot: &'a Robot) -> PairState<'a> {
     } else {
         (a + random_vec(rng, 0.4), random_vec(rng, 1.5))
     };
-    let human = SegmentMotion { a, b, va, vb };
+    let human = CapsuleMotion { a, b, va, vb };
     let index = if rng.gen_bool(0.5) {
         SafetyIndex::Quadratic {
             k_d: rng.gen_range(0.2..2.0),
@@ -173,13 +172,13 @@ fn pair_rate_is_the_time_derivative_of_the_exact_distance() {
     let mut interior = 0;
     for _ in 0..2000 {
         let (p0, q0) = (
-            SegmentMotion {
+            CapsuleMotion {
                 a: random_vec(&mut rng, 1.0),
                 b: random_vec(&mut rng, 1.0),
                 va: random_vec(&mut rng, 1.0),
                 vb: random_vec(&mut rng, 1.0),
             },
-            SegmentMotion {
+            CapsuleMotion {
                 a: random_vec(&mut rng, 1.0),
                 b: random_vec(&mut rng, 1.0),
                 va: random_vec(&mut rng, 1.0),
@@ -190,7 +189,7 @@ fn pair_rate_is_the_time_derivative_of_the_exact_distance() {
             [random_vec(&mut rng, 1.0), random_vec(&mut rng, 1.0)],
             [random_vec(&mut rng, 1.0), random_vec(&mut rng, 1.0)],
         );
-        let at = |m: &SegmentMotion, acc: &[Vec3; 2], t: f64| SegmentMotion {
+        let at = |m: &CapsuleMotion, acc: &[Vec3; 2], t: f64| CapsuleMotion {
             a: m.a + m.va * t + acc[0] * (0.5 * t * t),
             b: m.b + m.vb * t + acc[1] * (0.5 * t * t),
             va: m.va + acc[0] * t,
@@ -259,12 +258,12 @@ fn pair_rate_is_the_time_derivative_of_the_exact_distance() {
 fn sliding_closest_points_change_the_rate_of_d_dot() {
     // A point moving parallel to a long segment at height 1: d stays constant, so d'' = 0,
     // while a fixed material point on the segment would see the distance grow.
-    let p = SegmentMotion {
+    let p = CapsuleMotion {
         a: Vec3::new(-5.0, 0.0, 0.0),
         b: Vec3::new(5.0, 0.0, 0.0),
         ..Default::default()
     };
-    let q = SegmentMotion {
+    let q = CapsuleMotion {
         a: Vec3::new(0.0, 0.0, 1.0),
         b: Vec3::new(0.0, 0.0, 1.0),
         va: Vec3::x(),

@@ -4,10 +4,12 @@
 //! Every query here is exact (analytic) and robust for parallel, crossing and degenerate input.
 
 mod capsule_capsule;
+mod capsule_motion;
 mod point_segment;
 mod segment_segment;
 
 pub use capsule_capsule::{capsule_distance, unit_perpendicular, CapsuleContact};
+pub use capsule_motion::CapsuleMotion;
 pub use point_segment::{point_segment_closest, PointSegmentClosest};
 pub use segment_segment::{segment_closest_points, SegmentClosest};
 

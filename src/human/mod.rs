@@ -26,9 +26,10 @@ pub use motion::{Approach, ApproachParams, EllipseParams, Scenario, ScenarioSpec
 pub use random_goals::{RandomGoals, RandomGoalsParams, DEFAULT_HORIZON_S, MAX_HORIZON_S};
 pub use replay::{Trajectory, TrajectorySample};
 
-use serde::{Deserialize, Serialize};
+/// The motion of one human capsule (the geometry type, named here for the human API).
+pub use crate::geometry::CapsuleMotion;
 
-use crate::geometry::{Capsule, Vec3};
+use serde::{Deserialize, Serialize};
 
 /// One capsule of a human model: its body part, radius and required clearance.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -106,26 +107,6 @@ impl HumanPoseRate {
         yaw: f64::NAN,
         arm_reach: f64::NAN,
     };
-}
-
-/// A moving capsule axis: segment endpoints (m) and their velocities (m/s), world frame.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct CapsuleMotion {
-    /// First endpoint (m).
-    pub a: Vec3,
-    /// Second endpoint (m).
-    pub b: Vec3,
-    /// Velocity of `a` (m/s).
-    pub va: Vec3,
-    /// Velocity of `b` (m/s).
-    pub vb: Vec3,
-}
-
-impl CapsuleMotion {
-    /// The capsule of this axis with the given radius (m).
-    pub fn capsule(&self, radius: f64) -> Capsule {
-        Capsule::new(self.a, self.b, radius)
-    }
 }
 
 /// Errors of the human model: invalid scenario parameters and unreadable trajectories.

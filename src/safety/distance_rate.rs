@@ -5,27 +5,7 @@
 //! that sliding (implicit differentiation of the closest-point conditions), so they equal the
 //! derivative of the exact distance function, not of a fixed material point pair.
 
-use crate::geometry::{CapsuleContact, Vec3, TOLERANCE};
-
-/// Endpoints of a segment and their velocities.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SegmentMotion {
-    /// First endpoint (m).
-    pub a: Vec3,
-    /// Second endpoint (m).
-    pub b: Vec3,
-    /// Velocity of `a` (m/s).
-    pub va: Vec3,
-    /// Velocity of `b` (m/s).
-    pub vb: Vec3,
-}
-
-impl SegmentMotion {
-    /// Velocity of the material point at parameter `s` (m/s); rigid segments move affinely.
-    pub fn velocity_at(&self, s: f64) -> Vec3 {
-        self.va * (1.0 - s) + self.vb * s
-    }
-}
+use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3, TOLERANCE};
 
 /// A direction of change of a segment: rates of its endpoints (`rho`, m per unit) and of
 /// their velocities (`alpha`, m/s per unit). Along the real motion, `rho` is the velocity and
@@ -52,7 +32,7 @@ pub struct PairRate {
 }
 
 /// `d'`: rate of the surface distance (m/s) of capsules moving as `p` (capsule 1) and `q`.
-pub fn distance_dot(contact: &CapsuleContact, p: &SegmentMotion, q: &SegmentMotion) -> f64 {
+pub fn distance_dot(contact: &CapsuleContact, p: &CapsuleMotion, q: &CapsuleMotion) -> f64 {
     contact
         .normal
         .dot(&(q.velocity_at(contact.t) - p.velocity_at(contact.s)))
@@ -61,8 +41,8 @@ pub fn distance_dot(contact: &CapsuleContact, p: &SegmentMotion, q: &SegmentMoti
 /// Derivatives of `d` and `d'` along the directions `dp` (capsule 1) and `dq` (capsule 2).
 pub fn pair_rate(
     contact: &CapsuleContact,
-    p: &SegmentMotion,
-    q: &SegmentMotion,
+    p: &CapsuleMotion,
+    q: &CapsuleMotion,
     dp: &SegmentDirection,
     dq: &SegmentDirection,
 ) -> PairRate {
@@ -95,8 +75,8 @@ fn lerp(a: &Vec3, b: &Vec3, s: f64) -> Vec3 {
 /// `c . e_p = 0` (s interior) and `c . e_q = 0` (t interior), `c = Q(t) - P(s)`.
 fn sliding_rates(
     contact: &CapsuleContact,
-    p: &SegmentMotion,
-    q: &SegmentMotion,
+    p: &CapsuleMotion,
+    q: &CapsuleMotion,
     dp: &SegmentDirection,
     dq: &SegmentDirection,
     rho_rel: &Vec3,

@@ -1,10 +1,10 @@
 //! The safety index of one pair as a function of the full robot and human state, and its
 //! exact gradient (for analysis, tests and users who build their own constraints).
 
-use crate::geometry::{capsule_distance, Capsule, Vec3};
+use crate::geometry::{capsule_distance, Capsule, CapsuleMotion, Vec3};
 use crate::robot::{JointVector, Kinematics, Robot};
 
-use super::distance_rate::{distance_dot, pair_rate, SegmentDirection, SegmentMotion};
+use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
 use super::index::SafetyIndex;
 
 /// Gradient of phi with respect to every state variable of one pair.
@@ -36,7 +36,7 @@ pub struct PairState<'a> {
     /// Joint velocities (rad/s).
     pub dq: JointVector,
     /// Human capsule endpoints and velocities.
-    pub human: SegmentMotion,
+    pub human: CapsuleMotion,
     /// Human capsule radius (m).
     pub human_radius: f64,
     /// Safety index form.
@@ -50,7 +50,7 @@ pub struct PairState<'a> {
 struct PairGeometry {
     kin: Kinematics,
     link: usize,
-    motion: SegmentMotion,
+    motion: CapsuleMotion,
     contact: crate::geometry::CapsuleContact,
 }
 
@@ -67,7 +67,7 @@ fn geometry(state: &PairState) -> PairGeometry {
     PairGeometry {
         kin,
         link,
-        motion: SegmentMotion { a, b, va, vb },
+        motion: CapsuleMotion { a, b, va, vb },
         contact,
     }
 }

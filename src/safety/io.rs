@@ -2,33 +2,8 @@
 
 use std::fmt;
 
-use crate::geometry::Vec3;
+use crate::geometry::CapsuleMotion;
 use crate::robot::JointVector;
-
-/// One human capsule as the controller sees it: segment endpoints and their velocities.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct HumanCapsuleInput {
-    /// First endpoint (m).
-    pub a: Vec3,
-    /// Second endpoint (m).
-    pub b: Vec3,
-    /// Velocity of `a` (m/s).
-    pub va: Vec3,
-    /// Velocity of `b` (m/s).
-    pub vb: Vec3,
-}
-
-impl HumanCapsuleInput {
-    /// Capsule input from endpoint arrays (m, m/s).
-    pub fn from_arrays(a: [f64; 3], b: [f64; 3], va: [f64; 3], vb: [f64; 3]) -> Self {
-        Self {
-            a: a.into(),
-            b: b.into(),
-            va: va.into(),
-            vb: vb.into(),
-        }
-    }
-}
 
 /// Inputs of one safety step.
 #[derive(Clone, Debug, PartialEq)]
@@ -39,8 +14,8 @@ pub struct ControllerInputs {
     pub dq: JointVector,
     /// Baseline control (rad/s^2 or N.m).
     pub u_ref: JointVector,
-    /// Human capsules, in the order of the human description.
-    pub human: Vec<HumanCapsuleInput>,
+    /// Human capsules (endpoints and their velocities), in the order of the human description.
+    pub human: Vec<CapsuleMotion>,
 }
 
 impl ControllerInputs {
@@ -50,7 +25,7 @@ impl ControllerInputs {
             q: JointVector::zeros(),
             dq: JointVector::zeros(),
             u_ref: JointVector::zeros(),
-            human: vec![HumanCapsuleInput::default(); human_capsules],
+            human: vec![CapsuleMotion::default(); human_capsules],
         }
     }
 }

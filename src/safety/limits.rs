@@ -1,11 +1,12 @@
-//! Input bounds (Omega) and joint limits (U_Gamma) as constraints on `u`, and the safe stop.
+//! Input bounds (Omega) and joint limits (U_Gamma) as constraints on `u`.
 //!
 //! Joint limits look one sample ahead with `u` held: `dq + dt q''` within the speed limit and
 //! `q + dt dq + dt^2/2 q''` within the position limits, where `q'' = A u + b` (the control map).
 
 use crate::robot::{InputKind, JointMatrix, JointVector, Robot};
 
-use super::qp::{LinearConstraint, SafeControlQp};
+use super::constraint_rows::RowSet;
+use super::qp::LinearConstraint;
 
 /// `q'' = a u + b`: identity for acceleration input, `M^-1 (u - N)` for torque input.
 #[derive(Clone, Copy, Debug)]
@@ -57,10 +58,21 @@ fn invert_leading_block(m: &JointMatrix, n: usize) -> Option<JointMatrix> {
     Some(out)
 }
 
-/// The input box `[-u_max, u_max]`; zero-width past the robot's joints.
-pub(super) fn input_box(robot: &Robot) -> (JointVector, JointVector) {
-    let hi = robot.u_max();
-    (-hi, hi)
+/// Bounds on the input, `lo <= u <= hi` (same unit as `u`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct InputBox {
+    /// Lower bound.
+    pub lo: JointVector,
+    /// Upper bound.
+    pub hi: JointVector,
+}
+
+impl InputBox {
+    /// The box `[-u_max, u_max]`; zero-width past the robot's joints.
+    pub fn of(robot: &Robot) -> Self {
+        let hi = robot.u_max();
+        Self { lo: -hi, hi }
+    }
 }
 
 /// Tighten the box of an acceleration-driven robot by its joint limits.
@@ -73,12 +85,12 @@ pub(super) fn tighten_box_by_joint_limits(
     q: &JointVector,
     dq: &JointVector,
     dt: f64,
-    lo: &mut JointVector,
-    hi: &mut JointVector,
+    bounds: &mut InputBox,
 ) -> bool {
     let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
     let half_dt2 = 0.5 * dt * dt;
     let mut dropped = false;
+    let (lo, hi) = (&mut bounds.lo, &mut bounds.hi);
     for j in 0..robot.dof() {
         let speed = ((-dq_max[j] - dq[j]) / dt, (dq_max[j] - dq[j]) / dt);
         let reach = q[j] + dt * dq[j];
@@ -99,14 +111,14 @@ pub(super) fn tighten_box_by_joint_limits(
     dropped
 }
 
-/// Joint-limit rows of a torque-driven robot, appended to `rows`.
+/// Joint-limit rows of a torque-driven robot, appended to `rows` after its safety rows.
 pub(super) fn push_joint_limit_rows(
     robot: &Robot,
     q: &JointVector,
     dq: &JointVector,
     dt: f64,
     map: &ControlMap,
-    rows: &mut Vec<LinearConstraint>,
+    rows: &mut RowSet,
 ) {
     let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
     let half_dt2 = 0.5 * dt * dt;
@@ -114,57 +126,23 @@ pub(super) fn push_joint_limit_rows(
         let a_row: JointVector = map.a.row(j).transpose();
         let b_j = map.b[j];
         // dq + dt (a u + b) <= dq_max  and  >= -dq_max
-        rows.push(LinearConstraint {
+        rows.push_limit(LinearConstraint {
             a: a_row * dt,
             b: dq_max[j] - dq[j] - dt * b_j,
         });
-        rows.push(LinearConstraint {
+        rows.push_limit(LinearConstraint {
             a: -a_row * dt,
             b: dq_max[j] + dq[j] + dt * b_j,
         });
         // q + dt dq + dt^2/2 (a u + b) within [q_min, q_max]
         let reach = q[j] + dt * dq[j] + half_dt2 * b_j;
-        rows.push(LinearConstraint {
+        rows.push_limit(LinearConstraint {
             a: a_row * half_dt2,
             b: q_max[j] - reach,
         });
-        rows.push(LinearConstraint {
+        rows.push_limit(LinearConstraint {
             a: -a_row * half_dt2,
             b: reach - q_min[j],
         });
-    }
-}
-
-/// Safe stop: the input that brings the joints to rest within one sample as far as the input
-/// bounds allow; zero where the state is not finite. For a torque robot the bounded torque is
-/// the one whose acceleration is closest to the braking one in the inertia metric (a small QP):
-/// clamping joint by joint would let the coupling speed up another joint.
-pub(super) fn brake(
-    robot: &Robot,
-    q: &JointVector,
-    dq: &JointVector,
-    dt: f64,
-    qp: &mut SafeControlQp,
-) -> JointVector {
-    let n = robot.dof();
-    let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
-    if !finite {
-        return JointVector::zeros();
-    }
-    let accel = -dq / dt;
-    let (lo, hi) = input_box(robot);
-    let clamped = |wanted: JointVector| wanted.zip_zip_map(&lo, &hi, |w, l, h| w.clamp(l, h));
-    match robot.input_kind() {
-        InputKind::Acceleration => clamped(accel),
-        InputKind::Torque => {
-            let (Some(map), Ok(m)) = (ControlMap::new(robot, q, dq), robot.mass_matrix(q)) else {
-                return JointVector::zeros();
-            };
-            let wanted = m * (accel - map.b);
-            match qp.solve(&map.a, &wanted, &[], &lo, &hi) {
-                Ok(solution) => solution.u,
-                Err(_) => clamped(wanted),
-            }
-        }
     }
 }

@@ -4,22 +4,28 @@
 //! writes the set of safe control (eq. 9) as a linear constraint on `u`, adds input bounds
 //! (Omega) and joint limits (U_Gamma), and finds the minimally modified control (eq. 10).
 
+mod braking;
+mod constraint_rows;
 mod controller;
 mod distance_rate;
 mod gradient;
+mod human_history;
 mod index;
 mod io;
 mod limits;
+mod near_pairs;
 pub mod qp;
+mod relaxation;
+mod scene;
 mod settings;
+mod validation;
 
-pub use controller::Controller;
-pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection, SegmentMotion};
+pub use controller::{Controller, CriticalPair};
+pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
-pub use io::{
-    ControllerInputs, ControllerOutputs, HumanCapsuleInput, InvalidInput, Signal, Status,
-};
+pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
+pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 
 use thiserror::Error;

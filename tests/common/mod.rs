@@ -1,11 +1,9 @@
 //! Fixtures shared by the integration tests.
 
-use corobot_safety::geometry::Vec3;
+use corobot_safety::geometry::{CapsuleMotion, Vec3};
 use corobot_safety::human::HumanDescription;
 use corobot_safety::robot::{JointVector, Robot};
-use corobot_safety::safety::{
-    Controller, ControllerInputs, HumanCapsuleInput, SafetyIndex, SafetySettings,
-};
+use corobot_safety::safety::{Controller, ControllerInputs, SafetyIndex, SafetySettings};
 
 /// `(dmin, gamma, k_d)` of the case-B run the hopeless-pair fixture was recorded in.
 #[allow(dead_code)]
@@ -53,7 +51,7 @@ pub fn hopeless_pair_fixture() -> Vec<ControllerInputs> {
                 .iter_mut()
                 .zip(step["human"].as_array().unwrap())
             {
-                *slot = HumanCapsuleInput {
+                *slot = CapsuleMotion {
                     a: vec3(&h["a"]),
                     b: vec3(&h["b"]),
                     va: vec3(&h["va"]),

@@ -1,0 +1,346 @@
+//! The safety rows of eq. (9): for every candidate pair that meets the criterion, the set of
+//! safe control `phi' = c + a^T u` written as a linear constraint on `u`, with the worst case
+//! over the velocity confidence set when velocities are estimated.
+
+use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
+use crate::predict::HumanPredictor;
+use crate::robot::JointVector;
+
+use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
+use super::human_history::HumanHistory;
+use super::io::ControllerOutputs;
+use super::limits::ControlMap;
+use super::near_pairs::{NearPairs, PairIndex};
+use super::qp::LinearConstraint;
+use super::scene::{RobotCapsuleState, Scene};
+use super::settings::{SafetySettings, VelocitySource};
+
+/// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in
+/// them, so the central difference is exact up to rounding.
+const VELOCITY_PROBE: f64 = 1.0;
+
+/// What a safety row asks of `phi' = c + a^T u`, its right-hand side set per relaxation level.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum SafetyRow {
+    /// Criterion I: `phi' <= -margin`; `rate_offset` is `c` (worst case).
+    Reactive {
+        /// `c` of the worst case (phi per second).
+        rate_offset: f64,
+    },
+    /// Criterion II: `phi + dt phi' <= target`; `phi` and `rate_offset` as in the worst case.
+    Forward {
+        /// Worst-case phi of the one-step prediction's offset.
+        phi: f64,
+        /// `c` (phi per second).
+        rate_offset: f64,
+    },
+}
+
+/// A safety row's request and how close its pair is.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SafetyRequest {
+    /// What the row asks.
+    pub row: SafetyRow,
+    /// Distance of the row's pair over its `d_min` (the measure of the critical pair).
+    pub closeness: f64,
+}
+
+/// The QP's constraint rows: safety rows first, each with its request, then the fixed
+/// joint-limit rows. One type owns both so that a row and its request move together.
+pub(super) struct RowSet {
+    rows: Vec<LinearConstraint>,
+    /// One per safety row, in the order of the first `requests.len()` rows.
+    requests: Vec<SafetyRequest>,
+}
+
+impl RowSet {
+    /// An empty set that holds up to `max_rows` rows without allocating.
+    pub fn with_capacity(max_rows: usize) -> Self {
+        Self {
+            rows: Vec::with_capacity(max_rows),
+            requests: Vec::with_capacity(max_rows),
+        }
+    }
+
+    /// Remove every row.
+    pub fn clear(&mut self) {
+        self.rows.clear();
+        self.requests.clear();
+    }
+
+    /// Append a safety row with gradient `a`; its right-hand side is set per relaxation level.
+    pub fn push_safety(&mut self, a: JointVector, request: SafetyRequest) {
+        debug_assert_eq!(
+            self.rows.len(),
+            self.requests.len(),
+            "safety rows come first"
+        );
+        self.rows.push(LinearConstraint { a, b: 0.0 });
+        self.requests.push(request);
+    }
+
+    /// Append a fixed row (a joint limit), after every safety row.
+    pub fn push_limit(&mut self, row: LinearConstraint) {
+        self.rows.push(row);
+    }
+
+    /// How many safety rows there are.
+    pub fn safety_count(&self) -> usize {
+        self.requests.len()
+    }
+
+    /// Every row, safety rows first.
+    pub fn rows(&self) -> &[LinearConstraint] {
+        &self.rows
+    }
+
+    /// The fixed rows after the safety rows.
+    pub fn limit_rows(&self) -> &[LinearConstraint] {
+        &self.rows[self.requests.len()..]
+    }
+
+    /// Safety row `r`.
+    pub fn safety_row(&self, r: usize) -> &LinearConstraint {
+        &self.rows[r]
+    }
+
+    /// What safety row `r` asks.
+    pub fn request(&self, r: usize) -> &SafetyRequest {
+        &self.requests[r]
+    }
+
+    /// Set the right-hand side of safety row `r`.
+    pub fn set_safety_bound(&mut self, r: usize, b: f64) {
+        self.rows[r].b = b;
+    }
+
+    /// The smallest `closeness` among the safety rows.
+    pub fn closest_closeness(&self) -> f64 {
+        self.requests
+            .iter()
+            .map(|r| r.closeness)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Keep only the safety rows of the closest pair (moved to the front, in order, the fixed
+    /// rows after them).
+    pub fn keep_closest_pair_rows(&mut self) {
+        let closest = self.closest_closeness();
+        let n_safety = self.requests.len();
+        let mut kept = 0;
+        for r in 0..n_safety {
+            if self.requests[r].closeness <= closest {
+                self.rows.swap(kept, r);
+                self.requests.swap(kept, r);
+                kept += 1;
+            }
+        }
+        self.rows.drain(kept..n_safety);
+        self.requests.truncate(kept);
+    }
+}
+
+/// One candidate constraint: `phi' = c + a^T u` and the current phi of the pair.
+#[derive(Clone, Copy, Debug)]
+struct PairConstraint {
+    phi: f64,
+    rate_offset: f64,
+    rate_gain: JointVector,
+    uncertainty: Uncertainty,
+}
+
+/// How much the worst case over the velocity confidence set adds to each quantity of a pair.
+#[derive(Clone, Copy, Debug, Default)]
+struct Uncertainty {
+    /// To phi.
+    phi: f64,
+    /// To the rate `phi'` (phi per second).
+    rate: f64,
+    /// To the one-step prediction `phi + dt phi'`.
+    next: f64,
+}
+
+/// What the safety rows of one step are built from.
+pub(super) struct RowSources<'a> {
+    /// The controller's settings.
+    pub settings: &'a SafetySettings,
+    /// Robot and human capsules of the step.
+    pub scene: &'a Scene,
+    /// Pair distances and candidates.
+    pub pairs: &'a NearPairs,
+    /// The human motion predictor (velocity estimates and their confidence sets).
+    pub predictor: &'a HumanPredictor,
+    /// Human accelerations between committed samples.
+    pub history: &'a HumanHistory,
+    /// `q'' = A u + b` at this state.
+    pub map: &'a ControlMap,
+}
+
+impl RowSources<'_> {
+    /// Eq. (9) rows for every pair within the band of the critical pair that meets the
+    /// criterion, appended to `rows`; fills the critical pair's outputs.
+    pub fn push_safety_rows(
+        &self,
+        u_ref: &JointVector,
+        critical: PairIndex,
+        rows: &mut RowSet,
+        out: &mut ControllerOutputs,
+    ) {
+        let (dt, criterion) = (self.settings.dt, self.settings.criterion);
+        for robot in 0..self.scene.robot.len() {
+            for human in 0..self.scene.human.len() {
+                let pair = PairIndex { robot, human };
+                let is_critical = pair == critical;
+                if !is_critical && !self.pairs.is_candidate(pair) {
+                    continue;
+                }
+                let constraint = self.pair_constraint(pair);
+                let contact = self.pairs.contact(pair);
+                let closeness = contact.distance / self.settings.capsule_dmin(human);
+                if is_critical {
+                    out.phi = constraint.phi;
+                    out.d = contact.distance;
+                    out.d_dot = distance_dot(
+                        contact,
+                        &self.scene.robot[robot].motion,
+                        &self.scene.human[human],
+                    );
+                    out.critical_robot = robot as u32 + 1;
+                    out.critical_human = human as u32 + 1;
+                }
+                let dev = constraint.uncertainty;
+                if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
+                    // phi' = c + a u <= -eta in the worst case
+                    let rate_offset = constraint.rate_offset + dev.rate;
+                    let row = SafetyRow::Reactive { rate_offset };
+                    rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
+                }
+                let next = constraint.phi
+                    + dt * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
+                if criterion.forward() && next + dev.next >= 0.0 {
+                    // phi + dt (c + a u) <= -eta dt in the worst case
+                    let (phi, rate_offset) = (constraint.phi + dev.next, constraint.rate_offset);
+                    let row = SafetyRow::Forward { phi, rate_offset };
+                    rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
+                }
+            }
+        }
+    }
+
+    /// `phi` of `pair` and the affine rate `phi' = c + a^T u` (eq. 9).
+    fn pair_constraint(&self, pair: PairIndex) -> PairConstraint {
+        let contact = self.pairs.contact(pair);
+        let robot = &self.scene.robot[pair.robot];
+        let human = &self.scene.human[pair.human];
+        let j = pair.human;
+        let dmin = self.settings.capsule_dmin(j);
+        let index = self.settings.index;
+        let value = index.evaluate(
+            contact.distance,
+            distance_dot(contact, &robot.motion, human),
+            dmin,
+            self.settings.gamma,
+        );
+        let rate_offset = self.rate_offset(contact, robot, human, j);
+        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
+        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
+        let gain: JointVector = self.map.a.transpose() * (jac_c.transpose() * contact.normal);
+        let mut constraint = PairConstraint {
+            phi: value.phi,
+            rate_offset,
+            rate_gain: gain * -value.dphi_ddot,
+            uncertainty: Uncertainty::default(),
+        };
+        if self.settings.velocity_source == VelocitySource::Estimated {
+            constraint.uncertainty =
+                self.velocity_uncertainty(j, contact, robot, human, value.dphi_ddot);
+        }
+        constraint
+    }
+
+    /// The part of `phi'` that does not depend on `u`.
+    fn rate_offset(
+        &self,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        human: &CapsuleMotion,
+        j: usize,
+    ) -> f64 {
+        let dmin = self.settings.capsule_dmin(j);
+        let drift_a = robot.bias_a + robot.jac_a * self.map.b;
+        let drift_b = robot.bias_b + robot.jac_b * self.map.b;
+        let robot_dir = SegmentDirection {
+            rho_a: robot.motion.va,
+            rho_b: robot.motion.vb,
+            alpha_a: drift_a,
+            alpha_b: drift_b,
+        };
+        // Human accelerations: the change of the velocities over the last sample.
+        let [alpha_a, alpha_b] = self.history.acceleration(j);
+        let human_dir = SegmentDirection {
+            rho_a: human.va,
+            rho_b: human.vb,
+            alpha_a,
+            alpha_b,
+        };
+        let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
+        let d_dot = distance_dot(contact, &robot.motion, human);
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
+    }
+
+    /// Worst-case increase of phi, of its rate and of the one-step prediction over the
+    /// predictor's confidence set of the two endpoint velocities of human capsule `j` (Safe
+    /// Exploration): each linear in the velocities, so the worst case is closed form.
+    fn velocity_uncertainty(
+        &self,
+        j: usize,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        human: &CapsuleMotion,
+        dphi_ddot: f64,
+    ) -> Uncertainty {
+        let mut grad_rate = [Vec3::zeros(); 2];
+        for (e, g) in grad_rate.iter_mut().enumerate() {
+            for k in 0..3 {
+                let probe = |h: f64| {
+                    let mut moved = *human;
+                    if e == 0 {
+                        moved.va[k] += h;
+                    } else {
+                        moved.vb[k] += h;
+                    }
+                    self.rate_offset(contact, robot, &moved, j)
+                };
+                g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
+            }
+        }
+        let grad_phi = [
+            contact.normal * (dphi_ddot * (1.0 - contact.t)),
+            contact.normal * (dphi_ddot * contact.t),
+        ];
+        let eps = 0.5 * self.settings.epsilon;
+        let dt = self.settings.dt;
+        let deviation = |g: [Vec3; 2]| -> f64 {
+            (0..2)
+                .map(|e| {
+                    let point = 2 * j + e;
+                    let v = self.predictor.velocity(point);
+                    self.predictor.worst_case_linear(point, &g[e], eps) - g[e].dot(&v)
+                })
+                .sum()
+        };
+        let next = [
+            grad_phi[0] + grad_rate[0] * dt,
+            grad_phi[1] + grad_rate[1] * dt,
+        ];
+        Uncertainty {
+            phi: deviation(grad_phi),
+            rate: deviation(grad_rate),
+            next: deviation(next),
+        }
+    }
+}

@@ -1,0 +1,233 @@
+//! The relaxation ladder: solve the QP with the full margin, then relax the safety rows level
+//! by level until some input in the box meets them, and last keep only the closest pair.
+
+use crate::robot::{JointMatrix, JointVector, MAX_DOF};
+
+use super::constraint_rows::{RowSet, SafetyRow};
+use super::limits::InputBox;
+use super::qp::{LinearConstraint, QpPath, SafeControlQp};
+use super::settings::SafetySettings;
+
+/// How far above the least achievable value a best-effort row is put (phi per second), so
+/// that several such rows leave the QP a feasible interior.
+const BEST_EFFORT_SLACK: f64 = 1e-6;
+
+/// How a step's QP was solved (diagnostics).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolveRecord {
+    /// Path of the last successful solve; `None`: no QP solved, e.g. a safe stop.
+    pub path: Option<QpPath>,
+    /// How many solves the margin relaxation took.
+    pub solves: u32,
+}
+
+/// The fixed terms of one step's QP: weight, baseline control and input box.
+#[derive(Clone, Copy)]
+pub(super) struct QpTerms<'a> {
+    /// Hessian of the cost.
+    pub weight: &'a JointMatrix,
+    /// Baseline control.
+    pub u_ref: &'a JointVector,
+    /// Input box.
+    pub bounds: &'a InputBox,
+}
+
+/// A safe control found by the ladder.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SafeControl {
+    /// The control.
+    pub u: JointVector,
+    /// Whether any margin was relaxed or rows dropped to find it.
+    pub relaxed: bool,
+}
+
+/// A safety row's right-hand side and whether it is a relaxation.
+struct RowBound {
+    b: f64,
+    relaxed: bool,
+}
+
+/// Solve with the full margin first (status 1), then relax it level by level (status 2):
+/// reactive rows ask `phi' <= -eta / 2^L`, forward-looking rows `phi(t + dt) <= rho_L phi`
+/// with `rho_L = 1 - 2^-L` (a pair already inside the unsafe set must still get better),
+/// and last only that no pair gets worse. Each row takes the strictest of these, from the
+/// current level on, that some input in the box meets, so one pair the robot cannot help
+/// does not relax the others. Where the rows still contradict each other, the critical
+/// pair's rows alone (the single constraint of the paper). Joint limits are never dropped:
+/// a drive cannot exceed them. `None`: brake (status 3).
+pub(super) fn solve_relaxing(
+    qp: &mut SafeControlQp,
+    rows: &mut RowSet,
+    settings: &SafetySettings,
+    terms: QpTerms,
+    record: &mut SolveRecord,
+) -> Option<SafeControl> {
+    *record = SolveRecord::default();
+    let mut ladder = Ladder {
+        qp,
+        rows,
+        settings,
+        terms,
+        record,
+    };
+    if let Some(found) = ladder.climb() {
+        return Some(found);
+    }
+    ladder.rows.keep_closest_pair_rows();
+    ladder.climb().map(|found| SafeControl {
+        relaxed: true,
+        ..found
+    })
+}
+
+/// The least `a^T u` over the box `[lo, hi]` (at a vertex).
+fn lowest_in_box(row: &LinearConstraint, bounds: &InputBox) -> f64 {
+    (0..MAX_DOF)
+        .map(|j| (row.a[j] * bounds.lo[j]).min(row.a[j] * bounds.hi[j]))
+        .sum()
+}
+
+/// One step's relaxation: the QP, its rows and what stays fixed while the levels change.
+struct Ladder<'a> {
+    qp: &'a mut SafeControlQp,
+    rows: &'a mut RowSet,
+    settings: &'a SafetySettings,
+    terms: QpTerms<'a>,
+    record: &'a mut SolveRecord,
+}
+
+impl Ladder<'_> {
+    /// The levels of [`solve_relaxing`] over the current safety rows.
+    fn climb(&mut self) -> Option<SafeControl> {
+        // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
+        // one, no level helps.
+        let bounds = self.terms.bounds;
+        if self
+            .rows
+            .limit_rows()
+            .iter()
+            .any(|r| lowest_in_box(r, bounds) > r.b)
+        {
+            return None;
+        }
+        let closest = self.rows.closest_closeness();
+        // The closest pair beyond help is held to the least growth the box allows, a corner of
+        // the box that leaves no room for other rows: go straight to that pair alone.
+        let mut closest_hopeless = false;
+        let mut others = false;
+        for r in 0..self.rows.safety_count() {
+            let is_closest = self.rows.request(r).closeness <= closest;
+            closest_hopeless |= is_closest && self.beyond_help(r);
+            others |= !is_closest;
+        }
+        if closest_hopeless && others {
+            return None;
+        }
+        // Feasibility only grows with the level: strict first, then "no worse", then bisect
+        // for the strictest level in between, so contradictory rows cost two solves, not six.
+        if let Some(found) = self.solve_level(0, closest) {
+            return Some(found);
+        }
+        let mut best = self.solve_level(self.no_worse_level(), closest)?;
+        let (mut infeasible, mut feasible) = (0, self.no_worse_level());
+        while feasible - infeasible > 1 {
+            let mid = (infeasible + feasible) / 2;
+            match self.solve_level(mid, closest) {
+                Some(found) => (best, feasible) = (found, mid),
+                None => infeasible = mid,
+            }
+        }
+        Some(best)
+    }
+
+    /// One solve with every safety row at its strictest reachable level from `level` on.
+    fn solve_level(&mut self, level: i32, closest: f64) -> Option<SafeControl> {
+        let mut relaxed = level > 0;
+        for r in 0..self.rows.safety_count() {
+            let bound = self.row_bound(r, level, closest);
+            self.rows.set_safety_bound(r, bound.b);
+            relaxed |= bound.relaxed;
+        }
+        self.solve_rows(relaxed)
+    }
+
+    /// Whether no input in the box keeps the pair of safety row `r` from getting worse.
+    fn beyond_help(&self, r: usize) -> bool {
+        lowest_in_box(self.rows.safety_row(r), self.terms.bounds)
+            > self.level_bound(r, self.no_worse_level())
+    }
+
+    /// The last relaxation level: no pair gets worse.
+    fn no_worse_level(&self) -> i32 {
+        self.settings.eta_relaxations as i32 + 1
+    }
+
+    /// Right-hand side of safety row `r` at relaxation `level`.
+    fn level_bound(&self, r: usize, level: i32) -> f64 {
+        let (eta, dt) = (self.settings.eta, self.settings.dt);
+        let no_worse = level >= self.no_worse_level();
+        let margin = if no_worse {
+            0.0
+        } else {
+            eta * 0.5f64.powi(level)
+        };
+        let rho = if no_worse {
+            1.0
+        } else {
+            1.0 - 0.5f64.powi(level)
+        };
+        match self.rows.request(r).row {
+            SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
+            SafetyRow::Forward { phi, rate_offset } => {
+                let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
+                (target - phi) / dt - rate_offset - margin
+            }
+        }
+    }
+
+    /// Right-hand side of safety row `r`: the strictest level from `level` on that some input
+    /// in the box meets, and whether that is a relaxation. Where even "no worse" is out of
+    /// reach, the pair closest to the human (`closeness <= closest`) asks the least growth of
+    /// phi the box allows; any other pair only that the modification not make it worse than
+    /// `u_ref` would.
+    fn row_bound(&self, r: usize, level: i32, closest: f64) -> RowBound {
+        let row = self.rows.safety_row(r);
+        let lowest = lowest_in_box(row, self.terms.bounds);
+        for l in level..=self.no_worse_level() {
+            let b = self.level_bound(r, l);
+            if lowest <= b {
+                return RowBound { b, relaxed: l > 0 };
+            }
+        }
+        let least = if self.rows.request(r).closeness <= closest {
+            lowest
+        } else {
+            row.a.dot(self.terms.u_ref).max(lowest)
+        };
+        RowBound {
+            b: least + BEST_EFFORT_SLACK,
+            relaxed: true,
+        }
+    }
+
+    /// One QP solve of the current rows; counts the solve.
+    fn solve_rows(&mut self, relaxed: bool) -> Option<SafeControl> {
+        self.record.solves += 1;
+        let terms = self.terms;
+        let solution = self
+            .qp
+            .solve(
+                terms.weight,
+                terms.u_ref,
+                self.rows.rows(),
+                &terms.bounds.lo,
+                &terms.bounds.hi,
+            )
+            .ok()?;
+        self.record.path = Some(solution.path);
+        Some(SafeControl {
+            u: solution.u,
+            relaxed,
+        })
+    }
+}
