@@ -6,34 +6,22 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::geometry::Vec3;
 use crate::predict::{HumanPredictor, PredictorSettings};
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot};
+use crate::robot::{InputKind, Robot};
 
 use super::braking::safe_stop;
 use super::constraint_rows::{RowSet, RowSources};
 use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{self, ControlMap, InputBox};
-use super::near_pairs::NearPairs;
+use super::near_pairs::{CriticalPair, NearPairs};
 use super::qp::{QpSettings, SafeControlQp};
-use super::relaxation::{solve_relaxing, QpTerms, SolveRecord};
+use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SolveRecord};
 use super::scene::Scene;
 use super::settings::SafetySettings;
 use super::validation::validate;
 use super::ControllerError;
-
-use crate::geometry::Vec3;
-
-/// The critical pair of a step (eq. 6): 0-based capsule indices and their distance.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct CriticalPair {
-    /// Robot capsule (0-based).
-    pub robot: usize,
-    /// Human capsule (0-based).
-    pub human: usize,
-    /// Surface distance of the pair (m).
-    pub distance: f64,
-}
 
 /// What the controller carries from one step to the next.
 #[derive(Serialize, Deserialize)]
@@ -204,13 +192,7 @@ impl Controller {
     /// smallest `d / dmin`.
     pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<CriticalPair> {
         self.prepare(inputs)?;
-        self.pairs
-            .critical(&self.settings)
-            .map(|pair| CriticalPair {
-                robot: pair.robot,
-                human: pair.human,
-                distance: self.pairs.contact(pair).distance,
-            })
+        self.pairs.critical_pair(&self.settings)
     }
 
     /// Control map, robot and human motion and the pair distances of a step; `None` when the
@@ -275,7 +257,7 @@ impl Controller {
                 false
             }
         };
-        let q_weight = self.weight(q);
+        let q_weight = qp_weight(&self.robot, q);
         let terms = QpTerms {
             weight: &q_weight,
             u_ref: &inputs.u_ref,
@@ -307,21 +289,6 @@ impl Controller {
             (true, true) => Status::Relaxed,
         };
         out
-    }
-
-    /// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
-    fn weight(&self, q: &JointVector) -> JointMatrix {
-        let mut w = JointMatrix::identity();
-        // Only a torque robot has a mass matrix; asking an acceleration robot for one would
-        // build an error (and allocate) every step.
-        if self.robot.input_kind() == InputKind::Torque {
-            if let Ok(m) = self.robot.mass_matrix(q) {
-                let n = self.robot.dof();
-                w.view_mut((0, 0), (n, n))
-                    .copy_from(&m.view((0, 0), (n, n)));
-            }
-        }
-        w
     }
 
     fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {

@@ -20,11 +20,12 @@ mod scene;
 mod settings;
 mod validation;
 
-pub use controller::{Controller, CriticalPair};
+pub use controller::Controller;
 pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
+pub use near_pairs::CriticalPair;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 

@@ -10,6 +10,17 @@ use super::settings::SafetySettings;
 /// Pairs whose pessimistic distance one sample ahead is below this (m) always get evaluated.
 const NEAR_PAIR_FLOOR: f64 = 0.01;
 
+/// The critical pair of a step (eq. 6): 0-based capsule indices and their distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CriticalPair {
+    /// Robot capsule (0-based).
+    pub robot: usize,
+    /// Human capsule (0-based).
+    pub human: usize,
+    /// Surface distance of the pair (m).
+    pub distance: f64,
+}
+
 /// A robot/human capsule pair by 0-based indices.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(super) struct PairIndex {
@@ -145,6 +156,15 @@ impl NearPairs {
             }
         }
         best.map(|(pair, _)| pair)
+    }
+
+    /// [`Self::critical`] with its distance.
+    pub fn critical_pair(&self, settings: &SafetySettings) -> Option<CriticalPair> {
+        self.critical(settings).map(|pair| CriticalPair {
+            robot: pair.robot,
+            human: pair.human,
+            distance: self.contact(pair).distance,
+        })
     }
 }
 

@@ -1,7 +1,7 @@
 //! The relaxation ladder: solve the QP with the full margin, then relax the safety rows level
 //! by level until some input in the box meets them, and last keep only the closest pair.
 
-use crate::robot::{JointMatrix, JointVector, MAX_DOF};
+use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::constraint_rows::{RowSet, SafetyRow};
 use super::limits::InputBox;
@@ -30,6 +30,21 @@ pub(super) struct QpTerms<'a> {
     pub u_ref: &'a JointVector,
     /// Input box.
     pub bounds: &'a InputBox,
+}
+
+/// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
+pub(super) fn qp_weight(robot: &Robot, q: &JointVector) -> JointMatrix {
+    let mut w = JointMatrix::identity();
+    // Only a torque robot has a mass matrix; asking an acceleration robot for one would
+    // build an error (and allocate) every step.
+    if robot.input_kind() == InputKind::Torque {
+        if let Ok(m) = robot.mass_matrix(q) {
+            let n = robot.dof();
+            w.view_mut((0, 0), (n, n))
+                .copy_from(&m.view((0, 0), (n, n)));
+        }
+    }
+    w
 }
 
 /// A safe control found by the ladder.
