@@ -29,7 +29,7 @@ pub(super) enum SafetyRow {
     },
     /// Criterion II: `phi + dt phi' <= target`; `phi` and `rate_offset` as in the worst case.
     Forward {
-        /// Worst-case phi of the one-step prediction's offset.
+        /// phi plus the worst-case increase of the one-step prediction.
         phi: f64,
         /// `c` (phi per second).
         rate_offset: f64,
