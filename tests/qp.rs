@@ -2,7 +2,7 @@
 
 use corobot_safety::robot::{JointMatrix, JointVector};
 use corobot_safety::safety::qp::{
-    LinearConstraint, QpError, QpPath, QpSettings, QpSolution, SafeControlQp,
+    LinearConstraint, QpError, QpMethod, QpPath, QpSettings, QpSolution, SafeControlQp,
 };
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::StdRng;
@@ -212,6 +212,11 @@ fn assert_kkt(p: &Problem, s: &QpSolution) {
     let n = p.n;
     let u = &s.u;
     let mut grad = p.q * (u - p.u_ref);
+    assert_eq!(
+        s.row_multipliers().len(),
+        p.rows.len(),
+        "one multiplier per row"
+    );
     for (r, &lambda) in p.rows.iter().zip(s.row_multipliers()) {
         let slack = r.b - r.a.rows(0, n).dot(&u.rows(0, n));
         let scale = r.a.rows(0, n).norm().max(1.0);
@@ -264,7 +269,7 @@ fn random_problems_satisfy_kkt_and_match_the_brute_force_oracle() {
         assert_kkt(&p, &s);
         // The interior-point solver alone must satisfy KKT on every problem too.
         let ipm = p
-            .solve(QpSettings::default().closed_form(false))
+            .solve(QpSettings::default().method(QpMethod::InteriorPointOnly))
             .expect("feasible by construction");
         assert_kkt(&p, &ipm);
         let (u_oracle, active) = oracle(&p);
@@ -304,7 +309,9 @@ fn closed_form_equals_the_interior_point_answer() {
         if closed.path != QpPath::ClosedForm {
             continue;
         }
-        let ipm = p.solve(QpSettings::default().closed_form(false)).unwrap();
+        let ipm = p
+            .solve(QpSettings::default().method(QpMethod::InteriorPointOnly))
+            .unwrap();
         assert_eq!(ipm.path, QpPath::InteriorPoint);
         assert!(
             (closed.u - ipm.u).norm() <= 1e-8,
@@ -325,7 +332,9 @@ fn unpolished_interior_point_is_still_kkt_to_tolerance() {
     let mut rng = StdRng::seed_from_u64(13);
     for _ in 0..100 {
         let p = random_problem(&mut rng);
-        let settings = QpSettings::default().closed_form(false).polish(false);
+        let settings = QpSettings::default()
+            .method(QpMethod::InteriorPointOnly)
+            .polish(false);
         let s = p.solve(settings).unwrap();
         let (u_oracle, _) = oracle(&p);
         let err = (s.u.rows(0, p.n) - u_oracle).norm();
@@ -373,7 +382,7 @@ fn feasible_reference_is_returned_unchanged() {
     assert_eq!(s.path, QpPath::Unconstrained);
     assert_eq!(s.u, u_ref);
     assert!(!s.is_modified());
-    assert_eq!(s.row_multipliers(), &[0.0, 0.0]);
+    assert_eq!(s.row_multipliers(), &[0.0]);
 }
 
 #[test]
@@ -381,12 +390,21 @@ fn reused_solver_gives_the_same_answer_as_a_fresh_one() {
     let mut rng = StdRng::seed_from_u64(21);
     let problems: Vec<Problem> = (0..40).map(|_| random_problem(&mut rng)).collect();
     let mut reused: Vec<SafeControlQp> = (1..=6)
-        .map(|n| SafeControlQp::new(n, 8, QpSettings::default().closed_form(false)).unwrap())
+        .map(|n| {
+            SafeControlQp::new(
+                n,
+                8,
+                QpSettings::default().method(QpMethod::InteriorPointOnly),
+            )
+            .unwrap()
+        })
         .collect();
     for p in problems.iter().chain(problems.iter().rev()) {
         let qp = &mut reused[p.n - 1];
         let s = qp.solve(&p.q, &p.u_ref, &p.rows, &p.lo, &p.hi).unwrap();
-        let fresh = p.solve(QpSettings::default().closed_form(false)).unwrap();
+        let fresh = p
+            .solve(QpSettings::default().method(QpMethod::InteriorPointOnly))
+            .unwrap();
         assert!((s.u - fresh.u).norm() <= 1e-9);
     }
 }
@@ -559,7 +577,7 @@ fn dual_active_set_agrees_with_the_interior_point_solver_on_feasibility() {
     for _ in 0..1500 {
         let p = random_maybe_infeasible_problem(&mut rng);
         let fast = p.solve(QpSettings::default());
-        let ipm = p.solve(QpSettings::default().closed_form(false));
+        let ipm = p.solve(QpSettings::default().method(QpMethod::InteriorPointOnly));
         match (&fast, &ipm) {
             (Err(QpError::Infeasible), Err(QpError::Infeasible)) => infeasible += 1,
             (Ok(a), Ok(b)) => {
@@ -575,5 +593,44 @@ fn dual_active_set_agrees_with_the_interior_point_solver_on_feasibility() {
     assert!(
         infeasible > 200 && solved > 200,
         "{infeasible} infeasible, {solved} solved"
+    );
+}
+
+/// The configured tolerance reaches the interior-point solver: a loose one stops it earlier
+/// and further from the oracle's argmin than a tight one, on the same problems.
+#[test]
+fn interior_point_solver_honours_the_configured_tolerance() {
+    let mut rng = StdRng::seed_from_u64(29);
+    let ipm = |tolerance| {
+        QpSettings::default()
+            .method(QpMethod::InteriorPointOnly)
+            .polish(false)
+            .tolerance(tolerance)
+    };
+    let (mut loose_iterations, mut tight_iterations) = (0, 0);
+    let (mut loose_error, mut tight_error) = (0.0, 0.0);
+    for _ in 0..100 {
+        let p = random_problem(&mut rng);
+        let (u_oracle, _) = oracle(&p);
+        let error = |s: &QpSolution| (s.u.rows(0, p.n) - &u_oracle).norm();
+        let (Ok(loose), Ok(tight)) = (p.solve(ipm(1e-3)), p.solve(ipm(1e-10))) else {
+            panic!("feasible by construction");
+        };
+        if loose.path == QpPath::Unconstrained {
+            continue;
+        }
+        assert!(loose.iterations <= tight.iterations);
+        loose_iterations += loose.iterations;
+        tight_iterations += tight.iterations;
+        loose_error += error(&loose);
+        tight_error += error(&tight);
+    }
+    assert!(
+        loose_iterations < tight_iterations,
+        "iterations {loose_iterations} (loose) vs {tight_iterations} (tight)"
+    );
+    assert!(
+        tight_error < loose_error,
+        "argmin error {tight_error} (tight) vs {loose_error} (loose)"
     );
 }

@@ -1,0 +1,256 @@
+//! The dual active-set method of Goldfarb and Idnani, and the working-set KKT solve it shares
+//! with the interior-point polish.
+//!
+//! From the unconstrained optimum `du = 0`: select the most violated row, compute the primal
+//! and dual step directions, take the step length that either makes the row active (full step)
+//! or drives a working multiplier to zero (partial step), then add the row or remove the
+//! blocking one. Exact and finite for a positive definite `Q`, and it proves infeasibility: a
+//! violated row that depends on the working set with no positive multiplier to trade.
+
+use super::rows::{Metric, PaddedCholesky, RowSet};
+use crate::robot::{JointMatrix, JointVector, MAX_DOF};
+
+/// Relative size below which a row counts as depending on the working set (and a dual
+/// direction entry as zero).
+const DEPENDENCE_TOLERANCE: f64 = 1e-12;
+
+/// What the dual active-set method found.
+pub(super) enum DualOutcome {
+    /// The optimal modification and the steps it took.
+    Solved(JointVector, u32),
+    /// The rows contradict each other or the bounds.
+    Infeasible,
+    /// Out of iterations or numerically stuck: ask the interior-point solver.
+    GaveUp,
+}
+
+/// The rows held active, with their multipliers (at most `n`: a row joins only when
+/// independent of the others).
+#[derive(Default)]
+struct WorkingSet {
+    rows: [usize; MAX_DOF],
+    multiplier: [f64; MAX_DOF],
+    count: usize,
+}
+
+impl WorkingSet {
+    fn push(&mut self, row: usize, multiplier: f64) {
+        self.rows[self.count] = row;
+        self.multiplier[self.count] = multiplier;
+        self.count += 1;
+    }
+
+    fn remove(&mut self, k: usize) {
+        self.rows.copy_within(k + 1..self.count, k);
+        self.multiplier.copy_within(k + 1..self.count, k);
+        self.count -= 1;
+    }
+
+    fn active(&self) -> &[usize] {
+        &self.rows[..self.count]
+    }
+}
+
+/// Solves the problem in `rows`; on success the multipliers of `rows` hold the answer's.
+///
+/// [`DualOutcome::GaveUp`] (hand over to the interior-point solver) when the step budget runs
+/// out or rounding breaks the working set's independence.
+pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64) -> DualOutcome {
+    let mut working = WorkingSet::default();
+    let mut du = JointVector::zeros();
+    let mut steps = Steps {
+        taken: 0,
+        budget: 4 * (rows.n_general + 2 * rows.n) as u32 + 10,
+    };
+    while let Some(p) = most_violated_outside(rows, &working, &du, tol) {
+        if let Err(outcome) = add_row(rows, metric, &mut working, &mut du, p, &mut steps) {
+            return outcome;
+        }
+    }
+    rows.clear_multipliers();
+    for k in 0..working.count {
+        rows.multiplier[working.rows[k]] = working.multiplier[k];
+    }
+    DualOutcome::Solved(du, steps.taken)
+}
+
+/// Steps taken and the most allowed.
+struct Steps {
+    taken: u32,
+    budget: u32,
+}
+
+/// Select: the most violated live row not in the working set, if any is violated beyond `tol`.
+fn most_violated_outside(
+    rows: &RowSet,
+    working: &WorkingSet,
+    du: &JointVector,
+    tol: f64,
+) -> Option<usize> {
+    rows.live_rows()
+        .filter(|&i| rows.is_used(i) && !working.active().contains(&i))
+        .map(|i| (i, rows.violation(i, du)))
+        .filter(|&(_, v)| v > tol)
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
+/// Steps primal and dual until violated row `p` joins the working set, removing the rows
+/// whose multipliers reach zero on the way. `Err` carries the verdict when it cannot join.
+fn add_row(
+    rows: &RowSet,
+    metric: &Metric,
+    working: &mut WorkingSet,
+    du: &mut JointVector,
+    p: usize,
+    steps: &mut Steps,
+) -> Result<(), DualOutcome> {
+    let mut added = 0.0;
+    let w_p = metric.solve(&rows.dir[p]);
+    let p_gain = rows.dir[p].dot(&w_p);
+    loop {
+        steps.taken += 1;
+        if steps.taken > steps.budget {
+            return Err(DualOutcome::GaveUp);
+        }
+        let (z, r) = step_directions(rows, metric, working, p, &w_p).ok_or(DualOutcome::GaveUp)?;
+        let length = step_length(rows, working, p, du, &z, &r, p_gain);
+        if length.dependent && length.blocking.is_none() {
+            return Err(DualOutcome::Infeasible);
+        }
+        let t = length.full.min(length.partial());
+        if !length.dependent {
+            *du += z * t;
+        }
+        for k in 0..working.count {
+            working.multiplier[k] = (working.multiplier[k] - t * r[k]).max(0.0);
+        }
+        added += t;
+        if length.full <= length.partial() {
+            // Independent rows number at most n; one more means rounding hid a dependence.
+            if working.count == rows.n {
+                return Err(DualOutcome::GaveUp);
+            }
+            working.push(p, added);
+            return Ok(());
+        }
+        working.remove(length.blocking.map_or(0, |(k, _)| k));
+    }
+}
+
+/// Primal direction `z` (the change of `du` per unit of row `p`'s multiplier, keeping the
+/// working rows active) and dual direction `r` (the change of the working multipliers);
+/// `w_p = Q^-1 a_p`. `None` when the working set's Schur complement is not positive definite.
+fn step_directions(
+    rows: &RowSet,
+    metric: &Metric,
+    working: &WorkingSet,
+    p: usize,
+    w_p: &JointVector,
+) -> Option<(JointVector, JointVector)> {
+    let count = working.count;
+    let (w, schur) = schur_complement(rows, metric, working.active());
+    let mut coupling = JointVector::zeros();
+    for (k, wk) in w.iter().enumerate().take(count) {
+        coupling[k] = wk.dot(&rows.dir[p]);
+    }
+    let r = schur?.solve(&coupling);
+    let mut z = -w_p;
+    for (k, wk) in w.iter().enumerate().take(count) {
+        z += wk * r[k];
+    }
+    Some((z, r))
+}
+
+/// The two candidate step lengths along the directions of [`step_directions`].
+struct StepLength {
+    /// Step that makes row `p` active (infinite when `p` depends on the working set).
+    full: f64,
+    /// Working-set position and step at which the first multiplier reaches zero.
+    blocking: Option<(usize, f64)>,
+    /// Row `p` depends on the working set: the primal direction is zero.
+    dependent: bool,
+}
+
+impl StepLength {
+    /// Largest dual step before a working multiplier reaches zero (infinite when none does).
+    fn partial(&self) -> f64 {
+        self.blocking.map_or(f64::INFINITY, |(_, t)| t)
+    }
+}
+
+/// Step lengths for row `p` from `du` along `z` (primal) and `r` (dual); `p_gain = a_p^T Q^-1 a_p`.
+fn step_length(
+    rows: &RowSet,
+    working: &WorkingSet,
+    p: usize,
+    du: &JointVector,
+    z: &JointVector,
+    r: &JointVector,
+    p_gain: f64,
+) -> StepLength {
+    let blocking = (0..working.count)
+        .filter(|&k| r[k] > DEPENDENCE_TOLERANCE)
+        .map(|k| (k, working.multiplier[k] / r[k]))
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let curvature = -rows.dir[p].dot(z);
+    let dependent = curvature <= DEPENDENCE_TOLERANCE * p_gain;
+    let full = if dependent {
+        f64::INFINITY
+    } else {
+        rows.violation(p, du).max(0.0) / curvature
+    };
+    StepLength {
+        full,
+        blocking,
+        dependent,
+    }
+}
+
+/// `w_i = Q^-1 a_i` of the rows of `active` and the factor of their Schur complement
+/// `S_ij = a_i^T Q^-1 a_j` (identity-padded; `None` when not positive definite).
+fn schur_complement(
+    rows: &RowSet,
+    metric: &Metric,
+    active: &[usize],
+) -> ([JointVector; MAX_DOF], Option<PaddedCholesky>) {
+    let mut w = [JointVector::zeros(); MAX_DOF];
+    for (r, &i) in active.iter().enumerate() {
+        w[r] = metric.solve(&rows.dir[i]);
+    }
+    let mut schur = JointMatrix::identity();
+    for (r, &i) in active.iter().enumerate() {
+        for (c, wc) in w.iter().enumerate().take(active.len()) {
+            schur[(r, c)] = rows.dir[i].dot(wc);
+        }
+    }
+    (w, PaddedCholesky::new(schur))
+}
+
+/// Minimum of `du^T Q du` with the rows of `active` held as equalities: `du = -sum w_i l_i`,
+/// `w_i = Q^-1 a_i`, from the Schur complement `S l = -rhs`. Returns `(du, l)`; `None` when `S`
+/// is singular or its solution does not hold the rows to `tol`.
+pub(super) fn solve_working_set(
+    rows: &RowSet,
+    metric: &Metric,
+    active: &[usize],
+    tol: f64,
+) -> Option<(JointVector, JointVector)> {
+    let count = active.len();
+    let mut rhs = JointVector::zeros();
+    for (r, &i) in active.iter().enumerate() {
+        rhs[r] = -rows.rhs[i];
+    }
+    let (w, schur) = schur_complement(rows, metric, active);
+    let lambda = schur?.solve(&rhs);
+    let mut du = JointVector::zeros();
+    for (r, wr) in w.iter().enumerate().take(count) {
+        du -= wr * lambda[r];
+    }
+    // A nearly singular Schur complement (dependent or contradictory rows) solves to
+    // multipliers that do not hold the rows: reject it.
+    let holds = active
+        .iter()
+        .all(|&i| (rows.dir[i].dot(&du) - rows.rhs[i]).abs() <= tol);
+    (holds && lambda.iter().all(|l| l.is_finite())).then_some((du, lambda))
+}

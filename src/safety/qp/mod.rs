@@ -1,0 +1,335 @@
+//! The control modification QP of the safe set algorithm (paper eq. 10).
+//!
+//! ```text
+//! minimize (u - u_ref)^T Q (u - u_ref)   subject to   A u <= b,   lo <= u <= hi
+//! ```
+//!
+//! Solved in the modification `du = u - u_ref` (the paper's variable). With [`QpMethod::Auto`]
+//! by the cheapest exact method that applies:
+//! 1. `u_ref` already feasible: returned unchanged ([`QpPath::Unconstrained`]);
+//! 2. exactly one constraint active at the optimum: the Q-metric projection onto that half-space
+//!    in closed form ([`QpPath::ClosedForm`], `closed_form.rs`);
+//! 3. otherwise the dual active-set method of Goldfarb and Idnani ([`QpPath::ActiveSet`],
+//!    `dual_active_set.rs`), exact and finite for positive definite `Q`, which also proves
+//!    infeasibility without a solver;
+//! 4. should it give up, the interior-point solver Clarabel ([`QpPath::InteriorPoint`],
+//!    `interior_point.rs`), followed by an active-set polish that makes the KKT conditions hold
+//!    to rounding error.
+//!
+//! Every row is normalised to a unit direction before solving, so the feasibility tolerance is a
+//! distance in the units of `u`. Only the first `n` entries of every vector and the leading
+//! `n x n` block of `Q` are read.
+
+mod closed_form;
+mod dual_active_set;
+mod interior_point;
+mod rows;
+
+use thiserror::Error;
+
+use crate::robot::{JointMatrix, JointVector, MAX_DOF};
+use dual_active_set::DualOutcome;
+use interior_point::InteriorPoint;
+use rows::{Metric, RowSet};
+
+/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for.
+const MAX_QP_ROWS: usize = 128;
+
+/// Relative asymmetry of `Q` above which the problem is rejected.
+const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// Which methods may solve a problem whose `u_ref` is infeasible.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QpMethod {
+    /// Closed form for one active row, else the dual active set, else the interior point.
+    Auto,
+    /// The interior-point solver for every infeasible `u_ref` (a feasible one is still
+    /// returned unchanged); a reference for the exact methods.
+    InteriorPointOnly,
+}
+
+/// Settings of the modification QP; build with `QpSettings::default().tolerance(1e-10)...`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QpSettings {
+    tolerance: f64,
+    method: QpMethod,
+    polish: bool,
+}
+
+impl Default for QpSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-9,
+            method: QpMethod::Auto,
+            polish: true,
+        }
+    }
+}
+
+impl QpSettings {
+    /// Feasibility and KKT tolerance, a distance in units of `u` (default 1e-9); the
+    /// interior-point solver is asked for a tenth of it.
+    pub fn tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
+        self
+    }
+
+    /// Which methods may solve (default [`QpMethod::Auto`]).
+    pub fn method(mut self, method: QpMethod) -> Self {
+        self.method = method;
+        self
+    }
+
+    /// Whether the interior-point answer is polished on its active set (default true).
+    pub fn polish(mut self, enabled: bool) -> Self {
+        self.polish = enabled;
+        self
+    }
+
+    fn validate(&self) -> Result<(), QpError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return Err(QpError::InvalidProblem(format!(
+                "tolerance must be positive and finite, got {}",
+                self.tolerance
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// One general constraint `a^T u <= b` (units of `a` times units of `u`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearConstraint {
+    /// Row of `A`; entries past `n` are ignored.
+    pub a: JointVector,
+    /// Right-hand side.
+    pub b: f64,
+}
+
+impl LinearConstraint {
+    /// Constraint `a^T u <= b`.
+    pub fn new(a: JointVector, b: f64) -> Self {
+        Self { a, b }
+    }
+}
+
+/// Which method produced a [`QpSolution`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum QpPath {
+    /// `u_ref` was feasible and is returned unchanged.
+    Unconstrained,
+    /// One active constraint: exact Q-metric projection.
+    ClosedForm,
+    /// Several active constraints: the dual active-set method (Goldfarb-Idnani).
+    ActiveSet,
+    /// Interior-point solve (Clarabel), polished on its active set when possible.
+    InteriorPoint,
+}
+
+/// Optimal control and its KKT multipliers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QpSolution {
+    /// Optimal control (entries past `n` are zero).
+    pub u: JointVector,
+    /// Method that produced it.
+    pub path: QpPath,
+    /// Dual active-set steps or interior-point iterations (0 for the other paths).
+    pub iterations: u32,
+    /// Multipliers of `u <= hi` (non-negative).
+    pub upper_multipliers: JointVector,
+    /// Multipliers of `lo <= u` (non-negative).
+    pub lower_multipliers: JointVector,
+    row_multipliers: [f64; MAX_QP_ROWS],
+    row_count: usize,
+}
+
+impl QpSolution {
+    /// Multipliers of the general rows, one per row given to the solve, in order
+    /// (non-negative, in the caller's row scaling).
+    pub fn row_multipliers(&self) -> &[f64] {
+        &self.row_multipliers[..self.row_count]
+    }
+
+    /// Whether the control differs from the reference.
+    pub fn is_modified(&self) -> bool {
+        self.path != QpPath::Unconstrained
+    }
+}
+
+/// Why the QP has no answer.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum QpError {
+    /// The constraints contradict each other (or the bounds).
+    #[error("the safe-control QP is infeasible")]
+    Infeasible,
+    /// The solver stopped without a trustworthy answer; the text says why.
+    #[error("QP solver failed: {0}")]
+    SolverFailed(String),
+    /// Dimensions, non-finite data or a Q that is not symmetric positive definite.
+    #[error("invalid QP: {0}")]
+    InvalidProblem(String),
+}
+
+/// The safe-control modification QP with prebuilt interior-point solvers and buffers.
+pub struct SafeControlQp {
+    n: usize,
+    max_rows: usize,
+    settings: QpSettings,
+    rows: RowSet,
+    interior_point: InteriorPoint,
+}
+
+impl std::fmt::Debug for SafeControlQp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SafeControlQp")
+            .field("n", &self.n)
+            .field("max_rows", &self.max_rows)
+            .field("settings", &self.settings)
+            .finish_non_exhaustive()
+    }
+}
+
+impl SafeControlQp {
+    /// QP with `n` variables (1..=MAX_DOF) and up to `max_rows` general rows (at most 128).
+    pub fn new(n: usize, max_rows: usize, settings: QpSettings) -> Result<Self, QpError> {
+        if n == 0 || n > MAX_DOF {
+            return Err(QpError::InvalidProblem(format!(
+                "n = {n} must be in 1..={MAX_DOF}"
+            )));
+        }
+        if max_rows > MAX_QP_ROWS {
+            return Err(QpError::InvalidProblem(format!(
+                "max_rows = {max_rows} exceeds {MAX_QP_ROWS}"
+            )));
+        }
+        settings.validate()?;
+        Ok(Self {
+            n,
+            max_rows,
+            interior_point: InteriorPoint::new(n, max_rows, &settings)?,
+            settings,
+            rows: RowSet::new(n, max_rows),
+        })
+    }
+
+    /// Closest control to `u_ref` in the `Q` metric that satisfies `rows` and `lo <= u <= hi`.
+    ///
+    /// Infinite bounds are allowed (no bound). `lo > hi` or contradictory rows give
+    /// [`QpError::Infeasible`].
+    pub fn solve(
+        &mut self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<QpSolution, QpError> {
+        self.validate_input(q, u_ref, rows, lo, hi)?;
+        let metric = Metric::factor(q, self.n)?;
+        let tol = self.settings.tolerance;
+        self.rows.load(u_ref, rows, lo, hi, tol)?;
+        let Some(candidate) = closed_form::farthest_violated_row(&self.rows, &metric, tol) else {
+            self.rows.clear_multipliers();
+            return Ok(self.solution(u_ref, &JointVector::zeros(), QpPath::Unconstrained, 0));
+        };
+        if self.settings.method == QpMethod::Auto {
+            if let Some(du) = closed_form::project_onto_row(&mut self.rows, &metric, candidate, tol)
+            {
+                return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
+            }
+            match dual_active_set::solve(&mut self.rows, &metric, tol) {
+                DualOutcome::Solved(du, steps) => {
+                    return Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
+                }
+                DualOutcome::Infeasible => return Err(QpError::Infeasible),
+                DualOutcome::GaveUp => {}
+            }
+        }
+        let (du, iterations) = self.interior_point.solve(q, &metric, &mut self.rows)?;
+        Ok(self.solution(u_ref, &du, QpPath::InteriorPoint, iterations))
+    }
+
+    fn validate_input(
+        &self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<(), QpError> {
+        let n = self.n;
+        if rows.len() > self.max_rows {
+            return Err(QpError::InvalidProblem(format!(
+                "{} rows exceed the capacity {}",
+                rows.len(),
+                self.max_rows
+            )));
+        }
+        let finite_head = |v: &JointVector| v.iter().take(n).all(|x| x.is_finite());
+        if !finite_head(u_ref) {
+            return Err(QpError::InvalidProblem("u_ref is not finite".into()));
+        }
+        // An infinite bound means "no bound"; +inf as a lower (-inf as an upper) bound is nonsense.
+        if (0..n).any(|j| {
+            lo[j].is_nan() || hi[j].is_nan() || lo[j] == f64::INFINITY || hi[j] == f64::NEG_INFINITY
+        }) {
+            return Err(QpError::InvalidProblem(
+                "bounds are NaN or infinite the wrong way".into(),
+            ));
+        }
+        if rows.iter().any(|r| !finite_head(&r.a) || !r.b.is_finite()) {
+            return Err(QpError::InvalidProblem(
+                "a constraint row is not finite".into(),
+            ));
+        }
+        validate_symmetric(q, n)
+    }
+
+    /// Assembles the solution, converting unit-row multipliers to the caller's row scaling.
+    fn solution(&self, u_ref: &JointVector, du: &JointVector, path: QpPath, it: u32) -> QpSolution {
+        let n = self.n;
+        let mut u = JointVector::zeros();
+        for j in 0..n {
+            u[j] = u_ref[j] + du[j];
+        }
+        let row_count = self.rows.n_general;
+        let mut row_multipliers = [0.0; MAX_QP_ROWS];
+        for (i, m) in row_multipliers.iter_mut().enumerate().take(row_count) {
+            if self.rows.is_used(i) {
+                *m = self.rows.multiplier[i] / self.rows.norm[i];
+            }
+        }
+        let mut upper_multipliers = JointVector::zeros();
+        let mut lower_multipliers = JointVector::zeros();
+        for j in 0..n {
+            upper_multipliers[j] = self.rows.multiplier[self.rows.upper_bound_row(j)];
+            lower_multipliers[j] = self.rows.multiplier[self.rows.lower_bound_row(j)];
+        }
+        QpSolution {
+            u,
+            path,
+            iterations: it,
+            upper_multipliers,
+            lower_multipliers,
+            row_multipliers,
+            row_count,
+        }
+    }
+}
+
+/// An error unless the leading `n x n` block of `q` is finite and symmetric to
+/// [`SYMMETRY_TOLERANCE`] relative to its largest diagonal entry.
+fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
+    let scale = (0..n).map(|j| q[(j, j)].abs()).fold(0.0, f64::max);
+    for i in 0..n {
+        for j in 0..n {
+            let qij = q[(i, j)];
+            if !qij.is_finite() || (qij - q[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale {
+                return Err(QpError::InvalidProblem(
+                    "Q is not finite and symmetric".into(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
