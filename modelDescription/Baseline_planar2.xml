@@ -148,7 +148,7 @@
       causality="output"
       variability="discrete"
       initial="calculated">
-      <Integer/>
+      <Integer min="0" max="2147483647"/>
     </ScalarVariable>
     <!-- index 12 -->
     <ScalarVariable
@@ -158,7 +158,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Integer start="1"/>
+      <Integer min="-2147483648" max="2147483647" start="1"/>
     </ScalarVariable>
     <!-- index 13 -->
     <ScalarVariable

@@ -27,13 +27,23 @@
       <BaseUnit m="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Scenario" description="scripted motion of the human source">
+      <Enumeration>
+        <Item name="ellipse" value="1" description="walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s"/>
+        <Item name="approach" value="2" description="walk up at 1.6 m/s, stop at arm&apos;s length, reach in, turn and leave"/>
+        <Item name="random_goals" value="3" description="walk to random goals around the centre (seed)"/>
+        <Item name="replay" value="4" description="replay the CSV file replay_file (time,x,y,yaw[,arm_reach])"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
     <Category name="logAll" description="Everything else (debug)"/>
     <Category name="logSafetyIntervention" description="The safety controller modified the control or changed its status"/>
   </LogCategories>
-  <DefaultExperiment startTime="0.0"/>
+  <DefaultExperiment startTime="0.0" stepSize="0.05"/>
   <ModelVariables>
     <!-- index 1 -->
     <ScalarVariable
@@ -159,17 +169,17 @@
     <ScalarVariable
       name="scenario"
       valueReference="0"
-      description="motion: 1 ellipse walk, 2 approach at 1.6 m/s with arm reach, 3 random goals, 4 replay CSV"
+      description="scripted motion: 1 ellipse, 2 approach, 3 random_goals, 4 replay"
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Integer min="1" max="4" start="1"/>
+      <Enumeration declaredType="Scenario" min="1" max="4" start="1"/>
     </ScalarVariable>
     <!-- index 14 -->
     <ScalarVariable
       name="seed"
       valueReference="1"
-      description="seed of the random-goal scenario"
+      description="seed of scenario 3 (random_goals)"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -179,7 +189,7 @@
     <ScalarVariable
       name="replay_file"
       valueReference="0"
-      description="CSV file replayed by scenario 4 (header time,x,y,yaw[,arm_reach]; world coordinates)"
+      description="CSV file replayed by scenario 4 (replay): header time,x,y,yaw[,arm_reach]; world coordinates"
       causality="parameter"
       variability="fixed"
       initial="exact">

@@ -45,6 +45,36 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Status" description="what the safety controller did this step">
+      <Enumeration>
+        <Item name="pass_through" value="0" description="u = u_ref: the baseline control is safe"/>
+        <Item name="modified" value="1" description="u is the minimally modified safe control"/>
+        <Item name="relaxed" value="2" description="modified with a relaxed safety margin"/>
+        <Item name="no_feasible" value="3" description="no feasible safe control: safe stop (braking)"/>
+        <Item name="invalid_input" value="4" description="invalid input: safe stop (braking), no critical pair"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Criterion" description="when the safety controller modifies the control">
+      <Enumeration>
+        <Item name="reactive" value="1" description="while phi &gt;= 0, require phi&apos; &lt;= -eta"/>
+        <Item name="forward_looking" value="2" description="when the baseline would reach phi(t + dt) &gt;= 0"/>
+        <Item name="both" value="3" description="reactive and forward-looking together"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="VelocitySource" description="source of the human capsule endpoint velocities">
+      <Enumeration>
+        <Item name="measured" value="1" description="the va/vb inputs"/>
+        <Item name="estimated" value="2" description="the online predictor, over its 1 - epsilon confidence set"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="IndexForm" description="form of the safety index phi">
+      <Enumeration>
+        <Item name="quadratic" value="1" description="phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot"/>
+        <Item name="normalized" value="2" description="eq. (7): phi = 1 + gamma - (d/dmin)^c - k1 d_dot/dmin"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
@@ -1399,31 +1429,31 @@
     <ScalarVariable
       name="critical_robot"
       valueReference="0"
-      description="robot capsule of the critical pair (1-based, 0 none)"
+      description="robot capsule of the critical pair (1-based); 0: no pair (status 4 invalid_input)"
       causality="output"
       variability="discrete"
       initial="calculated">
-      <Integer/>
+      <Integer min="0" max="6"/>
     </ScalarVariable>
     <!-- index 150 -->
     <ScalarVariable
       name="critical_human"
       valueReference="1"
-      description="human capsule of the critical pair (1-based, 0 none)"
+      description="human capsule of the critical pair (1-based); 0: no pair (status 4 invalid_input)"
       causality="output"
       variability="discrete"
       initial="calculated">
-      <Integer/>
+      <Integer min="0" max="10"/>
     </ScalarVariable>
     <!-- index 151 -->
     <ScalarVariable
       name="status"
       valueReference="2"
-      description="0 pass-through, 1 modified, 2 relaxed margin, 3 no feasible safe control (safe stop), 4 invalid input (safe stop)"
+      description="what the controller did: 0 pass_through, 1 modified, 2 relaxed, 3 no_feasible, 4 invalid_input"
       causality="output"
       variability="discrete"
       initial="calculated">
-      <Integer/>
+      <Enumeration declaredType="Status" min="0" max="4"/>
     </ScalarVariable>
     <!-- index 152 -->
     <ScalarVariable
@@ -1959,31 +1989,31 @@
     <ScalarVariable
       name="criterion"
       valueReference="3"
-      description="when to modify: 1 reactive, 2 forward-looking, 3 both"
+      description="when to modify the control: 1 reactive, 2 forward_looking, 3 both"
       causality="parameter"
       variability="tunable"
       initial="exact">
-      <Integer start="2"/>
+      <Enumeration declaredType="Criterion" min="1" max="3" start="2"/>
     </ScalarVariable>
     <!-- index 206 -->
     <ScalarVariable
       name="velocity_source"
       valueReference="4"
-      description="human velocities: 1 the va/vb inputs, 2 the online predictor"
+      description="where the human velocities come from: 1 measured, 2 estimated"
       causality="parameter"
       variability="tunable"
       initial="exact">
-      <Integer start="1"/>
+      <Enumeration declaredType="VelocitySource" min="1" max="2" start="1"/>
     </ScalarVariable>
     <!-- index 207 -->
     <ScalarVariable
       name="index_form"
       valueReference="5"
-      description="safety index: 1 phi = D - d^2 - k_d d_dot, 2 general eq. (7)"
+      description="form of the safety index: 1 quadratic, 2 normalized"
       causality="parameter"
       variability="tunable"
       initial="exact">
-      <Integer start="1"/>
+      <Enumeration declaredType="IndexForm" min="1" max="2" start="1"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

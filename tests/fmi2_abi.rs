@@ -59,6 +59,7 @@ fn variable(
         description: String::new(),
         min: None,
         max: None,
+        declared_type: None,
         depends_on: None,
     }
 }

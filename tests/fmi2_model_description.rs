@@ -68,6 +68,7 @@ fn var(
         description: format!("the {name}"),
         min: None,
         max: None,
+        declared_type: None,
         depends_on: None,
     }
 }

@@ -354,14 +354,14 @@ fn goal_table(t: &mut VariableTable, robot: &Robot, common: &CommonVrs) -> GoalV
     let goal_index = t.integer(
         "goal_index",
         Causality::Output,
-        "1",
+        (0, i32::MAX),
         "index of the current goal in the goal sequence (0-based)",
     );
     t.set_depends_on(ScalarType::Integer, goal_index..goal_index + 1, &inputs);
     let goal_seed = t.integer(
         "goal_seed",
         Causality::Parameter,
-        "1",
+        (i32::MIN, i32::MAX),
         "seed of the deterministic goal sequence",
     );
     t.set_integer_start(goal_seed, 1);

@@ -1,66 +1,23 @@
 //! modelDescription.xml, generated from a model's variable table.
 //!
 //! Written directly (no serializer) in the element order of the FMI 2.0 XSD: UnitDefinitions,
-//! LogCategories, DefaultExperiment, ModelVariables, ModelStructure. Variables appear in the
+//! TypeDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure. Variables appear in the
 //! table's order, so a variable's `index` is its 1-based position in the table. Start values,
 //! `initial` and ModelStructure follow section 2.2.7/2.2.8 of the standard; a table that breaks
 //! those rules is rejected by [`check_variable_table`].
 
-use std::collections::{HashMap, HashSet};
 use std::fmt::Write as _;
-
-use thiserror::Error;
 
 use crate::fmi2::Category;
 use crate::robot::InputKind;
 
 use super::config::{FmuConfig, ModelKind};
+use super::enumerations::EnumerationType;
+use super::human_source::DEFAULT_STEP_SIZE as HUMAN_STEP_SIZE;
+pub use super::table_check::{check_variable_table, DescriptionError};
+use super::table_check::{effective_initial, real_input_indices, writes_start};
+use super::units::{parse_unit, BASE_NAMES};
 use super::variables::{Causality, Initial, ScalarType, Start, Variability, Variable};
-
-/// Why a variable table cannot be described in a valid modelDescription.xml.
-#[derive(Debug, Error, Clone, PartialEq)]
-pub enum DescriptionError {
-    /// Two variables share a name.
-    #[error("variable name '{0}' is used twice")]
-    DuplicateName(String),
-    /// Two variables of one type share a value reference.
-    #[error("value reference {vr} is used twice for type {ty:?} ('{first}' and '{second}')")]
-    DuplicateValueReference {
-        /// The value reference.
-        vr: u32,
-        /// The scalar type.
-        ty: ScalarType,
-        /// First variable.
-        first: String,
-        /// Second variable.
-        second: String,
-    },
-    /// A combination the standard forbids (causality, variability, initial, start, bounds).
-    #[error("variable '{name}': {why}")]
-    Invalid {
-        /// The variable.
-        name: String,
-        /// What is wrong.
-        why: String,
-    },
-    /// A unit name the generator cannot express in SI base units.
-    #[error("unit '{unit}' of variable '{name}' is not understood: {why}")]
-    Unit {
-        /// The variable.
-        name: String,
-        /// The unit name.
-        unit: String,
-        /// What part is not understood.
-        why: String,
-    },
-}
-
-fn invalid(var: &Variable, why: impl Into<String>) -> DescriptionError {
-    DescriptionError::Invalid {
-        name: var.name.clone(),
-        why: why.into(),
-    }
-}
 
 /// The modelDescription.xml of the FMU `config` describes, whose model has `variables`.
 ///
@@ -77,237 +34,13 @@ pub fn model_description_xml(config: &FmuConfig, variables: &[Variable]) -> Stri
     let mut xml = String::with_capacity(256 * variables.len() + 4096);
     write_header(&mut xml, config);
     write_unit_definitions(&mut xml, variables);
+    write_type_definitions(&mut xml, variables);
     write_log_categories(&mut xml);
     write_default_experiment(&mut xml, config);
     write_model_variables(&mut xml, variables);
     write_model_structure(&mut xml, variables);
     xml.push_str("</fmiModelDescription>\n");
     xml
-}
-
-/// Check everything the generator relies on: unique names and value references, legal
-/// causality/variability/initial combinations, start values where required, finite numbers,
-/// bounds, known units, and output dependencies that name Real inputs.
-pub fn check_variable_table(variables: &[Variable]) -> Result<(), DescriptionError> {
-    let mut names = HashSet::new();
-    // Keyed by the type's discriminant: ScalarType does not derive Hash.
-    let mut refs: HashMap<(u8, u32), &str> = HashMap::new();
-    for var in variables {
-        if !names.insert(var.name.as_str()) {
-            return Err(DescriptionError::DuplicateName(var.name.clone()));
-        }
-        if let Some(first) = refs.insert((var.scalar_type() as u8, var.value_reference), &var.name)
-        {
-            return Err(DescriptionError::DuplicateValueReference {
-                vr: var.value_reference,
-                ty: var.scalar_type(),
-                first: first.to_owned(),
-                second: var.name.clone(),
-            });
-        }
-        check_kind(var)?;
-        check_start(var)?;
-        check_bounds(var)?;
-        if let (ScalarType::Real, Some(unit)) = (var.scalar_type(), var.unit) {
-            parse_unit(unit).map_err(|why| DescriptionError::Unit {
-                name: var.name.clone(),
-                unit: unit.to_owned(),
-                why,
-            })?;
-        }
-    }
-    let real_inputs = real_input_indices(variables);
-    for var in variables
-        .iter()
-        .filter(|v| v.causality == Causality::Output)
-    {
-        for vr in var.depends_on.iter().flatten() {
-            if !real_inputs.contains_key(vr) {
-                return Err(invalid(
-                    var,
-                    format!("depends_on names {vr}, which is not a Real input"),
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
-/// `initial` where the table leaves it out: the standard's default for the causality.
-fn effective_initial(var: &Variable) -> Option<Initial> {
-    match (var.initial, var.causality) {
-        (_, Causality::Input) => None,
-        (Some(initial), _) => Some(initial),
-        (None, Causality::Parameter) => Some(Initial::Exact),
-        (None, Causality::Output | Causality::Local) => Some(Initial::Calculated),
-    }
-}
-
-fn check_kind(var: &Variable) -> Result<(), DescriptionError> {
-    use Variability::{Continuous, Discrete, Fixed, Tunable};
-    let legal_variability = match var.causality {
-        Causality::Parameter => matches!(var.variability, Fixed | Tunable),
-        Causality::Input | Causality::Output => matches!(var.variability, Discrete | Continuous),
-        Causality::Local => true,
-    };
-    if !legal_variability {
-        return Err(invalid(
-            var,
-            format!("{:?} cannot be {:?}", var.causality, var.variability),
-        ));
-    }
-    if var.variability == Continuous && var.scalar_type() != ScalarType::Real {
-        return Err(invalid(var, "only Real variables can be continuous"));
-    }
-    match (var.causality, var.initial) {
-        (Causality::Input, Some(_)) => Err(invalid(var, "an input has no initial attribute")),
-        (Causality::Parameter, Some(Initial::Approx | Initial::Calculated)) => {
-            Err(invalid(var, "a parameter must have initial=\"exact\""))
-        }
-        _ => Ok(()),
-    }
-}
-
-fn has_start(start: &Start) -> bool {
-    match start {
-        Start::Real(v) => v.is_some(),
-        Start::Integer(v) => v.is_some(),
-        Start::Boolean(v) => v.is_some(),
-        Start::String(v) => v.is_some(),
-    }
-}
-
-/// Whether the XML carries a start value: inputs always, others unless calculated.
-fn writes_start(var: &Variable) -> bool {
-    effective_initial(var) != Some(Initial::Calculated)
-}
-
-fn check_start(var: &Variable) -> Result<(), DescriptionError> {
-    if writes_start(var) && !has_start(&var.start) {
-        return Err(invalid(
-            var,
-            "needs a start value (input, parameter, or initial exact/approx)",
-        ));
-    }
-    match var.start {
-        Start::Real(Some(v)) if !v.is_finite() => {
-            Err(invalid(var, format!("start {v} is not finite")))
-        }
-        _ => Ok(()),
-    }
-}
-
-fn check_bounds(var: &Variable) -> Result<(), DescriptionError> {
-    let ty = var.scalar_type();
-    if matches!(ty, ScalarType::Boolean | ScalarType::String)
-        && (var.min.is_some() || var.max.is_some())
-    {
-        return Err(invalid(var, "only Real and Integer variables have min/max"));
-    }
-    for bound in [var.min, var.max].into_iter().flatten() {
-        if bound.is_nan() {
-            return Err(invalid(var, "a bound is NaN"));
-        }
-        if ty == ScalarType::Integer
-            && (bound.fract() != 0.0 || bound.abs() > i32::MAX as f64 + 1.0)
-        {
-            return Err(invalid(
-                var,
-                format!("Integer bound {bound} is not an integer"),
-            ));
-        }
-    }
-    let (lo, hi) = (
-        var.min.unwrap_or(f64::NEG_INFINITY),
-        var.max.unwrap_or(f64::INFINITY),
-    );
-    if lo > hi {
-        return Err(invalid(var, format!("min {lo} > max {hi}")));
-    }
-    let start = match var.start {
-        Start::Real(Some(v)) => Some(v),
-        Start::Integer(Some(v)) => Some(f64::from(v)),
-        _ => None,
-    };
-    match start {
-        Some(s) if writes_start(var) && !(lo..=hi).contains(&s) => {
-            Err(invalid(var, format!("start {s} is outside [{lo}, {hi}]")))
-        }
-        _ => Ok(()),
-    }
-}
-
-/// Exponents of the SI base units (kg, m, s, A, K, mol, cd, rad) and a factor.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct BaseUnit {
-    exponents: [i32; 8],
-    factor: f64,
-}
-
-const BASE_NAMES: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-
-/// A unit symbol: its base exponents and factor.
-fn symbol(name: &str) -> Option<BaseUnit> {
-    let e = |kg, m, s, rad| BaseUnit {
-        exponents: [kg, m, s, 0, 0, 0, 0, rad],
-        factor: 1.0,
-    };
-    let base = BASE_NAMES.iter().position(|b| *b == name);
-    if let Some(i) = base {
-        let mut exponents = [0; 8];
-        exponents[i] = 1;
-        return Some(BaseUnit {
-            exponents,
-            factor: 1.0,
-        });
-    }
-    Some(match name {
-        "N" => e(1, 1, -2, 0),
-        "J" => e(1, 2, -2, 0),
-        "W" => e(1, 2, -3, 0),
-        "Hz" => e(0, 0, -1, 0),
-        "deg" => BaseUnit {
-            factor: std::f64::consts::PI / 180.0,
-            ..e(0, 0, 0, 1)
-        },
-        _ => return None,
-    })
-}
-
-/// Parse a unit name such as `rad/s2`, `N.m`, `kg.m2`, `m/s^2`, `1/s` or `1`: factors
-/// separated by `.`, each a symbol with an optional (possibly `^`-prefixed, signed) integer
-/// exponent; everything after a `/` is in the denominator.
-fn parse_unit(unit: &str) -> Result<BaseUnit, String> {
-    let mut result = BaseUnit {
-        exponents: [0; 8],
-        factor: 1.0,
-    };
-    for (part_index, part) in unit.split('/').enumerate() {
-        let sign = if part_index == 0 { 1 } else { -1 };
-        for factor in part.split('.') {
-            if factor == "1" {
-                continue;
-            }
-            let split = factor
-                .find(|c: char| !c.is_ascii_alphabetic())
-                .unwrap_or(factor.len());
-            let (name, exponent) = factor.split_at(split);
-            let exponent = exponent.strip_prefix('^').unwrap_or(exponent);
-            let exponent: i32 = if exponent.is_empty() {
-                1
-            } else {
-                exponent
-                    .parse()
-                    .map_err(|_| format!("bad exponent in '{factor}'"))?
-            };
-            let base = symbol(name).ok_or_else(|| format!("unknown symbol '{name}'"))?;
-            for (r, b) in result.exponents.iter_mut().zip(base.exponents) {
-                *r += sign * exponent * b;
-            }
-            result.factor *= base.factor.powi(sign * exponent);
-        }
-    }
-    Ok(result)
 }
 
 /// XML-escape text for an attribute value (also fine as element text).
@@ -412,6 +145,44 @@ fn write_unit_definitions(xml: &mut String, variables: &[Variable]) {
     xml.push_str("  </UnitDefinitions>\n");
 }
 
+/// The enumeration types the variables declare, each once, in order of first use.
+fn declared_types(variables: &[Variable]) -> Vec<&'static EnumerationType> {
+    let mut types: Vec<&'static EnumerationType> = Vec::new();
+    for ty in variables.iter().filter_map(|v| v.declared_type) {
+        if !types.iter().any(|t| t.name == ty.name) {
+            types.push(ty);
+        }
+    }
+    types
+}
+
+fn write_type_definitions(xml: &mut String, variables: &[Variable]) {
+    let types = declared_types(variables);
+    if types.is_empty() {
+        return;
+    }
+    xml.push_str("  <TypeDefinitions>\n");
+    for ty in types {
+        let _ = writeln!(
+            xml,
+            "    <SimpleType name=\"{}\" description=\"{}\">\n      <Enumeration>",
+            escape(ty.name),
+            escape(ty.description)
+        );
+        for item in ty.items {
+            let _ = writeln!(
+                xml,
+                "        <Item name=\"{}\" value=\"{}\" description=\"{}\"/>",
+                escape(item.name),
+                item.value,
+                escape(item.description)
+            );
+        }
+        xml.push_str("      </Enumeration>\n    </SimpleType>\n");
+    }
+    xml.push_str("  </TypeDefinitions>\n");
+}
+
 fn write_log_categories(xml: &mut String) {
     xml.push_str("  <LogCategories>\n");
     for category in Category::ALL {
@@ -426,16 +197,15 @@ fn write_log_categories(xml: &mut String) {
 }
 
 fn write_default_experiment(xml: &mut String, config: &FmuConfig) {
-    match &config.robot {
-        Some(robot) => {
-            let _ = writeln!(
-                xml,
-                "  <DefaultExperiment startTime=\"0.0\" stepSize=\"{}\"/>",
-                real(robot.sample_time)
-            );
-        }
-        None => xml.push_str("  <DefaultExperiment startTime=\"0.0\"/>\n"),
-    }
+    let step = config
+        .robot
+        .as_ref()
+        .map_or(HUMAN_STEP_SIZE, |robot| robot.sample_time);
+    let _ = writeln!(
+        xml,
+        "  <DefaultExperiment startTime=\"0.0\" stepSize=\"{}\"/>",
+        real(step)
+    );
 }
 
 fn causality_name(c: Causality) -> &'static str {
@@ -515,7 +285,12 @@ fn write_type_element(xml: &mut String, var: &Variable) {
             }
         }
         Start::Integer(value) => {
-            xml.push_str("<Integer");
+            match var.declared_type {
+                Some(ty) => {
+                    let _ = write!(xml, "<Enumeration declaredType=\"{}\"", escape(ty.name));
+                }
+                None => xml.push_str("<Integer"),
+            }
             bounds(xml, true);
             if let (true, Some(v)) = (start, value) {
                 let _ = write!(xml, " start=\"{v}\"");
@@ -535,16 +310,6 @@ fn write_type_element(xml: &mut String, var: &Variable) {
         }
     }
     xml.push_str("/>");
-}
-
-/// Value reference of each Real input -> its 1-based index in ModelVariables.
-fn real_input_indices(variables: &[Variable]) -> HashMap<u32, usize> {
-    variables
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Input && v.scalar_type() == ScalarType::Real)
-        .map(|(i, v)| (v.value_reference, i + 1))
-        .collect()
 }
 
 fn write_model_structure(xml: &mut String, variables: &[Variable]) {
@@ -606,29 +371,6 @@ fn write_model_structure(xml: &mut String, variables: &[Variable]) {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn units_reduce_to_si_base_exponents() {
-        // Oracle: the SI definitions (N = kg m s^-2), written out by hand.
-        let cases: [(&str, [i32; 8]); 9] = [
-            ("rad", [0, 0, 0, 0, 0, 0, 0, 1]),
-            ("rad/s", [0, 0, -1, 0, 0, 0, 0, 1]),
-            ("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1]),
-            ("rad/s^2", [0, 0, -2, 0, 0, 0, 0, 1]),
-            ("m/s", [0, 1, -1, 0, 0, 0, 0, 0]),
-            ("N.m", [1, 2, -2, 0, 0, 0, 0, 0]),
-            ("kg.m2", [1, 2, 0, 0, 0, 0, 0, 0]),
-            ("1/s", [0, 0, -1, 0, 0, 0, 0, 0]),
-            ("1", [0; 8]),
-        ];
-        for (unit, exponents) in cases {
-            assert_eq!(parse_unit(unit).unwrap().exponents, exponents, "{unit}");
-        }
-        let deg = parse_unit("deg/s").unwrap();
-        assert!((deg.factor - std::f64::consts::PI / 180.0).abs() < 1e-15);
-        assert!(parse_unit("furlong").is_err());
-        assert!(parse_unit("m^x").is_err());
-    }
 
     #[test]
     fn escaping_covers_markup_and_whitespace() {

@@ -8,6 +8,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use super::enumerations::{Coded, ScenarioKind, SCENARIO};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variable, VariableTable};
 use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
@@ -16,17 +17,9 @@ use crate::human::{
     HumanDescription, RandomGoals, RandomGoalsParams, Scenario, Trajectory, DEFAULT_HORIZON_S,
 };
 
-/// Scenario numbers of the `scenario` parameter.
-pub mod scenario_id {
-    /// Walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s (the authors' run).
-    pub const ELLIPSE: i32 = 1;
-    /// Walk up to the centre at 1.6 m/s, reach in with the arm, turn and leave.
-    pub const APPROACH: i32 = 2;
-    /// Walk to random goals around the centre (deterministic for `seed`).
-    pub const RANDOM_GOALS: i32 = 3;
-    /// Replay the CSV file `replay_file` (columns time,x,y,yaw[,arm_reach]).
-    pub const REPLAY: i32 = 4;
-}
+/// Communication step size the model description suggests (s): the authors' 20 Hz. The
+/// outputs are exact functions of time, so any step is as accurate.
+pub const DEFAULT_STEP_SIZE: f64 = 0.05;
 
 /// Angular rate of the ellipse scenario (rad/s): the authors' 0.02 rad per 20 Hz step.
 const ELLIPSE_RATE: f64 = 0.4;
@@ -134,18 +127,25 @@ impl HumanSource {
             value,
             why,
         };
-        let scenario = match id {
-            scenario_id::ELLIPSE => Scenario::Ellipse(EllipseParams {
+        let Some(kind) = ScenarioKind::from_code(id) else {
+            return Err(invalid(
+                "scenario",
+                id.to_string(),
+                format!("must be one of {}: {}", SCENARIO.name, SCENARIO.listing()),
+            ));
+        };
+        let scenario = match kind {
+            ScenarioKind::Ellipse => Scenario::Ellipse(EllipseParams {
                 center: [0.0, 0.0],
                 semi_axes: [2.0 * radius, radius],
                 angular_rate: ELLIPSE_RATE,
             }),
-            scenario_id::APPROACH => {
+            ScenarioKind::Approach => {
                 let approach = Approach::new(approach_params(self.body))
                     .map_err(|e| invalid("scenario", id.to_string(), e.to_string()))?;
                 Scenario::Approach(approach)
             }
-            scenario_id::RANDOM_GOALS => {
+            ScenarioKind::RandomGoals => {
                 let goals = RandomGoals::with_params(
                     random_goal_params(self.body),
                     seed as u32 as u64,
@@ -154,7 +154,7 @@ impl HumanSource {
                 .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
                 Scenario::RandomGoals(goals)
             }
-            scenario_id::REPLAY => {
+            ScenarioKind::Replay => {
                 let text = self.replay_text()?;
                 let trajectory = Trajectory::from_csv(&text).map_err(|e| {
                     let file = &self.state.values.strings[self.vr.replay_file as usize];
@@ -162,13 +162,6 @@ impl HumanSource {
                 })?;
                 self.state.replay_text = Some(text);
                 return Ok(Scenario::Replay(trajectory));
-            }
-            other => {
-                return Err(invalid(
-                    "scenario",
-                    other.to_string(),
-                    "must be 1, 2, 3 or 4".into(),
-                ))
             }
         };
         Ok(scenario.translated(center))
@@ -184,7 +177,11 @@ impl HumanSource {
             return Err(ModelError::InvalidValue {
                 name: "replay_file".into(),
                 value: String::new(),
-                why: "scenario 4 (replay) needs a CSV file path".into(),
+                why: format!(
+                    "scenario {} ({}) needs a CSV file path",
+                    ScenarioKind::Replay.code(),
+                    ScenarioKind::Replay.item_name()
+                ),
             });
         }
         std::fs::read_to_string(file).map_err(|e| ModelError::InvalidValue {
@@ -287,30 +284,31 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         let vb = output("vb", "m/s", "the velocity of endpoint b");
         capsules.push(CapsuleVrs { a, b, va, vb });
     }
-    let scenario = t.integer(
+    let scenario = t.enumeration(
         "scenario",
         Causality::Parameter,
-        "1",
-        "motion: 1 ellipse walk, 2 approach at 1.6 m/s with arm reach, 3 random goals, 4 replay CSV",
+        ScenarioKind::Ellipse,
+        "scripted motion",
     );
-    t.set_integer_start(scenario, scenario_id::ELLIPSE);
-    t.set_bounds(ScalarType::Integer, scenario..scenario + 1, &[(1.0, 4.0)]);
     let seed = t.integer(
         "seed",
         Causality::Parameter,
-        "1",
-        "seed of the random-goal scenario",
+        (0, i32::MAX),
+        &format!(
+            "seed of scenario {} ({})",
+            ScenarioKind::RandomGoals.code(),
+            ScenarioKind::RandomGoals.item_name()
+        ),
     );
     t.set_integer_start(seed, 1);
-    t.set_bounds(
-        ScalarType::Integer,
-        seed..seed + 1,
-        &[(0.0, f64::from(i32::MAX))],
-    );
     let replay_file = t.string_parameter(
         "replay_file",
         "",
-        "CSV file replayed by scenario 4 (header time,x,y,yaw[,arm_reach]; world coordinates)",
+        &format!(
+            "CSV file replayed by scenario {} ({}): header time,x,y,yaw[,arm_reach]; world coordinates",
+            ScenarioKind::Replay.code(),
+            ScenarioKind::Replay.item_name()
+        ),
     );
     // Defaults: the authors' ellipse around the m16ib base; for the disk, an ellipse around the
     // planar arm's base (-0.3, -0.3) that crosses its 0.535 m workspace twice a lap.

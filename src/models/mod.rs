@@ -7,10 +7,13 @@
 pub mod baseline;
 pub mod config;
 pub mod description;
+pub mod enumerations;
 pub mod human_source;
 pub mod plant;
 mod safety_controller;
 mod state;
+mod table_check;
+mod units;
 pub mod variables;
 
 pub use baseline::Baseline;

@@ -10,6 +10,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use super::enumerations::{Coded, EnumerationType, IndexForm};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, Variability, Variable, VariableTable};
 use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
@@ -168,15 +169,20 @@ impl SafetyControllerModel {
             })
         };
         if let Some(bad) = invalid.filter(|bad| !reported(bad)) {
+            let stop = Status::InvalidInput;
             self.log.push((
                 LogCategory::Error,
-                format!("t = {t} s: {bad}; safe stop (status 4)"),
+                format!(
+                    "t = {t} s: {bad}; safe stop (status {} {})",
+                    stop.code(),
+                    stop.item_name()
+                ),
             ));
         } else if invalid.is_none() && status != self.state.last_status {
             let mut text = format!(
                 "t = {t} s: status {} -> {status} ({}), critical pair robot capsule {} / human capsule {}, d = {:.4} m, phi = {:.4}",
                 self.state.last_status,
-                status_name(out.status),
+                out.status.item_name(),
                 out.critical_robot,
                 out.critical_human,
                 out.d,
@@ -229,16 +235,6 @@ impl SafetyControllerModel {
     }
 }
 
-fn status_name(status: Status) -> &'static str {
-    match status {
-        Status::PassThrough => "pass-through",
-        Status::Modified => "modified",
-        Status::Relaxed => "modified with relaxed margin",
-        Status::NoFeasible => "safe stop",
-        Status::InvalidInput => "invalid input",
-    }
-}
-
 fn config_error(e: impl std::fmt::Display) -> ModelError {
     ModelError::Config(e.to_string())
 }
@@ -251,17 +247,14 @@ fn settings_from(
 ) -> Result<SafetySettings, ModelError> {
     let real = |v: u32| values.reals[v as usize];
     let int = |v: u32| values.integers[v as usize];
-    let criterion = Criterion::from_code(int(vr.criterion))
-        .ok_or_else(|| bad_code("criterion", int(vr.criterion), "1, 2 or 3"))?;
-    let source = VelocitySource::from_code(int(vr.velocity_source))
-        .ok_or_else(|| bad_code("velocity_source", int(vr.velocity_source), "1 or 2"))?;
-    let index = match int(vr.index_form) {
-        1 => SafetyIndex::Quadratic { k_d: real(vr.k_d) },
-        2 => SafetyIndex::General {
+    let criterion: Criterion = decode("criterion", int(vr.criterion))?;
+    let source: VelocitySource = decode("velocity_source", int(vr.velocity_source))?;
+    let index = match decode("index_form", int(vr.index_form))? {
+        IndexForm::Quadratic => SafetyIndex::Quadratic { k_d: real(vr.k_d) },
+        IndexForm::Normalized => SafetyIndex::General {
             c: real(vr.c),
             k1: real(vr.k1),
         },
-        other => return Err(bad_code("index_form", other, "1 or 2")),
     };
     let radius = (0..n_human).map(|i| real(vr.human[i].radius)).collect();
     let dmin = (0..n_human).map(|i| real(vr.human[i].dmin)).collect();
@@ -278,12 +271,16 @@ fn settings_from(
     Ok(settings)
 }
 
-fn bad_code(name: &str, value: i32, allowed: &str) -> ModelError {
-    ModelError::InvalidValue {
-        name: name.into(),
-        value: value.to_string(),
-        why: format!("must be {allowed}"),
-    }
+/// The variant of an enumeration parameter's value; the error lists the items.
+fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
+    T::from_code(value).ok_or_else(|| {
+        let ty: &EnumerationType = T::TYPE;
+        ModelError::InvalidValue {
+            name: name.into(),
+            value: value.to_string(),
+            why: format!("must be one of {}: {}", ty.name, ty.listing()),
+        }
+    })
 }
 
 /// The variable table of the DESIGN.md contract.
@@ -374,23 +371,34 @@ fn controller_table(robot: &Robot, human: &HumanDescription) -> (VariableTable, 
         Causality::Output,
         "true when u differs from u_ref",
     );
+    let robot_capsules = i32::try_from(robot.capsule_count()).unwrap_or(i32::MAX);
+    let human_capsules = i32::try_from(human.capsules.len()).unwrap_or(i32::MAX);
+    let no_pair = Status::InvalidInput;
     let critical_robot = t.integer(
         "critical_robot",
         Causality::Output,
-        "1",
-        "robot capsule of the critical pair (1-based, 0 none)",
+        (0, robot_capsules),
+        &format!(
+            "robot capsule of the critical pair (1-based); 0: no pair (status {} {})",
+            no_pair.code(),
+            no_pair.item_name()
+        ),
     );
     let critical_human = t.integer(
         "critical_human",
         Causality::Output,
-        "1",
-        "human capsule of the critical pair (1-based, 0 none)",
+        (0, human_capsules),
+        &format!(
+            "human capsule of the critical pair (1-based); 0: no pair (status {} {})",
+            no_pair.code(),
+            no_pair.item_name()
+        ),
     );
-    let status = t.integer(
+    let status = t.enumeration(
         "status",
         Causality::Output,
-        "1",
-        "0 pass-through, 1 modified, 2 relaxed margin, 3 no feasible safe control (safe stop), 4 invalid input (safe stop)",
+        Status::PassThrough,
+        "what the controller did",
     );
     for out in [u.clone(), phi..phi + 1, d..d + 1, d_dot..d_dot + 1] {
         t.set_depends_on(ScalarType::Real, out, inputs);
@@ -422,7 +430,16 @@ fn controller_table(robot: &Robot, human: &HumanDescription) -> (VariableTable, 
         }
         vr
     };
-    let (k_d_start, c_start, k1_start) = (1.0, 2.0, 1.0);
+    let SafetyIndex::Quadratic { k_d: k_d_start } = defaults.index else {
+        unreachable!("the default safety index is the quadratic one")
+    };
+    let SafetyIndex::General {
+        c: c_start,
+        k1: k1_start,
+    } = SafetyIndex::GENERAL_DEFAULT
+    else {
+        unreachable!("GENERAL_DEFAULT is the general form")
+    };
     let dmin = param(
         "dmin",
         "m",
@@ -545,27 +562,27 @@ fn controller_table(robot: &Robot, human: &HumanDescription) -> (VariableTable, 
         InputKind::Acceleration => Criterion::ForwardLooking,
         InputKind::Torque => Criterion::Both,
     };
-    let mut int_param = |name: &str, what: &str, start: i32| {
-        let vr = t.integer(name, Causality::Parameter, "1", what);
-        t.set_integer_start(vr, start);
-        t.set_variability(ScalarType::Integer, vr..vr + 1, Variability::Tunable);
-        vr
-    };
-    let criterion = int_param(
+    let criterion = t.enumeration(
         "criterion",
-        "when to modify: 1 reactive, 2 forward-looking, 3 both",
-        default_criterion as i32,
+        Causality::Parameter,
+        default_criterion,
+        "when to modify the control",
     );
-    let velocity_source = int_param(
+    let velocity_source = t.enumeration(
         "velocity_source",
-        "human velocities: 1 the va/vb inputs, 2 the online predictor",
-        1,
+        Causality::Parameter,
+        defaults.velocity_source,
+        "where the human velocities come from",
     );
-    let index_form = int_param(
+    let index_form = t.enumeration(
         "index_form",
-        "safety index: 1 phi = D - d^2 - k_d d_dot, 2 general eq. (7)",
-        1,
+        Causality::Parameter,
+        IndexForm::of(&defaults.index),
+        "form of the safety index",
     );
+    for vr in [criterion, velocity_source, index_form] {
+        t.set_variability(ScalarType::Integer, vr..vr + 1, Variability::Tunable);
+    }
     let vr = ControllerVrs {
         q,
         dq,

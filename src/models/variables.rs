@@ -2,6 +2,7 @@
 
 use std::ops::Range;
 
+use super::enumerations::{Coded, EnumerationType};
 use super::{ModelError, Phase};
 
 /// FMI 2.0 causality.
@@ -90,6 +91,8 @@ pub struct Variable {
     pub min: Option<f64>,
     /// Upper bound (Real and Integer only).
     pub max: Option<f64>,
+    /// For an Integer: the enumeration type it is declared as (written as `<Enumeration>`).
+    pub declared_type: Option<&'static EnumerationType>,
     /// For an output: value references (of inputs) it depends on directly; `None` means none.
     pub depends_on: Option<Vec<u32>>,
 }
@@ -276,21 +279,39 @@ impl VariableTable {
         first..first + n as u32
     }
 
-    /// A scalar Integer with the defaults of its causality (outputs discrete and calculated).
+    /// A scalar Integer in `[min, max]` with the defaults of its causality (outputs discrete
+    /// and calculated).
     pub fn integer(
         &mut self,
         name: &str,
         causality: Causality,
-        unit: &'static str,
+        (min, max): (i32, i32),
         description: &str,
     ) -> u32 {
-        self.push(default_variable(
-            name,
-            Start::Integer(None),
-            causality,
-            Some(unit),
-            description,
-        ))
+        let mut var = default_variable(name, Start::Integer(None), causality, None, description);
+        var.min = Some(f64::from(min));
+        var.max = Some(f64::from(max));
+        self.push(var)
+    }
+
+    /// An Integer of the enumeration type of `T`, bounded by its items and described with
+    /// them; a parameter or input starts at `start`, which an output ignores.
+    pub fn enumeration<T: Coded>(
+        &mut self,
+        name: &str,
+        causality: Causality,
+        start: T,
+        description: &str,
+    ) -> u32 {
+        let ty = T::TYPE;
+        let description = format!("{description}: {}", ty.listing());
+        let vr = self.integer(name, causality, (ty.min(), ty.max()), &description);
+        let var = self.var_mut(ScalarType::Integer, vr);
+        var.declared_type = Some(ty);
+        if var.initial != Some(Initial::Calculated) {
+            var.start = Start::Integer(Some(start.code()));
+        }
+        vr
     }
 
     /// A scalar Boolean with the defaults of its causality (no unit).
@@ -397,6 +418,7 @@ fn default_variable(
         description: description.to_owned(),
         min: None,
         max: None,
+        declared_type: None,
         depends_on: None,
     }
 }

@@ -38,6 +38,9 @@ pub struct IndexValue {
 }
 
 impl SafetyIndex {
+    /// Default gains of the general form: `c = 2`, `k1 = 1 s`.
+    pub const GENERAL_DEFAULT: SafetyIndex = SafetyIndex::General { c: 2.0, k1: 1.0 };
+
     /// `phi` of a pair at distance `d` (m) moving apart at `d_dot` (m/s).
     pub fn evaluate(&self, d: f64, d_dot: f64, dmin: f64, gamma: f64) -> IndexValue {
         match *self {

@@ -18,16 +18,6 @@ pub enum Criterion {
 }
 
 impl Criterion {
-    /// From the FMU integer code (1, 2, 3).
-    pub fn from_code(code: i32) -> Option<Self> {
-        match code {
-            1 => Some(Self::Reactive),
-            2 => Some(Self::ForwardLooking),
-            3 => Some(Self::Both),
-            _ => None,
-        }
-    }
-
     /// Whether the reactive rows are used.
     pub fn reactive(self) -> bool {
         matches!(self, Self::Reactive | Self::Both)
@@ -46,17 +36,6 @@ pub enum VelocitySource {
     Measured = 1,
     /// The online predictor's estimate; eq. (9) must hold over its confidence set.
     Estimated = 2,
-}
-
-impl VelocitySource {
-    /// From the FMU integer code (1, 2).
-    pub fn from_code(code: i32) -> Option<Self> {
-        match code {
-            1 => Some(Self::Measured),
-            2 => Some(Self::Estimated),
-            _ => None,
-        }
-    }
 }
 
 /// Parameters of the safety controller. Build with [`SafetySettings::new`] and the setters,
