@@ -8,6 +8,7 @@
 
 pub mod geometry;
 pub mod human;
+pub mod math;
 pub mod models;
 pub mod packaging;
 pub mod predict;

@@ -14,6 +14,7 @@
 //! difference, so the safety controller's `d_dot` is exact.
 
 mod body10;
+mod checks;
 mod disk;
 mod motion;
 mod profile;

@@ -4,13 +4,11 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::profile::{smoothstep, SmoothMove};
+use super::checks::{check_finite, check_positive};
+use super::profile::{smoothstep, SmoothMove, WALK_SPEED};
 use super::random_goals::{RandomGoals, RandomGoalsParams};
 use super::replay::Trajectory;
 use super::{HumanError, HumanPose, HumanPoseRate};
-
-/// ISO 13855 walking speed (m/s).
-pub(super) const WALK_SPEED: f64 = 1.6;
 
 /// An elliptic path at constant angular rate: offset `(a cos(w t), b sin(w t))` from `center`.
 ///
@@ -112,42 +110,6 @@ impl Default for ApproachParams {
             hold_time: 1.0,
             turn_time: 1.0,
         }
-    }
-}
-
-/// Check that `value` is finite and above (or at, with `allow_zero`) zero.
-pub(super) fn check_positive(
-    name: &'static str,
-    value: f64,
-    allow_zero: bool,
-) -> Result<(), HumanError> {
-    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
-    if ok {
-        Ok(())
-    } else {
-        let reason = if allow_zero {
-            "must be finite and >= 0"
-        } else {
-            "must be finite and > 0"
-        };
-        Err(HumanError::InvalidParameter {
-            name,
-            value,
-            reason,
-        })
-    }
-}
-
-/// Check that `value` is finite.
-pub(super) fn check_finite(name: &'static str, value: f64) -> Result<(), HumanError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(HumanError::InvalidParameter {
-            name,
-            value,
-            reason: "must be finite",
-        })
     }
 }
 

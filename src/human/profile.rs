@@ -5,6 +5,9 @@
 
 use std::f64::consts::PI;
 
+/// ISO 13855 walking speed (m/s).
+pub(super) const WALK_SPEED: f64 = 1.6;
+
 /// Cosine smoothstep on [0, 1]: `(1 - cos(pi u)) / 2` and its derivative in `u`; clamped outside.
 pub(super) fn smoothstep(u: f64) -> (f64, f64) {
     if u <= 0.0 {

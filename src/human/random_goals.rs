@@ -9,13 +9,14 @@
 //! goal is a straight line, which may pass inside the inner radius (past the robot base): the
 //! annulus bounds where the human stops, not where it walks.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::motion::{check_finite, check_positive, WALK_SPEED};
-use super::profile::{bump, smoothstep, SmoothMove};
+use super::checks::{check_finite, check_positive};
+use super::profile::{bump, smoothstep, SmoothMove, WALK_SPEED};
 use super::{HumanError, HumanPose, HumanPoseRate};
+use crate::math::{wrap_angle, SplitMix64};
 
 /// Default horizon the goals are drawn for (s).
 pub const DEFAULT_HORIZON_S: f64 = 3600.0;
@@ -101,28 +102,6 @@ impl RandomGoalsParams {
     }
 }
 
-/// splitmix64 (Steele, Lea, Flood 2014): tiny, fast, and good enough for scenario goals.
-struct SplitMix64(u64);
-
-impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1) with 53 random bits.
-    fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-}
-
 /// One leg: turn towards the goal, walk to it, pause (maybe reaching).
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Leg {
@@ -195,7 +174,6 @@ pub struct RandomGoals {
     legs: Vec<Leg>,
 }
 
-/// Wrap an angle to (-pi, pi].
 /// How many goals are drawn at most for a leg that keeps out of the inner circle.
 const GOAL_TRIES: usize = 32;
 
@@ -214,15 +192,6 @@ fn segment_clears_circle(from: [f64; 2], to: [f64; 2], center: [f64; 2], radius:
         from[1] + t * d[1] - center[1],
     ];
     closest[0].hypot(closest[1]) >= radius
-}
-
-fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = angle.rem_euclid(TAU);
-    if wrapped > PI {
-        wrapped - TAU
-    } else {
-        wrapped
-    }
 }
 
 impl RandomGoals {
@@ -245,7 +214,7 @@ impl RandomGoals {
         } else {
             horizon_s.min(MAX_HORIZON_S)
         };
-        let mut rng = SplitMix64(seed);
+        let mut rng = SplitMix64::new(seed);
         let [x, y] = Self::draw_start(&params, &mut rng);
         let start = HumanPose {
             x,

@@ -8,12 +8,12 @@
 //! Yaw is unwrapped on reading (each step taken the short way round), because a tracker's yaw
 //! jumping from +pi to -pi is a small turn, not a spin at an absurd rate.
 
-use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 
 use serde::{Deserialize, Serialize};
 
 use super::{HumanError, HumanPose, HumanPoseRate};
+use crate::math::wrap_angle;
 
 /// One recorded sample.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -126,16 +126,6 @@ fn parse_field(line: usize, column: &'static str, text: &str) -> Result<f64, Hum
             column,
             value,
         })
-    }
-}
-
-/// Wrap an angle to (-pi, pi].
-fn wrap_angle(angle: f64) -> f64 {
-    let wrapped = angle.rem_euclid(TAU);
-    if wrapped > PI {
-        wrapped - TAU
-    } else {
-        wrapped
     }
 }
 

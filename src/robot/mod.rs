@@ -6,6 +6,7 @@
 mod builtin;
 mod description;
 mod dynamics;
+mod inverse_kinematics;
 mod kinematics;
 
 pub use builtin::BUILTIN_NAMES;
@@ -43,6 +44,19 @@ pub enum RobotError {
     /// The JSON could not be parsed.
     #[error("robot description JSON: {0}")]
     Json(String),
+    /// No joint angles put the tool point on the target (inverse kinematics).
+    #[error(
+        "the tool path is not reachable: {residual:.3e} m from ({:.3}, {:.3}, {:.3})",
+        target[0],
+        target[1],
+        target[2]
+    )]
+    Unreachable {
+        /// Distance left between the tool point and the target (m).
+        residual: f64,
+        /// The target (m, world frame).
+        target: [f64; 3],
+    },
     /// The robot has no dynamics (it is acceleration-driven).
     #[error("robot '{0}' has no rigid-body dynamics")]
     NoDynamics(String),

@@ -1,0 +1,39 @@
+//! Range checks of scenario parameters, shared by the scripted motions.
+
+use super::HumanError;
+
+/// Check that `value` is finite and above (or at, with `allow_zero`) zero.
+pub(super) fn check_positive(
+    name: &'static str,
+    value: f64,
+    allow_zero: bool,
+) -> Result<(), HumanError> {
+    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+    if ok {
+        Ok(())
+    } else {
+        let reason = if allow_zero {
+            "must be finite and >= 0"
+        } else {
+            "must be finite and > 0"
+        };
+        Err(HumanError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    }
+}
+
+/// Check that `value` is finite.
+pub(super) fn check_finite(name: &'static str, value: f64) -> Result<(), HumanError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(HumanError::InvalidParameter {
+            name,
+            value,
+            reason: "must be finite",
+        })
+    }
+}
