@@ -9,9 +9,10 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, ScenarioKind, SCENARIO};
+use super::model_core::{Model, ModelCore};
 use super::state::{self, f64_bits, Values};
-use super::variables::{Causality, ScalarType, Variable, VariableTable};
-use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::variables::{Causality, ScalarType, VariableTable};
+use super::{FmuConfig, FmuModel, ModelError, Phase};
 use crate::human::{
     body10_motion, disk_motion, Approach, ApproachParams, CapsuleMotion, EllipseParams,
     HumanDescription, RandomGoals, RandomGoalsParams, Scenario, Trajectory, DEFAULT_HORIZON_S,
@@ -70,7 +71,7 @@ struct HumanState {
 /// The human motion source FMU model.
 pub struct HumanSource {
     body: Body,
-    table: VariableTable,
+    core: ModelCore,
     vr: HumanVrs,
     scenario: Scenario,
     initial: HumanState,
@@ -100,7 +101,7 @@ impl HumanSource {
         };
         let mut source = HumanSource {
             body,
-            table,
+            core: ModelCore::new(table),
             vr,
             scenario: Scenario::ellipse(),
             state: initial.clone(),
@@ -353,49 +354,24 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     (t, vr)
 }
 
-impl FmuModel for HumanSource {
-    fn variables(&self) -> &[Variable] {
-        self.table.variables()
+impl Model for HumanSource {
+    fn parts(&self) -> (&ModelCore, &Values) {
+        (&self.core, &self.state.values)
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
-        self.state.values.get_real(&self.table, vr)
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+        (&mut self.core, &mut self.state.values)
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_real(&self.table, vr, value, phase)
-    }
-
-    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
-        self.state.values.get_integer(&self.table, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_integer(&self.table, vr, value, phase)
-    }
-
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
-        self.state.values.get_boolean(&self.table, vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_boolean(&self.table, vr, value, phase)
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
-        self.state.values.get_string(&self.table, vr)
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
-        self.state
-            .values
-            .set_string(&self.table, vr, value, phase)?;
-        // A new path must be read again.
-        self.state.replay_text = None;
+    fn after_set(&mut self, ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
+        if ty == ScalarType::String {
+            // A new path must be read again.
+            self.state.replay_text = None;
+        }
         Ok(())
     }
 
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.state.replay_text = None;
         self.scenario = self.build_scenario()?;
         self.state.time = start_time;
@@ -404,14 +380,13 @@ impl FmuModel for HumanSource {
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        check_step(step)?;
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         self.state.time = time + step;
         self.write_outputs();
         Ok(())
     }
 
-    fn reset(&mut self) {
+    fn reset_state(&mut self) {
         self.state = self.initial.clone();
         self.scenario = Scenario::ellipse();
         if let Ok(scenario) = self.build_scenario() {
@@ -419,13 +394,13 @@ impl FmuModel for HumanSource {
         }
     }
 
-    fn save_state(&self) -> Vec<u8> {
+    fn save(&self) -> Vec<u8> {
         state::to_bytes(&self.state)
     }
 
-    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.table)?;
+        restored.values.check_shape(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default
@@ -446,8 +421,6 @@ impl FmuModel for HumanSource {
             }
         }
     }
-
-    fn drain_log(&mut self, _sink: &mut dyn FnMut(LogCategory, &str)) {}
 }
 
 /// Build the human source of a configuration (which must name a human).

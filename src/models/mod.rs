@@ -9,6 +9,7 @@ pub mod config;
 pub mod description;
 pub mod enumerations;
 pub mod human_source;
+mod model_core;
 pub mod plant;
 mod safety_controller;
 mod state;

@@ -8,9 +8,10 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use super::model_core::{Model, ModelCore};
 use super::state::{self, f64_bits, Values};
-use super::variables::{Causality, ScalarType, Variable, VariableTable};
-use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::variables::{Causality, ScalarType, VariableTable};
+use super::{FmuConfig, FmuModel, ModelError, Phase};
 use crate::robot::{InputKind, JointVector, Robot};
 
 /// Longest internal RK4 step of a torque-driven plant (s).
@@ -38,7 +39,7 @@ struct PlantState {
 /// The robot plant FMU model `ArmPlant_<robot>`.
 pub struct ArmPlant {
     robot: Robot,
-    table: VariableTable,
+    core: ModelCore,
     vr: PlantVrs,
     initial: PlantState,
     state: PlantState,
@@ -54,7 +55,7 @@ impl ArmPlant {
         };
         let mut plant = ArmPlant {
             robot,
-            table,
+            core: ModelCore::new(table),
             vr,
             state: initial.clone(),
             initial,
@@ -182,77 +183,49 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
     (t, PlantVrs { u, q, dq, q0, dq0 })
 }
 
-impl FmuModel for ArmPlant {
-    fn variables(&self) -> &[Variable] {
-        self.table.variables()
+impl Model for ArmPlant {
+    fn parts(&self) -> (&ModelCore, &Values) {
+        (&self.core, &self.state.values)
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
-        self.state.values.get_real(&self.table, vr)
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+        (&mut self.core, &mut self.state.values)
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_real(&self.table, vr, value, phase)?;
+    fn after_set(&mut self, ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
         let is_initial = self.vr.q0.contains(&vr) || self.vr.dq0.contains(&vr);
-        if is_initial && phase != Phase::Running {
+        if ty == ScalarType::Real && is_initial && phase != Phase::Running {
             self.copy_initial_state();
         }
         Ok(())
     }
 
-    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
-        self.state.values.get_integer(&self.table, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_integer(&self.table, vr, value, phase)
-    }
-
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
-        self.state.values.get_boolean(&self.table, vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_boolean(&self.table, vr, value, phase)
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
-        self.state.values.get_string(&self.table, vr)
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_string(&self.table, vr, value, phase)
-    }
-
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.copy_initial_state();
         self.state.time = start_time;
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        check_step(step)?;
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         self.integrate(step)?;
         self.state.time = time + step;
         Ok(())
     }
 
-    fn reset(&mut self) {
+    fn reset_state(&mut self) {
         self.state = self.initial.clone();
     }
 
-    fn save_state(&self) -> Vec<u8> {
+    fn save(&self) -> Vec<u8> {
         state::to_bytes(&self.state)
     }
 
-    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: PlantState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.table)?;
+        restored.values.check_shape(&self.core.table)?;
         self.state = restored;
         Ok(())
     }
-
-    fn drain_log(&mut self, _sink: &mut dyn FnMut(LogCategory, &str)) {}
 }
 
 /// Build the plant of a configuration (which must name a robot).

@@ -11,9 +11,10 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
+use super::model_core::{Model, ModelCore};
 use super::state::{self, f64_bits, Values};
-use super::variables::{Variable, VariableTable};
-use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::variables::VariableTable;
+use super::{FmuConfig, FmuModel, LogCategory, ModelError};
 use crate::geometry::Vec3;
 use crate::math::{splitmix64_mix, unit_interval, SplitMix64};
 use crate::robot::{InputKind, JointVector, Robot};
@@ -79,14 +80,11 @@ struct BaselineState {
 /// The baseline controller FMU model.
 pub struct Baseline {
     robot: Robot,
-    table: VariableTable,
+    core: ModelCore,
     common: CommonVrs,
     strategy: Strategy,
     initial: BaselineState,
     state: BaselineState,
-    /// Outputs are stale: inputs, parameters or time changed since the last evaluation.
-    dirty: bool,
-    log: Vec<(LogCategory, String)>,
 }
 
 impl Baseline {
@@ -107,13 +105,11 @@ impl Baseline {
         };
         Baseline {
             robot,
-            table: t,
+            core: ModelCore::new(t),
             common,
             strategy,
             state: initial.clone(),
             initial,
-            dirty: true,
-            log: Vec::new(),
         }
     }
 
@@ -125,19 +121,6 @@ impl Baseline {
 
     fn real(&self, vr: u32) -> f64 {
         self.state.values.reals[vr as usize]
-    }
-
-    /// Recompute the outputs from the inputs at the current time, if anything changed.
-    fn evaluate(&mut self) -> Result<(), ModelError> {
-        if !self.dirty {
-            return Ok(());
-        }
-        match &self.strategy {
-            Strategy::Goals(vrs) => self.evaluate_goals(&vrs.clone())?,
-            Strategy::Path(vrs, _) => self.evaluate_path(&vrs.clone()),
-        }
-        self.dirty = false;
-        Ok(())
     }
 
     /// The goal the controller aims at now: the committed one, or the next if it is reached.
@@ -241,10 +224,10 @@ impl Baseline {
             self.real(vrs.lead_in),
         )?;
         if mismatch > 1e-6 {
-            self.log.push((
+            self.core.log(
                 LogCategory::Warning,
                 format!("joint path is not periodic: {mismatch:.3e} rad jump after each loop"),
-            ));
+            );
         }
         if let Strategy::Path(_, slot) = &mut self.strategy {
             *slot = Some(trajectory);
@@ -292,86 +275,57 @@ fn unit_random(seed: i32, index: i32, joint: usize) -> f64 {
     unit_interval(splitmix64_mix(z))
 }
 
-impl FmuModel for Baseline {
-    fn variables(&self) -> &[Variable] {
-        self.table.variables()
+impl Model for Baseline {
+    fn parts(&self) -> (&ModelCore, &Values) {
+        (&self.core, &self.state.values)
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
-        self.evaluate()?;
-        self.state.values.get_real(&self.table, vr)
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+        (&mut self.core, &mut self.state.values)
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_real(&self.table, vr, value, phase)?;
-        self.dirty = true;
-        Ok(())
+    /// The outputs for the inputs at the current time.
+    fn calculate(&mut self) -> Result<(), ModelError> {
+        match &self.strategy {
+            Strategy::Goals(vrs) => self.evaluate_goals(&vrs.clone()),
+            Strategy::Path(vrs, _) => {
+                self.evaluate_path(&vrs.clone());
+                Ok(())
+            }
+        }
     }
 
-    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
-        self.evaluate()?;
-        self.state.values.get_integer(&self.table, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
-        self.state
-            .values
-            .set_integer(&self.table, vr, value, phase)?;
-        self.dirty = true;
-        Ok(())
-    }
-
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
-        self.state.values.get_boolean(&self.table, vr)
-    }
-
-    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_boolean(&self.table, vr, value, phase)
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
-        self.state.values.get_string(&self.table, vr)
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_string(&self.table, vr, value, phase)
-    }
-
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.build_trajectory()?;
         self.state.time = start_time;
         self.state.initialized = true;
-        self.dirty = true;
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        check_step(step)?;
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         // Commit the goal switch the outputs at `time` already showed.
-        self.evaluate()?;
+        self.refresh()?;
         if let Strategy::Goals(vrs) = &self.strategy {
             self.state.goal_index = self.state.values.integers[vrs.goal_index as usize];
         }
         self.state.time = time + step;
-        self.dirty = true;
         Ok(())
     }
 
-    fn reset(&mut self) {
+    fn reset_state(&mut self) {
         self.state = self.initial.clone();
         if let Strategy::Path(_, trajectory) = &mut self.strategy {
             *trajectory = None;
         }
-        self.dirty = true;
     }
 
-    fn save_state(&self) -> Vec<u8> {
+    fn save(&self) -> Vec<u8> {
         state::to_bytes(&self.state)
     }
 
-    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: BaselineState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.table)?;
+        restored.values.check_shape(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         // The trajectory is a pure function of the fixed path parameters: rebuild it.
         let rebuilt = if self.state.initialized {
@@ -388,14 +342,7 @@ impl FmuModel for Baseline {
                 *trajectory = None;
             }
         }
-        self.dirty = true;
         Ok(())
-    }
-
-    fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
-        for (category, message) in self.log.drain(..) {
-            sink(category, &message);
-        }
     }
 }
 

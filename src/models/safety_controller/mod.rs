@@ -11,9 +11,10 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, EnumerationType, IndexForm};
+use super::model_core::{Model, ModelCore};
 use super::state::{self, f64_bits, Values};
-use super::variables::{ScalarType, Variable, VariableTable};
-use super::{check_step, FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use super::variables::ScalarType;
+use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::human::HumanDescription;
 
 mod table;
@@ -40,14 +41,12 @@ struct ControllerState {
 /// The safety controller FMU model.
 pub struct SafetyControllerModel {
     description: RobotDescription,
-    table: VariableTable,
+    core: ModelCore,
     vr: ControllerVrs,
     controller: Controller,
     inputs: ControllerInputs,
     state: ControllerState,
     initial: ControllerState,
-    dirty: bool,
-    log: Vec<(LogCategory, String)>,
     /// The rejected input logged last, so a bad input is reported once, not every step.
     last_invalid: Option<InvalidInput>,
 }
@@ -67,28 +66,14 @@ impl SafetyControllerModel {
         };
         Ok(Self {
             description: robot.description().clone(),
-            table,
+            core: ModelCore::new(table),
             inputs: ControllerInputs::new(human.capsules.len()),
             controller,
             state: initial.clone(),
             initial,
             vr,
-            dirty: true,
-            log: Vec::new(),
             last_invalid: None,
         })
-    }
-
-    /// Recompute the outputs from the inputs when something changed since the last time.
-    fn evaluate(&mut self) {
-        if !self.dirty {
-            return;
-        }
-        self.dirty = false;
-        self.read_inputs();
-        let out = self.controller.step(&self.inputs);
-        self.write_outputs(&out);
-        self.log_status(&out);
     }
 
     fn read_inputs(&mut self) {
@@ -130,14 +115,14 @@ impl SafetyControllerModel {
         };
         if let Some(bad) = invalid.filter(|bad| !reported(bad)) {
             let stop = Status::InvalidInput;
-            self.log.push((
+            self.core.log(
                 LogCategory::Error,
                 format!(
                     "t = {t} s: {bad}; safe stop (status {} {})",
                     stop.code(),
                     stop.item_name()
                 ),
-            ));
+            );
         } else if invalid.is_none() && status != self.state.last_status {
             let mut text = format!(
                 "t = {t} s: status {} -> {status} ({}), critical pair robot capsule {} / human capsule {}, d = {:.4} m, phi = {:.4}",
@@ -151,7 +136,7 @@ impl SafetyControllerModel {
             if out.status == Status::NoFeasible {
                 let _ = write!(text, "; no feasible safe control, braking");
             }
-            self.log.push((LogCategory::SafetyIntervention, text));
+            self.core.log(LogCategory::SafetyIntervention, text);
         }
         self.state.last_status = status;
         self.last_invalid = invalid;
@@ -188,10 +173,6 @@ impl SafetyControllerModel {
             || v.human.iter().any(|h| {
                 h.a.contains(&vr) || h.b.contains(&vr) || h.va.contains(&vr) || h.vb.contains(&vr)
             })
-    }
-
-    fn is_output_real(&self, vr: u32) -> bool {
-        self.vr.u.contains(&vr) || [self.vr.phi, self.vr.d, self.vr.d_dot].contains(&vr)
     }
 }
 
@@ -243,109 +224,67 @@ fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
     })
 }
 
-impl FmuModel for SafetyControllerModel {
-    fn variables(&self) -> &[Variable] {
-        self.table.variables()
+impl Model for SafetyControllerModel {
+    fn parts(&self) -> (&ModelCore, &Values) {
+        (&self.core, &self.state.values)
     }
 
-    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
-        if self.is_output_real(vr) {
-            self.evaluate();
-        }
-        self.state.values.get_real(&self.table, vr)
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+        (&mut self.core, &mut self.state.values)
     }
 
-    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
-        if self.is_input(vr) {
-            // Stored even when not finite: the controller answers it with a safe stop.
-            self.table.check_set(ScalarType::Real, vr, phase, None)?;
-            self.state.values.reals[vr as usize] = value;
-            self.dirty = true;
-            return Ok(());
-        }
-        let old = self.state.values.get_real(&self.table, vr)?;
-        self.state.values.set_real(&self.table, vr, value, phase)?;
-        if phase == Phase::Running {
-            if let Err(e) = self.apply_settings() {
-                self.state.values.reals[vr as usize] = old;
-                return Err(e);
-            }
-        }
-        self.dirty = true;
+    /// The safe control for the current inputs.
+    fn calculate(&mut self) -> Result<(), ModelError> {
+        self.read_inputs();
+        let out = self.controller.step(&self.inputs);
+        self.write_outputs(&out);
+        self.log_status(&out);
         Ok(())
     }
 
-    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
-        self.evaluate();
-        self.state.values.get_integer(&self.table, vr)
-    }
-
-    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
-        let old = self.state.values.get_integer(&self.table, vr)?;
-        self.state
-            .values
-            .set_integer(&self.table, vr, value, phase)?;
-        if phase == Phase::Running {
-            if let Err(e) = self.apply_settings() {
-                self.state.values.integers[vr as usize] = old;
-                return Err(e);
-            }
+    /// A parameter changed while running reconfigures the controller.
+    fn after_set(&mut self, _ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
+        if phase == Phase::Running && !self.is_input(vr) {
+            self.apply_settings()?;
         }
-        self.dirty = true;
         Ok(())
     }
 
-    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
-        self.evaluate();
-        self.state.values.get_boolean(&self.table, vr)
+    /// Inputs are stored even when not finite: the controller answers them with a safe stop.
+    fn stores_any_real(&self, vr: u32) -> bool {
+        self.is_input(vr)
     }
 
-    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_boolean(&self.table, vr, value, phase)
-    }
-
-    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
-        self.state.values.get_string(&self.table, vr)
-    }
-
-    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
-        self.state.values.set_string(&self.table, vr, value, phase)
-    }
-
-    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.rebuild()?;
         self.state.time = start_time;
-        self.dirty = true;
         Ok(())
     }
 
-    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
-        check_step(step)?;
-        self.evaluate();
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        self.refresh()?;
         self.controller.commit(&self.inputs);
         self.state.time = time + step;
         Ok(())
     }
 
-    fn reset(&mut self) {
+    fn reset_state(&mut self) {
         self.state = self.initial.clone();
         // The initial parameters always build (they did at construction).
         let _ = self.rebuild();
         self.controller.reset();
-        self.dirty = true;
-        self.log.clear();
         self.last_invalid = None;
     }
 
-    fn save_state(&self) -> Vec<u8> {
+    fn save(&self) -> Vec<u8> {
         let mut saved = self.state.clone();
         saved.predictor = self.controller.save_state();
         state::to_bytes(&saved)
     }
 
-    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: ControllerState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.table)?;
+        restored.values.check_shape(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         let rebuilt = self.rebuild().and_then(|()| {
             self.controller
@@ -357,14 +296,7 @@ impl FmuModel for SafetyControllerModel {
             let _ = self.rebuild();
             return Err(e);
         }
-        self.dirty = true;
         Ok(())
-    }
-
-    fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
-        for (category, text) in self.log.drain(..) {
-            sink(category, &text);
-        }
     }
 }
 

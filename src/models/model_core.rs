@@ -1,0 +1,224 @@
+//! The part of the FMI model interface every model shares (as in modelica/Reference-FMUs):
+//! value access by reference, the "inputs changed, recompute" flag and the log. A model
+//! implements [`Model`]: it declares its variables, computes its outputs in
+//! [`Model::calculate`] and steps; [`FmuModel`] comes with it.
+
+use super::state::Values;
+use super::variables::{Causality, ScalarType, Variable, VariableTable};
+use super::{FmuModel, LogCategory, ModelError, Phase};
+
+/// What every model has besides its own state: the variable table, the recompute flag and the
+/// log lines not yet handed to the FMI layer.
+#[derive(Debug)]
+pub(crate) struct ModelCore {
+    /// The variables.
+    pub table: VariableTable,
+    /// Outputs are stale: an input, a parameter or the time changed since the last calculation.
+    pub dirty: bool,
+    /// Log lines produced since the last drain.
+    pub log: Vec<(LogCategory, String)>,
+}
+
+impl ModelCore {
+    /// Core of a model with this variable table; its outputs are still to be calculated.
+    pub fn new(table: VariableTable) -> Self {
+        Self {
+            table,
+            dirty: true,
+            log: Vec::new(),
+        }
+    }
+
+    /// Queue a log line.
+    pub fn log(&mut self, category: LogCategory, text: String) {
+        self.log.push((category, text));
+    }
+}
+
+/// A plain-Rust FMU model: its variables, how it calculates and how it steps.
+pub(crate) trait Model: Send {
+    /// The core and the current variable values.
+    fn parts(&self) -> (&ModelCore, &Values);
+    /// The core and the current variable values, mutably.
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values);
+
+    /// Recompute the outputs from the current inputs, parameters and time.
+    fn calculate(&mut self) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// React to a value just written (e.g. apply a tunable parameter); on error the core puts
+    /// the old value back.
+    fn after_set(&mut self, _ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
+        Ok(())
+    }
+
+    /// Whether the Real `vr` is stored as given, even when not finite, because the model
+    /// answers bad values itself (the safety controller's inputs).
+    fn stores_any_real(&self, _vr: u32) -> bool {
+        false
+    }
+
+    /// `fmi2ExitInitializationMode`: validate parameters, set the initial state.
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError>;
+    /// Commit the current sample and advance from `time` by `step` (s), `step > 0`.
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError>;
+    /// Back to the state right after construction.
+    fn reset_state(&mut self);
+    /// The complete mutable state as bytes.
+    fn save(&self) -> Vec<u8>;
+    /// Restore what `save` wrote; on error the model is unchanged.
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
+
+    /// Calculate if anything changed since the last time.
+    fn refresh(&mut self) -> Result<(), ModelError> {
+        if self.parts().0.dirty {
+            self.calculate()?;
+            self.parts_mut().0.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+/// Refresh before reading a calculated variable (output or local) of any type.
+fn refresh_for<M: Model>(model: &mut M, ty: ScalarType, vr: u32) -> Result<(), ModelError> {
+    let var = model.parts().0.table.lookup(ty, vr)?;
+    if matches!(var.causality, Causality::Output | Causality::Local) {
+        model.refresh()?;
+    }
+    Ok(())
+}
+
+/// Write with `write`, then run the model's hook; if it refuses, `restore` puts the old value
+/// back and the outputs stay as they were.
+fn set_with<M: Model>(
+    model: &mut M,
+    (ty, vr, phase): (ScalarType, u32, Phase),
+    write: impl FnOnce(&VariableTable, &mut Values) -> Result<(), ModelError>,
+    restore: impl FnOnce(&mut Values),
+) -> Result<(), ModelError> {
+    let (core, values) = model.parts_mut();
+    write(&core.table, values)?;
+    if let Err(e) = model.after_set(ty, vr, phase) {
+        restore(model.parts_mut().1);
+        return Err(e);
+    }
+    model.parts_mut().0.dirty = true;
+    Ok(())
+}
+
+impl<M: Model> FmuModel for M {
+    fn variables(&self) -> &[Variable] {
+        self.parts().0.table.variables()
+    }
+
+    fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
+        refresh_for(self, ScalarType::Real, vr)?;
+        let (core, values) = self.parts();
+        values.get_real(&core.table, vr)
+    }
+
+    fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
+        let any = self.stores_any_real(vr);
+        let (core, values) = self.parts();
+        let old = values.get_real(&core.table, vr)?;
+        let write = |table: &VariableTable, values: &mut Values| {
+            if any {
+                table.check_set(ScalarType::Real, vr, phase, None)?;
+                values.reals[vr as usize] = value;
+                Ok(())
+            } else {
+                values.set_real(table, vr, value, phase)
+            }
+        };
+        set_with(self, (ScalarType::Real, vr, phase), write, |values| {
+            values.reals[vr as usize] = old;
+        })
+    }
+
+    fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
+        refresh_for(self, ScalarType::Integer, vr)?;
+        let (core, values) = self.parts();
+        values.get_integer(&core.table, vr)
+    }
+
+    fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
+        let (core, values) = self.parts();
+        let old = values.get_integer(&core.table, vr)?;
+        let write = |table: &VariableTable, values: &mut Values| {
+            values.set_integer(table, vr, value, phase)
+        };
+        set_with(self, (ScalarType::Integer, vr, phase), write, |values| {
+            values.integers[vr as usize] = old;
+        })
+    }
+
+    fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
+        refresh_for(self, ScalarType::Boolean, vr)?;
+        let (core, values) = self.parts();
+        values.get_boolean(&core.table, vr)
+    }
+
+    fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
+        let (core, values) = self.parts();
+        let old = values.get_boolean(&core.table, vr)?;
+        let write = |table: &VariableTable, values: &mut Values| {
+            values.set_boolean(table, vr, value, phase)
+        };
+        set_with(self, (ScalarType::Boolean, vr, phase), write, |values| {
+            values.booleans[vr as usize] = old;
+        })
+    }
+
+    fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {
+        refresh_for(self, ScalarType::String, vr)?;
+        let (core, values) = self.parts();
+        values.get_string(&core.table, vr)
+    }
+
+    fn set_string(&mut self, vr: u32, value: &str, phase: Phase) -> Result<(), ModelError> {
+        let (core, values) = self.parts();
+        let old = values.get_string(&core.table, vr)?.to_owned();
+        let write =
+            |table: &VariableTable, values: &mut Values| values.set_string(table, vr, value, phase);
+        set_with(self, (ScalarType::String, vr, phase), write, |values| {
+            values.strings[vr as usize] = old;
+        })
+    }
+
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.initialize(start_time)?;
+        self.parts_mut().0.dirty = true;
+        Ok(())
+    }
+
+    fn do_step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        super::check_step(step)?;
+        self.step(time, step)?;
+        self.parts_mut().0.dirty = true;
+        Ok(())
+    }
+
+    fn reset(&mut self) {
+        self.reset_state();
+        let core = self.parts_mut().0;
+        core.dirty = true;
+        core.log.clear();
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        self.save()
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        self.load(bytes)?;
+        self.parts_mut().0.dirty = true;
+        Ok(())
+    }
+
+    fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
+        for (category, text) in self.parts_mut().0.log.drain(..) {
+            sink(category, &text);
+        }
+    }
+}
