@@ -279,6 +279,25 @@ impl VariableTable {
         first..first + n as u32
     }
 
+    /// The measured joint state inputs `q[j]` (rad) and `dq[j]` (rad/s) of an `n`-joint robot.
+    pub fn joint_state_inputs(&mut self, n: usize) -> (Range<u32>, Range<u32>) {
+        let q = self.real_vector(
+            "q",
+            n,
+            Causality::Input,
+            "rad",
+            "measured position of joint",
+        );
+        let dq = self.real_vector(
+            "dq",
+            n,
+            Causality::Input,
+            "rad/s",
+            "measured speed of joint",
+        );
+        (q, dq)
+    }
+
     /// A scalar Integer in `[min, max]` with the defaults of its causality (outputs discrete
     /// and calculated).
     pub fn integer(

@@ -19,20 +19,7 @@ pub(super) fn common_table(t: &mut VariableTable, robot: &Robot) -> CommonVrs {
         InputKind::Torque => ("N.m", "baseline torque of joint", 9.0, 6.0),
         InputKind::Acceleration => ("rad/s2", "baseline acceleration of joint", 16.0, 8.0),
     };
-    let q = t.real_vector(
-        "q",
-        n,
-        Causality::Input,
-        "rad",
-        "measured position of joint",
-    );
-    let dq = t.real_vector(
-        "dq",
-        n,
-        Causality::Input,
-        "rad/s",
-        "measured speed of joint",
-    );
+    let (q, dq) = t.joint_state_inputs(n);
     let u_ref = t.real_vector("u_ref", n, Causality::Output, u_unit, u_what);
     match robot.input_kind() {
         // Computed torque couples the joints through M(q) and N(q, dq).

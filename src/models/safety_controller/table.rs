@@ -64,21 +64,8 @@ pub(super) fn controller_table(
         InputKind::Torque => "N.m",
     };
     let mut t = VariableTable::new();
-    let q = t.real_vector(
-        "q",
-        n,
-        Causality::Input,
-        "rad",
-        "measured position of joint",
-    );
+    let (q, dq) = t.joint_state_inputs(n);
     t.set_real_starts(q.clone(), &robot.home().as_slice()[..n]);
-    let dq = t.real_vector(
-        "dq",
-        n,
-        Causality::Input,
-        "rad/s",
-        "measured speed of joint",
-    );
     let u_ref = t.real_vector(
         "u_ref",
         n,
