@@ -245,6 +245,13 @@ pub trait Coded: Copy + Sized + 'static {
             .item(self.code())
             .map_or("unknown", |item| item.name)
     }
+
+    /// The meaning of this variant, as the model description states it.
+    fn item_description(self) -> &'static str {
+        Self::TYPE
+            .item(self.code())
+            .map_or("unknown", |item| item.description)
+    }
 }
 
 macro_rules! coded {

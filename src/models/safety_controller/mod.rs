@@ -16,15 +16,14 @@ use super::state::{self, f64_bits, Values};
 use super::variables::ScalarType;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::human::HumanDescription;
-
-mod table;
-
 use crate::robot::{Robot, RobotDescription};
 use crate::safety::{
     Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
     SafetySettings, Status, VelocitySource,
 };
 use table::{controller_table, ControllerVrs};
+
+mod table;
 
 /// Everything that changes while the controller runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -62,7 +61,7 @@ impl SafetyControllerModel {
             values,
             time: 0.0,
             predictor: controller.save_state(),
-            last_status: Status::PassThrough as i32,
+            last_status: Status::PassThrough.code(),
         };
         Ok(Self {
             description: robot.description().clone(),
@@ -99,12 +98,12 @@ impl SafetyControllerModel {
         values.booleans[self.vr.active as usize] = out.active;
         values.integers[self.vr.critical_robot as usize] = out.critical_robot as i32;
         values.integers[self.vr.critical_human as usize] = out.critical_human as i32;
-        values.integers[self.vr.status as usize] = out.status as i32;
+        values.integers[self.vr.status as usize] = out.status.code();
     }
 
     /// One log line when the status changes or an input is rejected.
     fn log_status(&mut self, out: &ControllerOutputs) {
-        let status = out.status as i32;
+        let status = out.status.code();
         let t = self.state.time;
         let invalid = self.controller.last_invalid_input();
         // Same input, same reason: already reported. Not `==` on the value: NaN != NaN.
@@ -134,7 +133,7 @@ impl SafetyControllerModel {
                 out.phi
             );
             if out.status == Status::NoFeasible {
-                let _ = write!(text, "; no feasible safe control, braking");
+                let _ = write!(text, "; {}", out.status.item_description());
             }
             self.core.log(LogCategory::SafetyIntervention, text);
         }
