@@ -1,0 +1,314 @@
+//! SafetyController: the safe set algorithm as an FMU model (`SafetyController_<robot>`).
+//!
+//! Outputs are direct feedthrough: they are recomputed from the inputs on the first get after
+//! a set. `do_step` commits the sample (the predictor learns the human motion) and advances
+//! time. An input that is not a finite, physical value is stored as it is, so the next
+//! evaluation answers the safe stop of status 4 and says why through the log.
+
+use std::fmt::Write as _;
+use std::ops::Range;
+
+use serde::{Deserialize, Serialize};
+
+use super::enumerations::{Coded, EnumerationType, IndexForm};
+use super::model_core::{Model, ModelCore};
+use super::state::{self, f64_bits, Values};
+use super::variables::ScalarType;
+use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use crate::human::HumanDescription;
+use crate::robot::{Robot, RobotDescription};
+use crate::safety::{
+    Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
+    SafetySettings, Status, VelocitySource,
+};
+use table::{controller_table, ControllerVrs};
+
+mod table;
+
+/// Everything that changes while the controller runs.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct ControllerState {
+    values: Values,
+    #[serde(with = "f64_bits")]
+    time: f64,
+    /// Saved predictor state of the controller.
+    predictor: Vec<u8>,
+    /// Status of the last evaluation (for logging changes).
+    last_status: i32,
+}
+
+/// The safety controller FMU model.
+pub struct SafetyControllerModel {
+    description: RobotDescription,
+    core: ModelCore,
+    vr: ControllerVrs,
+    controller: Controller,
+    inputs: ControllerInputs,
+    state: ControllerState,
+    initial: ControllerState,
+    /// The rejected input logged last, so a bad input is reported once, not every step.
+    last_invalid: Option<InvalidInput>,
+}
+
+impl SafetyControllerModel {
+    /// Controller of `robot` protecting the capsules of `human`, parameters at their defaults.
+    pub fn new(robot: Robot, human: &HumanDescription) -> Result<Self, ModelError> {
+        let (table, vr) = controller_table(&robot, human);
+        let values = Values::from_starts(&table);
+        let settings = settings_from(&values, &vr, human.capsules.len())?;
+        let controller = Controller::new(robot.clone(), settings).map_err(config_error)?;
+        let initial = ControllerState {
+            values,
+            time: 0.0,
+            predictor: controller.save_state(),
+            last_status: Status::PassThrough.code(),
+        };
+        Ok(Self {
+            description: robot.description().clone(),
+            core: ModelCore::new(table),
+            inputs: ControllerInputs::new(human.capsules.len()),
+            controller,
+            state: initial.clone(),
+            initial,
+            vr,
+            last_invalid: None,
+        })
+    }
+
+    fn read_inputs(&mut self) {
+        let values = &self.state.values;
+        values.read_reals(&self.vr.q, self.inputs.q.as_mut_slice());
+        values.read_reals(&self.vr.dq, self.inputs.dq.as_mut_slice());
+        values.read_reals(&self.vr.u_ref, self.inputs.u_ref.as_mut_slice());
+        for (h, vrs) in self.inputs.human.iter_mut().zip(&self.vr.human) {
+            values.read_reals(&vrs.a, h.a.as_mut_slice());
+            values.read_reals(&vrs.b, h.b.as_mut_slice());
+            values.read_reals(&vrs.va, h.va.as_mut_slice());
+            values.read_reals(&vrs.vb, h.vb.as_mut_slice());
+        }
+    }
+
+    fn write_outputs(&mut self, out: &ControllerOutputs) {
+        let n = self.vr.u.len();
+        let values = &mut self.state.values;
+        values.write_reals(&self.vr.u, &out.u.as_slice()[..n]);
+        values.reals[self.vr.phi as usize] = out.phi;
+        values.reals[self.vr.d as usize] = out.d;
+        values.reals[self.vr.d_dot as usize] = out.d_dot;
+        values.booleans[self.vr.active as usize] = out.active;
+        values.integers[self.vr.critical_robot as usize] = out.critical_robot as i32;
+        values.integers[self.vr.critical_human as usize] = out.critical_human as i32;
+        values.integers[self.vr.status as usize] = out.status.code();
+    }
+
+    /// One log line when the status changes or an input is rejected.
+    fn log_status(&mut self, out: &ControllerOutputs) {
+        let status = out.status.code();
+        let t = self.state.time;
+        let invalid = self.controller.last_invalid_input();
+        // Same input, same reason: already reported. Not `==` on the value: NaN != NaN.
+        let reported = |bad: &InvalidInput| {
+            self.last_invalid.is_some_and(|last| {
+                (last.signal, last.index, last.why) == (bad.signal, bad.index, bad.why)
+            })
+        };
+        if let Some(bad) = invalid.filter(|bad| !reported(bad)) {
+            let stop = Status::InvalidInput;
+            self.core.log(
+                LogCategory::Error,
+                format!(
+                    "t = {t} s: {bad}; safe stop (status {} {})",
+                    stop.code(),
+                    stop.item_name()
+                ),
+            );
+        } else if invalid.is_none() && status != self.state.last_status {
+            let mut text = format!(
+                "t = {t} s: status {} -> {status} ({}), critical pair robot capsule {} / human capsule {}, d = {:.4} m, phi = {:.4}",
+                self.state.last_status,
+                out.status.item_name(),
+                out.critical_robot,
+                out.critical_human,
+                out.d,
+                out.phi
+            );
+            if out.status == Status::NoFeasible {
+                let _ = write!(text, "; {}", out.status.item_description());
+            }
+            self.core.log(LogCategory::SafetyIntervention, text);
+        }
+        self.state.last_status = status;
+        self.last_invalid = invalid;
+    }
+
+    /// Apply the tunable parameters to the running controller; unchanged on error.
+    fn apply_settings(&mut self) -> Result<(), ModelError> {
+        let settings = settings_from(&self.state.values, &self.vr, self.inputs.human.len())?;
+        self.controller.set_settings(settings).map_err(config_error)
+    }
+
+    /// Rebuild the controller from the fixed parameters (limits) and the tunable ones.
+    fn rebuild(&mut self) -> Result<(), ModelError> {
+        let values = &self.state.values;
+        let mut description = self.description.clone();
+        for (j, joint) in description.joints.iter_mut().enumerate() {
+            let at = |r: &Range<u32>| values.reals[r.start as usize + j];
+            joint.u_max = at(&self.vr.u_max);
+            joint.q_min = at(&self.vr.q_min);
+            joint.q_max = at(&self.vr.q_max);
+            joint.dq_max = at(&self.vr.dq_max);
+        }
+        let robot = Robot::new(description).map_err(config_error)?;
+        let settings = settings_from(values, &self.vr, self.inputs.human.len())?;
+        self.controller = Controller::new(robot, settings).map_err(config_error)?;
+        Ok(())
+    }
+
+    fn is_input(&self, vr: u32) -> bool {
+        let v = &self.vr;
+        v.q.contains(&vr)
+            || v.dq.contains(&vr)
+            || v.u_ref.contains(&vr)
+            || v.human.iter().any(|h| {
+                h.a.contains(&vr) || h.b.contains(&vr) || h.va.contains(&vr) || h.vb.contains(&vr)
+            })
+    }
+}
+
+fn config_error(e: impl std::fmt::Display) -> ModelError {
+    ModelError::Config(e.to_string())
+}
+
+/// The controller settings that the parameter values describe.
+fn settings_from(
+    values: &Values,
+    vr: &ControllerVrs,
+    n_human: usize,
+) -> Result<SafetySettings, ModelError> {
+    let real = |v: u32| values.reals[v as usize];
+    let int = |v: u32| values.integers[v as usize];
+    let criterion: Criterion = decode("criterion", int(vr.criterion))?;
+    let source: VelocitySource = decode("velocity_source", int(vr.velocity_source))?;
+    let index = match decode("index_form", int(vr.index_form))? {
+        IndexForm::Quadratic => SafetyIndex::Quadratic { k_d: real(vr.k_d) },
+        IndexForm::Normalized => SafetyIndex::General {
+            c: real(vr.c),
+            k1: real(vr.k1),
+        },
+    };
+    let radius = (0..n_human).map(|i| real(vr.human[i].radius)).collect();
+    let dmin = (0..n_human).map(|i| real(vr.human[i].dmin)).collect();
+    let mut settings = SafetySettings::new(radius, dmin, real(vr.dt))
+        .dmin(real(vr.dmin))
+        .gamma(real(vr.gamma))
+        .eta(real(vr.eta))
+        .index(index)
+        .criterion(criterion)
+        .velocity_source(source)
+        .pair_band(real(vr.pair_band));
+    settings.epsilon = real(vr.epsilon);
+    settings.validate().map_err(config_error)?;
+    Ok(settings)
+}
+
+/// The variant of an enumeration parameter's value; the error lists the items.
+fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
+    T::from_code(value).ok_or_else(|| {
+        let ty: &EnumerationType = T::TYPE;
+        ModelError::InvalidValue {
+            name: name.into(),
+            value: value.to_string(),
+            why: format!("must be one of {}: {}", ty.name, ty.listing()),
+        }
+    })
+}
+
+impl Model for SafetyControllerModel {
+    fn parts(&self) -> (&ModelCore, &Values) {
+        (&self.core, &self.state.values)
+    }
+
+    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+        (&mut self.core, &mut self.state.values)
+    }
+
+    /// The safe control for the current inputs.
+    fn calculate(&mut self) -> Result<(), ModelError> {
+        self.read_inputs();
+        let out = self.controller.step(&self.inputs);
+        self.write_outputs(&out);
+        self.log_status(&out);
+        Ok(())
+    }
+
+    /// A parameter changed while running reconfigures the controller.
+    fn after_set(&mut self, _ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
+        if phase == Phase::Running && !self.is_input(vr) {
+            self.apply_settings()?;
+        }
+        Ok(())
+    }
+
+    /// Inputs are stored even when not finite: the controller answers them with a safe stop.
+    fn stores_any_real(&self, vr: u32) -> bool {
+        self.is_input(vr)
+    }
+
+    fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
+        self.rebuild()?;
+        self.state.time = start_time;
+        Ok(())
+    }
+
+    fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
+        self.refresh()?;
+        self.controller.commit(&self.inputs);
+        self.state.time = time + step;
+        Ok(())
+    }
+
+    fn reset_state(&mut self) {
+        self.state = self.initial.clone();
+        // The initial parameters always build (they did at construction).
+        let _ = self.rebuild();
+        self.controller.reset();
+        self.last_invalid = None;
+    }
+
+    fn save(&self) -> Vec<u8> {
+        let mut saved = self.state.clone();
+        saved.predictor = self.controller.save_state();
+        state::to_bytes(&saved)
+    }
+
+    fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
+        let restored: ControllerState = state::from_bytes(bytes)?;
+        restored.values.check_shape(&self.core.table)?;
+        let previous = std::mem::replace(&mut self.state, restored);
+        let rebuilt = self.rebuild().and_then(|()| {
+            self.controller
+                .load_state(&self.state.predictor)
+                .map_err(|e| ModelError::State(e.to_string()))
+        });
+        if let Err(e) = rebuilt {
+            self.state = previous;
+            let _ = self.rebuild();
+            return Err(e);
+        }
+        Ok(())
+    }
+}
+
+/// Build the safety controller of a configuration (robot and human required).
+pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
+    let description = config
+        .robot
+        .clone()
+        .ok_or_else(|| ModelError::Config("SafetyController needs a robot description".into()))?;
+    let human = config
+        .human
+        .as_ref()
+        .ok_or_else(|| ModelError::Config("SafetyController needs a human description".into()))?;
+    let robot = Robot::new(description).map_err(config_error)?;
+    Ok(Box::new(SafetyControllerModel::new(robot, human)?))
+}
