@@ -1305,6 +1305,16 @@
       initial="exact">
       <Real unit="m" min="0.0" start="1.0"/>
     </ScalarVariable>
+    <!-- index 127 -->
+    <ScalarVariable
+      name="speed"
+      valueReference="123"
+      description="peak walking speed of scenario 3 (random_goals)"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="m/s" min="0.0" max="15.0" start="1.6"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

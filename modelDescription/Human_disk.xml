@@ -225,6 +225,16 @@
       initial="exact">
       <Real unit="m" min="0.0" start="0.35"/>
     </ScalarVariable>
+    <!-- index 19 -->
+    <ScalarVariable
+      name="speed"
+      valueReference="15"
+      description="peak walking speed of scenario 3 (random_goals)"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="m/s" min="0.0" max="15.0" start="0.5"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

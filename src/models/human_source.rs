@@ -53,6 +53,7 @@ struct HumanVrs {
     center_x: u32,
     center_y: u32,
     radius: u32,
+    speed: u32,
 }
 
 /// Everything that changes while the source runs.
@@ -147,12 +148,17 @@ impl HumanSource {
                 Scenario::Approach(approach)
             }
             ScenarioKind::RandomGoals => {
-                let goals = RandomGoals::with_params(
-                    random_goal_params(self.body),
-                    seed as u32 as u64,
-                    DEFAULT_HORIZON_S,
-                )
-                .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
+                let speed = values.reals[self.vr.speed as usize];
+                if !(speed > 0.0 && speed <= MAX_SPEED) {
+                    let why = format!("must be in (0, {MAX_SPEED}] m/s");
+                    return Err(invalid("speed", speed.to_string(), why));
+                }
+                let params = RandomGoalsParams {
+                    max_speed: speed,
+                    ..random_goal_params(self.body)
+                };
+                let goals = RandomGoals::with_params(params, seed as u32 as u64, DEFAULT_HORIZON_S)
+                    .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
                 Scenario::RandomGoals(goals)
             }
             ScenarioKind::Replay => {
@@ -236,7 +242,12 @@ fn approach_params(body: Body) -> ApproachParams {
     }
 }
 
-/// The random-goal scenario of each body, around the origin.
+/// Fastest walking speed the `speed` parameter accepts (m/s): the controller's plausibility
+/// limit for a human point.
+const MAX_SPEED: f64 = 15.0;
+
+/// The random-goal scenario of each body, around the origin (its `max_speed` is the default
+/// of the `speed` parameter).
 fn random_goal_params(body: Body) -> RandomGoalsParams {
     match body {
         // The robot's base column cannot move out of the way: the human keeps 0.9 m from its
@@ -342,6 +353,18 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         radius_vr..radius_vr + 1,
         &[(0.0, f64::INFINITY)],
     );
+    let speed = t.real(
+        "speed",
+        Causality::Parameter,
+        "m/s",
+        &format!(
+            "peak walking speed of scenario {} ({})",
+            ScenarioKind::RandomGoals.code(),
+            ScenarioKind::RandomGoals.item_name()
+        ),
+    );
+    t.set_real_starts(speed..speed + 1, &[random_goal_params(body).max_speed]);
+    t.set_bounds(ScalarType::Real, speed..speed + 1, &[(0.0, MAX_SPEED)]);
     let vr = HumanVrs {
         capsules,
         scenario,
@@ -350,6 +373,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         center_x,
         center_y,
         radius: radius_vr,
+        speed,
     };
     (t, vr)
 }

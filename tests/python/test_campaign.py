@@ -19,6 +19,7 @@ import pytest
 from conftest import FMU_DIR, fmu_path
 from corobot import campaign, campaign_report, campaign_runs, cluster, sweep
 from corobot.progress import Progress, progress_line
+from helpers import instance
 
 #: CSV columns that are measured wall times, not results of the simulation.
 TIMING = ("safety_us_mean", "safety_us_median", "safety_us_p99", "safety_us_max")
@@ -80,7 +81,7 @@ def test_tiny_campaign_produces_the_table(tmp_path):
     "axes",
     [
         ["gamma=0.1,0.5", "eta=0.01,0.05,0.2"],
-        ["dmin=0.05,0.1", "center_x=-0.3,-0.2"],  # center_x is the Human's
+        ["dmin=0.05,0.1", "speed=0.3,0.6"],  # speed is the Human's
     ],
     ids=["controller-2x3", "controller-and-human-2x2"],
 )
@@ -113,6 +114,27 @@ def test_sweep_runs_the_full_grid_with_its_parameters_in_every_row(tmp_path, axe
         assert (tmp_path / figure).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+@pytest.mark.parametrize(
+    ("human", "speed"), [("disk", 0.3), ("disk", 0.7), ("body10", 1.0), ("body10", 2.4)]
+)
+def test_speed_is_the_random_goal_walkers_peak_speed(human, speed):
+    """The Human's `speed` bounds the walker's planar speed, and a few legs reach it."""
+    peak, h, steps = 0.0, 0.05, 400
+    for seed in range(3):
+        parameters = {"scenario": campaign_runs.RANDOM_GOALS, "seed": seed, "speed": speed}
+        inst = instance(f"Human_{human}", parameters)
+        try:
+            for k in range(steps):
+                va = [inst.get(f"human[1].va[{i}]") for i in (1, 2)]
+                planar = float(np.hypot(*va))
+                assert planar <= speed * (1 + 1e-9), (seed, k, planar)
+                peak = max(peak, planar)
+                inst.fmu.doStep(k * h, h)
+        finally:
+            inst.free()
+    assert peak > 0.9 * speed, peak
+
+
 def test_sweep_parse_errors():
     assert sweep.parse_axis("gamma=0.1, 0.5") == sweep.SweepAxis("gamma", ("0.1", "0.5"))
     for bad in ("gamma", "=1,2", "gamma=", "gamma=1,,2", "gamma=1,1"):
@@ -125,7 +147,8 @@ def test_sweep_parse_errors():
 @pytest.mark.parametrize(
     ("axis", "message"),
     [
-        ("speedy=1", "no such parameter.*dmin"),
+        ("speedy=1", "no such parameter.*dmin.*speed"),
+        ("speed=-1,0.5", r"outside \[0.0, 15.0\]"),
         ("gamma=fast", "not a Real"),
         ("gamma=nan", "not finite"),
         ("seed=1,2", "campaign sets"),
