@@ -1,13 +1,14 @@
 """The named codes: enumeration types read from model descriptions written here (random item
 sets, as modelDescription.xml and inside an .fmu), errors that name what is missing, and the
-packaged FMUs declaring the codes of the contract."""
+packaged FMUs' codes read as their committed model descriptions declare them."""
 
 import random
+import xml.etree.ElementTree as ET
 import zipfile
 
 import pytest
 
-from conftest import fmu_path
+from conftest import REPO_ROOT, fmu_path
 from corobot import enumerations
 
 HEADER = (
@@ -110,43 +111,35 @@ def test_a_value_outside_the_items_lists_them(tmp_path, bad):
         enumerations.item_value(enum, bad)
 
 
-#: The named codes of the contract (DESIGN.md): FMU, variable, type, items.
-CONTRACT = [
-    (
-        "SafetyController",
-        "status",
-        "Status",
-        [
-            ("pass_through", 0),
-            ("modified", 1),
-            ("relaxed", 2),
-            ("no_feasible", 3),
-            ("invalid_input", 4),
-        ],
-    ),
-    (
-        "SafetyController",
-        "criterion",
-        "Criterion",
-        [("reactive", 1), ("forward_looking", 2), ("both", 3)],
-    ),
-    ("SafetyController", "velocity_source", "VelocitySource", [("measured", 1), ("estimated", 2)]),
-    ("SafetyController", "index_form", "IndexForm", [("quadratic", 1), ("normalized", 2)]),
-    (
-        "Human",
-        "scenario",
-        "Scenario",
-        [("ellipse", 1), ("approach", 2), ("random_goals", 3), ("replay", 4)],
-    ),
-]
+def declared_in_xml(path):
+    """(variable, type, items) of every Enumeration variable, parsed with ElementTree: a second
+    reading of the model description, independent of fmpy and of the module under test."""
+    root = ET.parse(path).getroot()
+    types = {
+        t.get("name"): [(i.get("name"), int(i.get("value"))) for i in t.find("Enumeration")]
+        for t in root.iter("SimpleType")
+        if t.find("Enumeration") is not None
+    }
+    out = []
+    for v in root.iter("ScalarVariable"):
+        element = v.find("Enumeration")
+        if element is not None:
+            declared = element.get("declaredType")
+            out.append((v.get("name"), declared, types[declared]))
+    return out
 
 
-@pytest.mark.parametrize("model", ["m16ib", "planar2", "body10", "disk"])
-def test_packaged_fmus_declare_the_contracts_codes(model):
-    role = "Human" if model in ("body10", "disk") else "SafetyController"
-    path = fmu_path(f"{role}_{model}")
-    for fmu_role, variable, type_name, items in CONTRACT:
-        if fmu_role == role:
-            enum = enumerations.of_variable(path, variable)
-            assert enum.__name__ == type_name
-            assert [(m.name, m.value) for m in enum] == items
+@pytest.mark.parametrize(
+    "name", ["SafetyController_m16ib", "SafetyController_planar2", "Human_body10", "Human_disk"]
+)
+def test_packaged_fmus_codes_read_as_their_committed_model_descriptions(name):
+    """The packaged FMU's codes, through this module, are the committed modelDescription's
+    (whose items the Rust tests hold to the contract)."""
+    declared = declared_in_xml(REPO_ROOT / "modelDescription" / f"{name}.xml")
+    names = {v for v, _, _ in declared}
+    assert {"status", "criterion"} <= names or names == {"scenario"}, names
+    path = fmu_path(name)
+    for variable, type_name, items in declared:
+        enum = enumerations.of_variable(path, variable)
+        assert enum.__name__ == type_name
+        assert [(m.name, m.value) for m in enum] == items
