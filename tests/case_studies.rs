@@ -181,19 +181,9 @@ fn run_planar2(with_safety: bool) -> RunSummary {
         // RK4 with 1 ms internal steps, torque held over the sample.
         let h = 1e-3;
         for _ in 0..(dt / h).round() as usize {
-            let f = |q: &JointVector, dq: &JointVector| robot.forward_dynamics(q, dq, &u).unwrap();
-            let (k1q, k1v) = (dq, f(&q, &dq));
-            let (k2q, k2v) = (
-                dq + k1v * (h / 2.0),
-                f(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
-            );
-            let (k3q, k3v) = (
-                dq + k2v * (h / 2.0),
-                f(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
-            );
-            let (k4q, k4v) = (dq + k3v * h, f(&(q + k3q * h), &(dq + k3v * h)));
-            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-            dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+            common::rk4_step(&mut q, &mut dq, h, |q, dq| {
+                robot.forward_dynamics(q, dq, &u).unwrap()
+            });
         }
         for j in 0..2 {
             summary.speed_ratio = summary.speed_ratio.max(dq[j].abs() / robot.dq_max()[j]);
@@ -203,12 +193,8 @@ fn run_planar2(with_safety: bool) -> RunSummary {
     summary
 }
 
-#[test]
-fn m16ib_ellipse_walk_keeps_dmin_and_bypass_does_not() {
-    let dmin = 0.2;
-    let safe = run_m16ib(true, VelocitySource::Measured);
-    let bypass = run_m16ib(false, VelocitySource::Measured);
-    println!("m16ib with safety: {safe:?}\nm16ib bypassed: {bypass:?}");
+/// The bypassed run came closer than `dmin` (m) and the safe one did not.
+fn assert_safe_keeps_dmin_and_bypass_does_not(safe: &RunSummary, bypass: &RunSummary, dmin: f64) {
     assert!(
         bypass.min_distance < dmin,
         "the scenario must be dangerous: {bypass:?}"
@@ -217,6 +203,15 @@ fn m16ib_ellipse_walk_keeps_dmin_and_bypass_does_not() {
         safe.min_distance >= dmin,
         "safety controller let the distance drop: {safe:?}"
     );
+}
+
+#[test]
+fn m16ib_ellipse_walk_keeps_dmin_and_bypass_does_not() {
+    let dmin = 0.2;
+    let safe = run_m16ib(true, VelocitySource::Measured);
+    let bypass = run_m16ib(false, VelocitySource::Measured);
+    println!("m16ib with safety: {safe:?}\nm16ib bypassed: {bypass:?}");
+    assert_safe_keeps_dmin_and_bypass_does_not(&safe, &bypass, dmin);
     assert!(
         safe.active_steps > 0 && safe.active_steps < safe.steps / 2,
         "{safe:?}"
@@ -245,14 +240,7 @@ fn planar2_disk_crossing_keeps_dmin_and_bypass_does_not() {
     let safe = run_planar2(true);
     let bypass = run_planar2(false);
     println!("planar2 with safety: {safe:?}\nplanar2 bypassed: {bypass:?}");
-    assert!(
-        bypass.min_distance < dmin,
-        "the scenario must be dangerous: {bypass:?}"
-    );
-    assert!(
-        safe.min_distance >= dmin,
-        "safety controller let the distance drop: {safe:?}"
-    );
+    assert_safe_keeps_dmin_and_bypass_does_not(&safe, &bypass, dmin);
     // The arm waits while the disk blocks its way, so it is active for long stretches.
     assert!(
         safe.active_steps > 0 && safe.active_steps * 10 < safe.steps * 7,

@@ -4,10 +4,13 @@
 //! The mock integrates its input: x' = u, output y = x + gain * u (direct feedthrough). Every
 //! expected value is computed here from that law, independently of the FMI layer.
 
+mod common;
+
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
+use common::variable;
 use corobot_safety::fmi2::*;
 use corobot_safety::models::{
     Causality, FmuModel, LogCategory, ModelError, Phase, Start, Variability, Variable,
@@ -39,29 +42,6 @@ struct Mock {
     steps: i32,
     label: String,
     log: Vec<(LogCategory, String)>,
-}
-
-fn variable(
-    name: &str,
-    vr: u32,
-    start: Start,
-    causality: Causality,
-    variability: Variability,
-) -> Variable {
-    Variable {
-        name: name.into(),
-        value_reference: vr,
-        start,
-        causality,
-        variability,
-        initial: None,
-        unit: None,
-        description: String::new(),
-        min: None,
-        max: None,
-        declared_type: None,
-        depends_on: None,
-    }
 }
 
 impl Mock {
@@ -959,16 +939,12 @@ fn fmi2_instantiate_checks_type_guid_and_resources() {
     let uri = CString::new(uri).unwrap();
     let wrong = c"{11111111-2222-3333-4444-555555555555}";
     let guid = CString::new(config.guid()).unwrap();
+    // Every refused call but the last shares the resource location and callbacks.
+    let instantiate = |name: *const c_char, kind, guid: *const c_char| unsafe {
+        fmi2Instantiate(name, kind, guid, uri.as_ptr(), &functions, 0, 0)
+    };
     unsafe {
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            wrong.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2CoSimulation, wrong.as_ptr());
         assert!(c.is_null());
         let messages = log.messages();
         assert!(
@@ -980,39 +956,15 @@ fn fmi2_instantiate_checks_type_guid_and_resources() {
             "{messages}"
         );
 
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr());
         assert!(c.is_null());
         assert!(log.messages().contains("co-simulation only"));
 
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            null(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2CoSimulation, null());
         assert!(c.is_null());
         assert!(log.messages().contains("fmuGUID is NULL"));
 
-        let c = fmi2Instantiate(
-            null(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(null(), fmi2Type_fmi2CoSimulation, guid.as_ptr());
         assert!(c.is_null());
         let records = log.take();
         assert_eq!(records[0].message, "fmi2Instantiate: instanceName is NULL");

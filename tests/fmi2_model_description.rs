@@ -1,6 +1,9 @@
 //! The modelDescription.xml generator against a hand-written variable table, read back with an
 //! independent parser (fmi-schema, strict about unknown attributes).
 
+mod common;
+
+use common::variable as var;
 use corobot_safety::human::{HumanCapsuleSpec, HumanDescription};
 use corobot_safety::models::description::{
     check_variable_table, model_description_xml, DescriptionError,
@@ -47,29 +50,6 @@ fn config() -> FmuConfig {
                 min_distance: 0.1,
             }],
         }),
-    }
-}
-
-fn var(
-    name: &str,
-    vr: u32,
-    start: Start,
-    causality: Causality,
-    variability: Variability,
-) -> Variable {
-    Variable {
-        name: name.into(),
-        value_reference: vr,
-        start,
-        causality,
-        variability,
-        initial: None,
-        unit: None,
-        description: format!("the {name}"),
-        min: None,
-        max: None,
-        declared_type: None,
-        depends_on: None,
     }
 }
 

@@ -2,11 +2,14 @@
 //! of SafetyController_m16ib and ArmPlant_m16ib matches the in-process library, and two
 //! controller instances in one process keep their own parameters.
 
+mod common;
+
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+use common::assert_same_discrete_outputs;
 use corobot_safety::geometry::{capsule_distance, Capsule};
 use corobot_safety::human::{body10_capsules, CapsuleMotion, HumanDescription, HumanPose};
 use corobot_safety::models::{builtin_configs, FmuConfig, ModelKind};
@@ -243,21 +246,7 @@ fn assert_close(got: &ControllerOutputs, want: &ControllerOutputs, n: usize, wha
             "{what}: {got:?} vs {want:?}"
         );
     }
-    assert_eq!(
-        (
-            got.active,
-            got.critical_robot,
-            got.critical_human,
-            got.status
-        ),
-        (
-            want.active,
-            want.critical_robot,
-            want.critical_human,
-            want.status
-        ),
-        "{what}"
-    );
+    assert_same_discrete_outputs(got, want, what);
     g.iter().zip(&w).all(|(a, b)| a.to_bits() == b.to_bits())
 }
 

@@ -1,6 +1,9 @@
 //! Behaviour of the plain-Rust FMU models: plant physics, baseline closed loops, human source
 //! against the human library, variable access rules and state round trips.
 
+mod common;
+
+use common::vr;
 use corobot_safety::human::{body10_motion, disk_motion, CapsuleMotion, Scenario};
 use corobot_safety::models::{
     builtin_configs, FmuConfig, FmuModel, ModelError, ModelKind, Phase, ScalarType,
@@ -16,16 +19,6 @@ fn config(kind: ModelKind, name: &str) -> FmuConfig {
 
 fn build(kind: ModelKind, name: &str) -> Box<dyn FmuModel> {
     config(kind, name).build().expect("model builds")
-}
-
-/// Value reference of a variable by name.
-fn vr(model: &dyn FmuModel, name: &str) -> u32 {
-    model
-        .variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
 }
 
 fn set(model: &mut dyn FmuModel, name: &str, value: f64, phase: Phase) {

@@ -1,6 +1,8 @@
 //! Robot module against independent truths: hand-built DH products, finite differences,
 //! a second kinetic-energy implementation, Christoffel symbols and conservation laws.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use corobot_safety::geometry::Vec3;
@@ -128,21 +130,21 @@ fn assert_vec_close(actual: &Vec3, expected: [f64; 3], tolerance: f64, what: &st
 fn m16ib_forward_kinematics_matches_hand_dh_products() {
     let robot = m16ib();
     assert_frames_match(&robot, &robot.home(), 1e-12);
-    let mut rng = StdRng::seed_from_u64(1);
+    assert_random_frames_match(&robot, 1);
+}
+
+/// Twenty random postures of `seed`: the frames match the hand DH products.
+fn assert_random_frames_match(robot: &Robot, seed: u64) {
+    let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..20 {
-        let q = random_posture(&robot, &mut rng);
-        assert_frames_match(&robot, &q, 1e-12);
+        let q = random_posture(robot, &mut rng);
+        assert_frames_match(robot, &q, 1e-12);
     }
 }
 
 #[test]
 fn planar2_forward_kinematics_matches_hand_dh_products() {
-    let robot = planar2();
-    let mut rng = StdRng::seed_from_u64(2);
-    for _ in 0..20 {
-        let q = random_posture(&robot, &mut rng);
-        assert_frames_match(&robot, &q, 1e-12);
-    }
+    assert_random_frames_match(&planar2(), 2);
 }
 
 /// Home q = [0, pi/2, 0, 0, -pi/2, pi], worked on paper (axes as world vectors):
@@ -480,18 +482,7 @@ fn planar2_free_motion_conserves_energy_and_shoulder_momentum() {
     let mut q2_range: f64 = 0.0;
     let h = 1e-3;
     for _ in 0..2000 {
-        let (k1q, k1v) = (dq, accel(&q, &dq));
-        let (k2q, k2v) = (
-            dq + k1v * (h / 2.0),
-            accel(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
-        );
-        let (k3q, k3v) = (
-            dq + k2v * (h / 2.0),
-            accel(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
-        );
-        let (k4q, k4v) = (dq + k3v * h, accel(&(q + k3q * h), &(dq + k3v * h)));
-        q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-        dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        common::rk4_step(&mut q, &mut dq, h, accel);
         q2_range = q2_range.max((q[1] - q2_start).abs());
     }
     // The elbow really moved, so the Coriolis terms were exercised.

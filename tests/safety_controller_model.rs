@@ -2,7 +2,11 @@
 //! outputs equal the library `Controller` on the same inputs, faults give a logged safe stop,
 //! parameters follow their variability, and state save/load and reset are exact.
 
+mod common;
+
 use std::collections::HashMap;
+
+use common::{assert_same_discrete_outputs, vr};
 
 use corobot_safety::geometry::{capsule_distance, Capsule};
 use corobot_safety::human::{
@@ -68,15 +72,6 @@ impl Fixture {
             .velocity_source(source);
         Controller::new(self.robot.clone(), settings).unwrap()
     }
-}
-
-fn vr(model: &dyn FmuModel, name: &str) -> u32 {
-    model
-        .variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
 }
 
 fn set(model: &mut dyn FmuModel, name: &str, value: f64, phase: Phase) -> Result<(), ModelError> {
@@ -172,21 +167,7 @@ fn assert_same_outputs(got: &ControllerOutputs, want: &ControllerOutputs, what: 
         v
     };
     assert_eq!(bits(got), bits(want), "{what}: {got:?} != {want:?}");
-    assert_eq!(
-        (
-            got.active,
-            got.critical_robot,
-            got.critical_human,
-            got.status
-        ),
-        (
-            want.active,
-            want.critical_robot,
-            want.critical_human,
-            want.status
-        ),
-        "{what}"
-    );
+    assert_same_discrete_outputs(got, want, what);
 }
 
 /// A closed loop where the human comes close: the robot (simulated here, exactly) is driven
@@ -381,16 +362,24 @@ fn close_inputs(fixture: &Fixture) -> ControllerInputs {
     }
 }
 
+/// A running model of `fixture` fed `close_inputs`, with those inputs and its outputs.
+fn running_close_model(
+    fixture: &Fixture,
+) -> (Box<dyn FmuModel>, ControllerInputs, ControllerOutputs) {
+    let inputs = close_inputs(fixture);
+    let mut model = fixture.model();
+    model.exit_initialization(0.0).unwrap();
+    set_inputs(model.as_mut(), fixture.n(), &inputs);
+    let outputs = get_outputs(model.as_mut(), fixture.n());
+    (model, inputs, outputs)
+}
+
 #[test]
 fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
     for robot in ["m16ib", "planar2"] {
         let fixture = Fixture::new(robot);
         let n = fixture.n();
-        let inputs = close_inputs(&fixture);
-        let mut model = fixture.model();
-        model.exit_initialization(0.0).unwrap();
-        set_inputs(model.as_mut(), n, &inputs);
-        let before = get_outputs(model.as_mut(), n);
+        let (mut model, _inputs, before) = running_close_model(&fixture);
         assert_ne!(before.status, Status::InvalidInput);
         model.drain_log(&mut |_, _| {});
 
@@ -483,11 +472,7 @@ fn tunable_parameters_change_phi_by_the_formula_and_fixed_ones_are_refused() {
     for robot in ["m16ib", "planar2"] {
         let fixture = Fixture::new(robot);
         let n = fixture.n();
-        let inputs = close_inputs(&fixture);
-        let mut model = fixture.model();
-        model.exit_initialization(0.0).unwrap();
-        set_inputs(model.as_mut(), n, &inputs);
-        let start = get_outputs(model.as_mut(), n);
+        let (mut model, inputs, start) = running_close_model(&fixture);
 
         for fixed in ["dt", "u_max[1]", "q_min[2]"] {
             let old = get(model.as_mut(), fixed);

@@ -2,8 +2,11 @@
 
 use corobot_safety::geometry::{CapsuleMotion, Vec3};
 use corobot_safety::human::HumanDescription;
+use corobot_safety::models::{Causality, FmuModel, Start, Variability, Variable};
 use corobot_safety::robot::{JointVector, Robot};
-use corobot_safety::safety::{Controller, ControllerInputs, SafetyIndex, SafetySettings};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, ControllerOutputs, SafetyIndex, SafetySettings,
+};
 
 /// `(dmin, gamma, k_d)` of the case-B run the hopeless-pair fixture was recorded in.
 #[allow(dead_code)]
@@ -61,4 +64,82 @@ pub fn hopeless_pair_fixture() -> Vec<ControllerInputs> {
             inputs
         })
         .collect()
+}
+
+/// A variable with the given identity and no unit, bounds or type; described as "the NAME".
+#[allow(dead_code)]
+pub fn variable(
+    name: &str,
+    vr: u32,
+    start: Start,
+    causality: Causality,
+    variability: Variability,
+) -> Variable {
+    Variable {
+        name: name.into(),
+        value_reference: vr,
+        start,
+        causality,
+        variability,
+        initial: None,
+        unit: None,
+        description: format!("the {name}"),
+        min: None,
+        max: None,
+        declared_type: None,
+        depends_on: None,
+    }
+}
+
+/// Value reference of a model's variable by name.
+#[allow(dead_code)]
+pub fn vr(model: &dyn FmuModel, name: &str) -> u32 {
+    model
+        .variables()
+        .iter()
+        .find(|v| v.name == name)
+        .unwrap_or_else(|| panic!("no variable {name}"))
+        .value_reference
+}
+
+/// The discrete controller outputs (active, critical pair, status) of `got` equal `want`.
+#[allow(dead_code)]
+pub fn assert_same_discrete_outputs(got: &ControllerOutputs, want: &ControllerOutputs, what: &str) {
+    assert_eq!(
+        (
+            got.active,
+            got.critical_robot,
+            got.critical_human,
+            got.status
+        ),
+        (
+            want.active,
+            want.critical_robot,
+            want.critical_human,
+            want.status
+        ),
+        "{what}"
+    );
+}
+
+/// One classical Runge-Kutta step of length `h` (s) of `q' = dq, dq' = accel(q, dq)`.
+#[allow(dead_code)]
+pub fn rk4_step(
+    q: &mut JointVector,
+    dq: &mut JointVector,
+    h: f64,
+    accel: impl Fn(&JointVector, &JointVector) -> JointVector,
+) {
+    let (k1q, k1v) = (*dq, accel(q, dq));
+    let (k2q, k2v) = (
+        *dq + k1v * (h / 2.0),
+        accel(&(*q + k1q * (h / 2.0)), &(*dq + k1v * (h / 2.0))),
+    );
+    let (k3q, k3v) = (
+        *dq + k2v * (h / 2.0),
+        accel(&(*q + k2q * (h / 2.0)), &(*dq + k2v * (h / 2.0))),
+    );
+    let (k4q, k4v) = (*dq + k3v * h, accel(&(*q + k3q * h), &(*dq + k3v * h)));
+    *q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+    *dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
 }
