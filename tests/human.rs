@@ -578,28 +578,27 @@ fn scenario_spec_serializes_and_validates() {
             .unwrap(),
         Scenario::approach()
     );
-    let bad = ScenarioSpec::Approach(ApproachParams {
-        walk_speed: 0.0,
-        ..ApproachParams::default()
-    });
-    assert!(matches!(
-        bad.build(),
-        Err(HumanError::InvalidParameter {
-            name: "walk_speed",
-            ..
-        })
-    ));
-    let bad = ScenarioSpec::Approach(ApproachParams {
-        stop_distance: 4.0,
-        ..ApproachParams::default()
-    });
-    assert!(matches!(
-        bad.build(),
-        Err(HumanError::InvalidParameter {
-            name: "start_distance",
-            ..
-        })
-    ));
+    for (bad, named) in [
+        (
+            ApproachParams {
+                walk_speed: 0.0,
+                ..ApproachParams::default()
+            },
+            "walk_speed",
+        ),
+        (
+            ApproachParams {
+                stop_distance: 4.0,
+                ..ApproachParams::default()
+            },
+            "start_distance",
+        ),
+    ] {
+        assert!(matches!(
+            ScenarioSpec::Approach(bad).build(),
+            Err(HumanError::InvalidParameter { name, .. }) if name == named
+        ));
+    }
     let bad = RandomGoalsParams {
         inner_radius: 3.0,
         ..RandomGoalsParams::default()

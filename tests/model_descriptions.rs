@@ -185,31 +185,28 @@ fn enumeration_types_are_the_contract_and_the_rust_enums() {
         "every type is declared somewhere"
     );
     // The Rust enums carry the same codes as their tables.
-    let codes = |variants: Vec<i32>, name: &str| {
+    let codes_of = |name: &str| -> Vec<i32> {
         let table = ALL.iter().find(|t| t.name == name).unwrap();
-        let values: Vec<i32> = table.items.iter().map(|i| i.value).collect();
-        assert_eq!(variants, values, "{name}");
+        table.items.iter().map(|i| i.value).collect()
     };
-    codes(
-        Status::VARIANTS.iter().map(|v| *v as i32).collect(),
-        "Status",
-    );
-    codes(
-        Criterion::VARIANTS.iter().map(|v| *v as i32).collect(),
-        "Criterion",
-    );
-    codes(
-        VelocitySource::VARIANTS.iter().map(|v| *v as i32).collect(),
-        "VelocitySource",
-    );
-    codes(
-        IndexForm::VARIANTS.iter().map(|v| *v as i32).collect(),
-        "IndexForm",
-    );
-    codes(
-        ScenarioKind::VARIANTS.iter().map(|v| *v as i32).collect(),
-        "Scenario",
-    );
+    // One row per enum: its variants as codes, and the name of its table.
+    macro_rules! codes {
+        ($enum:ty) => {
+            <$enum>::VARIANTS
+                .iter()
+                .map(|v| *v as i32)
+                .collect::<Vec<i32>>()
+        };
+    }
+    for (variants, name) in [
+        (codes!(Status), "Status"),
+        (codes!(Criterion), "Criterion"),
+        (codes!(VelocitySource), "VelocitySource"),
+        (codes!(IndexForm), "IndexForm"),
+        (codes!(ScenarioKind), "Scenario"),
+    ] {
+        assert_eq!(variants, codes_of(name), "{name}");
+    }
 }
 
 #[test]

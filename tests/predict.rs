@@ -245,14 +245,20 @@ fn chi_square_quantiles_match_tables() {
     assert_eq!(chi_square_quantile(1.0, 3), f64::INFINITY);
 }
 
+/// `n` walkers of `seed` and a predictor that has seen their first `steps` samples.
+fn walked_predictor(n: usize, seed: u64, steps: usize) -> (LinearWalkers, HumanPredictor) {
+    let mut walkers = LinearWalkers::new(n, seed);
+    let mut predictor = HumanPredictor::new(n, settings()).unwrap();
+    for _ in 0..steps {
+        predictor.update(walkers.step()).unwrap();
+    }
+    (walkers, predictor)
+}
+
 #[test]
 fn worst_case_linear_is_the_maximum_over_the_ellipsoid_surface() {
     let n = 3;
-    let mut walkers = LinearWalkers::new(n, 4);
-    let mut predictor = HumanPredictor::new(n, settings()).unwrap();
-    for _ in 0..50 {
-        predictor.update(walkers.step()).unwrap();
-    }
+    let (_, predictor) = walked_predictor(n, 4, 50);
     let mut rng = StdRng::seed_from_u64(9);
     let sphere = fibonacci_sphere(20_000);
     for epsilon in [0.05, 0.01] {
@@ -294,11 +300,7 @@ fn fibonacci_sphere(count: usize) -> Vec<Vec3> {
 #[test]
 fn serialized_state_continues_identically() {
     let n = 4;
-    let mut walkers = LinearWalkers::new(n, 5);
-    let mut original = HumanPredictor::new(n, settings()).unwrap();
-    for _ in 0..30 {
-        original.update(walkers.step()).unwrap();
-    }
+    let (mut walkers, mut original) = walked_predictor(n, 5, 30);
     let json = serde_json::to_string(&original).unwrap();
     let mut restored: HumanPredictor = serde_json::from_str(&json).unwrap();
     assert_eq!(restored, original);
@@ -319,11 +321,7 @@ fn serialized_state_continues_identically() {
 #[test]
 fn reset_behaves_like_a_fresh_predictor() {
     let n = 3;
-    let mut walkers = LinearWalkers::new(n, 6);
-    let mut used = HumanPredictor::new(n, settings()).unwrap();
-    for _ in 0..40 {
-        used.update(walkers.step()).unwrap();
-    }
+    let (mut walkers, mut used) = walked_predictor(n, 6, 40);
     used.reset();
     let mut fresh = HumanPredictor::new(n, settings()).unwrap();
     assert_eq!(used, fresh);

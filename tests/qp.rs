@@ -430,6 +430,20 @@ fn infinite_bounds_mean_no_bound() {
     assert!((s.u[0] + 5.0).abs() < 1e-12 && (s.u[1] + 5.0).abs() < 1e-12);
 }
 
+/// Minimising `u^T q u` (u_ref = 0) under `rows` in the box `[-limit, limit]^n` is infeasible.
+fn assert_infeasible(
+    n: usize,
+    max_rows: usize,
+    q: &JointMatrix,
+    rows: &[LinearConstraint],
+    limit: f64,
+) {
+    let (lo, hi) = (JointVector::repeat(-limit), JointVector::repeat(limit));
+    let mut qp = SafeControlQp::new(n, max_rows, QpSettings::default()).unwrap();
+    let r = qp.solve(q, &JointVector::zeros(), rows, &lo, &hi);
+    assert_eq!(r.unwrap_err(), QpError::Infeasible);
+}
+
 #[test]
 fn contradictory_rows_are_infeasible() {
     let mut rng = StdRng::seed_from_u64(5);
@@ -444,16 +458,7 @@ fn contradictory_rows_are_infeasible() {
             LinearConstraint::new(a, -1.0),
             LinearConstraint::new(-a, -1.0),
         ];
-        let (lo, hi) = (JointVector::repeat(-100.0), JointVector::repeat(100.0));
-        let mut qp = SafeControlQp::new(n, 4, QpSettings::default()).unwrap();
-        let r = qp.solve(
-            &random_spd(&mut rng, n),
-            &JointVector::zeros(),
-            &rows,
-            &lo,
-            &hi,
-        );
-        assert_eq!(r.unwrap_err(), QpError::Infeasible);
+        assert_infeasible(n, 4, &random_spd(&mut rng, n), &rows, 100.0);
     }
 }
 
@@ -469,16 +474,7 @@ fn row_outside_the_box_is_infeasible() {
         // min of a^T u over the box [-1, 1]^n is -sum |a_j|; ask for less.
         let b = -a.abs().sum() - 0.1;
         let rows = [LinearConstraint::new(a, b)];
-        let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
-        let mut qp = SafeControlQp::new(n, 1, QpSettings::default()).unwrap();
-        let r = qp.solve(
-            &JointMatrix::identity(),
-            &JointVector::zeros(),
-            &rows,
-            &lo,
-            &hi,
-        );
-        assert_eq!(r.unwrap_err(), QpError::Infeasible);
+        assert_infeasible(n, 1, &JointMatrix::identity(), &rows, 1.0);
     }
 }
 

@@ -67,6 +67,18 @@ fn central<F: Fn(f64) -> f64>(f: F, h: f64) -> f64 {
     (f(h) - f(-h)) / (2.0 * h)
 }
 
+/// Central difference (step `h`) of `pair_phi` along the motion `nudge` applies to a state.
+fn phi_difference(state: &PairState, h: f64, nudge: impl Fn(&mut PairState, f64)) -> f64 {
+    central(
+        |e| {
+            let mut moved = *state;
+            nudge(&mut moved, e);
+            pair_phi(&moved)
+        },
+        h,
+    )
+}
+
 /// Relative-or-absolute closeness with a scale so that tiny gradients are compared absolutely.
 fn assert_close(what: &str, analytic: f64, numeric: f64, scale: f64) {
     let err = (analytic - numeric).abs();
@@ -99,23 +111,9 @@ fn phi_gradient_matches_finite_differences_on_random_pairs() {
         let grad = phi_gradient(&state);
         let scale = grad.q.abs().max() + grad.human_a.abs().max() + grad.human_b.abs().max();
         for j in 0..robot.dof() {
-            let fq = central(
-                |e| {
-                    let mut moved = state;
-                    moved.q[j] += e;
-                    pair_phi(&moved)
-                },
-                h,
-            );
+            let fq = phi_difference(&state, h, |moved, e| moved.q[j] += e);
             assert_close(&format!("dphi/dq[{j}]"), grad.q[j], fq, scale);
-            let fdq = central(
-                |e| {
-                    let mut moved = state;
-                    moved.dq[j] += e;
-                    pair_phi(&moved)
-                },
-                h,
-            );
+            let fdq = phi_difference(&state, h, |moved, e| moved.dq[j] += e);
             assert_close(&format!("dphi/ddq[{j}]"), grad.dq[j], fdq, scale);
         }
         for k in 0..3 {
