@@ -41,48 +41,27 @@ struct Limb {
     length: f64,
 }
 
-/// Limbs of capsules 3..10 in order.
+impl Limb {
+    /// The limb from `start` (m), tilted by `tilt` (rad) about x, `length` (m) long.
+    const fn new(start: [f64; 3], tilt: f64, length: f64) -> Self {
+        Limb {
+            start,
+            tilt,
+            length,
+        }
+    }
+}
+
+/// Limbs of capsules 3..10 in order: right arm, left arm, right leg, left leg (upper first).
 const LIMBS: [Limb; 8] = [
-    Limb {
-        start: [0.0, -0.2, 1.2],
-        tilt: PI - 0.3,
-        length: 0.25,
-    },
-    Limb {
-        start: [0.0, -0.3, 0.88],
-        tilt: PI - 0.3,
-        length: 0.23,
-    },
-    Limb {
-        start: [0.0, 0.2, 1.2],
-        tilt: PI + 0.3,
-        length: 0.25,
-    },
-    Limb {
-        start: [0.0, 0.3, 0.88],
-        tilt: PI + 0.3,
-        length: 0.23,
-    },
-    Limb {
-        start: [0.0, -0.08, 0.65],
-        tilt: PI - 0.2,
-        length: 0.30,
-    },
-    Limb {
-        start: [0.0, -0.16, 0.30],
-        tilt: PI - 0.2,
-        length: 0.27,
-    },
-    Limb {
-        start: [0.0, 0.08, 0.65],
-        tilt: PI + 0.2,
-        length: 0.30,
-    },
-    Limb {
-        start: [0.0, 0.16, 0.30],
-        tilt: PI + 0.2,
-        length: 0.27,
-    },
+    Limb::new([0.0, -0.2, 1.2], PI - 0.3, 0.25),
+    Limb::new([0.0, -0.3, 0.88], PI - 0.3, 0.23),
+    Limb::new([0.0, 0.2, 1.2], PI + 0.3, 0.25),
+    Limb::new([0.0, 0.3, 0.88], PI + 0.3, 0.23),
+    Limb::new([0.0, -0.08, 0.65], PI - 0.2, 0.30),
+    Limb::new([0.0, -0.16, 0.30], PI - 0.2, 0.27),
+    Limb::new([0.0, 0.08, 0.65], PI + 0.2, 0.30),
+    Limb::new([0.0, 0.16, 0.30], PI + 0.2, 0.27),
 ];
 
 /// Index in [`LIMBS`] of the right upper arm and right forearm.

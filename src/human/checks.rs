@@ -37,3 +37,21 @@ pub(super) fn check_finite(name: &'static str, value: f64) -> Result<(), HumanEr
         })
     }
 }
+
+/// `value` of `name` is not below `bound`; otherwise the error says `reason`.
+pub(super) fn check_not_below(
+    name: &'static str,
+    value: f64,
+    bound: f64,
+    reason: &'static str,
+) -> Result<(), HumanError> {
+    if value < bound {
+        Err(HumanError::InvalidParameter {
+            name,
+            value,
+            reason,
+        })
+    } else {
+        Ok(())
+    }
+}

@@ -4,7 +4,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::checks::{check_finite, check_positive};
+use super::checks::{check_finite, check_not_below, check_positive};
 use super::profile::{smoothstep, SmoothMove, WALK_SPEED};
 use super::random_goals::{RandomGoals, RandomGoalsParams};
 use super::replay::Trajectory;
@@ -127,22 +127,18 @@ impl ApproachParams {
         check_positive("turn_time", self.turn_time, false)?;
         check_finite("start_distance", self.start_distance)?;
         check_finite("leave_distance", self.leave_distance)?;
-        if self.start_distance < self.stop_distance {
-            let reason = "must be >= stop_distance";
-            return Err(HumanError::InvalidParameter {
-                name: "start_distance",
-                value: self.start_distance,
-                reason,
-            });
-        }
-        if self.leave_distance < self.stop_distance {
-            let reason = "must be >= stop_distance";
-            return Err(HumanError::InvalidParameter {
-                name: "leave_distance",
-                value: self.leave_distance,
-                reason,
-            });
-        }
+        check_not_below(
+            "start_distance",
+            self.start_distance,
+            self.stop_distance,
+            "must be >= stop_distance",
+        )?;
+        check_not_below(
+            "leave_distance",
+            self.leave_distance,
+            self.stop_distance,
+            "must be >= stop_distance",
+        )?;
         Ok(())
     }
 }

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::checks::{check_finite, check_positive};
+use super::checks::{check_finite, check_not_below, check_positive};
 use super::profile::{bump, smoothstep, SmoothMove, WALK_SPEED};
 use super::{HumanError, HumanPose, HumanPoseRate};
 use crate::math::{wrap_angle, SplitMix64};
@@ -82,22 +82,18 @@ impl RandomGoalsParams {
         check_positive("min_pause", self.min_pause, false)?;
         check_positive("max_pause", self.max_pause, false)?;
         check_finite("reach_radius", self.reach_radius)?;
-        if self.outer_radius < self.inner_radius {
-            let reason = "must be >= inner_radius";
-            return Err(HumanError::InvalidParameter {
-                name: "outer_radius",
-                value: self.outer_radius,
-                reason,
-            });
-        }
-        if self.max_pause < self.min_pause {
-            let reason = "must be >= min_pause";
-            return Err(HumanError::InvalidParameter {
-                name: "max_pause",
-                value: self.max_pause,
-                reason,
-            });
-        }
+        check_not_below(
+            "outer_radius",
+            self.outer_radius,
+            self.inner_radius,
+            "must be >= inner_radius",
+        )?;
+        check_not_below(
+            "max_pause",
+            self.max_pause,
+            self.min_pause,
+            "must be >= min_pause",
+        )?;
         Ok(())
     }
 }
