@@ -37,15 +37,13 @@ pub struct SegmentClosest {
 /// pairs are closest (parallel overlap) the search starts from `s = 0` and reprojects, so the
 /// same input always gives the same pair.
 pub fn segment_closest_points(s1: &Segment, s2: &Segment) -> SegmentClosest {
-    let d1 = s1.b - s1.a;
-    let d2 = s2.b - s2.a;
-    let len1_sq = d1.norm_squared();
-    let len2_sq = d2.norm_squared();
+    let dirs = Directions::of(s1, s2);
+    let (d1, d2, len1_sq, len2_sq) = (dirs.d1, dirs.d2, dirs.len1_sq, dirs.len2_sq);
     let (s, t) = match (is_point(len1_sq), is_point(len2_sq)) {
         (true, true) => (0.0, 0.0),
         (true, false) => (0.0, projection_parameter(&s1.a, &s2.a, &d2, len2_sq)),
         (false, true) => (projection_parameter(&s2.a, &s1.a, &d1, len1_sq), 0.0),
-        (false, false) => segment_parameters(s1, s2, &d1, &d2, len1_sq, len2_sq),
+        (false, false) => segment_parameters(s1, s2, &dirs),
     };
     let p = s1.point_at(s);
     let q = s2.point_at(t);
@@ -58,21 +56,41 @@ pub fn segment_closest_points(s1: &Segment, s2: &Segment) -> SegmentClosest {
     }
 }
 
-/// Closest parameters `(s, t)` of two proper (non-point) segments with directions `d1`, `d2`.
-fn segment_parameters(
-    s1: &Segment,
-    s2: &Segment,
-    d1: &Vec3,
-    d2: &Vec3,
+/// Direction vectors `b - a` of two segments and their squared lengths (m^2).
+struct Directions {
+    d1: Vec3,
+    d2: Vec3,
     len1_sq: f64,
     len2_sq: f64,
-) -> (f64, f64) {
-    let s_line = line_parameter(s1, s2, d1, d2, len1_sq, len2_sq);
-    let t = d2.dot(&(s1.point_at(s_line) - s2.a)) / len2_sq;
+}
+
+impl Directions {
+    /// The directions of `s1` and `s2`.
+    fn of(s1: &Segment, s2: &Segment) -> Self {
+        let (d1, d2) = (s1.b - s1.a, s2.b - s2.a);
+        Directions {
+            d1,
+            d2,
+            len1_sq: d1.norm_squared(),
+            len2_sq: d2.norm_squared(),
+        }
+    }
+}
+
+/// Closest parameters `(s, t)` of two proper (non-point) segments with directions `dirs`.
+fn segment_parameters(s1: &Segment, s2: &Segment, dirs: &Directions) -> (f64, f64) {
+    let s_line = line_parameter(s1, s2, dirs);
+    let t = dirs.d2.dot(&(s1.point_at(s_line) - s2.a)) / dirs.len2_sq;
     if t < 0.0 {
-        (projection_parameter(&s2.a, &s1.a, d1, len1_sq), 0.0)
+        (
+            projection_parameter(&s2.a, &s1.a, &dirs.d1, dirs.len1_sq),
+            0.0,
+        )
     } else if t > 1.0 {
-        (projection_parameter(&s2.b, &s1.a, d1, len1_sq), 1.0)
+        (
+            projection_parameter(&s2.b, &s1.a, &dirs.d1, dirs.len1_sq),
+            1.0,
+        )
     } else {
         (s_line, t)
     }
@@ -80,14 +98,8 @@ fn segment_parameters(
 
 /// Parameter on segment 1, clamped to [0, 1], of the closest point of line 1 to line 2;
 /// 0 when the lines are parallel (every overlap point is then equally close).
-fn line_parameter(
-    s1: &Segment,
-    s2: &Segment,
-    d1: &Vec3,
-    d2: &Vec3,
-    len1_sq: f64,
-    len2_sq: f64,
-) -> f64 {
+fn line_parameter(s1: &Segment, s2: &Segment, dirs: &Directions) -> f64 {
+    let (d1, d2, len1_sq, len2_sq) = (&dirs.d1, &dirs.d2, dirs.len1_sq, dirs.len2_sq);
     let n = d1.cross(d2);
     if are_parallel(n.norm_squared(), len1_sq, len2_sq) {
         return 0.0;
