@@ -317,17 +317,12 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         Body::Body10 => ([0.0, 0.0], 1.0),
         Body::Disk => ([-0.3, -0.3], 0.35),
     };
-    let center_x = t.real(
-        "center_x",
+    let [center_x, center_y] = t.reals(
         Causality::Parameter,
-        "m",
-        "x of the centre of the scripted motion",
-    );
-    let center_y = t.real(
-        "center_y",
-        Causality::Parameter,
-        "m",
-        "y of the centre of the scripted motion",
+        [
+            ("center_x", "m", "x of the centre of the scripted motion"),
+            ("center_y", "m", "y of the centre of the scripted motion"),
+        ],
     );
     t.set_real_starts(center_x..center_y + 1, &center);
     let radius_vr = t.real(

@@ -160,19 +160,13 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
     let u = t.real_vector("u", n, Causality::Input, u_unit, u_what);
     let q = t.real_vector("q", n, Causality::Output, "rad", "position of joint");
     let dq = t.real_vector("dq", n, Causality::Output, "rad/s", "speed of joint");
-    let q0 = t.real_vector(
-        "q0",
+    let [q0, dq0] = t.real_vectors(
         n,
         Causality::Parameter,
-        "rad",
-        "initial position of joint",
-    );
-    let dq0 = t.real_vector(
-        "dq0",
-        n,
-        Causality::Parameter,
-        "rad/s",
-        "initial speed of joint",
+        [
+            ("q0", "rad", "initial position of joint"),
+            ("dq0", "rad/s", "initial speed of joint"),
+        ],
     );
     t.set_real_starts(q0.clone(), &robot.home().as_slice()[..n]);
     let limits: Vec<(f64, f64)> = (0..n)

@@ -241,6 +241,28 @@ impl VariableTable {
         ))
     }
 
+    /// Scalar Reals of one causality, one per `(name, unit, description)` row, in row order.
+    pub fn reals<const K: usize>(
+        &mut self,
+        causality: Causality,
+        rows: [(&str, &'static str, &str); K],
+    ) -> [u32; K] {
+        rows.map(|(name, unit, description)| self.real(name, causality, unit, description))
+    }
+
+    /// Real `n`-vectors of one causality, one per `(name, unit, description)` row, in row order
+    /// (see [`VariableTable::real_vector`]).
+    pub fn real_vectors<const K: usize>(
+        &mut self,
+        n: usize,
+        causality: Causality,
+        rows: [(&str, &'static str, &str); K],
+    ) -> [Range<u32>; K] {
+        rows.map(|(name, unit, description)| {
+            self.real_vector(name, n, causality, unit, description)
+        })
+    }
+
     /// Reals `name[1]`..`name[n]`, described as `description j`; returns their value references.
     ///
     /// Defaults by causality: input continuous with start 0; output and local continuous and
@@ -281,19 +303,13 @@ impl VariableTable {
 
     /// The measured joint state inputs `q[j]` (rad) and `dq[j]` (rad/s) of an `n`-joint robot.
     pub fn joint_state_inputs(&mut self, n: usize) -> (Range<u32>, Range<u32>) {
-        let q = self.real_vector(
-            "q",
+        let [q, dq] = self.real_vectors(
             n,
             Causality::Input,
-            "rad",
-            "measured position of joint",
-        );
-        let dq = self.real_vector(
-            "dq",
-            n,
-            Causality::Input,
-            "rad/s",
-            "measured speed of joint",
+            [
+                ("q", "rad", "measured position of joint"),
+                ("dq", "rad/s", "measured speed of joint"),
+            ],
         );
         (q, dq)
     }

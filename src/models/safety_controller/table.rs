@@ -108,23 +108,17 @@ pub(super) fn controller_table(
     let all_inputs = q.start..humans.last().map_or(u_ref.end, |h| h.vb.end);
     let inputs = std::slice::from_ref(&all_inputs);
     let u = t.real_vector("u", n, Causality::Output, u_unit, "safe control of joint");
-    let phi = t.real(
-        "phi",
+    let [phi, d, d_dot] = t.reals(
         Causality::Output,
-        "1",
-        "safety index of the critical pair",
-    );
-    let d = t.real(
-        "d",
-        Causality::Output,
-        "m",
-        "surface distance of the critical pair (negative: overlap)",
-    );
-    let d_dot = t.real(
-        "d_dot",
-        Causality::Output,
-        "m/s",
-        "rate of the critical distance",
+        [
+            ("phi", "1", "safety index of the critical pair"),
+            (
+                "d",
+                "m",
+                "surface distance of the critical pair (negative: overlap)",
+            ),
+            ("d_dot", "m/s", "rate of the critical distance"),
+        ],
     );
     let active = t.boolean(
         "active",
@@ -283,41 +277,28 @@ pub(super) fn controller_table(
             true,
         );
     }
-    let joint_param =
-        |t: &mut VariableTable, name: &str, unit: &'static str, what: &str, starts: &[f64]| {
-            let vrs = t.real_vector(name, n, Causality::Parameter, unit, what);
-            t.set_real_starts(vrs.clone(), starts);
-            vrs
-        };
-    let limits = |v: crate::robot::JointVector| v.as_slice()[..n].to_vec();
-    let u_max = joint_param(
-        &mut t,
-        "u_max",
-        u_unit,
-        "input bound of joint",
-        &limits(robot.u_max()),
-    );
-    let q_min = joint_param(
-        &mut t,
-        "q_min",
-        "rad",
-        "lower position limit of joint",
-        &limits(robot.q_min()),
-    );
-    let q_max = joint_param(
-        &mut t,
-        "q_max",
-        "rad",
-        "upper position limit of joint",
-        &limits(robot.q_max()),
-    );
-    let dq_max = joint_param(
-        &mut t,
-        "dq_max",
-        "rad/s",
-        "speed limit of joint",
-        &limits(robot.dq_max()),
-    );
+    // The joint limits: parameters started at the robot's own limits.
+    let [u_max, q_min, q_max, dq_max] = [
+        ("u_max", u_unit, "input bound of joint", robot.u_max()),
+        (
+            "q_min",
+            "rad",
+            "lower position limit of joint",
+            robot.q_min(),
+        ),
+        (
+            "q_max",
+            "rad",
+            "upper position limit of joint",
+            robot.q_max(),
+        ),
+        ("dq_max", "rad/s", "speed limit of joint", robot.dq_max()),
+    ]
+    .map(|(name, unit, what, limits)| {
+        let vrs = t.real_vector(name, n, Causality::Parameter, unit, what);
+        t.set_real_starts(vrs.clone(), &limits.as_slice()[..n]);
+        vrs
+    });
     let default_criterion = match robot.input_kind() {
         InputKind::Acceleration => Criterion::ForwardLooking,
         InputKind::Torque => Criterion::Both,
