@@ -726,10 +726,15 @@ fn builtin_configs_cover_the_shipped_fmus_with_complete_variable_tables() {
 
 #[test]
 fn path_joint_trajectory_is_smooth_periodic_and_starts_at_home() {
-    use corobot_safety::models::baseline::JointTrajectory;
+    use corobot_safety::models::baseline::{CircleSpec, JointTrajectory};
     let robot = Robot::builtin("m16ib").unwrap();
-    let center = nalgebra::Vector3::new(0.9, 0.0, 1.0);
-    let (trajectory, jump) = JointTrajectory::new(&robot, center, 0.4, 8.0, 3.0).unwrap();
+    let spec = CircleSpec {
+        center: nalgebra::Vector3::new(0.9, 0.0, 1.0),
+        radius: 0.4,
+        period: 8.0,
+        lead_in: 3.0,
+    };
+    let (trajectory, jump) = JointTrajectory::new(&robot, spec).unwrap();
     assert!(
         jump < 1e-9,
         "loop end differs from loop start by {jump} rad"

@@ -430,6 +430,16 @@ fn infinite_bounds_mean_no_bound() {
     assert!((s.u[0] + 5.0).abs() < 1e-12 && (s.u[1] + 5.0).abs() < 1e-12);
 }
 
+/// A random joint count in 1..=6 and a row normal with entries drawn from `range`.
+fn random_row(rng: &mut StdRng, range: std::ops::Range<f64>) -> (usize, JointVector) {
+    let n = rng.gen_range(1..=6);
+    let mut a = JointVector::zeros();
+    for j in 0..n {
+        a[j] = rng.gen_range(range.clone());
+    }
+    (n, a)
+}
+
 /// Minimising `u^T q u` (u_ref = 0) under `rows` in the box `[-limit, limit]^n` is infeasible.
 fn assert_infeasible(
     n: usize,
@@ -448,11 +458,7 @@ fn assert_infeasible(
 fn contradictory_rows_are_infeasible() {
     let mut rng = StdRng::seed_from_u64(5);
     for _ in 0..20 {
-        let n = rng.gen_range(1..=6);
-        let mut a = JointVector::zeros();
-        for j in 0..n {
-            a[j] = rng.gen_range(0.1..1.0);
-        }
+        let (n, a) = random_row(&mut rng, 0.1..1.0);
         // a^T u <= -1 and a^T u >= 1.
         let rows = [
             LinearConstraint::new(a, -1.0),
@@ -466,11 +472,7 @@ fn contradictory_rows_are_infeasible() {
 fn row_outside_the_box_is_infeasible() {
     let mut rng = StdRng::seed_from_u64(6);
     for _ in 0..20 {
-        let n = rng.gen_range(1..=6);
-        let mut a = JointVector::zeros();
-        for j in 0..n {
-            a[j] = rng.gen_range(-1.0..1.0);
-        }
+        let (n, a) = random_row(&mut rng, -1.0..1.0);
         // min of a^T u over the box [-1, 1]^n is -sum |a_j|; ask for less.
         let b = -a.abs().sum() - 0.1;
         let rows = [LinearConstraint::new(a, b)];

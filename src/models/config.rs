@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::human::HumanDescription;
-use crate::robot::RobotDescription;
+use crate::robot::{Robot, RobotDescription};
 
 use super::{FmuModel, ModelError};
 
@@ -85,6 +85,14 @@ impl FmuConfig {
             (h >> 48) as u16,
             h & 0xffff_ffff_ffff
         )
+    }
+
+    /// The robot of this configuration, whose model kind needs one.
+    pub(super) fn required_robot(&self) -> Result<Robot, ModelError> {
+        let description = self.robot.clone().ok_or_else(|| {
+            ModelError::Config(format!("{} needs a robot description", self.kind.prefix()))
+        })?;
+        Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))
     }
 
     /// Build the model this configuration describes.

@@ -224,10 +224,5 @@ impl Model for ArmPlant {
 
 /// Build the plant of a configuration (which must name a robot).
 pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let description = config
-        .robot
-        .clone()
-        .ok_or_else(|| ModelError::Config("ArmPlant needs a robot description".into()))?;
-    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
-    Ok(Box::new(ArmPlant::new(robot)))
+    Ok(Box::new(ArmPlant::new(config.required_robot()?)))
 }

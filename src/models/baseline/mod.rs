@@ -23,7 +23,7 @@ mod table;
 mod trajectory;
 
 use table::{common_table, goal_table, path_table};
-pub use trajectory::{CirclePath, JointTrajectory};
+pub use trajectory::{CirclePath, CircleSpec, JointTrajectory};
 
 /// Value references shared by both strategies.
 #[derive(Clone, Debug)]
@@ -212,17 +212,17 @@ impl Baseline {
             return Ok(());
         };
         let c = &vrs.center;
-        let (trajectory, mismatch) = JointTrajectory::new(
-            &self.robot,
-            Vec3::new(
+        let spec = CircleSpec {
+            center: Vec3::new(
                 self.real(c.start),
                 self.real(c.start + 1),
                 self.real(c.start + 2),
             ),
-            self.real(vrs.radius),
-            self.real(vrs.period),
-            self.real(vrs.lead_in),
-        )?;
+            radius: self.real(vrs.radius),
+            period: self.real(vrs.period),
+            lead_in: self.real(vrs.lead_in),
+        };
+        let (trajectory, mismatch) = JointTrajectory::new(&self.robot, spec)?;
         if mismatch > 1e-6 {
             self.core.log(
                 LogCategory::Warning,
@@ -348,10 +348,5 @@ impl Model for Baseline {
 
 /// Build the baseline of a configuration (which must name a robot).
 pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let description = config
-        .robot
-        .clone()
-        .ok_or_else(|| ModelError::Config("Baseline needs a robot description".into()))?;
-    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
-    Ok(Box::new(Baseline::new(robot)))
+    Ok(Box::new(Baseline::new(config.required_robot()?)))
 }

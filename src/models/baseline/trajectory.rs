@@ -7,6 +7,19 @@ use crate::math::hermite5;
 use crate::models::ModelError;
 use crate::robot::{JointVector, Robot};
 
+/// The tool circle the path settles on, and how long the blend onto it takes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CircleSpec {
+    /// Circle centre (m).
+    pub center: Vec3,
+    /// Circle radius (m), positive.
+    pub radius: f64,
+    /// Time of one loop (s), positive.
+    pub period: f64,
+    /// Blend time from the home tool point onto the circle (s), not negative.
+    pub lead_in: f64,
+}
+
 /// The tool path: a smooth blend from the home tool point onto a horizontal circle.
 #[derive(Clone, Debug)]
 pub struct CirclePath {
@@ -25,14 +38,14 @@ pub struct CirclePath {
 }
 
 impl CirclePath {
-    /// Path of `robot`'s tool point; the radius and period must be positive.
-    pub fn new(
-        robot: &Robot,
-        center: Vec3,
-        radius: f64,
-        period: f64,
-        lead_in: f64,
-    ) -> Result<Self, ModelError> {
+    /// Path of `robot`'s tool point onto the circle `spec`.
+    pub fn new(robot: &Robot, spec: CircleSpec) -> Result<Self, ModelError> {
+        let CircleSpec {
+            center,
+            radius,
+            period,
+            lead_in,
+        } = spec;
         let invalid = |name: &str, value: f64| ModelError::InvalidValue {
             name: name.into(),
             value: value.to_string(),
@@ -104,18 +117,13 @@ impl JointTrajectory {
     /// Solve the IK of the circle path at (about) the controller sample time. The lead-in is
     /// rounded up to whole samples. Also returns the joint jump (rad) between the end and the
     /// start of a loop, which is zero for a periodic solution.
-    pub fn new(
-        robot: &Robot,
-        center: Vec3,
-        radius: f64,
-        period: f64,
-        lead_in: f64,
-    ) -> Result<(Self, f64), ModelError> {
-        CirclePath::new(robot, center, radius, period, lead_in)?; // validate before sizing the grid
-        let loop_samples = (period / robot.sample_time()).ceil().max(3.0) as usize;
-        let spacing = period / loop_samples as f64;
-        let lead_samples = (lead_in / spacing - 1e-9).ceil().max(0.0) as usize;
-        let path = CirclePath::new(robot, center, radius, period, lead_samples as f64 * spacing)?;
+    pub fn new(robot: &Robot, spec: CircleSpec) -> Result<(Self, f64), ModelError> {
+        CirclePath::new(robot, spec)?; // validate before sizing the grid
+        let loop_samples = (spec.period / robot.sample_time()).ceil().max(3.0) as usize;
+        let spacing = spec.period / loop_samples as f64;
+        let lead_samples = (spec.lead_in / spacing - 1e-9).ceil().max(0.0) as usize;
+        let lead_in = lead_samples as f64 * spacing;
+        let path = CirclePath::new(robot, CircleSpec { lead_in, ..spec })?;
         let total = lead_samples + loop_samples;
         let mut q = Vec::with_capacity(total + 1);
         let mut posture = robot.home();
