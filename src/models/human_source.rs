@@ -9,7 +9,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, ScenarioKind, SCENARIO};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -350,13 +350,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
 }
 
 impl Model for HumanSource {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
         if ty == ScalarType::String {

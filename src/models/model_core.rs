@@ -35,6 +35,21 @@ impl ModelCore {
     }
 }
 
+/// [`Model::parts`] and [`Model::parts_mut`] of a model that keeps its core in `self.core` and
+/// its values in `self.state.values` (every model here); `ModelCore` and `Values` in scope.
+macro_rules! core_and_state_values {
+    () => {
+        fn parts(&self) -> (&ModelCore, &Values) {
+            (&self.core, &self.state.values)
+        }
+
+        fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
+            (&mut self.core, &mut self.state.values)
+        }
+    };
+}
+pub(crate) use core_and_state_values;
+
 /// A plain-Rust FMU model: its variables, how it calculates and how it steps.
 pub(crate) trait Model: Send {
     /// The core and the current variable values.

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -178,13 +178,7 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
 }
 
 impl Model for ArmPlant {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
         let is_initial = self.vr.q0.contains(&vr) || self.vr.dq0.contains(&vr);

@@ -11,7 +11,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::VariableTable;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError};
@@ -276,13 +276,7 @@ fn unit_random(seed: i32, index: i32, joint: usize) -> f64 {
 }
 
 impl Model for Baseline {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     /// The outputs for the inputs at the current time.
     fn calculate(&mut self) -> Result<(), ModelError> {

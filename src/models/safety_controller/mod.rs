@@ -11,7 +11,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, EnumerationType, IndexForm};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::ScalarType;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
@@ -224,13 +224,7 @@ fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
 }
 
 impl Model for SafetyControllerModel {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     /// The safe control for the current inputs.
     fn calculate(&mut self) -> Result<(), ModelError> {
