@@ -252,14 +252,19 @@ fn planar2_disk_crossing_keeps_dmin_and_bypass_does_not() {
     );
 }
 
+/// The built-in robot `name` and its controller for `human` with the case-study settings.
+fn robot_and_controller(name: &str, human: &HumanDescription) -> (Robot, Controller) {
+    let robot = Robot::builtin(name).unwrap();
+    let controller = Controller::new(robot.clone(), settings_for(&robot, human)).unwrap();
+    (robot, controller)
+}
+
 /// A way to spoil valid inputs.
 type Spoiler = Box<dyn Fn(&mut ControllerInputs)>;
 
 #[test]
 fn invalid_inputs_give_a_safe_stop_and_no_nan() {
-    let robot = Robot::builtin("m16ib").unwrap();
-    let human = HumanDescription::body10();
-    let mut controller = Controller::new(robot.clone(), settings_for(&robot, &human)).unwrap();
+    let (robot, mut controller) = robot_and_controller("m16ib", &HumanDescription::body10());
     let mut inputs = ControllerInputs::new(10);
     inputs.q = robot.home();
     inputs.dq[0] = 0.5;
@@ -349,9 +354,8 @@ fn culled_critical_pair_search_equals_brute_force() {
 /// slow every joint down.
 #[test]
 fn braking_a_torque_robot_slows_every_joint() {
-    let robot = Robot::builtin("planar2").unwrap();
-    let human = HumanDescription::disk_default();
-    let mut controller = Controller::new(robot.clone(), settings_for(&robot, &human)).unwrap();
+    let (robot, mut controller) =
+        robot_and_controller("planar2", &HumanDescription::disk_default());
     let mut inputs = ControllerInputs::new(1);
     inputs.q = JointVector::from_column_slice(&[-3.13, 0.06, 0., 0., 0., 0., 0., 0.]);
     inputs.dq = JointVector::from_column_slice(&[-1.0, 1.0, 0., 0., 0., 0., 0., 0.]);

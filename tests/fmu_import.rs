@@ -292,12 +292,17 @@ fn min_distance(robot: &Robot, human: &HumanDescription, q: &JointVector) -> f64
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The m16ib robot, the body10 human and the robot's joint count.
+fn m16ib_and_body10() -> (Robot, HumanDescription, usize) {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let n = robot.dof();
+    (robot, HumanDescription::body10(), n)
+}
+
 #[test]
 fn closed_loop_of_imported_controller_and_plant_matches_the_library() {
     let (controller_fmu, plant_fmu) = packaged();
-    let robot = Robot::builtin("m16ib").unwrap();
-    let human = HumanDescription::body10();
-    let n = robot.dof();
+    let (robot, human, n) = m16ib_and_body10();
     let dmin = human
         .capsules
         .iter()
@@ -376,9 +381,7 @@ fn closed_loop_of_imported_controller_and_plant_matches_the_library() {
 #[test]
 fn two_controller_instances_keep_their_own_parameters() {
     let (controller_fmu, _) = packaged();
-    let robot = Robot::builtin("m16ib").unwrap();
-    let human = HumanDescription::body10();
-    let n = robot.dof();
+    let (robot, human, n) = m16ib_and_body10();
     let controller_import = import(controller_fmu);
     let cvrs = ControllerVrs::new(&controller_import, n, human.capsules.len());
     let (dmin_a, dmin_b) = (0.25, 0.45);
