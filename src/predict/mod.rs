@@ -38,20 +38,30 @@ use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector2};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::builder::settings_with_setters;
 use crate::geometry::Vec3;
 
 /// Degrees of freedom of a velocity prediction (x, y, z).
 const VELOCITY_DOF: u32 = 3;
 
-/// Settings of the predictor; build with `PredictorSettings::default().dt(0.001)...`.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PredictorSettings {
-    forgetting: f64,
-    dt: f64,
-    initial_parameters: [f64; 2],
-    initial_parameter_variance: f64,
-    fallback_speed: f64,
-    warmup_steps: u32,
+settings_with_setters! {
+    /// Settings of the predictor; build with `PredictorSettings::default().dt(0.001)...`.
+    #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct PredictorSettings {
+        /// RLS forgetting factor lambda in (0, 1] (default 0.98, as in the authors' code).
+        forgetting: f64,
+        /// Sample time of the position updates, s (default 0.05).
+        dt: f64,
+        /// Initial model parameters `theta` (default constant velocity, (1, 0)).
+        initial_parameters: [f64; 2],
+        /// Initial RLS matrix `P = value * I`; larger trusts `initial_parameters` less
+        /// (default 100).
+        initial_parameter_variance: f64,
+        /// Standard deviation per axis of the fallback velocity prediction, m/s (default 2.0).
+        fallback_speed: f64,
+        /// RLS steps before the model replaces the fallback (default 3).
+        warmup_steps: u32,
+    }
 }
 
 impl Default for PredictorSettings {
@@ -68,42 +78,6 @@ impl Default for PredictorSettings {
 }
 
 impl PredictorSettings {
-    /// RLS forgetting factor in (0, 1] (default 0.98, as in the authors' code).
-    pub fn forgetting(mut self, lambda: f64) -> Self {
-        self.forgetting = lambda;
-        self
-    }
-
-    /// Sample time of the position updates, s (default 0.05).
-    pub fn dt(mut self, dt: f64) -> Self {
-        self.dt = dt;
-        self
-    }
-
-    /// Initial model parameters `theta` (default constant velocity, (1, 0)).
-    pub fn initial_parameters(mut self, theta: [f64; 2]) -> Self {
-        self.initial_parameters = theta;
-        self
-    }
-
-    /// Initial RLS matrix `P = value * I`; larger trusts `initial_parameters` less (default 100).
-    pub fn initial_parameter_variance(mut self, value: f64) -> Self {
-        self.initial_parameter_variance = value;
-        self
-    }
-
-    /// Standard deviation per axis of the fallback velocity prediction, m/s (default 2.0).
-    pub fn fallback_speed(mut self, speed: f64) -> Self {
-        self.fallback_speed = speed;
-        self
-    }
-
-    /// RLS steps before the model replaces the fallback (default 3).
-    pub fn warmup_steps(mut self, steps: u32) -> Self {
-        self.warmup_steps = steps;
-        self
-    }
-
     /// Sample time, s.
     pub fn get_dt(&self) -> f64 {
         self.dt

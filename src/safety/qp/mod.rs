@@ -27,6 +27,7 @@ mod rows;
 
 use thiserror::Error;
 
+use crate::builder::settings_with_setters;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 use dual_active_set::DualOutcome;
 use interior_point::InteriorPoint;
@@ -48,12 +49,18 @@ pub enum QpMethod {
     InteriorPointOnly,
 }
 
-/// Settings of the modification QP; build with `QpSettings::default().tolerance(1e-10)...`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct QpSettings {
-    tolerance: f64,
-    method: QpMethod,
-    polish: bool,
+settings_with_setters! {
+    /// Settings of the modification QP; build with `QpSettings::default().tolerance(1e-10)...`.
+    #[derive(Clone, Debug, PartialEq)]
+    pub struct QpSettings {
+        /// Feasibility and KKT tolerance, a distance in units of `u` (default 1e-9); the
+        /// interior-point solver is asked for a tenth of it.
+        tolerance: f64,
+        /// Which methods may solve (default [`QpMethod::Auto`]).
+        method: QpMethod,
+        /// Whether the interior-point answer is polished on its active set (default true).
+        polish: bool,
+    }
 }
 
 impl Default for QpSettings {
@@ -67,25 +74,6 @@ impl Default for QpSettings {
 }
 
 impl QpSettings {
-    /// Feasibility and KKT tolerance, a distance in units of `u` (default 1e-9); the
-    /// interior-point solver is asked for a tenth of it.
-    pub fn tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
-        self
-    }
-
-    /// Which methods may solve (default [`QpMethod::Auto`]).
-    pub fn method(mut self, method: QpMethod) -> Self {
-        self.method = method;
-        self
-    }
-
-    /// Whether the interior-point answer is polished on its active set (default true).
-    pub fn polish(mut self, enabled: bool) -> Self {
-        self.polish = enabled;
-        self
-    }
-
     fn validate(&self) -> Result<(), QpError> {
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return Err(QpError::InvalidProblem(format!(
