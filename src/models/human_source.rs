@@ -388,8 +388,7 @@ impl Model for HumanSource {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &HumanState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default

@@ -209,8 +209,7 @@ impl Model for ArmPlant {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: PlantState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &PlantState| &s.values)?;
         self.state = restored;
         Ok(())
     }

@@ -19,6 +19,17 @@ pub(crate) fn from_bytes<T: DeserializeOwned>(bytes: &[u8]) -> Result<T, ModelEr
     serde_json::from_slice(bytes).map_err(|e| ModelError::State(format!("cannot restore: {e}")))
 }
 
+/// Parse bytes written by [`to_bytes`] into a model state whose `values` must fit `table`.
+pub(crate) fn restore<T: DeserializeOwned>(
+    bytes: &[u8],
+    table: &VariableTable,
+    values: fn(&T) -> &Values,
+) -> Result<T, ModelError> {
+    let restored: T = from_bytes(bytes)?;
+    values(&restored).check_shape(table)?;
+    Ok(restored)
+}
+
 /// Serde adapter: an `f64` as its `u64` bit pattern.
 pub(crate) mod f64_bits {
     use serde::{Deserialize, Deserializer, Serialize, Serializer};

@@ -318,8 +318,7 @@ impl Model for Baseline {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: BaselineState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &BaselineState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         // The trajectory is a pure function of the fixed path parameters: rebuild it.
         let rebuilt = if self.state.initialized {

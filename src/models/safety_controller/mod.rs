@@ -276,8 +276,7 @@ impl Model for SafetyControllerModel {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: ControllerState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &ControllerState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         let rebuilt = self.rebuild().and_then(|()| {
             self.controller
