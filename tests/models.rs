@@ -21,6 +21,27 @@ fn build(kind: ModelKind, name: &str) -> Box<dyn FmuModel> {
     config(kind, name).build().expect("model builds")
 }
 
+/// A value for a Real or an Integer variable.
+#[derive(Clone, Copy, Debug)]
+enum Value {
+    Real(f64),
+    Integer(i32),
+}
+
+/// Set variable `name` of `model` to `value` with the setter of its type.
+fn try_set(
+    model: &mut dyn FmuModel,
+    name: &str,
+    value: Value,
+    phase: Phase,
+) -> Result<(), ModelError> {
+    let r = vr(model, name);
+    match value {
+        Value::Real(x) => model.set_real(r, x, phase),
+        Value::Integer(x) => model.set_integer(r, x, phase),
+    }
+}
+
 fn set(model: &mut dyn FmuModel, name: &str, value: f64, phase: Phase) {
     let r = vr(model, name);
     model
@@ -224,33 +245,39 @@ fn setting_outputs_unknown_references_and_fixed_parameters_is_refused() {
     let b = baseline.as_mut();
     b.exit_initialization(0.0).unwrap();
     set(b, "Kp", 4.0, Phase::Running);
-    assert!(matches!(
-        b.set_real(vr(b, "u_ref[1]"), 0.0, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_integer(vr(b, "goal_index"), 3, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_integer(vr(b, "goal_seed"), 3, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_real(vr(b, "Kd"), -1.0, Phase::Running),
-        Err(ModelError::InvalidValue { .. })
-    ));
+    use Value::{Integer, Real};
+    for (name, value) in [
+        ("u_ref[1]", Real(0.0)),
+        ("goal_index", Integer(3)),
+        ("goal_seed", Integer(3)),
+    ] {
+        let result = try_set(b, name, value, Phase::Running);
+        assert!(
+            matches!(result, Err(ModelError::NotSettable { .. })),
+            "{name}"
+        );
+    }
+    let result = try_set(b, "Kd", Real(-1.0), Phase::Running);
+    assert!(matches!(result, Err(ModelError::InvalidValue { .. })));
 
     let mut human = build(ModelKind::Human, "disk");
     let h = human.as_mut();
-    assert!(matches!(
-        h.set_real(vr(h, "human[1].a[1]"), 0.0, Phase::Instantiated),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        h.set_integer(vr(h, "scenario"), 5, Phase::Instantiated),
-        Err(ModelError::InvalidValue { .. })
-    ));
+    let result = try_set(h, "human[1].a[1]", Real(0.0), Phase::Instantiated);
+    assert!(matches!(result, Err(ModelError::NotSettable { .. })));
+    let result = try_set(h, "scenario", Integer(5), Phase::Instantiated);
+    assert!(matches!(result, Err(ModelError::InvalidValue { .. })));
+}
+
+/// `|values[j]| <= limits[j]` for the first `n` joints at time `t` (s).
+fn assert_within(name: &str, values: &JointVector, limits: &JointVector, n: usize, t: f64) {
+    for j in 0..n {
+        assert!(
+            values[j].abs() <= limits[j],
+            "{name}[{}] = {} at t = {t}",
+            j + 1,
+            values[j]
+        );
+    }
 }
 
 #[test]
@@ -260,14 +287,7 @@ fn planar_baseline_reaches_successive_goals_with_the_plant() {
     let (mut index, mut switches) = (0, Vec::new());
     let mut previous: Option<(JointVector, JointVector, JointVector)> = None;
     closed_loop("planar2", 0.05, 800, |t, q, dq, u, baseline| {
-        for j in 0..2 {
-            assert!(
-                u[j].abs() <= u_max[j],
-                "u_ref[{}] = {} at t = {t}",
-                j + 1,
-                u[j]
-            );
-        }
+        assert_within("u_ref", u, &u_max, 2, t);
         let g = baseline.get_integer(vr(baseline, "goal_index")).unwrap();
         let goal = get_vector(baseline, "goal", 2);
         if g != index {
@@ -325,20 +345,8 @@ fn path_baseline_tracks_its_circle_with_the_double_integrator() {
     let (mut worst_reported, mut worst_on_circle) = (0.0f64, 0.0f64);
     let mut angles = Vec::new();
     closed_loop("m16ib", 0.05, 400, |t, q, dq, u, baseline| {
-        for j in 0..6 {
-            assert!(
-                u[j].abs() <= u_max[j],
-                "u_ref[{}] = {} at t = {t}",
-                j + 1,
-                u[j]
-            );
-            assert!(
-                dq[j].abs() <= dq_max[j],
-                "dq[{}] = {} at t = {t}",
-                j + 1,
-                dq[j]
-            );
-        }
+        assert_within("u_ref", u, &u_max, 6, t);
+        assert_within("dq", dq, &dq_max, 6, t);
         worst_reported = worst_reported.max(get(baseline, "tracking_error"));
         // After the 3 s lead-in the tool is on the circle: an independent check by geometry.
         let tool = robot.tool_point(&robot.forward_kinematics(q));
