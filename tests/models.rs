@@ -1,6 +1,9 @@
 //! Behaviour of the plain-Rust FMU models: plant physics, baseline closed loops, human source
 //! against the human library, variable access rules and state round trips.
 
+mod common;
+
+use common::vr;
 use corobot_safety::human::{body10_motion, disk_motion, CapsuleMotion, Scenario};
 use corobot_safety::models::{
     builtin_configs, FmuConfig, FmuModel, ModelError, ModelKind, Phase, ScalarType,
@@ -18,14 +21,25 @@ fn build(kind: ModelKind, name: &str) -> Box<dyn FmuModel> {
     config(kind, name).build().expect("model builds")
 }
 
-/// Value reference of a variable by name.
-fn vr(model: &dyn FmuModel, name: &str) -> u32 {
-    model
-        .variables()
-        .iter()
-        .find(|v| v.name == name)
-        .unwrap_or_else(|| panic!("no variable {name}"))
-        .value_reference
+/// A value for a Real or an Integer variable.
+#[derive(Clone, Copy, Debug)]
+enum Value {
+    Real(f64),
+    Integer(i32),
+}
+
+/// Set variable `name` of `model` to `value` with the setter of its type.
+fn try_set(
+    model: &mut dyn FmuModel,
+    name: &str,
+    value: Value,
+    phase: Phase,
+) -> Result<(), ModelError> {
+    let r = vr(model, name);
+    match value {
+        Value::Real(x) => model.set_real(r, x, phase),
+        Value::Integer(x) => model.set_integer(r, x, phase),
+    }
 }
 
 fn set(model: &mut dyn FmuModel, name: &str, value: f64, phase: Phase) {
@@ -231,33 +245,39 @@ fn setting_outputs_unknown_references_and_fixed_parameters_is_refused() {
     let b = baseline.as_mut();
     b.exit_initialization(0.0).unwrap();
     set(b, "Kp", 4.0, Phase::Running);
-    assert!(matches!(
-        b.set_real(vr(b, "u_ref[1]"), 0.0, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_integer(vr(b, "goal_index"), 3, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_integer(vr(b, "goal_seed"), 3, Phase::Running),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        b.set_real(vr(b, "Kd"), -1.0, Phase::Running),
-        Err(ModelError::InvalidValue { .. })
-    ));
+    use Value::{Integer, Real};
+    for (name, value) in [
+        ("u_ref[1]", Real(0.0)),
+        ("goal_index", Integer(3)),
+        ("goal_seed", Integer(3)),
+    ] {
+        let result = try_set(b, name, value, Phase::Running);
+        assert!(
+            matches!(result, Err(ModelError::NotSettable { .. })),
+            "{name}"
+        );
+    }
+    let result = try_set(b, "Kd", Real(-1.0), Phase::Running);
+    assert!(matches!(result, Err(ModelError::InvalidValue { .. })));
 
     let mut human = build(ModelKind::Human, "disk");
     let h = human.as_mut();
-    assert!(matches!(
-        h.set_real(vr(h, "human[1].a[1]"), 0.0, Phase::Instantiated),
-        Err(ModelError::NotSettable { .. })
-    ));
-    assert!(matches!(
-        h.set_integer(vr(h, "scenario"), 5, Phase::Instantiated),
-        Err(ModelError::InvalidValue { .. })
-    ));
+    let result = try_set(h, "human[1].a[1]", Real(0.0), Phase::Instantiated);
+    assert!(matches!(result, Err(ModelError::NotSettable { .. })));
+    let result = try_set(h, "scenario", Integer(5), Phase::Instantiated);
+    assert!(matches!(result, Err(ModelError::InvalidValue { .. })));
+}
+
+/// `|values[j]| <= limits[j]` for the first `n` joints at time `t` (s).
+fn assert_within(name: &str, values: &JointVector, limits: &JointVector, n: usize, t: f64) {
+    for j in 0..n {
+        assert!(
+            values[j].abs() <= limits[j],
+            "{name}[{}] = {} at t = {t}",
+            j + 1,
+            values[j]
+        );
+    }
 }
 
 #[test]
@@ -267,14 +287,7 @@ fn planar_baseline_reaches_successive_goals_with_the_plant() {
     let (mut index, mut switches) = (0, Vec::new());
     let mut previous: Option<(JointVector, JointVector, JointVector)> = None;
     closed_loop("planar2", 0.05, 800, |t, q, dq, u, baseline| {
-        for j in 0..2 {
-            assert!(
-                u[j].abs() <= u_max[j],
-                "u_ref[{}] = {} at t = {t}",
-                j + 1,
-                u[j]
-            );
-        }
+        assert_within("u_ref", u, &u_max, 2, t);
         let g = baseline.get_integer(vr(baseline, "goal_index")).unwrap();
         let goal = get_vector(baseline, "goal", 2);
         if g != index {
@@ -332,20 +345,8 @@ fn path_baseline_tracks_its_circle_with_the_double_integrator() {
     let (mut worst_reported, mut worst_on_circle) = (0.0f64, 0.0f64);
     let mut angles = Vec::new();
     closed_loop("m16ib", 0.05, 400, |t, q, dq, u, baseline| {
-        for j in 0..6 {
-            assert!(
-                u[j].abs() <= u_max[j],
-                "u_ref[{}] = {} at t = {t}",
-                j + 1,
-                u[j]
-            );
-            assert!(
-                dq[j].abs() <= dq_max[j],
-                "dq[{}] = {} at t = {t}",
-                j + 1,
-                dq[j]
-            );
-        }
+        assert_within("u_ref", u, &u_max, 6, t);
+        assert_within("dq", dq, &dq_max, 6, t);
         worst_reported = worst_reported.max(get(baseline, "tracking_error"));
         // After the 3 s lead-in the tool is on the circle: an independent check by geometry.
         let tool = robot.tool_point(&robot.forward_kinematics(q));
@@ -733,10 +734,15 @@ fn builtin_configs_cover_the_shipped_fmus_with_complete_variable_tables() {
 
 #[test]
 fn path_joint_trajectory_is_smooth_periodic_and_starts_at_home() {
-    use corobot_safety::models::baseline::JointTrajectory;
+    use corobot_safety::models::baseline::{CircleSpec, JointTrajectory};
     let robot = Robot::builtin("m16ib").unwrap();
-    let center = nalgebra::Vector3::new(0.9, 0.0, 1.0);
-    let (trajectory, jump) = JointTrajectory::new(&robot, center, 0.4, 8.0, 3.0).unwrap();
+    let spec = CircleSpec {
+        center: nalgebra::Vector3::new(0.9, 0.0, 1.0),
+        radius: 0.4,
+        period: 8.0,
+        lead_in: 3.0,
+    };
+    let (trajectory, jump) = JointTrajectory::new(&robot, spec).unwrap();
     assert!(
         jump < 1e-9,
         "loop end differs from loop start by {jump} rad"

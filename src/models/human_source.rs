@@ -9,7 +9,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, ScenarioKind, SCENARIO};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -328,17 +328,12 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         Body::Body10 => ([0.0, 0.0], 1.0),
         Body::Disk => ([-0.3, -0.3], 0.35),
     };
-    let center_x = t.real(
-        "center_x",
+    let [center_x, center_y] = t.reals(
         Causality::Parameter,
-        "m",
-        "x of the centre of the scripted motion",
-    );
-    let center_y = t.real(
-        "center_y",
-        Causality::Parameter,
-        "m",
-        "y of the centre of the scripted motion",
+        [
+            ("center_x", "m", "x of the centre of the scripted motion"),
+            ("center_y", "m", "y of the centre of the scripted motion"),
+        ],
     );
     t.set_real_starts(center_x..center_y + 1, &center);
     let radius_vr = t.real(
@@ -379,13 +374,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
 }
 
 impl Model for HumanSource {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
         if ty == ScalarType::String {
@@ -423,8 +412,7 @@ impl Model for HumanSource {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &HumanState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default

@@ -8,7 +8,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -160,19 +160,13 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
     let u = t.real_vector("u", n, Causality::Input, u_unit, u_what);
     let q = t.real_vector("q", n, Causality::Output, "rad", "position of joint");
     let dq = t.real_vector("dq", n, Causality::Output, "rad/s", "speed of joint");
-    let q0 = t.real_vector(
-        "q0",
+    let [q0, dq0] = t.real_vectors(
         n,
         Causality::Parameter,
-        "rad",
-        "initial position of joint",
-    );
-    let dq0 = t.real_vector(
-        "dq0",
-        n,
-        Causality::Parameter,
-        "rad/s",
-        "initial speed of joint",
+        [
+            ("q0", "rad", "initial position of joint"),
+            ("dq0", "rad/s", "initial speed of joint"),
+        ],
     );
     t.set_real_starts(q0.clone(), &robot.home().as_slice()[..n]);
     let limits: Vec<(f64, f64)> = (0..n)
@@ -184,13 +178,7 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
 }
 
 impl Model for ArmPlant {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
         let is_initial = self.vr.q0.contains(&vr) || self.vr.dq0.contains(&vr);
@@ -221,8 +209,7 @@ impl Model for ArmPlant {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: PlantState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &PlantState| &s.values)?;
         self.state = restored;
         Ok(())
     }
@@ -230,10 +217,5 @@ impl Model for ArmPlant {
 
 /// Build the plant of a configuration (which must name a robot).
 pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let description = config
-        .robot
-        .clone()
-        .ok_or_else(|| ModelError::Config("ArmPlant needs a robot description".into()))?;
-    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
-    Ok(Box::new(ArmPlant::new(robot)))
+    Ok(Box::new(ArmPlant::new(config.required_robot()?)))
 }
