@@ -7,6 +7,7 @@ use super::io::{ControllerOutputs, Status};
 use super::limits::{ControlMap, InputBox};
 use super::qp::SafeControlQp;
 use super::settings::SafetySettings;
+use super::validation::JOINT_SPEED_FACTOR;
 
 /// The outputs of a safe stop with `status`: the braking input and, since no pair is
 /// evaluated, the index of a pair at contact (no NaN reaches an output).
@@ -38,6 +39,10 @@ pub(super) fn safe_stop(
 /// bounds allow; zero where the state is not finite. For a torque robot the bounded torque is
 /// the one whose acceleration is closest to the braking one in the inertia metric (a small QP):
 /// clamping joint by joint would let the coupling speed up another joint.
+///
+/// Finite by construction: the speeds are first clamped to the physical range that input
+/// validation accepts (a faster joint is braked as from that speed, with the full input
+/// anyway), and any non-finite component left is replaced by zero, within the input box.
 fn brake(
     robot: &Robot,
     q: &JointVector,
@@ -47,16 +52,21 @@ fn brake(
 ) -> JointVector {
     let n = robot.dof();
     let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
-    if !finite {
+    if !finite || !(dt > 0.0 && dt.is_finite()) {
         return JointVector::zeros();
     }
+    let dq_max = robot.dq_max();
+    let dq = dq.zip_map(&dq_max, |v, m| {
+        let bound = JOINT_SPEED_FACTOR * m;
+        v.clamp(-bound, bound)
+    });
     let accel = -dq / dt;
     let InputBox { lo, hi } = InputBox::of(robot);
     let clamped = |wanted: JointVector| wanted.zip_zip_map(&lo, &hi, |w, l, h| w.clamp(l, h));
-    match robot.input_kind() {
+    let u = match robot.input_kind() {
         InputKind::Acceleration => clamped(accel),
         InputKind::Torque => {
-            let (Some(map), Ok(m)) = (ControlMap::new(robot, q, dq), robot.mass_matrix(q)) else {
+            let (Some(map), Ok(m)) = (ControlMap::new(robot, q, &dq), robot.mass_matrix(q)) else {
                 return JointVector::zeros();
             };
             let wanted = m * (accel - map.b);
@@ -65,5 +75,7 @@ fn brake(
                 Err(_) => clamped(wanted),
             }
         }
-    }
+    };
+    // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
+    clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
 }

@@ -9,7 +9,10 @@ use super::settings::SafetySettings;
 /// A joint more than this beyond its limit (rad) is not a physical state.
 const JOINT_RANGE_SLACK: f64 = std::f64::consts::PI;
 /// A joint faster than this multiple of its speed limit is not a physical state.
-const JOINT_SPEED_FACTOR: f64 = 10.0;
+pub(super) const JOINT_SPEED_FACTOR: f64 = 10.0;
+/// A baseline control beyond this multiple of the input bound `u_max` is not a control any
+/// baseline means (and beyond it the torque arithmetic could overflow): invalid input.
+const U_REF_FACTOR: f64 = 1.0e3;
 /// No human point is farther from the origin than this (m).
 const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
 /// No human point moves faster than this (m/s).
@@ -52,6 +55,7 @@ pub(super) fn validate(
 /// First bad joint position, speed or baseline control, joint by joint.
 fn validate_joints(robot: &Robot, inputs: &ControllerInputs) -> Result<(), InvalidInput> {
     let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+    let u_max = robot.u_max();
     let bad = |signal, index, value, why| {
         Err(InvalidInput {
             signal,
@@ -81,6 +85,14 @@ fn validate_joints(robot: &Robot, inputs: &ControllerInputs) -> Result<(), Inval
         }
         if !u.is_finite() {
             return bad(Signal::URef, j, u, "not a finite number");
+        }
+        if u.abs() > U_REF_FACTOR * u_max[j] {
+            return bad(
+                Signal::URef,
+                j,
+                u,
+                "more than 1000 times the input bound u_max",
+            );
         }
     }
     Ok(())
