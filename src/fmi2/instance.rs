@@ -151,6 +151,11 @@ impl Instance {
                 self.time
             )));
         }
+        if !(t + h).is_finite() {
+            return Err(Failure::error(format!(
+                "the step from t = {t} s by {h} s ends at a time that is not finite"
+            )));
+        }
         match self.model.do_step(t, h) {
             Ok(()) => {
                 // The master's own clock is the reference, so no rounding drift accumulates.
