@@ -2,7 +2,8 @@
 //!
 //! Acceleration robots are a double integrator per joint, stepped exactly with u held over the
 //! communication step. Torque robots integrate M(q) q'' + N(q, q') = tau with fixed-step RK4 and
-//! internal steps of at most [`MAX_INTERNAL_STEP`].
+//! internal steps of at most [`MAX_INTERNAL_STEP`], at most [`MAX_INTERNAL_STEPS`] of them per
+//! communication step (so a step is at most 100 s long, and answers within about a second).
 
 use std::ops::Range;
 
@@ -16,6 +17,9 @@ use crate::robot::{InputKind, JointVector, Robot};
 
 /// Longest internal RK4 step of a torque-driven plant (s).
 pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+/// Most internal RK4 steps in one communication step of a torque-driven plant: a longer step
+/// is refused (it would take unbounded time), a shorter one is cut into this many or fewer.
+pub const MAX_INTERNAL_STEPS: u32 = 100_000;
 
 /// Value references of the plant's variables.
 #[derive(Clone, Debug)]
@@ -98,8 +102,8 @@ impl ArmPlant {
                 dq += u * step;
             }
             InputKind::Torque => {
-                let n = (step / MAX_INTERNAL_STEP).ceil().max(1.0) as usize;
-                let h = step / n as f64;
+                let n = internal_steps(step)?;
+                let h = step / f64::from(n);
                 for _ in 0..n {
                     (q, dq) = self.rk4_step(&q, &dq, &u, h)?;
                 }
@@ -147,6 +151,23 @@ impl ArmPlant {
         let dq_next = dq + (k1a + k2a * 2.0 + k3a * 2.0 + k4a) * (h / 6.0);
         Ok((q_next, dq_next))
     }
+}
+
+/// How many internal RK4 steps of at most [`MAX_INTERNAL_STEP`] cover `step` seconds; a step
+/// that would need more than [`MAX_INTERNAL_STEPS`] is refused.
+fn internal_steps(step: f64) -> Result<u32, ModelError> {
+    let needed = (step / MAX_INTERNAL_STEP).ceil().max(1.0);
+    if needed > f64::from(MAX_INTERNAL_STEPS) || needed.is_nan() {
+        return Err(ModelError::InvalidValue {
+            name: "communication step".into(),
+            value: format!("{step} s"),
+            why: format!(
+                "needs {needed:e} internal RK4 steps of at most {MAX_INTERNAL_STEP} s, more than the cap of {MAX_INTERNAL_STEPS} (a step of at most {} s)",
+                f64::from(MAX_INTERNAL_STEPS) * MAX_INTERNAL_STEP
+            ),
+        });
+    }
+    Ok(needed as u32)
 }
 
 /// Variables of the plant: inputs u, state outputs q, dq, initial-state parameters q0, dq0.
