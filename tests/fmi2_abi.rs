@@ -1060,3 +1060,46 @@ fn instances_are_independent_across_threads() {
         assert!((x - expected).abs() < 1e-9, "worker {k}: {x} vs {expected}");
     }
 }
+
+/// A step whose end time `t + h` overflows is refused with a logged reason by every shipped
+/// model (the check is in the FMI layer) and leaves the time where it was. Generated: start
+/// times near the top of the range and step sizes that overflow it by various margins.
+#[test]
+fn a_step_whose_end_time_overflows_is_refused_for_every_model() {
+    let mut cases = Vec::new();
+    for start in [f64::MAX, 1.7e308, 1.0e308] {
+        for h in [f64::MAX, 1.0e308, 0.9e308, 2.0e292] {
+            if !(start + h).is_finite() {
+                cases.push((start, h));
+            }
+        }
+    }
+    assert!(cases.len() >= 8);
+    for config in corobot_safety::models::builtin_configs() {
+        for &(start, h) in &cases {
+            let log = Box::<Log>::default();
+            let functions = callbacks(&log);
+            let model = config.build().expect("built-in model builds");
+            let c =
+                unsafe { instantiate_with_model(model, GUID, "overflow", Some(&functions), false) };
+            let s = Slave { c, log };
+            s.initialize(start);
+            let status = s.step(start, h);
+            let what = format!("{} from t = {start:e} by {h:e}", config.model_identifier());
+            assert_eq!(status, ERROR, "{what}");
+            let records = s.log.take();
+            assert!(
+                errors(&records)
+                    .iter()
+                    .any(|r| r.message.contains("not finite")),
+                "{what}: no logged reason in {records:?}"
+            );
+            let mut time = f64::NAN;
+            unsafe { fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time) };
+            assert_eq!(
+                time, start,
+                "{what}: the refused step must not move the time"
+            );
+        }
+    }
+}

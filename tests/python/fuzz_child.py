@@ -499,8 +499,10 @@ class Sequence:
         r = rng.random()
         if r < 0.8 and self.handles:
             return rng.choice(sorted(self.handles)), True
-        if r < 0.9 and self.dead_handles:
-            return rng.choice(self.dead_handles), False
+        # The allocator may hand a freed address out again as a new state: then it is live.
+        dead = [h for h in self.dead_handles if h not in self.handles]
+        if r < 0.9 and dead:
+            return rng.choice(dead), False
         return rng.choice([0x1000, 0xDEADBEEF0, (max(self.handles) + 16) if self.handles else 0x2000]), False
 
     def get_state(self):
