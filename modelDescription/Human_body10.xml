@@ -1283,7 +1283,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 125 -->
     <ScalarVariable
@@ -1293,7 +1293,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" start="0.0"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 126 -->
     <ScalarVariable
@@ -1303,7 +1303,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" min="0.0" start="1.0"/>
+      <Real unit="m" min="0.0" max="1000.0" start="1.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

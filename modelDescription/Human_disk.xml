@@ -203,7 +203,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" start="-0.3"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="-0.3"/>
     </ScalarVariable>
     <!-- index 17 -->
     <ScalarVariable
@@ -213,7 +213,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" start="-0.3"/>
+      <Real unit="m" min="-1000.0" max="1000.0" start="-0.3"/>
     </ScalarVariable>
     <!-- index 18 -->
     <ScalarVariable
@@ -223,7 +223,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" min="0.0" start="0.35"/>
+      <Real unit="m" min="0.0" max="1000.0" start="0.35"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

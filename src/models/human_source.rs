@@ -55,6 +55,9 @@ struct HumanVrs {
     radius: u32,
 }
 
+/// Largest |centre coordinate| and radius of a scripted motion (m).
+pub const SCENE_EXTENT: f64 = 1.0e3;
+
 /// Everything that changes while the source runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct HumanState {
@@ -330,6 +333,13 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         "y of the centre of the scripted motion",
     );
     t.set_real_starts(center_x..center_y + 1, &center);
+    // Within the 1 km a human point may be from the origin (the controller's input range), so
+    // no position the scenarios compute overflows.
+    t.set_bounds(
+        ScalarType::Real,
+        center_x..center_y + 1,
+        &[(-SCENE_EXTENT, SCENE_EXTENT); 2],
+    );
     let radius_vr = t.real(
         "radius",
         Causality::Parameter,
@@ -340,7 +350,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     t.set_bounds(
         ScalarType::Real,
         radius_vr..radius_vr + 1,
-        &[(0.0, f64::INFINITY)],
+        &[(0.0, SCENE_EXTENT)],
     );
     let vr = HumanVrs {
         capsules,

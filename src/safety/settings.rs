@@ -190,6 +190,35 @@ impl SafetySettings {
         if !(self.pair_band.is_finite() && self.pair_band >= 0.0) {
             return bad("pair_band", self.pair_band, "must be finite and >= 0");
         }
+        self.check_magnitudes()?;
         self.index.validate()
     }
+
+    /// Physical ranges where the index arithmetic could overflow: no distance or radius beyond
+    /// [`MAX_SETTING_DISTANCE`], no `gamma` beyond [`MAX_SETTING_GAIN`].
+    fn check_magnitudes(&self) -> Result<(), ControllerError> {
+        let distances = [("dmin", self.dmin), ("pair_band", self.pair_band)]
+            .into_iter()
+            .chain(self.min_distance.iter().map(|&m| ("human[i].dmin", m)))
+            .chain(self.human_radius.iter().map(|&r| ("human[i].radius", r)));
+        for (name, x) in distances {
+            if x > MAX_SETTING_DISTANCE {
+                return Err(ControllerError::Settings(format!(
+                    "{name} = {x}: more than {MAX_SETTING_DISTANCE} m"
+                )));
+            }
+        }
+        if self.gamma > MAX_SETTING_GAIN {
+            return Err(ControllerError::Settings(format!(
+                "gamma = {}: more than {MAX_SETTING_GAIN}",
+                self.gamma
+            )));
+        }
+        Ok(())
+    }
 }
+
+/// Largest distance setting (m): as far as a human point may be from the origin.
+pub const MAX_SETTING_DISTANCE: f64 = 1.0e3;
+/// Largest margin `gamma` (1).
+pub const MAX_SETTING_GAIN: f64 = 1.0e6;
