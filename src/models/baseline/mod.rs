@@ -166,6 +166,14 @@ impl Baseline {
         let mass = self.robot.mass_matrix(&q).map_err(to_config)?;
         let bias = self.robot.bias_forces(&q, &dq).map_err(to_config)?;
         let mut tau = mass * accel + bias;
+        // clamp would pass a NaN on: inputs this far out (huge q, dq or gains) get an error.
+        if let Some(j) = (0..n).find(|&j| !tau[j].is_finite()) {
+            return Err(ModelError::InvalidValue {
+                name: format!("q[{0}], dq[{0}]", j + 1),
+                value: format!("{}, {}", q[j], dq[j]),
+                why: "the computed torque overflows: not a physical state".into(),
+            });
+        }
         let u_max = self.robot.u_max();
         for j in 0..n {
             tau[j] = tau[j].clamp(-u_max[j], u_max[j]);
