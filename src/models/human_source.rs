@@ -56,6 +56,9 @@ struct HumanVrs {
     speed: u32,
 }
 
+/// Largest |centre coordinate| and radius of a scripted motion (m).
+pub const SCENE_EXTENT: f64 = 1.0e3;
+
 /// Everything that changes while the source runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 struct HumanState {
@@ -336,6 +339,13 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         ],
     );
     t.set_real_starts(center_x..center_y + 1, &center);
+    // Within the 1 km a human point may be from the origin (the controller's input range), so
+    // no position the scenarios compute overflows.
+    t.set_bounds(
+        ScalarType::Real,
+        center_x..center_y + 1,
+        &[(-SCENE_EXTENT, SCENE_EXTENT); 2],
+    );
     let radius_vr = t.real(
         "radius",
         Causality::Parameter,
@@ -346,7 +356,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     t.set_bounds(
         ScalarType::Real,
         radius_vr..radius_vr + 1,
-        &[(0.0, f64::INFINITY)],
+        &[(0.0, SCENE_EXTENT)],
     );
     let speed = t.real(
         "speed",
