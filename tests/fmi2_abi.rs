@@ -9,15 +9,12 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use corobot_safety::fmi2::*;
+use corobot_safety::fmi2::{
+    fmi2Status_fmi2Discard as DISCARD, fmi2Status_fmi2Error as ERROR,
+    fmi2Status_fmi2Fatal as FATAL, fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
+};
 use corobot_safety::models::{
     Causality, FmuModel, LogCategory, ModelError, Phase, Start, Variability, Variable,
-};
-use fmi_sys::fmi2::{
-    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2FMUstate, fmi2Status,
-    fmi2StatusKind_fmi2DoStepStatus, fmi2StatusKind_fmi2LastSuccessfulTime,
-    fmi2StatusKind_fmi2Terminated, fmi2Status_fmi2Discard as DISCARD,
-    fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2Fatal as FATAL, fmi2Status_fmi2OK as OK,
-    fmi2Status_fmi2Warning as WARNING, fmi2Type_fmi2CoSimulation, fmi2Type_fmi2ModelExchange,
 };
 
 const GUID: &str = "{00000000-0000-0000-0000-00000000abcd}";

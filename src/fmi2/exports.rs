@@ -8,7 +8,7 @@
 
 use std::ffi::{c_char, CStr};
 
-use fmi_sys::fmi2::{
+use super::c_types::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
     fmi2Real, fmi2Status, fmi2StatusKind, fmi2StatusKind_fmi2DoStepStatus,
     fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2PendingStatus,
@@ -73,47 +73,6 @@ unsafe fn out_value<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure
 fn not_supported(message: &str) -> CallResult {
     Err(Failure::error(message))
 }
-
-// ---------------------------------------------------------------------------------------------
-// Compile-time check of every signature against the official header types (fmi-sys bindgen).
-// ---------------------------------------------------------------------------------------------
-const _: () = {
-    use fmi_sys::fmi2 as h;
-    let _: h::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-    let _: h::fmi2GetVersionTYPE = Some(fmi2GetVersion);
-    let _: h::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-    let _: h::fmi2InstantiateTYPE = Some(fmi2Instantiate);
-    let _: h::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-    let _: h::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-    let _: h::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
-    let _: h::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-    let _: h::fmi2TerminateTYPE = Some(fmi2Terminate);
-    let _: h::fmi2ResetTYPE = Some(fmi2Reset);
-    let _: h::fmi2GetRealTYPE = Some(fmi2GetReal);
-    let _: h::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-    let _: h::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-    let _: h::fmi2GetStringTYPE = Some(fmi2GetString);
-    let _: h::fmi2SetRealTYPE = Some(fmi2SetReal);
-    let _: h::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-    let _: h::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-    let _: h::fmi2SetStringTYPE = Some(fmi2SetString);
-    let _: h::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-    let _: h::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-    let _: h::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-    let _: h::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-    let _: h::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-    let _: h::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-    let _: h::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
-    let _: h::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
-    let _: h::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
-    let _: h::fmi2DoStepTYPE = Some(fmi2DoStep);
-    let _: h::fmi2CancelStepTYPE = Some(fmi2CancelStep);
-    let _: h::fmi2GetStatusTYPE = Some(fmi2GetStatus);
-    let _: h::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-    let _: h::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-    let _: h::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-    let _: h::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
-};
 
 // ---------------------------------------------------------------------------------------------
 // Common functions

@@ -5,7 +5,7 @@ use std::cell::{Cell, RefCell};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::Once;
 
-use fmi_sys::fmi2::{fmi2Component, fmi2Status, fmi2Status_fmi2Error};
+use super::c_types::{fmi2Component, fmi2Status, fmi2Status_fmi2Error};
 
 use super::call_state::{Allowed, CallState};
 use super::instance::{CallResult, Failure, Instance};

@@ -4,7 +4,7 @@
 use std::ffi::CString;
 use std::path::Path;
 
-use fmi_sys::fmi2::{fmi2CallbackFunctions, fmi2Component, fmi2Type, fmi2Type_fmi2CoSimulation};
+use super::c_types::{fmi2CallbackFunctions, fmi2Component, fmi2Type, fmi2Type_fmi2CoSimulation};
 
 use crate::models::{builtin_configs, FmuConfig, FmuModel};
 

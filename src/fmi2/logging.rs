@@ -5,7 +5,7 @@
 
 use std::ffi::{c_char, CStr, CString};
 
-use fmi_sys::fmi2::{
+use super::c_types::{
     fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2Status_fmi2Discard,
     fmi2Status_fmi2Error, fmi2Status_fmi2Fatal, fmi2Status_fmi2OK, fmi2Status_fmi2Warning,
 };

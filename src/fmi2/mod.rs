@@ -20,9 +20,10 @@
 //!   The only process-wide item is a panic hook installed once, which silences panics inside
 //!   guarded calls and forwards all others to the previous hook.
 #![deny(unsafe_op_in_unsafe_fn)]
-// The C names (functions, bindgen constants) are the standard's.
-#![allow(non_snake_case, non_upper_case_globals)]
+// The C names (functions, types, enum constants) are the standard's.
+#![allow(non_snake_case, non_upper_case_globals, non_camel_case_types)]
 
+mod c_types;
 mod call_state;
 mod exports;
 mod fmu_state;
@@ -32,6 +33,7 @@ mod instantiate;
 mod logging;
 mod resource;
 
+pub use c_types::*;
 pub use exports::*;
 pub use fmu_state::StateBlobError;
 pub use instantiate::instantiate_with_model;

@@ -1,0 +1,192 @@
+//! The hand-written FMI 2.0 C types of `corobot_safety::fmi2` and the signatures of the exported
+//! functions agree with fmi-sys's bindgen bindings of the official headers (the oracle): every
+//! function coerces to the header's function-pointer type, and the callback struct has the
+//! header's layout and field types.
+
+use std::marker::PhantomData;
+use std::mem::{align_of, offset_of, size_of};
+
+use corobot_safety::fmi2 as ours;
+use fmi_sys::fmi2 as h;
+
+/// Compile-time check: each exported function has exactly the header's signature. Only
+/// fmi2Instantiate is left out: it takes our `fmi2CallbackFunctions`, a distinct Rust type of
+/// the same layout, checked below.
+const _: () = {
+    use ours::*;
+    let _: h::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+    let _: h::fmi2GetVersionTYPE = Some(fmi2GetVersion);
+    let _: h::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+    let _: h::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+    let _: h::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+    let _: h::fmi2EnterInitializationModeTYPE = Some(fmi2EnterInitializationMode);
+    let _: h::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
+    let _: h::fmi2TerminateTYPE = Some(fmi2Terminate);
+    let _: h::fmi2ResetTYPE = Some(fmi2Reset);
+    let _: h::fmi2GetRealTYPE = Some(fmi2GetReal);
+    let _: h::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+    let _: h::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+    let _: h::fmi2GetStringTYPE = Some(fmi2GetString);
+    let _: h::fmi2SetRealTYPE = Some(fmi2SetReal);
+    let _: h::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+    let _: h::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+    let _: h::fmi2SetStringTYPE = Some(fmi2SetString);
+    let _: h::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+    let _: h::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+    let _: h::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+    let _: h::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
+    let _: h::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+    let _: h::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
+    let _: h::fmi2GetDirectionalDerivativeTYPE = Some(fmi2GetDirectionalDerivative);
+    let _: h::fmi2SetRealInputDerivativesTYPE = Some(fmi2SetRealInputDerivatives);
+    let _: h::fmi2GetRealOutputDerivativesTYPE = Some(fmi2GetRealOutputDerivatives);
+    let _: h::fmi2DoStepTYPE = Some(fmi2DoStep);
+    let _: h::fmi2CancelStepTYPE = Some(fmi2CancelStep);
+    let _: h::fmi2GetStatusTYPE = Some(fmi2GetStatus);
+    let _: h::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+    let _: h::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+    let _: h::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+    let _: h::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+};
+
+/// The same type, not just the same size: assigning one to the other only compiles if equal.
+fn same_type<T>(_: PhantomData<T>, _: PhantomData<T>) {}
+
+#[test]
+fn scalar_types_and_enum_values_are_the_headers() {
+    same_type(
+        PhantomData::<ours::fmi2Component>,
+        PhantomData::<h::fmi2Component>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2ComponentEnvironment>,
+        PhantomData::<h::fmi2ComponentEnvironment>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2FMUstate>,
+        PhantomData::<h::fmi2FMUstate>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2ValueReference>,
+        PhantomData::<h::fmi2ValueReference>,
+    );
+    same_type(PhantomData::<ours::fmi2Real>, PhantomData::<h::fmi2Real>);
+    same_type(
+        PhantomData::<ours::fmi2Integer>,
+        PhantomData::<h::fmi2Integer>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2Boolean>,
+        PhantomData::<h::fmi2Boolean>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2String>,
+        PhantomData::<h::fmi2String>,
+    );
+    same_type(PhantomData::<ours::fmi2Byte>, PhantomData::<h::fmi2Byte>);
+    same_type(
+        PhantomData::<ours::fmi2Status>,
+        PhantomData::<h::fmi2Status>,
+    );
+    same_type(PhantomData::<ours::fmi2Type>, PhantomData::<h::fmi2Type>);
+    same_type(
+        PhantomData::<ours::fmi2StatusKind>,
+        PhantomData::<h::fmi2StatusKind>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2CallbackLogger>,
+        PhantomData::<h::fmi2CallbackLogger>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2CallbackAllocateMemory>,
+        PhantomData::<h::fmi2CallbackAllocateMemory>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2CallbackFreeMemory>,
+        PhantomData::<h::fmi2CallbackFreeMemory>,
+    );
+    same_type(
+        PhantomData::<ours::fmi2StepFinished>,
+        PhantomData::<h::fmi2StepFinished>,
+    );
+    let statuses = [
+        (ours::fmi2Status_fmi2OK, h::fmi2Status_fmi2OK),
+        (ours::fmi2Status_fmi2Warning, h::fmi2Status_fmi2Warning),
+        (ours::fmi2Status_fmi2Discard, h::fmi2Status_fmi2Discard),
+        (ours::fmi2Status_fmi2Error, h::fmi2Status_fmi2Error),
+        (ours::fmi2Status_fmi2Fatal, h::fmi2Status_fmi2Fatal),
+        (ours::fmi2Status_fmi2Pending, h::fmi2Status_fmi2Pending),
+        (
+            ours::fmi2Type_fmi2ModelExchange,
+            h::fmi2Type_fmi2ModelExchange,
+        ),
+        (
+            ours::fmi2Type_fmi2CoSimulation,
+            h::fmi2Type_fmi2CoSimulation,
+        ),
+        (
+            ours::fmi2StatusKind_fmi2DoStepStatus,
+            h::fmi2StatusKind_fmi2DoStepStatus,
+        ),
+        (
+            ours::fmi2StatusKind_fmi2PendingStatus,
+            h::fmi2StatusKind_fmi2PendingStatus,
+        ),
+        (
+            ours::fmi2StatusKind_fmi2LastSuccessfulTime,
+            h::fmi2StatusKind_fmi2LastSuccessfulTime,
+        ),
+        (
+            ours::fmi2StatusKind_fmi2Terminated,
+            h::fmi2StatusKind_fmi2Terminated,
+        ),
+    ];
+    for (mine, header) in statuses {
+        assert_eq!(mine, header);
+    }
+}
+
+#[test]
+fn callback_struct_has_the_header_layout() {
+    type Ours = ours::fmi2CallbackFunctions;
+    type Header = h::fmi2CallbackFunctions;
+    assert_eq!(size_of::<Ours>(), size_of::<Header>());
+    assert_eq!(align_of::<Ours>(), align_of::<Header>());
+    assert_eq!(offset_of!(Ours, logger), offset_of!(Header, logger));
+    assert_eq!(
+        offset_of!(Ours, allocateMemory),
+        offset_of!(Header, allocateMemory)
+    );
+    assert_eq!(offset_of!(Ours, freeMemory), offset_of!(Header, freeMemory));
+    assert_eq!(
+        offset_of!(Ours, stepFinished),
+        offset_of!(Header, stepFinished)
+    );
+    assert_eq!(
+        offset_of!(Ours, componentEnvironment),
+        offset_of!(Header, componentEnvironment)
+    );
+    // fmi2Instantiate's signature with the header's struct substituted for ours.
+    type InstantiateWithOurs = unsafe extern "C" fn(
+        h::fmi2String,
+        h::fmi2Type,
+        h::fmi2String,
+        h::fmi2String,
+        *const Ours,
+        h::fmi2Boolean,
+        h::fmi2Boolean,
+    ) -> h::fmi2Component;
+    let _: InstantiateWithOurs = ours::fmi2Instantiate;
+    let header: h::fmi2InstantiateTYPE = None;
+    let _: Option<
+        unsafe extern "C" fn(
+            h::fmi2String,
+            h::fmi2Type,
+            h::fmi2String,
+            h::fmi2String,
+            *const Header,
+            h::fmi2Boolean,
+            h::fmi2Boolean,
+        ) -> h::fmi2Component,
+    > = header;
+}
