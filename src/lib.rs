@@ -6,6 +6,7 @@
 //! with `unsafe` code and wraps the models behind the FMI 2.0 C ABI.
 #![deny(unsafe_code)]
 
+pub mod documentation;
 pub mod geometry;
 pub mod human;
 pub mod models;

@@ -8,11 +8,14 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 use zip::write::SimpleFileOptions;
-use zip::{CompressionMethod, ZipWriter};
+use zip::{CompressionMethod, DateTime, ZipWriter};
 
+use crate::documentation::index_html;
 use crate::human::HumanDescription;
-use crate::models::description::{check_variable_table, model_description_xml, DescriptionError};
-use crate::models::{FmuConfig, ModelError, ModelKind};
+use crate::models::description::{
+    check_variable_table, model_description_xml, shipped_model_description_xml, DescriptionError,
+};
+use crate::models::{FmuConfig, ModelError, ModelKind, Variable};
 use crate::robot::{InputKind, RobotDescription};
 
 /// Everything that can stop packaging, each with the file or FMU concerned.
@@ -75,6 +78,15 @@ pub enum PackageError {
         /// Why.
         source: std::io::Error,
     },
+    /// No library for any platform was given.
+    #[error("no FMU binary given: pass --lib or --lib-linux64/--lib-win64/--lib-darwin64")]
+    NoLibrary,
+    /// Two libraries were given for one platform.
+    #[error("two FMU binaries for platform {0}")]
+    DuplicatePlatform(&'static str),
+    /// `SOURCE_DATE_EPOCH` is not a whole number of seconds (or the commit time is unknown).
+    #[error("generation time: {0}")]
+    GenerationTime(String),
     /// The zip archive could not be built.
     #[error("cannot build the archive {path}: {source}")]
     Zip {
@@ -96,19 +108,35 @@ pub struct Platform {
     pub lib_ext: &'static str,
 }
 
+/// `binaries/linux64/<id>.so`.
+pub const LINUX64: Platform = Platform {
+    dir: "linux64",
+    lib_prefix: "lib",
+    lib_ext: "so",
+};
+/// `binaries/win64/<id>.dll`.
+pub const WIN64: Platform = Platform {
+    dir: "win64",
+    lib_prefix: "",
+    lib_ext: "dll",
+};
+/// `binaries/darwin64/<id>.dylib` (one universal x86_64 + arm64 binary).
+pub const DARWIN64: Platform = Platform {
+    dir: "darwin64",
+    lib_prefix: "lib",
+    lib_ext: "dylib",
+};
+/// Every platform FMUs are shipped for, in archive order.
+pub const PLATFORMS: [Platform; 3] = [LINUX64, WIN64, DARWIN64];
+
 /// The platform this crate is compiled for.
 pub fn platform() -> Platform {
-    let (dir, lib_prefix, lib_ext) = if cfg!(target_os = "windows") {
-        ("win64", "", "dll")
+    if cfg!(target_os = "windows") {
+        WIN64
     } else if cfg!(target_os = "macos") {
-        ("darwin64", "lib", "dylib")
+        DARWIN64
     } else {
-        ("linux64", "lib", "so")
-    };
-    Platform {
-        dir,
-        lib_prefix,
-        lib_ext,
+        LINUX64
     }
 }
 
@@ -199,8 +227,10 @@ pub struct PreparedFmu {
     pub config: FmuConfig,
     /// Its modelIdentifier.
     pub id: String,
-    /// Its modelDescription.xml.
+    /// Its modelDescription.xml as committed (without `generationDateAndTime`).
     pub xml: String,
+    /// Its variable table (for the shipped description and the documentation).
+    pub variables: Vec<Variable>,
 }
 
 /// Build the model of `config`, check its variable table and generate its modelDescription.
@@ -217,7 +247,12 @@ pub fn prepare(config: FmuConfig) -> Result<PreparedFmu, PackageError> {
         source,
     })?;
     let xml = model_description_xml(&config, variables);
-    Ok(PreparedFmu { config, id, xml })
+    Ok(PreparedFmu {
+        config,
+        id,
+        xml,
+        variables: variables.to_vec(),
+    })
 }
 
 /// [`prepare`] every configuration; two with the same model identifier are an error.
@@ -237,29 +272,130 @@ fn pretty<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string_pretty(value).expect("descriptions serialize")
 }
 
-/// The `.fmu` archive of one FMU, in memory: modelDescription.xml,
-/// `binaries/<platform>/<id>.<ext>` (a copy of `lib`), resources/config.json (read by
-/// fmi2Instantiate) and, for information, resources/robot.json and resources/human.json.
-pub fn fmu_bytes(fmu: &PreparedFmu, lib: &[u8]) -> Result<Vec<u8>, zip::result::ZipError> {
-    let p = platform();
-    let options = SimpleFileOptions::default().compression_method(CompressionMethod::Deflated);
-    let mut entries: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), fmu.xml.clone().into_bytes()),
-        (
-            format!("binaries/{}/{}.{}", p.dir, fmu.id, p.lib_ext),
-            lib.to_vec(),
-        ),
-        (
-            "resources/config.json".into(),
-            fmu.config.to_json().into_bytes(),
-        ),
-    ];
-    if let Some(robot) = &fmu.config.robot {
-        entries.push(("resources/robot.json".into(), pretty(robot).into_bytes()));
+/// A UTC time in whole seconds since 1970, written as `generationDateAndTime`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GenerationTime {
+    /// Seconds since 1970-01-01T00:00:00Z.
+    pub epoch_seconds: i64,
+}
+
+impl GenerationTime {
+    /// Parse `SOURCE_DATE_EPOCH`-style text: a whole number of seconds.
+    pub fn parse(text: &str) -> Result<Self, PackageError> {
+        let epoch_seconds = text.trim().parse().map_err(|_| {
+            PackageError::GenerationTime(format!(
+                "SOURCE_DATE_EPOCH must be whole seconds since 1970, not '{text}'"
+            ))
+        })?;
+        Ok(GenerationTime { epoch_seconds })
     }
-    if let Some(human) = &fmu.config.human {
-        entries.push(("resources/human.json".into(), pretty(human).into_bytes()));
+
+    /// From `SOURCE_DATE_EPOCH`, else the commit time of `HEAD` (`git log -1 --format=%ct`
+    /// in the working directory), so that packaging one commit twice gives the same FMUs.
+    pub fn from_environment() -> Result<Self, PackageError> {
+        if let Ok(text) = std::env::var("SOURCE_DATE_EPOCH") {
+            return GenerationTime::parse(&text);
+        }
+        let output = std::process::Command::new("git")
+            .args(["log", "-1", "--format=%ct"])
+            .output()
+            .map_err(|e| PackageError::GenerationTime(format!("set SOURCE_DATE_EPOCH ({e})")))?;
+        if !output.status.success() {
+            return Err(PackageError::GenerationTime(
+                "set SOURCE_DATE_EPOCH: no git commit to take the time from".into(),
+            ));
+        }
+        GenerationTime::parse(&String::from_utf8_lossy(&output.stdout))
     }
+
+    /// `YYYY-MM-DDThh:mm:ssZ` (xs:dateTime in UTC).
+    pub fn xs_date_time(self) -> String {
+        let days = self.epoch_seconds.div_euclid(86_400);
+        let secs = self.epoch_seconds.rem_euclid(86_400);
+        let (year, month, day) = civil_from_days(days);
+        format!(
+            "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+            secs / 3600,
+            secs % 3600 / 60,
+            secs % 60
+        )
+    }
+}
+
+/// Proleptic Gregorian (year, month, day) of a day count since 1970-01-01 (H. Hinnant's
+/// `civil_from_days`).
+fn civil_from_days(days: i64) -> (i64, u32, u32) {
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z.rem_euclid(146_097);
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy + 2) / 153;
+    let day = (doy - (153 * mp + 2) / 5 + 1) as u32;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 } as u32;
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    (year, month, day)
+}
+
+/// What one packaging run puts into every FMU besides its own model: one library per
+/// platform and the generation time.
+#[derive(Clone, Debug)]
+pub struct Shipment {
+    /// The cdylib of each platform, at most one per platform.
+    pub libs: Vec<(Platform, Vec<u8>)>,
+    /// `generationDateAndTime` of every modelDescription.xml.
+    pub generated_at: GenerationTime,
+}
+
+impl Shipment {
+    /// Check the libraries (at least one, one per platform) and sort them by [`PLATFORMS`].
+    pub fn new(
+        mut libs: Vec<(Platform, Vec<u8>)>,
+        generated_at: GenerationTime,
+    ) -> Result<Self, PackageError> {
+        if libs.is_empty() {
+            return Err(PackageError::NoLibrary);
+        }
+        let rank = |p: &Platform| PLATFORMS.iter().position(|q| q == p);
+        libs.sort_by_key(|(p, _)| rank(p));
+        if let Some(pair) = libs.windows(2).find(|w| w[0].0 == w[1].0) {
+            return Err(PackageError::DuplicatePlatform(pair[0].0.dir));
+        }
+        Ok(Shipment { libs, generated_at })
+    }
+}
+
+/// The `.fmu` archive of one FMU, in memory: modelDescription.xml (with
+/// `generationDateAndTime`), `binaries/<platform>/<id>.<ext>` for every library of the
+/// shipment, documentation/index.html, resources/config.json (read by fmi2Instantiate) and,
+/// for information, resources/robot.json and resources/human.json. Entries are in a fixed
+/// order with a fixed time stamp, so the same inputs give the same bytes.
+pub fn fmu_bytes(fmu: &PreparedFmu, shipment: &Shipment) -> Result<Vec<u8>, zip::result::ZipError> {
+    let xml = shipped_model_description_xml(
+        &fmu.config,
+        &fmu.variables,
+        &shipment.generated_at.xs_date_time(),
+    );
+    let dirs: Vec<&str> = shipment.libs.iter().map(|(p, _)| p.dir).collect();
+    let mut entries: Vec<(String, &[u8])> = vec![("modelDescription.xml".into(), xml.as_bytes())];
+    for (p, lib) in &shipment.libs {
+        entries.push((format!("binaries/{}/{}.{}", p.dir, fmu.id, p.lib_ext), lib));
+    }
+    let documentation = index_html(&fmu.config, &fmu.variables, &dirs);
+    let config = fmu.config.to_json();
+    entries.push(("documentation/index.html".into(), documentation.as_bytes()));
+    entries.push(("resources/config.json".into(), config.as_bytes()));
+    let robot = fmu.config.robot.as_ref().map(pretty);
+    let human = fmu.config.human.as_ref().map(pretty);
+    if let Some(robot) = &robot {
+        entries.push(("resources/robot.json".into(), robot.as_bytes()));
+    }
+    if let Some(human) = &human {
+        entries.push(("resources/human.json".into(), human.as_bytes()));
+    }
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default());
     let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     for (name, bytes) in entries {
         let mode = if name.starts_with("binaries/") {
@@ -268,7 +404,7 @@ pub fn fmu_bytes(fmu: &PreparedFmu, lib: &[u8]) -> Result<Vec<u8>, zip::result::
             0o644
         };
         zip.start_file(name, options.unix_permissions(mode))?;
-        zip.write_all(&bytes)?;
+        zip.write_all(bytes)?;
     }
     Ok(zip.finish()?.into_inner())
 }
@@ -304,10 +440,15 @@ pub fn write_model_description(fmu: &PreparedFmu, dir: &Path) -> Result<PathBuf,
     Ok(path)
 }
 
-/// Write `<out>/<modelIdentifier>.fmu` of one FMU embedding `lib`; returns the path.
-pub fn write_fmu(fmu: &PreparedFmu, lib: &[u8], out: &Path) -> Result<PathBuf, PackageError> {
+/// Write `<out>/<modelIdentifier>.fmu` of one FMU with the libraries of `shipment`; returns
+/// the path.
+pub fn write_fmu(
+    fmu: &PreparedFmu,
+    shipment: &Shipment,
+    out: &Path,
+) -> Result<PathBuf, PackageError> {
     let path = out.join(format!("{}.fmu", fmu.id));
-    let bytes = fmu_bytes(fmu, lib).map_err(|source| PackageError::Zip {
+    let bytes = fmu_bytes(fmu, shipment).map_err(|source| PackageError::Zip {
         path: path.clone(),
         source,
     })?;
@@ -315,8 +456,9 @@ pub fn write_fmu(fmu: &PreparedFmu, lib: &[u8], out: &Path) -> Result<PathBuf, P
     Ok(path)
 }
 
-/// Package every configuration into `out` with the cdylib at `lib_path`; returns the paths of
-/// the `.fmu` files in configuration order. Nothing is written unless every configuration
+/// Package every configuration into `out` with the host cdylib at `lib_path` (the development
+/// path; generation time from [`GenerationTime::from_environment`]); returns the paths of the
+/// `.fmu` files in configuration order. Nothing is written unless every configuration
 /// prepares and the library exists.
 pub fn package(
     configs: Vec<FmuConfig>,
@@ -325,9 +467,10 @@ pub fn package(
 ) -> Result<Vec<PathBuf>, PackageError> {
     let prepared = prepare_all(configs)?;
     let lib = read_lib(lib_path)?;
+    let shipment = Shipment::new(vec![(platform(), lib)], GenerationTime::from_environment()?)?;
     prepared
         .iter()
-        .map(|fmu| write_fmu(fmu, &lib, out))
+        .map(|fmu| write_fmu(fmu, &shipment, out))
         .collect()
 }
 
@@ -456,21 +599,25 @@ mod tests {
         );
     }
 
+    fn shipment() -> Shipment {
+        let libs = vec![
+            (WIN64, b"MZ not really a library".to_vec()),
+            (LINUX64, b"\x7fELF not really a library".to_vec()),
+        ];
+        Shipment::new(libs, GenerationTime { epoch_seconds: 0 }).unwrap()
+    }
+
     #[test]
     fn the_archive_has_the_fmi_layout() {
-        let config = FmuConfig {
-            kind: ModelKind::SafetyController,
-            robot: Some(robot("r1", InputKind::Torque)),
-            human: Some(human("disk")),
-        };
-        let fmu = PreparedFmu {
-            id: config.model_identifier(),
-            xml: "<fmiModelDescription/>".into(),
-            config,
-        };
-        let lib = b"\x7fELF not really a library".to_vec();
-        let bytes = fmu_bytes(&fmu, &lib).unwrap();
+        let config = crate::models::builtin_configs()
+            .into_iter()
+            .find(|c| c.kind == ModelKind::SafetyController)
+            .unwrap();
+        let fmu = prepare(config).unwrap();
+        let shipment = shipment();
+        let bytes = fmu_bytes(&fmu, &shipment).unwrap();
         let mut archive = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
+        let names: Vec<String> = archive.file_names().map(str::to_owned).collect();
         let mut read = |name: &str| {
             let mut text = Vec::new();
             archive
@@ -480,15 +627,40 @@ mod tests {
                 .unwrap();
             text
         };
-        let p = platform();
+        let id = &fmu.id;
         assert_eq!(
-            read(&format!(
-                "binaries/{}/SafetyController_r1.{}",
-                p.dir, p.lib_ext
-            )),
-            lib
+            names,
+            [
+                "modelDescription.xml".to_owned(),
+                format!("binaries/linux64/{id}.so"),
+                format!("binaries/win64/{id}.dll"),
+                "documentation/index.html".into(),
+                "resources/config.json".into(),
+                "resources/robot.json".into(),
+                "resources/human.json".into(),
+            ],
+            "platforms in PLATFORMS order, whatever order they were given in"
         );
-        assert_eq!(read("modelDescription.xml"), b"<fmiModelDescription/>");
+        for (p, lib) in &shipment.libs {
+            assert_eq!(
+                &read(&format!("binaries/{}/{id}.{}", p.dir, p.lib_ext)),
+                lib
+            );
+        }
+        let xml = String::from_utf8(read("modelDescription.xml")).unwrap();
+        assert_eq!(
+            xml.replacen("\n  generationDateAndTime=\"1970-01-01T00:00:00Z\"", "", 1),
+            fmu.xml,
+            "the shipped description is the committed one plus the generation time"
+        );
+        let html = String::from_utf8(read("documentation/index.html")).unwrap();
+        for var in &fmu.variables {
+            assert!(
+                html.contains(&format!("<code>{}</code>", var.name)),
+                "{}",
+                var.name
+            );
+        }
         let config =
             FmuConfig::from_json(std::str::from_utf8(&read("resources/config.json")).unwrap())
                 .unwrap();
@@ -498,10 +670,93 @@ mod tests {
         );
         let robot: RobotDescription =
             serde_json::from_slice(&read("resources/robot.json")).unwrap();
-        assert_eq!(robot.name, "r1");
-        let human: HumanDescription =
-            serde_json::from_slice(&read("resources/human.json")).unwrap();
-        assert_eq!(human.name, "disk");
-        assert_eq!(archive.len(), 5);
+        assert_eq!(Some(robot), fmu.config.robot);
+    }
+
+    #[test]
+    fn a_shipment_needs_one_library_per_platform() {
+        let t = GenerationTime { epoch_seconds: 0 };
+        assert!(matches!(
+            Shipment::new(vec![], t),
+            Err(PackageError::NoLibrary)
+        ));
+        let twice = vec![(DARWIN64, vec![1]), (LINUX64, vec![2]), (DARWIN64, vec![3])];
+        assert!(matches!(
+            Shipment::new(twice, t),
+            Err(PackageError::DuplicatePlatform("darwin64"))
+        ));
+    }
+
+    /// Oracle: count whole years and months from 1970 (or back from it) with the Gregorian
+    /// leap rule, a day at a time within the month.
+    fn naive_date(days: i64) -> (i64, u32, u32) {
+        let leap = |y: i64| (y % 4 == 0 && y % 100 != 0) || y % 400 == 0;
+        let year_len = |y: i64| if leap(y) { 366 } else { 365 };
+        let (mut year, mut rest) = (1970, days);
+        while rest < 0 {
+            year -= 1;
+            rest += year_len(year);
+        }
+        while rest >= year_len(year) {
+            rest -= year_len(year);
+            year += 1;
+        }
+        let months = [
+            31,
+            if leap(year) { 29 } else { 28 },
+            31,
+            30,
+            31,
+            30,
+            31,
+            31,
+            30,
+            31,
+            30,
+            31,
+        ];
+        let mut month = 0;
+        while rest >= months[month] {
+            rest -= months[month];
+            month += 1;
+        }
+        (year, month as u32 + 1, rest as u32 + 1)
+    }
+
+    #[test]
+    fn generation_time_is_the_gregorian_utc_date() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand::rngs::StdRng::seed_from_u64(12);
+        // 1900..2400, with the century and leap-day edges.
+        let mut seconds: Vec<i64> = (0..2000)
+            .map(|_| rng.gen_range(-2_208_988_800..13_569_465_600))
+            .collect();
+        seconds.extend([
+            0,
+            -1,
+            951_782_400,
+            951_868_799,
+            4_107_456_000,
+            4_107_542_399,
+        ]);
+        for s in seconds {
+            let (y, m, d) = naive_date(s.div_euclid(86_400));
+            let r = s.rem_euclid(86_400);
+            let want = format!(
+                "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
+                r / 3600,
+                r / 60 % 60,
+                r % 60
+            );
+            assert_eq!(
+                GenerationTime { epoch_seconds: s }.xs_date_time(),
+                want,
+                "{s}"
+            );
+        }
+        assert_eq!(GenerationTime::parse(" 42\n").unwrap().epoch_seconds, 42);
+        for bad in ["", "1.5", "yesterday"] {
+            assert!(GenerationTime::parse(bad).is_err(), "{bad}");
+        }
     }
 }

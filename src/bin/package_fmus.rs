@@ -7,8 +7,9 @@ use std::process::ExitCode;
 
 use corobot_safety::models::builtin_configs;
 use corobot_safety::packaging::{
-    cdylib_file_name, prepare_all, read_lib, read_robot, robot_configs, write_fmu,
-    write_model_description, PackageError,
+    cdylib_file_name, platform, prepare_all, read_lib, read_robot, robot_configs, write_fmu,
+    write_model_description, GenerationTime, PackageError, Platform, Shipment, DARWIN64, LINUX64,
+    WIN64,
 };
 use thiserror::Error;
 
@@ -26,14 +27,20 @@ OPTIONS:
                                     'body10' for an acceleration-input robot and 'disk' for a
                                     torque-input robot.
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
-    --lib PATH                      the FMU binary to embed (default: the cdylib next to this
-                                    executable or in its deps/ directory, whichever is newer;
-                                    libcorobot_safety.so on Linux)
+    --lib PATH                      the FMU binary of this host's platform, for development
+                                    (default, when no --lib-* is given: the cdylib next to
+                                    this executable or in its deps/ directory, whichever is
+                                    newer; libcorobot_safety.so on Linux)
+    --lib-linux64 PATH              the binaries/linux64 library (scripts/build_binaries.sh
+    --lib-win64 PATH                builds all three); any combination, each platform once
+    --lib-darwin64 PATH
     -h, --help                      this text
 
 Each FMU holds modelDescription.xml, binaries/<platform>/<modelIdentifier>.<ext> (a copy of
-the cdylib), resources/config.json (read by fmi2Instantiate) and, for information,
-resources/robot.json and resources/human.json.
+each library), documentation/index.html, resources/config.json (read by fmi2Instantiate) and,
+for information, resources/robot.json and resources/human.json. generationDateAndTime is
+SOURCE_DATE_EPOCH, else the time of the last git commit; the archives have fixed time stamps,
+so packaging the same inputs twice gives identical files.
 ";
 
 /// What can stop the CLI: bad arguments, or packaging itself.
@@ -52,6 +59,7 @@ struct Options {
     robots: Vec<PathBuf>,
     descriptions: Option<PathBuf>,
     lib: Option<PathBuf>,
+    platform_libs: Vec<(Platform, PathBuf)>,
     help: bool,
 }
 
@@ -61,6 +69,7 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
         robots: Vec::new(),
         descriptions: None,
         lib: None,
+        platform_libs: Vec::new(),
         help: false,
     };
     let mut args = args.into_iter();
@@ -75,6 +84,9 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
             "--robot" => options.robots.push(value()?),
             "--write-model-descriptions" => options.descriptions = Some(value()?),
             "--lib" => options.lib = Some(value()?),
+            "--lib-linux64" => options.platform_libs.push((LINUX64, value()?)),
+            "--lib-win64" => options.platform_libs.push((WIN64, value()?)),
+            "--lib-darwin64" => options.platform_libs.push((DARWIN64, value()?)),
             "-h" | "--help" => options.help = true,
             other => return Err(CliError::Usage(format!("unknown argument '{other}'"))),
         }
@@ -102,6 +114,21 @@ fn default_lib() -> PathBuf {
     }
 }
 
+/// The libraries to ship: `--lib` for the host platform and every `--lib-<platform>`; the
+/// default host library when none is given.
+fn read_libs(options: &Options) -> Result<Vec<(Platform, Vec<u8>)>, PackageError> {
+    let mut paths = options.platform_libs.clone();
+    match &options.lib {
+        Some(lib) => paths.push((platform(), lib.clone())),
+        None if paths.is_empty() => paths.push((platform(), default_lib())),
+        None => {}
+    }
+    paths
+        .into_iter()
+        .map(|(p, path)| Ok((p, read_lib(&path)?)))
+        .collect()
+}
+
 fn run(options: &Options) -> Result<(), PackageError> {
     let builtins = builtin_configs();
     let mut configs = builtins.clone();
@@ -109,12 +136,12 @@ fn run(options: &Options) -> Result<(), PackageError> {
         configs.extend(robot_configs(&read_robot(path)?, &builtins)?);
     }
     let prepared = prepare_all(configs)?;
-    let lib = read_lib(&options.lib.clone().unwrap_or_else(default_lib))?;
+    let shipment = Shipment::new(read_libs(options)?, GenerationTime::from_environment()?)?;
     for fmu in &prepared {
         if let Some(dir) = &options.descriptions {
             write_model_description(fmu, dir)?;
         }
-        let path = write_fmu(fmu, &lib, &options.out)?;
+        let path = write_fmu(fmu, &shipment, &options.out)?;
         println!("wrote {}", path.display());
     }
     Ok(())
@@ -160,5 +187,14 @@ mod tests {
         );
         assert!(matches!(args(&["--frobnicate"]), Err(CliError::Usage(_))));
         assert!(args(&["-h"]).unwrap().help);
+        let o = args(&["--lib-win64", "w.dll", "--lib-darwin64", "d.dylib"]).unwrap();
+        assert_eq!(
+            o.platform_libs,
+            [
+                (WIN64, PathBuf::from("w.dll")),
+                (DARWIN64, PathBuf::from("d.dylib"))
+            ]
+        );
+        assert_eq!(o.lib, None);
     }
 }

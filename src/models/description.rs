@@ -363,6 +363,7 @@ fn write_header(xml: &mut String, config: &FmuConfig) {
   guid="{guid}"
   description="{description}"
   generationTool="corobot_safety {version}"
+{metadata}
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation
@@ -381,7 +382,38 @@ fn write_header(xml: &mut String, config: &FmuConfig) {
         guid = escape(&config.guid()),
         description = escape(&model_text(config)),
         version = env!("CARGO_PKG_VERSION"),
+        metadata = header_metadata(),
     );
+}
+
+/// `author`, `version`, `copyright` and `license` of the header. `generationDateAndTime` is
+/// added only to the copy shipped in an FMU ([`shipped_model_description_xml`]), so that the
+/// committed copies do not change with every commit.
+fn header_metadata() -> String {
+    format!(
+        "  author=\"{AUTHOR}\"\n  version=\"{}\"\n  copyright=\"Copyright the {AUTHOR}\"\n  license=\"{}\"",
+        env!("CARGO_PKG_VERSION"),
+        escape(env!("CARGO_PKG_LICENSE")),
+    )
+}
+
+const AUTHOR: &str = "corobot_safety contributors";
+
+/// The modelDescription.xml shipped inside an FMU: [`model_description_xml`] with
+/// `generationDateAndTime` (an xs:dateTime) after `generationTool`.
+pub fn shipped_model_description_xml(
+    config: &FmuConfig,
+    variables: &[Variable],
+    generation_date_and_time: &str,
+) -> String {
+    let xml = model_description_xml(config, variables);
+    let anchor = "\n  variableNamingConvention=";
+    assert!(xml.contains(anchor), "the header writer writes {anchor:?}");
+    let stamped = format!(
+        "\n  generationDateAndTime=\"{}\"{anchor}",
+        escape(generation_date_and_time)
+    );
+    xml.replacen(anchor, &stamped, 1)
 }
 
 fn write_unit_definitions(xml: &mut String, variables: &[Variable]) {

@@ -1,0 +1,267 @@
+//! `documentation/index.html` of an FMU, generated from its variable table: what the model
+//! does, every variable (causality, variability, type, unit, start, bounds, meaning), the
+//! output semantics, the fault behaviour and how to wire the FMU into a system.
+
+use std::fmt::Write as _;
+
+use crate::models::{Causality, FmuConfig, ModelKind, Start, Variability, Variable};
+use crate::robot::InputKind;
+
+/// The complete HTML page of one FMU. `platforms` are the `binaries/` directories it carries.
+pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]) -> String {
+    let id = config.model_identifier();
+    let mut html = String::with_capacity(512 * variables.len() + 8192);
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>{id}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{id}</h1>\n"
+    );
+    section(&mut html, "What it does", &purpose(config));
+    section(&mut html, "How to wire it", &wiring(config));
+    section(&mut html, "Output semantics", &output_semantics(config));
+    section(&mut html, "Faults", &faults(config));
+    let binaries = platforms
+        .iter()
+        .map(|p| format!("<code>binaries/{p}/{id}</code>"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    section(
+        &mut html,
+        "Platforms",
+        &format!(
+            "<p>FMI 2.0 co-simulation; binaries: {binaries}. Each exports only the \
+             <code>fmi2*</code> functions. Several instances may live in one process and in \
+             different threads; FMU state can be got, set and serialized.</p>"
+        ),
+    );
+    html.push_str("<h2>Variables</h2>\n");
+    variable_table(&mut html, variables);
+    html.push_str("</body>\n</html>\n");
+    html
+}
+
+const STYLE: &str = "body{font-family:sans-serif;max-width:70em;margin:2em auto;padding:0 1em}\
+table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:left;\
+vertical-align:top}th{background:#eee}code{white-space:nowrap}";
+
+fn section(html: &mut String, title: &str, body: &str) {
+    let _ = write!(html, "<h2>{title}</h2>\n{body}\n");
+}
+
+/// HTML-escape text.
+fn escape(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        match c {
+            '&' => out.push_str("&amp;"),
+            '<' => out.push_str("&lt;"),
+            '>' => out.push_str("&gt;"),
+            '"' => out.push_str("&quot;"),
+            c => out.push(c),
+        }
+    }
+    out
+}
+
+fn names(config: &FmuConfig) -> (String, String) {
+    let robot = config.robot.as_ref().map_or("-", |r| r.name.as_str());
+    let human = config.human.as_ref().map_or("-", |h| h.name.as_str());
+    (escape(robot), escape(human))
+}
+
+fn torque_input(config: &FmuConfig) -> bool {
+    config.robot.as_ref().map(|r| r.input) == Some(InputKind::Torque)
+}
+
+fn purpose(config: &FmuConfig) -> String {
+    let (robot, human) = names(config);
+    match config.kind {
+        ModelKind::SafetyController => format!(
+            "<p>The safe set algorithm of Liu &amp; Tomizuka (ICRA 2016) for robot \
+             <code>{robot}</code> and human <code>{human}</code>. From the joint state \
+             <code>q</code>, <code>dq</code>, the baseline control <code>u_ref</code> and the \
+             human capsules it computes the safe control <code>u</code> closest to \
+             <code>u_ref</code> (a QP weighted by {weight}) that keeps every robot-human \
+             capsule pair's safety index decreasing once it is in the safe set's boundary \
+             layer, within the input bounds and joint limits.</p>",
+            weight = if torque_input(config) {
+                "the mass matrix <code>M(q)</code>"
+            } else {
+                "the identity"
+            }
+        ),
+        ModelKind::ArmPlant if torque_input(config) => format!(
+            "<p>Rigid-body dynamics of robot <code>{robot}</code>: \
+             <code>M(q) q'' + N(q, q') = u</code> (joint torques), integrated with RK4 in \
+             internal steps of at most 1 ms.</p>"
+        ),
+        ModelKind::ArmPlant => format!(
+            "<p>Joint double integrator of robot <code>{robot}</code>: <code>q'' = u</code> \
+             (joint accelerations), discretised exactly over each communication step.</p>"
+        ),
+        ModelKind::Baseline => format!(
+            "<p>The baseline (efficiency) controller of robot <code>{robot}</code>: the task \
+             controller the safety controller modifies as little as possible. Its output \
+             <code>u_ref</code> goes to the safety controller, not to the plant.</p>"
+        ),
+        ModelKind::Human => format!(
+            "<p>Human motion source <code>{human}</code>: the capsule axes \
+             <code>human[i].a</code>, <code>human[i].b</code> and their exact velocities, \
+             following the motion chosen by the <code>scenario</code> parameter.</p>"
+        ),
+    }
+}
+
+fn wiring(config: &FmuConfig) -> String {
+    let by_name = "<p>Connect signals of the same name. Indices are 1-based, world frame with \
+                   z up, SI units.</p>";
+    let links = match config.kind {
+        ModelKind::SafetyController => {
+            "<li><code>q[j]</code>, <code>dq[j]</code> &larr; ArmPlant</li>\
+             <li><code>u_ref[j]</code> &larr; Baseline</li>\
+             <li><code>human[i].a[k]</code>, <code>.b[k]</code>, <code>.va[k]</code>, \
+             <code>.vb[k]</code> &larr; Human (or your own sensing)</li>\
+             <li><code>u[j]</code> &rarr; ArmPlant</li>"
+        }
+        ModelKind::ArmPlant => {
+            "<li><code>u[j]</code> &larr; SafetyController</li>\
+             <li><code>q[j]</code>, <code>dq[j]</code> &rarr; Baseline and SafetyController</li>"
+        }
+        ModelKind::Baseline => {
+            "<li><code>q[j]</code>, <code>dq[j]</code> &larr; ArmPlant</li>\
+             <li><code>u_ref[j]</code> &rarr; SafetyController</li>"
+        }
+        ModelKind::Human => "<li><code>human[i].*</code> &rarr; SafetyController</li>",
+    };
+    format!(
+        "{by_name}\n<ul>{links}</ul>\n<p>Step every FMU with the same communication step, the \
+         <code>stepSize</code> of the default experiment (the safety controller's \
+         <code>dt</code>). A Gauss-Seidel order ArmPlant, Human, Baseline, SafetyController \
+         has no delay in the loop.</p>"
+    )
+}
+
+fn output_semantics(config: &FmuConfig) -> String {
+    let common = "<p>Outputs marked <em>feedthrough</em> below depend directly on the inputs \
+                  listed in ModelStructure: after <code>fmi2SetReal</code> of the inputs, \
+                  <code>fmi2GetReal</code> returns the outputs for exactly those inputs. \
+                  <code>fmi2DoStep</code> commits the sample and advances time, so a Jacobi \
+                  master, which reads outputs before it sets new inputs, sees one \
+                  communication step of delay. Variable step sizes are accepted.</p>";
+    let specific = match config.kind {
+        ModelKind::SafetyController => {
+            "<p><code>status</code>: 0 pass-through (<code>u = u_ref</code>), 1 modified, 2 \
+             modified with a relaxed margin, 3 no feasible safe control (braking), 4 invalid \
+             input (braking). <code>critical_robot</code>, <code>critical_human</code>: the \
+             1-based capsules of the critical pair (smallest <code>d / dmin</code>), 0 when \
+             there is none (status 4). <code>d</code> is the surface distance of that pair \
+             (negative: overlap), <code>phi</code> its safety index, <code>active</code> \
+             whether <code>u</code> differs from <code>u_ref</code>. The online predictor \
+             (<code>velocity_source</code> 2) learns from each committed step.</p>"
+        }
+        ModelKind::ArmPlant => {
+            "<p><code>q</code>, <code>dq</code> are the state at the current communication \
+             point; they do not depend on the current <code>u</code>, which acts over the \
+             next step.</p>"
+        }
+        ModelKind::Baseline => {
+            "<p><code>u_ref</code> is the baseline control for the current joint state.</p>"
+        }
+        ModelKind::Human => "<p>Capsule points and velocities at the current time.</p>",
+    };
+    format!("{common}\n{specific}")
+}
+
+fn faults(config: &FmuConfig) -> String {
+    let common = "<p>Every FMI function checks its arguments and the call sequence and \
+                  answers <code>fmi2Error</code> with a logged reason (category \
+                  <code>logStatusError</code>), changing nothing. A model failure in \
+                  <code>fmi2ExitInitializationMode</code> or <code>fmi2DoStep</code> puts the \
+                  instance in the error state, from which <code>fmi2Reset</code> and \
+                  <code>fmi2SetFMUstate</code> recover. An internal panic becomes \
+                  <code>fmi2Fatal</code> and never crosses the C boundary. No NaN reaches an \
+                  output.</p>";
+    let specific = match config.kind {
+        ModelKind::SafetyController => {
+            "<p>A NaN, infinite or physically impossible input (a joint more than pi beyond \
+             its limit or faster than ten times its speed limit, a human point farther than \
+             1 km or faster than 15 m/s, a negative radius) is not used: the controller brakes \
+             within the input bounds, answers <code>status</code> 4 and logs the input and \
+             the reason once. When no control meets the safety constraints the margin is \
+             relaxed (<code>status</code> 2), then only the critical pair is kept; only when \
+             even that is impossible within the bounds does it brake (<code>status</code> \
+             3). Interventions are logged in category <code>logSafetyIntervention</code>.</p>"
+        }
+        _ => {
+            "<p>A non-finite input or parameter is refused with <code>fmi2Error</code> and \
+             the reason logged.</p>"
+        }
+    };
+    format!("{common}\n{specific}")
+}
+
+fn causality_name(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+    }
+}
+
+fn variability_name(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn start_text(start: &Start) -> String {
+    match start {
+        Start::Real(Some(v)) => format!("{v:?}"),
+        Start::Integer(Some(v)) => v.to_string(),
+        Start::Boolean(Some(v)) => v.to_string(),
+        Start::String(Some(v)) => format!("\"{}\"", escape(v)),
+        _ => "-".into(),
+    }
+}
+
+fn bounds_text(var: &Variable) -> String {
+    let bound = |b: Option<f64>| b.map_or(String::new(), |b| format!("{b:?}"));
+    match (var.min, var.max) {
+        (None, None) => "-".into(),
+        (lo, hi) => format!("[{}, {}]", bound(lo), bound(hi)),
+    }
+}
+
+/// One row per variable, in table order, with the inputs a feedthrough output depends on.
+fn variable_table(html: &mut String, variables: &[Variable]) {
+    html.push_str(
+        "<table>\n<tr><th>name</th><th>causality</th><th>variability</th><th>type</th>\
+         <th>unit</th><th>start</th><th>min, max</th><th>meaning</th></tr>\n",
+    );
+    for var in variables {
+        let feedthrough = match &var.depends_on {
+            Some(deps) if var.causality == Causality::Output && !deps.is_empty() => {
+                " <em>(feedthrough)</em>"
+            }
+            _ => "",
+        };
+        let _ = writeln!(
+            html,
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td><td>{}{feedthrough}</td></tr>",
+            escape(&var.name),
+            causality_name(var.causality),
+            variability_name(var.variability),
+            var.scalar_type().name(),
+            escape(var.unit.unwrap_or("-")),
+            start_text(&var.start),
+            bounds_text(var),
+            escape(&var.description),
+        );
+    }
+    html.push_str("</table>\n");
+}
