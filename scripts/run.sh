@@ -11,11 +11,8 @@ target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
 echo "== setup"
 bash scripts/setup.sh
 
-echo "== cargo build --release"
-cargo build --release
-
-echo "== package FMUs into target/fmu"
-cargo run --release --bin package_fmus -- --out target/fmu --lib "$target_dir/release/libcorobot_safety.so"
+echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
+bash scripts/build_binaries.sh
 
 echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
 .venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out

@@ -17,9 +17,8 @@ cargo clippy --all-targets -- -D warnings
 echo "== cargo test"
 cargo test
 
-echo "== cargo build --release and package FMUs into target/fmu"
-cargo build --release
-cargo run --release --bin package_fmus -- --out target/fmu --lib "$target_dir/release/libcorobot_safety.so"
+echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
+bash scripts/build_binaries.sh
 
 echo "== pytest tests/python"
 .venv/bin/python -m pytest -q tests/python

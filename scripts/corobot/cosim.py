@@ -401,6 +401,54 @@ class CoSimulation:
         logs = [r for inst in self.order for r in inst.log]
         return CoSimResult(times, record, safety_ns, dict(self.roles), self.parameters, self._parameter_values, logs)
 
+    def run_jacobi(self, stop_time: float, start_time: float = 0.0) -> CoSimResult:
+        """Like `run`, stepped as a Jacobi master, OSP libcosim's fixed-step algorithm, steps:
+        in initialization mode, one round of input setting and output reading per component
+        (enough to carry values along every feedthrough chain); then every step sets each input
+        from the outputs read after the previous step, steps every component and reads every
+        output. A feedthrough link thus takes one step. Outputs are recorded after
+        initialization and after each step; the step time is not measured."""
+        plans = [(inst, plan) for inst in self.order for plan in self._plans[inst.name][0] + self._plans[inst.name][1]]
+
+        def exchange(send: bool) -> None:
+            if send:
+                for inst, plan in plans:
+                    plan.send(inst)
+            for inst in self.order:
+                inst.read_outputs()
+            for _, plan in plans:
+                plan.gather()
+
+        for inst in self.order:
+            inst.fmu.setupExperiment(startTime=start_time)
+            for name, value in self.parameters.get(inst.name, {}).items():
+                inst.set_parameter(name, value)
+            inst.fmu.enterInitializationMode()
+        for round_ in range(len(self.order)):
+            exchange(send=round_ > 0)
+        for inst, plan in plans:
+            plan.send(inst)
+        for inst in self.order:
+            inst.fmu.exitInitializationMode()
+        exchange(send=False)
+        self._parameter_values = {inst.name: inst.parameter_values() for inst in self.order}
+        h = self.step_size()
+        n_steps = int(round((stop_time - start_time) / h))
+        tables = {(inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t]) for inst in self.order for t, vs in inst.outputs.items() if vs}
+        times = start_time + h * np.arange(n_steps + 1)
+        for step in range(n_steps + 1):
+            if step > 0:
+                for inst, plan in plans:
+                    plan.send(inst)
+                for inst in self.order:
+                    inst.fmu.doStep(float(times[step - 1]), h)
+                exchange(send=False)
+            for (name, t_type), table in tables.items():
+                table[step] = self.instances[name].output_values[t_type]
+        record = {f"{inst.name}.{v.name}": tables[(inst.name, t)][:, k] for inst in self.order for t, vs in inst.outputs.items() for k, v in enumerate(vs)}
+        logs = [r for inst in self.order for r in inst.log]
+        return CoSimResult(times, record, np.zeros(n_steps + 1, np.int64), dict(self.roles), self.parameters, self._parameter_values, logs)
+
     def free(self) -> None:
         """Free every instance (idempotent)."""
         for inst in self.instances.values():
@@ -429,8 +477,14 @@ def simulate(
     bypass: bool = False,
     parameters: dict[str, dict] | None = None,
 ) -> CoSimResult:
-    """Load the system of `ssd`, run it (default experiment stop time unless given), free it."""
-    system = ssp.parse_ssd(ssd)
+    """Load the system of `ssd`, run it (default experiment stop time unless given), free it.
+    An `.ssp` archive brings its own FMUs (`fmu_dir` is then ignored)."""
+    if Path(ssd).suffix == ".ssp":
+        from .ssp_archive import open_archive
+
+        system, fmu_dir = open_archive(ssd)
+    else:
+        system = ssp.parse_ssd(ssd)
     stop = stop_time if stop_time is not None else system.stop_time
     if stop is None:
         raise ValueError(f"{ssd}: no stop time given and none in its DefaultExperiment")
