@@ -9,6 +9,7 @@
 pub mod documentation;
 pub mod geometry;
 pub mod human;
+pub mod math;
 pub mod models;
 pub mod packaging;
 pub mod predict;

@@ -56,6 +56,7 @@ fn variable(
         description: String::new(),
         min: None,
         max: None,
+        declared_type: None,
         depends_on: None,
     }
 }
