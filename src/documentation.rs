@@ -1,10 +1,12 @@
 //! `documentation/index.html` of an FMU, generated from its variable table: what the model
-//! does, every variable (causality, variability, type, unit, start, bounds, meaning), the
-//! output semantics, the fault behaviour and how to wire the FMU into a system.
+//! does, every variable (causality, variability, type or enumeration with its items, unit,
+//! start, bounds, meaning), the output semantics, the fault behaviour and how to wire it.
 
 use std::fmt::Write as _;
 
-use crate::models::{Causality, FmuConfig, ModelKind, Start, Variability, Variable};
+use crate::models::description::{causality_name, variability_name};
+use crate::models::enumerations::EnumerationType;
+use crate::models::{Causality, FmuConfig, ModelKind, Start, Variable};
 use crate::robot::InputKind;
 
 /// The complete HTML page of one FMU. `platforms` are the `binaries/` directories it carries.
@@ -200,24 +202,6 @@ fn faults(config: &FmuConfig) -> String {
     format!("{common}\n{specific}")
 }
 
-fn causality_name(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability_name(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
 fn start_text(start: &Start) -> String {
     match start {
         Start::Real(Some(v)) => format!("{v:?}"),
@@ -236,6 +220,23 @@ fn bounds_text(var: &Variable) -> String {
     }
 }
 
+/// The items of an enumeration as a list: value, name, meaning (read with fmi2GetInteger).
+fn enumeration_items(e: &EnumerationType) -> String {
+    let items: String = e
+        .items
+        .iter()
+        .map(|i| {
+            format!(
+                "<li>{} <code>{}</code>: {}</li>",
+                i.value,
+                escape(i.name),
+                escape(i.description)
+            )
+        })
+        .collect();
+    format!("<ul>{items}</ul>")
+}
+
 /// One row per variable, in table order, with the inputs a feedthrough output depends on.
 fn variable_table(html: &mut String, variables: &[Variable]) {
     html.push_str(
@@ -249,14 +250,17 @@ fn variable_table(html: &mut String, variables: &[Variable]) {
             }
             _ => "",
         };
+        let (type_name, items) = match var.declared_type {
+            Some(e) => (e.name, enumeration_items(e)),
+            None => (var.scalar_type().name(), String::new()),
+        };
         let _ = writeln!(
             html,
-            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td>\
-             <td>{}</td><td>{}</td><td>{}{feedthrough}</td></tr>",
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{type_name}</td><td>{}</td>\
+             <td>{}</td><td>{}</td><td>{}{feedthrough}{items}</td></tr>",
             escape(&var.name),
             causality_name(var.causality),
             variability_name(var.variability),
-            var.scalar_type().name(),
             escape(var.unit.unwrap_or("-")),
             start_text(&var.start),
             bounds_text(var),

@@ -49,8 +49,15 @@ const _: () = {
     let _: h::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
 };
 
-/// The same type, not just the same size: assigning one to the other only compiles if equal.
+/// The same type, not just the same size: this only compiles if both are one type.
 fn same_type<T>(_: PhantomData<T>, _: PhantomData<T>) {}
+
+/// [`same_type`] of each named type of ours and the header's.
+macro_rules! same_types {
+    ($($name:ident),*) => {
+        $(same_type(PhantomData::<ours::$name>, PhantomData::<h::$name>);)*
+    };
+}
 
 #[test]
 fn scalar_types_and_enum_values_are_the_headers() {
@@ -70,44 +77,24 @@ fn scalar_types_and_enum_values_are_the_headers() {
         PhantomData::<ours::fmi2ValueReference>,
         PhantomData::<h::fmi2ValueReference>,
     );
-    same_type(PhantomData::<ours::fmi2Real>, PhantomData::<h::fmi2Real>);
-    same_type(
-        PhantomData::<ours::fmi2Integer>,
-        PhantomData::<h::fmi2Integer>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2Boolean>,
-        PhantomData::<h::fmi2Boolean>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2String>,
-        PhantomData::<h::fmi2String>,
-    );
-    same_type(PhantomData::<ours::fmi2Byte>, PhantomData::<h::fmi2Byte>);
-    same_type(
-        PhantomData::<ours::fmi2Status>,
-        PhantomData::<h::fmi2Status>,
-    );
-    same_type(PhantomData::<ours::fmi2Type>, PhantomData::<h::fmi2Type>);
-    same_type(
-        PhantomData::<ours::fmi2StatusKind>,
-        PhantomData::<h::fmi2StatusKind>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2CallbackLogger>,
-        PhantomData::<h::fmi2CallbackLogger>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2CallbackAllocateMemory>,
-        PhantomData::<h::fmi2CallbackAllocateMemory>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2CallbackFreeMemory>,
-        PhantomData::<h::fmi2CallbackFreeMemory>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2StepFinished>,
-        PhantomData::<h::fmi2StepFinished>,
+    same_types!(
+        fmi2Component,
+        fmi2ComponentEnvironment,
+        fmi2FMUstate,
+        fmi2ValueReference,
+        fmi2Real,
+        fmi2Integer,
+        fmi2Boolean,
+        fmi2Char,
+        fmi2String,
+        fmi2Byte,
+        fmi2Status,
+        fmi2Type,
+        fmi2StatusKind,
+        fmi2CallbackLogger,
+        fmi2CallbackAllocateMemory,
+        fmi2CallbackFreeMemory,
+        fmi2StepFinished
     );
     let statuses = [
         (ours::fmi2Status_fmi2OK, h::fmi2Status_fmi2OK),

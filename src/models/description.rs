@@ -240,7 +240,8 @@ fn write_default_experiment(xml: &mut String, config: &FmuConfig) {
     );
 }
 
-fn causality_name(c: Causality) -> &'static str {
+/// The causality as the XML writes it.
+pub(crate) fn causality_name(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::Input => "input",
@@ -249,7 +250,8 @@ fn causality_name(c: Causality) -> &'static str {
     }
 }
 
-fn variability_name(v: Variability) -> &'static str {
+/// The variability as the XML writes it.
+pub(crate) fn variability_name(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Tunable => "tunable",

@@ -14,8 +14,7 @@ sys.path.insert(0, str(REPO_ROOT / "scripts"))
 #: Packaged FMUs; COROBOT_FMU_DIR overrides (e.g. FMUs packaged elsewhere).
 FMU_DIR = Path(os.environ.get("COROBOT_FMU_DIR", REPO_ROOT / "target" / "fmu"))
 PACKAGE_HINT = (
-    "build and package the FMUs first: cargo build --release && "
-    "cargo run --release --bin package_fmus (scripts/test.sh does both)"
+    "build and package the FMUs first: bash scripts/build_binaries.sh (scripts/test.sh runs it)"
 )
 ALL_FMUS = [
     "SafetyController_m16ib", "SafetyController_planar2", "ArmPlant_m16ib", "ArmPlant_planar2",
