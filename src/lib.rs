@@ -7,6 +7,7 @@
 #![deny(unsafe_code)]
 
 mod builder;
+pub mod documentation;
 pub mod geometry;
 pub mod human;
 pub mod math;
