@@ -341,15 +341,7 @@ mod tests {
     use super::*;
 
     fn robot(name: &str, input: InputKind) -> RobotDescription {
-        let joint = DhJoint {
-            d: 0.0,
-            a: 1.0,
-            alpha: 0.0,
-            q_min: -1.0,
-            q_max: 1.0,
-            dq_max: 1.0,
-            u_max: 1.0,
-        };
+        let joint = DhJoint::dh(0.0, 1.0, 0.0, [-1.0, 1.0, 1.0, 1.0]);
         RobotDescription {
             name: name.into(),
             description: String::new(),
@@ -360,6 +352,7 @@ mod tests {
             dynamics: None,
             home: vec![0.0],
             sample_time: 0.01,
+            tool: [0.0; 3],
         }
     }
 

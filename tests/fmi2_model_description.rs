@@ -13,15 +13,7 @@ use fmi::schema::fmi2::{Causality as XCausality, Fmi2ModelDescription, ScalarVar
 use fmi::schema::traits::FmiModelDescription;
 
 fn robot() -> RobotDescription {
-    let joint = DhJoint {
-        d: 0.0,
-        a: 0.5,
-        alpha: 0.0,
-        q_min: -3.0,
-        q_max: 3.0,
-        dq_max: 2.0,
-        u_max: 10.0,
-    };
+    let joint = DhJoint::dh(0.0, 0.5, 0.0, [-3.0, 3.0, 2.0, 10.0]);
     RobotDescription {
         name: "testarm".into(),
         description: "two links".into(),
@@ -32,6 +24,7 @@ fn robot() -> RobotDescription {
         dynamics: None,
         home: vec![0.0, 0.0],
         sample_time: 0.002,
+        tool: [0.0; 3],
     }
 }
 

@@ -5,7 +5,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use corobot_safety::geometry::Vec3;
 use corobot_safety::robot::{
-    InputKind, JointVector, Kinematics, PointJacobian, Robot, RobotDescription, RobotError, MAX_DOF,
+    DhJoint, Dynamics, InputKind, JointGeometry, JointVector, Kinematics, Planar2Dynamics,
+    PointJacobian, Robot, RobotDescription, RobotError, MAX_DOF,
 };
 use nalgebra::{Matrix2, Point3};
 use rand::rngs::StdRng;
@@ -80,13 +81,37 @@ fn hand_frames(description: &RobotDescription, q: &JointVector) -> Vec<Mat4> {
         [0.0, 0.0, 0.0, 1.0],
     ]];
     for (i, joint) in description.joints.iter().enumerate() {
-        let next = mat_mul(
-            frames.last().unwrap(),
-            &dh_matrix(q[i], joint.d, joint.a, joint.alpha),
-        );
+        let next = mat_mul(frames.last().unwrap(), &{
+            let [d, a, alpha] = dh(joint);
+            dh_matrix(q[i], d, a, alpha)
+        });
         frames.push(next);
     }
     frames
+}
+
+/// `[d, a, alpha]` of a DH joint.
+fn dh(joint: &DhJoint) -> [f64; 3] {
+    match joint.geometry {
+        JointGeometry::Dh { d, a, alpha } => [d, a, alpha],
+        JointGeometry::Origin { .. } => panic!("not a DH joint"),
+    }
+}
+
+/// Mutable `(d, a, alpha)` of a DH joint.
+fn dh_mut(joint: &mut DhJoint) -> (&mut f64, &mut f64, &mut f64) {
+    match &mut joint.geometry {
+        JointGeometry::Dh { d, a, alpha } => (d, a, alpha),
+        JointGeometry::Origin { .. } => panic!("not a DH joint"),
+    }
+}
+
+/// The planar dynamics of a description.
+fn planar2_mut(d: &mut RobotDescription) -> &mut Planar2Dynamics {
+    match d.dynamics.as_mut() {
+        Some(Dynamics::Planar2(p)) => p,
+        other => panic!("not planar dynamics: {other:?}"),
+    }
 }
 
 fn transform_point(m: &Mat4, p: &[f64; 3]) -> [f64; 3] {
@@ -549,9 +574,9 @@ fn m16ib_is_a_double_integrator_without_dynamics() {
 fn m16ib_description_is_the_reference_table() {
     let robot = m16ib();
     let d = robot.description();
-    let dh: Vec<[f64; 3]> = d.joints.iter().map(|j| [j.d, j.a, j.alpha]).collect();
+    let table: Vec<[f64; 3]> = d.joints.iter().map(dh).collect();
     assert_eq!(
-        dh,
+        table,
         vec![
             [0.65, 0.15, FRAC_PI_2],
             [0.0, 0.77, 0.0],
@@ -608,7 +633,9 @@ fn planar2_description_is_the_reference_case() {
     assert_eq!(robot.dq_max(), joint_vector(&[1.0, 1.0]));
     assert_eq!(robot.q_min(), joint_vector(&[-PI, -PI]));
     assert_eq!(robot.q_max(), joint_vector(&[PI, PI]));
-    let dynamics = d.dynamics.as_ref().unwrap();
+    let Some(Dynamics::Planar2(dynamics)) = d.dynamics.as_ref() else {
+        panic!("planar2 has planar dynamics")
+    };
     assert_eq!(dynamics.link_lengths, L);
     assert_eq!(dynamics.link_masses, LINK_MASS);
     assert_eq!(dynamics.link_inertias, LINK_INERTIA);
@@ -665,9 +692,11 @@ fn rejects_joint_count_outside_range() {
 
 #[test]
 fn rejects_non_finite_numbers() {
-    assert_invalid("m16ib", "joints[2].d", |d| d.joints[2].d = f64::NAN);
+    assert_invalid("m16ib", "joints[2].d", |d| {
+        *dh_mut(&mut d.joints[2]).0 = f64::NAN
+    });
     assert_invalid("m16ib", "joints[0].alpha", |d| {
-        d.joints[0].alpha = f64::INFINITY
+        *dh_mut(&mut d.joints[0]).2 = f64::INFINITY
     });
     assert_invalid("m16ib", "joints[1].q_max", |d| {
         d.joints[1].q_max = f64::INFINITY
@@ -682,7 +711,7 @@ fn rejects_non_finite_numbers() {
     assert_invalid("m16ib", "home[4]", |d| d.home[4] = f64::NAN);
     assert_invalid("m16ib", "sample_time", |d| d.sample_time = f64::NAN);
     assert_invalid("planar2", "dynamics.link_masses[1]", |d| {
-        d.dynamics.as_mut().unwrap().link_masses[1] = f64::NAN
+        planar2_mut(d).link_masses[1] = f64::NAN
     });
 }
 
@@ -749,19 +778,21 @@ fn rejects_planar_dynamics_on_wrong_chain() {
         d.joints.push(d.joints[1].clone());
         d.home.push(0.0);
     });
-    assert_invalid("planar2", "joints[1].alpha", |d| d.joints[1].alpha = 0.1);
+    assert_invalid("planar2", "joints[1].alpha", |d| {
+        *dh_mut(&mut d.joints[1]).2 = 0.1
+    });
     assert_invalid("planar2", "dynamics.link_lengths[0]", |d| {
-        d.joints[0].a = 0.3
+        *dh_mut(&mut d.joints[0]).1 = 0.3
     });
 }
 
 #[test]
 fn rejects_singular_or_negative_dynamics() {
     assert_invalid("planar2", "dynamics.motor_masses[0]", |d| {
-        d.dynamics.as_mut().unwrap().motor_masses[0] = -1.0
+        planar2_mut(d).motor_masses[0] = -1.0
     });
     assert_invalid("planar2", "singular", |d| {
-        let dynamics = d.dynamics.as_mut().unwrap();
+        let dynamics = planar2_mut(d);
         dynamics.link_masses = [0.0; 2];
         dynamics.link_inertias = [0.0; 2];
         dynamics.motor_masses = [0.0; 2];

@@ -7,17 +7,41 @@ use serde::{Deserialize, Serialize};
 
 use super::{RobotError, MAX_DOF};
 
-/// One revolute joint in DH form: the joint angle q is the DH theta (no offset).
-/// Frame i = frame i-1 * [Rz(q) Rx(alpha), (a cos q, a sin q, d)].
+/// Where a revolute joint sits on the previous link and which way it turns.
+#[derive(Clone, Debug, PartialEq)]
+pub enum JointGeometry {
+    /// Denavit-Hartenberg: the joint angle q is the DH theta (no offset), and
+    /// frame i = frame i-1 * [Rz(q) Rx(alpha), (a cos q, a sin q, d)].
+    Dh {
+        /// Offset along the previous z axis (m).
+        d: f64,
+        /// Length along the new x axis (m).
+        a: f64,
+        /// Twist about the new x axis (rad).
+        alpha: f64,
+    },
+    /// URDF style: frame i = frame i-1 * [R(rpy), xyz] * Rot(axis, q).
+    Origin {
+        /// Joint origin in the previous link frame (m).
+        xyz: [f64; 3],
+        /// Joint origin orientation, roll-pitch-yaw (rad): R = Rz(yaw) Ry(pitch) Rx(roll).
+        rpy: [f64; 3],
+        /// Rotation axis in the joint frame (any non-zero length; normalised on use).
+        axis: [f64; 3],
+    },
+}
+
+/// One revolute joint: its geometry and its limits.
+///
+/// In JSON the geometry is given inline, either as `d`, `a`, `alpha` (DH) or as `xyz`, `rpy`,
+/// `axis` (URDF origin), never both.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "JointFields", into = "JointFields")]
 pub struct DhJoint {
-    /// Offset along the previous z axis (m).
-    pub d: f64,
-    /// Length along the new x axis (m).
-    pub a: f64,
-    /// Twist about the new x axis (rad).
-    pub alpha: f64,
+    /// Joint name (from the URDF; empty for DH tables).
+    pub name: String,
+    /// Placement and axis.
+    pub geometry: JointGeometry,
     /// Lower joint position limit (rad).
     pub q_min: f64,
     /// Upper joint position limit (rad).
@@ -26,6 +50,99 @@ pub struct DhJoint {
     pub dq_max: f64,
     /// Input bound (rad/s^2 or N.m), symmetric: |u| <= u_max.
     pub u_max: f64,
+}
+
+/// Any joint: the name says that most robots are DH tables; URDF joints are the same type.
+pub type JointDescription = DhJoint;
+
+/// The JSON form of a joint: every geometry field optional, checked by `TryFrom`.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct JointFields {
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    name: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    d: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    a: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    alpha: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    xyz: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    rpy: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    axis: Option<[f64; 3]>,
+    q_min: f64,
+    q_max: f64,
+    dq_max: f64,
+    u_max: f64,
+}
+
+impl TryFrom<JointFields> for DhJoint {
+    type Error = String;
+
+    fn try_from(f: JointFields) -> Result<Self, String> {
+        let geometry = match (f.d, f.a, f.alpha, f.xyz, f.rpy, f.axis) {
+            (Some(d), Some(a), Some(alpha), None, None, None) => JointGeometry::Dh { d, a, alpha },
+            (None, None, None, Some(xyz), Some(rpy), Some(axis)) => {
+                JointGeometry::Origin { xyz, rpy, axis }
+            }
+            _ => {
+                return Err(format!(
+                    "joint '{}': give either d, a and alpha (DH) or xyz, rpy and axis \
+                     (URDF origin), all three and not both",
+                    f.name
+                ))
+            }
+        };
+        Ok(DhJoint {
+            name: f.name,
+            geometry,
+            q_min: f.q_min,
+            q_max: f.q_max,
+            dq_max: f.dq_max,
+            u_max: f.u_max,
+        })
+    }
+}
+
+impl From<DhJoint> for JointFields {
+    fn from(j: DhJoint) -> Self {
+        let (mut dh, mut origin) = (None, None);
+        match j.geometry {
+            JointGeometry::Dh { d, a, alpha } => dh = Some((d, a, alpha)),
+            JointGeometry::Origin { xyz, rpy, axis } => origin = Some((xyz, rpy, axis)),
+        }
+        JointFields {
+            name: j.name,
+            d: dh.map(|g| g.0),
+            a: dh.map(|g| g.1),
+            alpha: dh.map(|g| g.2),
+            xyz: origin.map(|g| g.0),
+            rpy: origin.map(|g| g.1),
+            axis: origin.map(|g| g.2),
+            q_min: j.q_min,
+            q_max: j.q_max,
+            dq_max: j.dq_max,
+            u_max: j.u_max,
+        }
+    }
+}
+
+impl DhJoint {
+    /// A DH joint with limits `q_min`..`q_max` (rad), speed limit `dq_max` (rad/s) and input
+    /// bound `u_max`.
+    pub fn dh(d: f64, a: f64, alpha: f64, [q_min, q_max, dq_max, u_max]: [f64; 4]) -> Self {
+        DhJoint {
+            name: String::new(),
+            geometry: JointGeometry::Dh { d, a, alpha },
+            q_min,
+            q_max,
+            dq_max,
+            u_max,
+        }
+    }
 }
 
 /// A capsule fixed in a link frame.
@@ -66,7 +183,40 @@ pub struct Planar2Dynamics {
     pub motor_masses: [f64; 2],
 }
 
-/// A serial robot: DH chain, capsules, limits, input kind and, for torque input, dynamics.
+/// Mass properties of one link in its link frame (URDF `<inertial>`, rotated into link axes).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LinkInertial {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    pub com: [f64; 3],
+    /// Inertia about the centre of mass in link-frame axes (kg m^2):
+    /// `[ixx, ixy, ixz, iyy, iyz, izz]`.
+    pub inertia: [f64; 6],
+}
+
+/// Rigid-body parameters of a general chain: one inertial per moving link, and gravity.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RigidBodyDynamics {
+    /// Gravitational acceleration in the world frame (m/s^2), e.g. `[0, 0, -9.81]`.
+    pub gravity: [f64; 3],
+    /// `links[k]` is the link moved by joint k+1, in frame k+1.
+    pub links: Vec<LinkInertial>,
+}
+
+/// Dynamics of a torque-input robot: the closed-form planar arm or a general chain.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Dynamics {
+    /// The planar 2-link arm of case A (closed form, no gravity).
+    Planar2(Planar2Dynamics),
+    /// Any chain: M(q) by the composite rigid-body algorithm, N(q, dq) by Newton-Euler.
+    RigidBody(RigidBodyDynamics),
+}
+
+/// A serial robot: joint chain (DH or URDF origins), capsules, limits, input kind and, for torque input, dynamics.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RobotDescription {
@@ -86,11 +236,19 @@ pub struct RobotDescription {
     pub input: InputKind,
     /// Rigid-body parameters; required when `input` is `torque`.
     #[serde(default)]
-    pub dynamics: Option<Planar2Dynamics>,
+    pub dynamics: Option<Dynamics>,
     /// Home posture (rad): default initial state of the plant.
     pub home: Vec<f64>,
     /// Controller sample time (s).
     pub sample_time: f64,
+    /// Tool point in the last link frame (m); the origin of that frame when absent.
+    #[serde(default, skip_serializing_if = "is_origin")]
+    pub tool: [f64; 3],
+}
+
+/// Whether a point is the origin (the default tool point, left out of the JSON).
+fn is_origin(p: &[f64; 3]) -> bool {
+    *p == [0.0; 3]
 }
 
 impl Planar2Dynamics {
@@ -142,6 +300,7 @@ impl RobotDescription {
         self.validate_capsules()?;
         self.validate_home()?;
         all_finite("base", &self.base)?;
+        all_finite("tool", &self.tool)?;
         finite("sample_time", self.sample_time)?;
         if self.sample_time <= 0.0 {
             return Err(invalid(format!(
@@ -178,9 +337,7 @@ impl RobotDescription {
         }
         for (k, joint) in self.joints.iter().enumerate() {
             let field = |name: &str| format!("joints[{k}].{name}");
-            finite(&field("d"), joint.d)?;
-            finite(&field("a"), joint.a)?;
-            finite(&field("alpha"), joint.alpha)?;
+            validate_geometry(&joint.geometry, &field)?;
             finite(&field("q_min"), joint.q_min)?;
             finite(&field("q_max"), joint.q_max)?;
             finite(&field("dq_max"), joint.dq_max)?;
@@ -270,7 +427,12 @@ impl RobotDescription {
             (InputKind::Torque, None) => Err(invalid(
                 "dynamics: required when input is torque".to_string(),
             )),
-            (InputKind::Torque, Some(dynamics)) => self.validate_planar2(dynamics),
+            (InputKind::Torque, Some(Dynamics::Planar2(dynamics))) => {
+                self.validate_planar2(dynamics)
+            }
+            (InputKind::Torque, Some(Dynamics::RigidBody(dynamics))) => {
+                self.validate_rigid_body(dynamics)
+            }
         }
     }
 
@@ -287,16 +449,20 @@ impl RobotDescription {
             )));
         }
         for (k, joint) in self.joints.iter().enumerate() {
-            if joint.alpha != 0.0 {
+            let JointGeometry::Dh { a, alpha, .. } = joint.geometry else {
                 return Err(invalid(format!(
-                    "joints[{k}].alpha = {} rad must be 0 for the planar 2-link dynamics",
-                    joint.alpha
+                    "joints[{k}]: the planar 2-link dynamics need DH joints (d, a, alpha)"
+                )));
+            };
+            if alpha != 0.0 {
+                return Err(invalid(format!(
+                    "joints[{k}].alpha = {alpha} rad must be 0 for the planar 2-link dynamics"
                 )));
             }
-            if joint.a != dynamics.link_lengths[k] {
+            if a != dynamics.link_lengths[k] {
                 return Err(invalid(format!(
-                    "joints[{k}].a = {} m must equal dynamics.link_lengths[{k}] = {} m",
-                    joint.a, dynamics.link_lengths[k]
+                    "joints[{k}].a = {a} m must equal dynamics.link_lengths[{k}] = {} m",
+                    dynamics.link_lengths[k]
                 )));
             }
         }
@@ -324,5 +490,75 @@ impl RobotDescription {
             )));
         }
         Ok(())
+    }
+
+    /// One finite inertial per joint, non-negative masses, physically possible inertias.
+    fn validate_rigid_body(&self, dynamics: &RigidBodyDynamics) -> Result<(), RobotError> {
+        all_finite("dynamics.gravity", &dynamics.gravity)?;
+        if dynamics.links.len() != self.joints.len() {
+            return Err(invalid(format!(
+                "dynamics.links has {} entries but the robot has {} joints",
+                dynamics.links.len(),
+                self.joints.len()
+            )));
+        }
+        for (k, link) in dynamics.links.iter().enumerate() {
+            let field = |name: &str| format!("dynamics.links[{k}].{name}");
+            finite(&field("mass"), link.mass)?;
+            all_finite(&field("com"), &link.com)?;
+            all_finite(&field("inertia"), &link.inertia)?;
+            if link.mass < 0.0 {
+                return Err(invalid(format!(
+                    "{} = {} kg must be >= 0",
+                    field("mass"),
+                    link.mass
+                )));
+            }
+            let [ixx, _, _, iyy, _, izz] = link.inertia;
+            // Principal moments of a real body obey the triangle inequality; the diagonal
+            // moments are a cheap necessary check of it.
+            let slack = 1e-12 * (ixx.abs() + iyy.abs() + izz.abs());
+            let possible = ixx >= 0.0
+                && iyy >= 0.0
+                && izz >= 0.0
+                && ixx + iyy + slack >= izz
+                && iyy + izz + slack >= ixx
+                && izz + ixx + slack >= iyy;
+            if !possible {
+                return Err(invalid(format!(
+                    "{} = {:?} kg m^2 is not the inertia of a real body",
+                    field("inertia"),
+                    link.inertia
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Finite geometry, and a non-zero axis for a URDF-style joint.
+fn validate_geometry(
+    geometry: &JointGeometry,
+    field: &dyn Fn(&str) -> String,
+) -> Result<(), RobotError> {
+    match geometry {
+        JointGeometry::Dh { d, a, alpha } => {
+            finite(&field("d"), *d)?;
+            finite(&field("a"), *a)?;
+            finite(&field("alpha"), *alpha)
+        }
+        JointGeometry::Origin { xyz, rpy, axis } => {
+            all_finite(&field("xyz"), xyz)?;
+            all_finite(&field("rpy"), rpy)?;
+            all_finite(&field("axis"), axis)?;
+            let length = axis.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if length < 1e-9 {
+                return Err(invalid(format!(
+                    "{} = {axis:?} is not a direction",
+                    field("axis")
+                )));
+            }
+            Ok(())
+        }
     }
 }

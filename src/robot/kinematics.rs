@@ -1,15 +1,20 @@
-//! Forward kinematics and point Jacobians of a DH chain.
+//! Forward-kinematics results and point Jacobians of a revolute chain.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 
 use super::{JointVector, PointJacobian, MAX_DOF};
 use crate::geometry::Vec3;
 
-/// World poses of the base frame (index 0) and of every link frame (1..=dof).
+/// World poses of the base frame (index 0) and of every link frame (1..=dof), with the world
+/// axis and a world point of every joint.
 #[derive(Clone, Copy, Debug)]
 pub struct Kinematics {
-    /// `frames[i]` is frame i in the world; only `0..=dof` are meaningful.
+    /// `frames[i]` is link frame i in the world; only `0..=dof` are meaningful.
     pub frames: [Isometry3<f64>; MAX_DOF + 1],
+    /// `joint_axes[j]` is the unit axis of joint j+1 (1-based) in the world.
+    pub joint_axes: [Vec3; MAX_DOF],
+    /// `joint_origins[j]` is a point on the axis of joint j+1, fixed in links j and j+1 (m).
+    pub joint_origins: [Vec3; MAX_DOF],
     /// Number of joints.
     pub dof: usize,
 }
@@ -20,52 +25,19 @@ impl Kinematics {
         self.frames[index].translation.vector
     }
 
-    /// Unit z axis of frame `index` in the world: the axis of joint `index + 1` (1-based).
+    /// Unit z axis of frame `index` in the world (for a DH chain the axis of joint index + 1).
     pub fn z_axis(&self, index: usize) -> Vec3 {
         self.frames[index].rotation * Vec3::z()
     }
-}
 
-/// The constant part of one DH joint, precomputed for the hot path.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct DhConstants {
-    /// Offset d along the previous z axis (m).
-    pub d: f64,
-    /// Length a along the new x axis (m).
-    pub a: f64,
-    /// Rx(alpha) as a unit quaternion.
-    pub twist: UnitQuaternion<f64>,
-}
-
-impl DhConstants {
-    /// Constants of one joint with length `a` (m), offset `d` (m) and twist `alpha` (rad).
-    pub fn new(d: f64, a: f64, alpha: f64) -> Self {
-        Self {
-            d,
-            a,
-            twist: UnitQuaternion::from_axis_angle(&Vector3::x_axis(), alpha),
-        }
+    /// Unit world axis of joint `j` (0-based).
+    pub fn joint_axis(&self, j: usize) -> Vec3 {
+        self.joint_axes[j]
     }
 
-    /// Transform [Rz(q) Rx(alpha), (a cos q, a sin q, d)] from frame i-1 to frame i.
-    fn transform(&self, q: f64) -> Isometry3<f64> {
-        let (sin_q, cos_q) = q.sin_cos();
-        let spin = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), q);
-        let translation = Translation3::new(self.a * cos_q, self.a * sin_q, self.d);
-        Isometry3::from_parts(translation, spin * self.twist)
-    }
-}
-
-/// Frames of the chain `joints` on a base translated to `base` (m), at joint angles `q` (rad).
-pub(crate) fn chain_frames(base: &Vec3, joints: &[DhConstants], q: &JointVector) -> Kinematics {
-    let mut frames = [Isometry3::identity(); MAX_DOF + 1];
-    frames[0] = Isometry3::from_parts(Translation3::from(*base), UnitQuaternion::identity());
-    for (i, joint) in joints.iter().enumerate() {
-        frames[i + 1] = frames[i] * joint.transform(q[i]);
-    }
-    Kinematics {
-        frames,
-        dof: joints.len(),
+    /// World point on the axis of joint `j` (0-based) (m).
+    pub fn joint_origin(&self, j: usize) -> Vec3 {
+        self.joint_origins[j]
     }
 }
 
@@ -77,19 +49,19 @@ pub(crate) fn point_jacobian(kin: &Kinematics, link: usize, p: &Vec3) -> PointJa
         kin.dof
     );
     let mut jacobian = PointJacobian::zeros();
-    for i in 0..link {
-        let column = kin.z_axis(i).cross(&(p - kin.origin(i)));
-        jacobian.set_column(i, &column);
+    for j in 0..link {
+        let column = kin.joint_axis(j).cross(&(p - kin.joint_origin(j)));
+        jacobian.set_column(j, &column);
     }
     jacobian
 }
 
 /// Time derivative of [`point_jacobian`] along joint velocities `dq` (rad/s), same material point.
 ///
-/// Column i is z_i x (p - o_i); its rate is (w_i x z_i) x (p - o_i) + z_i x (p' - o_i'), with
-/// w_i the angular velocity of frame i and o_i', p' the velocities of the frame origin and of
-/// the point. Both follow from the recursion o_i' = o_{i-1}' + w_i x (o_i - o_{i-1}), which holds
-/// because o_i - o_{i-1} = R_{i-1} Rz(q_i) (a_i, 0, d_i) turns with frame i.
+/// Column j is a_j x (p - o_j); its rate is (w_j x a_j) x (p - o_j) + a_j x (p' - o_j'), with
+/// w_j the angular velocity of link j (which carries a_j) and o_j', p' the velocities of the
+/// joint point and of the material point. Both follow from o_j' = o_{j-1}' + w_j x (o_j - o_{j-1}),
+/// which holds because o_{j-1} and o_j are both fixed in link j (1-based joints, links 0..=dof).
 pub(crate) fn point_jacobian_dot(
     kin: &Kinematics,
     dq: &JointVector,
@@ -101,21 +73,29 @@ pub(crate) fn point_jacobian_dot(
         "frame {link} beyond the {} joints",
         kin.dof
     );
-    let mut angular = [Vec3::zeros(); MAX_DOF + 1];
-    let mut origin_velocity = [Vec3::zeros(); MAX_DOF + 1];
-    for i in 1..=link {
-        angular[i] = angular[i - 1] + kin.z_axis(i - 1) * dq[i - 1];
-        origin_velocity[i] =
-            origin_velocity[i - 1] + angular[i].cross(&(kin.origin(i) - kin.origin(i - 1)));
-    }
-    let point_velocity = origin_velocity[link] + angular[link].cross(&(p - kin.origin(link)));
     let mut jacobian_dot = PointJacobian::zeros();
-    for i in 0..link {
-        let axis = kin.z_axis(i);
-        let axis_rate = angular[i].cross(&axis);
-        let column = axis_rate.cross(&(p - kin.origin(i)))
-            + axis.cross(&(point_velocity - origin_velocity[i]));
-        jacobian_dot.set_column(i, &column);
+    if link == 0 {
+        // A point on the base does not move.
+        return jacobian_dot;
+    }
+    // angular[b]: angular velocity of link b; origin_velocity[j]: velocity of joint point j.
+    let mut angular = [Vec3::zeros(); MAX_DOF + 1];
+    let mut origin_velocity = [Vec3::zeros(); MAX_DOF];
+    for j in 0..link {
+        angular[j + 1] = angular[j] + kin.joint_axis(j) * dq[j];
+        if j > 0 {
+            let lever = kin.joint_origin(j) - kin.joint_origin(j - 1);
+            origin_velocity[j] = origin_velocity[j - 1] + angular[j].cross(&lever);
+        }
+    }
+    let last = link - 1;
+    let point_velocity = origin_velocity[last] + angular[link].cross(&(p - kin.joint_origin(last)));
+    for j in 0..link {
+        let axis = kin.joint_axis(j);
+        let axis_rate = angular[j].cross(&axis);
+        let column = axis_rate.cross(&(p - kin.joint_origin(j)))
+            + axis.cross(&(point_velocity - origin_velocity[j]));
+        jacobian_dot.set_column(j, &column);
     }
     jacobian_dot
 }

@@ -4,12 +4,20 @@
 //! [`Robot::dof`] are zero and ignored.
 
 mod builtin;
+mod chain;
+mod crba;
 mod description;
 mod dynamics;
 mod kinematics;
+mod rigid_body;
+mod rnea;
 
 pub use builtin::BUILTIN_NAMES;
-pub use description::{DhJoint, InputKind, LinkCapsule, Planar2Dynamics, RobotDescription};
+pub use chain::{Chain, ChainJoint};
+pub use description::{
+    DhJoint, Dynamics, InputKind, JointDescription, JointGeometry, LinkCapsule, LinkInertial,
+    Planar2Dynamics, RigidBodyDynamics, RobotDescription,
+};
 pub use kinematics::Kinematics;
 
 use nalgebra::{Point3, SMatrix, SVector};
@@ -17,7 +25,7 @@ use thiserror::Error;
 
 use crate::geometry::{Capsule, Vec3};
 use dynamics::Planar2Model;
-use kinematics::DhConstants;
+use rigid_body::RigidBodyModel;
 
 /// Largest number of joints a robot description may have.
 pub const MAX_DOF: usize = 8;
@@ -48,14 +56,23 @@ pub enum RobotError {
     NoDynamics(String),
 }
 
+/// The rigid-body model of a torque-input robot.
+#[derive(Clone, Debug)]
+enum RobotDynamics {
+    /// Closed form of the planar arm (case A).
+    Planar2(Planar2Model),
+    /// General chain: CRBA and Newton-Euler.
+    RigidBody(RigidBodyModel),
+}
+
 /// A validated robot: description plus what is precomputed from it.
 #[derive(Clone, Debug)]
 pub struct Robot {
     description: RobotDescription,
-    /// Base position in the world (m).
-    base: Vec3,
-    /// DH constants of joints 1..=dof.
-    joints: Vec<DhConstants>,
+    /// The joint chain.
+    chain: Chain,
+    /// Tool point in the last link frame (m).
+    tool: Point3<f64>,
     /// Capsule endpoints in their link frames (m).
     capsule_points: Vec<[Point3<f64>; 2]>,
     /// Per-joint limits, zero past dof.
@@ -63,7 +80,7 @@ pub struct Robot {
     /// Home posture (rad), zero past dof.
     home: JointVector,
     /// Rigid-body model, present exactly when the input is torque.
-    dynamics: Option<Planar2Model>,
+    dynamics: Option<RobotDynamics>,
 }
 
 /// Per-joint bounds as joint vectors (zero past dof).
@@ -98,11 +115,7 @@ impl Robot {
     /// Validate `description` and precompute what the hot path needs.
     pub fn new(description: RobotDescription) -> Result<Robot, RobotError> {
         description.validate()?;
-        let joints = description
-            .joints
-            .iter()
-            .map(|j| DhConstants::new(j.d, j.a, j.alpha))
-            .collect();
+        let chain = Chain::new(&description);
         let capsule_points = description
             .capsules
             .iter()
@@ -111,22 +124,49 @@ impl Robot {
         let mut home = JointVector::zeros();
         home.rows_mut(0, description.home.len())
             .copy_from_slice(&description.home);
-        let dynamics = match description.input {
-            InputKind::Torque => description
-                .dynamics
-                .as_ref()
-                .map(|d| Planar2Model::new(d.inertia_parameters())),
-            InputKind::Acceleration => None,
+        let dynamics = match (description.input, &description.dynamics) {
+            (InputKind::Torque, Some(Dynamics::Planar2(d))) => Some(RobotDynamics::Planar2(
+                Planar2Model::new(d.inertia_parameters()),
+            )),
+            (InputKind::Torque, Some(Dynamics::RigidBody(d))) => {
+                Some(RobotDynamics::RigidBody(RigidBodyModel::new(d)))
+            }
+            _ => None,
         };
-        Ok(Robot {
-            base: Vec3::from(description.base),
-            joints,
+        let robot = Robot {
+            chain,
+            tool: Point3::from(description.tool),
             capsule_points,
             limits: JointLimits::new(&description.joints),
             home,
             dynamics,
             description,
-        })
+        };
+        robot.check_mass_matrix_at_home()?;
+        Ok(robot)
+    }
+
+    /// A general chain's M must be positive definite: a link with no mass or inertia about
+    /// its joint axis would make q'' = M^-1 (u - N) undefined.
+    fn check_mass_matrix_at_home(&self) -> Result<(), RobotError> {
+        if !matches!(self.dynamics, Some(RobotDynamics::RigidBody(_))) {
+            return Ok(());
+        }
+        let n = self.dof();
+        let mass = self.mass_matrix(&self.home)?;
+        let block = mass.view((0, 0), (n, n)).clone_owned();
+        if block.clone().cholesky().is_none() {
+            return Err(RobotError::Invalid(format!(
+                "dynamics: the mass matrix at the home posture is not positive definite \
+                 (a joint moves no mass or inertia): {block}"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The joint chain (one code path for DH and URDF robots).
+    pub fn chain(&self) -> &Chain {
+        &self.chain
     }
 
     /// Parse and validate a JSON robot description.
@@ -155,7 +195,7 @@ impl Robot {
 
     /// Number of joints.
     pub fn dof(&self) -> usize {
-        self.joints.len()
+        self.chain.dof()
     }
 
     /// What the control input u is.
@@ -205,7 +245,7 @@ impl Robot {
 
     /// World poses of the base (frame 0) and of frame i after joint i, at joint angles `q` (rad).
     pub fn forward_kinematics(&self, q: &JointVector) -> Kinematics {
-        kinematics::chain_frames(&self.base, &self.joints, q)
+        self.chain.forward_kinematics(q)
     }
 
     /// Capsule `index` (0-based) in the world frame at the posture of `kin`.
@@ -219,13 +259,14 @@ impl Robot {
         )
     }
 
-    /// Tool point: origin of the last frame (m).
+    /// Tool point (m): the description's `tool` in the last frame (its origin by default).
     pub fn tool_point(&self, kin: &Kinematics) -> Vec3 {
-        kin.origin(self.dof())
+        (kin.frames[self.dof()] * self.tool).coords
     }
 
     /// Jacobian of the material point at `p_world` (m) fixed in frame `link` (0..=dof):
-    /// column i (0-based) is z_i x (p - o_i) for i < link, zero otherwise. Panics if link > dof.
+    /// column j (0-based) is a_j x (p - o_j) for j < link (a_j, o_j the world axis and a point
+    /// of joint j), zero otherwise. Panics if link > dof.
     pub fn point_jacobian(&self, kin: &Kinematics, link: usize, p_world: &Vec3) -> PointJacobian {
         kinematics::point_jacobian(kin, link, p_world)
     }
@@ -243,7 +284,7 @@ impl Robot {
     }
 
     /// The rigid-body model, or `NoDynamics` for an acceleration-driven robot.
-    fn rigid_body(&self) -> Result<&Planar2Model, RobotError> {
+    fn rigid_body(&self) -> Result<&RobotDynamics, RobotError> {
         self.dynamics
             .as_ref()
             .ok_or_else(|| RobotError::NoDynamics(self.description.name.clone()))
@@ -251,16 +292,23 @@ impl Robot {
 
     /// Mass matrix M(q) (kg m^2) at joint angles `q` (rad); `NoDynamics` for acceleration input.
     pub fn mass_matrix(&self, q: &JointVector) -> Result<JointMatrix, RobotError> {
-        Ok(self.rigid_body()?.mass_matrix(q))
+        Ok(match self.rigid_body()? {
+            RobotDynamics::Planar2(model) => model.mass_matrix(q),
+            RobotDynamics::RigidBody(model) => model.mass_matrix(&self.forward_kinematics(q)),
+        })
     }
 
-    /// Coriolis and centrifugal forces N(q, dq) (N.m); `NoDynamics` for acceleration input.
+    /// Coriolis, centrifugal and gravity forces N(q, dq) (N.m); `NoDynamics` for acceleration
+    /// input.
     pub fn bias_forces(
         &self,
         q: &JointVector,
         dq: &JointVector,
     ) -> Result<JointVector, RobotError> {
-        Ok(self.rigid_body()?.bias_forces(q, dq))
+        Ok(match self.rigid_body()? {
+            RobotDynamics::Planar2(model) => model.bias_forces(q, dq),
+            RobotDynamics::RigidBody(model) => model.bias_forces(&self.forward_kinematics(q), dq),
+        })
     }
 
     /// Joint accelerations q'' (rad/s^2) under input `u`: u itself (zero past dof) for
@@ -278,7 +326,12 @@ impl Robot {
                     .copy_from(&u.rows(0, self.dof()));
                 Ok(ddq)
             }
-            InputKind::Torque => Ok(self.rigid_body()?.forward_dynamics(q, dq, u)),
+            InputKind::Torque => Ok(match self.rigid_body()? {
+                RobotDynamics::Planar2(model) => model.forward_dynamics(q, dq, u),
+                RobotDynamics::RigidBody(model) => {
+                    model.forward_dynamics(&self.forward_kinematics(q), dq, u)
+                }
+            }),
         }
     }
 }

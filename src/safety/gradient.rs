@@ -133,15 +133,15 @@ pub fn phi_gradient(state: &PairState) -> PhiGradient {
 
 /// d/dq_i of the velocity `J(q) dq` of the material point at `p` fixed in frame `link`.
 ///
-/// Joint j turns about `z_j` through `o_j` (frame j, 0-based; frame 0 is the base); turning
-/// joint i rotates every frame after it, so `dz_j = z_i x z_j` and `d(p - o_j) = z_i x (p - o_j)`
-/// for j > i, and `d(p - o_j) = z_i x (p - o_i)` for j <= i.
+/// Joint j (0-based) turns about the world axis `z_j` through the point `o_j`; turning joint i
+/// rotates every link after it, so `dz_j = z_i x z_j` and `d(p - o_j) = z_i x (p - o_j)` for
+/// j > i, and `d(p - o_j) = z_i x (p - o_i)` for j <= i.
 fn velocity_partial(kin: &Kinematics, link: usize, p: &Vec3, dq: &JointVector, i: usize) -> Vec3 {
     if i >= link {
         return Vec3::zeros();
     }
-    let axis = |j: usize| kin.frames[j].rotation * Vec3::z();
-    let origin = |j: usize| kin.frames[j].translation.vector;
+    let axis = |j: usize| kin.joint_axis(j);
+    let origin = |j: usize| kin.joint_origin(j);
     let (z_i, o_i) = (axis(i), origin(i));
     let mut partial = Vec3::zeros();
     for j in 0..link {

@@ -1,0 +1,115 @@
+//! Mass properties of a general chain, and their world-frame form at one posture, shared by
+//! the composite rigid-body algorithm ([`super::crba`]) and Newton-Euler ([`super::rnea`]).
+
+use nalgebra::{Cholesky, Matrix3};
+
+use super::description::RigidBodyDynamics;
+use super::kinematics::Kinematics;
+use super::{JointMatrix, JointVector, MAX_DOF};
+use crate::geometry::Vec3;
+
+/// Mass, centre of mass and inertia of one link, in its link frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct LinkMass {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    pub com: Vec3,
+    /// Inertia about the centre of mass, link axes (kg m^2).
+    pub inertia: Matrix3<f64>,
+}
+
+/// World-frame mass properties of every moving link at one posture.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct WorldMasses {
+    /// `mass[b]`, `com[b]`, `inertia[b]` belong to link b+1 (the one moved by joint b+1).
+    pub mass: [f64; MAX_DOF],
+    /// Centres of mass in the world (m).
+    pub com: [Vec3; MAX_DOF],
+    /// Inertias about the centres of mass in world axes (kg m^2).
+    pub inertia: [Matrix3<f64>; MAX_DOF],
+}
+
+/// The rigid-body model of a chain: one [`LinkMass`] per moving link, and gravity.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct RigidBodyModel {
+    links: Vec<LinkMass>,
+    /// Gravitational acceleration in the world (m/s^2).
+    pub gravity: Vec3,
+}
+
+impl RigidBodyModel {
+    /// The model of a (validated) description.
+    pub fn new(dynamics: &RigidBodyDynamics) -> Self {
+        let links = dynamics
+            .links
+            .iter()
+            .map(|link| {
+                let [xx, xy, xz, yy, yz, zz] = link.inertia;
+                LinkMass {
+                    mass: link.mass,
+                    com: Vec3::from(link.com),
+                    inertia: Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz),
+                }
+            })
+            .collect();
+        RigidBodyModel {
+            links,
+            gravity: Vec3::from(dynamics.gravity),
+        }
+    }
+
+    /// The link masses placed at the posture of `kin`.
+    pub fn world_masses(&self, kin: &Kinematics) -> WorldMasses {
+        let mut world = WorldMasses {
+            mass: [0.0; MAX_DOF],
+            com: [Vec3::zeros(); MAX_DOF],
+            inertia: [Matrix3::zeros(); MAX_DOF],
+        };
+        for (b, link) in self.links.iter().enumerate() {
+            let frame = &kin.frames[b + 1];
+            let rotation = frame.rotation.to_rotation_matrix();
+            world.mass[b] = link.mass;
+            world.com[b] = frame * nalgebra::Point3::from(link.com).coords;
+            world.inertia[b] = rotation.matrix() * link.inertia * rotation.matrix().transpose();
+        }
+        world
+    }
+
+    /// M(q), with the composite rigid-body algorithm, at the posture of `kin`.
+    pub fn mass_matrix(&self, kin: &Kinematics) -> JointMatrix {
+        super::crba::mass_matrix(kin, &self.world_masses(kin))
+    }
+
+    /// N(q, dq) (gravity included), by Newton-Euler with zero acceleration.
+    pub fn bias_forces(&self, kin: &Kinematics, dq: &JointVector) -> JointVector {
+        let masses = self.world_masses(kin);
+        super::rnea::inverse_dynamics(kin, &masses, &self.gravity, dq, &JointVector::zeros())
+    }
+
+    /// q'' = M^-1 (u - N); NaN when M is not positive definite (a validated model's is).
+    pub fn forward_dynamics(
+        &self,
+        kin: &Kinematics,
+        dq: &JointVector,
+        u: &JointVector,
+    ) -> JointVector {
+        let dof = kin.dof;
+        let mut mass = self.mass_matrix(kin);
+        // Unit diagonal past dof keeps the padded matrix invertible without touching the rest.
+        for j in dof..MAX_DOF {
+            mass[(j, j)] = 1.0;
+        }
+        let mut rhs = u - self.bias_forces(kin, dq);
+        rhs.rows_mut(dof, MAX_DOF - dof).fill(0.0);
+        match Cholesky::new(mass) {
+            Some(factor) => factor.solve(&rhs),
+            None => JointVector::repeat(f64::NAN),
+        }
+    }
+}
+
+/// `|r|^2 I - r r^T`: the inertia about a point at `-r` of a unit mass at the origin.
+pub(crate) fn parallel_axis(r: &Vec3) -> Matrix3<f64> {
+    Matrix3::identity() * r.norm_squared() - r * r.transpose()
+}
