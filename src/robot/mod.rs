@@ -4,6 +4,7 @@
 //! [`Robot::dof`] are zero and ignored.
 
 mod builtin;
+pub mod capsule_fit;
 mod chain;
 mod crba;
 mod description;
@@ -11,6 +12,9 @@ mod dynamics;
 mod kinematics;
 mod rigid_body;
 mod rnea;
+pub mod stl;
+pub mod urdf;
+pub mod urdf_capsules;
 
 pub use builtin::BUILTIN_NAMES;
 pub use chain::{Chain, ChainJoint};

@@ -70,7 +70,7 @@ impl RigidBodyModel {
             let frame = &kin.frames[b + 1];
             let rotation = frame.rotation.to_rotation_matrix();
             world.mass[b] = link.mass;
-            world.com[b] = frame * nalgebra::Point3::from(link.com).coords;
+            world.com[b] = (frame * nalgebra::Point3::from(link.com)).coords;
             world.inertia[b] = rotation.matrix() * link.inertia * rotation.matrix().transpose();
         }
         world
@@ -105,6 +105,49 @@ impl RigidBodyModel {
         match Cholesky::new(mass) {
             Some(factor) => factor.solve(&rhs),
             None => JointVector::repeat(f64::NAN),
+        }
+    }
+}
+
+/// Mass (kg), centre of mass (m) and inertia about it (kg m^2) of one body or a union of them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MassProperties {
+    /// Mass (kg).
+    pub mass: f64,
+    /// Centre of mass (m).
+    pub com: Vec3,
+    /// Inertia about the centre of mass (kg m^2).
+    pub inertia: Matrix3<f64>,
+}
+
+impl MassProperties {
+    /// Nothing: the start of a union.
+    pub const NONE: MassProperties = MassProperties {
+        mass: 0.0,
+        com: Vec3::new(0.0, 0.0, 0.0),
+        inertia: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// The union of `self` and `other` (both in the same frame).
+    pub fn absorb(&self, other: &MassProperties) -> MassProperties {
+        let total = self.mass + other.mass;
+        if total <= 0.0 {
+            // Massless bodies: no centre of mass exists; only rotational inertia adds up.
+            return MassProperties {
+                mass: 0.0,
+                com: Vec3::zeros(),
+                inertia: self.inertia + other.inertia,
+            };
+        }
+        let centre = (self.com * self.mass + other.com * other.mass) / total;
+        let inertia = self.inertia
+            + parallel_axis(&(self.com - centre)) * self.mass
+            + other.inertia
+            + parallel_axis(&(other.com - centre)) * other.mass;
+        MassProperties {
+            mass: total,
+            com: centre,
+            inertia,
         }
     }
 }

@@ -1,0 +1,76 @@
+"""Kinematics and dynamics of URDF robots that no one here wrote (the UR5 and Franka Panda of
+example-robot-data) against pinocchio: every link frame, point Jacobians, M(q) and N(q, dq)
+with gravity, at random states within the joint limits, to 1e-9."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from urdf_truth import PANDA, UR5, Pinocchio, urdf_dump
+
+TOLERANCE = 1e-9
+POINTS = [[0.0, 0.0, 0.0], [0.12, -0.05, 0.07], [-0.3, 0.2, 0.1]]
+
+
+def random_states(model, count: int, seed: int) -> list[dict]:
+    """States with q uniform within the limits and dq uniform within the speed limits."""
+    rng = np.random.default_rng(seed)
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+    return [{"q": list(rng.uniform(lo, hi)), "dq": list(rng.uniform(-1, 1, model.nv) * model.velocityLimit)}
+            for _ in range(count)]
+
+
+@pytest.fixture(scope="module", params=[PANDA, UR5], ids=lambda c: c.name)
+def compared(request):
+    """(case, pinocchio, states, the library's answers) for 12 random states."""
+    case = request.param
+    joints = urdf_dump(case, [], [])["joints"]
+    truth = Pinocchio(case, joints)
+    states = random_states(truth.model, 12, seed=len(case.name))
+    return case, truth, states, urdf_dump(case, states, POINTS, "--input", "torque")
+
+
+def test_every_link_frame_matches(compared):
+    _, truth, states, ours = compared
+    worst = 0.0
+    for state, answer in zip(states, ours["states"]):
+        for link, frame in zip(ours["links"], answer["frames"]):
+            expected = truth.link_pose(np.array(state["q"]), link)
+            worst = max(worst, np.abs(np.reshape(frame, (4, 4)) - expected).max())
+    print(f"max link-frame error {worst:.2e}")
+    assert worst <= TOLERANCE
+    assert len(ours["links"]) >= truth.model.njoints
+
+
+def test_point_jacobians_match(compared):
+    _, truth, states, ours = compared
+    worst = 0.0
+    for state, answer in zip(states, ours["states"]):
+        q = np.array(state["q"])
+        for link, jacobians in zip(ours["links"], answer["jacobians"]):
+            for point, jacobian in zip(POINTS, jacobians):
+                expected = truth.point_jacobian(q, link, np.array(point))
+                worst = max(worst, np.abs(np.reshape(jacobian, expected.shape) - expected).max())
+    print(f"max point-Jacobian error {worst:.2e}")
+    assert worst <= TOLERANCE
+
+
+def test_mass_matrix_matches(compared):
+    _, truth, states, ours = compared
+    n = truth.model.nv
+    worst = max(np.abs(np.reshape(a["mass_matrix"], (n, n)) - truth.mass_matrix(np.array(s["q"]))).max()
+                for s, a in zip(states, ours["states"]))
+    print(f"max M error {worst:.2e}")
+    assert worst <= TOLERANCE
+
+
+def test_bias_forces_with_gravity_match(compared):
+    _, truth, states, ours = compared
+    worst = max(np.abs(np.array(a["bias_forces"]) - truth.bias_forces(np.array(s["q"]), np.array(s["dq"]))).max()
+                for s, a in zip(states, ours["states"]))
+    print(f"max N error {worst:.2e}")
+    assert worst <= TOLERANCE
+    # Gravity is in: at rest N is not zero for either arm.
+    rest = truth.bias_forces(np.array(states[0]["q"]), np.zeros(truth.model.nv))
+    assert np.abs(rest).max() > 1.0
