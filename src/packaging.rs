@@ -13,7 +13,10 @@ use zip::{CompressionMethod, ZipWriter};
 use crate::human::HumanDescription;
 use crate::models::description::{check_variable_table, model_description_xml, DescriptionError};
 use crate::models::{FmuConfig, ModelError, ModelKind};
+use crate::robot::urdf::UrdfError;
 use crate::robot::{InputKind, RobotDescription};
+
+pub mod urdf;
 
 /// Everything that can stop packaging, each with the file or FMU concerned.
 #[derive(Debug, Error)]
@@ -33,6 +36,14 @@ pub enum PackageError {
         path: PathBuf,
         /// Why.
         source: serde_json::Error,
+    },
+    /// A URDF robot could not be imported.
+    #[error("URDF {path}: {source}")]
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// Why.
+        source: UrdfError,
     },
     /// The built-in human a user robot is paired with is not among the configurations.
     #[error("no built-in human '{human}' to pair with robot '{robot}'")]

@@ -6,10 +6,14 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use corobot_safety::models::builtin_configs;
+use corobot_safety::packaging::urdf::{
+    fit_summary, import_request, write_fitted_capsules, UrdfRequest,
+};
 use corobot_safety::packaging::{
     cdylib_file_name, prepare_all, read_lib, read_robot, robot_configs, write_fmu,
     write_model_description, PackageError,
 };
+use corobot_safety::robot::urdf::UrdfOptions;
 use thiserror::Error;
 
 const HELP: &str = "\
@@ -25,6 +29,18 @@ OPTIONS:
                                     The safety controller is paired with the built-in human
                                     'body10' for an acceleration-input robot and 'disk' for a
                                     torque-input robot.
+    --urdf FILE.urdf                also package the serial chain of this URDF (repeatable); the
+                                    options below apply to the --urdf before them:
+      --package-path NAME=DIR       resolve package://NAME/... mesh paths in DIR (repeatable)
+      --capsules FILE.json          capsules per URDF link instead of fitted ones; without it,
+                                    capsules are fitted to the collision geometry and written
+                                    to DIR/<name>_capsules.json (edit and pass back)
+      --base-link L                 first link of the chain (default: the URDF root)
+      --tip-link L                  last link (default: the only leaf)
+      --input acceleration|torque   what u is (default acceleration)
+      --accel-limit A               |u| bound for acceleration input, rad/s^2 (default 10);
+                                    torque input takes the URDF effort limits
+      --name NAME                   robot name in the FMU names (default: the URDF robot name)
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
     --lib PATH                      the FMU binary to embed (default: the cdylib next to this
                                     executable or in its deps/ directory, whichever is newer;
@@ -50,6 +66,7 @@ enum CliError {
 struct Options {
     out: PathBuf,
     robots: Vec<PathBuf>,
+    urdfs: Vec<UrdfRequest>,
     descriptions: Option<PathBuf>,
     lib: Option<PathBuf>,
     help: bool,
@@ -59,6 +76,7 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
     let mut options = Options {
         out: PathBuf::from("target/fmu"),
         robots: Vec::new(),
+        urdfs: Vec::new(),
         descriptions: None,
         lib: None,
         help: false,
@@ -75,11 +93,36 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
             "--robot" => options.robots.push(value()?),
             "--write-model-descriptions" => options.descriptions = Some(value()?),
             "--lib" => options.lib = Some(value()?),
+            "--urdf" => options.urdfs.push(UrdfRequest {
+                urdf: value()?,
+                ..UrdfRequest::default()
+            }),
             "-h" | "--help" => options.help = true,
-            other => return Err(CliError::Usage(format!("unknown argument '{other}'"))),
+            other => urdf_option(&mut options.urdfs, other, value()?)?,
         }
     }
     Ok(options)
+}
+
+/// Apply a URDF option to the last `--urdf`; anything else is an unknown argument.
+fn urdf_option(urdfs: &mut [UrdfRequest], flag: &str, value: PathBuf) -> Result<(), CliError> {
+    let unknown = || CliError::Usage(format!("unknown argument '{flag}'"));
+    if flag != "--capsules" && !UrdfOptions::is_cli_option(flag) {
+        return Err(unknown());
+    }
+    let request = urdfs
+        .last_mut()
+        .ok_or_else(|| CliError::Usage(format!("{flag} must follow --urdf FILE")))?;
+    if flag == "--capsules" {
+        request.capsules = Some(value);
+        return Ok(());
+    }
+    let text = value.to_string_lossy();
+    match request.options.apply_cli_option(flag, &text) {
+        Ok(true) => Ok(()),
+        Ok(false) => Err(unknown()),
+        Err(message) => Err(CliError::Usage(message)),
+    }
 }
 
 /// The cdylib next to this executable, or in `deps/` below it: `cargo run --bin package_fmus`
@@ -108,6 +151,12 @@ fn run(options: &Options) -> Result<(), PackageError> {
     for path in &options.robots {
         configs.extend(robot_configs(&read_robot(path)?, &builtins)?);
     }
+    let mut imported = Vec::new();
+    for request in &options.urdfs {
+        let robot = import_request(request)?;
+        configs.extend(robot_configs(&robot.description, &builtins)?);
+        imported.push(robot);
+    }
     let prepared = prepare_all(configs)?;
     let lib = read_lib(&options.lib.clone().unwrap_or_else(default_lib))?;
     for fmu in &prepared {
@@ -116,6 +165,14 @@ fn run(options: &Options) -> Result<(), PackageError> {
         }
         let path = write_fmu(fmu, &lib, &options.out)?;
         println!("wrote {}", path.display());
+    }
+    for robot in &imported {
+        if let Some(path) = write_fitted_capsules(robot, &options.out)? {
+            println!("wrote {} (fitted capsules):", path.display());
+            for line in fit_summary(robot) {
+                println!("    {line}");
+            }
+        }
     }
     Ok(())
 }
@@ -159,6 +216,34 @@ mod tests {
             matches!(args(&["--robot"]), Err(CliError::Usage(m)) if m.contains("--robot needs a value"))
         );
         assert!(matches!(args(&["--frobnicate"]), Err(CliError::Usage(_))));
+        let o = args(&[
+            "--urdf",
+            "p.urdf",
+            "--tip-link",
+            "hand",
+            "--input",
+            "torque",
+            "--package-path",
+            "pkg=dir",
+            "--capsules",
+            "c.json",
+            "--urdf",
+            "q.urdf",
+            "--name",
+            "other",
+        ])
+        .unwrap();
+        assert_eq!(o.urdfs.len(), 2);
+        assert_eq!(o.urdfs[0].options.tip_link.as_deref(), Some("hand"));
+        assert_eq!(o.urdfs[0].capsules, Some(PathBuf::from("c.json")));
+        assert_eq!(o.urdfs[0].options.package_paths[0].0, "pkg");
+        assert_eq!(o.urdfs[1].options.name.as_deref(), Some("other"));
+        assert!(
+            matches!(args(&["--tip-link", "x"]), Err(CliError::Usage(m)) if m.contains("must follow --urdf"))
+        );
+        assert!(
+            matches!(args(&["--urdf", "p", "--input", "jerk"]), Err(CliError::Usage(m)) if m.contains("'jerk'"))
+        );
         assert!(args(&["-h"]).unwrap().help);
     }
 }
