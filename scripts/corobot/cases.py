@@ -3,6 +3,9 @@
 Case A: planar 2-link arm (torque input) + a disk human (the paper's Fig. 10 setting).
 Case B: Fanuc M16iB (acceleration input) + the 10-capsule human walking the authors' ellipse
 (Fig. 13 setting).
+Case P: the Franka Panda (7 DoF) packaged from its URDF (`package_fmus --urdf`, acceleration
+input) + the 10-capsule human walking up to it and reaching in; its FMUs are not among the
+built-in ones, so the FMU directory must hold them (see the README).
 """
 
 from __future__ import annotations
@@ -34,6 +37,9 @@ class Case:
     title: str
     #: Controller parameters the case sets (beyond the FMU's defaults).
     controller_parameters: tuple = ()
+    #: Baseline and human parameters the case sets.
+    baseline_parameters: tuple = ()
+    human_parameters: tuple = ()
 
     @property
     def ssd(self) -> Path:
@@ -45,6 +51,12 @@ CASES = {
     "A": Case("A", "planar2", "disk", 2, 1, 60.0, 1, "Case A: planar 2-link arm, disk human"),
     # One lap of the ellipse at 0.4 rad/s takes 15.7 s: 30 s is about two laps.
     "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk"),
+    # The Panda reaches 0.86 m: its tool circle sits in front of it at table height, and the
+    # human walks in from 3 m on +x, stops 0.9 m from the base and reaches into the circle.
+    "P": Case("P", "panda", "body10", 7, 10, 12.0, 2, "Case P: Franka Panda from URDF, 10-capsule human walking in",
+              baseline_parameters=(("path_center[1]", 0.45), ("path_center[2]", 0.0), ("path_center[3]", 0.45),
+                                   ("path_radius", 0.15), ("path_period", 6.0)),
+              human_parameters=(("center_x", 0.0), ("center_y", 0.0))),
 }
 
 #: Component names used in the case systems.
@@ -70,8 +82,8 @@ def case_system(case: Case) -> ssp.System:
 
     components = [
         ssp.Component(PLANT, f"ArmPlant_{case.robot}.fmu", real(["u" + j for j in joints], "input") + real([s + j for s in ("q", "dq") for j in joints], "output")),
-        ssp.Component(HUMAN, f"Human_{case.human}.fmu", real(human_vars, "output"), {"scenario": case.human_scenario}),
-        ssp.Component(BASELINE, f"Baseline_{case.robot}.fmu", real([s + j for s in ("q", "dq") for j in joints], "input") + real(["u_ref" + j for j in joints], "output")),
+        ssp.Component(HUMAN, f"Human_{case.human}.fmu", real(human_vars, "output"), {"scenario": case.human_scenario, **dict(case.human_parameters)}),
+        ssp.Component(BASELINE, f"Baseline_{case.robot}.fmu", real([s + j for s in ("q", "dq") for j in joints], "input") + real(["u_ref" + j for j in joints], "output"), dict(case.baseline_parameters)),
         ssp.Component(CONTROLLER, f"SafetyController_{case.robot}.fmu", real([s + j for s in ("q", "dq", "u_ref") for j in joints] + human_vars, "input") + real(["u" + j for j in joints], "output"), dict(case.controller_parameters)),
     ]
     return ssp.System(f"case_{case.key.lower()}_{case.robot}", components, conns, 0.0, case.duration)

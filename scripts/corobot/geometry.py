@@ -116,6 +116,20 @@ def rot_x(angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
+def rot_rpy(rpy) -> np.ndarray:
+    """URDF roll-pitch-yaw rotation Rz(yaw) Ry(pitch) Rx(roll)."""
+    roll, pitch, yaw = rpy
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    rot_y = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
+    return rot_z(yaw) @ rot_y @ rot_x(roll)
+
+
+def rot_axis(axis: np.ndarray, angle: float) -> np.ndarray:
+    """Rotation by `angle` (rad) about the unit `axis` (Rodrigues)."""
+    k = np.array([[0.0, -axis[2], axis[1]], [axis[2], 0.0, -axis[0]], [-axis[1], axis[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
 @dataclass
 class Robot:
     """Robot description as shipped in an FMU (`robot.json`): DH joints, capsules, limits."""
@@ -143,16 +157,29 @@ class Robot:
         )
 
     def frames(self, q) -> list[tuple[np.ndarray, np.ndarray]]:
-        """Frames 0..n as (R, o): frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)]."""
+        """Frames 0..n as (R, o). DH joint: frame i = frame i-1 * [Rz(q_i) Rx(alpha_i),
+        (a cos q, a sin q, d)]; URDF-origin joint: frame i = frame i-1 * [R(rpy), xyz] * Rot(axis, q_i)."""
+        return [(rot, origin) for rot, origin, _, _ in self._chain(q)]
+
+    def _chain(self, q):
+        """Per frame 0..n: (R, o, world axis, world point) of the joint that moves it (base: None)."""
         rot = np.eye(3)
         origin = self.base.copy()
-        out = [(rot, origin)]
+        out = [(rot, origin, None, None)]
         for qi, joint in zip(q, self.joints):
-            a, d, alpha = joint["a"], joint["d"], joint["alpha"]
-            local_t = np.array([a * math.cos(qi), a * math.sin(qi), d])
-            origin = origin + rot @ local_t
-            rot = rot @ rot_z(qi) @ rot_x(alpha)
-            out.append((rot, origin))
+            if "xyz" in joint:
+                origin = origin + rot @ np.asarray(joint["xyz"], float)
+                rot = rot @ rot_rpy(joint["rpy"])
+                axis = np.asarray(joint["axis"], float) / np.linalg.norm(joint["axis"])
+                joint_axis, joint_point = rot @ axis, origin
+                rot = rot @ rot_axis(axis, qi)
+            else:
+                a, d, alpha = joint["a"], joint["d"], joint["alpha"]
+                joint_axis, joint_point = rot[:, 2], origin
+                local_t = np.array([a * math.cos(qi), a * math.sin(qi), d])
+                origin = origin + rot @ local_t
+                rot = rot @ rot_z(qi) @ rot_x(alpha)
+            out.append((rot, origin, joint_axis, joint_point))
         return out
 
     def capsules_world(self, q) -> list[Capsule]:
@@ -168,13 +195,13 @@ class Robot:
 
     def point_jacobian(self, q, link: int, point_world) -> np.ndarray:
         """3 x n Jacobian of a world point fixed to frame `link` (1-based): column j is
-        z_{j-1} x (p - o_{j-1}) for j <= link (revolute joints about frame j-1's z axis)."""
-        frames = self.frames(q)
+        a_j x (p - o_j) for j <= link (a_j, o_j the world axis and a point of revolute joint j)."""
+        chain = self._chain(q)
         p = np.asarray(point_world, float)
         jac = np.zeros((3, self.n))
         for j in range(link):
-            rot, origin = frames[j]
-            jac[:, j] = np.cross(rot[:, 2], p - origin)
+            _, _, axis, point = chain[j + 1]
+            jac[:, j] = np.cross(axis, p - point)
         return jac
 
 

@@ -92,8 +92,7 @@ fn fit_along(points: &[Vec3], axis: &Vec3) -> FittedCapsule {
         .iter()
         .map(|p| Vector2::new(p.dot(&e1), p.dot(&e2)))
         .collect();
-    let (centre, circle_radius) = enclosing_circle(&projected);
-    let radius = circle_radius + CONTAINMENT_MARGIN;
+    let (centre, radius) = enclosing_circle(&projected);
     // Along the axis, a point at radial distance rho is covered by the segment when it lies
     // within sqrt(r^2 - rho^2) of it.
     let (mut start, mut end) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -108,10 +107,12 @@ fn fit_along(points: &[Vec3], axis: &Vec3) -> FittedCapsule {
     }
     let on_axis = |t: f64| e1 * centre.x + e2 * centre.y + axis * t;
     if start <= end {
+        // Every point is within `radius` of the segment, the cap points exactly so: the
+        // margin goes on top.
         return FittedCapsule {
             p1: on_axis(start),
             p2: on_axis(end),
-            radius,
+            radius: radius + CONTAINMENT_MARGIN,
         };
     }
     // Degenerate branch: the points are shorter along the axis than across it, so no segment

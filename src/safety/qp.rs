@@ -29,8 +29,10 @@ use thiserror::Error;
 
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
-/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for.
-pub const MAX_QP_ROWS: usize = 128;
+/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for: two per
+/// robot-human capsule pair plus the torque joint-limit rows, enough for a 7-DoF arm from URDF
+/// with 17 capsules (the Panda with fingers) and the 10-capsule human.
+pub const MAX_QP_ROWS: usize = 512;
 
 /// Right-hand side of a placeholder row `0 <= 1`: an unused row with a comfortable slack.
 const UNUSED_ROW_RHS: f64 = 1.0;

@@ -37,3 +37,11 @@ def fmu_dir() -> Path:
     for name in ALL_FMUS:
         fmu_path(name)
     return FMU_DIR
+
+
+@pytest.fixture(scope="session")
+def urdf_fmu_dir(tmp_path_factory) -> Path:
+    """FMUs packaged from the URDFs of example-robot-data (see urdf_truth.package_urdf_fmus)."""
+    from urdf_truth import package_urdf_fmus
+
+    return package_urdf_fmus(tmp_path_factory.mktemp("urdf_fmu"))

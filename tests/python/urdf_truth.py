@@ -89,3 +89,51 @@ class Pinocchio:
     def bias_forces(self, q: np.ndarray, dq: np.ndarray) -> np.ndarray:
         """N(q, dq) = C(q, dq) dq + g(q)."""
         return pin.nonLinearEffects(self.model, self.data, q, dq)
+
+
+def package_urdf_fmus(out: Path) -> Path:
+    """Package, into `out`, the built-in FMUs and from URDF: `panda` (acceleration input),
+    `panda_torque` (torque input) and `ur5` (acceleration input), with fitted capsules."""
+    run = subprocess.run(
+        [str(release_binary("package_fmus")), "--out", str(out),
+         "--lib", str(TARGET / "release" / "libcorobot_safety.so"),
+         *PANDA.options(), *PANDA.options("--input", "torque", "--name", "panda_torque"), *UR5.options()],
+        capture_output=True, text=True, check=False)
+    assert run.returncode == 0, run.stderr
+    return out
+
+
+def collision_meshes(case: UrdfCase) -> list[tuple[str, np.ndarray, Path]]:
+    """(link, 4x4 collision origin in the link frame, STL file) of every mesh collision element."""
+    import xml.etree.ElementTree as ET
+
+    meshes = []
+    for link in ET.parse(case.urdf).getroot().iter("link"):
+        for collision in link.iter("collision"):
+            mesh = collision.find("geometry/mesh")
+            if mesh is None:
+                continue
+            origin = collision.find("origin")
+            xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
+            rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()]
+            pose = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz)).homogeneous
+            file = SHARE / mesh.get("filename").removeprefix("package://example-robot-data/")
+            meshes.append((link.get("name"), pose, file))
+    return meshes
+
+
+def stl_vertices(path: Path) -> np.ndarray:
+    """Vertices (k x 3) of a binary STL file, read with numpy."""
+    data = path.read_bytes()
+    count = int(np.frombuffer(data, dtype="<u4", count=1, offset=80)[0])
+    record = np.dtype([("normal", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")])
+    facets = np.frombuffer(data, dtype=record, count=count, offset=84)
+    return facets["v"].reshape(-1, 3).astype(float)
+
+
+def point_segment_distance(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distances of the points `p` (k x 3) from the segment a-b."""
+    ab = b - a
+    length2 = float(ab @ ab)
+    t = np.zeros(len(p)) if length2 == 0.0 else np.clip((p - a) @ ab / length2, 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[:, None] * ab), axis=1)
