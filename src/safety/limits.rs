@@ -65,9 +65,12 @@ pub(super) fn input_box(robot: &Robot) -> (JointVector, JointVector) {
 
 /// Tighten the box of an acceleration-driven robot by its joint limits.
 ///
-/// Joint by joint, the position limit is dropped when it contradicts the speed limit or the
-/// input bound, and the speed limit when it contradicts the input bound: the returned flag
-/// says whether anything was dropped.
+/// The position limits are kept viable: after the sample the joint must still be able to stop
+/// before its limit with the full input bound as deceleration. Joint by joint, the speed limit
+/// is dropped when it contradicts the input bound; a position limit that cannot be kept within
+/// the input bound gets the full input towards the inside (the joint brakes as hard as it can)
+/// instead of the input that would drive it on. The returned flag says whether a limit had to
+/// give way.
 pub(super) fn tighten_box_by_joint_limits(
     robot: &Robot,
     q: &JointVector,
@@ -77,26 +80,48 @@ pub(super) fn tighten_box_by_joint_limits(
     hi: &mut JointVector,
 ) -> bool {
     let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
-    let half_dt2 = 0.5 * dt * dt;
+    let u_max = robot.u_max();
     let mut dropped = false;
     for j in 0..robot.dof() {
         let speed = ((-dq_max[j] - dq[j]) / dt, (dq_max[j] - dq[j]) / dt);
-        let reach = q[j] + dt * dq[j];
-        let position = ((q_min[j] - reach) / half_dt2, (q_max[j] - reach) / half_dt2);
-        let (l1, h1) = (lo[j].max(speed.0), hi[j].min(speed.1));
+        let position = (
+            -braking_upper_bound(-q[j], -dq[j], -q_min[j], dt, u_max[j]),
+            braking_upper_bound(q[j], dq[j], q_max[j], dt, u_max[j]),
+        );
+        let (mut l1, mut h1) = (lo[j].max(speed.0), hi[j].min(speed.1));
         if l1 > h1 {
             dropped = true;
-            continue;
+            (l1, h1) = (lo[j], hi[j]);
         }
         let (l2, h2) = (l1.max(position.0), h1.min(position.1));
-        if l2 > h2 {
+        (lo[j], hi[j]) = if l2 <= h2 {
+            (l2, h2)
+        } else if position.0 > h1 {
             dropped = true;
-            (lo[j], hi[j]) = (l1, h1);
+            (h1, h1)
         } else {
-            (lo[j], hi[j]) = (l2, h2);
-        }
+            dropped = true;
+            (l1, l1)
+        };
     }
     dropped
+}
+
+/// The largest input (rad/s^2) after which a joint at `q` (rad) moving at `dq` (rad/s) can
+/// still stop at or before `q_max` (rad) by decelerating at `decel` (rad/s^2), with the input
+/// held for `dt` (s): `q' + max(v', 0)^2 / (2 decel) <= q_max`, `q' = q + dt dq + dt^2/2 u`,
+/// `v' = dq + dt u`. Without deceleration (`decel <= 0`) only the one-sample position counts.
+fn braking_upper_bound(q: f64, dq: f64, q_max: f64, dt: f64, decel: f64) -> f64 {
+    let one_sample = (q_max - q - dt * dq) / (0.5 * dt * dt);
+    let at_rest = -dq / dt;
+    if one_sample <= at_rest || decel <= 0.0 {
+        // The joint must be at rest or turning back after the sample: a linear bound.
+        return one_sample;
+    }
+    // v'^2 / (2 decel) + dt/2 v' + c <= 0 with c = q + dt dq / 2 - q_max <= 0 here.
+    let c = q + 0.5 * dt * dq - q_max;
+    let speed = decel * (-0.5 * dt + (0.25 * dt * dt - 2.0 * c / decel).sqrt());
+    (speed - dq) / dt
 }
 
 /// Joint-limit rows of a torque-driven robot, appended to `rows`.
