@@ -15,7 +15,7 @@ use corobot_safety::robot::urdf_capsules::import_urdf;
 use corobot_safety::robot::{
     DhJoint, InputKind, JointGeometry, JointVector, LinkCapsule, Robot, RobotDescription,
 };
-use corobot_safety::safety::{Controller, ControllerInputs, HumanCapsuleInput, SafetySettings};
+use corobot_safety::safety::{Controller, ControllerInputs, SafetySettings};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -82,14 +82,7 @@ fn m16ib_dh_and_urdf_descriptions_give_identical_outputs() {
             x: rng.gen_range(-1.0..1.0),
             ..HumanPoseRate::default()
         };
-        for (input, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
-            *input = HumanCapsuleInput {
-                a: m.a,
-                b: m.b,
-                va: m.va,
-                vb: m.vb,
-            };
-        }
+        inputs.human = body10_motion(&pose, &rate).to_vec();
         let (a, b) = (from_dh.step(&inputs), from_urdf.step(&inputs));
         assert_eq!(a.status, b.status, "step {step}");
         assert_eq!(a.critical_robot, b.critical_robot, "step {step}");
@@ -220,7 +213,7 @@ fn ascii_stl(facets: &[[Vec3; 3]]) -> String {
     for facet in facets {
         text += "  facet normal 0 0 0\n    outer loop\n";
         for v in facet {
-            let f = |c: f64| c as f32;
+            let f = |c: f64| c as f32 as f64;
             text += &format!("      vertex {:e} {:e} {:e}\n", f(v.x), f(v.y), f(v.z));
         }
         text += "    endloop\n  endfacet\n";
