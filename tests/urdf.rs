@@ -333,6 +333,18 @@ fn arm_urdf(extra: &str, second_joint_type: &str, limit: &str) -> String {
     )
 }
 
+/// The good arm with one more link, `name`, fixed to l2 and carrying `geometry`.
+fn with_collision_link(name: &str, geometry: &str) -> String {
+    arm_urdf(
+        &format!(
+            r#"<link name="{name}"><collision><geometry>{geometry}</geometry></collision></link>
+               <joint name="{name}_joint" type="fixed"><parent link="l2"/><child link="{name}"/></joint>"#
+        ),
+        "revolute",
+        GOOD_LIMIT,
+    )
+}
+
 const GOOD_LIMIT: &str = r#"<limit lower="-2" upper="2" velocity="1.5" effort="3"/>"#;
 
 fn write(dir: &Path, name: &str, text: &[u8]) -> PathBuf {
@@ -486,45 +498,28 @@ fn bad_inputs_give_errors_naming_the_element() {
             "capsules.json",
         ),
         (
-            arm_urdf(
-                r#"<link name="shell"><collision><geometry><mesh filename="package://arm_meshes/shell.stl"/></geometry></collision></link>
-                   <joint name="shell_joint" type="fixed"><parent link="l2"/><child link="shell"/></joint>"#,
-                "revolute",
-                GOOD_LIMIT,
+            with_collision_link(
+                "shell",
+                r#"<mesh filename="package://arm_meshes/shell.stl"/>"#,
             ),
             tip("tool"),
             None,
             "link 'shell': mesh 'package://arm_meshes/shell.stl': unknown package 'arm_meshes'",
         ),
         (
-            arm_urdf(
-                r#"<link name="shell"><collision><geometry><mesh filename="missing.stl"/></geometry></collision></link>
-                   <joint name="shell_joint" type="fixed"><parent link="l2"/><child link="shell"/></joint>"#,
-                "revolute",
-                GOOD_LIMIT,
-            ),
+            with_collision_link("shell", r#"<mesh filename="missing.stl"/>"#),
             tip("tool"),
             None,
             "link 'shell': mesh",
         ),
         (
-            arm_urdf(
-                r#"<link name="shell"><collision><geometry><mesh filename="shell.dae"/></geometry></collision></link>
-                   <joint name="shell_joint" type="fixed"><parent link="l2"/><child link="shell"/></joint>"#,
-                "revolute",
-                GOOD_LIMIT,
-            ),
+            with_collision_link("shell", r#"<mesh filename="shell.dae"/>"#),
             tip("tool"),
             None,
             "link 'shell': mesh 'shell.dae' is not an STL file",
         ),
         (
-            arm_urdf(
-                r#"<link name="ball"><collision><geometry><sphere radius="-0.1"/></geometry></collision></link>
-                   <joint name="ball_joint" type="fixed"><parent link="l2"/><child link="ball"/></joint>"#,
-                "revolute",
-                GOOD_LIMIT,
-            ),
+            with_collision_link("ball", r#"<sphere radius="-0.1"/>"#),
             tip("tool"),
             None,
             "link 'ball': collision geometry radius = -0.1",
@@ -549,12 +544,7 @@ fn bad_inputs_give_errors_naming_the_element() {
 fn an_unreadable_mesh_file_is_named() {
     let dir = scratch("garbage_mesh");
     write(&dir, "shell.stl", b"garbage");
-    let urdf = arm_urdf(
-        r#"<link name="shell"><collision><geometry><mesh filename="shell.stl"/></geometry></collision></link>
-           <joint name="shell_joint" type="fixed"><parent link="l2"/><child link="shell"/></joint>"#,
-        "revolute",
-        GOOD_LIMIT,
-    );
+    let urdf = with_collision_link("shell", r#"<mesh filename="shell.stl"/>"#);
     let path = write(&dir, "arm.urdf", urdf.as_bytes());
     let error = import_urdf(&path, &tip("tool"), None).unwrap_err();
     std::fs::remove_dir_all(&dir).ok();

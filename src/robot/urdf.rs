@@ -163,6 +163,16 @@ impl Default for UrdfOptions {
     }
 }
 
+/// The command-line options of [`UrdfOptions::apply_cli_option`].
+const URDF_CLI_OPTIONS: [&str; 6] = [
+    "--base-link",
+    "--tip-link",
+    "--name",
+    "--input",
+    "--accel-limit",
+    "--package-path",
+];
+
 impl UrdfOptions {
     /// Take one command-line option (`--base-link`, `--tip-link`, `--input`, `--accel-limit`,
     /// `--name`, `--package-path NAME=DIR`) with its value: `Ok(true)` when it was one of
@@ -205,9 +215,7 @@ impl UrdfOptions {
 
     /// Whether `flag` is one of the options [`UrdfOptions::apply_cli_option`] takes.
     pub fn is_cli_option(flag: &str) -> bool {
-        UrdfOptions::default()
-            .apply_cli_option(flag, "acceleration")
-            .map_or(true, |known| known)
+        URDF_CLI_OPTIONS.contains(&flag)
     }
 }
 
@@ -486,7 +494,7 @@ fn home_angle(joint: &DhJoint) -> f64 {
 }
 
 /// A URDF pose as an isometry (R = Rz(yaw) Ry(pitch) Rx(roll)).
-fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+pub(crate) fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
     let [roll, pitch, yaw] = p.rpy.0;
     Isometry3::from_parts(
         Translation3::from(Vector3::from(p.xyz.0)),

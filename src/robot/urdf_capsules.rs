@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use super::capsule_fit::{fit_capsule, FittedCapsule};
 use super::description::{LinkCapsule, RobotDescription};
 use super::stl::read_stl_vertices;
-use super::urdf::{read_urdf_chain, UrdfChain, UrdfError, UrdfOptions};
+use super::urdf::{pose, read_urdf_chain, UrdfChain, UrdfError, UrdfOptions};
 use super::Robot;
 use crate::geometry::Vec3;
 
@@ -136,7 +136,7 @@ pub fn fit_collision_capsules(
             continue;
         };
         for collision in &link.collision {
-            let origin = urdf_pose(&collision.origin);
+            let origin = pose(&collision.origin);
             let resolve = |filename: &str| {
                 resolve_mesh(filename, &link.name, &chain.directory, package_paths)
             };
@@ -149,15 +149,6 @@ pub fn fit_collision_capsules(
         }
     }
     Ok(reports)
-}
-
-/// A URDF pose as an isometry.
-fn urdf_pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
-    let [roll, pitch, yaw] = p.rpy.0;
-    Isometry3::from_parts(
-        nalgebra::Translation3::from(Vec3::from(p.xyz.0)),
-        nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-    )
 }
 
 /// The bounding capsule of one collision element at `origin` in link `link`'s frame.
