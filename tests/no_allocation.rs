@@ -209,3 +209,73 @@ fn relaxed_safety_steps_allocate_nothing() {
     assert!(out.active);
     assert_eq!(allocated, 0, "allocations in a relaxed step");
 }
+
+/// The general rigid-body path of a URDF-style torque robot (forward kinematics, point
+/// Jacobians and their rates, CRBA, Newton-Euler, forward dynamics) allocates nothing.
+#[test]
+fn rigid_body_dynamics_of_a_urdf_style_chain_allocate_nothing() {
+    use corobot_safety::robot::{
+        DhJoint, Dynamics, InputKind, JointGeometry, LinkCapsule, LinkInertial, RigidBodyDynamics,
+        RobotDescription,
+    };
+    let dof = 7;
+    let joint = |k: usize| DhJoint {
+        name: format!("j{k}"),
+        geometry: JointGeometry::Origin {
+            xyz: [0.05, 0.0, 0.2],
+            rpy: [0.3 * k as f64, 0.2, -0.1],
+            axis: [0.0, (k % 2) as f64, 1.0],
+        },
+        q_min: -2.0,
+        q_max: 2.0,
+        dq_max: 2.0,
+        u_max: 50.0,
+    };
+    let link = LinkInertial {
+        mass: 1.5,
+        com: [0.02, -0.01, 0.1],
+        inertia: [0.02, 0.001, 0.0, 0.03, 0.002, 0.01],
+    };
+    let robot = Robot::new(RobotDescription {
+        name: "chain7".into(),
+        description: String::new(),
+        base: [0.0; 3],
+        joints: (0..dof).map(joint).collect(),
+        capsules: vec![LinkCapsule {
+            link: dof,
+            p1: [0.0; 3],
+            p2: [0.0, 0.0, 0.1],
+            radius: 0.05,
+        }],
+        input: InputKind::Torque,
+        dynamics: Some(Dynamics::RigidBody(RigidBodyDynamics {
+            gravity: [0.0, 0.0, -9.81],
+            links: vec![link; dof],
+        })),
+        home: vec![0.0; dof],
+        sample_time: 0.01,
+        tool: [0.0, 0.0, 0.1],
+    })
+    .unwrap();
+    let mut q = JointVector::zeros();
+    let dq = JointVector::from_element(0.3);
+    let u = JointVector::from_element(1.0);
+    let before = allocations();
+    let mut sink = 0.0;
+    for k in 0..100 {
+        q[k % dof] += 0.01;
+        let kin = robot.forward_kinematics(&q);
+        let p = robot.tool_point(&kin);
+        sink += robot.point_jacobian(&kin, dof, &p).norm();
+        sink += robot.point_jacobian_dot(&kin, &dq, dof, &p).norm();
+        sink += robot.mass_matrix(&q).unwrap().norm();
+        sink += robot.bias_forces(&q, &dq).unwrap().norm();
+        sink += robot.forward_dynamics(&q, &dq, &u).unwrap().norm();
+    }
+    assert_eq!(
+        allocations() - before,
+        0,
+        "allocations in the rigid-body path"
+    );
+    assert!(std::hint::black_box(sink).is_finite());
+}

@@ -74,3 +74,50 @@ def test_bias_forces_with_gravity_match(compared):
     # Gravity is in: at rest N is not zero for either arm.
     rest = truth.bias_forces(np.array(states[0]["q"]), np.zeros(truth.model.nv))
     assert np.abs(rest).max() > 1.0
+
+
+def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(urdf_fmu_dir):
+    """ArmPlant_panda_torque over 0.2 s under constant torques against RK4 (the plant's 1 ms
+    steps) of pinocchio's articulated-body forward dynamics, gravity included."""
+    import pinocchio as pin
+
+    from corobot.cosim import Instance
+
+    joints = urdf_dump(PANDA, [], [])["joints"]
+    truth = Pinocchio(PANDA, joints)
+    rng = np.random.default_rng(11)
+    lo, hi = truth.model.lowerPositionLimit, truth.model.upperPositionLimit
+    q0 = rng.uniform(lo + 0.3 * (hi - lo), hi - 0.3 * (hi - lo))
+    dq0 = rng.uniform(-0.5, 0.5, 7)
+    tau = rng.uniform(-5.0, 5.0, 7)
+    plant = Instance("plant", urdf_fmu_dir / "ArmPlant_panda_torque.fmu")
+    params = {**{f"q0[{j + 1}]": q0[j] for j in range(7)}, **{f"dq0[{j + 1}]": dq0[j] for j in range(7)}}
+    plant.initialize(0.0, params)
+    u_vrs = [plant.variable(f"u[{j + 1}]").valueReference for j in range(7)]
+    out_vrs = [plant.variable(f"{s}[{j + 1}]").valueReference for s in ("q", "dq") for j in range(7)]
+    q, dq = q0.copy(), dq0.copy()
+
+    def accel(q, dq):
+        return pin.aba(truth.model, truth.data, q, dq, tau)
+
+    worst = 0.0
+    try:
+        for k in range(20):
+            plant.fmu.setReal(u_vrs, list(tau))
+            plant.fmu.doStep(currentCommunicationPoint=0.01 * k, communicationStepSize=0.01)
+            for _ in range(10):
+                h = 1e-3
+                k1q, k1v = dq, accel(q, dq)
+                k2q, k2v = dq + 0.5 * h * k1v, accel(q + 0.5 * h * k1q, dq + 0.5 * h * k1v)
+                k3q, k3v = dq + 0.5 * h * k2v, accel(q + 0.5 * h * k2q, dq + 0.5 * h * k2v)
+                k4q, k4v = dq + h * k3v, accel(q + h * k3q, dq + h * k3v)
+                q = q + h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+                dq = dq + h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+            state = np.array(plant.fmu.getReal(out_vrs))
+            worst = max(worst, np.abs(state - np.concatenate([q, dq])).max())
+    finally:
+        plant.free()
+    print(f"max plant state error against pinocchio RK4 {worst:.2e}")
+    assert worst <= TOLERANCE
+    # Gravity and the torques moved the arm.
+    assert np.abs(q - q0).max() > 1e-3
