@@ -1,6 +1,8 @@
 //! The safety index, its gradients and the rate of a capsule pair's distance, against central
 //! finite differences of the exact distance function.
 
+mod common;
+
 use corobot_safety::geometry::{capsule_distance, Capsule, CapsuleMotion, Vec3};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::{
@@ -78,8 +80,25 @@ fn assert_close(what: &str, analytic: f64, numeric: f64, scale: f64) {
 
 #[test]
 fn phi_gradient_matches_finite_differences_on_random_pairs() {
-    let robot = Robot::builtin("m16ib").unwrap();
-    let mut rng = StdRng::seed_from_u64(7);
+    check_phi_gradient(&Robot::builtin("m16ib").unwrap(), 7);
+}
+
+/// The same on URDF-style chains: joint origins with arbitrary rotations and tilted axes.
+#[test]
+fn phi_gradient_matches_finite_differences_on_urdf_style_chains() {
+    for seed in 0..4 {
+        let mut rng = StdRng::seed_from_u64(100 + seed);
+        check_phi_gradient(
+            &common::random_origin_robot(&mut rng, 4 + seed as usize),
+            seed,
+        );
+    }
+}
+
+/// phi_gradient against central differences on 400 random pairs of `robot`.
+fn check_phi_gradient(robot: &Robot, seed: u64) {
+    let robot = robot.clone();
+    let mut rng = StdRng::seed_from_u64(seed);
     let h = 1e-6;
     let mut checked = 0;
     for _ in 0..400 {

@@ -4,6 +4,8 @@
 //! bad input gives an error naming the element. (pinocchio checks of real URDFs are in
 //! tests/python/test_urdf_pinocchio.py.)
 
+mod common;
+
 use std::path::{Path, PathBuf};
 
 use corobot_safety::geometry::Vec3;
@@ -12,9 +14,7 @@ use corobot_safety::robot::capsule_fit::fit_capsule;
 use corobot_safety::robot::stl::parse_stl;
 use corobot_safety::robot::urdf::{UrdfError, UrdfOptions};
 use corobot_safety::robot::urdf_capsules::import_urdf;
-use corobot_safety::robot::{
-    DhJoint, InputKind, JointGeometry, JointVector, LinkCapsule, Robot, RobotDescription,
-};
+use corobot_safety::robot::{InputKind, JointVector, Robot};
 use corobot_safety::safety::{Controller, ControllerInputs, SafetySettings};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -112,53 +112,13 @@ fn m16ib_dh_and_urdf_descriptions_give_identical_outputs() {
     );
 }
 
-/// A random chain of `dof` URDF-style joints (random origins and axes) with a capsule per link.
-fn random_origin_robot(rng: &mut StdRng, dof: usize) -> Robot {
-    let mut unit = || rng.gen_range(-1.0..1.0);
-    let joints = (0..dof)
-        .map(|k| DhJoint {
-            name: format!("j{k}"),
-            geometry: JointGeometry::Origin {
-                xyz: [0.3 * unit(), 0.3 * unit(), 0.3 * unit()],
-                rpy: [3.0 * unit(), 1.5 * unit(), 3.0 * unit()],
-                axis: [unit(), unit(), unit() + 2.0],
-            },
-            q_min: -3.0,
-            q_max: 3.0,
-            dq_max: 2.0,
-            u_max: 10.0,
-        })
-        .collect();
-    let capsules = (1..=dof)
-        .map(|link| LinkCapsule {
-            link,
-            p1: [0.0; 3],
-            p2: [0.2, 0.1, -0.1],
-            radius: 0.05,
-        })
-        .collect();
-    Robot::new(RobotDescription {
-        name: "random".into(),
-        description: String::new(),
-        base: [0.1, -0.2, 0.3],
-        joints,
-        capsules,
-        input: InputKind::Acceleration,
-        dynamics: None,
-        home: vec![0.0; dof],
-        sample_time: 0.01,
-        tool: [0.05, 0.0, 0.1],
-    })
-    .unwrap()
-}
-
 #[test]
 fn urdf_style_jacobians_and_their_rates_match_finite_differences() {
     let h = 1e-6;
     for seed in 0..24u64 {
         let mut rng = StdRng::seed_from_u64(seed);
         let dof = 1 + (seed as usize % 8);
-        let robot = random_origin_robot(&mut rng, dof);
+        let robot = common::random_origin_robot(&mut rng, dof);
         let q = random_joints(&mut rng, &robot, 2.0);
         let dq = random_joints(&mut rng, &robot, 1.0);
         let kin = robot.forward_kinematics(&q);

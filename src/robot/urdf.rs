@@ -463,7 +463,7 @@ pub fn chain_from_urdf(
         description,
         links,
         locked_joints,
-        urdf: urdf.clone(),
+        urdf,
         directory,
     })
 }

@@ -62,3 +62,46 @@ pub fn hopeless_pair_fixture() -> Vec<ControllerInputs> {
         })
         .collect()
 }
+
+/// A random chain of `dof` URDF-style joints (random origins and axes) with a capsule per link.
+#[allow(dead_code)]
+pub fn random_origin_robot(rng: &mut rand::rngs::StdRng, dof: usize) -> Robot {
+    use corobot_safety::robot::{DhJoint, InputKind, JointGeometry, LinkCapsule, RobotDescription};
+    use rand::Rng;
+    let mut unit = || rng.gen_range(-1.0..1.0);
+    let joints = (0..dof)
+        .map(|k| DhJoint {
+            name: format!("j{k}"),
+            geometry: JointGeometry::Origin {
+                xyz: [0.3 * unit(), 0.3 * unit(), 0.3 * unit()],
+                rpy: [3.0 * unit(), 1.5 * unit(), 3.0 * unit()],
+                axis: [unit(), unit(), unit() + 2.0],
+            },
+            q_min: -3.0,
+            q_max: 3.0,
+            dq_max: 2.0,
+            u_max: 10.0,
+        })
+        .collect();
+    let capsules = (1..=dof)
+        .map(|link| LinkCapsule {
+            link,
+            p1: [0.0; 3],
+            p2: [0.2, 0.1, -0.1],
+            radius: 0.05,
+        })
+        .collect();
+    Robot::new(RobotDescription {
+        name: "random".into(),
+        description: String::new(),
+        base: [0.1, -0.2, 0.3],
+        joints,
+        capsules,
+        input: InputKind::Acceleration,
+        dynamics: None,
+        home: vec![0.0; dof],
+        sample_time: 0.01,
+        tool: [0.05, 0.0, 0.1],
+    })
+    .unwrap()
+}
