@@ -12,7 +12,7 @@ use std::io::Read;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use corobot_safety::robot::urdf::{read_urdf_chain, UrdfOptions};
+use corobot_safety::robot::urdf::{read_urdf_chain, UrdfChain, UrdfOptions};
 use corobot_safety::robot::{InputKind, JointVector, Robot};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -77,6 +77,53 @@ fn joint_vector(values: &[f64]) -> JointVector {
     v
 }
 
+/// What the library computes for one state.
+fn state_answer(
+    robot: &Robot,
+    chain: &UrdfChain,
+    state: &State,
+    local_points: &[[f64; 3]],
+) -> Result<StateAnswer, String> {
+    let n = robot.dof();
+    let (q, dq) = (joint_vector(&state.q), joint_vector(&state.dq));
+    let kin = robot.forward_kinematics(&q);
+    let mut answer = StateAnswer {
+        frames: Vec::new(),
+        points: Vec::new(),
+        jacobians: Vec::new(),
+        mass_matrix: None,
+        bias_forces: None,
+        tool: robot.tool_point(&kin).into(),
+    };
+    for link in &chain.links {
+        let pose = kin.frames[link.body] * link.offset;
+        answer
+            .frames
+            .push(pose.to_homogeneous().transpose().as_slice().to_vec());
+        let mut points = Vec::new();
+        let mut jacobians = Vec::new();
+        for p in local_points {
+            let world = (pose * Point3::from(*p)).coords;
+            let jacobian = robot.point_jacobian(&kin, link.body, &world);
+            points.push(world.into());
+            let rows = (0..3)
+                .flat_map(|r| (0..n).map(move |c| (r, c)))
+                .map(|(r, c)| jacobian[(r, c)]);
+            jacobians.push(rows.collect());
+        }
+        answer.points.push(points);
+        answer.jacobians.push(jacobians);
+    }
+    if robot.input_kind() == InputKind::Torque {
+        let m = robot.mass_matrix(&q).map_err(|e| e.to_string())?;
+        let bias = robot.bias_forces(&q, &dq).map_err(|e| e.to_string())?;
+        let block = (0..n).flat_map(|r| (0..n).map(move |c| (r, c)));
+        answer.mass_matrix = Some(block.map(|(r, c)| m[(r, c)]).collect());
+        answer.bias_forces = Some(bias.as_slice()[..n].to_vec());
+    }
+    Ok(answer)
+}
+
 fn run() -> Result<String, String> {
     let (path, options) = parse_args()?;
     let chain = read_urdf_chain(&path, &options).map_err(|e| e.to_string())?;
@@ -100,43 +147,7 @@ fn run() -> Result<String, String> {
         if state.q.len() != n || !(state.dq.is_empty() || state.dq.len() == n) {
             return Err(format!("every state needs {n} q (and 0 or {n} dq)"));
         }
-        let (q, dq) = (joint_vector(&state.q), joint_vector(&state.dq));
-        let kin = robot.forward_kinematics(&q);
-        let mut answer = StateAnswer {
-            frames: Vec::new(),
-            points: Vec::new(),
-            jacobians: Vec::new(),
-            mass_matrix: None,
-            bias_forces: None,
-            tool: robot.tool_point(&kin).into(),
-        };
-        for link in &chain.links {
-            let pose = kin.frames[link.body] * link.offset;
-            answer
-                .frames
-                .push(pose.to_homogeneous().transpose().as_slice().to_vec());
-            let mut points = Vec::new();
-            let mut jacobians = Vec::new();
-            for p in &request.points {
-                let world = (pose * Point3::from(*p)).coords;
-                let jacobian = robot.point_jacobian(&kin, link.body, &world);
-                points.push(world.into());
-                let rows = (0..3)
-                    .flat_map(|r| (0..n).map(move |c| (r, c)))
-                    .map(|(r, c)| jacobian[(r, c)]);
-                jacobians.push(rows.collect());
-            }
-            answer.points.push(points);
-            answer.jacobians.push(jacobians);
-        }
-        if robot.input_kind() == InputKind::Torque {
-            let m = robot.mass_matrix(&q).map_err(|e| e.to_string())?;
-            let bias = robot.bias_forces(&q, &dq).map_err(|e| e.to_string())?;
-            let block = (0..n).flat_map(|r| (0..n).map(move |c| (r, c)));
-            answer.mass_matrix = Some(block.map(|(r, c)| m[(r, c)]).collect());
-            answer.bias_forces = Some(bias.as_slice()[..n].to_vec());
-        }
-        states.push(answer);
+        states.push(state_answer(&robot, &chain, state, &request.points)?);
     }
     let answer = Answer {
         joints: robot

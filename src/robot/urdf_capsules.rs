@@ -209,25 +209,32 @@ fn fit_element(
             fit_points(link, "box".into(), origin, &corners)
         }
         urdf_rs::Geometry::Mesh { filename, scale } => {
-            if !filename.to_ascii_lowercase().ends_with(".stl") {
-                return Err(UrdfError::MeshFormat {
-                    link: link.into(),
-                    filename: filename.clone(),
-                });
-            }
-            let path = resolve(filename)?;
-            let scale = Vec3::from(scale.as_ref().map(|s| s.0).unwrap_or([1.0; 3]));
-            let vertices: Vec<Vec3> = read_stl_vertices(&path)
-                .map_err(|source| UrdfError::Mesh {
-                    link: link.into(),
-                    source,
-                })?
-                .iter()
-                .map(|v| v.component_mul(&scale))
-                .collect();
+            let vertices = mesh_vertices(link, filename, scale.as_ref(), resolve)?;
             fit_points(link, format!("mesh {filename}"), origin, &vertices)
         }
     }
+}
+
+/// The scaled vertices of an STL mesh of link `link`, found by `resolve`.
+fn mesh_vertices(
+    link: &str,
+    filename: &str,
+    scale: Option<&urdf_rs::Vec3>,
+    resolve: impl Fn(&str) -> Result<PathBuf, UrdfError>,
+) -> Result<Vec<Vec3>, UrdfError> {
+    if !filename.to_ascii_lowercase().ends_with(".stl") {
+        return Err(UrdfError::MeshFormat {
+            link: link.into(),
+            filename: filename.into(),
+        });
+    }
+    let path = resolve(filename)?;
+    let scale = Vec3::from(scale.map(|s| s.0).unwrap_or([1.0; 3]));
+    let vertices = read_stl_vertices(&path).map_err(|source| UrdfError::Mesh {
+        link: link.into(),
+        source,
+    })?;
+    Ok(vertices.iter().map(|v| v.component_mul(&scale)).collect())
 }
 
 /// Fit a capsule to `points` given in the element frame at `origin`; the volume ratio is to
