@@ -33,7 +33,8 @@ class Case:
     joints: int
     capsules: int
     duration: float
-    human_scenario: int
+    #: Item of the Human FMU's `Scenario` enumeration the case runs.
+    human_scenario: str
     title: str
     #: Controller parameters the case sets (beyond the FMU's defaults).
     controller_parameters: tuple = ()
@@ -48,15 +49,40 @@ class Case:
 
 
 CASES = {
-    "A": Case("A", "planar2", "disk", 2, 1, 60.0, 1, "Case A: planar 2-link arm, disk human"),
+    "A": Case(
+        "A", "planar2", "disk", 2, 1, 60.0, "ellipse", "Case A: planar 2-link arm, disk human"
+    ),
     # One lap of the ellipse at 0.4 rad/s takes 15.7 s: 30 s is about two laps.
-    "B": Case("B", "m16ib", "body10", 6, 10, 30.0, 1, "Case B: Fanuc M16iB, 10-capsule human, ellipse walk"),
+    "B": Case(
+        "B",
+        "m16ib",
+        "body10",
+        6,
+        10,
+        30.0,
+        "ellipse",
+        "Case B: Fanuc M16iB, 10-capsule human, ellipse walk",
+    ),
     # The Panda reaches 0.86 m: its tool circle sits in front of it at table height, and the
     # human walks in from 3 m on +x, stops 0.9 m from the base and reaches into the circle.
-    "P": Case("P", "panda", "body10", 7, 10, 12.0, 2, "Case P: Franka Panda from URDF, 10-capsule human walking in",
-              baseline_parameters=(("path_center[1]", 0.45), ("path_center[2]", 0.0), ("path_center[3]", 0.45),
-                                   ("path_radius", 0.15), ("path_period", 6.0)),
-              human_parameters=(("center_x", 0.0), ("center_y", 0.0))),
+    "P": Case(
+        "P",
+        "panda",
+        "body10",
+        7,
+        10,
+        12.0,
+        "approach",
+        "Case P: Franka Panda from URDF, 10-capsule human walking in",
+        baseline_parameters=(
+            ("path_center[1]", 0.45),
+            ("path_center[2]", 0.0),
+            ("path_center[3]", 0.45),
+            ("path_radius", 0.15),
+            ("path_period", 6.0),
+        ),
+        human_parameters=(("center_x", 0.0), ("center_y", 0.0)),
+    ),
 }
 
 #: Component names used in the case systems.
@@ -67,7 +93,12 @@ def case_system(case: Case) -> ssp.System:
     """The SSP system of a case: four FMUs wired by the variable contract of DESIGN.md."""
     n, h = case.joints, case.capsules
     joints = [f"[{j}]" for j in range(1, n + 1)]
-    human_vars = [f"human[{i}].{f}[{k}]" for i in range(1, h + 1) for f in ("a", "b", "va", "vb") for k in (1, 2, 3)]
+    human_vars = [
+        f"human[{i}].{f}[{k}]"
+        for i in range(1, h + 1)
+        for f in ("a", "b", "va", "vb")
+        for k in (1, 2, 3)
+    ]
     conns = []
     for j in joints:
         for sig in ("q", "dq"):
@@ -81,28 +112,66 @@ def case_system(case: Case) -> ssp.System:
         return [ssp.Connector(x, kind, "Real") for x in names]
 
     components = [
-        ssp.Component(PLANT, f"ArmPlant_{case.robot}.fmu", real(["u" + j for j in joints], "input") + real([s + j for s in ("q", "dq") for j in joints], "output")),
-        ssp.Component(HUMAN, f"Human_{case.human}.fmu", real(human_vars, "output"), {"scenario": case.human_scenario, **dict(case.human_parameters)}),
-        ssp.Component(BASELINE, f"Baseline_{case.robot}.fmu", real([s + j for s in ("q", "dq") for j in joints], "input") + real(["u_ref" + j for j in joints], "output"), dict(case.baseline_parameters)),
-        ssp.Component(CONTROLLER, f"SafetyController_{case.robot}.fmu", real([s + j for s in ("q", "dq", "u_ref") for j in joints] + human_vars, "input") + real(["u" + j for j in joints], "output"), dict(case.controller_parameters)),
+        ssp.Component(
+            PLANT,
+            f"ArmPlant_{case.robot}.fmu",
+            real(["u" + j for j in joints], "input")
+            + real([s + j for s in ("q", "dq") for j in joints], "output"),
+        ),
+        ssp.Component(
+            HUMAN,
+            f"Human_{case.human}.fmu",
+            real(human_vars, "output"),
+            {"scenario": ssp.EnumerationItem(case.human_scenario), **dict(case.human_parameters)},
+        ),
+        ssp.Component(
+            BASELINE,
+            f"Baseline_{case.robot}.fmu",
+            real([s + j for s in ("q", "dq") for j in joints], "input")
+            + real(["u_ref" + j for j in joints], "output"),
+            dict(case.baseline_parameters),
+        ),
+        ssp.Component(
+            CONTROLLER,
+            f"SafetyController_{case.robot}.fmu",
+            real([s + j for s in ("q", "dq", "u_ref") for j in joints] + human_vars, "input")
+            + real(["u" + j for j in joints], "output"),
+            dict(case.controller_parameters),
+        ),
     ]
-    return ssp.System(f"case_{case.key.lower()}_{case.robot}", components, conns, 0.0, case.duration)
+    return ssp.System(
+        f"case_{case.key.lower()}_{case.robot}", components, conns, 0.0, case.duration
+    )
 
 
 def write_case_ssds() -> list[Path]:
     """Regenerate the committed `ssp/*.ssd` files from `case_system`."""
     paths = []
     for case in CASES.values():
-        ssp.write_ssd(case_system(case), case.ssd, comment=(
-            f"{case.title}. Generated by corobot.cases.write_case_ssds(); component sources are "
-            "FMU file names relative to the FMU directory given to the master (option fmu-dir, default target/fmu)."))
+        ssp.write_ssd(
+            case_system(case),
+            case.ssd,
+            comment=(
+                f"{case.title}. Generated by corobot.cases.write_case_ssds(); component "
+                "sources are FMU file names relative to the FMU directory given to the master "
+                "(option fmu-dir, default target/fmu)."
+            ),
+        )
         paths.append(case.ssd)
     return paths
 
 
-def run_case(case: Case, fmu_dir=DEFAULT_FMU_DIR, bypass=False, duration=None, parameters=None) -> CoSimResult:
-    """Run one case from its committed .ssd (with the safety controller, or bypassed)."""
-    system = ssp.parse_ssd(case.ssd)
+def run_case(
+    case: Case,
+    fmu_dir=DEFAULT_FMU_DIR,
+    bypass=False,
+    duration=None,
+    parameters=None,
+    system: ssp.System | None = None,
+) -> CoSimResult:
+    """Run one case (with the safety controller, or bypassed) from its committed .ssd, or
+    from `system` when given (e.g. `case_system(case)` where the .ssd files are not at hand)."""
+    system = system if system is not None else ssp.parse_ssd(case.ssd)
     sim = CoSimulation(system, fmu_dir, bypass=bypass, parameters=parameters)
     try:
         return sim.run(duration if duration is not None else system.stop_time)
@@ -130,9 +199,10 @@ def far_mask(result: CoSimResult, far=FAR_DISTANCE_M, settle=FAR_SETTLE_S) -> np
     controller has been passive over that window."""
     d = result.role("SafetyController", "d")
     status = result.role("SafetyController", "status")
+    passive = result.enumeration("SafetyController", "status").pass_through
     h = float(result.time[1] - result.time[0]) if len(result.time) > 1 else 1.0
     window = max(1, int(round(settle / h)))
-    ok = (d > far) & (status == 0)
+    ok = (d > far) & (status == passive)
     run = np.zeros(len(d), dtype=int)
     for k in range(len(d)):
         run[k] = run[k - 1] + 1 if ok[k] and k > 0 else int(ok[k])
@@ -154,6 +224,7 @@ def metrics(result: CoSimResult) -> dict:
     """Summary numbers of one run."""
     d = result.role("SafetyController", "d")
     status = result.role("SafetyController", "status")
+    passive = result.enumeration("SafetyController", "status").pass_through
     dmin = float(result.parameter("SafetyController", "dmin"))
     us = result.safety_step_ns / 1e3
     return {
@@ -162,7 +233,7 @@ def metrics(result: CoSimResult) -> dict:
         "steps": int(len(d)),
         "steps_below_dmin": int(np.count_nonzero(d < dmin)),
         "share_active": float(np.mean(result.role("SafetyController", "active") != 0)),
-        "share_modified": float(np.mean(status != 0)),
+        "share_modified": float(np.mean(status != passive)),
         "goals_reached": goals_reached(result),
         "rms_tracking_far": rms_tracking_error_far(result),
         "safety_us_mean": float(np.mean(us)),

@@ -146,7 +146,7 @@ class Robot:
         return len(self.joints)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Robot":
+    def from_dict(cls, data: dict) -> Robot:
         """Build from the JSON object of a robot description."""
         return cls(
             name=data.get("name", "robot"),
@@ -157,16 +157,18 @@ class Robot:
         )
 
     def frames(self, q) -> list[tuple[np.ndarray, np.ndarray]]:
-        """Frames 0..n as (R, o). DH joint: frame i = frame i-1 * [Rz(q_i) Rx(alpha_i),
-        (a cos q, a sin q, d)]; URDF-origin joint: frame i = frame i-1 * [R(rpy), xyz] * Rot(axis, q_i)."""
+        """Frames 0..n as (R, o).
+
+        DH joint: frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)];
+        URDF-origin joint: frame i = frame i-1 * [R(rpy), xyz] * Rot(axis, q_i)."""
         return [(rot, origin) for rot, origin, _, _ in self._chain(q)]
 
     def _chain(self, q):
-        """Per frame 0..n: (R, o, world axis, world point) of the joint that moves it (base: None)."""
+        """Per frame 0..n: (R, o, world axis, world point) of the joint moving it (base: None)."""
         rot = np.eye(3)
         origin = self.base.copy()
         out = [(rot, origin, None, None)]
-        for qi, joint in zip(q, self.joints):
+        for qi, joint in zip(q, self.joints, strict=True):
             if "xyz" in joint:
                 origin = origin + rot @ np.asarray(joint["xyz"], float)
                 rot = rot @ rot_rpy(joint["rpy"])
@@ -189,7 +191,11 @@ class Robot:
         for c in self.capsules:
             rot, origin = frames[c["link"]]
             caps.append(
-                Capsule(origin + rot @ np.asarray(c["p1"], float), origin + rot @ np.asarray(c["p2"], float), float(c["radius"]))
+                Capsule(
+                    origin + rot @ np.asarray(c["p1"], float),
+                    origin + rot @ np.asarray(c["p2"], float),
+                    float(c["radius"]),
+                )
             )
         return caps
 
@@ -219,7 +225,9 @@ def load_robot(fmu: str | Path) -> Robot:
                 continue
             data = data["robot"]
         return Robot.from_dict(data)
-    raise FileNotFoundError(f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)")
+    raise FileNotFoundError(
+        f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)"
+    )
 
 
 def _read_member(fmu: Path, member: str) -> str | None:

@@ -13,8 +13,15 @@ import pytest
 from corobot.cosim import Instance
 from corobot.geometry import Capsule, body10_capsules, min_capsule_distance
 from helpers import set_reals
-from urdf_truth import PANDA, UR5, Pinocchio, collision_meshes, point_segment_distance, stl_vertices, urdf_dump
-
+from urdf_truth import (
+    PANDA,
+    UR5,
+    Pinocchio,
+    collision_meshes,
+    point_segment_distance,
+    stl_vertices,
+    urdf_dump,
+)
 
 
 def naive_capsule_volume(extent: np.ndarray) -> float:
@@ -38,12 +45,18 @@ def test_fitted_capsules_hold_every_mesh_vertex(urdf_fmu_dir, case):
     mesh_capsules = [c for c in capsules if any(link == c["link"] for link, _, _ in meshes)]
     assert len(mesh_capsules) == len([m for m in meshes if m[0] in {c["link"] for c in capsules}])
     ratios = {}
-    for (link, origin, file), capsule in zip([m for m in meshes if m[0] in {c["link"] for c in capsules}], mesh_capsules):
+    for (link, origin, file), capsule in zip(
+        [m for m in meshes if m[0] in {c["link"] for c in capsules}], mesh_capsules, strict=True
+    ):
         assert capsule["link"] == link
         local = stl_vertices(file)
         vertices = local @ origin[:3, :3].T + origin[:3, 3]
-        distance = point_segment_distance(vertices, np.array(capsule["p1"]), np.array(capsule["p2"]))
-        assert distance.max() <= capsule["radius"], f"{link}: a vertex {distance.max() - capsule['radius']:.2e} m outside"
+        distance = point_segment_distance(
+            vertices, np.array(capsule["p1"]), np.array(capsule["p2"])
+        )
+        assert distance.max() <= capsule["radius"], (
+            f"{link}: a vertex {distance.max() - capsule['radius']:.2e} m outside"
+        )
         extent = local.max(axis=0) - local.min(axis=0)
         length = np.linalg.norm(np.subtract(capsule["p2"], capsule["p1"]))
         r = capsule["radius"]
@@ -56,13 +69,16 @@ def test_fitted_capsules_hold_every_mesh_vertex(urdf_fmu_dir, case):
     print("volume ratio to bounding box:", {k: round(float(v), 2) for k, v in ratios.items()})
 
 
-def capsules_on_pinocchio_frames(truth: Pinocchio, capsules: list[dict], q: np.ndarray) -> list[Capsule]:
+def capsules_on_pinocchio_frames(
+    truth: Pinocchio, capsules: list[dict], q: np.ndarray
+) -> list[Capsule]:
     """The capsule file's capsules placed with pinocchio's link frames."""
     placed = []
     for c in capsules:
         pose = truth.link_pose(q, c["link"])
-        world = lambda p: pose[:3, :3] @ np.asarray(p) + pose[:3, 3]  # noqa: E731
-        placed.append(Capsule(world(c["p1"]), world(c["p2"]), c["radius"]))
+        rot, origin = pose[:3, :3], pose[:3, 3]
+        a, b = rot @ np.asarray(c["p1"]) + origin, rot @ np.asarray(c["p2"]) + origin
+        placed.append(Capsule(a, b, c["radius"]))
     return placed
 
 
@@ -76,7 +92,7 @@ def test_fmu_distance_is_the_exact_distance_on_pinocchio_frames(urdf_fmu_dir, ca
     rng = np.random.default_rng(7)
     worst = 0.0
     try:
-        for trial in range(25):
+        for _ in range(25):
             q = rng.uniform(truth.model.lowerPositionLimit, truth.model.upperPositionLimit)
             offset = rng.uniform([0.3, -0.8], [1.2, 0.8])
             human = body10_capsules(tuple(offset))
@@ -85,11 +101,19 @@ def test_fmu_distance_is_the_exact_distance_on_pinocchio_frames(urdf_fmu_dir, ca
             values.update({f"u_ref[{j + 1}]": 0.0 for j in range(len(q))})
             for i, cap in enumerate(human, start=1):
                 for k in range(3):
-                    values.update({f"human[{i}].a[{k + 1}]": cap.a[k], f"human[{i}].b[{k + 1}]": cap.b[k],
-                                   f"human[{i}].va[{k + 1}]": 0.0, f"human[{i}].vb[{k + 1}]": 0.0})
+                    values.update(
+                        {
+                            f"human[{i}].a[{k + 1}]": cap.a[k],
+                            f"human[{i}].b[{k + 1}]": cap.b[k],
+                            f"human[{i}].va[{k + 1}]": 0.0,
+                            f"human[{i}].vb[{k + 1}]": 0.0,
+                        }
+                    )
             set_reals(controller, values)
             controller.read_outputs()
-            expected = min_capsule_distance(capsules_on_pinocchio_frames(truth, capsules, q), human)[0]
+            expected = min_capsule_distance(
+                capsules_on_pinocchio_frames(truth, capsules, q), human
+            )[0]
             worst = max(worst, abs(controller.get("d") - expected))
     finally:
         controller.free()

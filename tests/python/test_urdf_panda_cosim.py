@@ -16,7 +16,10 @@ from urdf_truth import PANDA, Pinocchio, urdf_dump
 def runs(urdf_fmu_dir):
     """Case P with and without the safety controller."""
     case = cases.CASES["P"]
-    return {bypass: cases.run_case(case, fmu_dir=urdf_fmu_dir, bypass=bypass) for bypass in (False, True)}
+    return {
+        bypass: cases.run_case(case, fmu_dir=urdf_fmu_dir, bypass=bypass)
+        for bypass in (False, True)
+    }
 
 
 def robot_closing(result, urdf_fmu_dir) -> int:
@@ -26,12 +29,15 @@ def robot_closing(result, urdf_fmu_dir) -> int:
 
 def test_no_robot_caused_approach_inside_dmin(runs, urdf_fmu_dir):
     safe, bypass = cases.metrics(runs[False]), cases.metrics(runs[True])
-    print(f"with controller: min d {safe['min_d']:.3f} m, {safe['steps_below_dmin']} steps below dmin, "
-          f"{robot_closing(runs[False], urdf_fmu_dir)} robot-caused; without: min d {bypass['min_d']:.3f} m, "
-          f"{bypass['steps_below_dmin']} steps below, {robot_closing(runs[True], urdf_fmu_dir)} robot-caused")
-    assert robot_closing(runs[False], urdf_fmu_dir) == 0
+    closing = {b: robot_closing(runs[b], urdf_fmu_dir) for b in (False, True)}
+    print(
+        f"with controller: min d {safe['min_d']:.3f} m, {safe['steps_below_dmin']} steps "
+        f"below dmin, {closing[False]} robot-caused; without: min d {bypass['min_d']:.3f} m, "
+        f"{bypass['steps_below_dmin']} steps below, {closing[True]} robot-caused"
+    )
+    assert closing[False] == 0
     # The scenario is a real test: without the controller the arm hits the human.
-    assert bypass["steps_below_dmin"] > 0 and robot_closing(runs[True], urdf_fmu_dir) > 0
+    assert bypass["steps_below_dmin"] > 0 and closing[True] > 0
     assert safe["share_active"] > 0.0
 
 
@@ -41,7 +47,10 @@ def test_joint_limits_of_the_urdf_are_kept(runs):
     q = np.array([result.role("ArmPlant", f"q[{j}]") for j in range(1, 8)])
     dq = np.array([result.role("ArmPlant", f"dq[{j}]") for j in range(1, 8)])
     lo, hi = truth.model.lowerPositionLimit, truth.model.upperPositionLimit
-    print("closest approach to a position limit (rad):", np.minimum(q.min(axis=1) - lo, hi - q.max(axis=1)).round(4))
+    print(
+        "closest approach to a position limit (rad):",
+        np.minimum(q.min(axis=1) - lo, hi - q.max(axis=1)).round(4),
+    )
     assert np.all(q.min(axis=1) >= lo - 1e-9) and np.all(q.max(axis=1) <= hi + 1e-9)
     assert np.all(np.abs(dq).max(axis=1) <= truth.model.velocityLimit + 1e-9)
 

@@ -17,8 +17,13 @@ def random_states(model, count: int, seed: int) -> list[dict]:
     """States with q uniform within the limits and dq uniform within the speed limits."""
     rng = np.random.default_rng(seed)
     lo, hi = model.lowerPositionLimit, model.upperPositionLimit
-    return [{"q": list(rng.uniform(lo, hi)), "dq": list(rng.uniform(-1, 1, model.nv) * model.velocityLimit)}
-            for _ in range(count)]
+    return [
+        {
+            "q": list(rng.uniform(lo, hi)),
+            "dq": list(rng.uniform(-1, 1, model.nv) * model.velocityLimit),
+        }
+        for _ in range(count)
+    ]
 
 
 @pytest.fixture(scope="module", params=[PANDA, UR5], ids=lambda c: c.name)
@@ -34,8 +39,8 @@ def compared(request):
 def test_every_link_frame_matches(compared):
     _, truth, states, ours = compared
     worst = 0.0
-    for state, answer in zip(states, ours["states"]):
-        for link, frame in zip(ours["links"], answer["frames"]):
+    for state, answer in zip(states, ours["states"], strict=True):
+        for link, frame in zip(ours["links"], answer["frames"], strict=True):
             expected = truth.link_pose(np.array(state["q"]), link)
             worst = max(worst, np.abs(np.reshape(frame, (4, 4)) - expected).max())
     print(f"max link-frame error {worst:.2e}")
@@ -46,10 +51,10 @@ def test_every_link_frame_matches(compared):
 def test_point_jacobians_match(compared):
     _, truth, states, ours = compared
     worst = 0.0
-    for state, answer in zip(states, ours["states"]):
+    for state, answer in zip(states, ours["states"], strict=True):
         q = np.array(state["q"])
-        for link, jacobians in zip(ours["links"], answer["jacobians"]):
-            for point, jacobian in zip(POINTS, jacobians):
+        for link, jacobians in zip(ours["links"], answer["jacobians"], strict=True):
+            for point, jacobian in zip(POINTS, jacobians, strict=True):
                 expected = truth.point_jacobian(q, link, np.array(point))
                 worst = max(worst, np.abs(np.reshape(jacobian, expected.shape) - expected).max())
     print(f"max point-Jacobian error {worst:.2e}")
@@ -59,16 +64,22 @@ def test_point_jacobians_match(compared):
 def test_mass_matrix_matches(compared):
     _, truth, states, ours = compared
     n = truth.model.nv
-    worst = max(np.abs(np.reshape(a["mass_matrix"], (n, n)) - truth.mass_matrix(np.array(s["q"]))).max()
-                for s, a in zip(states, ours["states"]))
+    worst = max(
+        np.abs(np.reshape(a["mass_matrix"], (n, n)) - truth.mass_matrix(np.array(s["q"]))).max()
+        for s, a in zip(states, ours["states"], strict=True)
+    )
     print(f"max M error {worst:.2e}")
     assert worst <= TOLERANCE
 
 
 def test_bias_forces_with_gravity_match(compared):
     _, truth, states, ours = compared
-    worst = max(np.abs(np.array(a["bias_forces"]) - truth.bias_forces(np.array(s["q"]), np.array(s["dq"]))).max()
-                for s, a in zip(states, ours["states"]))
+    worst = max(
+        np.abs(
+            np.array(a["bias_forces"]) - truth.bias_forces(np.array(s["q"]), np.array(s["dq"]))
+        ).max()
+        for s, a in zip(states, ours["states"], strict=True)
+    )
     print(f"max N error {worst:.2e}")
     assert worst <= TOLERANCE
     # Gravity is in: at rest N is not zero for either arm.
@@ -91,10 +102,15 @@ def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(urdf_f
     dq0 = rng.uniform(-0.5, 0.5, 7)
     tau = rng.uniform(-5.0, 5.0, 7)
     plant = Instance("plant", urdf_fmu_dir / "ArmPlant_panda_torque.fmu")
-    params = {**{f"q0[{j + 1}]": q0[j] for j in range(7)}, **{f"dq0[{j + 1}]": dq0[j] for j in range(7)}}
+    params = {
+        **{f"q0[{j + 1}]": q0[j] for j in range(7)},
+        **{f"dq0[{j + 1}]": dq0[j] for j in range(7)},
+    }
     plant.initialize(0.0, params)
     u_vrs = [plant.variable(f"u[{j + 1}]").valueReference for j in range(7)]
-    out_vrs = [plant.variable(f"{s}[{j + 1}]").valueReference for s in ("q", "dq") for j in range(7)]
+    out_vrs = [
+        plant.variable(f"{s}[{j + 1}]").valueReference for s in ("q", "dq") for j in range(7)
+    ]
     q, dq = q0.copy(), dq0.copy()
 
     def accel(q, dq):

@@ -16,22 +16,35 @@ import pinocchio as pin
 from conftest import REPO_ROOT
 
 #: The example-robot-data share directory: `package://example-robot-data/...` resolves here.
-SHARE = Path(str(importlib.metadata.distribution("example-robot-data").locate_file(
-    "cmeel.prefix/share/example-robot-data")))
+SHARE = Path(
+    str(
+        importlib.metadata.distribution("example-robot-data").locate_file(
+            "cmeel.prefix/share/example-robot-data"
+        )
+    )
+)
 TARGET = Path(os.environ.get("CARGO_TARGET_DIR", REPO_ROOT / "target"))
 
 
 @dataclass(frozen=True)
 class UrdfCase:
     """A URDF of example-robot-data and the chain the tests take from it."""
+
     name: str
     urdf: Path
     tip: str
 
     def options(self, *extra: str) -> list[str]:
         """Command-line options of package_fmus / urdf_dump for this robot."""
-        return ["--urdf", str(self.urdf), "--tip-link", self.tip,
-                "--package-path", f"example-robot-data={SHARE}", *extra]
+        return [
+            "--urdf",
+            str(self.urdf),
+            "--tip-link",
+            self.tip,
+            "--package-path",
+            f"example-robot-data={SHARE}",
+            *extra,
+        ]
 
 
 PANDA = UrdfCase("panda", SHARE / "robots/panda_description/urdf/panda.urdf", "panda_hand")
@@ -48,8 +61,13 @@ def release_binary(name: str) -> Path:
 def urdf_dump(case: UrdfCase, states: list[dict], points: list[list[float]], *extra: str) -> dict:
     """The library's kinematics and dynamics of `case` at `states` (see src/bin/urdf_dump.rs)."""
     request = json.dumps({"states": states, "points": points})
-    run = subprocess.run([str(release_binary("urdf_dump")), *case.options(*extra)],
-                         input=request, capture_output=True, text=True, check=False)
+    run = subprocess.run(
+        [str(release_binary("urdf_dump")), *case.options(*extra)],
+        input=request,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert run.returncode == 0, run.stderr
     return json.loads(run.stdout)
 
@@ -95,10 +113,20 @@ def package_urdf_fmus(out: Path) -> Path:
     """Package, into `out`, the built-in FMUs and from URDF: `panda` (acceleration input),
     `panda_torque` (torque input) and `ur5` (acceleration input), with fitted capsules."""
     run = subprocess.run(
-        [str(release_binary("package_fmus")), "--out", str(out),
-         "--lib", str(TARGET / "release" / "libcorobot_safety.so"),
-         *PANDA.options(), *PANDA.options("--input", "torque", "--name", "panda_torque"), *UR5.options()],
-        capture_output=True, text=True, check=False)
+        [
+            str(release_binary("package_fmus")),
+            "--out",
+            str(out),
+            "--lib",
+            str(TARGET / "release" / "libcorobot_safety.so"),
+            *PANDA.options(),
+            *PANDA.options("--input", "torque", "--name", "panda_torque"),
+            *UR5.options(),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert run.returncode == 0, run.stderr
     return out
 
@@ -114,8 +142,14 @@ def collision_meshes(case: UrdfCase) -> list[tuple[str, np.ndarray, Path]]:
             if mesh is None:
                 continue
             origin = collision.find("origin")
-            xyz = [float(v) for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()]
-            rpy = [float(v) for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()]
+            xyz = [
+                float(v)
+                for v in (origin.get("xyz", "0 0 0") if origin is not None else "0 0 0").split()
+            ]
+            rpy = [
+                float(v)
+                for v in (origin.get("rpy", "0 0 0") if origin is not None else "0 0 0").split()
+            ]
             pose = pin.SE3(pin.rpy.rpyToMatrix(*rpy), np.array(xyz)).homogeneous
             file = SHARE / mesh.get("filename").removeprefix("package://example-robot-data/")
             meshes.append((link.get("name"), pose, file))
