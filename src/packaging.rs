@@ -16,7 +16,10 @@ use crate::models::description::{
     check_variable_table, model_description_xml, shipped_model_description_xml, DescriptionError,
 };
 use crate::models::{FmuConfig, ModelError, ModelKind, Variable};
+use crate::robot::urdf::UrdfError;
 use crate::robot::{InputKind, RobotDescription};
+
+pub mod urdf;
 
 /// Everything that can stop packaging, each with the file or FMU concerned.
 #[derive(Debug, Error)]
@@ -36,6 +39,14 @@ pub enum PackageError {
         path: PathBuf,
         /// Why.
         source: serde_json::Error,
+    },
+    /// A URDF robot could not be imported.
+    #[error("URDF {path}: {source}")]
+    Urdf {
+        /// The URDF file.
+        path: PathBuf,
+        /// Why.
+        source: UrdfError,
     },
     /// The built-in human a user robot is paired with is not among the configurations.
     #[error("no built-in human '{human}' to pair with robot '{robot}'")]
@@ -484,15 +495,7 @@ mod tests {
     use super::*;
 
     fn robot(name: &str, input: InputKind) -> RobotDescription {
-        let joint = DhJoint {
-            d: 0.0,
-            a: 1.0,
-            alpha: 0.0,
-            q_min: -1.0,
-            q_max: 1.0,
-            dq_max: 1.0,
-            u_max: 1.0,
-        };
+        let joint = DhJoint::dh(0.0, 1.0, 0.0, [-1.0, 1.0, 1.0, 1.0]);
         RobotDescription {
             name: name.into(),
             description: String::new(),
@@ -503,6 +506,7 @@ mod tests {
             dynamics: None,
             home: vec![0.0],
             sample_time: 0.01,
+            tool: [0.0; 3],
         }
     }
 

@@ -33,8 +33,10 @@ use dual_active_set::DualOutcome;
 use interior_point::InteriorPoint;
 use rows::{Metric, RowSet};
 
-/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for.
-const MAX_QP_ROWS: usize = 128;
+/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for: two per
+/// robot-human capsule pair plus the torque joint-limit rows, enough for a 7-DoF arm from URDF
+/// with 17 capsules (the Panda with fingers) and the 10-capsule human.
+const MAX_QP_ROWS: usize = 512;
 
 /// Relative asymmetry of `Q` above which the problem is rejected.
 const SYMMETRY_TOLERANCE: f64 = 1e-9;
