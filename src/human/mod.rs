@@ -221,4 +221,14 @@ impl HumanDescription {
     pub fn disk_default() -> HumanDescription {
         disk::description(DISK_DEFAULT_RADIUS, DISK_DEFAULT_MIN_DISTANCE)
     }
+
+    /// `count` copies of `one` (`count` humans): its capsules repeated, human `h` (0-based)
+    /// holding capsules `h * n .. (h + 1) * n`, each with its own radius and clearance; named
+    /// `<name>_h<count>`.
+    pub fn repeated(one: &HumanDescription, count: usize) -> HumanDescription {
+        HumanDescription {
+            name: format!("{}_h{count}", one.name),
+            capsules: (0..count).flat_map(|_| one.capsules.clone()).collect(),
+        }
+    }
 }
