@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::geometry::Vec3;
 use crate::predict::{HumanPredictor, PredictorSettings};
-use crate::robot::{InputKind, Robot};
+use crate::robot::{InputKind, JointVector, Kinematics, Robot};
 
 use super::braking::safe_stop;
 use super::constraint_rows::{RowSet, RowSources};
@@ -16,17 +16,18 @@ use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{self, ControlMap, InputBox};
 use super::near_pairs::{CriticalPair, NearPairs};
+use super::predictor_feed::PredictorFeed;
 use super::qp::{QpSettings, SafeControlQp};
 use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SolveRecord};
 use super::scene::Scene;
-use super::settings::SafetySettings;
+use super::settings::{SafetySettings, VelocitySource};
 use super::validation::validate;
 use super::ControllerError;
 
 /// What the controller carries from one step to the next.
 #[derive(Serialize, Deserialize)]
 struct SavedState {
-    predictor: HumanPredictor,
+    predictor: PredictorFeed,
     human_history: HumanHistory,
 }
 
@@ -35,7 +36,8 @@ pub struct Controller {
     robot: Robot,
     settings: SafetySettings,
     qp: SafeControlQp,
-    predictor: HumanPredictor,
+    /// The online predictor, fed only while its estimate is used.
+    predictor: PredictorFeed,
     /// Robot and human capsules of the last step and how fast they move.
     scene: Scene,
     /// Pair distances and which pairs get a constraint row.
@@ -86,10 +88,16 @@ impl Controller {
     fn make_predictor(
         n_human: usize,
         settings: &SafetySettings,
-    ) -> Result<HumanPredictor, ControllerError> {
+    ) -> Result<PredictorFeed, ControllerError> {
         let predictor_settings = PredictorSettings::default().dt(settings.dt);
         HumanPredictor::new(2 * n_human, predictor_settings)
+            .map(PredictorFeed::new)
             .map_err(|e| ControllerError::Predictor(e.to_string()))
+    }
+
+    /// Whether the step uses the predictor's velocity estimates (`velocity_source` 2).
+    fn uses_estimate(&self) -> bool {
+        self.settings.velocity_source == VelocitySource::Estimated
     }
 
     /// The robot this controller protects.
@@ -114,12 +122,16 @@ impl Controller {
             self.predictor = Self::make_predictor(self.human_count(), &settings)?;
         }
         self.settings = settings;
+        if self.uses_estimate() {
+            self.predictor.catch_up();
+        }
         Ok(())
     }
 
-    /// The online human motion predictor.
+    /// The online human motion predictor. While the measured velocities are used it is not
+    /// fed; it catches up on the last samples when `velocity_source` becomes 2.
     pub fn predictor(&self) -> &HumanPredictor {
-        &self.predictor
+        self.predictor.predictor()
     }
 
     /// Why the last step answered status 4, if it did.
@@ -163,7 +175,9 @@ impl Controller {
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), ControllerError> {
         let state: SavedState =
             serde_json::from_slice(bytes).map_err(|e| ControllerError::State(e.to_string()))?;
-        if state.human_history.capsule_count() != self.human_count() {
+        if state.human_history.capsule_count() != self.human_count()
+            || !state.predictor.fits(2 * self.human_count())
+        {
             return Err(ControllerError::State(
                 "saved human history has the wrong size".into(),
             ));
@@ -182,8 +196,8 @@ impl Controller {
             self.positions[2 * j] = h.a;
             self.positions[2 * j + 1] = h.b;
         }
-        // A rejected sample only means a gap in the history; the step itself stays valid.
-        let _ = self.predictor.update(&self.positions);
+        let used = self.uses_estimate();
+        self.predictor.commit(&self.positions, used);
         self.human_history
             .record(&self.scene.human, self.settings.dt);
     }
@@ -203,11 +217,32 @@ impl Controller {
         let ddq_ref = map.a * inputs.u_ref + map.b;
         self.scene
             .update_robot(&self.robot, &kin, &inputs.dq, &ddq_ref);
+        if self.uses_estimate() {
+            // Only after a state restore can samples still be held here (bounded work).
+            self.predictor.catch_up();
+        }
         self.scene
-            .update_human(inputs, &self.settings, &self.predictor);
-        self.pairs
-            .update(&self.scene, &self.settings, &self.human_history);
+            .update_human(inputs, &self.settings, self.predictor.predictor());
+        self.find_near_pairs(&kin, (&inputs.dq, &ddq_ref));
         Some(map)
+    }
+
+    /// Candidates and distances in two passes: with the cheap acceleration bounds first (a far
+    /// pair costs its bounding-sphere test only), then, after the bias accelerations of every
+    /// robot capsule with a candidate pair, with the exact bounds. The second pass marks the
+    /// candidates one exact pass would, since the cheap bounds are upper bounds.
+    fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
+        let (settings, history) = (&self.settings, &self.human_history);
+        self.pairs.bound(&self.scene, settings);
+        self.pairs.mark_candidates(&self.scene, settings, history);
+        let seed_robot = self.pairs.seed_robot();
+        for i in 0..self.scene.robot.len() {
+            if i == seed_robot || self.pairs.robot_has_candidate(i) {
+                self.scene.refine_robot(&self.robot, kin, motion, i);
+            }
+        }
+        self.pairs.mark_candidates(&self.scene, settings, history);
+        self.pairs.measure(&self.scene, settings);
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -239,7 +274,7 @@ impl Controller {
                 settings: &self.settings,
                 scene: &self.scene,
                 pairs: &self.pairs,
-                predictor: &self.predictor,
+                predictor: self.predictor.predictor(),
                 history: &self.human_history,
                 map: &map,
             };

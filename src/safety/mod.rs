@@ -14,6 +14,7 @@ mod index;
 mod io;
 mod limits;
 mod near_pairs;
+mod predictor_feed;
 pub mod qp;
 mod relaxation;
 mod scene;
@@ -26,6 +27,7 @@ pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
 pub use near_pairs::CriticalPair;
+pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 

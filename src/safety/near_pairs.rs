@@ -62,6 +62,9 @@ pub(super) struct NearPairs {
     /// Pairs that get a constraint row if they meet the criterion: those within the band of the
     /// critical pair and those whose phi could reach zero within a sample.
     candidate: Vec<bool>,
+    /// Flat index of the pair with the smallest bound over its `dmin`, and its contact.
+    seed_index: usize,
+    seed: CapsuleContact,
 }
 
 impl NearPairs {
@@ -74,6 +77,8 @@ impl NearPairs {
             contacts: vec![placeholder; n_robot * n_human],
             lower_bounds: vec![0.0; n_robot * n_human],
             candidate: vec![false; n_robot * n_human],
+            seed_index: 0,
+            seed: placeholder,
         }
     }
 
@@ -87,21 +92,35 @@ impl NearPairs {
         self.candidate[pair.robot * self.n_human + pair.human]
     }
 
-    /// Exact distances of every pair that can be critical or within the band; the others, proven
-    /// far by their bounding spheres, get an infinite distance.
-    pub fn update(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
-        let n_human = self.n_human;
-        let human_capsule = |j: usize| scene.human_capsule(j, settings.human_radius[j]);
+    /// Bounding-sphere bounds of every pair and the exact distance of the pair most likely to
+    /// be critical (the seed of the search); call before [`Self::mark_candidates`].
+    pub fn bound(&mut self, scene: &Scene, settings: &SafetySettings) {
         let first = self.update_lower_bounds(scene, settings);
-        let exact = |k: usize| {
-            let (i, j) = (k / n_human, k % n_human);
-            capsule_distance(&scene.robot[i].capsule, &human_capsule(j))
-        };
-        let seed = exact(first);
-        let seed_j = first % n_human;
-        let ratio_bound = seed.distance / settings.capsule_dmin(seed_j);
-        let margin_bound = seed.distance - settings.capsule_dmin(seed_j) + settings.pair_band;
-        for k in 0..self.contacts.len() {
+        let (i, j) = (first / self.n_human, first % self.n_human);
+        let human = scene.human_capsule(j, settings.human_radius[j]);
+        self.seed = capsule_distance(&scene.robot[i].capsule, &human);
+        self.seed_index = first;
+    }
+
+    /// The robot capsule of the seed pair (it always gets its exact distance).
+    pub fn seed_robot(&self) -> usize {
+        self.seed_index / self.n_human
+    }
+
+    /// Mark the candidates with the scene's current acceleration bounds: pairs near the seed
+    /// (by ratio or within the band) and pairs whose phi could reach zero within a sample.
+    /// Larger bounds mark a superset.
+    pub fn mark_candidates(
+        &mut self,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+    ) {
+        let n_human = self.n_human;
+        let seed_j = self.seed_index % n_human;
+        let ratio_bound = self.seed.distance / settings.capsule_dmin(seed_j);
+        let margin_bound = self.seed.distance - settings.capsule_dmin(seed_j) + settings.pair_band;
+        for k in 0..self.candidate.len() {
             let (i, j) = (k / n_human, k % n_human);
             let dmin = settings.capsule_dmin(j);
             let lb = self.lower_bounds[k];
@@ -109,14 +128,31 @@ impl NearPairs {
             let closing = scene.robot_speed[i] + scene.human_speed[j];
             let accel = scene.robot_accel[i] + history.peak_acceleration(j);
             self.candidate[k] = near || phi_could_reach_zero(settings, lb, closing, accel, j);
-            self.contacts[k] = if k == first {
-                seed
+        }
+    }
+
+    /// Whether some pair of robot capsule `i` is a candidate.
+    pub fn robot_has_candidate(&self, i: usize) -> bool {
+        self.candidate[i * self.n_human..(i + 1) * self.n_human]
+            .iter()
+            .any(|&c| c)
+    }
+
+    /// Exact distances of the seed and every candidate; the others, proven far by their
+    /// bounding spheres, get an infinite distance.
+    pub fn measure(&mut self, scene: &Scene, settings: &SafetySettings) {
+        let n_human = self.n_human;
+        for k in 0..self.contacts.len() {
+            self.contacts[k] = if k == self.seed_index {
+                self.seed
             } else if self.candidate[k] {
-                exact(k)
+                let (i, j) = (k / n_human, k % n_human);
+                let human = scene.human_capsule(j, settings.human_radius[j]);
+                capsule_distance(&scene.robot[i].capsule, &human)
             } else {
                 CapsuleContact {
                     distance: f64::INFINITY,
-                    ..seed
+                    ..self.seed
                 }
             };
         }

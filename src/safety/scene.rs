@@ -9,7 +9,8 @@ use super::io::ControllerInputs;
 use super::settings::{SafetySettings, VelocitySource};
 
 /// Robot capsule `i` at the current state: world capsule, endpoint Jacobians and the
-/// endpoint accelerations at zero joint acceleration (`J' dq`).
+/// endpoint accelerations at zero joint acceleration (`J' dq`, computed only for capsules whose
+/// pairs may matter, zero for the others).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct RobotCapsuleState {
     /// World capsule.
@@ -46,7 +47,8 @@ pub(super) struct Scene {
     pub robot: Vec<RobotCapsuleState>,
     /// Per human capsule, with measured or estimated velocities.
     pub human: Vec<CapsuleMotion>,
-    /// Bound on the endpoint accelerations of each robot capsule under `u_ref` (m/s^2).
+    /// Bound on the endpoint accelerations of each robot capsule under `u_ref` (m/s^2): exact
+    /// after [`Scene::refine_robot`], a cheaper upper bound before.
     pub robot_accel: Vec<f64>,
     /// Fastest endpoint of each robot capsule (m/s).
     pub robot_speed: Vec<f64>,
@@ -66,8 +68,10 @@ impl Scene {
         }
     }
 
-    /// World capsules of the robot, their endpoint velocities, Jacobians and bias accelerations
-    /// (`J' dq`), and a bound on their endpoint accelerations under the baseline control.
+    /// World capsules of the robot, their endpoint velocities and Jacobians, and a cheap upper
+    /// bound on their endpoint accelerations under the baseline control (no `J'`): enough to
+    /// prove a pair far. [`Scene::refine_robot`] computes the bias accelerations and the exact
+    /// bound of a capsule whose pairs may matter.
     pub fn update_robot(
         &mut self,
         robot: &Robot,
@@ -83,8 +87,8 @@ impl Scene {
             state.capsule = capsule;
             state.jac_a = robot.point_jacobian(kin, link, &a);
             state.jac_b = robot.point_jacobian(kin, link, &b);
-            state.bias_a = robot.point_jacobian_dot(kin, dq, link, &a) * dq;
-            state.bias_b = robot.point_jacobian_dot(kin, dq, link, &b) * dq;
+            state.bias_a = Vec3::zeros();
+            state.bias_b = Vec3::zeros();
             state.motion = CapsuleMotion {
                 a,
                 b,
@@ -92,10 +96,32 @@ impl Scene {
                 vb: state.jac_b * dq,
             };
             self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
-            let accel_a = state.bias_a + state.jac_a * ddq_ref;
-            let accel_b = state.bias_b + state.jac_b * ddq_ref;
-            self.robot_accel[i] = accel_a.norm().max(accel_b.norm());
+            let bias = bias_acceleration_bound(kin, link, dq, &a)
+                .max(bias_acceleration_bound(kin, link, dq, &b));
+            let driven = (state.jac_a * ddq_ref)
+                .norm()
+                .max((state.jac_b * ddq_ref).norm());
+            self.robot_accel[i] = driven + bias;
         }
+    }
+
+    /// Bias accelerations (`J' dq`) of robot capsule `i` and the exact bound on its endpoint
+    /// accelerations under the baseline control.
+    pub fn refine_robot(
+        &mut self,
+        robot: &Robot,
+        kin: &Kinematics,
+        (dq, ddq_ref): (&JointVector, &JointVector),
+        i: usize,
+    ) {
+        let link = robot.capsule(i).link;
+        let state = &mut self.robot[i];
+        let (a, b) = (state.motion.a, state.motion.b);
+        state.bias_a = robot.point_jacobian_dot(kin, dq, link, &a) * dq;
+        state.bias_b = robot.point_jacobian_dot(kin, dq, link, &b) * dq;
+        let accel_a = state.bias_a + state.jac_a * ddq_ref;
+        let accel_b = state.bias_b + state.jac_b * ddq_ref;
+        self.robot_accel[i] = accel_a.norm().max(accel_b.norm());
     }
 
     /// Human capsules with the measured velocities or the predictor's estimates, and their
@@ -134,5 +160,56 @@ impl Scene {
     /// Human capsule `j` as a world capsule of `radius` (m).
     pub fn human_capsule(&self, j: usize, radius: f64) -> Capsule {
         self.human[j].capsule(radius)
+    }
+}
+
+/// Upper bound on `|J' dq|` (m/s^2) of point `p` fixed to `link`: with `W = sum |dq_k|` and `L`
+/// the largest distance of `p` from the origins of the joints that move it, both the turning
+/// of each joint axis and the relative velocity of `p` about it are at most `W L`, so
+/// `|J' dq| <= sum_k |dq_k| 2 W L = 2 W^2 L`. Inflated by a part in a million against rounding.
+fn bias_acceleration_bound(kin: &Kinematics, link: usize, dq: &JointVector, p: &Vec3) -> f64 {
+    let speed_sum: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
+    let reach = (0..link)
+        .map(|k| (p - kin.origin(k)).norm())
+        .fold(0.0, f64::max);
+    2.0 * speed_sum * speed_sum * reach * (1.0 + 1e-6)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// The cheap bound holds against the exact `J' dq` at random states and points of every
+    /// link of both built-in robots, and is not vacuous (within a factor 50 on average).
+    #[test]
+    fn bias_acceleration_bound_holds_at_random_states() {
+        for (name, seed) in [("m16ib", 1), ("planar2", 2)] {
+            let robot = Robot::builtin(name).unwrap();
+            let mut rng = SplitMix64::new(seed);
+            let mut ratio_sum = 0.0;
+            let mut count = 0.0;
+            for _ in 0..2000 {
+                let mut q = JointVector::zeros();
+                let mut dq = JointVector::zeros();
+                for j in 0..robot.dof() {
+                    q[j] = rng.uniform(-3.0, 3.0);
+                    dq[j] = rng.uniform(-2.0, 2.0);
+                }
+                let kin = robot.forward_kinematics(&q);
+                let link = 1 + (rng.next_u64() % robot.dof() as u64) as usize;
+                let offset = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.3);
+                let p = kin.frames[link] * nalgebra::Point3::from(offset);
+                let p = p.coords;
+                let exact = (robot.point_jacobian_dot(&kin, &dq, link, &p) * dq).norm();
+                let bound = bias_acceleration_bound(&kin, link, &dq, &p);
+                assert!(exact <= bound, "{name}: |J' dq| = {exact} > bound {bound}");
+                if exact > 1e-9 {
+                    ratio_sum += bound / exact;
+                    count += 1.0;
+                }
+            }
+            assert!(ratio_sum / count < 50.0, "{name}: bound too loose");
+        }
     }
 }

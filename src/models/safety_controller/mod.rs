@@ -48,6 +48,9 @@ pub struct SafetyControllerModel {
     initial: ControllerState,
     /// The rejected input logged last, so a bad input is reported once, not every step.
     last_invalid: Option<InvalidInput>,
+    /// Per Real value reference, whether it is an input: built once, so `fmi2SetReal` asks a
+    /// slot instead of searching every human's ranges for every value.
+    is_input_real: Vec<bool>,
 }
 
 impl SafetyControllerModel {
@@ -70,6 +73,7 @@ impl SafetyControllerModel {
             controller,
             state: initial.clone(),
             initial,
+            is_input_real: input_mask(&vr, values_len(&vr)),
             vr,
             last_invalid: None,
         })
@@ -165,14 +169,43 @@ impl SafetyControllerModel {
     }
 
     fn is_input(&self, vr: u32) -> bool {
-        let v = &self.vr;
-        v.q.contains(&vr)
-            || v.dq.contains(&vr)
-            || v.u_ref.contains(&vr)
-            || v.human.iter().any(|h| {
-                h.a.contains(&vr) || h.b.contains(&vr) || h.va.contains(&vr) || h.vb.contains(&vr)
-            })
+        self.is_input_real
+            .get(vr as usize)
+            .copied()
+            .unwrap_or(false)
     }
+}
+
+/// One past the largest Real input value reference.
+fn values_len(vr: &ControllerVrs) -> usize {
+    let human_end = vr
+        .human
+        .iter()
+        .map(|h| h.a.end.max(h.b.end).max(h.va.end).max(h.vb.end));
+    [vr.q.end, vr.dq.end, vr.u_ref.end]
+        .into_iter()
+        .chain(human_end)
+        .max()
+        .unwrap_or(0) as usize
+}
+
+/// Per Real value reference below `len`, whether it is an input (joint state, baseline control,
+/// human capsules).
+fn input_mask(vr: &ControllerVrs, len: usize) -> Vec<bool> {
+    let mut mask = vec![false; len];
+    let human = vr
+        .human
+        .iter()
+        .flat_map(|h| [h.a.clone(), h.b.clone(), h.va.clone(), h.vb.clone()]);
+    for range in [vr.q.clone(), vr.dq.clone(), vr.u_ref.clone()]
+        .into_iter()
+        .chain(human)
+    {
+        for v in range {
+            mask[v as usize] = true;
+        }
+    }
+    mask
 }
 
 fn config_error(e: impl std::fmt::Display) -> ModelError {

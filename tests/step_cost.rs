@@ -1,0 +1,186 @@
+//! What makes the step cheap must not change what it answers: pair culling against a
+//! controller that evaluates every pair, and the lazily fed predictor against one fed all along.
+
+use corobot_safety::geometry::CapsuleMotion;
+use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
+use corobot_safety::robot::{JointVector, Robot};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, Criterion, SafetySettings, VelocitySource, PENDING_SAMPLES,
+};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+fn settings(robot: &Robot) -> SafetySettings {
+    let human = HumanDescription::body10();
+    let radius = human.capsules.iter().map(|c| c.radius).collect();
+    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
+    SafetySettings::new(radius, dmin, robot.sample_time())
+}
+
+/// A random arm state and baseline, and a walker somewhere within 3 m of the base.
+fn random_inputs(robot: &Robot, rng: &mut StdRng) -> ControllerInputs {
+    let mut inputs = ControllerInputs::new(10);
+    for j in 0..robot.dof() {
+        let (lo, hi) = (robot.q_min()[j], robot.q_max()[j]);
+        inputs.q[j] = rng.gen_range(lo..hi);
+        inputs.dq[j] = rng.gen_range(-1.0..1.0) * robot.dq_max()[j];
+        inputs.u_ref[j] = rng.gen_range(-1.0..1.0) * robot.u_max()[j];
+    }
+    let pose = HumanPose {
+        x: rng.gen_range(-3.0..3.0),
+        y: rng.gen_range(-3.0..3.0),
+        yaw: rng.gen_range(-3.0..3.0),
+        arm_reach: rng.gen_range(0.0..1.0),
+    };
+    let rate = HumanPoseRate {
+        x: rng.gen_range(-1.6..1.6),
+        y: rng.gen_range(-1.6..1.6),
+        yaw: rng.gen_range(-1.0..1.0),
+        arm_reach: rng.gen_range(-1.0..1.0),
+    };
+    for (slot, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
+        *slot = m;
+    }
+    inputs
+}
+
+/// With an unbounded pair band every pair is a candidate, so nothing is culled: both
+/// controllers must answer bit for bit the same, for every criterion and seed.
+#[test]
+fn culled_and_unculled_controllers_answer_the_same() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let mut active = 0;
+    for (seed, criterion) in [
+        (11, Criterion::Reactive),
+        (12, Criterion::ForwardLooking),
+        (13, Criterion::Both),
+    ] {
+        let culled = settings(&robot).criterion(criterion);
+        let everything = culled.clone().pair_band(1e6);
+        let mut culled = Controller::new(robot.clone(), culled).unwrap();
+        let mut everything = Controller::new(robot.clone(), everything).unwrap();
+        let mut rng = StdRng::seed_from_u64(seed);
+        for _ in 0..500 {
+            let inputs = random_inputs(&robot, &mut rng);
+            let a = culled.step(&inputs);
+            let b = everything.step(&inputs);
+            assert_eq!(format!("{a:?}"), format!("{b:?}"), "{criterion:?}");
+            active += a.active as usize;
+        }
+    }
+    assert!(
+        active > 100,
+        "the states must exercise the constraints: {active}"
+    );
+}
+
+/// Human capsules of a walker at step `k` (a smooth curve, so the predictor has a model).
+fn walker(k: usize) -> Vec<CapsuleMotion> {
+    let t = k as f64 * 0.05;
+    let pose = HumanPose {
+        x: 1.5 * (0.4 * t).cos(),
+        y: 1.2 * (0.4 * t).sin(),
+        yaw: 0.4 * t,
+        arm_reach: 0.5 + 0.5 * (0.7 * t).sin(),
+    };
+    let rate = HumanPoseRate {
+        x: -0.6 * (0.4 * t).sin(),
+        y: 0.48 * (0.4 * t).cos(),
+        yaw: 0.4,
+        arm_reach: 0.35 * (0.7 * t).cos(),
+    };
+    body10_motion(&pose, &rate).to_vec()
+}
+
+fn inputs_at(robot: &Robot, k: usize) -> ControllerInputs {
+    let mut inputs = ControllerInputs::new(10);
+    inputs.q = robot.home();
+    inputs.dq = JointVector::zeros();
+    for (slot, m) in inputs.human.iter_mut().zip(walker(k)) {
+        *slot = m;
+    }
+    inputs
+}
+
+/// Run `steps` samples with the measured velocities, from step `first`.
+fn run_measured(controller: &mut Controller, robot: &Robot, steps: std::ops::Range<usize>) {
+    for k in steps {
+        let inputs = inputs_at(robot, k);
+        controller.step(&inputs);
+        controller.commit(&inputs);
+    }
+}
+
+fn estimates(controller: &Controller) -> String {
+    let p = controller.predictor();
+    let per_point: Vec<_> = (0..p.n_points())
+        .map(|i| (p.velocity(i), p.velocity_covariance(i)))
+        .collect();
+    format!("{per_point:?} {:?} {}", p.parameters(), p.rls_steps())
+}
+
+/// Switching `velocity_source` to 2 at step `k`: within the held samples the predictor is
+/// exactly the one that ran all along (its estimates, and the outputs once the human history
+/// holds only estimated velocities); beyond, it is the predictor started `PENDING_SAMPLES`
+/// samples before the switch.
+#[test]
+fn predictor_switched_on_catches_up() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let estimated = settings(&robot).velocity_source(VelocitySource::Estimated);
+    for switch_at in [
+        0,
+        1,
+        5,
+        PENDING_SAMPLES - 1,
+        PENDING_SAMPLES,
+        3 * PENDING_SAMPLES + 7,
+    ] {
+        let mut switched = Controller::new(robot.clone(), settings(&robot)).unwrap();
+        run_measured(&mut switched, &robot, 0..switch_at);
+        switched.set_settings(estimated.clone()).unwrap();
+        let first = switch_at.saturating_sub(PENDING_SAMPLES);
+        let mut reference = Controller::new(robot.clone(), estimated.clone()).unwrap();
+        run_measured(&mut reference, &robot, first..switch_at);
+        assert_eq!(
+            estimates(&switched),
+            estimates(&reference),
+            "switch at {switch_at}"
+        );
+        if switch_at <= PENDING_SAMPLES {
+            let mut all_along = Controller::new(robot.clone(), estimated.clone()).unwrap();
+            run_measured(&mut all_along, &robot, 0..switch_at);
+            assert_eq!(estimates(&switched), estimates(&all_along));
+            for k in switch_at..switch_at + 20 {
+                let inputs = inputs_at(&robot, k);
+                let a = switched.step(&inputs);
+                let b = all_along.step(&inputs);
+                // The human accelerations come from the velocities the last two steps used
+                // (measured before the switch), so the outputs agree from the second step on.
+                if k >= switch_at + 2 {
+                    assert_eq!(format!("{a:?}"), format!("{b:?}"), "step {k}");
+                }
+                switched.commit(&inputs);
+                all_along.commit(&inputs);
+            }
+        }
+        assert!(switched.predictor().rls_steps() > 0 || switch_at < 4);
+    }
+}
+
+/// While the measured velocities are used the predictor does no work; a controller that uses
+/// its estimate feeds it every sample.
+#[test]
+fn predictor_is_fed_only_while_its_estimate_is_used() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let mut measured = Controller::new(robot.clone(), settings(&robot)).unwrap();
+    run_measured(&mut measured, &robot, 0..50);
+    assert_eq!(measured.predictor().rls_steps(), 0);
+    let estimated = settings(&robot).velocity_source(VelocitySource::Estimated);
+    let mut estimating = Controller::new(robot.clone(), estimated).unwrap();
+    run_measured(&mut estimating, &robot, 0..50);
+    assert_eq!(
+        estimating.predictor().rls_steps(),
+        47,
+        "RLS from the fourth sample on"
+    );
+}
