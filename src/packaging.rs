@@ -167,6 +167,22 @@ pub fn robot_configs(
         .collect())
 }
 
+/// For every safety controller among `configs`, one for `humans` copies of its human
+/// (`SafetyController_<robot>_h<humans>`, capsules `human[1]` .. `human[humans * n]`).
+pub fn multi_human_configs(configs: &[FmuConfig], humans: usize) -> Vec<FmuConfig> {
+    configs
+        .iter()
+        .filter(|c| c.kind == ModelKind::SafetyController)
+        .filter_map(|c| {
+            let human = c.human.as_ref()?;
+            Some(FmuConfig {
+                human: Some(HumanDescription::repeated(human, humans)),
+                ..c.clone()
+            })
+        })
+        .collect()
+}
+
 /// Read a robot description (JSON) from a file.
 pub fn read_robot(path: &Path) -> Result<RobotDescription, PackageError> {
     let text = fs::read_to_string(path).map_err(|source| PackageError::Read {

@@ -7,8 +7,8 @@ use std::process::ExitCode;
 
 use corobot_safety::models::builtin_configs;
 use corobot_safety::packaging::{
-    cdylib_file_name, prepare_all, read_lib, read_robot, robot_configs, write_fmu,
-    write_model_description, PackageError,
+    cdylib_file_name, multi_human_configs, prepare_all, read_lib, read_robot, robot_configs,
+    write_fmu, write_model_description, PackageError,
 };
 use thiserror::Error;
 
@@ -25,6 +25,8 @@ OPTIONS:
                                     The safety controller is paired with the built-in human
                                     'body10' for an acceleration-input robot and 'disk' for a
                                     torque-input robot.
+    --humans N                      also package SafetyController_<robot>_h<N> for N humans
+                                    (N times the human's capsules; repeatable, N >= 2)
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
     --lib PATH                      the FMU binary to embed (default: the cdylib next to this
                                     executable or in its deps/ directory, whichever is newer;
@@ -52,6 +54,8 @@ struct Options {
     robots: Vec<PathBuf>,
     descriptions: Option<PathBuf>,
     lib: Option<PathBuf>,
+    /// Also safety controllers for this many humans each (`--humans N`, N >= 2).
+    humans: Vec<usize>,
     help: bool,
 }
 
@@ -61,6 +65,7 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
         robots: Vec::new(),
         descriptions: None,
         lib: None,
+        humans: Vec::new(),
         help: false,
     };
     let mut args = args.into_iter();
@@ -75,6 +80,14 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
             "--robot" => options.robots.push(value()?),
             "--write-model-descriptions" => options.descriptions = Some(value()?),
             "--lib" => options.lib = Some(value()?),
+            "--humans" => {
+                let text = value()?.display().to_string();
+                let n = text.parse::<usize>().ok().filter(|&n| n >= 2);
+                let n = n.ok_or_else(|| {
+                    CliError::Usage(format!("--humans needs a whole number >= 2, not '{text}'"))
+                })?;
+                options.humans.push(n);
+            }
             "-h" | "--help" => options.help = true,
             other => return Err(CliError::Usage(format!("unknown argument '{other}'"))),
         }
@@ -107,6 +120,10 @@ fn run(options: &Options) -> Result<(), PackageError> {
     let mut configs = builtins.clone();
     for path in &options.robots {
         configs.extend(robot_configs(&read_robot(path)?, &builtins)?);
+    }
+    let single = configs.clone();
+    for &humans in &options.humans {
+        configs.extend(multi_human_configs(&single, humans));
     }
     let prepared = prepare_all(configs)?;
     let lib = read_lib(&options.lib.clone().unwrap_or_else(default_lib))?;

@@ -231,4 +231,11 @@ impl HumanDescription {
             capsules: (0..count).flat_map(|_| one.capsules.clone()).collect(),
         }
     }
+
+    /// The `_h<N>` tail of a [`HumanDescription::repeated`] name, if this is one.
+    pub fn repetition_suffix(&self) -> Option<&str> {
+        let at = self.name.rfind("_h")?;
+        let digits = &self.name[at + 2..];
+        (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())).then(|| &self.name[at..])
+    }
 }

@@ -50,7 +50,8 @@ pub struct FmuConfig {
 }
 
 impl FmuConfig {
-    /// `modelIdentifier`: `<Kind>_<robot>` or, for the human source, `Human_<human>`.
+    /// `modelIdentifier`: `<Kind>_<robot>` or, for the human source, `Human_<human>`; a safety
+    /// controller for N copies of a human ([`HumanDescription::repeated`]) adds `_h<N>`.
     pub fn model_identifier(&self) -> String {
         let suffix = match (self.kind, &self.robot, &self.human) {
             (ModelKind::Human, _, Some(h)) => h.name.as_str(),
@@ -58,7 +59,11 @@ impl FmuConfig {
             (_, None, Some(h)) => h.name.as_str(),
             (_, None, None) => "unconfigured",
         };
-        format!("{}_{}", self.kind.prefix(), suffix)
+        let copies = match (self.kind, &self.human) {
+            (ModelKind::SafetyController, Some(h)) => h.repetition_suffix().unwrap_or(""),
+            _ => "",
+        };
+        format!("{}_{}{}", self.kind.prefix(), suffix, copies)
     }
 
     /// Canonical JSON (what goes into `resources/config.json`).

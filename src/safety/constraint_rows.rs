@@ -51,14 +51,18 @@ pub(super) struct RowSet {
     rows: Vec<LinearConstraint>,
     /// One per safety row, in the order of the first `requests.len()` rows.
     requests: Vec<SafetyRequest>,
+    /// Most safety rows held; beyond, a closer pair's row displaces the farthest one.
+    safety_capacity: usize,
 }
 
 impl RowSet {
-    /// An empty set that holds up to `max_rows` rows without allocating.
-    pub fn with_capacity(max_rows: usize) -> Self {
+    /// An empty set that holds up to `safety_rows` safety rows and `limit_rows` fixed rows
+    /// without allocating.
+    pub fn with_capacity(safety_rows: usize, limit_rows: usize) -> Self {
         Self {
-            rows: Vec::with_capacity(max_rows),
-            requests: Vec::with_capacity(max_rows),
+            rows: Vec::with_capacity(safety_rows + limit_rows),
+            requests: Vec::with_capacity(safety_rows),
+            safety_capacity: safety_rows,
         }
     }
 
@@ -75,8 +79,23 @@ impl RowSet {
             self.requests.len(),
             "safety rows come first"
         );
-        self.rows.push(LinearConstraint { a, b: 0.0 });
-        self.requests.push(request);
+        let row = LinearConstraint { a, b: 0.0 };
+        if self.requests.len() < self.safety_capacity {
+            self.rows.push(row);
+            self.requests.push(request);
+            return;
+        }
+        // Full: the farthest pair's row gives way to a closer one (the order does not matter
+        // to the QP; the critical pair, the closest, always stays).
+        let farthest = (0..self.requests.len()).max_by(|&x, &y| {
+            self.requests[x]
+                .closeness
+                .total_cmp(&self.requests[y].closeness)
+        });
+        if let Some(r) = farthest.filter(|&r| self.requests[r].closeness > request.closeness) {
+            self.rows[r] = row;
+            self.requests[r] = request;
+        }
     }
 
     /// Append a fixed row (a joint limit), after every safety row.

@@ -17,7 +17,7 @@ use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{self, ControlMap, InputBox};
 use super::near_pairs::{CriticalPair, NearPairs};
 use super::predictor_feed::PredictorFeed;
-use super::qp::{QpSettings, SafeControlQp};
+use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
 use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SolveRecord};
 use super::scene::Scene;
 use super::settings::{SafetySettings, VelocitySource};
@@ -65,7 +65,10 @@ impl Controller {
             InputKind::Torque => 4 * robot.dof(),
             InputKind::Acceleration => 0,
         };
-        let max_rows = n_robot * n_human * rows_per_pair + limit_rows;
+        // The QP holds at most MAX_QP_ROWS rows: with many humans near at once, the rows of
+        // the farthest pairs beyond that are left out (see RowSet::push_safety).
+        let safety_rows = (n_robot * n_human * rows_per_pair).min(MAX_QP_ROWS - limit_rows);
+        let max_rows = safety_rows + limit_rows;
         let qp = SafeControlQp::new(robot.dof(), max_rows, QpSettings::default())
             .map_err(|e| ControllerError::Qp(e.to_string()))?;
         let predictor = Self::make_predictor(n_human, &settings)?;
@@ -74,7 +77,7 @@ impl Controller {
             pairs: NearPairs::new(n_robot, n_human),
             human_history: HumanHistory::new(n_human),
             positions: vec![Vec3::zeros(); 2 * n_human],
-            rows: RowSet::with_capacity(max_rows),
+            rows: RowSet::with_capacity(safety_rows, limit_rows),
             last_invalid: None,
             outputs: ControllerOutputs::default(),
             last_solve: SolveRecord::default(),

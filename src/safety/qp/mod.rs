@@ -33,7 +33,7 @@ use interior_point::InteriorPoint;
 use rows::{Metric, RowSet};
 
 /// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for.
-const MAX_QP_ROWS: usize = 128;
+pub const MAX_QP_ROWS: usize = 128;
 
 /// Relative asymmetry of `Q` above which the problem is rejected.
 const SYMMETRY_TOLERANCE: f64 = 1e-9;
