@@ -346,7 +346,7 @@ fn sequences() -> Vec<Sequence> {
         one("through the arm (faster ellipse)", Walk::Through),
     ];
     for humans in [2, 5, 10] {
-        let mut walks = vec![Walk::Near, Walk::Through];
+        let mut walks = vec![Walk::Near, Walk::Near];
         walks.resize(humans, Walk::Far);
         list.push(Sequence {
             name: format!("{humans} humans, two near ({} capsules)", 10 * humans),

@@ -210,23 +210,16 @@ impl RowSources<'_> {
             for human in 0..self.scene.human.len() {
                 let pair = PairIndex { robot, human };
                 let is_critical = pair == critical;
-                if !is_critical && !self.pairs.is_candidate(pair) {
+                if is_critical {
+                    self.critical_outputs(pair, out);
+                }
+                // A pair whose phi cannot reach zero this sample cannot meet the criterion.
+                if !self.pairs.may_need_row(pair) {
                     continue;
                 }
                 let constraint = self.pair_constraint(pair);
                 let contact = self.pairs.contact(pair);
                 let closeness = contact.distance / self.settings.capsule_dmin(human);
-                if is_critical {
-                    out.phi = constraint.phi;
-                    out.d = contact.distance;
-                    out.d_dot = distance_dot(
-                        contact,
-                        &self.scene.robot[robot].motion,
-                        &self.scene.human[human],
-                    );
-                    out.critical_robot = robot as u32 + 1;
-                    out.critical_human = human as u32 + 1;
-                }
                 let dev = constraint.uncertainty;
                 if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
                     // phi' = c + a u <= -eta in the worst case
@@ -244,6 +237,26 @@ impl RowSources<'_> {
                 }
             }
         }
+    }
+
+    /// The critical pair's outputs: phi, distance, its rate and the 1-based capsules.
+    fn critical_outputs(&self, pair: PairIndex, out: &mut ControllerOutputs) {
+        let contact = self.pairs.contact(pair);
+        let d_dot = distance_dot(
+            contact,
+            &self.scene.robot[pair.robot].motion,
+            &self.scene.human[pair.human],
+        );
+        let dmin = self.settings.capsule_dmin(pair.human);
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        out.phi = value.phi;
+        out.d = contact.distance;
+        out.d_dot = d_dot;
+        out.critical_robot = pair.robot as u32 + 1;
+        out.critical_human = pair.human as u32 + 1;
     }
 
     /// `phi` of `pair` and the affine rate `phi' = c + a^T u` (eq. 9).

@@ -232,15 +232,14 @@ impl Controller {
 
     /// Candidates and distances in two passes: with the cheap acceleration bounds first (a far
     /// pair costs its bounding-sphere test only), then, after the bias accelerations of every
-    /// robot capsule with a candidate pair, with the exact bounds. The second pass marks the
-    /// candidates one exact pass would, since the cheap bounds are upper bounds.
+    /// robot capsule with a pair that may need a row, with the exact bounds. The second pass
+    /// marks what one exact pass would, since the cheap bounds are upper bounds.
     fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
         let (settings, history) = (&self.settings, &self.human_history);
         self.pairs.bound(&self.scene, settings);
         self.pairs.mark_candidates(&self.scene, settings, history);
-        let seed_robot = self.pairs.seed_robot();
         for i in 0..self.scene.robot.len() {
-            if i == seed_robot || self.pairs.robot_has_candidate(i) {
+            if self.pairs.robot_may_need_row(i) {
                 self.scene.refine_robot(&self.robot, kin, motion, i);
             }
         }

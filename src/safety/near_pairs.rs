@@ -59,9 +59,12 @@ pub(super) struct NearPairs {
     contacts: Vec<CapsuleContact>,
     /// Bounding-sphere lower bounds of the pair distances (m).
     lower_bounds: Vec<f64>,
-    /// Pairs that get a constraint row if they meet the criterion: those within the band of the
-    /// critical pair and those whose phi could reach zero within a sample.
+    /// Pairs that get their exact distance: those within the band of the critical pair (by
+    /// ratio or margin) and those whose phi could reach zero within a sample.
     candidate: Vec<bool>,
+    /// Pairs whose phi could reach zero within a sample: only these can meet the criterion,
+    /// so only these get a constraint row (and their rate).
+    may_reach_zero: Vec<bool>,
     /// Flat index of the pair with the smallest bound over its `dmin`, and its contact.
     seed_index: usize,
     seed: CapsuleContact,
@@ -77,6 +80,7 @@ impl NearPairs {
             contacts: vec![placeholder; n_robot * n_human],
             lower_bounds: vec![0.0; n_robot * n_human],
             candidate: vec![false; n_robot * n_human],
+            may_reach_zero: vec![false; n_robot * n_human],
             seed_index: 0,
             seed: placeholder,
         }
@@ -87,9 +91,10 @@ impl NearPairs {
         &self.contacts[pair.robot * self.n_human + pair.human]
     }
 
-    /// Whether `pair` is a candidate for a constraint row.
-    pub fn is_candidate(&self, pair: PairIndex) -> bool {
-        self.candidate[pair.robot * self.n_human + pair.human]
+    /// Whether `pair` could meet the criterion this sample (phi could reach zero), so it may
+    /// need a constraint row.
+    pub fn may_need_row(&self, pair: PairIndex) -> bool {
+        self.may_reach_zero[pair.robot * self.n_human + pair.human]
     }
 
     /// Bounding-sphere bounds of every pair and the exact distance of the pair most likely to
@@ -100,11 +105,6 @@ impl NearPairs {
         let human = scene.human_capsule(j, settings.human_radius[j]);
         self.seed = capsule_distance(&scene.robot[i].capsule, &human);
         self.seed_index = first;
-    }
-
-    /// The robot capsule of the seed pair (it always gets its exact distance).
-    pub fn seed_robot(&self) -> usize {
-        self.seed_index / self.n_human
     }
 
     /// Mark the candidates with the scene's current acceleration bounds: pairs near the seed
@@ -127,13 +127,14 @@ impl NearPairs {
             let near = lb / dmin <= ratio_bound || lb - dmin <= margin_bound;
             let closing = scene.robot_speed[i] + scene.human_speed[j];
             let accel = scene.robot_accel[i] + history.peak_acceleration(j);
-            self.candidate[k] = near || phi_could_reach_zero(settings, lb, closing, accel, j);
+            self.may_reach_zero[k] = phi_could_reach_zero(settings, lb, closing, accel, j);
+            self.candidate[k] = near || self.may_reach_zero[k];
         }
     }
 
-    /// Whether some pair of robot capsule `i` is a candidate.
-    pub fn robot_has_candidate(&self, i: usize) -> bool {
-        self.candidate[i * self.n_human..(i + 1) * self.n_human]
+    /// Whether some pair of robot capsule `i` may need a constraint row.
+    pub fn robot_may_need_row(&self, i: usize) -> bool {
+        self.may_reach_zero[i * self.n_human..(i + 1) * self.n_human]
             .iter()
             .any(|&c| c)
     }
