@@ -10,9 +10,9 @@ use corobot_safety::packaging::urdf::{
     fit_summary, import_request, write_fitted_capsules, UrdfRequest,
 };
 use corobot_safety::packaging::{
-    cdylib_file_name, platform, prepare_all, read_lib, read_robot, robot_configs, write_fmu,
-    write_model_description, GenerationTime, PackageError, Platform, Shipment, DARWIN64, LINUX64,
-    WIN64,
+    cdylib_file_name, multi_human_configs, platform, prepare_all, read_lib, read_robot,
+    robot_configs, write_fmu, write_model_description, GenerationTime, PackageError, Platform,
+    Shipment, DARWIN64, LINUX64, WIN64,
 };
 use corobot_safety::robot::urdf::UrdfOptions;
 use thiserror::Error;
@@ -42,6 +42,8 @@ OPTIONS:
       --accel-limit A               |u| bound for acceleration input, rad/s^2 (default 10);
                                     torque input takes the URDF effort limits
       --name NAME                   robot name in the FMU names (default: the URDF robot name)
+    --humans N                      also package SafetyController_<robot>_h<N> for N humans
+                                    (N times the human's capsules; repeatable, N >= 2)
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
     --lib PATH                      the FMU binary of this host's platform, for development
                                     (default, when no --lib-* is given: the cdylib next to
@@ -77,6 +79,8 @@ struct Options {
     descriptions: Option<PathBuf>,
     lib: Option<PathBuf>,
     platform_libs: Vec<(Platform, PathBuf)>,
+    /// Also safety controllers for this many humans each (`--humans N`, N >= 2).
+    humans: Vec<usize>,
     help: bool,
 }
 
@@ -88,6 +92,7 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
         descriptions: None,
         lib: None,
         platform_libs: Vec::new(),
+        humans: Vec::new(),
         help: false,
     };
     let mut args = args.into_iter();
@@ -109,6 +114,14 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
                 urdf: value()?,
                 ..UrdfRequest::default()
             }),
+            "--humans" => {
+                let text = value()?.display().to_string();
+                let n = text.parse::<usize>().ok().filter(|&n| n >= 2);
+                let n = n.ok_or_else(|| {
+                    CliError::Usage(format!("--humans needs a whole number >= 2, not '{text}'"))
+                })?;
+                options.humans.push(n);
+            }
             "-h" | "--help" => options.help = true,
             other => urdf_option(&mut options.urdfs, other, value()?)?,
         }
@@ -183,6 +196,10 @@ fn run(options: &Options) -> Result<(), PackageError> {
         let robot = import_request(request)?;
         configs.extend(robot_configs(&robot.description, &builtins)?);
         imported.push(robot);
+    }
+    let single = configs.clone();
+    for &humans in &options.humans {
+        configs.extend(multi_human_configs(&single, humans));
     }
     let prepared = prepare_all(configs)?;
     let shipment = Shipment::new(read_libs(options)?, GenerationTime::from_environment()?)?;

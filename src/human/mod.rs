@@ -221,4 +221,21 @@ impl HumanDescription {
     pub fn disk_default() -> HumanDescription {
         disk::description(DISK_DEFAULT_RADIUS, DISK_DEFAULT_MIN_DISTANCE)
     }
+
+    /// `count` copies of `one` (`count` humans): its capsules repeated, human `h` (0-based)
+    /// holding capsules `h * n .. (h + 1) * n`, each with its own radius and clearance; named
+    /// `<name>_h<count>`.
+    pub fn repeated(one: &HumanDescription, count: usize) -> HumanDescription {
+        HumanDescription {
+            name: format!("{}_h{count}", one.name),
+            capsules: (0..count).flat_map(|_| one.capsules.clone()).collect(),
+        }
+    }
+
+    /// The `_h<N>` tail of a [`HumanDescription::repeated`] name, if this is one.
+    pub fn repetition_suffix(&self) -> Option<&str> {
+        let at = self.name.rfind("_h")?;
+        let digits = &self.name[at + 2..];
+        (!digits.is_empty() && digits.bytes().all(|b| b.is_ascii_digit())).then(|| &self.name[at..])
+    }
 }

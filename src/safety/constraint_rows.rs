@@ -51,14 +51,18 @@ pub(super) struct RowSet {
     rows: Vec<LinearConstraint>,
     /// One per safety row, in the order of the first `requests.len()` rows.
     requests: Vec<SafetyRequest>,
+    /// Most safety rows held; beyond, a closer pair's row displaces the farthest one.
+    safety_capacity: usize,
 }
 
 impl RowSet {
-    /// An empty set that holds up to `max_rows` rows without allocating.
-    pub fn with_capacity(max_rows: usize) -> Self {
+    /// An empty set that holds up to `safety_rows` safety rows and `limit_rows` fixed rows
+    /// without allocating.
+    pub fn with_capacity(safety_rows: usize, limit_rows: usize) -> Self {
         Self {
-            rows: Vec::with_capacity(max_rows),
-            requests: Vec::with_capacity(max_rows),
+            rows: Vec::with_capacity(safety_rows + limit_rows),
+            requests: Vec::with_capacity(safety_rows),
+            safety_capacity: safety_rows,
         }
     }
 
@@ -75,8 +79,23 @@ impl RowSet {
             self.requests.len(),
             "safety rows come first"
         );
-        self.rows.push(LinearConstraint { a, b: 0.0 });
-        self.requests.push(request);
+        let row = LinearConstraint { a, b: 0.0 };
+        if self.requests.len() < self.safety_capacity {
+            self.rows.push(row);
+            self.requests.push(request);
+            return;
+        }
+        // Full: the farthest pair's row gives way to a closer one (the order does not matter
+        // to the QP; the critical pair, the closest, always stays).
+        let farthest = (0..self.requests.len()).max_by(|&x, &y| {
+            self.requests[x]
+                .closeness
+                .total_cmp(&self.requests[y].closeness)
+        });
+        if let Some(r) = farthest.filter(|&r| self.requests[r].closeness > request.closeness) {
+            self.rows[r] = row;
+            self.requests[r] = request;
+        }
     }
 
     /// Append a fixed row (a joint limit), after every safety row.
@@ -191,23 +210,16 @@ impl RowSources<'_> {
             for human in 0..self.scene.human.len() {
                 let pair = PairIndex { robot, human };
                 let is_critical = pair == critical;
-                if !is_critical && !self.pairs.is_candidate(pair) {
+                if is_critical {
+                    self.critical_outputs(pair, out);
+                }
+                // A pair whose phi cannot reach zero this sample cannot meet the criterion.
+                if !self.pairs.may_need_row(pair) {
                     continue;
                 }
                 let constraint = self.pair_constraint(pair);
                 let contact = self.pairs.contact(pair);
                 let closeness = contact.distance / self.settings.capsule_dmin(human);
-                if is_critical {
-                    out.phi = constraint.phi;
-                    out.d = contact.distance;
-                    out.d_dot = distance_dot(
-                        contact,
-                        &self.scene.robot[robot].motion,
-                        &self.scene.human[human],
-                    );
-                    out.critical_robot = robot as u32 + 1;
-                    out.critical_human = human as u32 + 1;
-                }
                 let dev = constraint.uncertainty;
                 if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
                     // phi' = c + a u <= -eta in the worst case
@@ -225,6 +237,26 @@ impl RowSources<'_> {
                 }
             }
         }
+    }
+
+    /// The critical pair's outputs: phi, distance, its rate and the 1-based capsules.
+    fn critical_outputs(&self, pair: PairIndex, out: &mut ControllerOutputs) {
+        let contact = self.pairs.contact(pair);
+        let d_dot = distance_dot(
+            contact,
+            &self.scene.robot[pair.robot].motion,
+            &self.scene.human[pair.human],
+        );
+        let dmin = self.settings.capsule_dmin(pair.human);
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        out.phi = value.phi;
+        out.d = contact.distance;
+        out.d_dot = d_dot;
+        out.critical_robot = pair.robot as u32 + 1;
+        out.critical_human = pair.human as u32 + 1;
     }
 
     /// `phi` of `pair` and the affine rate `phi' = c + a^T u` (eq. 9).

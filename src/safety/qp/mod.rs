@@ -33,10 +33,10 @@ use dual_active_set::DualOutcome;
 use interior_point::InteriorPoint;
 use rows::{Metric, RowSet};
 
-/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for: two per
-/// robot-human capsule pair plus the torque joint-limit rows, enough for a 7-DoF arm from URDF
-/// with 17 capsules (the Panda with fingers) and the 10-capsule human.
-const MAX_QP_ROWS: usize = 512;
+/// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for; the
+/// controller keeps the rows of the closest pairs when more would qualify (a 7-DoF arm from
+/// URDF with 17 capsules and the 10-capsule human).
+pub const MAX_QP_ROWS: usize = 128;
 
 /// Relative asymmetry of `Q` above which the problem is rejected.
 const SYMMETRY_TOLERANCE: f64 = 1e-9;
