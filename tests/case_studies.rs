@@ -285,7 +285,10 @@ fn invalid_inputs_give_a_safe_stop_and_no_nan() {
         ("NaN u_ref", Box::new(|i| i.u_ref[0] = f64::NAN)),
         ("NaN human point", Box::new(|i| i.human[3].a.y = f64::NAN)),
         ("human at 40 m/s", Box::new(|i| i.human[0].va.x = 40.0)),
-        ("joint far past its limit", Box::new(|i| i.q[4] = 9.0)),
+        (
+            "joint absurdly far past its limit",
+            Box::new(|i| i.q[4] = 500.0),
+        ),
     ];
     for (what, spoil) in cases {
         let mut bad = inputs.clone();

@@ -369,6 +369,11 @@ impl VariableTable {
         self.var_mut(ScalarType::Integer, vr).start = Start::Integer(Some(start));
     }
 
+    /// Set the start value of one Boolean.
+    pub fn set_boolean_start(&mut self, vr: u32, start: bool) {
+        self.var_mut(ScalarType::Boolean, vr).start = Start::Boolean(Some(start));
+    }
+
     /// Set `[min, max]` bounds of consecutive variables of one type (one pair per variable).
     pub fn set_bounds(&mut self, ty: ScalarType, vrs: Range<u32>, bounds: &[(f64, f64)]) {
         for (vr, &(lo, hi)) in vrs.zip(bounds) {

@@ -9,7 +9,7 @@ use crate::robot::JointVector;
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
 use super::human_history::HumanHistory;
 use super::io::ControllerOutputs;
-use super::limits::ControlMap;
+use super::limits::{ControlMap, InputBox};
 use super::near_pairs::{NearPairs, PairIndex};
 use super::qp::LinearConstraint;
 use super::scene::{RobotCapsuleState, Scene};
@@ -19,6 +19,17 @@ use super::settings::{SafetySettings, VelocitySource};
 /// them, so the central difference is exact up to rounding.
 const VELOCITY_PROBE: f64 = 1.0;
 
+/// How far below the best achievable robot contribution to the distance rate a
+/// no-approach row is put (m/s), so that the braking corner leaves the QP an interior.
+const NO_APPROACH_SLACK: f64 = 1e-6;
+
+/// The largest `g . u` over the box (at a vertex).
+fn highest_in_box(g: &JointVector, bounds: &InputBox) -> f64 {
+    (0..g.len())
+        .map(|j| (g[j] * bounds.lo[j]).max(g[j] * bounds.hi[j]))
+        .sum()
+}
+
 /// What a safety row asks of `phi' = c + a^T u`, its right-hand side set per relaxation level.
 #[derive(Clone, Copy, Debug)]
 pub(super) enum SafetyRow {
@@ -27,7 +38,7 @@ pub(super) enum SafetyRow {
         /// `c` of the worst case (phi per second).
         rate_offset: f64,
     },
-    /// Criterion II: `phi + dt phi' <= target`; `phi` and `rate_offset` as in the worst case.
+    /// Criterion II: `phi + h phi' <= target` over the look-ahead `h`; `phi` and `rate_offset` as in the worst case.
     Forward {
         /// phi plus the worst-case increase of the one-step prediction.
         phi: f64,
@@ -186,7 +197,7 @@ impl RowSources<'_> {
         rows: &mut RowSet,
         out: &mut ControllerOutputs,
     ) {
-        let (dt, criterion) = (self.settings.dt, self.settings.criterion);
+        let (horizon, criterion) = (self.settings.look_ahead(), self.settings.criterion);
         for robot in 0..self.scene.robot.len() {
             for human in 0..self.scene.human.len() {
                 let pair = PairIndex { robot, human };
@@ -216,13 +227,45 @@ impl RowSources<'_> {
                     rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
                 }
                 let next = constraint.phi
-                    + dt * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
+                    + horizon * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
                 if criterion.forward() && next + dev.next >= 0.0 {
-                    // phi + dt (c + a u) <= -eta dt in the worst case
+                    // phi + h (c + a u) <= -eta h in the worst case
                     let (phi, rate_offset) = (constraint.phi + dev.next, constraint.rate_offset);
                     let row = SafetyRow::Forward { phi, rate_offset };
                     rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
                 }
+            }
+        }
+    }
+
+    /// No-approach rows (`no_approach`): for every pair below its minimum distance, the
+    /// robot's own contribution to the distance rate after this sample, the human held still
+    /// and the closest points fixed on their links, `r = -n . (v_c + dt a_c(u))`, must be
+    /// `>= min(0, best)`, where `best` is the largest `r` an input in `bounds` gives: a robot
+    /// that cannot stop approaching within the sample brakes along the normal as hard as it
+    /// can. Linear in `u`, appended as fixed rows after the safety rows.
+    pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
+        for robot in 0..self.scene.robot.len() {
+            for human in 0..self.scene.human.len() {
+                let contact = self.pairs.contact(PairIndex { robot, human });
+                if !(contact.distance < self.settings.capsule_dmin(human)) {
+                    continue;
+                }
+                let state = &self.scene.robot[robot];
+                let (s, n) = (contact.s, contact.normal);
+                let velocity = state.motion.va * (1.0 - s) + state.motion.vb * s;
+                let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
+                let jac_c = state.jac_a * (1.0 - s) + state.jac_b * s;
+                let drift = bias + jac_c * self.map.b;
+                // r(u) = r0 + g . u; the row is -g . u <= r0 - min(0, best).
+                let r0 = -n.dot(&(velocity + drift * dt));
+                let g: JointVector = self.map.a.transpose() * (jac_c.transpose() * n) * -dt;
+                let best = r0 + highest_in_box(&g, bounds);
+                let floor = best.min(0.0) - NO_APPROACH_SLACK;
+                rows.push_limit(LinearConstraint {
+                    a: -g,
+                    b: r0 - floor,
+                });
             }
         }
     }
@@ -323,7 +366,7 @@ impl RowSources<'_> {
             contact.normal * (dphi_ddot * contact.t),
         ];
         let eps = 0.5 * self.settings.epsilon;
-        let dt = self.settings.dt;
+        let dt = self.settings.look_ahead();
         let deviation = |g: [Vec3; 2]| -> f64 {
             (0..2)
                 .map(|e| {

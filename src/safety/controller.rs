@@ -14,7 +14,7 @@ use super::braking::safe_stop;
 use super::constraint_rows::{RowSet, RowSources};
 use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
-use super::limits::{self, ControlMap, InputBox};
+use super::limits::{ControlMap, InputBox, JointLimits};
 use super::near_pairs::{CriticalPair, NearPairs};
 use super::qp::{QpSettings, SafeControlQp};
 use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SolveRecord};
@@ -34,6 +34,12 @@ struct SavedState {
 pub struct Controller {
     robot: Robot,
     settings: SafetySettings,
+    /// `settings` as a step uses them: `dt` the actual sample, the horizon resolved.
+    effective: SafetySettings,
+    /// The actual sample when it differs from `settings.dt` (s).
+    sample: Option<f64>,
+    /// Joint limits and braking decelerations.
+    limits: JointLimits,
     qp: SafeControlQp,
     predictor: HumanPredictor,
     /// Robot and human capsules of the last step and how fast they move.
@@ -67,7 +73,11 @@ impl Controller {
         let qp = SafeControlQp::new(robot.dof(), max_rows, QpSettings::default())
             .map_err(|e| ControllerError::Qp(e.to_string()))?;
         let predictor = Self::make_predictor(n_human, &settings)?;
+        let limits = JointLimits::of(&robot)?;
         Ok(Self {
+            effective: resolve(&settings, None, &limits),
+            sample: None,
+            limits,
             scene: Scene::new(n_robot, n_human),
             pairs: NearPairs::new(n_robot, n_human),
             human_history: HumanHistory::new(n_human),
@@ -110,11 +120,36 @@ impl Controller {
                 "the number of human capsules is fixed".into(),
             ));
         }
-        if settings.dt != self.settings.dt {
-            self.predictor = Self::make_predictor(self.human_count(), &settings)?;
+        let effective = resolve(&settings, self.sample, &self.limits);
+        if effective.dt != self.effective.dt {
+            self.predictor = Self::make_predictor(self.human_count(), &effective)?;
         }
         self.settings = settings;
+        self.effective = effective;
         Ok(())
+    }
+
+    /// Use `sample` (s) as the actual time between steps when it differs from `dt` (a
+    /// communication step other than the controller's sample time).
+    pub fn set_sample_time(&mut self, sample: f64) -> Result<(), ControllerError> {
+        if !(sample.is_finite() && sample > 0.0) {
+            return Err(ControllerError::Settings(format!(
+                "sample time {sample} s: must be finite and > 0"
+            )));
+        }
+        if self.sample == Some(sample) || (self.sample.is_none() && sample == self.settings.dt) {
+            return Ok(());
+        }
+        let effective = resolve(&self.settings, Some(sample), &self.limits);
+        self.predictor = Self::make_predictor(self.human_count(), &effective)?;
+        self.sample = Some(sample);
+        self.effective = effective;
+        Ok(())
+    }
+
+    /// The settings a step uses: `dt` the actual sample, `horizon` resolved.
+    pub fn effective_settings(&self) -> &SafetySettings {
+        &self.effective
     }
 
     /// The online human motion predictor.
@@ -175,7 +210,7 @@ impl Controller {
 
     /// Commit a sample: feed the human positions to the predictor (called once per step).
     pub fn commit(&mut self, inputs: &ControllerInputs) {
-        if validate(&self.robot, &self.settings, inputs).is_err() {
+        if validate(&self.robot, &self.effective, inputs).is_err() {
             return;
         }
         for (j, h) in inputs.human.iter().enumerate() {
@@ -185,14 +220,14 @@ impl Controller {
         // A rejected sample only means a gap in the history; the step itself stays valid.
         let _ = self.predictor.update(&self.positions);
         self.human_history
-            .record(&self.scene.human, self.settings.dt);
+            .record(&self.scene.human, self.effective.dt);
     }
 
     /// Critical-pair search: forward kinematics and all capsule distances; the pair with the
     /// smallest `d / dmin`.
     pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<CriticalPair> {
         self.prepare(inputs)?;
-        self.pairs.critical_pair(&self.settings)
+        self.pairs.critical_pair(&self.effective)
     }
 
     /// Control map, robot and human motion and the pair distances of a step; `None` when the
@@ -204,15 +239,15 @@ impl Controller {
         self.scene
             .update_robot(&self.robot, &kin, &inputs.dq, &ddq_ref);
         self.scene
-            .update_human(inputs, &self.settings, &self.predictor);
+            .update_human(inputs, &self.effective, &self.predictor);
         self.pairs
-            .update(&self.scene, &self.settings, &self.human_history);
+            .update(&self.scene, &self.effective, &self.human_history);
         Some(map)
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
     pub fn step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        self.outputs = match validate(&self.robot, &self.settings, inputs) {
+        self.outputs = match validate(&self.robot, &self.effective, inputs) {
             Err(bad) => {
                 self.last_invalid = Some(bad);
                 self.safe_stop(inputs, Status::InvalidInput)
@@ -234,29 +269,28 @@ impl Controller {
             ..ControllerOutputs::default()
         };
         self.rows.clear();
-        if let Some(critical) = self.pairs.critical(&self.settings) {
-            let sources = RowSources {
-                settings: &self.settings,
-                scene: &self.scene,
-                pairs: &self.pairs,
-                predictor: &self.predictor,
-                history: &self.human_history,
-                map: &map,
-            };
+        let mut bounds = InputBox::of(&self.robot);
+        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
+        if self.robot.input_kind() == InputKind::Acceleration {
+            self.limits.tighten_box(q, dq, dt, &mut bounds);
+        }
+        let sources = RowSources {
+            settings: &self.effective,
+            scene: &self.scene,
+            pairs: &self.pairs,
+            predictor: &self.predictor,
+            history: &self.human_history,
+            map: &map,
+        };
+        if let Some(critical) = self.pairs.critical(&self.effective) {
             sources.push_safety_rows(&inputs.u_ref, critical, &mut self.rows, &mut out);
         }
-        let mut bounds = InputBox::of(&self.robot);
-        let dt = self.settings.dt;
-        let (q, dq) = (&inputs.q, &inputs.dq);
-        let mut relaxed = match self.robot.input_kind() {
-            InputKind::Acceleration => {
-                limits::tighten_box_by_joint_limits(&self.robot, q, dq, dt, &mut bounds)
-            }
-            InputKind::Torque => {
-                limits::push_joint_limit_rows(&self.robot, q, dq, dt, &map, &mut self.rows);
-                false
-            }
-        };
+        if self.robot.input_kind() == InputKind::Torque {
+            self.limits.push_rows(q, dq, dt, &map, &mut self.rows);
+        }
+        if self.effective.no_approach {
+            sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
+        }
         let q_weight = qp_weight(&self.robot, q);
         let terms = QpTerms {
             weight: &q_weight,
@@ -266,7 +300,7 @@ impl Controller {
         let solved = solve_relaxing(
             &mut self.qp,
             &mut self.rows,
-            &self.settings,
+            &self.effective,
             terms,
             &mut self.last_solve,
         );
@@ -280,7 +314,7 @@ impl Controller {
                 ..out
             };
         };
-        relaxed |= control.relaxed;
+        let relaxed = control.relaxed;
         out.u = control.u;
         out.active = (0..self.robot.dof()).any(|j| control.u[j] != inputs.u_ref[j]);
         out.status = match (out.active, relaxed) {
@@ -292,7 +326,19 @@ impl Controller {
     }
 
     fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
-        let (robot, settings) = (&self.robot, &self.settings);
+        let (robot, settings) = (&self.robot, &self.effective);
         safe_stop(robot, settings, &inputs.q, &inputs.dq, &mut self.qp, status)
+    }
+}
+
+/// `settings` with the actual `sample` as `dt` and the horizon resolved: the given one or the
+/// robot's stopping time from its speed limit, at least the sample.
+fn resolve(settings: &SafetySettings, sample: Option<f64>, limits: &JointLimits) -> SafetySettings {
+    let dt = sample.unwrap_or(settings.dt);
+    let horizon = settings.horizon.unwrap_or(limits.stopping_time()).max(dt);
+    SafetySettings {
+        dt,
+        horizon: Some(horizon),
+        ..settings.clone()
     }
 }

@@ -1,12 +1,17 @@
 //! Input bounds (Omega) and joint limits (U_Gamma) as constraints on `u`.
 //!
-//! Joint limits look one sample ahead with `u` held: `dq + dt q''` within the speed limit and
-//! `q + dt dq + dt^2/2 q''` within the position limits, where `q'' = A u + b` (the control map).
+//! Joint limits keep every joint viable (see [`super::viability`]): within one sample its
+//! speed stays within the limit and it can still stop before its position limits with the
+//! deceleration its drive always has. For acceleration input they tighten the input box,
+//! for torque input they are rows on `q'' = A u + b` (the control map).
 
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot};
+use crate::math::SplitMix64;
+use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::constraint_rows::RowSet;
 use super::qp::LinearConstraint;
+use super::viability::JointRange;
+use super::ControllerError;
 
 /// `q'' = a u + b`: identity for acceleration input, `M^-1 (u - N)` for torque input.
 #[derive(Clone, Copy, Debug)]
@@ -75,74 +80,161 @@ impl InputBox {
     }
 }
 
-/// Tighten the box of an acceleration-driven robot by its joint limits.
-///
-/// Joint by joint, the position limit is dropped when it contradicts the speed limit or the
-/// input bound, and the speed limit when it contradicts the input bound: the returned flag
-/// says whether anything was dropped.
-pub(super) fn tighten_box_by_joint_limits(
-    robot: &Robot,
-    q: &JointVector,
-    dq: &JointVector,
-    dt: f64,
-    bounds: &mut InputBox,
-) -> bool {
-    let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
-    let half_dt2 = 0.5 * dt * dt;
-    let mut dropped = false;
-    let (lo, hi) = (&mut bounds.lo, &mut bounds.hi);
-    for j in 0..robot.dof() {
-        let speed = ((-dq_max[j] - dq[j]) / dt, (dq_max[j] - dq[j]) / dt);
-        let reach = q[j] + dt * dq[j];
-        let position = ((q_min[j] - reach) / half_dt2, (q_max[j] - reach) / half_dt2);
-        let (l1, h1) = (lo[j].max(speed.0), hi[j].min(speed.1));
-        if l1 > h1 {
-            dropped = true;
-            continue;
-        }
-        let (l2, h2) = (l1.max(position.0), h1.min(position.1));
-        if l2 > h2 {
-            dropped = true;
-            (lo[j], hi[j]) = (l1, h1);
-        } else {
-            (lo[j], hi[j]) = (l2, h2);
-        }
-    }
-    dropped
+/// The fraction of the sampled torque headroom a torque robot's braking deceleration uses:
+/// the bound is taken over sampled states, so it keeps a tenth in reserve between samples.
+const TORQUE_HEADROOM_SHARE: f64 = 0.9;
+/// Grid points per joint for the mass-matrix bound of a robot with at most two joints.
+const GRID_POINTS: usize = 65;
+/// Random postures for the mass-matrix bound of a robot with more joints.
+const RANDOM_POSTURES: usize = 4096;
+
+/// Every joint's limits and the deceleration it can always produce, fixed per robot.
+#[derive(Clone, Debug)]
+pub(super) struct JointLimits {
+    ranges: [JointRange; MAX_DOF],
+    dof: usize,
 }
 
-/// Joint-limit rows of a torque-driven robot, appended to `rows` after its safety rows.
-pub(super) fn push_joint_limit_rows(
-    robot: &Robot,
-    q: &JointVector,
-    dq: &JointVector,
-    dt: f64,
-    map: &ControlMap,
-    rows: &mut RowSet,
-) {
-    let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
-    let half_dt2 = 0.5 * dt * dt;
-    for j in 0..robot.dof() {
-        let a_row: JointVector = map.a.row(j).transpose();
-        let b_j = map.b[j];
-        // dq + dt (a u + b) <= dq_max  and  >= -dq_max
-        rows.push_limit(LinearConstraint {
-            a: a_row * dt,
-            b: dq_max[j] - dq[j] - dt * b_j,
-        });
-        rows.push_limit(LinearConstraint {
-            a: -a_row * dt,
-            b: dq_max[j] + dq[j] + dt * b_j,
-        });
-        // q + dt dq + dt^2/2 (a u + b) within [q_min, q_max]
-        let reach = q[j] + dt * dq[j] + half_dt2 * b_j;
-        rows.push_limit(LinearConstraint {
-            a: a_row * half_dt2,
-            b: q_max[j] - reach,
-        });
-        rows.push_limit(LinearConstraint {
-            a: -a_row * half_dt2,
-            b: reach - q_min[j],
-        });
+impl JointLimits {
+    /// The limits of `robot`. Acceleration input: the deceleration is `u_max`. Torque input:
+    /// `D_j = s d_j` with `d_j = u_max_j / max M_jj` and the largest `s` with
+    /// `sum_k max|M_jk| D_k + max|N_j| <= u_max_j` for every joint (maxima over sampled
+    /// postures and speeds up to the limit), times [`TORQUE_HEADROOM_SHARE`]: then braking
+    /// every joint at once at up to `D` is within the torque bounds in every state.
+    pub fn of(robot: &Robot) -> Result<Self, ControllerError> {
+        let decel = match robot.input_kind() {
+            InputKind::Acceleration => robot.u_max(),
+            InputKind::Torque => torque_decelerations(robot)?,
+        };
+        let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+        let mut ranges = [JointRange {
+            q_min: 0.0,
+            q_max: 0.0,
+            dq_max: 0.0,
+            decel: 1.0,
+        }; MAX_DOF];
+        for (j, range) in ranges.iter_mut().enumerate().take(robot.dof()) {
+            *range = JointRange {
+                q_min: q_min[j],
+                q_max: q_max[j],
+                dq_max: dq_max[j],
+                decel: decel[j],
+            };
+        }
+        Ok(Self {
+            ranges,
+            dof: robot.dof(),
+        })
     }
+
+    /// The time to stop from the speed limit at the guaranteed deceleration, slowest joint (s).
+    pub fn stopping_time(&self) -> f64 {
+        self.ranges[..self.dof]
+            .iter()
+            .map(|r| r.dq_max / r.decel)
+            .fold(0.0, f64::max)
+    }
+
+    /// Tighten the box of an acceleration-driven robot to the viable accelerations over the
+    /// sample `dt` (never empty: past a limit it shrinks to the returning acceleration).
+    pub fn tighten_box(&self, q: &JointVector, dq: &JointVector, dt: f64, bounds: &mut InputBox) {
+        for j in 0..self.dof {
+            (bounds.lo[j], bounds.hi[j]) =
+                self.ranges[j].acceleration_range(q[j], dq[j], dt, bounds.lo[j], bounds.hi[j]);
+        }
+    }
+
+    /// Rows of a torque-driven robot, appended to `rows` after its safety rows: every joint's
+    /// acceleration `A_j u + b_j` within its viable range over the sample `dt`.
+    pub fn push_rows(
+        &self,
+        q: &JointVector,
+        dq: &JointVector,
+        dt: f64,
+        map: &ControlMap,
+        rows: &mut RowSet,
+    ) {
+        for j in 0..self.dof {
+            let range = &self.ranges[j];
+            let (lo, hi) =
+                range.acceleration_range(q[j], dq[j], dt, f64::NEG_INFINITY, f64::INFINITY);
+            let a_row: JointVector = map.a.row(j).transpose();
+            rows.push_limit(LinearConstraint {
+                a: a_row,
+                b: hi - map.b[j],
+            });
+            rows.push_limit(LinearConstraint {
+                a: -a_row,
+                b: map.b[j] - lo,
+            });
+        }
+    }
+}
+
+/// The braking deceleration of every joint of a torque robot (see [`JointLimits::of`]).
+fn torque_decelerations(robot: &Robot) -> Result<JointVector, ControllerError> {
+    let n = robot.dof();
+    let (mass_bound, bias_bound) = dynamics_bounds(robot)?;
+    let u_max = robot.u_max();
+    let mut scale = JointVector::zeros();
+    for j in 0..n {
+        scale[j] = u_max[j] / mass_bound[(j, j)];
+    }
+    let mut share = f64::INFINITY;
+    for j in 0..n {
+        let demand: f64 = (0..n).map(|k| mass_bound[(j, k)] * scale[k]).sum();
+        share = share.min((u_max[j] - bias_bound[j]) / demand);
+    }
+    if !(share > 0.0 && share.is_finite()) {
+        return Err(ControllerError::Settings(
+            "the torque bounds cannot brake the robot against its bias forces at the speed limit"
+                .into(),
+        ));
+    }
+    Ok(scale * (share * TORQUE_HEADROOM_SHARE))
+}
+
+/// Entry-wise maxima of `|M(q)|` and `|N(q, dq)|` over sampled postures within the joint
+/// limits and speeds in `{-dq_max, 0, dq_max}` per joint.
+fn dynamics_bounds(robot: &Robot) -> Result<(JointMatrix, JointVector), ControllerError> {
+    let n = robot.dof();
+    let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+    let failed = |e: crate::robot::RobotError| ControllerError::Settings(e.to_string());
+    let mut mass = JointMatrix::zeros();
+    let mut bias = JointVector::zeros();
+    let mut rng = SplitMix64::new(0x5afe_b4a6e);
+    let postures = if n <= 2 {
+        GRID_POINTS.pow(n as u32)
+    } else {
+        RANDOM_POSTURES
+    };
+    let speed_corners = 3usize.pow(n as u32).min(729);
+    for p in 0..postures {
+        let mut q = JointVector::zeros();
+        let mut index = p;
+        for j in 0..n {
+            let f = if n <= 2 {
+                let k = index % GRID_POINTS;
+                index /= GRID_POINTS;
+                k as f64 / (GRID_POINTS - 1) as f64
+            } else {
+                rng.next_f64()
+            };
+            q[j] = q_min[j] + f * (q_max[j] - q_min[j]);
+        }
+        let m = robot.mass_matrix(&q).map_err(failed)?;
+        mass = mass.zip_map(&m, |a, b| a.max(b.abs()));
+        for c in 0..speed_corners {
+            let mut dq = JointVector::zeros();
+            let mut code = c;
+            for j in 0..n {
+                dq[j] = (code % 3) as f64 - 1.0;
+                dq[j] *= dq_max[j];
+                code /= 3;
+            }
+            let nb = robot.bias_forces(&q, &dq).map_err(failed)?;
+            bias = bias.zip_map(&nb, |a, b| a.max(b.abs()));
+        }
+    }
+    Ok((mass, bias))
 }

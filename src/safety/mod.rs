@@ -19,6 +19,7 @@ mod relaxation;
 mod scene;
 mod settings;
 mod validation;
+mod viability;
 
 pub use controller::Controller;
 pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
@@ -28,6 +29,7 @@ pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
 pub use near_pairs::CriticalPair;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
+pub use viability::JointRange;
 
 use thiserror::Error;
 

@@ -178,7 +178,8 @@ fn phi_could_reach_zero(
     robot_accel: f64,
     j: usize,
 ) -> bool {
-    let dt = settings.dt;
+    // Over the forward-looking horizon, which is at least the sample.
+    let dt = settings.look_ahead();
     let nearest = lower_bound - closing_speed * dt - 0.5 * robot_accel * dt * dt;
     if nearest <= NEAR_PAIR_FLOOR {
         return true;

@@ -63,7 +63,7 @@ struct RowBound {
 }
 
 /// Solve with the full margin first (status 1), then relax it level by level (status 2):
-/// reactive rows ask `phi' <= -eta / 2^L`, forward-looking rows `phi(t + dt) <= rho_L phi`
+/// reactive rows ask `phi' <= -eta / 2^L`, forward-looking rows `phi(t + h) <= rho_L phi`
 /// with `rho_L = 1 - 2^-L` (a pair already inside the unsafe set must still get better),
 /// and last only that no pair gets worse. Each row takes the strictest of these, from the
 /// current level on, that some input in the box meets, so one pair the robot cannot help
@@ -179,7 +179,7 @@ impl Ladder<'_> {
 
     /// Right-hand side of safety row `r` at relaxation `level`.
     fn level_bound(&self, r: usize, level: i32) -> f64 {
-        let (eta, dt) = (self.settings.eta, self.settings.dt);
+        let (eta, horizon) = (self.settings.eta, self.settings.look_ahead());
         let no_worse = level >= self.no_worse_level();
         let margin = if no_worse {
             0.0
@@ -195,7 +195,7 @@ impl Ladder<'_> {
             SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
             SafetyRow::Forward { phi, rate_offset } => {
                 let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
-                (target - phi) / dt - rate_offset - margin
+                (target - phi) / horizon - rate_offset - margin
             }
         }
     }

@@ -67,6 +67,12 @@ pub struct SafetySettings {
     pub pair_band: f64,
     /// How many times `eta` is halved before the controller gives up and brakes.
     pub eta_relaxations: u32,
+    /// While a pair is below its minimum distance, the robot's own motion may not bring it
+    /// closer after this sample (beyond what braking within the sample allows).
+    pub no_approach: bool,
+    /// Look-ahead of the forward-looking criterion (s); `None`: the time the slowest joint
+    /// needs to stop from its speed limit. Never shorter than the sample.
+    pub horizon: Option<f64>,
 }
 
 impl SafetySettings {
@@ -85,6 +91,8 @@ impl SafetySettings {
             epsilon: 0.05,
             pair_band: 0.15,
             eta_relaxations: 4,
+            no_approach: true,
+            horizon: None,
         }
     }
 
@@ -128,6 +136,25 @@ impl SafetySettings {
     pub fn pair_band(mut self, band: f64) -> Self {
         self.pair_band = band;
         self
+    }
+
+    /// Set whether the robot may approach a pair below its minimum distance (false: the
+    /// paper's behaviour).
+    pub fn no_approach(mut self, no_approach: bool) -> Self {
+        self.no_approach = no_approach;
+        self
+    }
+
+    /// Set the forward-looking horizon (s); `None`: from the robot's braking ability.
+    pub fn horizon(mut self, horizon: Option<f64>) -> Self {
+        self.horizon = horizon;
+        self
+    }
+
+    /// Look-ahead of the forward-looking criterion (s): `horizon`, at least `dt`; `dt` when
+    /// unset (the controller sets it from the robot before a step).
+    pub fn look_ahead(&self) -> f64 {
+        self.horizon.unwrap_or(self.dt).max(self.dt)
     }
 
     /// Effective minimum distance of human capsule `i` (m).
@@ -183,6 +210,11 @@ impl SafetySettings {
         }
         if !(self.dt.is_finite() && self.dt > 0.0) {
             return bad("dt", self.dt, "must be > 0");
+        }
+        if let Some(h) = self.horizon {
+            if !(h.is_finite() && h > 0.0) {
+                return bad("horizon", h, "must be finite and > 0");
+            }
         }
         if !(self.epsilon > 0.0 && self.epsilon < 1.0) {
             return bad("epsilon", self.epsilon, "must be in (0, 1)");

@@ -6,8 +6,9 @@ use crate::robot::Robot;
 use super::io::{ControllerInputs, InvalidInput, Signal};
 use super::settings::SafetySettings;
 
-/// A joint more than this beyond its limit (rad) is not a physical state.
-const JOINT_RANGE_SLACK: f64 = std::f64::consts::PI;
+/// A joint more than this beyond its limit (rad) is not a physical state; closer, it is a
+/// plant that overshot and gets the control that brings it back.
+const JOINT_RANGE_SLACK: f64 = 100.0;
 /// A joint faster than this multiple of its speed limit is not a physical state.
 const JOINT_SPEED_FACTOR: f64 = 10.0;
 /// No human point is farther from the origin than this (m).
@@ -66,7 +67,7 @@ fn validate_joints(robot: &Robot, inputs: &ControllerInputs) -> Result<(), Inval
             return bad(Signal::Q, j, q, "not a finite number");
         }
         if q < q_min[j] - JOINT_RANGE_SLACK || q > q_max[j] + JOINT_RANGE_SLACK {
-            return bad(Signal::Q, j, q, "more than pi beyond the joint limit");
+            return bad(Signal::Q, j, q, "more than 100 rad beyond the joint limit");
         }
         if !dq.is_finite() {
             return bad(Signal::Dq, j, dq, "not a finite number");

@@ -48,6 +48,8 @@ pub struct SafetyControllerModel {
     initial: ControllerState,
     /// The rejected input logged last, so a bad input is reported once, not every step.
     last_invalid: Option<InvalidInput>,
+    /// Whether a communication step other than `dt` has been reported.
+    step_warned: bool,
 }
 
 impl SafetyControllerModel {
@@ -72,6 +74,7 @@ impl SafetyControllerModel {
             initial,
             vr,
             last_invalid: None,
+            step_warned: false,
         })
     }
 
@@ -164,6 +167,23 @@ impl SafetyControllerModel {
         Ok(())
     }
 
+    /// The communication step is the actual sample of the prediction; one warning when it
+    /// differs from `dt`.
+    fn use_sample(&mut self, step: f64) -> Result<(), ModelError> {
+        let dt = self.controller.settings().dt;
+        if (step - dt).abs() > 1e-9 * dt && !self.step_warned {
+            self.step_warned = true;
+            let t = self.state.time;
+            self.core.log(
+                LogCategory::Warning,
+                format!(
+                    "t = {t} s: communication step {step} s differs from dt = {dt} s; the controller predicts over the actual step"
+                ),
+            );
+        }
+        self.controller.set_sample_time(step).map_err(config_error)
+    }
+
     fn is_input(&self, vr: u32) -> bool {
         let v = &self.vr;
         v.q.contains(&vr)
@@ -187,6 +207,8 @@ fn settings_from(
 ) -> Result<SafetySettings, ModelError> {
     let real = |v: u32| values.reals[v as usize];
     let int = |v: u32| values.integers[v as usize];
+    // 0: from the robot's braking ability.
+    let horizon = Some(real(vr.horizon)).filter(|&h| h != 0.0);
     let criterion: Criterion = decode("criterion", int(vr.criterion))?;
     let source: VelocitySource = decode("velocity_source", int(vr.velocity_source))?;
     let index = match decode("index_form", int(vr.index_form))? {
@@ -205,7 +227,9 @@ fn settings_from(
         .index(index)
         .criterion(criterion)
         .velocity_source(source)
-        .pair_band(real(vr.pair_band));
+        .pair_band(real(vr.pair_band))
+        .horizon(horizon)
+        .no_approach(values.booleans[vr.no_approach as usize]);
     settings.epsilon = real(vr.epsilon);
     settings.validate().map_err(config_error)?;
     Ok(settings)
@@ -262,6 +286,7 @@ impl Model for SafetyControllerModel {
 
     fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         self.refresh()?;
+        self.use_sample(step)?;
         self.controller.commit(&self.inputs);
         self.state.time = time + step;
         Ok(())

@@ -44,6 +44,8 @@ pub(super) struct ControllerVrs {
     pub(super) dt: u32,
     pub(super) epsilon: u32,
     pub(super) pair_band: u32,
+    pub(super) horizon: u32,
+    pub(super) no_approach: u32,
     pub(super) criterion: u32,
     pub(super) velocity_source: u32,
     pub(super) index_form: u32,
@@ -263,6 +265,13 @@ pub(super) fn controller_table(
         defaults.pair_band,
         true,
     );
+    let horizon = param(
+        "horizon",
+        "s",
+        "look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its speed limit",
+        0.0,
+        true,
+    );
     for (i, (h, spec)) in humans.iter_mut().zip(&human.capsules).enumerate() {
         let i1 = i + 1;
         h.radius = param(
@@ -283,6 +292,17 @@ pub(super) fn controller_table(
             true,
         );
     }
+    let no_approach = t.boolean(
+        "no_approach",
+        Causality::Parameter,
+        "below its minimum distance, a pair may not get closer by the robot's own motion",
+    );
+    t.set_boolean_start(no_approach, defaults.no_approach);
+    t.set_variability(
+        ScalarType::Boolean,
+        no_approach..no_approach + 1,
+        Variability::Tunable,
+    );
     let joint_param =
         |t: &mut VariableTable, name: &str, unit: &'static str, what: &str, starts: &[f64]| {
             let vrs = t.real_vector(name, n, Causality::Parameter, unit, what);
@@ -365,6 +385,8 @@ pub(super) fn controller_table(
         dt,
         epsilon,
         pair_band,
+        horizon,
+        no_approach,
         criterion,
         velocity_source,
         index_form,
