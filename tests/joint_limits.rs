@@ -93,6 +93,7 @@ fn viable_accelerations_exist_in_the_box_and_keep_every_next_state_viable() {
 fn highest_position_while_braking(q: f64, v: f64, decel: f64, dt: f64) -> f64 {
     let (mut q, mut v, mut highest) = (q, v, q);
     while v > 0.0 {
+        let stops = v < decel * dt;
         let u = -(v / dt).min(decel);
         // Independent of exact_step: 100 explicit sub-steps of the held acceleration.
         let h = dt / 100.0;
@@ -101,7 +102,10 @@ fn highest_position_while_braking(q: f64, v: f64, decel: f64, dt: f64) -> f64 {
             v += u * h;
             highest = highest.max(q);
         }
-        v = v.max(0.0);
+        // The last sample ends at rest by construction; sub-step rounding must not restart it.
+        if stops || v < 0.0 {
+            v = 0.0;
+        }
     }
     highest
 }
