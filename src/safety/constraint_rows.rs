@@ -248,7 +248,7 @@ impl RowSources<'_> {
         for robot in 0..self.scene.robot.len() {
             for human in 0..self.scene.human.len() {
                 let contact = self.pairs.contact(PairIndex { robot, human });
-                if !(contact.distance < self.settings.capsule_dmin(human)) {
+                if contact.distance >= self.settings.capsule_dmin(human) {
                     continue;
                 }
                 let state = &self.scene.robot[robot];
