@@ -373,7 +373,8 @@ fn close_inputs(fixture: &Fixture) -> ControllerInputs {
     loop {
         let inputs = scenario.inputs().clone();
         let out = reference.step(&inputs);
-        if out.status != Status::PassThrough || scenario.step > 200 {
+        // Modified with the pair moving (the joint limits or the look-ahead may modify first).
+        if (out.status != Status::PassThrough && out.d_dot.abs() > 1e-3) || scenario.step > 200 {
             assert!(out.d_dot.abs() > 1e-3, "{out:?}");
             return inputs;
         }
