@@ -99,7 +99,11 @@ def test_phi_is_the_papers_index(run):
 def test_controller_switches_on_and_pushes_the_robot_away(run):
     result, robot, start, u_ref = run
     radii = [float(start[f"human[{i}].radius"]) for i in range(1, 11)]
-    k_d, h, eta = float(start["k_d"]), float(start["dt"]), float(start["eta"])
+    k_d, dt, eta = float(start["k_d"]), float(start["dt"]), float(start["eta"])
+    # The forward look-ahead: `horizon`, 0 meaning the slowest joint's stopping time from its
+    # speed limit at its input bound; never shorter than dt.
+    stopping = max(float(start[f"dq_max[{j}]"]) / float(start[f"u_max[{j}]"]) for j in range(1, 7))
+    h = max(float(start["horizon"]) or stopping, dt)
     active = result["active"].astype(bool)
     status = result["status"]
     assert not active[0], "the human starts 1.6 m away: nothing to do"
@@ -115,8 +119,8 @@ def test_controller_switches_on_and_pushes_the_robot_away(run):
         toward_with_u, toward_with_ref = n @ (jac @ u), n @ (jac @ u_ref)
         # The modified control accelerates the critical robot point less toward the human.
         assert toward_with_u < toward_with_ref, (row["time"], toward_with_u, toward_with_ref)
-        # Forward-looking criterion, to first order: phi(k+1) = phi + dt phi' <= -eta dt with u
-        # (eq. 9's margin over one step), while u_ref would have made it non-negative.
+        # Forward-looking criterion, to first order: phi(t + h) = phi + h phi' <= -eta h with u
+        # (eq. 9's margin over the look-ahead), while u_ref would have made it non-negative.
         centre = d + radii[int(row["critical_human"]) - 1] + robot.capsules[ri - 1]["radius"]
         tangential = max(SPEED**2 - d_dot**2, 0.0) / centre
 
