@@ -4,10 +4,13 @@
 //! The mock integrates its input: x' = u, output y = x + gain * u (direct feedthrough). Every
 //! expected value is computed here from that law, independently of the FMI layer.
 
+mod common;
+
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
+use common::variable;
 use corobot_safety::fmi2::*;
 use corobot_safety::models::{
     Causality, FmuModel, LogCategory, ModelError, Phase, Start, Variability, Variable,
@@ -39,29 +42,6 @@ struct Mock {
     steps: i32,
     label: String,
     log: Vec<(LogCategory, String)>,
-}
-
-fn variable(
-    name: &str,
-    vr: u32,
-    start: Start,
-    causality: Causality,
-    variability: Variability,
-) -> Variable {
-    Variable {
-        name: name.into(),
-        value_reference: vr,
-        start,
-        causality,
-        variability,
-        initial: None,
-        unit: None,
-        description: String::new(),
-        min: None,
-        max: None,
-        declared_type: None,
-        depends_on: None,
-    }
 }
 
 impl Mock {
@@ -959,16 +939,12 @@ fn fmi2_instantiate_checks_type_guid_and_resources() {
     let uri = CString::new(uri).unwrap();
     let wrong = c"{11111111-2222-3333-4444-555555555555}";
     let guid = CString::new(config.guid()).unwrap();
+    // Every refused call but the last shares the resource location and callbacks.
+    let instantiate = |name: *const c_char, kind, guid: *const c_char| unsafe {
+        fmi2Instantiate(name, kind, guid, uri.as_ptr(), &functions, 0, 0)
+    };
     unsafe {
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            wrong.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2CoSimulation, wrong.as_ptr());
         assert!(c.is_null());
         let messages = log.messages();
         assert!(
@@ -980,39 +956,15 @@ fn fmi2_instantiate_checks_type_guid_and_resources() {
             "{messages}"
         );
 
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2ModelExchange,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2ModelExchange, guid.as_ptr());
         assert!(c.is_null());
         assert!(log.messages().contains("co-simulation only"));
 
-        let c = fmi2Instantiate(
-            c"i".as_ptr(),
-            fmi2Type_fmi2CoSimulation,
-            null(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(c"i".as_ptr(), fmi2Type_fmi2CoSimulation, null());
         assert!(c.is_null());
         assert!(log.messages().contains("fmuGUID is NULL"));
 
-        let c = fmi2Instantiate(
-            null(),
-            fmi2Type_fmi2CoSimulation,
-            guid.as_ptr(),
-            uri.as_ptr(),
-            &functions,
-            0,
-            0,
-        );
+        let c = instantiate(null(), fmi2Type_fmi2CoSimulation, guid.as_ptr());
         assert!(c.is_null());
         let records = log.take();
         assert_eq!(records[0].message, "fmi2Instantiate: instanceName is NULL");
@@ -1058,5 +1010,48 @@ fn instances_are_independent_across_threads() {
         let (x, t) = worker.join().unwrap();
         let expected = (k + 1) as f64 * t;
         assert!((x - expected).abs() < 1e-9, "worker {k}: {x} vs {expected}");
+    }
+}
+
+/// A step whose end time `t + h` overflows is refused with a logged reason by every shipped
+/// model (the check is in the FMI layer) and leaves the time where it was. Generated: start
+/// times near the top of the range and step sizes that overflow it by various margins.
+#[test]
+fn a_step_whose_end_time_overflows_is_refused_for_every_model() {
+    let mut cases = Vec::new();
+    for start in [f64::MAX, 1.7e308, 1.0e308] {
+        for h in [f64::MAX, 1.0e308, 0.9e308, 2.0e292] {
+            if !(start + h).is_finite() {
+                cases.push((start, h));
+            }
+        }
+    }
+    assert!(cases.len() >= 8);
+    for config in corobot_safety::models::builtin_configs() {
+        for &(start, h) in &cases {
+            let log = Box::<Log>::default();
+            let functions = callbacks(&log);
+            let model = config.build().expect("built-in model builds");
+            let c =
+                unsafe { instantiate_with_model(model, GUID, "overflow", Some(&functions), false) };
+            let s = Slave { c, log };
+            s.initialize(start);
+            let status = s.step(start, h);
+            let what = format!("{} from t = {start:e} by {h:e}", config.model_identifier());
+            assert_eq!(status, ERROR, "{what}");
+            let records = s.log.take();
+            assert!(
+                errors(&records)
+                    .iter()
+                    .any(|r| r.message.contains("not finite")),
+                "{what}: no logged reason in {records:?}"
+            );
+            let mut time = f64::NAN;
+            unsafe { fmi2GetRealStatus(s.c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut time) };
+            assert_eq!(
+                time, start,
+                "{what}: the refused step must not move the time"
+            );
+        }
     }
 }

@@ -2,11 +2,14 @@
 //! of SafetyController_m16ib and ArmPlant_m16ib matches the in-process library, and two
 //! controller instances in one process keep their own parameters.
 
+mod common;
+
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
+use common::assert_same_discrete_outputs;
 use corobot_safety::geometry::{capsule_distance, Capsule};
 use corobot_safety::human::{body10_capsules, CapsuleMotion, HumanDescription, HumanPose};
 use corobot_safety::models::{builtin_configs, FmuConfig, ModelKind};
@@ -243,21 +246,7 @@ fn assert_close(got: &ControllerOutputs, want: &ControllerOutputs, n: usize, wha
             "{what}: {got:?} vs {want:?}"
         );
     }
-    assert_eq!(
-        (
-            got.active,
-            got.critical_robot,
-            got.critical_human,
-            got.status
-        ),
-        (
-            want.active,
-            want.critical_robot,
-            want.critical_human,
-            want.status
-        ),
-        "{what}"
-    );
+    assert_same_discrete_outputs(got, want, what);
     g.iter().zip(&w).all(|(a, b)| a.to_bits() == b.to_bits())
 }
 
@@ -303,12 +292,17 @@ fn min_distance(robot: &Robot, human: &HumanDescription, q: &JointVector) -> f64
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The m16ib robot, the body10 human and the robot's joint count.
+fn m16ib_and_body10() -> (Robot, HumanDescription, usize) {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let n = robot.dof();
+    (robot, HumanDescription::body10(), n)
+}
+
 #[test]
 fn closed_loop_of_imported_controller_and_plant_matches_the_library() {
     let (controller_fmu, plant_fmu) = packaged();
-    let robot = Robot::builtin("m16ib").unwrap();
-    let human = HumanDescription::body10();
-    let n = robot.dof();
+    let (robot, human, n) = m16ib_and_body10();
     let dmin = human
         .capsules
         .iter()
@@ -387,9 +381,7 @@ fn closed_loop_of_imported_controller_and_plant_matches_the_library() {
 #[test]
 fn two_controller_instances_keep_their_own_parameters() {
     let (controller_fmu, _) = packaged();
-    let robot = Robot::builtin("m16ib").unwrap();
-    let human = HumanDescription::body10();
-    let n = robot.dof();
+    let (robot, human, n) = m16ib_and_body10();
     let controller_import = import(controller_fmu);
     let cvrs = ControllerVrs::new(&controller_import, n, human.capsules.len());
     let (dmin_a, dmin_b) = (0.25, 0.45);

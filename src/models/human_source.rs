@@ -9,7 +9,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, ScenarioKind, SCENARIO};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -53,7 +53,11 @@ struct HumanVrs {
     center_x: u32,
     center_y: u32,
     radius: u32,
+    speed: u32,
 }
+
+/// Largest |centre coordinate| and radius of a scripted motion (m).
+pub const SCENE_EXTENT: f64 = 1.0e3;
 
 /// Everything that changes while the source runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -147,12 +151,17 @@ impl HumanSource {
                 Scenario::Approach(approach)
             }
             ScenarioKind::RandomGoals => {
-                let goals = RandomGoals::with_params(
-                    random_goal_params(self.body),
-                    seed as u32 as u64,
-                    DEFAULT_HORIZON_S,
-                )
-                .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
+                let speed = values.reals[self.vr.speed as usize];
+                if !(speed > 0.0 && speed <= MAX_SPEED) {
+                    let why = format!("must be in (0, {MAX_SPEED}] m/s");
+                    return Err(invalid("speed", speed.to_string(), why));
+                }
+                let params = RandomGoalsParams {
+                    max_speed: speed,
+                    ..random_goal_params(self.body)
+                };
+                let goals = RandomGoals::with_params(params, seed as u32 as u64, DEFAULT_HORIZON_S)
+                    .map_err(|e| invalid("seed", seed.to_string(), e.to_string()))?;
                 Scenario::RandomGoals(goals)
             }
             ScenarioKind::Replay => {
@@ -236,7 +245,12 @@ fn approach_params(body: Body) -> ApproachParams {
     }
 }
 
-/// The random-goal scenario of each body, around the origin.
+/// Fastest walking speed the `speed` parameter accepts (m/s): the controller's plausibility
+/// limit for a human point.
+const MAX_SPEED: f64 = 15.0;
+
+/// The random-goal scenario of each body, around the origin (its `max_speed` is the default
+/// of the `speed` parameter).
 fn random_goal_params(body: Body) -> RandomGoalsParams {
     match body {
         // The robot's base column cannot move out of the way: the human keeps 0.9 m from its
@@ -317,19 +331,21 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         Body::Body10 => ([0.0, 0.0], 1.0),
         Body::Disk => ([-0.3, -0.3], 0.35),
     };
-    let center_x = t.real(
-        "center_x",
+    let [center_x, center_y] = t.reals(
         Causality::Parameter,
-        "m",
-        "x of the centre of the scripted motion",
-    );
-    let center_y = t.real(
-        "center_y",
-        Causality::Parameter,
-        "m",
-        "y of the centre of the scripted motion",
+        [
+            ("center_x", "m", "x of the centre of the scripted motion"),
+            ("center_y", "m", "y of the centre of the scripted motion"),
+        ],
     );
     t.set_real_starts(center_x..center_y + 1, &center);
+    // Within the 1 km a human point may be from the origin (the controller's input range), so
+    // no position the scenarios compute overflows.
+    t.set_bounds(
+        ScalarType::Real,
+        center_x..center_y + 1,
+        &[(-SCENE_EXTENT, SCENE_EXTENT); 2],
+    );
     let radius_vr = t.real(
         "radius",
         Causality::Parameter,
@@ -340,8 +356,20 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     t.set_bounds(
         ScalarType::Real,
         radius_vr..radius_vr + 1,
-        &[(0.0, f64::INFINITY)],
+        &[(0.0, SCENE_EXTENT)],
     );
+    let speed = t.real(
+        "speed",
+        Causality::Parameter,
+        "m/s",
+        &format!(
+            "peak walking speed of scenario {} ({})",
+            ScenarioKind::RandomGoals.code(),
+            ScenarioKind::RandomGoals.item_name()
+        ),
+    );
+    t.set_real_starts(speed..speed + 1, &[random_goal_params(body).max_speed]);
+    t.set_bounds(ScalarType::Real, speed..speed + 1, &[(0.0, MAX_SPEED)]);
     let vr = HumanVrs {
         capsules,
         scenario,
@@ -350,18 +378,13 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         center_x,
         center_y,
         radius: radius_vr,
+        speed,
     };
     (t, vr)
 }
 
 impl Model for HumanSource {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
         if ty == ScalarType::String {
@@ -399,8 +422,7 @@ impl Model for HumanSource {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &HumanState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default

@@ -2,13 +2,14 @@
 //!
 //! Acceleration robots are a double integrator per joint, stepped exactly with u held over the
 //! communication step. Torque robots integrate M(q) q'' + N(q, q') = tau with fixed-step RK4 and
-//! internal steps of at most [`MAX_INTERNAL_STEP`].
+//! internal steps of at most [`MAX_INTERNAL_STEP`], at most [`MAX_INTERNAL_STEPS`] of them per
+//! communication step (so a step is at most 100 s long, and answers within about a second).
 
 use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -16,6 +17,9 @@ use crate::robot::{InputKind, JointVector, Robot};
 
 /// Longest internal RK4 step of a torque-driven plant (s).
 pub const MAX_INTERNAL_STEP: f64 = 1e-3;
+/// Most internal RK4 steps in one communication step of a torque-driven plant: a longer step
+/// is refused (it would take unbounded time), a shorter one is cut into this many or fewer.
+pub const MAX_INTERNAL_STEPS: u32 = 100_000;
 
 /// Value references of the plant's variables.
 #[derive(Clone, Debug)]
@@ -98,8 +102,8 @@ impl ArmPlant {
                 dq += u * step;
             }
             InputKind::Torque => {
-                let n = (step / MAX_INTERNAL_STEP).ceil().max(1.0) as usize;
-                let h = step / n as f64;
+                let n = internal_steps(step)?;
+                let h = step / f64::from(n);
                 for _ in 0..n {
                     (q, dq) = self.rk4_step(&q, &dq, &u, h)?;
                 }
@@ -149,6 +153,23 @@ impl ArmPlant {
     }
 }
 
+/// How many internal RK4 steps of at most [`MAX_INTERNAL_STEP`] cover `step` seconds; a step
+/// that would need more than [`MAX_INTERNAL_STEPS`] is refused.
+fn internal_steps(step: f64) -> Result<u32, ModelError> {
+    let needed = (step / MAX_INTERNAL_STEP).ceil().max(1.0);
+    if needed > f64::from(MAX_INTERNAL_STEPS) || needed.is_nan() {
+        return Err(ModelError::InvalidValue {
+            name: "communication step".into(),
+            value: format!("{step} s"),
+            why: format!(
+                "needs {needed:e} internal RK4 steps of at most {MAX_INTERNAL_STEP} s, more than the cap of {MAX_INTERNAL_STEPS} (a step of at most {} s)",
+                f64::from(MAX_INTERNAL_STEPS) * MAX_INTERNAL_STEP
+            ),
+        });
+    }
+    Ok(needed as u32)
+}
+
 /// Variables of the plant: inputs u, state outputs q, dq, initial-state parameters q0, dq0.
 fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
     let n = robot.dof();
@@ -160,19 +181,13 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
     let u = t.real_vector("u", n, Causality::Input, u_unit, u_what);
     let q = t.real_vector("q", n, Causality::Output, "rad", "position of joint");
     let dq = t.real_vector("dq", n, Causality::Output, "rad/s", "speed of joint");
-    let q0 = t.real_vector(
-        "q0",
+    let [q0, dq0] = t.real_vectors(
         n,
         Causality::Parameter,
-        "rad",
-        "initial position of joint",
-    );
-    let dq0 = t.real_vector(
-        "dq0",
-        n,
-        Causality::Parameter,
-        "rad/s",
-        "initial speed of joint",
+        [
+            ("q0", "rad", "initial position of joint"),
+            ("dq0", "rad/s", "initial speed of joint"),
+        ],
     );
     t.set_real_starts(q0.clone(), &robot.home().as_slice()[..n]);
     let limits: Vec<(f64, f64)> = (0..n)
@@ -184,13 +199,7 @@ fn plant_table(robot: &Robot) -> (VariableTable, PlantVrs) {
 }
 
 impl Model for ArmPlant {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
         let is_initial = self.vr.q0.contains(&vr) || self.vr.dq0.contains(&vr);
@@ -221,8 +230,7 @@ impl Model for ArmPlant {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: PlantState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &PlantState| &s.values)?;
         self.state = restored;
         Ok(())
     }
@@ -230,10 +238,5 @@ impl Model for ArmPlant {
 
 /// Build the plant of a configuration (which must name a robot).
 pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let description = config
-        .robot
-        .clone()
-        .ok_or_else(|| ModelError::Config("ArmPlant needs a robot description".into()))?;
-    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
-    Ok(Box::new(ArmPlant::new(robot)))
+    Ok(Box::new(ArmPlant::new(config.required_robot()?)))
 }

@@ -11,7 +11,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::VariableTable;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError};
@@ -23,7 +23,7 @@ mod table;
 mod trajectory;
 
 use table::{common_table, goal_table, path_table};
-pub use trajectory::{CirclePath, JointTrajectory};
+pub use trajectory::{CirclePath, CircleSpec, JointTrajectory};
 
 /// Value references shared by both strategies.
 #[derive(Clone, Debug)]
@@ -166,6 +166,14 @@ impl Baseline {
         let mass = self.robot.mass_matrix(&q).map_err(to_config)?;
         let bias = self.robot.bias_forces(&q, &dq).map_err(to_config)?;
         let mut tau = mass * accel + bias;
+        // clamp would pass a NaN on: inputs this far out (huge q, dq or gains) get an error.
+        if let Some(j) = (0..n).find(|&j| !tau[j].is_finite()) {
+            return Err(ModelError::InvalidValue {
+                name: format!("q[{0}], dq[{0}]", j + 1),
+                value: format!("{}, {}", q[j], dq[j]),
+                why: "the computed torque overflows: not a physical state".into(),
+            });
+        }
         let u_max = self.robot.u_max();
         for j in 0..n {
             tau[j] = tau[j].clamp(-u_max[j], u_max[j]);
@@ -212,17 +220,17 @@ impl Baseline {
             return Ok(());
         };
         let c = &vrs.center;
-        let (trajectory, mismatch) = JointTrajectory::new(
-            &self.robot,
-            Vec3::new(
+        let spec = CircleSpec {
+            center: Vec3::new(
                 self.real(c.start),
                 self.real(c.start + 1),
                 self.real(c.start + 2),
             ),
-            self.real(vrs.radius),
-            self.real(vrs.period),
-            self.real(vrs.lead_in),
-        )?;
+            radius: self.real(vrs.radius),
+            period: self.real(vrs.period),
+            lead_in: self.real(vrs.lead_in),
+        };
+        let (trajectory, mismatch) = JointTrajectory::new(&self.robot, spec)?;
         if mismatch > 1e-6 {
             self.core.log(
                 LogCategory::Warning,
@@ -276,13 +284,7 @@ fn unit_random(seed: i32, index: i32, joint: usize) -> f64 {
 }
 
 impl Model for Baseline {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     /// The outputs for the inputs at the current time.
     fn calculate(&mut self) -> Result<(), ModelError> {
@@ -324,8 +326,7 @@ impl Model for Baseline {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: BaselineState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &BaselineState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         // The trajectory is a pure function of the fixed path parameters: rebuild it.
         let rebuilt = if self.state.initialized {
@@ -348,10 +349,5 @@ impl Model for Baseline {
 
 /// Build the baseline of a configuration (which must name a robot).
 pub(super) fn build(config: &FmuConfig) -> Result<Box<dyn FmuModel>, ModelError> {
-    let description = config
-        .robot
-        .clone()
-        .ok_or_else(|| ModelError::Config("Baseline needs a robot description".into()))?;
-    let robot = Robot::new(description).map_err(|e| ModelError::Config(e.to_string()))?;
-    Ok(Box::new(Baseline::new(robot)))
+    Ok(Box::new(Baseline::new(config.required_robot()?)))
 }

@@ -11,7 +11,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, EnumerationType, IndexForm};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::ScalarType;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
@@ -248,13 +248,7 @@ fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
 }
 
 impl Model for SafetyControllerModel {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     /// The safe control for the current inputs.
     fn calculate(&mut self) -> Result<(), ModelError> {
@@ -307,8 +301,7 @@ impl Model for SafetyControllerModel {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: ControllerState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &ControllerState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         let rebuilt = self.rebuild().and_then(|()| {
             self.controller
