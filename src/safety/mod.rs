@@ -20,6 +20,7 @@ mod relaxation;
 mod scene;
 mod settings;
 mod validation;
+mod viability;
 
 pub use controller::Controller;
 pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
@@ -30,6 +31,7 @@ pub use near_pairs::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
+pub use viability::JointRange;
 
 use thiserror::Error;
 

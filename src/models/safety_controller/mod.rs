@@ -51,6 +51,8 @@ pub struct SafetyControllerModel {
     /// Per Real value reference, whether it is an input: built once, so `fmi2SetReal` asks a
     /// slot instead of searching every human's ranges for every value.
     is_input_real: Vec<bool>,
+    /// Whether a communication step other than `dt` has been reported.
+    step_warned: bool,
 }
 
 impl SafetyControllerModel {
@@ -76,6 +78,7 @@ impl SafetyControllerModel {
             is_input_real: input_mask(&vr, values_len(&vr)),
             vr,
             last_invalid: None,
+            step_warned: false,
         })
     }
 
@@ -168,6 +171,23 @@ impl SafetyControllerModel {
         Ok(())
     }
 
+    /// The communication step is the actual sample of the prediction; one warning when it
+    /// differs from `dt`.
+    fn use_sample(&mut self, step: f64) -> Result<(), ModelError> {
+        let dt = self.controller.settings().dt;
+        if (step - dt).abs() > 1e-9 * dt && !self.step_warned {
+            self.step_warned = true;
+            let t = self.state.time;
+            self.core.log(
+                LogCategory::Warning,
+                format!(
+                    "t = {t} s: communication step {step} s differs from dt = {dt} s; the controller predicts over the actual step"
+                ),
+            );
+        }
+        self.controller.set_sample_time(step).map_err(config_error)
+    }
+
     fn is_input(&self, vr: u32) -> bool {
         self.is_input_real
             .get(vr as usize)
@@ -220,6 +240,8 @@ fn settings_from(
 ) -> Result<SafetySettings, ModelError> {
     let real = |v: u32| values.reals[v as usize];
     let int = |v: u32| values.integers[v as usize];
+    // 0: from the robot's braking ability.
+    let horizon = Some(real(vr.horizon)).filter(|&h| h != 0.0);
     let criterion: Criterion = decode("criterion", int(vr.criterion))?;
     let source: VelocitySource = decode("velocity_source", int(vr.velocity_source))?;
     let index = match decode("index_form", int(vr.index_form))? {
@@ -238,7 +260,9 @@ fn settings_from(
         .index(index)
         .criterion(criterion)
         .velocity_source(source)
-        .pair_band(real(vr.pair_band));
+        .pair_band(real(vr.pair_band))
+        .horizon(horizon)
+        .no_approach(values.booleans[vr.no_approach as usize]);
     settings.epsilon = real(vr.epsilon);
     settings.validate().map_err(config_error)?;
     Ok(settings)
@@ -289,6 +313,7 @@ impl Model for SafetyControllerModel {
 
     fn step(&mut self, time: f64, step: f64) -> Result<(), ModelError> {
         self.refresh()?;
+        self.use_sample(step)?;
         self.controller.commit(&self.inputs);
         self.state.time = time + step;
         Ok(())
