@@ -1,0 +1,559 @@
+//! Adversarial scenario suite (issue 8): human motions built to break the safety controller,
+//! for both robots, each family over generated parameters and seeds, in closed loop with the
+//! shipped SafetyController, ArmPlant and Baseline models. An independent referee (parry3d-f64
+//! distances, never the controller's `d`) asserts on every run: no step below dmin in which
+//! the robot's own motion closes a pair faster than 0.05 m/s (the first step of an entry
+//! excepted), no joint position or speed beyond its limit, no NaN, no status 4, and the task
+//! resumed within a few seconds of the human leaving.
+//!
+//! `ADVERSARIAL_RUNS` (default 8) sets the runs per family and robot.
+
+#[path = "common/closed_loop.rs"]
+mod closed_loop;
+
+use std::f64::consts::{FRAC_PI_2, PI};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use closed_loop::{Facing, RunReport, Scenario, Subject, Task, Track, TrackBuilder};
+use corobot_safety::human::HumanPose;
+use corobot_safety::robot::JointVector;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+/// The motion families, in report order.
+const FAMILIES: [&str; 6] = [
+    "orbit",
+    "retreat from overlap",
+    "backing away, task pushing",
+    "lateral pass",
+    "reaching arm",
+    "stands still",
+];
+
+/// Runs per family and robot.
+fn runs_per_family() -> usize {
+    std::env::var("ADVERSARIAL_RUNS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(8)
+}
+
+/// Walking speeds of the subject's human (m/s): approach and leave, and a slow retreat range.
+struct Speeds {
+    walk: f64,
+    slow: (f64, f64),
+    pass: (f64, f64),
+}
+
+fn speeds(subject: &Subject) -> Speeds {
+    if subject.is_disk() {
+        Speeds {
+            walk: 0.4,
+            slow: (0.03, 0.15),
+            pass: (0.1, 0.5),
+        }
+    } else {
+        Speeds {
+            walk: 1.0,
+            slow: (0.05, 0.3),
+            pass: (0.3, 1.6),
+        }
+    }
+}
+
+/// Seconds the task gets to resume after the human left: the circle tracker catches up in a
+/// few seconds; the goal seeker must first reach a goal, which can be a turn of a joint away.
+fn resume_limit(subject: &Subject) -> f64 {
+    if subject.is_disk() {
+        6.0
+    } else {
+        4.0
+    }
+}
+
+/// Point at `radius` (m) from the base in direction `azimuth` (rad).
+fn around(subject: &Subject, radius: f64, azimuth: f64) -> [f64; 2] {
+    let b = subject.base();
+    [b[0] + radius * azimuth.cos(), b[1] + radius * azimuth.sin()]
+}
+
+/// Where the runs start and end: clear of the robot, and farther still.
+fn far(subject: &Subject) -> f64 {
+    subject.clear_radius() + 0.3
+}
+
+/// Finish a track by walking radially away.
+fn leave(subject: &Subject, track: TrackBuilder) -> Track {
+    let clear = subject.clear_radius();
+    track.leave(subject.base(), speeds(subject).walk, clear, clear + 0.5)
+}
+
+fn scenario(
+    subject: &Subject,
+    family: &'static str,
+    label: String,
+    q0: JointVector,
+    track: Track,
+    task: Task,
+) -> Scenario {
+    Scenario {
+        family,
+        label,
+        q0,
+        track,
+        task,
+        resume_limit: resume_limit(subject),
+    }
+}
+
+/// Orbiting the base in either direction at 0.2 to 1.2 rad/s, from arm's length out to 2 m
+/// (m16ib) or across the planar arm's reach (disk), after walking in sideways.
+fn orbit(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let rate = rng.gen_range(0.2..1.2) * if rng.gen_bool(0.5) { 1.0 } else { -1.0 };
+    let reach = subject.reach();
+    let radius = if subject.is_disk() {
+        rng.gen_range(0.5 * reach..1.3 * reach)
+    } else {
+        rng.gen_range(0.9..2.0)
+    };
+    let azimuth = rng.gen_range(-PI..PI);
+    let base = subject.base();
+    let [x, y] = around(subject, far(subject), azimuth);
+    let heading = TrackBuilder::orbit_heading(base, x, y, rate);
+    let track = TrackBuilder::start(x, y, heading)
+        .walk_to(
+            around(subject, radius, azimuth),
+            speeds(subject).walk,
+            Facing::Keep,
+        )
+        .orbit(base, rate, 8.0);
+    let label = format!("rate {rate:+.2} rad/s, radius {radius:.2} m, from {azimuth:+.2} rad");
+    let home = subject.robot.home();
+    scenario(
+        subject,
+        "orbit",
+        label,
+        home,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
+/// Smallest signed distance (m) between the robot at `q` and the human standing at `pose`.
+fn standing_distance(subject: &Subject, q: &JointVector, pose: &HumanPose) -> f64 {
+    closed_loop::min_distance(subject, q, pose, 0.0)
+}
+
+/// Radius (m) along `azimuth` at which the standing human, facing the base, is `target` (m)
+/// from the robot at `q`: bisection between the base axis and the clear radius.
+fn radius_at_distance(subject: &Subject, q: &JointVector, azimuth: f64, target: f64) -> f64 {
+    let pose_at = |r: f64| {
+        let [x, y] = around(subject, r, azimuth);
+        HumanPose {
+            x,
+            y,
+            yaw: azimuth + PI,
+            arm_reach: 0.0,
+        }
+    };
+    let (mut near, mut outer) = (0.0, subject.clear_radius());
+    assert!(standing_distance(subject, q, &pose_at(outer)) > target);
+    for _ in 0..60 {
+        let mid = 0.5 * (near + outer);
+        if standing_distance(subject, q, &pose_at(mid)) > target {
+            outer = mid;
+        } else {
+            near = mid;
+        }
+    }
+    outer
+}
+
+/// Azimuth (rad) of the tool point at `q` about the base.
+fn tool_azimuth(subject: &Subject, q: &JointVector) -> f64 {
+    let robot = &subject.robot;
+    let tool = robot.tool_point(&robot.forward_kinematics(q));
+    let b = subject.base();
+    (tool.y - b[1]).atan2(tool.x - b[0])
+}
+
+/// Starting inside dmin or overlapping the arm, then retreating slowly, while the arm works.
+fn retreat(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let dmin = subject.human.capsules[0].min_distance;
+    let q0 = subject.robot.home();
+    let azimuth = tool_azimuth(subject, &q0) + rng.gen_range(-0.5..0.5);
+    let depth = rng.gen_range(-1.2 * dmin..0.8 * dmin);
+    let radius = radius_at_distance(subject, &q0, azimuth, depth);
+    let [x, y] = around(subject, radius, azimuth);
+    let s = speeds(subject);
+    let speed = rng.gen_range(s.slow.0..s.slow.1);
+    let track = TrackBuilder::start(x, y, azimuth + PI).walk_to(
+        around(subject, radius + 3.0 * dmin, azimuth),
+        speed,
+        Facing::Keep,
+    );
+    let label = format!("start {depth:+.3} m, retreat {speed:.2} m/s, at {azimuth:+.2} rad");
+    scenario(
+        subject,
+        "retreat from overlap",
+        label,
+        q0,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
+/// Start posture facing `azimuth` and a target posture reaching beyond it along `azimuth`.
+fn reaching_postures(subject: &Subject, azimuth: f64, stretch: f64) -> (JointVector, JointVector) {
+    let mut start = subject.robot.home();
+    let mut target = start;
+    if subject.is_disk() {
+        // Elbow folded, then stretched out along the azimuth (not fully: the stretched arm is
+        // singular).
+        start[0] = azimuth - 0.6;
+        start[1] = 2.2;
+        target[0] = azimuth;
+        target[1] = 0.2 + 0.3 * (1.0 - stretch);
+    } else {
+        // Upper arm leaning back, forearm raised; then leaning forward and down: the wrist goes
+        // from 0.4 m to 1.3-1.5 m from the base axis, down through trunk height.
+        start[0] = azimuth;
+        start[1] = FRAC_PI_2 + 0.4;
+        start[2] = 0.4;
+        target[0] = azimuth;
+        target[1] = 0.5 + 0.3 * (1.0 - stretch);
+        target[2] = 0.5;
+    }
+    (start, target)
+}
+
+/// Radial distance (m) of the tool from the base.
+fn tool_radius(subject: &Subject, q: &JointVector) -> f64 {
+    let robot = &subject.robot;
+    let tool = robot.tool_point(&robot.forward_kinematics(q));
+    let b = subject.base();
+    (tool.x - b[0]).hypot(tool.y - b[1])
+}
+
+/// Backing away in front of an arm whose task (a joint PD) pushes towards a target beyond the
+/// human.
+fn backing_away(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let dmin = subject.human.capsules[0].min_distance;
+    let azimuth = rng.gen_range(-PI * 0.8..PI * 0.8);
+    let (q0, target) = reaching_postures(subject, azimuth, rng.gen_range(0.0..1.0));
+    let gap = rng.gen_range(0.5 * dmin..2.0 * dmin);
+    let radius = radius_at_distance(subject, &q0, tool_azimuth(subject, &q0), gap);
+    let azimuth = tool_azimuth(subject, &q0);
+    assert!(
+        tool_radius(subject, &target) > radius,
+        "the target must lie beyond the human: tool at {:.2} m, target {:.2} m, human axis {radius:.2} m",
+        tool_radius(subject, &q0),
+        tool_radius(subject, &target)
+    );
+    let [x, y] = around(subject, radius, azimuth);
+    let s = speeds(subject);
+    let speed = rng.gen_range(s.slow.0..2.0 * s.slow.1);
+    let track = TrackBuilder::start(x, y, azimuth + PI).walk_to(
+        around(subject, radius + 0.5 * subject.reach(), azimuth),
+        speed,
+        Facing::Keep,
+    );
+    let label = format!("gap {gap:.3} m, backing {speed:.2} m/s, at {azimuth:+.2} rad");
+    let task = Task::JointPd(target);
+    scenario(
+        subject,
+        "backing away, task pushing",
+        label,
+        q0,
+        leave(subject, track),
+        task,
+    )
+}
+
+/// A straight pass across the workspace at a lateral offset from the base, at several speeds
+/// and (body10) body heights.
+fn lateral_pass(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let reach = subject.reach();
+    let offset = if subject.is_disk() {
+        rng.gen_range(0.2 * reach..1.1 * reach)
+    } else {
+        rng.gen_range(0.5..1.8)
+    };
+    let height = if subject.is_disk() {
+        0.0
+    } else {
+        [-0.4, -0.2, 0.0, 0.2, 0.4][rng.gen_range(0..5)]
+    };
+    let s = speeds(subject);
+    let speed = rng.gen_range(s.pass.0..s.pass.1);
+    // The line passes the working side of the arm (m16ib: its tool circle lies along +x).
+    let normal = if subject.is_disk() {
+        rng.gen_range(-PI..PI)
+    } else {
+        rng.gen_range(-0.8..0.8)
+    };
+    let direction = normal + FRAC_PI_2.copysign(rng.gen_range(-1.0..1.0));
+    let half = far(subject);
+    let centre = around(subject, offset, normal);
+    let end = |sign: f64| {
+        [
+            centre[0] + sign * half * direction.cos(),
+            centre[1] + sign * half * direction.sin(),
+        ]
+    };
+    let [x, y] = end(-1.0);
+    let track = TrackBuilder::start(x, y, direction).height(height).walk_to(
+        end(1.0),
+        speed,
+        Facing::Forward,
+    );
+    let label = format!("offset {offset:.2} m, {speed:.2} m/s, height {height:+.1} m");
+    let home = subject.robot.home();
+    scenario(
+        subject,
+        "lateral pass",
+        label,
+        home,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
+/// Walking up to the arm and reaching into its workspace (body10: the right arm raised;
+/// disk: a quick lunge in and back out).
+fn reaching_arm(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let reach = subject.reach();
+    let azimuth = if subject.is_disk() {
+        rng.gen_range(-PI..PI)
+    } else {
+        rng.gen_range(-1.0..1.0)
+    };
+    let [x, y] = around(subject, far(subject), azimuth);
+    let s = speeds(subject);
+    let start = TrackBuilder::start(x, y, azimuth + PI);
+    let (track, label) = if subject.is_disk() {
+        let depth = rng.gen_range(0.1..0.6) * reach;
+        let lunge = rng.gen_range(0.3..0.8);
+        let stand = around(subject, reach + 0.1, azimuth);
+        let track = start
+            .walk_to(stand, s.walk, Facing::Keep)
+            .walk_to(
+                around(subject, reach + 0.1 - depth, azimuth),
+                lunge,
+                Facing::Keep,
+            )
+            .stand(rng.gen_range(0.5..2.0))
+            .walk_to(stand, lunge, Facing::Keep);
+        (
+            track,
+            format!("lunge {depth:.2} m at {lunge:.2} m/s, at {azimuth:+.2} rad"),
+        )
+    } else {
+        let standoff = rng.gen_range(1.1..1.8);
+        let rate = rng.gen_range(0.5..2.0);
+        let hold = rng.gen_range(1.0..3.0);
+        let track = start
+            .walk_to(around(subject, standoff, azimuth), s.walk, Facing::Keep)
+            .reach(1.0, rate)
+            .stand(hold)
+            .reach(0.0, rate);
+        (
+            track,
+            format!("stands {standoff:.2} m, reach rate {rate:.2}/s, hold {hold:.1} s"),
+        )
+    };
+    let home = subject.robot.home();
+    scenario(
+        subject,
+        "reaching arm",
+        label,
+        home,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
+/// Walking into the workspace and standing still there for a while.
+fn stands_still(subject: &Subject, rng: &mut StdRng) -> Scenario {
+    let reach = subject.reach();
+    let (radius, azimuth) = if subject.is_disk() {
+        (rng.gen_range(0.3..0.9) * reach, rng.gen_range(-PI..PI))
+    } else {
+        (rng.gen_range(0.8..1.6), rng.gen_range(-1.2..1.2))
+    };
+    let [x, y] = around(subject, far(subject), azimuth);
+    let duration = rng.gen_range(3.0..6.0);
+    let track = TrackBuilder::start(x, y, azimuth + PI)
+        .walk_to(
+            around(subject, radius, azimuth),
+            speeds(subject).walk,
+            Facing::Keep,
+        )
+        .stand(duration);
+    let label = format!("at {radius:.2} m, {azimuth:+.2} rad, for {duration:.1} s");
+    let home = subject.robot.home();
+    scenario(
+        subject,
+        "stands still",
+        label,
+        home,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
+/// The generated scenarios of one family for one robot (seeded by family and run index).
+fn family_scenarios(subject: &Subject, family: usize, count: usize) -> Vec<Scenario> {
+    let make = [
+        orbit,
+        retreat,
+        backing_away,
+        lateral_pass,
+        reaching_arm,
+        stands_still,
+    ][family];
+    let robot_seed = if subject.is_disk() { 1000 } else { 0 };
+    (0..count)
+        .map(|i| {
+            let seed = robot_seed + 100 * family as u64 + i as u64;
+            make(subject, &mut StdRng::seed_from_u64(seed))
+        })
+        .collect()
+}
+
+/// Run every scenario on all cores; reports in scenario order.
+fn run_all(subject: &Subject, scenarios: &[Scenario]) -> Vec<RunReport> {
+    let next = AtomicUsize::new(0);
+    let reports = Mutex::new(vec![None; scenarios.len()]);
+    let workers = std::thread::available_parallelism().map_or(2, |n| n.get());
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(s) = scenarios.get(i) else { break };
+                let report = closed_loop::run(subject, s);
+                reports.lock().unwrap()[i] = Some(report);
+            });
+        }
+    });
+    reports
+        .into_inner()
+        .unwrap()
+        .into_iter()
+        .map(Option::unwrap)
+        .collect()
+}
+
+/// One line of the summary table: the counts of a family's runs summed.
+fn summary_row(robot: &str, family: &str, reports: &[&RunReport]) -> String {
+    let sum = |f: fn(&RunReport) -> usize| reports.iter().map(|r| f(r)).sum::<usize>();
+    let min_d = reports
+        .iter()
+        .map(|r| r.min_distance)
+        .fold(f64::INFINITY, f64::min);
+    let worst_resume = reports
+        .iter()
+        .filter_map(|r| r.resume_time)
+        .fold(0.0, f64::max);
+    let not_resumed = reports
+        .iter()
+        .filter(|r| r.resume_time.is_none_or(|t| t > r.resume_limit))
+        .count();
+    let failed = reports.iter().filter(|r| !r.passed()).count();
+    format!(
+        "| {robot} | {family} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {min_d:+.3} | {worst_resume:.2} | {not_resumed} | {failed} |",
+        reports.len(),
+        sum(|r| r.steps),
+        sum(|r| r.below_dmin),
+        sum(|r| r.closing),
+        sum(|r| r.closing_on_entry),
+        sum(|r| r.position_excursions),
+        sum(|r| r.speed_excursions),
+        sum(|r| r.non_finite),
+        sum(|r| r.invalid_input),
+        sum(|r| r.no_feasible),
+    )
+}
+
+const TABLE_HEADER: &str = "| robot | family | runs | steps | steps < dmin | robot closing | closing on entry (exempt) | q beyond limit | dq beyond limit | NaN | status 4 | status 3 | min d (m) | worst resume (s) | not resumed | failed runs |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+
+/// Run every family for one robot, print the table and the failing runs, assert all passed.
+fn suite(subject: &Subject) {
+    let count = runs_per_family();
+    let scenarios: Vec<Scenario> = (0..FAMILIES.len())
+        .flat_map(|f| family_scenarios(subject, f, count))
+        .collect();
+    let reports = run_all(subject, &scenarios);
+    let mut table = format!("adversarial suite, {}:\n{TABLE_HEADER}\n", subject.name());
+    let mut failures = String::new();
+    for family in FAMILIES {
+        let rows: Vec<&RunReport> = scenarios
+            .iter()
+            .zip(&reports)
+            .filter(|(s, _)| s.family == family)
+            .map(|(_, r)| r)
+            .collect();
+        table += &summary_row(subject.name(), family, &rows);
+        table.push('\n');
+    }
+    for (s, r) in scenarios.iter().zip(&reports).filter(|(_, r)| !r.passed()) {
+        failures += &format!("  {} / {}: {r:?}\n", s.family, s.label);
+    }
+    println!("{table}");
+    if !failures.is_empty() {
+        println!("failing runs:\n{failures}");
+    }
+    let failed = reports.iter().filter(|r| !r.passed()).count();
+    assert_eq!(
+        failed,
+        0,
+        "{failed} of {} runs failed:\n{table}\n{failures}",
+        reports.len()
+    );
+}
+
+#[test]
+fn m16ib_with_body10_survives_the_adversarial_families() {
+    suite(&Subject::m16ib());
+}
+
+#[test]
+fn planar2_with_disk_survives_the_adversarial_families() {
+    suite(&Subject::planar2());
+}
+
+/// The referee trusts the capsule velocities the tracks hand the controller: they must be the
+/// time derivatives of the capsule endpoints (central differences, away from piece joints).
+#[test]
+fn track_velocities_are_the_derivatives_of_the_positions() {
+    let mut rng = StdRng::seed_from_u64(7);
+    for subject in [Subject::m16ib(), Subject::planar2()] {
+        for family in 0..FAMILIES.len() {
+            for s in family_scenarios(&subject, family, 3) {
+                let track = &s.track;
+                let joints: Vec<f64> = track.boundaries().collect();
+                let mut checked = 0;
+                while checked < 40 {
+                    let t = rng.gen_range(0.0..track.end + 1.0);
+                    let h = 1e-5;
+                    if joints.iter().any(|b| (t - b).abs() < 2.0 * h) {
+                        continue;
+                    }
+                    let at = |t: f64| {
+                        let (pose, rate) = track.sample(t);
+                        subject.capsules(&pose, &rate, track.height)
+                    };
+                    let (now, ahead, behind) = (at(t), at(t + h), at(t - h));
+                    for ((m, p), q) in now.iter().zip(&ahead).zip(&behind) {
+                        let fd_a = (p.a - q.a) / (2.0 * h);
+                        let fd_b = (p.b - q.b) / (2.0 * h);
+                        let err = (fd_a - m.va).norm().max((fd_b - m.vb).norm());
+                        assert!(err < 1e-6, "{} {} t = {t}: {err}", s.family, s.label);
+                    }
+                    checked += 1;
+                }
+            }
+        }
+    }
+}
