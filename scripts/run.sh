@@ -17,8 +17,8 @@ cargo build --release
 echo "== package FMUs into target/fmu"
 cargo run --release --bin package_fmus -- --out target/fmu --lib "$target_dir/release/libcorobot_safety.so"
 
-echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
-.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out
+echo "== case studies at 50, 10 and 1 ms (out/summary.md, out/case_*.csv, out/case_*.png)"
+.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out --dt 0.05 0.01 0.001
 
 echo "== validation campaign (out/campaign.md, out/campaign.csv)"
 (cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-200}" \

@@ -177,9 +177,13 @@ def format_table(rows: list[dict], columns: list[tuple[str, str, str]]) -> str:
 SUMMARY_COLUMNS = [
     ("case", "case", ""),
     ("mode", "mode", ""),
+    ("dt_ms", "dt (ms)", "{:g}"),
     ("min_d", "min d (m)", "{:.3f}"),
+    ("min_d_independent", "min d, independent (m)", "{:.3f}"),
     ("dmin", "dmin (m)", "{:.2f}"),
     ("steps_below_dmin", "steps d < dmin", "{}"),
+    ("steps_robot_caused", "robot-caused steps", "{}"),
+    ("joint_limit_excursions", "joint-limit excursions", "{}"),
     ("steps", "steps", "{}"),
     ("share_active", "share active", "{:.1%}"),
     ("goals_reached", "goals reached", "{}"),

@@ -64,6 +64,35 @@ def segment_distance(p1, q1, p2, q2) -> float:
     return float(np.linalg.norm(c1 - c2))
 
 
+def segment_distances(p1, q1, p2, q2) -> np.ndarray:
+    """Distances (m) between segments [p1, q1] and [p2, q2], vectorised: the arguments are
+    arrays of points (shape (..., 3), broadcast against each other). The same clamped
+    closed form as `closest_points_segments`, branch by branch with `np.where`."""
+    p1, q1, p2, q2 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (p1, q1, p2, q2)))
+    d1, d2, r = q1 - p1, q2 - p2, p1 - p2
+    a = np.einsum("...k,...k", d1, d1)
+    e = np.einsum("...k,...k", d2, d2)
+    f = np.einsum("...k,...k", d2, r)
+    c = np.einsum("...k,...k", d1, r)
+    b = np.einsum("...k,...k", d1, d2)
+    eps = 1e-300
+    point1, point2 = a <= eps, e <= eps
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denom = a * e - b * b
+        general = ~point1 & ~point2
+        s = np.where(general & (denom > 1e-14 * a * e), np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        t = np.where(general, (b * s + f) / e, 0.0)
+        low, high = general & (t < 0.0), general & (t > 1.0)
+        s = np.where(low, np.clip(-c / a, 0.0, 1.0), s)
+        s = np.where(high, np.clip((b - c) / a, 0.0, 1.0), s)
+        t = np.clip(t, 0.0, 1.0)
+        # One segment a point: project the point onto the other.
+        s = np.where(point1, 0.0, np.where(~point1 & point2, np.clip(-c / a, 0.0, 1.0), s))
+        t = np.where(point1 & ~point2, np.clip(f / e, 0.0, 1.0), np.where(point2, 0.0, t))
+    gap = p1 + d1 * s[..., None] - (p2 + d2 * t[..., None])
+    return np.sqrt(np.einsum("...k,...k", gap, gap))
+
+
 def segment_distance_brute(p1, q1, p2, q2, samples: int = 2001) -> float:
     """Distance by dense sampling of one segment and exact point-segment projection: a slow,
     simple second oracle for testing `segment_distance` (upper bound, tight to ~1/samples^2)."""
@@ -165,6 +194,30 @@ class Robot:
                 Capsule(origin + rot @ np.asarray(c["p1"], float), origin + rot @ np.asarray(c["p2"], float), float(c["radius"]))
             )
         return caps
+
+    def capsules_world_batch(self, q) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Robot capsules at every row of `q` (shape (steps, n)): endpoints `a`, `b` of shape
+        (steps, capsules, 3) and radii (capsules,); `capsules_world` for many postures at once."""
+        q = np.atleast_2d(np.asarray(q, dtype=float))
+        steps = q.shape[0]
+        rot = np.broadcast_to(np.eye(3), (steps, 3, 3)).copy()
+        origin = np.broadcast_to(self.base, (steps, 3)).copy()
+        frames = [(rot, origin)]
+        for j, joint in enumerate(self.joints):
+            cq, sq = np.cos(q[:, j]), np.sin(q[:, j])
+            local_t = np.column_stack([joint["a"] * cq, joint["a"] * sq, np.full(steps, float(joint["d"]))])
+            origin = origin + np.einsum("sij,sj->si", rot, local_t)
+            rz = np.zeros((steps, 3, 3))
+            rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1], rz[:, 2, 2] = cq, -sq, sq, cq, 1.0
+            rot = rot @ rz @ rot_x(joint["alpha"])
+            frames.append((rot, origin))
+        a = np.empty((steps, len(self.capsules), 3))
+        b = np.empty_like(a)
+        for i, c in enumerate(self.capsules):
+            rot, origin = frames[c["link"]]
+            a[:, i] = origin + rot @ np.asarray(c["p1"], float)
+            b[:, i] = origin + rot @ np.asarray(c["p2"], float)
+        return a, b, np.array([float(c["radius"]) for c in self.capsules])
 
     def point_jacobian(self, q, link: int, point_world) -> np.ndarray:
         """3 x n Jacobian of a world point fixed to frame `link` (1-based): column j is
