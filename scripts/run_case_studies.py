@@ -32,22 +32,55 @@ def run_row(case, fmu_dir, bypass: bool, duration, dt=None):
     result = cases.run_case(case, fmu_dir, bypass=bypass, duration=duration, parameters=parameters)
     wall = time.perf_counter() - t0
     robot = load_robot(fmu_dir / f"SafetyController_{case.robot}.fmu")
-    row = {"case": case.key, "mode": "without (bypass)" if bypass else "with safety controller",
-           "dt_ms": 1e3 * float(result.parameter("SafetyController", "dt")),
-           **cases.metrics(result), **safety_metrics.run_safety_metrics(result, robot)}
+    row = {
+        "case": case.key,
+        "mode": "without (bypass)" if bypass else "with safety controller",
+        "dt_ms": 1e3 * float(result.parameter("SafetyController", "dt")),
+        **cases.metrics(result),
+        **safety_metrics.run_safety_metrics(result, robot),
+    }
     label = "bypass" if bypass else "safe"
-    print(f"  {label:6s} at {row['dt_ms']:g} ms: {len(result.time)} steps in {wall:.1f} s wall", flush=True)
+    print(
+        f"  {label:6s} at {row['dt_ms']:g} ms: {len(result.time)} steps in {wall:.1f} s wall",
+        flush=True,
+    )
     return result, row
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES), help="which cases to run")
-    parser.add_argument("--fmu-dir", type=Path, default=cases.DEFAULT_FMU_DIR, help="directory with the packaged FMUs (default: target/fmu)")
-    parser.add_argument("--out", type=Path, default=cases.REPO_ROOT / "out", help="output directory (default: out/)")
-    parser.add_argument("--duration", type=float, default=None, help="simulated time per run, s (default: per case, 60 s for A, 30 s for B)")
-    parser.add_argument("--dt", type=float, nargs="+", default=[], metavar="S",
-                        help="also run the controller at these sample times, s (communication step = dt)")
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument(
+        "--cases",
+        nargs="+",
+        default=["A", "B"],
+        choices=sorted(cases.CASES),
+        help="which cases to run",
+    )
+    parser.add_argument(
+        "--fmu-dir",
+        type=Path,
+        default=cases.DEFAULT_FMU_DIR,
+        help="directory with the packaged FMUs (default: target/fmu)",
+    )
+    parser.add_argument(
+        "--out", type=Path, default=cases.REPO_ROOT / "out", help="output directory (default: out/)"
+    )
+    parser.add_argument(
+        "--duration",
+        type=float,
+        default=None,
+        help="simulated time per run, s (default: per case, 60 s for A, 30 s for B)",
+    )
+    parser.add_argument(
+        "--dt",
+        type=float,
+        nargs="+",
+        default=[],
+        metavar="S",
+        help="also run the controller at these sample times, s (communication step = dt)",
+    )
     parser.add_argument("--no-plots", action="store_true", help="skip the figures")
     args = parser.parse_args(argv)
 
@@ -71,20 +104,33 @@ def main(argv=None) -> int:
             plots.case_figure(case.title, runs["safe"], runs["bypass"], args.out / f"{stem}.png")
             robot = load_robot(args.fmu_dir / f"SafetyController_{case.robot}.fmu")
             steps = plots.snapshot_steps(runs["safe"])
-            plots.snapshot_figure(f"{case.title}: snapshots (with safety controller)", runs["safe"], robot, steps, args.out / f"{stem}_snapshots.png")
+            plots.snapshot_figure(
+                f"{case.title}: snapshots (with safety controller)",
+                runs["safe"],
+                robot,
+                steps,
+                args.out / f"{stem}_snapshots.png",
+            )
             steps_b = plots.snapshot_steps(runs["bypass"])[-1:]
-            plots.snapshot_figure(f"{case.title}: closest approach without the safety controller", runs["bypass"], robot, steps_b, args.out / f"{stem}_bypass_snapshot.png")
+            plots.snapshot_figure(
+                f"{case.title}: closest approach without the safety controller",
+                runs["bypass"],
+                robot,
+                steps_b,
+                args.out / f"{stem}_bypass_snapshot.png",
+            )
     table = cases.format_table(rows, cases.SUMMARY_COLUMNS)
     notes = (
         "\n\nsteps d < dmin counts steps whose minimum capsule distance is below the controller's "
         "`dmin` parameter. Goals reached = goal switches of the baseline. The RMS tracking "
         f"error is over steps where d stayed above {cases.FAR_DISTANCE_M} m with the controller "
-        f"passive for the previous {cases.FAR_SETTLE_S} s. The safety step time is the wall time of "
-        "the controller's fmi2Set* + fmi2Get* calls through fmpy/ctypes per step. "
+        f"passive for the previous {cases.FAR_SETTLE_S} s. The safety step time is the wall time "
+        "of the controller's fmi2Set* + fmi2Get* calls through fmpy/ctypes per step. "
         "dt is the controller's sample time and the communication step. min d (independent) and "
         "robot-caused steps are computed from the recorded plant and human signals "
         "(scripts/corobot/geometry.py), not from the controller's d: robot-caused steps are steps "
-        f"below dmin in which the robot's own motion closed a pair faster than {safety_metrics.CLOSING_SPEED_M_S} m/s, "
+        "below dmin in which the robot's own motion closed a pair faster than "
+        f"{safety_metrics.CLOSING_SPEED_M_S} m/s, "
         "the first step of each entry excepted; joint-limit excursions count steps with a joint "
         "beyond its position limit.\n"
     )

@@ -80,7 +80,9 @@ def segment_distances(p1, q1, p2, q2) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         denom = a * e - b * b
         general = ~point1 & ~point2
-        s = np.where(general & (denom > 1e-14 * a * e), np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        s = np.where(
+            general & (denom > 1e-14 * a * e), np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0
+        )
         t = np.where(general, (b * s + f) / e, 0.0)
         low, high = general & (t < 0.0), general & (t > 1.0)
         s = np.where(low, np.clip(-c / a, 0.0, 1.0), s)
@@ -161,7 +163,7 @@ class Robot:
         return len(self.joints)
 
     @classmethod
-    def from_dict(cls, data: dict) -> "Robot":
+    def from_dict(cls, data: dict) -> Robot:
         """Build from the JSON object of a robot description."""
         return cls(
             name=data.get("name", "robot"),
@@ -172,11 +174,13 @@ class Robot:
         )
 
     def frames(self, q) -> list[tuple[np.ndarray, np.ndarray]]:
-        """Frames 0..n as (R, o): frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)]."""
+        """Frames 0..n as (R, o).
+
+        Frame i = frame i-1 * [Rz(q_i) Rx(alpha_i), (a cos q, a sin q, d)]."""
         rot = np.eye(3)
         origin = self.base.copy()
         out = [(rot, origin)]
-        for qi, joint in zip(q, self.joints):
+        for qi, joint in zip(q, self.joints, strict=True):
             a, d, alpha = joint["a"], joint["d"], joint["alpha"]
             local_t = np.array([a * math.cos(qi), a * math.sin(qi), d])
             origin = origin + rot @ local_t
@@ -191,7 +195,11 @@ class Robot:
         for c in self.capsules:
             rot, origin = frames[c["link"]]
             caps.append(
-                Capsule(origin + rot @ np.asarray(c["p1"], float), origin + rot @ np.asarray(c["p2"], float), float(c["radius"]))
+                Capsule(
+                    origin + rot @ np.asarray(c["p1"], float),
+                    origin + rot @ np.asarray(c["p2"], float),
+                    float(c["radius"]),
+                )
             )
         return caps
 
@@ -205,7 +213,9 @@ class Robot:
         frames = [(rot, origin)]
         for j, joint in enumerate(self.joints):
             cq, sq = np.cos(q[:, j]), np.sin(q[:, j])
-            local_t = np.column_stack([joint["a"] * cq, joint["a"] * sq, np.full(steps, float(joint["d"]))])
+            local_t = np.column_stack(
+                [joint["a"] * cq, joint["a"] * sq, np.full(steps, float(joint["d"]))]
+            )
             origin = origin + np.einsum("sij,sj->si", rot, local_t)
             rz = np.zeros((steps, 3, 3))
             rz[:, 0, 0], rz[:, 0, 1], rz[:, 1, 0], rz[:, 1, 1], rz[:, 2, 2] = cq, -sq, sq, cq, 1.0
@@ -245,7 +255,9 @@ def load_robot(fmu: str | Path) -> Robot:
                 continue
             data = data["robot"]
         return Robot.from_dict(data)
-    raise FileNotFoundError(f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)")
+    raise FileNotFoundError(
+        f"{fmu}: no resources/robot.json (nor a robot in resources/config.json)"
+    )
 
 
 def _read_member(fmu: Path, member: str) -> str | None:

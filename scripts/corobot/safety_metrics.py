@@ -32,7 +32,9 @@ def pair_distances(robot_a, robot_b, robot_r, human_a, human_b, human_r) -> np.n
     """Signed surface distances (m) of every robot-human capsule pair at every step: endpoints
     of shape (steps, capsules, 3), radii (capsules,); result (steps, robot capsules, human
     capsules), negative where they overlap."""
-    axis = geometry.segment_distances(robot_a[:, :, None], robot_b[:, :, None], human_a[:, None], human_b[:, None])
+    axis = geometry.segment_distances(
+        robot_a[:, :, None], robot_b[:, :, None], human_a[:, None], human_b[:, None]
+    )
     return axis - robot_r[None, :, None] - human_r[None, None, :]
 
 
@@ -87,9 +89,26 @@ def human_series(result) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     count = 0
     while result.has("Human", f"human[{count + 1}].a[1]"):
         count += 1
-    a = np.stack([np.column_stack([result.role("Human", f"human[{i}].a[{k}]") for k in (1, 2, 3)]) for i in range(1, count + 1)], axis=1)
-    b = np.stack([np.column_stack([result.role("Human", f"human[{i}].b[{k}]") for k in (1, 2, 3)]) for i in range(1, count + 1)], axis=1)
-    radius = np.array([float(result.parameter("SafetyController", f"human[{i}].radius")) for i in range(1, count + 1)])
+    a = np.stack(
+        [
+            np.column_stack([result.role("Human", f"human[{i}].a[{k}]") for k in (1, 2, 3)])
+            for i in range(1, count + 1)
+        ],
+        axis=1,
+    )
+    b = np.stack(
+        [
+            np.column_stack([result.role("Human", f"human[{i}].b[{k}]") for k in (1, 2, 3)])
+            for i in range(1, count + 1)
+        ],
+        axis=1,
+    )
+    radius = np.array(
+        [
+            float(result.parameter("SafetyController", f"human[{i}].radius"))
+            for i in range(1, count + 1)
+        ]
+    )
     return a, b, radius
 
 
@@ -97,7 +116,12 @@ def pair_dmin(result, robot_capsules: int, human_capsules: int) -> np.ndarray:
     """Minimum distance (m) of every pair, flattened like `pair_distances`: the larger of the
     uniform `dmin` and the human capsule's own."""
     uniform = float(result.parameter("SafetyController", "dmin"))
-    own = np.array([float(result.parameter("SafetyController", f"human[{i}].dmin")) for i in range(1, human_capsules + 1)])
+    own = np.array(
+        [
+            float(result.parameter("SafetyController", f"human[{i}].dmin"))
+            for i in range(1, human_capsules + 1)
+        ]
+    )
     return np.tile(np.maximum(uniform, own), robot_capsules)
 
 

@@ -17,7 +17,9 @@ def _random_segments(rng, count):
     """Segment pairs of every kind: general, parallel, collinear, crossing, point-like."""
     p1, q1, p2, q2 = (rng.normal(size=(count, 3)) for _ in range(4))
     kind = rng.integers(0, 5, size=count)
-    q2[kind == 1] = p2[kind == 1] + (q1 - p1)[kind == 1] * rng.uniform(-2, 2, size=(np.sum(kind == 1), 1))
+    q2[kind == 1] = p2[kind == 1] + (q1 - p1)[kind == 1] * rng.uniform(
+        -2, 2, size=(np.sum(kind == 1), 1)
+    )
     p2[kind == 2] = p1[kind == 2] + (q1 - p1)[kind == 2] * 0.5
     q2[kind == 2] = p1[kind == 2] + (q1 - p1)[kind == 2] * 1.5
     q1[kind == 3] = p1[kind == 3]
@@ -30,7 +32,9 @@ def test_vectorised_segment_distance_equals_the_scalar_one_and_brute_force():
     p1, q1, p2, q2 = _random_segments(rng, 2000)
     fast = geometry.segment_distances(p1, q1, p2, q2)
     for k in range(len(fast)):
-        assert fast[k] == pytest.approx(geometry.segment_distance(p1[k], q1[k], p2[k], q2[k]), abs=1e-12)
+        assert fast[k] == pytest.approx(
+            geometry.segment_distance(p1[k], q1[k], p2[k], q2[k]), abs=1e-12
+        )
     for k in range(0, len(fast), 50):
         brute = geometry.segment_distance_brute(p1[k], q1[k], p2[k], q2[k])
         assert fast[k] <= brute + 1e-12 and brute - fast[k] < 1e-5
@@ -68,10 +72,14 @@ def test_robot_caused_steps_count_the_robots_approach_at_every_sample_time(step)
     expected = 1.5 / step
     assert abs(counted - expected) <= 2, (counted, expected)
     # The same approach at 0.02 m/s is below the closing-speed threshold.
-    slow_now, slow_moved = _sphere_motion(step, 40.0, lambda t: 0.45 + 0.02 * (t - 30.0).clip(0), lambda t: np.ones_like(t))
+    slow_now, slow_moved = _sphere_motion(
+        step, 40.0, lambda t: 0.45 + 0.02 * (t - 30.0).clip(0), lambda t: np.ones_like(t)
+    )
     assert safety_metrics.robot_caused_steps(slow_now, slow_moved, dmin, step) == 0
     # A human walking into a robot at rest is never the robot's doing.
-    walk_now, walk_moved = _sphere_motion(step, 4.0, lambda t: np.zeros_like(t), lambda t: 1.0 - 0.2 * t)
+    walk_now, walk_moved = _sphere_motion(
+        step, 4.0, lambda t: np.zeros_like(t), lambda t: 1.0 - 0.2 * t
+    )
     assert np.count_nonzero(walk_now < dmin) > 0
     assert safety_metrics.robot_caused_steps(walk_now, walk_moved, dmin, step) == 0
 
