@@ -59,6 +59,7 @@ def _summary(rs: list[dict], mode_label: str) -> dict:
         "runs_below": int(np.count_nonzero(below)),
         "steps_below": int(below.sum()),
         "steps_closing": int(sum(r["steps_robot_closing"] for r in rs)),
+        **_safety_summary(rs),
         "steps": int(sum(r["steps"] for r in rs)),
         "share_active": float(np.mean([r["share_active"] for r in rs])),
         "share_on_task": float(np.mean([share_on_task(r) for r in rs])),
@@ -66,6 +67,18 @@ def _summary(rs: list[dict], mode_label: str) -> dict:
         "track_median": float(np.median(track)) if track else None,
         "us_median": float(np.median(us)),
         "us_p99": float(np.percentile(us, 99)),
+    }
+
+
+def _safety_summary(rs: list[dict]) -> dict:
+    """Sums and worst cases of the `safety_metrics` columns over runs."""
+    resume = [r["time_to_resume_s"] for r in rs if r["time_to_resume_s"] is not None]
+    finite = [t for t in resume if np.isfinite(t)]
+    return {
+        "steps_robot_caused": int(sum(r["steps_robot_caused"] for r in rs)),
+        "joint_excursions": int(sum(r["joint_limit_excursions"] for r in rs)),
+        "resume_worst": max(finite) if finite else None,
+        "runs_not_resumed": len(resume) - len(finite),
     }
 
 
@@ -77,6 +90,10 @@ COLUMNS = [
     ("runs_below", "runs with d < dmin", "{}"),
     ("steps_below", "steps with d < dmin", "{}"),
     ("steps_closing", "of those, robot closing in", "{}"),
+    ("steps_robot_caused", "robot-caused (closing > 0.05 m/s)", "{}"),
+    ("joint_excursions", "steps beyond a joint limit", "{}"),
+    ("resume_worst", "time to resume, worst run (s)", "{:.2f}"),
+    ("runs_not_resumed", "runs not resumed", "{}"),
     ("steps", "steps", "{}"),
     ("share_active", "share of steps active", "{:.1%}"),
     ("goals_median", "goals reached (median)", "{:.1f}"),
@@ -108,6 +125,10 @@ CSV_FIELDS = [
     "steps",
     "steps_below_dmin",
     "steps_robot_closing",
+    "steps_robot_caused",
+    "joint_limit_excursions",
+    "time_to_resume_s",
+    "min_d_independent",
     "share_active",
     "share_modified",
     "goals_reached",

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import cases, geometry, scene
+from . import cases, geometry, safety_metrics, scene
 from .cosim import CoSimResult
 
 #: Item of the Human FMU's `Scenario` enumeration the campaign runs.
@@ -111,6 +111,7 @@ def run_task(task: Task, fmu_dir: str | Path) -> dict:
         mode=task.mode,
         safety_us=result.safety_step_ns / 1e3,
         steps_robot_closing=robot_closing_steps(result, robot, m["dmin"]),
+        **safety_metrics.run_safety_metrics(result, robot),
         **scalar_parameters(result),
     )
     return m

@@ -64,6 +64,12 @@ def test_tiny_campaign_produces_the_table(tmp_path):
         ), by_mode
     assert len(read_rows(csv_path)) == 16
     assert "robot closing in" in text
+    assert "steps beyond a joint limit" in text and "time to resume" in text
+    for r in results:
+        # The safety metrics recompute the distance from the recorded signals: it must be the
+        # controller's, which sees the same state (critical pair = closest with one dmin).
+        assert abs(r["min_d_independent"] - r["min_d"]) < 1e-9, r
+        assert r["steps_robot_caused"] <= r["steps_below_dmin_independent"]
     # Different seeds are different scenarios.
     min_ds = {r["min_d"] for r in results if r["case"] == "B" and r["mode"] == "bypass"}
     assert len(min_ds) > 1
