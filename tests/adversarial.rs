@@ -107,6 +107,25 @@ fn scenario(
     }
 }
 
+/// A scenario from the home posture with the shipped baseline task, the track ending in a walk
+/// away.
+fn working(
+    subject: &Subject,
+    family: &'static str,
+    label: String,
+    track: TrackBuilder,
+) -> Scenario {
+    let home = subject.robot.home();
+    scenario(
+        subject,
+        family,
+        label,
+        home,
+        leave(subject, track),
+        Task::Baseline,
+    )
+}
+
 /// Orbiting the base in either direction at 0.2 to 1.2 rad/s, from arm's length out to 2 m
 /// (m16ib) or across the planar arm's reach (disk), after walking in sideways.
 fn orbit(subject: &Subject, rng: &mut StdRng) -> Scenario {
@@ -129,15 +148,7 @@ fn orbit(subject: &Subject, rng: &mut StdRng) -> Scenario {
         )
         .orbit(base, rate, 8.0);
     let label = format!("rate {rate:+.2} rad/s, radius {radius:.2} m, from {azimuth:+.2} rad");
-    let home = subject.robot.home();
-    scenario(
-        subject,
-        "orbit",
-        label,
-        home,
-        leave(subject, track),
-        Task::Baseline,
-    )
+    working(subject, "orbit", label, track)
 }
 
 /// Smallest signed distance (m) between the robot at `q` and the human standing at `pose`.
@@ -309,15 +320,7 @@ fn lateral_pass(subject: &Subject, rng: &mut StdRng) -> Scenario {
         Facing::Forward,
     );
     let label = format!("offset {offset:.2} m, {speed:.2} m/s, height {height:+.1} m");
-    let home = subject.robot.home();
-    scenario(
-        subject,
-        "lateral pass",
-        label,
-        home,
-        leave(subject, track),
-        Task::Baseline,
-    )
+    working(subject, "lateral pass", label, track)
 }
 
 /// Walking up to the arm and reaching into its workspace (body10: the right arm raised;
@@ -363,15 +366,7 @@ fn reaching_arm(subject: &Subject, rng: &mut StdRng) -> Scenario {
             format!("stands {standoff:.2} m, reach rate {rate:.2}/s, hold {hold:.1} s"),
         )
     };
-    let home = subject.robot.home();
-    scenario(
-        subject,
-        "reaching arm",
-        label,
-        home,
-        leave(subject, track),
-        Task::Baseline,
-    )
+    working(subject, "reaching arm", label, track)
 }
 
 /// Walking into the workspace and standing still there for a while.
@@ -392,15 +387,7 @@ fn stands_still(subject: &Subject, rng: &mut StdRng) -> Scenario {
         )
         .stand(duration);
     let label = format!("at {radius:.2} m, {azimuth:+.2} rad, for {duration:.1} s");
-    let home = subject.robot.home();
-    scenario(
-        subject,
-        "stands still",
-        label,
-        home,
-        leave(subject, track),
-        Task::Baseline,
-    )
+    working(subject, "stands still", label, track)
 }
 
 /// The generated scenarios of one family for one robot (seeded by family and run index).

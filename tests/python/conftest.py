@@ -37,6 +37,13 @@ def fmu_path(name: str) -> Path:
     return path
 
 
+def require_case_fmus() -> None:
+    """Fail (not skip) unless both robots' controller, plant and baseline FMUs are packaged."""
+    for name in ("SafetyController", "ArmPlant", "Baseline"):
+        for robot in ("planar2", "m16ib"):
+            fmu_path(f"{name}_{robot}")
+
+
 @pytest.fixture
 def fmu_dir() -> Path:
     """The directory of the packaged FMUs (all of them must be there)."""

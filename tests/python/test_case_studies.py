@@ -12,11 +12,9 @@ DURATION = {"A": 40.0, "B": 20.0}
 
 @pytest.fixture(scope="module")
 def runs():
-    from conftest import FMU_DIR, fmu_path
+    from conftest import FMU_DIR, require_case_fmus
 
-    for name in ("SafetyController", "ArmPlant", "Baseline"):
-        for robot in ("planar2", "m16ib"):
-            fmu_path(f"{name}_{robot}")
+    require_case_fmus()
     out = {}
     for key in ("A", "B"):
         case = cases.CASES[key]

@@ -12,11 +12,9 @@ SAMPLE_TIMES = (0.001, 0.01, 0.05)
 
 @pytest.fixture(scope="module")
 def judged():
-    from conftest import FMU_DIR, fmu_path
+    from conftest import FMU_DIR, require_case_fmus
 
-    for name in ("SafetyController", "ArmPlant", "Baseline"):
-        for robot in ("planar2", "m16ib"):
-            fmu_path(f"{name}_{robot}")
+    require_case_fmus()
     out = {}
     for key in ("A", "B"):
         case = cases.CASES[key]
