@@ -24,6 +24,9 @@ CLOSING_SPEED_M_S = 0.05
 RESUME_FAR_M = 0.5
 #: How long (s) the status must stay 0 for the task to count as resumed.
 RESUME_HOLD_S = 1.0
+#: A departure with less than this (s) of the run left after it and no resume yet is censored
+#: (left out), not counted as "not resumed": the run ended too soon to tell.
+RESUME_OBSERVED_S = 5.0
 #: Joint-limit tolerance (rad): rounding, not physics.
 LIMIT_TOLERANCE_RAD = 1e-9
 
@@ -60,11 +63,14 @@ def joint_limit_excursions(q, q_min, q_max, tolerance=LIMIT_TOLERANCE_RAD) -> in
     return int(np.count_nonzero(outside.any(axis=1)))
 
 
-def resume_times(d, status, step, far=RESUME_FAR_M, hold=RESUME_HOLD_S) -> list[float]:
+def resume_times(
+    d, status, step, far=RESUME_FAR_M, hold=RESUME_HOLD_S, observed=RESUME_OBSERVED_S
+) -> list[float]:
     """For every time the human leaves (d rises past `far`, m), the time (s) until the status
-    has been 0 for `hold` s with the human still away; `inf` when the run ends first. A
-    departure after which the human comes back within `far` before the task resumed is left
-    out: the human did not leave."""
+    has been 0 for `hold` s with the human still away; `inf` when the run ends first, at least
+    `observed` s after the departure (earlier: left out, too short to tell). A departure after
+    which the human comes back within `far` before the task resumed is left out: the human did
+    not leave."""
     d, status = np.asarray(d, float), np.asarray(status)
     window = max(1, int(round(hold / step)))
     times = []
@@ -79,7 +85,8 @@ def resume_times(d, status, step, far=RESUME_FAR_M, hold=RESUME_HOLD_S) -> list[
             if quiet >= window:
                 resumed = (j - window + 1 - k) * step
                 break
-        if resumed is not None:
+        censored = resumed == math.inf and (len(d) - k) * step < observed
+        if resumed is not None and not censored:
             times.append(resumed)
     return times
 

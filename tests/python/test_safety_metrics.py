@@ -128,3 +128,7 @@ def test_resume_time_from_the_human_leaving_to_a_held_pass_through():
     # Quiet for less than the hold time at the end of the run: not resumed.
     short = np.where(t < 9.5, 1, 0)
     assert safety_metrics.resume_times(d, short, step) == [math.inf]
+    # A departure 2 s before the end with no resume yet: too short to tell, left out.
+    late = np.where(t < 8.0, 0.3, 1.0)
+    assert safety_metrics.resume_times(late, np.ones_like(status), step) == []
+    assert safety_metrics.resume_times(late, status * 0, step) == [pytest.approx(0.0)]
