@@ -83,10 +83,10 @@ fn far(subject: &Subject) -> f64 {
     subject.clear_radius() + 0.3
 }
 
-/// Finish a track by walking radially away.
+/// Finish a track by walking radially away, to half a metre beyond the clear radius.
 fn leave(subject: &Subject, track: TrackBuilder) -> Track {
-    let clear = subject.clear_radius();
-    track.leave(subject.base(), speeds(subject).walk, clear, clear + 0.5)
+    let far = subject.clear_radius() + 0.5;
+    track.leave(subject.base(), speeds(subject).walk, far)
 }
 
 fn scenario(

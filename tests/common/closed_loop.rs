@@ -216,7 +216,7 @@ pub struct Track {
     pieces: Vec<(f64, f64, Piece)>,
     /// Vertical offset of the whole body (m).
     pub height: f64,
-    /// Time (s) from which the human is beyond the robot's reach for good.
+    /// Time (s) from which the human stands far beyond the robot's reach for good.
     pub left_at: f64,
     /// Time (s) at which the last piece ends.
     pub end: f64,
@@ -360,29 +360,18 @@ impl TrackBuilder {
     }
 
     /// Walk radially away from `base` (m) at `speed` (m/s), heading kept, until `far` (m) from
-    /// it; the human counts as gone from the last time its axis was within `clear` (m).
-    pub fn leave(self, base: [f64; 2], speed: f64, clear: f64, far: f64) -> Track {
+    /// it, and stand there: the human has left once it stands there.
+    pub fn leave(self, base: [f64; 2], speed: f64, far: f64) -> Track {
         let (dx, dy) = (self.pose.x - base[0], self.pose.y - base[1]);
         let r = dx.hypot(dy).max(1e-9);
         let target = [base[0] + dx / r * far, base[1] + dy / r * far];
         let built = self.walk_to(target, speed, Facing::Keep);
-        let mut track = Track {
-            left_at: 0.0,
+        Track {
+            left_at: built.time,
             end: built.time,
             height: built.height,
             pieces: built.pieces,
-        };
-        let step = 0.01;
-        let inside = |t: f64| {
-            let (pose, _) = track.sample(t);
-            (pose.x - base[0]).hypot(pose.y - base[1]) < clear
-        };
-        let last_inside = (0..=(track.end / step).ceil() as usize)
-            .rev()
-            .map(|k| k as f64 * step)
-            .find(|&t| inside(t));
-        track.left_at = last_inside.map_or(0.0, |t| t + step);
-        track
+        }
     }
 }
 
