@@ -62,11 +62,12 @@ fn speeds(subject: &Subject) -> Speeds {
     }
 }
 
-/// Seconds the task gets to resume after the human left: the circle tracker catches up in a
-/// few seconds; the goal seeker must first reach a goal, which can be a turn of a joint away.
+/// Seconds the task gets to resume after the human stands far away: the circle tracker catches
+/// up in a few seconds; the goal seeker must first reach its next goal, up to 1.6 pi rad of a
+/// joint away at 1 rad/s (5 s), and settle on it.
 fn resume_limit(subject: &Subject) -> f64 {
     if subject.is_disk() {
-        6.0
+        8.0
     } else {
         4.0
     }
