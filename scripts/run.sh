@@ -15,8 +15,8 @@ bash scripts/setup.sh
 echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
 bash scripts/build_binaries.sh
 
-echo "== case studies (out/summary.md, out/case_*.csv, out/case_*.png)"
-.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out
+echo "== case studies at 50, 10 and 1 ms (out/summary.md, out/case_*.csv, out/case_*.png)"
+.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out --dt 0.05 0.01 0.001
 
 echo "== validation campaign on an embedded Dask cluster (out/campaign.md, .csv, .png)"
 (cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-200}" \
