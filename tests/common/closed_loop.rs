@@ -7,7 +7,7 @@ use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
 };
 use corobot_safety::models::{builtin_configs, FmuModel, ModelKind, Phase};
-use corobot_safety::robot::{InputKind, JointVector, Robot};
+use corobot_safety::robot::{InputKind, JointGeometry, JointVector, Robot};
 
 /// Closing speed (m/s) of the robot's closest point below which a step inside dmin is not
 /// counted as robot-caused approach.
@@ -73,11 +73,19 @@ impl Subject {
     /// largest capsule radius.
     pub fn reach(&self) -> f64 {
         let joints = &self.robot.description().joints;
-        let links: f64 = joints.iter().map(|j| j.a.abs() + j.d.abs()).sum();
+        let (links, first_rise) = joints.iter().fold((0.0, None), |(sum, first), j| {
+            let (length, rise) = match j.geometry {
+                JointGeometry::Dh { d, a, .. } => (a.abs() + d.abs(), d.abs()),
+                JointGeometry::Origin { xyz, .. } => {
+                    (xyz.iter().map(|c| c.abs()).sum::<f64>(), xyz[2].abs())
+                }
+            };
+            (sum + length, first.or(Some(rise)))
+        });
         let radius = (0..self.robot.capsule_count())
             .map(|i| self.robot.capsule(i).radius)
             .fold(0.0, f64::max);
-        links - joints[0].d.abs() + radius
+        links - first_rise.unwrap_or(0.0) + radius
     }
 
     /// Largest horizontal extent (m) of the human's surface from its body axis, arm raised.
