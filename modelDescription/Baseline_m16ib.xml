@@ -346,7 +346,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="m" min="0.0" start="0.4"/>
+      <Real unit="m" min="0.0" max="10.0" start="0.4"/>
     </ScalarVariable>
     <!-- index 32 -->
     <ScalarVariable
@@ -356,7 +356,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="s" min="0.0" start="8.0"/>
+      <Real unit="s" min="0.1" max="600.0" start="8.0"/>
     </ScalarVariable>
     <!-- index 33 -->
     <ScalarVariable
@@ -366,7 +366,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="s" min="0.0" start="3.0"/>
+      <Real unit="s" min="0.0" max="600.0" start="3.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -10,6 +10,14 @@ use super::{
 use crate::models::variables::{Causality, ScalarType, Variability, VariableTable};
 use crate::robot::{InputKind, Robot};
 
+/// Shortest loop of the tool circle (s): the trajectory is sampled at the robot's sample time.
+const MIN_PATH_PERIOD: f64 = 0.1;
+/// Longest loop and lead-in (s): the trajectory is precomputed at initialization, one inverse
+/// kinematics solve per sample, so this bounds its time and memory.
+const MAX_PATH_TIME: f64 = 600.0;
+/// Largest radius of the tool circle (m).
+const MAX_PATH_RADIUS: f64 = 10.0;
+
 /// Inputs q, dq, output u_ref and the gains, for every robot.
 pub(super) fn common_table(t: &mut VariableTable, robot: &Robot) -> CommonVrs {
     let n = robot.dof();
@@ -171,7 +179,7 @@ pub(super) fn path_table(t: &mut VariableTable, n: usize, common: &CommonVrs) ->
         "m",
         "radius of the horizontal tool circle",
         DEFAULT_PATH_RADIUS,
-        (0.0, f64::INFINITY),
+        (0.0, MAX_PATH_RADIUS),
     );
     let period = fixed_real(
         t,
@@ -179,7 +187,7 @@ pub(super) fn path_table(t: &mut VariableTable, n: usize, common: &CommonVrs) ->
         "s",
         "time of one loop of the tool circle",
         DEFAULT_PATH_PERIOD,
-        (0.0, f64::INFINITY),
+        (MIN_PATH_PERIOD, MAX_PATH_TIME),
     );
     let lead_in = fixed_real(
         t,
@@ -187,7 +195,7 @@ pub(super) fn path_table(t: &mut VariableTable, n: usize, common: &CommonVrs) ->
         "s",
         "time to blend from the home posture onto the circle",
         DEFAULT_LEAD_IN,
-        (0.0, f64::INFINITY),
+        (0.0, MAX_PATH_TIME),
     );
     PathVrs {
         q_d,
