@@ -72,18 +72,24 @@ impl SafetyIndex {
 
     /// Check the gains.
     pub fn validate(&self) -> Result<(), ControllerError> {
+        // The bounds also exclude NaN and infinity; beyond them phi could overflow.
         let ok = match *self {
-            SafetyIndex::Quadratic { k_d } => k_d.is_finite() && k_d > 0.0,
+            SafetyIndex::Quadratic { k_d } => k_d > 0.0 && k_d <= MAX_INDEX_GAIN,
             SafetyIndex::General { c, k1 } => {
-                c.is_finite() && c > 1.0 && k1.is_finite() && k1 > 0.0
+                c > 1.0 && c <= MAX_INDEX_EXPONENT && k1 > 0.0 && k1 <= MAX_INDEX_GAIN
             }
         };
         if ok {
             Ok(())
         } else {
             Err(ControllerError::Settings(format!(
-                "safety index {self:?}: need k_d > 0, or c > 1 and k1 > 0"
+                "safety index {self:?}: need 0 < k_d <= {MAX_INDEX_GAIN}, or 1 < c <= {MAX_INDEX_EXPONENT} and 0 < k1 <= {MAX_INDEX_GAIN}"
             )))
         }
     }
 }
+
+/// Largest weight `k_d` or `k1` of the rate in the index (s).
+pub const MAX_INDEX_GAIN: f64 = 1.0e6;
+/// Largest exponent `c` of the general index (1).
+pub const MAX_INDEX_EXPONENT: f64 = 100.0;
