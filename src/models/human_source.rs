@@ -410,7 +410,7 @@ impl Model for HumanSource {
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        restored.values.check_restorable(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default

@@ -243,7 +243,7 @@ impl Model for ArmPlant {
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: PlantState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        restored.values.check_restorable(&self.core.table)?;
         self.state = restored;
         Ok(())
     }

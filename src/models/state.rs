@@ -6,7 +6,7 @@
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use super::variables::{ScalarType, Start, VariableTable};
+use super::variables::{Causality, ScalarType, Start, VariableTable};
 use super::{ModelError, Phase};
 
 /// Serialize a state struct to bytes.
@@ -85,19 +85,36 @@ impl Values {
         values
     }
 
-    /// Check that saved values fit a table (same number of variables of each type).
-    pub fn check_shape(&self, table: &VariableTable) -> Result<(), ModelError> {
+    /// Check that saved values fit a table (same number of variables of each type) and could
+    /// have come from the model: every Real but the inputs finite and within its declared
+    /// bounds (a forged state must not put a NaN or an overflowing value into an output).
+    /// Inputs are left to each model's own input checks, as when they are set.
+    pub fn check_restorable(&self, table: &VariableTable) -> Result<(), ModelError> {
         let same = self.reals.len() == table.count(ScalarType::Real)
             && self.integers.len() == table.count(ScalarType::Integer)
             && self.booleans.len() == table.count(ScalarType::Boolean)
             && self.strings.len() == table.count(ScalarType::String);
-        if same {
-            Ok(())
-        } else {
-            Err(ModelError::State(
+        if !same {
+            return Err(ModelError::State(
                 "saved variables do not match this model".into(),
-            ))
+            ));
         }
+        let reals = table
+            .variables()
+            .iter()
+            .filter(|v| v.scalar_type() == ScalarType::Real && v.causality != Causality::Input);
+        for var in reals {
+            let x = self.reals[var.value_reference as usize];
+            let inside =
+                x.is_finite() && var.min.is_none_or(|m| x >= m) && var.max.is_none_or(|m| x <= m);
+            if !inside {
+                return Err(ModelError::State(format!(
+                    "saved value {x} of '{}' is not finite or outside its bounds",
+                    var.name
+                )));
+            }
+        }
+        Ok(())
     }
 
     /// Copy consecutive Reals into a joint-style array (entries past the range untouched).

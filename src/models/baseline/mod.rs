@@ -333,7 +333,7 @@ impl Model for Baseline {
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: BaselineState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        restored.values.check_restorable(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         // The trajectory is a pure function of the fixed path parameters: rebuild it.
         let rebuilt = if self.state.initialized {

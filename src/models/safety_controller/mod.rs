@@ -283,7 +283,7 @@ impl Model for SafetyControllerModel {
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
         let restored: ControllerState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        restored.values.check_restorable(&self.core.table)?;
         let previous = std::mem::replace(&mut self.state, restored);
         let rebuilt = self.rebuild().and_then(|()| {
             self.controller
