@@ -5,6 +5,10 @@
   guid="{62ca94e1-e70a-20da-78c1-f8e78662df7b}"
   description="Double-integrator plant of robot m16ib"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

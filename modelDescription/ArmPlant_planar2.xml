@@ -5,6 +5,10 @@
   guid="{aa61001d-2686-1572-e09e-0caa6cb62ab1}"
   description="Rigid-body dynamics plant of robot planar2"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -5,6 +5,10 @@
   guid="{c6a2f661-c284-5796-c8e8-cfee9333b07f}"
   description="Baseline (efficiency) controller of robot m16ib"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

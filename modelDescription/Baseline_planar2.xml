@@ -5,6 +5,10 @@
   guid="{e5d29ded-383f-3f56-eb47-0f600710437d}"
   description="Baseline (efficiency) controller of robot planar2"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -5,6 +5,10 @@
   guid="{892cd6a7-4d07-9c98-58ca-b4868a8e2587}"
   description="Human motion source body10"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -5,6 +5,10 @@
   guid="{5b091bef-7a34-94b9-b467-62a0ba4c70b2}"
   description="Human motion source disk"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

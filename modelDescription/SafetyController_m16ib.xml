@@ -5,6 +5,10 @@
   guid="{0962cc14-7cce-eab7-3e5a-e8c1d593bd90}"
   description="Safe set algorithm safety controller (Liu &amp; Tomizuka) for robot m16ib and human body10"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -5,6 +5,10 @@
   guid="{084b7d85-d4a5-fcec-7552-d10c48353459}"
   description="Safe set algorithm safety controller (Liu &amp; Tomizuka) for robot planar2 and human disk"
   generationTool="corobot_safety 0.1.0"
+  author="corobot_safety contributors"
+  version="0.1.0"
+  copyright="Copyright the corobot_safety contributors"
+  license="MIT OR Apache-2.0"
   variableNamingConvention="structured"
   numberOfEventIndicators="0">
   <CoSimulation

@@ -129,7 +129,7 @@ class Instance:
         self._instantiated = False
         self.fmu.instantiate(callbacks=self._callbacks, loggingOn=logging_on)
         self._instantiated = True
-        self.outputs = {t: [v for v in self.md.modelVariables if v.causality == "output" and v.type == t] for t in _C_TYPES}
+        self.outputs = {t: [v for v in self.md.modelVariables if v.causality == "output" and _c_type(v) == t] for t in _C_TYPES}
         self._out_vr = {t: _vr_array(vs) for t, vs in self.outputs.items()}
         self._out_buf = {t: (_C_TYPES[t] * len(vs))() for t, vs in self.outputs.items()}
         self.output_values = {t: np.frombuffer(self._out_buf[t], dtype=_NP_TYPES[t]) if vs else np.zeros(0, _NP_TYPES[t]) for t, vs in self.outputs.items()}
@@ -146,8 +146,8 @@ class Instance:
         v = self.variable(name)
         if v.causality != "parameter":
             raise WiringError(f"{self.name}.{name} is a {v.causality}, not a parameter")
-        setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[v.type]
-        cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[v.type]
+        setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger, "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[_c_type(v)]
+        cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[_c_type(v)]
         setter([v.valueReference], [cast(value)])
 
     def initialize(self, start_time: float, parameters: dict) -> None:
@@ -168,14 +168,14 @@ class Instance:
     def get(self, name: str):
         """One variable's current value by name (slow path, for parameters and tests)."""
         v = self.variable(name)
-        getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[v.type]
+        getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Boolean": self.fmu.getBoolean, "String": self.fmu.getString}[_c_type(v)]
         return getter([v.valueReference])[0]
 
     def parameter_values(self) -> dict:
         """Every Real, Integer and Boolean parameter by name, read from the instance."""
         out = {}
         for t in ("Real", "Integer", "Boolean"):
-            vs = [v for v in self.md.modelVariables if v.causality == "parameter" and v.type == t]
+            vs = [v for v in self.md.modelVariables if v.causality == "parameter" and _c_type(v) == t]
             if vs:
                 getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger, "Boolean": self.fmu.getBoolean}[t]
                 out.update(zip([v.name for v in vs], getter([v.valueReference for v in vs])))
@@ -191,6 +191,11 @@ class Instance:
         except Exception:  # an instance that failed initialization may refuse terminate
             pass
         self.fmu.freeInstance()
+
+
+def _c_type(variable) -> str:
+    """The FMI C type a variable is read and written with: an Enumeration is an Integer."""
+    return "Integer" if variable.type == "Enumeration" else variable.type
 
 
 def _vr_array(variables):
@@ -340,8 +345,8 @@ class CoSimulation:
             early, late = {}, {}
             for dname, (src, sv) in feeds[inst.name].items():
                 bucket = early if position[src.name] < position[inst.name] else late
-                src_index = [v.name for v in src.outputs[sv.type]].index(sv.name)
-                bucket.setdefault(sv.type, []).append((inst.variables[dname], src.output_values[sv.type], src_index))
+                src_index = [v.name for v in src.outputs[_c_type(sv)]].index(sv.name)
+                bucket.setdefault(_c_type(sv), []).append((inst.variables[dname], src.output_values[_c_type(sv)], src_index))
             plans[inst.name] = (_make_plans(early), _make_plans(late))
         return plans
 
