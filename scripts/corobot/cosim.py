@@ -243,6 +243,11 @@ class Instance:
         self.fmu.freeInstance()
 
 
+def _c_type(variable) -> str:
+    """The FMI C type a variable is read and written with: an Enumeration is an Integer."""
+    return "Integer" if variable.type == "Enumeration" else variable.type
+
+
 def _vr_array(variables):
     return (ctypes.c_uint * len(variables))(*[v.valueReference for v in variables])
 
@@ -507,7 +512,11 @@ class CoSimulation:
         from the outputs read after the previous step, steps every component and reads every
         output. A feedthrough link thus takes one step. Outputs are recorded after
         initialization and after each step; the step time is not measured."""
-        plans = [(inst, plan) for inst in self.order for plan in self._plans[inst.name][0] + self._plans[inst.name][1]]
+        plans = [
+            (inst, plan)
+            for inst in self.order
+            for plan in self._plans[inst.name][0] + self._plans[inst.name][1]
+        ]
 
         def exchange(send: bool) -> None:
             if send:
@@ -533,7 +542,12 @@ class CoSimulation:
         self._parameter_values = {inst.name: inst.parameter_values() for inst in self.order}
         h = self.step_size()
         n_steps = int(round((stop_time - start_time) / h))
-        tables = {(inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t]) for inst in self.order for t, vs in inst.outputs.items() if vs}
+        tables = {
+            (inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t])
+            for inst in self.order
+            for t, vs in inst.outputs.items()
+            if vs
+        }
         times = start_time + h * np.arange(n_steps + 1)
         for step in range(n_steps + 1):
             if step > 0:
@@ -544,9 +558,22 @@ class CoSimulation:
                 exchange(send=False)
             for (name, t_type), table in tables.items():
                 table[step] = self.instances[name].output_values[t_type]
-        record = {f"{inst.name}.{v.name}": tables[(inst.name, t)][:, k] for inst in self.order for t, vs in inst.outputs.items() for k, v in enumerate(vs)}
+        record = {
+            f"{inst.name}.{v.name}": tables[(inst.name, t)][:, k]
+            for inst in self.order
+            for t, vs in inst.outputs.items()
+            for k, v in enumerate(vs)
+        }
         logs = [r for inst in self.order for r in inst.log]
-        return CoSimResult(times, record, np.zeros(n_steps + 1, np.int64), dict(self.roles), self.parameters, self._parameter_values, logs)
+        return CoSimResult(
+            times,
+            record,
+            np.zeros(n_steps + 1, np.int64),
+            dict(self.roles),
+            self.parameters,
+            self._parameter_values,
+            logs,
+        )
 
     def free(self) -> None:
         """Free every instance (idempotent)."""

@@ -21,15 +21,40 @@ from conftest import ALL_FMUS, FMU_DIR, REPO_ROOT, fmu_path
 
 #: The FMI 2.0 standard's common and co-simulation functions (fmi2Functions.h).
 FMI2_CS_FUNCTIONS = {
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal", "fmi2GetInteger",
-    "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean",
-    "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives", "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus",
-    "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
 }
 PLATFORMS = {"linux64": "so", "win64": "dll", "darwin64": "dylib"}
 SYSTEM_LIBRARY = re.compile(r"^(/usr/lib/|/System/Library/)")
@@ -82,18 +107,36 @@ def test_darwin64_is_universal_stripped_and_needs_only_system_libraries(binaries
     for arch in ("x86_64", "arm64"):
         header = run("llvm-objdump-14", "--macho", "--private-header", f"--arch={arch}", dylib)
         assert "DYLIB" in header and "TWOLEVEL" in header, header  # every import names its library
-        exported = set(run("llvm-nm-14", "-g", "--defined-only", "--just-symbol-name", f"--arch={arch}", dylib).split())
+        exported = set(
+            run(
+                "llvm-nm-14", "-g", "--defined-only", "--just-symbol-name", f"--arch={arch}", dylib
+            ).split()
+        )
         assert exported == {"_" + f for f in FMI2_CS_FUNCTIONS}, arch
-        undefined = set(run("llvm-nm-14", "-u", "--just-symbol-name", f"--arch={arch}", dylib).split())
+        undefined = set(
+            run("llvm-nm-14", "-u", "--just-symbol-name", f"--arch={arch}", dylib).split()
+        )
         every = run("llvm-nm-14", "--just-symbol-name", f"--arch={arch}", dylib).split()
         assert len(every) == len(exported) + len(undefined), "local symbols left: not stripped"
-        used = run("llvm-objdump-14", "--macho", "--dylibs-used", f"--arch={arch}", dylib).splitlines()[1:]
+        used = run(
+            "llvm-objdump-14", "--macho", "--dylibs-used", f"--arch={arch}", dylib
+        ).splitlines()[1:]
         libraries = [line.split(" (compatibility")[0].strip() for line in used]
         own, *others = libraries
         assert own == "@rpath/libcorobot_safety.dylib", "install name names no build path"
         assert others and all(SYSTEM_LIBRARY.match(lib) for lib in others), libraries
-        binds = run("llvm-objdump-14", "--macho", "--bind", "--lazy-bind", "--weak-bind", f"--arch={arch}", dylib)
-        assert "flat-namespace" not in binds and "dynamic-lookup" not in binds, "an import resolved at run time"
+        binds = run(
+            "llvm-objdump-14",
+            "--macho",
+            "--bind",
+            "--lazy-bind",
+            "--weak-bind",
+            f"--arch={arch}",
+            dylib,
+        )
+        assert "flat-namespace" not in binds and "dynamic-lookup" not in binds, (
+            "an import resolved at run time"
+        )
 
 
 # ---------------------------------------------------------------- documentation and metadata
@@ -158,7 +201,11 @@ def test_documentation_lists_every_variable_as_the_model_description_declares_it
     for v in md.modelVariables:
         row = by_name[v.name]
         assert row[1] == v.causality and row[2] == v.variability, v.name
-        unit = v.unit or (v.declaredType.unit if v.declaredType is not None and hasattr(v.declaredType, "unit") else None)
+        unit = v.unit or (
+            v.declaredType.unit
+            if v.declaredType is not None and hasattr(v.declaredType, "unit")
+            else None
+        )
         assert row[4] == (unit or "-"), v.name
         if v.start is not None and v.type != "String":
             assert _same_start(row[5], v), (v.name, row[5], v.start)
@@ -186,8 +233,14 @@ def test_model_description_carries_author_version_license_and_generation_time(na
 def _package(out: Path, libs: dict[str, Path], epoch: int) -> None:
     args = [a for p in PLATFORMS for a in (f"--lib-{p}", str(libs[p]))]
     env = dict(os.environ, SOURCE_DATE_EPOCH=str(epoch))
-    proc = subprocess.run(["cargo", "run", "--quiet", "--bin", "package_fmus", "--", "--out", str(out), *args],
-                          cwd=REPO_ROOT, env=env, capture_output=True, text=True, timeout=900)
+    proc = subprocess.run(
+        ["cargo", "run", "--quiet", "--bin", "package_fmus", "--", "--out", str(out), *args],
+        cwd=REPO_ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert proc.returncode == 0, proc.stderr
 
 
@@ -208,9 +261,13 @@ def test_packaging_twice_gives_byte_identical_fmus_and_the_shipped_ones(tmp_path
     # The binaries of every FMU are the same three libraries, so repackaging them at the
     # shipped time reproduces every shipped FMU.
     for fmu in ALL_FMUS:
-        assert (tmp_path / "first" / f"{fmu}.fmu").read_bytes() == (FMU_DIR / f"{fmu}.fmu").read_bytes(), fmu
+        assert (tmp_path / "first" / f"{fmu}.fmu").read_bytes() == (
+            FMU_DIR / f"{fmu}.fmu"
+        ).read_bytes(), fmu
     other = read_model_description(str(tmp_path / "first" / f"{name}.fmu"))
-    assert other.generationDateAndTime == datetime.datetime.fromtimestamp(epoch, datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    assert other.generationDateAndTime == datetime.datetime.fromtimestamp(
+        epoch, datetime.UTC
+    ).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def test_fmu_sizes_stay_reasonable():
