@@ -37,7 +37,8 @@ class Progress:
         self.stream = stream
         self.clock = clock
         self.start = clock()
-        self._last_print = -float("inf")
+        # The first line waits one interval: a rate over the workers' start-up alone misleads.
+        self._last_print = self.start
         self._tty = bool(getattr(stream, "isatty", lambda: False)())
         self.interval_s = interval_s if interval_s is not None else (1.0 if self._tty else 10.0)
 

@@ -218,7 +218,6 @@ def test_progress_prints_at_most_every_interval_and_always_the_end():
     for done in range(1, 6):  # at t = 0.5, 0.9, 1.6, 1.7, 5.0
         report(done)
     assert [line.split(",")[0] for line in stream] == [
-        "campaign: 1/5 runs",
         "campaign: 3/5 runs",
         "campaign: 5/5 runs",
     ]
@@ -313,12 +312,21 @@ def test_cluster_campaign_survives_a_killed_worker(tmp_path):
                 target=lambda: progress_lines.extend(client.stderr), daemon=True
             )
             reader.start()
-            # Kill wA while it runs a task, once a first result is back.
+            # Kill wA while it runs a task, once a first result is back (the client releases
+            # each result it has: the scheduler then forgets that task).
             deadline = time.monotonic() + 120
-            killed = False
+            killed, submitted = False, 0
             while not killed and client.poll() is None and time.monotonic() < deadline:
+                # A lambda goes to the scheduler by value (this test module is not there).
+                pending = monitor.run_on_scheduler(
+                    lambda dask_scheduler: sum(
+                        str(key).startswith("corobot-run-") for key in dask_scheduler.tasks
+                    )
+                )
+                submitted = max(submitted, pending)
                 busy = monitor.processing().get(names["wA"], [])
-                if progress_lines and any(str(k).startswith("corobot-run-") for k in busy):
+                running = any(str(k).startswith("corobot-run-") for k in busy)
+                if submitted == 2 * n and pending < submitted and running:
                     local_cluster.kill("wA")
                     killed = True
                 time.sleep(0.02)
