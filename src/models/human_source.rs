@@ -9,7 +9,7 @@ use std::ops::Range;
 use serde::{Deserialize, Serialize};
 
 use super::enumerations::{Coded, ScenarioKind, SCENARIO};
-use super::model_core::{Model, ModelCore};
+use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::{Causality, ScalarType, VariableTable};
 use super::{FmuConfig, FmuModel, ModelError, Phase};
@@ -55,6 +55,9 @@ struct HumanVrs {
     radius: u32,
     speed: u32,
 }
+
+/// Largest |centre coordinate| and radius of a scripted motion (m).
+pub const SCENE_EXTENT: f64 = 1.0e3;
 
 /// Everything that changes while the source runs.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -328,19 +331,21 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
         Body::Body10 => ([0.0, 0.0], 1.0),
         Body::Disk => ([-0.3, -0.3], 0.35),
     };
-    let center_x = t.real(
-        "center_x",
+    let [center_x, center_y] = t.reals(
         Causality::Parameter,
-        "m",
-        "x of the centre of the scripted motion",
-    );
-    let center_y = t.real(
-        "center_y",
-        Causality::Parameter,
-        "m",
-        "y of the centre of the scripted motion",
+        [
+            ("center_x", "m", "x of the centre of the scripted motion"),
+            ("center_y", "m", "y of the centre of the scripted motion"),
+        ],
     );
     t.set_real_starts(center_x..center_y + 1, &center);
+    // Within the 1 km a human point may be from the origin (the controller's input range), so
+    // no position the scenarios compute overflows.
+    t.set_bounds(
+        ScalarType::Real,
+        center_x..center_y + 1,
+        &[(-SCENE_EXTENT, SCENE_EXTENT); 2],
+    );
     let radius_vr = t.real(
         "radius",
         Causality::Parameter,
@@ -351,7 +356,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     t.set_bounds(
         ScalarType::Real,
         radius_vr..radius_vr + 1,
-        &[(0.0, f64::INFINITY)],
+        &[(0.0, SCENE_EXTENT)],
     );
     let speed = t.real(
         "speed",
@@ -379,13 +384,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
 }
 
 impl Model for HumanSource {
-    fn parts(&self) -> (&ModelCore, &Values) {
-        (&self.core, &self.state.values)
-    }
-
-    fn parts_mut(&mut self) -> (&mut ModelCore, &mut Values) {
-        (&mut self.core, &mut self.state.values)
-    }
+    core_and_state_values!();
 
     fn after_set(&mut self, ty: ScalarType, _vr: u32, _phase: Phase) -> Result<(), ModelError> {
         if ty == ScalarType::String {
@@ -423,8 +422,7 @@ impl Model for HumanSource {
     }
 
     fn load(&mut self, bytes: &[u8]) -> Result<(), ModelError> {
-        let restored: HumanState = state::from_bytes(bytes)?;
-        restored.values.check_shape(&self.core.table)?;
+        let restored = state::restore(bytes, &self.core.table, |s: &HumanState| &s.values)?;
         let previous = std::mem::replace(&mut self.state, restored);
         if !self.state.initialized {
             // Before initialization the outputs show the start-value scenario, or the default
