@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from corobot import campaign, cases
+from corobot import campaign_runs, cases
 from urdf_truth import PANDA, Pinocchio, urdf_dump
 
 
@@ -23,8 +23,8 @@ def runs(urdf_fmu_dir):
 
 
 def robot_closing(result, urdf_fmu_dir) -> int:
-    robot = campaign.controller_robot(str(urdf_fmu_dir), "panda")
-    return campaign.robot_closing_steps(result, robot, cases.metrics(result)["dmin"])
+    robot = campaign_runs.controller_robot(str(urdf_fmu_dir), "panda")
+    return campaign_runs.robot_closing_steps(result, robot, cases.metrics(result)["dmin"])
 
 
 def test_no_robot_caused_approach_inside_dmin(runs, urdf_fmu_dir):
