@@ -42,16 +42,23 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from fmpy import read_model_description  # noqa: E402
+
 from conftest import fmu_path  # noqa: E402
 from corobot.cosim import make_callbacks  # noqa: E402
-from fmpy import read_model_description  # noqa: E402
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
 
 # Call states of the FMI 2.0 co-simulation state machine (standard section 4.2.4) that this FMU
 # can reach: stepInProgress, stepFailed and stepCanceled need fmi2DoStep to answer fmi2Pending
 # or fmi2Discard, which it never does (canRunAsynchronuously="false").
-INSTANTIATED, INIT, STEP_COMPLETE, TERMINATED, ERROR_STATE = "instantiated", "initializationMode", "stepComplete", "terminated", "error"
+INSTANTIATED, INIT, STEP_COMPLETE, TERMINATED, ERROR_STATE = (
+    "instantiated",
+    "initializationMode",
+    "stepComplete",
+    "terminated",
+    "error",
+)
 ALIVE = frozenset({INSTANTIATED, INIT, STEP_COMPLETE, TERMINATED, ERROR_STATE})
 _GET = frozenset({INIT, STEP_COMPLETE, TERMINATED, ERROR_STATE})
 _SET = frozenset({INSTANTIATED, INIT, STEP_COMPLETE})
@@ -65,10 +72,20 @@ ALLOWED = {
     "fmi2ExitInitializationMode": frozenset({INIT}),
     "fmi2Terminate": frozenset({STEP_COMPLETE}),
     "fmi2Reset": ALIVE,
-    "fmi2GetReal": _GET, "fmi2GetInteger": _GET, "fmi2GetBoolean": _GET, "fmi2GetString": _GET,
-    "fmi2SetReal": _SET, "fmi2SetInteger": _SET, "fmi2SetBoolean": _SET, "fmi2SetString": _SET,
-    "fmi2GetFMUstate": ALIVE, "fmi2SetFMUstate": ALIVE, "fmi2FreeFMUstate": ALIVE,
-    "fmi2SerializedFMUstateSize": ALIVE, "fmi2SerializeFMUstate": ALIVE, "fmi2DeSerializeFMUstate": ALIVE,
+    "fmi2GetReal": _GET,
+    "fmi2GetInteger": _GET,
+    "fmi2GetBoolean": _GET,
+    "fmi2GetString": _GET,
+    "fmi2SetReal": _SET,
+    "fmi2SetInteger": _SET,
+    "fmi2SetBoolean": _SET,
+    "fmi2SetString": _SET,
+    "fmi2GetFMUstate": ALIVE,
+    "fmi2SetFMUstate": ALIVE,
+    "fmi2FreeFMUstate": ALIVE,
+    "fmi2SerializedFMUstateSize": ALIVE,
+    "fmi2SerializeFMUstate": ALIVE,
+    "fmi2DeSerializeFMUstate": ALIVE,
     "fmi2GetDirectionalDerivative": _GET,
     "fmi2SetRealInputDerivatives": _SET,
     "fmi2GetRealOutputDerivatives": frozenset({STEP_COMPLETE, TERMINATED, ERROR_STATE}),
@@ -84,15 +101,51 @@ ALLOWED = {
 #: refused call changes nothing (src/fmi2/mod.rs, "Policy").
 MAY_FAIL_INTO_ERROR = {"fmi2ExitInitializationMode", "fmi2DoStep"}
 #: Always refused: declared unsupported in the modelDescription.
-UNSUPPORTED = {"fmi2CancelStep", "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives"}
+UNSUPPORTED = {
+    "fmi2CancelStep",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+}
 #: Call-state codes of the serialized FMU state (src/fmi2/call_state.rs, declaration order).
 STATE_CODES = [INSTANTIATED, INIT, STEP_COMPLETE, TERMINATED, ERROR_STATE]
 
 HUGE = [1e20, 1e200, 4e246, 1.7e308, sys.float_info.max]
-HOSTILE_REALS = [math.nan, math.inf, -math.inf, *HUGE, *(-x for x in HUGE), 5e-324, -5e-324, 1e-300, -0.0]
+HOSTILE_REALS = [
+    math.nan,
+    math.inf,
+    -math.inf,
+    *HUGE,
+    *(-x for x in HUGE),
+    5e-324,
+    -5e-324,
+    1e-300,
+    -0.0,
+]
 HOSTILE_INTS = [-(2**31), 2**31 - 1, -1, 0, 5, 99, 123456789]
-STEP_SIZES = [0.0, -0.05, -1e-300, math.nan, math.inf, -math.inf, 5e-324, 1e-300, 1e-9, 1e20, 1e308, sys.float_info.max]
-TYPICAL_SCALE = {"rad": 3.5, "rad/s": 2.0, "rad/s2": 10.0, "N.m": 10.0, "m": 2.0, "m/s": 2.0, "s": 5.0}
+STEP_SIZES = [
+    0.0,
+    -0.05,
+    -1e-300,
+    math.nan,
+    math.inf,
+    -math.inf,
+    5e-324,
+    1e-300,
+    1e-9,
+    1e20,
+    1e308,
+    sys.float_info.max,
+]
+TYPICAL_SCALE = {
+    "rad": 3.5,
+    "rad/s": 2.0,
+    "rad/s2": 10.0,
+    "N.m": 10.0,
+    "m": 2.0,
+    "m/s": 2.0,
+    "s": 5.0,
+}
 UINT_MAX = 2**32 - 1
 
 _TYPE_OF = {"Real": C.c_double, "Integer": C.c_int, "Boolean": C.c_int}
@@ -110,28 +163,48 @@ class Library:
         identifier = self.md.coSimulation.modelIdentifier
         self.dll = C.CDLL(str(self.unzip / "binaries" / "linux64" / f"{identifier}.so"))
         self.resources = (self.unzip / "resources").as_uri().encode()
-        p, vp, i, d, sz, u = C.c_void_p, C.POINTER(C.c_void_p), C.c_int, C.c_double, C.c_size_t, C.POINTER(C.c_uint)
+        p, vp, i, d, sz, u = (
+            C.c_void_p,
+            C.POINTER(C.c_void_p),
+            C.c_int,
+            C.c_double,
+            C.c_size_t,
+            C.POINTER(C.c_uint),
+        )
         sigs = {
-            "fmi2GetTypesPlatform": (C.c_char_p, []), "fmi2GetVersion": (C.c_char_p, []),
+            "fmi2GetTypesPlatform": (C.c_char_p, []),
+            "fmi2GetVersion": (C.c_char_p, []),
             "fmi2SetDebugLogging": (i, [p, i, sz, C.POINTER(C.c_char_p)]),
             "fmi2Instantiate": (p, [C.c_char_p, i, C.c_char_p, C.c_char_p, p, i, i]),
             "fmi2FreeInstance": (None, [p]),
             "fmi2SetupExperiment": (i, [p, i, d, d, i, d]),
-            "fmi2EnterInitializationMode": (i, [p]), "fmi2ExitInitializationMode": (i, [p]),
-            "fmi2Terminate": (i, [p]), "fmi2Reset": (i, [p]),
-            "fmi2GetReal": (i, [p, u, sz, C.POINTER(d)]), "fmi2GetInteger": (i, [p, u, sz, C.POINTER(i)]),
-            "fmi2GetBoolean": (i, [p, u, sz, C.POINTER(i)]), "fmi2GetString": (i, [p, u, sz, vp]),
-            "fmi2SetReal": (i, [p, u, sz, C.POINTER(d)]), "fmi2SetInteger": (i, [p, u, sz, C.POINTER(i)]),
-            "fmi2SetBoolean": (i, [p, u, sz, C.POINTER(i)]), "fmi2SetString": (i, [p, u, sz, C.POINTER(C.c_char_p)]),
-            "fmi2GetFMUstate": (i, [p, vp]), "fmi2SetFMUstate": (i, [p, p]), "fmi2FreeFMUstate": (i, [p, vp]),
+            "fmi2EnterInitializationMode": (i, [p]),
+            "fmi2ExitInitializationMode": (i, [p]),
+            "fmi2Terminate": (i, [p]),
+            "fmi2Reset": (i, [p]),
+            "fmi2GetReal": (i, [p, u, sz, C.POINTER(d)]),
+            "fmi2GetInteger": (i, [p, u, sz, C.POINTER(i)]),
+            "fmi2GetBoolean": (i, [p, u, sz, C.POINTER(i)]),
+            "fmi2GetString": (i, [p, u, sz, vp]),
+            "fmi2SetReal": (i, [p, u, sz, C.POINTER(d)]),
+            "fmi2SetInteger": (i, [p, u, sz, C.POINTER(i)]),
+            "fmi2SetBoolean": (i, [p, u, sz, C.POINTER(i)]),
+            "fmi2SetString": (i, [p, u, sz, C.POINTER(C.c_char_p)]),
+            "fmi2GetFMUstate": (i, [p, vp]),
+            "fmi2SetFMUstate": (i, [p, p]),
+            "fmi2FreeFMUstate": (i, [p, vp]),
             "fmi2SerializedFMUstateSize": (i, [p, p, C.POINTER(sz)]),
-            "fmi2SerializeFMUstate": (i, [p, p, p, sz]), "fmi2DeSerializeFMUstate": (i, [p, p, sz, vp]),
+            "fmi2SerializeFMUstate": (i, [p, p, p, sz]),
+            "fmi2DeSerializeFMUstate": (i, [p, p, sz, vp]),
             "fmi2GetDirectionalDerivative": (i, [p, u, sz, u, sz, C.POINTER(d), C.POINTER(d)]),
             "fmi2SetRealInputDerivatives": (i, [p, u, sz, C.POINTER(i), C.POINTER(d)]),
             "fmi2GetRealOutputDerivatives": (i, [p, u, sz, C.POINTER(i), C.POINTER(d)]),
-            "fmi2DoStep": (i, [p, d, d, i]), "fmi2CancelStep": (i, [p]),
-            "fmi2GetStatus": (i, [p, i, C.POINTER(i)]), "fmi2GetRealStatus": (i, [p, i, C.POINTER(d)]),
-            "fmi2GetIntegerStatus": (i, [p, i, C.POINTER(i)]), "fmi2GetBooleanStatus": (i, [p, i, C.POINTER(i)]),
+            "fmi2DoStep": (i, [p, d, d, i]),
+            "fmi2CancelStep": (i, [p]),
+            "fmi2GetStatus": (i, [p, i, C.POINTER(i)]),
+            "fmi2GetRealStatus": (i, [p, i, C.POINTER(d)]),
+            "fmi2GetIntegerStatus": (i, [p, i, C.POINTER(i)]),
+            "fmi2GetBooleanStatus": (i, [p, i, C.POINTER(i)]),
             "fmi2GetStringStatus": (i, [p, i, vp]),
         }
         self.functions = {}
@@ -139,8 +212,13 @@ class Library:
             f = getattr(self.dll, fname)
             f.restype, f.argtypes = restype, argtypes
             self.functions[fname] = f
-        self.variables = {t: [v for v in self.md.modelVariables if _scalar(v) == t] for t in ("Real", "Integer", "Boolean", "String")}
-        self.max_vr = {t: max((v.valueReference for v in vs), default=-1) for t, vs in self.variables.items()}
+        self.variables = {
+            t: [v for v in self.md.modelVariables if _scalar(v) == t]
+            for t in ("Real", "Integer", "Boolean", "String")
+        }
+        self.max_vr = {
+            t: max((v.valueReference for v in vs), default=-1) for t, vs in self.variables.items()
+        }
         self.is_controller = identifier.startswith("SafetyController")
 
 
@@ -166,18 +244,25 @@ def _fnv1a64(data: bytes) -> int:
 
 def encode_state(guid: bytes, code: int, t: float, start: float, model: bytes) -> bytes:
     """A serialized FMU state in the library's format (src/fmi2/fmu_state.rs), checksummed."""
-    body = b"CRBTSAFE" + struct.pack("<II", 1, len(guid)) + guid + bytes([code]) + struct.pack("<ddQ", t, start, len(model)) + model
+    body = (
+        b"CRBTSAFE"
+        + struct.pack("<II", 1, len(guid))
+        + guid
+        + bytes([code])
+        + struct.pack("<ddQ", t, start, len(model))
+        + model
+    )
     return body + struct.pack("<Q", _fnv1a64(body))
 
 
 def decode_state(blob: bytes):
     """(guid, call-state code, time, start time, model bytes) of a serialized state."""
     (glen,) = struct.unpack_from("<I", blob, 12)
-    guid = blob[16:16 + glen]
+    guid = blob[16 : 16 + glen]
     pos = 16 + glen
     code = blob[pos]
     t, start, mlen = struct.unpack_from("<ddQ", blob, pos + 1)
-    model = blob[pos + 25:pos + 25 + mlen]
+    model = blob[pos + 25 : pos + 25 + mlen]
     return guid, code, t, start, model
 
 
@@ -185,7 +270,13 @@ class Sequence:
     """One seeded random call sequence against a fresh instance, checked call by call."""
 
     def __init__(self, lib: Library, seed: int, workdir: Path, echo=None):
-        self.lib, self.f, self.seed, self.workdir, self.echo = lib, lib.functions, seed, workdir, echo
+        self.lib, self.f, self.seed, self.workdir, self.echo = (
+            lib,
+            lib.functions,
+            seed,
+            workdir,
+            echo,
+        )
         self.rng = random.Random(f"{lib.md.coSimulation.modelIdentifier}:{seed}")
         self.trace: list[str] = []
         self.log: list = []
@@ -195,9 +286,13 @@ class Sequence:
         self.has_logger = True  # the instance was given a logger callback
         self.error_category_on = True  # logStatusError, on from instantiation
         self.time = 0.0  # the communication point the oracle expects
-        self.handles: dict[int, tuple[frozenset, float]] = {}  # live FMU state -> (call states, time)
+        self.handles: dict[
+            int, tuple[frozenset, float]
+        ] = {}  # live FMU state -> (call states, time)
         self.dead_handles: list[int] = []
-        self.blobs: list[tuple[bytes, frozenset | None, float]] = []  # serialized, call states, time
+        self.blobs: list[
+            tuple[bytes, frozenset | None, float]
+        ] = []  # serialized, call states, time
         self.keep = []  # ctypes buffers that must outlive the call
 
     # ------------------------------------------------------------------ the checked call
@@ -221,11 +316,17 @@ class Sequence:
         if status not in range(6):
             raise Violation(f"{fname} returned {status}, not an fmi2Status")
         if status == FATAL:
-            raise Violation(f"{fname} returned fmi2Fatal (an internal error, e.g. a caught panic): {self.new_log(log_before)}")
+            raise Violation(
+                f"{fname} returned fmi2Fatal (an internal error, e.g. a caught panic): "
+                f"{self.new_log(log_before)}"
+            )
         if status == PENDING:
             raise Violation(f"{fname} returned fmi2Pending, but the FMU cannot run asynchronously")
         if forbidden and status != ERROR:
-            raise Violation(f"{fname} answered {status} in state {sorted(self.states)}, where the standard forbids it")
+            raise Violation(
+                f"{fname} answered {status} in state {sorted(self.states)}, "
+                "where the standard forbids it"
+            )
         if fname in UNSUPPORTED and status != ERROR:
             raise Violation(f"{fname} is declared unsupported but answered {status}")
         if status == ERROR and self.has_logger and self.error_category_on:
@@ -242,8 +343,13 @@ class Sequence:
         return [r.message for r in self.log[before:]]
 
     def transition(self, fname):
-        to = {"fmi2EnterInitializationMode": INIT, "fmi2ExitInitializationMode": STEP_COMPLETE,
-              "fmi2Terminate": TERMINATED, "fmi2Reset": INSTANTIATED, "fmi2DoStep": STEP_COMPLETE}.get(fname)
+        to = {
+            "fmi2EnterInitializationMode": INIT,
+            "fmi2ExitInitializationMode": STEP_COMPLETE,
+            "fmi2Terminate": TERMINATED,
+            "fmi2Reset": INSTANTIATED,
+            "fmi2DoStep": STEP_COMPLETE,
+        }.get(fname)
         if to:
             self.states = frozenset({to})
         if fname == "fmi2Reset":
@@ -255,14 +361,20 @@ class Sequence:
         start = float(v.start) if v.start not in (None, "") else 0.0
         scale = TYPICAL_SCALE.get(v.unit or "", 1.0)
         if v.causality == "parameter":
-            factor = self.rng.choice([1.0, 1.0, 1.0, 0.5, 2.0, self.rng.uniform(0.5, 1.5), -1.0, 0.0])
+            factor = self.rng.choice(
+                [1.0, 1.0, 1.0, 0.5, 2.0, self.rng.uniform(0.5, 1.5), -1.0, 0.0]
+            )
             return start * factor if start else self.rng.uniform(-scale, scale)
         if self.rng.random() < 0.5:
             return start + self.rng.gauss(0.0, 0.1 * scale)
         return self.rng.uniform(-scale, scale) * self.rng.choice([1.0, 1.0, 1.0, 3.0, 20.0])
 
     def real_value(self, v, hostile: bool) -> float:
-        return self.rng.choice(HOSTILE_REALS) if hostile and self.rng.random() < 0.3 else self.typical_real(v)
+        return (
+            self.rng.choice(HOSTILE_REALS)
+            if hostile and self.rng.random() < 0.3
+            else self.typical_real(v)
+        )
 
     def int_value(self, v, hostile: bool) -> int:
         if hostile and self.rng.random() < 0.3:
@@ -273,8 +385,12 @@ class Sequence:
     def settable(self, type_):
         """Variables this state may set (inputs; parameters before running, tunable ones after)."""
         running = STEP_COMPLETE in self.states
-        return [v for v in self.lib.variables[type_]
-                if v.causality == "input" or (v.causality == "parameter" and (not running or v.variability == "tunable"))]
+        return [
+            v
+            for v in self.lib.variables[type_]
+            if v.causality == "input"
+            or (v.causality == "parameter" and (not running or v.variability == "tunable"))
+        ]
 
     def pick_vrs(self, type_, pool):
         """Value references: mostly from `pool`, sometimes any variable or an invalid one."""
@@ -289,7 +405,11 @@ class Sequence:
                 chosen.append(self.rng.choice(every))
             else:
                 chosen.append(None)  # invalid
-        invalid = [self.lib.max_vr[type_] + 1, UINT_MAX, self.rng.randint(self.lib.max_vr[type_] + 1, UINT_MAX)]
+        invalid = [
+            self.lib.max_vr[type_] + 1,
+            UINT_MAX,
+            self.rng.randint(self.lib.max_vr[type_] + 1, UINT_MAX),
+        ]
         vrs = [v.valueReference if v is not None else self.rng.choice(invalid) for v in chosen]
         return chosen, vrs
 
@@ -303,18 +423,26 @@ class Sequence:
         if hostile:
             what = rng.choice(["guid", "type", "resources", "name", "callbacks", "pct"])
             if what == "guid":
-                guid, expect_null = rng.choice([b"{00000000-0000-0000-0000-000000000000}", b"", None]), True
+                guid, expect_null = (
+                    rng.choice([b"{00000000-0000-0000-0000-000000000000}", b"", None]),
+                    True,
+                )
             elif what == "type":
                 kind, expect_null = rng.choice([0, 2, -1]), True
             elif what == "resources":
-                resources = rng.choice([None, b"", b"file:///nonexistent/dir", b"http://example.com/x", b"file://%zz"])
+                resources = rng.choice(
+                    [None, b"", b"file:///nonexistent/dir", b"http://example.com/x", b"file://%zz"]
+                )
             elif what == "name":
                 name, expect_null = None, True
             elif what == "pct":
                 name = b"%s%n%d\xff"
         callbacks = None if hostile and rng.random() < 0.2 else C.addressof(self.callbacks)
         self.has_logger = callbacks is not None
-        note = f"name={name!r}, type={kind}, guid={guid!r}, resources={resources!r}, callbacks={'NULL' if callbacks is None else 'ok'}"
+        note = (
+            f"name={name!r}, type={kind}, guid={guid!r}, resources={resources!r}, "
+            f"callbacks={'NULL' if callbacks is None else 'ok'}"
+        )
         if self.echo:
             self.echo(f"fmi2Instantiate({note})")
         c = self.f["fmi2Instantiate"](name, kind, guid, resources, callbacks, 0, rng.random() < 0.5)
@@ -326,11 +454,21 @@ class Sequence:
 
     def setup(self):
         rng = self.rng
-        start = rng.choice([0.0, 0.0, 0.0, rng.uniform(-10, 10), 1e300, 1.7e308, -1.7e308, math.nan, math.inf])
+        start = rng.choice(
+            [0.0, 0.0, 0.0, rng.uniform(-10, 10), 1e300, 1.7e308, -1.7e308, math.nan, math.inf]
+        )
         stop_defined = rng.random() < 0.3
         stop = rng.choice([start + 10.0, start - 1.0, math.nan, math.inf])
-        status = self.call("fmi2SetupExperiment", self.c, rng.random() < 0.5, 1e-6, start, stop_defined, stop,
-                           note=f"start={start!r}, stop={repr(stop) if stop_defined else 'undefined'}")
+        status = self.call(
+            "fmi2SetupExperiment",
+            self.c,
+            rng.random() < 0.5,
+            1e-6,
+            start,
+            stop_defined,
+            stop,
+            note=f"start={start!r}, stop={repr(stop) if stop_defined else 'undefined'}",
+        )
         if status in (OK, WARNING):
             self.time = start
 
@@ -350,7 +488,9 @@ class Sequence:
             values = [self.rng.choice([0, 1, 1, 2, -1]) for _ in chosen]
             ctype = C.c_int
         vr_arr, val_arr = self.arrays(vrs, values, ctype)
-        status = self.call(f"fmi2Set{type_}", self.c, vr_arr, len(vrs), val_arr, note=f"vr={vrs}, values={values}")
+        status = self.call(
+            f"fmi2Set{type_}", self.c, vr_arr, len(vrs), val_arr, note=f"vr={vrs}, values={values}"
+        )
         self.check_refused_arguments(f"fmi2Set{type_}", status, chosen, vr_arr)
 
     @staticmethod
@@ -372,12 +512,33 @@ class Sequence:
         chosen, vrs = self.pick_vrs("String", pool)
         texts = [self.replay_file() for _ in chosen]
         arr = (C.c_char_p * len(texts))(*texts)
-        self.call("fmi2SetString", self.c, (C.c_uint * len(vrs))(*vrs), len(vrs), arr, note=f"vr={vrs}, values={texts}")
+        self.call(
+            "fmi2SetString",
+            self.c,
+            (C.c_uint * len(vrs))(*vrs),
+            len(vrs),
+            arr,
+            note=f"vr={vrs}, values={texts}",
+        )
 
     def replay_file(self):
         """A path to a replay CSV, good or hostile, or a hostile string."""
         rng = self.rng
-        kind = rng.choice(["good", "good", "nan", "huge", "garbage", "backwards", "header", "missing", "dir", "raw", "null"])
+        kind = rng.choice(
+            [
+                "good",
+                "good",
+                "nan",
+                "huge",
+                "garbage",
+                "backwards",
+                "header",
+                "missing",
+                "dir",
+                "raw",
+                "null",
+            ]
+        )
         if kind == "missing":
             return b"/nonexistent/replay.csv"
         if kind == "dir":
@@ -408,15 +569,25 @@ class Sequence:
         if self.rng.random() < 0.3:
             pool = every
         chosen, vrs = self.pick_vrs(type_, pool)
-        ctype = {"Real": C.c_double, "Integer": C.c_int, "Boolean": C.c_int, "String": C.c_void_p}[type_]
+        ctype = {"Real": C.c_double, "Integer": C.c_int, "Boolean": C.c_int, "String": C.c_void_p}[
+            type_
+        ]
         vr_arr, out = self.arrays(vrs, [0] * len(vrs), ctype)
 
         def check():
             self.check_refused_arguments(f"fmi2Get{type_}", OK, chosen, vr_arr)
-            for v, x in zip(chosen, list(out)):
+            for v, x in zip(chosen, list(out), strict=False):
                 self.check_value(v, x)
 
-        self.call(f"fmi2Get{type_}", self.c, vr_arr, len(vrs), out, note=f"vr={vrs}", computed_values=check)
+        self.call(
+            f"fmi2Get{type_}",
+            self.c,
+            vr_arr,
+            len(vrs),
+            out,
+            note=f"vr={vrs}",
+            computed_values=check,
+        )
 
     def check_value(self, v, x):
         if v.type == "Real" and computed(v) and not math.isfinite(x):
@@ -434,8 +605,17 @@ class Sequence:
                 continue
             vrs = (C.c_uint * len(vs))(*[v.valueReference for v in vs])
             out = (_TYPE_OF[type_] * len(vs))()
-            self.call(f"fmi2Get{type_}", self.c, vrs, len(vs), out, note="all outputs",
-                      computed_values=lambda vs=vs, out=out: [self.check_value(v, x) for v, x in zip(vs, out)])
+            self.call(
+                f"fmi2Get{type_}",
+                self.c,
+                vrs,
+                len(vs),
+                out,
+                note="all outputs",
+                computed_values=lambda vs=vs, out=out: [
+                    self.check_value(v, x) for v, x in zip(vs, out, strict=False)
+                ],
+            )
 
     def do_step(self):
         rng = self.rng
@@ -451,15 +631,31 @@ class Sequence:
         valid = math.isfinite(t) and h > 0 and math.isfinite(h)
         if status in (OK, WARNING):
             if not valid or not math.isfinite(t + h):
-                raise Violation(f"fmi2DoStep(t={t!r}, h={h!r}) accepted a step that is not positive and finite or ends at a non-finite time")
+                raise Violation(
+                    f"fmi2DoStep(t={t!r}, h={h!r}) accepted a step that is not positive and "
+                    "finite or ends at a non-finite time"
+                )
             self.time = t + h
 
     def status_query(self):
         rng = self.rng
         kind = rng.choice([0, 1, 2, 3, 2, 3, -1, 4, 77])
-        which = rng.choice(["fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus", "fmi2GetBooleanStatus", "fmi2GetStringStatus"])
-        ctype = {"fmi2GetStatus": C.c_int, "fmi2GetRealStatus": C.c_double, "fmi2GetIntegerStatus": C.c_int,
-                 "fmi2GetBooleanStatus": C.c_int, "fmi2GetStringStatus": C.c_void_p}[which]
+        which = rng.choice(
+            [
+                "fmi2GetStatus",
+                "fmi2GetRealStatus",
+                "fmi2GetIntegerStatus",
+                "fmi2GetBooleanStatus",
+                "fmi2GetStringStatus",
+            ]
+        )
+        ctype = {
+            "fmi2GetStatus": C.c_int,
+            "fmi2GetRealStatus": C.c_double,
+            "fmi2GetIntegerStatus": C.c_int,
+            "fmi2GetBooleanStatus": C.c_int,
+            "fmi2GetStringStatus": C.c_void_p,
+        }[which]
         value = ctype()
         ptr = None if rng.random() < 0.05 else C.byref(value)
 
@@ -467,15 +663,31 @@ class Sequence:
             if which == "fmi2GetRealStatus" and not math.isfinite(value.value):
                 raise Violation(f"fmi2LastSuccessfulTime = {value.value}")
 
-        self.call(which, self.c, kind, ptr, note=f"kind={kind}, value={'NULL' if ptr is None else 'ptr'}", computed_values=check)
+        self.call(
+            which,
+            self.c,
+            kind,
+            ptr,
+            note=f"kind={kind}, value={'NULL' if ptr is None else 'ptr'}",
+            computed_values=check,
+        )
 
     def debug_logging(self):
         rng = self.rng
-        names = [b"logStatusError", b"logStatusWarning", b"logAll", b"logSafetyIntervention", b"nonsense", None]
+        names = [
+            b"logStatusError",
+            b"logStatusWarning",
+            b"logAll",
+            b"logSafetyIntervention",
+            b"nonsense",
+            None,
+        ]
         cats = rng.sample(names, rng.randint(0, 3))
         on = rng.random() < 0.7
         arr = (C.c_char_p * len(cats))(*cats) if cats else None
-        status = self.call("fmi2SetDebugLogging", self.c, on, len(cats), arr, note=f"on={on}, categories={cats}")
+        status = self.call(
+            "fmi2SetDebugLogging", self.c, on, len(cats), arr, note=f"on={on}, categories={cats}"
+        )
         if status == OK and (not cats or b"logStatusError" in cats):
             self.error_category_on = on
 
@@ -503,14 +715,18 @@ class Sequence:
         dead = [h for h in self.dead_handles if h not in self.handles]
         if r < 0.9 and dead:
             return rng.choice(dead), False
-        return rng.choice([0x1000, 0xDEADBEEF0, (max(self.handles) + 16) if self.handles else 0x2000]), False
+        return rng.choice(
+            [0x1000, 0xDEADBEEF0, (max(self.handles) + 16) if self.handles else 0x2000]
+        ), False
 
     def get_state(self):
         existing = None
         if self.handles and self.rng.random() < 0.3:
             existing, _ = self.live_or_forged_handle()
         slot = C.c_void_p(existing)
-        status = self.call("fmi2GetFMUstate", self.c, C.byref(slot), note=f"into={existing and hex(existing)}")
+        status = self.call(
+            "fmi2GetFMUstate", self.c, C.byref(slot), note=f"into={existing and hex(existing)}"
+        )
         if status in (OK, WARNING):
             if existing is not None and existing not in self.handles:
                 raise Violation(f"fmi2GetFMUstate accepted an unknown FMU state {existing:#x}")
@@ -543,7 +759,9 @@ class Sequence:
     def serialize(self):
         handle, live = self.live_or_forged_handle()
         size = C.c_size_t()
-        status = self.call("fmi2SerializedFMUstateSize", self.c, handle, C.byref(size), note=f"{hex(handle)}")
+        status = self.call(
+            "fmi2SerializedFMUstateSize", self.c, handle, C.byref(size), note=f"{hex(handle)}"
+        )
         if status not in (OK, WARNING):
             return
         if not live:
@@ -552,7 +770,14 @@ class Sequence:
         short = self.rng.random() < 0.1
         buf_len = n - self.rng.randint(1, n) if short else n + self.rng.choice([0, 0, 7])
         buf = C.create_string_buffer(max(buf_len, 1))
-        status = self.call("fmi2SerializeFMUstate", self.c, handle, buf, buf_len, note=f"{hex(handle)}, size={buf_len} of {n}")
+        status = self.call(
+            "fmi2SerializeFMUstate",
+            self.c,
+            handle,
+            buf,
+            buf_len,
+            note=f"{hex(handle)}, size={buf_len} of {n}",
+        )
         if status in (OK, WARNING):
             if short:
                 raise Violation(f"fmi2SerializeFMUstate wrote {n} bytes into a buffer of {buf_len}")
@@ -563,7 +788,18 @@ class Sequence:
         """A damaged or forged copy of a serialized state; (bytes, call states if it must be
         accepted as it is else None, time)."""
         rng = self.rng
-        kind = rng.choice(["truncate", "flip", "forge_model", "forge_model", "forge_header", "foreign", "empty", "junk"])
+        kind = rng.choice(
+            [
+                "truncate",
+                "flip",
+                "forge_model",
+                "forge_model",
+                "forge_header",
+                "foreign",
+                "empty",
+                "junk",
+            ]
+        )
         if kind == "truncate":
             return blob[: rng.randrange(len(blob))], None, t
         if kind == "flip":
@@ -576,7 +812,11 @@ class Sequence:
             return bytes(rng.randrange(256) for _ in range(rng.randint(1, 300))), None, t
         guid, code, bt, start, model = decode_state(blob)
         if kind == "foreign":
-            return encode_state(b"{11111111-2222-3333-4444-555555555555}", code, bt, start, model), None, t
+            return (
+                encode_state(b"{11111111-2222-3333-4444-555555555555}", code, bt, start, model),
+                None,
+                t,
+            )
         if kind == "forge_header":
             field = rng.choice(["code", "time", "start", "length"])
             if field == "code":
@@ -587,7 +827,11 @@ class Sequence:
                 start = rng.choice([math.nan, 1e300, -1e300])
             forged = encode_state(guid, code, bt, start, model)
             if field == "length":
-                forged = forged[:-8 - len(model) - 8] + struct.pack("<Q", 2**63) + forged[-8 - len(model):]
+                forged = (
+                    forged[: -8 - len(model) - 8]
+                    + struct.pack("<Q", 2**63)
+                    + forged[-8 - len(model) :]
+                )
             ok_states = frozenset({STATE_CODES[code]}) if code < len(STATE_CODES) else None
             return forged, ok_states, bt
         return encode_state(guid, code, bt, start, self.forge_model(model)), None, t
@@ -627,7 +871,11 @@ class Sequence:
             parent[key] = old[:-1] if old and rng.random() < 0.5 else old + old[:1]
         elif isinstance(old, bool):
             parent[key] = not old
-        elif isinstance(old, int) and old >= 0 and ("reals" in path or "time" in path or rng.random() < 0.5):
+        elif (
+            isinstance(old, int)
+            and old >= 0
+            and ("reals" in path or "time" in path or rng.random() < 0.5)
+        ):
             # Reals are stored as IEEE bit patterns (src/models/state.rs).
             parent[key] = struct.unpack("<Q", struct.pack("<d", rng.choice(HOSTILE_REALS)))[0]
         elif isinstance(old, int):
@@ -651,11 +899,22 @@ class Sequence:
             existing, _ = self.live_or_forged_handle()
         slot = C.c_void_p(existing)
         buf = C.create_string_buffer(blob, max(len(blob), 1))
-        status = self.call("fmi2DeSerializeFMUstate", self.c, buf if blob else None, len(blob), C.byref(slot),
-                           note=f"{len(blob)} bytes{' (hostile)' if must_match is not states else ''}, into={existing and hex(existing)}")
+        status = self.call(
+            "fmi2DeSerializeFMUstate",
+            self.c,
+            buf if blob else None,
+            len(blob),
+            C.byref(slot),
+            note=(
+                f"{len(blob)} bytes{' (hostile)' if must_match is not states else ''}, "
+                f"into={existing and hex(existing)}"
+            ),
+        )
         if status in (OK, WARNING):
             if existing is not None and existing not in self.handles:
-                raise Violation("fmi2DeSerializeFMUstate accepted an unknown FMU state to overwrite")
+                raise Violation(
+                    "fmi2DeSerializeFMUstate accepted an unknown FMU state to overwrite"
+                )
             # A forged state the FMU accepts may claim any call state: unknown to the oracle
             # unless only the header was forged, so allow every state until a call tells.
             self.handles[slot.value] = (must_match or ALIVE, t)
@@ -679,7 +938,15 @@ class Sequence:
                 self.c = None
 
     def instantiate_plain(self):
-        c = self.f["fmi2Instantiate"](b"fuzz", 1, self.lib.md.guid.encode(), self.lib.resources, C.addressof(self.callbacks), 0, 1)
+        c = self.f["fmi2Instantiate"](
+            b"fuzz",
+            1,
+            self.lib.md.guid.encode(),
+            self.lib.resources,
+            C.addressof(self.callbacks),
+            0,
+            1,
+        )
         self.trace.append(f"fmi2Instantiate(plain) -> {'NULL' if not c else 'instance'}")
         if not c:
             raise Violation("fmi2Instantiate with valid arguments gave no instance")
@@ -692,26 +959,77 @@ class Sequence:
             return rng.choice(self.any_actions())()
         s = self.states
         if s == {INSTANTIATED}:
-            choices = [self.setup, lambda: self.set_values("Real"), lambda: self.set_values("Integer"),
-                       self.enter_init, self.enter_init, self.get_state]
+            choices = [
+                self.setup,
+                lambda: self.set_values("Real"),
+                lambda: self.set_values("Integer"),
+                self.enter_init,
+                self.enter_init,
+                self.get_state,
+            ]
         elif s == {INIT}:
-            choices = [lambda: self.set_values("Real"), lambda: self.set_values("Integer"), lambda: self.set_values("String"),
-                       lambda: self.get_values("Real"), self.exit_init, self.exit_init, self.exit_init]
+            choices = [
+                lambda: self.set_values("Real"),
+                lambda: self.set_values("Integer"),
+                lambda: self.set_values("String"),
+                lambda: self.get_values("Real"),
+                self.exit_init,
+                self.exit_init,
+                self.exit_init,
+            ]
         elif s == {STEP_COMPLETE}:
-            choices = [lambda: self.set_values("Real")] * 4 + [self.read_all_outputs] * 2 + [self.do_step] * 4 + [
-                lambda: self.get_values("Real"), lambda: self.get_values("Integer"), lambda: self.set_values("Integer"),
-                self.get_state, self.set_state, self.serialize, self.deserialize, self.status_query, self.terminate_rarely]
+            choices = (
+                [lambda: self.set_values("Real")] * 4
+                + [self.read_all_outputs] * 2
+                + [self.do_step] * 4
+                + [
+                    lambda: self.get_values("Real"),
+                    lambda: self.get_values("Integer"),
+                    lambda: self.set_values("Integer"),
+                    self.get_state,
+                    self.set_state,
+                    self.serialize,
+                    self.deserialize,
+                    self.status_query,
+                    self.terminate_rarely,
+                ]
+            )
         else:
-            choices = [self.read_all_outputs, self.set_state, self.deserialize, self.reset, self.status_query]
+            choices = [
+                self.read_all_outputs,
+                self.set_state,
+                self.deserialize,
+                self.reset,
+                self.status_query,
+            ]
         return rng.choice(choices)()
 
     def any_actions(self):
-        return [self.setup, self.enter_init, self.exit_init, self.terminate, self.reset, self.do_step,
-                lambda: self.set_values("Real"), lambda: self.set_values("Integer"), lambda: self.set_values("Boolean"),
-                lambda: self.set_values("String"), lambda: self.get_values("Real", False), lambda: self.get_values("Integer", False),
-                lambda: self.get_values("Boolean", False), lambda: self.get_values("String", False),
-                self.get_state, self.set_state, self.free_state, self.serialize, self.deserialize,
-                self.status_query, self.debug_logging, self.unsupported, self.platform]
+        return [
+            self.setup,
+            self.enter_init,
+            self.exit_init,
+            self.terminate,
+            self.reset,
+            self.do_step,
+            lambda: self.set_values("Real"),
+            lambda: self.set_values("Integer"),
+            lambda: self.set_values("Boolean"),
+            lambda: self.set_values("String"),
+            lambda: self.get_values("Real", False),
+            lambda: self.get_values("Integer", False),
+            lambda: self.get_values("Boolean", False),
+            lambda: self.get_values("String", False),
+            self.get_state,
+            self.set_state,
+            self.free_state,
+            self.serialize,
+            self.deserialize,
+            self.status_query,
+            self.debug_logging,
+            self.unsupported,
+            self.platform,
+        ]
 
     def enter_init(self):
         self.call("fmi2EnterInitializationMode", self.c)
@@ -726,7 +1044,12 @@ class Sequence:
         if self.rng.random() < 0.3:
             self.terminate()
         else:
-            self.reset() if self.rng.random() < 0.2 else self.free_state() if self.handles else self.get_state()
+            if self.rng.random() < 0.2:
+                self.reset()
+            elif self.handles:
+                self.free_state()
+            else:
+                self.get_state()
 
     def reset(self):
         self.call("fmi2Reset", self.c)

@@ -41,8 +41,9 @@ class Child:
     def __init__(self, args):
         # stderr goes to a file: a full pipe nobody reads would stall the child.
         self.stderr = tempfile.TemporaryFile()
-        self.proc = subprocess.Popen([sys.executable, str(CHILD), *args], stdout=subprocess.PIPE,
-                                     stderr=self.stderr)
+        self.proc = subprocess.Popen(
+            [sys.executable, str(CHILD), *args], stdout=subprocess.PIPE, stderr=self.stderr
+        )
         self.fd = self.proc.stdout.fileno()
         self.pending = b""
         self.selector = selectors.DefaultSelector()
@@ -103,13 +104,23 @@ def fuzz(fmu: str, first: int, count: int) -> tuple[list[dict], int]:
                 ran += 1
                 seed = int(number) + 1
                 if word == "fail":
-                    failures.append({"seed": int(number), "kind": "violation", **json.loads(rest[0])})
+                    failures.append(
+                        {"seed": int(number), "kind": "violation", **json.loads(rest[0])}
+                    )
             if seed >= end:
                 child.stop()
                 break
-            failure = {"seed": seed, "kind": f"crash (exit {child.proc.wait()})", "stderr": child.stop()}
+            failure = {
+                "seed": seed,
+                "kind": f"crash (exit {child.proc.wait()})",
+                "stderr": child.stop(),
+            }
         except TimeoutError:
-            failure = {"seed": seed, "kind": f"hang (no answer within {TIMEOUT} s)", "stderr": child.stop()}
+            failure = {
+                "seed": seed,
+                "kind": f"hang (no answer within {TIMEOUT} s)",
+                "stderr": child.stop(),
+            }
         failure["trace"] = replay(fmu, seed)
         failures.append(failure)
         ran += 1
@@ -118,8 +129,10 @@ def fuzz(fmu: str, first: int, count: int) -> tuple[list[dict], int]:
 
 
 def describe(fmu: str, failures: list[dict]) -> str:
-    parts = [f"{len(failures)} failing sequences of {fmu}; reproduce one with "
-             f"`python tests/python/fuzz_child.py trace {fmu} SEED`"]
+    parts = [
+        f"{len(failures)} failing sequences of {fmu}; reproduce one with "
+        f"`python tests/python/fuzz_child.py trace {fmu} SEED`"
+    ]
     for f in failures[:SHOWN]:
         parts.append(f"--- seed {f['seed']}: {f['kind']}: {f.get('violation', '')}")
         parts.extend(f"    {line}" for line in f["trace"][-25:])
