@@ -52,7 +52,7 @@ fn brake(
 ) -> JointVector {
     let n = robot.dof();
     let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
-    if !finite || !(dt > 0.0 && dt.is_finite()) {
+    if !(finite && dt > 0.0 && dt.is_finite()) {
         return JointVector::zeros();
     }
     let dq_max = robot.dq_max();
