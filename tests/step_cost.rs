@@ -59,7 +59,9 @@ fn culled_and_unculled_controllers_answer_the_same() {
         (13, Criterion::Both),
     ] {
         let culled = settings(&robot).criterion(criterion);
-        let everything = culled.clone().pair_band(1e6);
+        // The widest band the settings accept (1 km): every pair of these metre-sized scenes is
+        // within it, so every pair gets its exact distance and rate.
+        let everything = culled.clone().pair_band(1000.0);
         let mut culled = Controller::new(robot.clone(), culled).unwrap();
         let mut everything = Controller::new(robot.clone(), everything).unwrap();
         let mut rng = StdRng::seed_from_u64(seed);
