@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 use crate::robot::urdf::UrdfOptions;
 use crate::robot::urdf_capsules::{import_urdf, ImportedUrdf};
 
-use super::{write_file, PackageError};
+use super::archive::write_file;
+use super::PackageError;
 
 /// One `--urdf FILE` of the command line with the options that followed it.
 #[derive(Clone, Debug, PartialEq, Default)]
