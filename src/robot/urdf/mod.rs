@@ -4,20 +4,27 @@
 //! axis as written; fixed joints are folded into the link before them; links hanging off the
 //! chain move with the chain link they hang from (a movable joint there is locked at 0, e.g.
 //! the Panda's fingers). Inertials of every link folded into a moving link are merged into it.
+//!
+//! Its parts: `tree` (links and joints of the file), `chain_walk` (joints, folded fixed
+//! joints and side branches along the chain), `inertial` (the merged link inertials).
 
-use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Isometry3;
 use thiserror::Error;
 
-use super::description::{
-    DhJoint, Dynamics, InputKind, JointGeometry, LinkInertial, RigidBodyDynamics, RobotDescription,
-};
-use super::rigid_body::MassProperties;
+use super::description::{Dynamics, InputKind, RigidBodyDynamics, RobotDescription};
 use super::stl::StlError;
 use super::{RobotError, MAX_DOF};
-use crate::geometry::Vec3;
+
+mod chain_walk;
+mod inertial;
+mod tree;
+
+pub(crate) use chain_walk::pose;
+use chain_walk::{home_angle, is_movable, ChainWalk};
+use inertial::merged_inertial;
+use tree::{only_leaf, Tree};
 
 /// Position range given to a continuous joint (rad): far beyond any motion, so no limit.
 pub const CONTINUOUS_RANGE: f64 = 1.0e4;
@@ -283,106 +290,6 @@ pub fn read_urdf_chain(path: &Path, options: &UrdfOptions) -> Result<UrdfChain, 
     chain_from_urdf(urdf, directory, &file_name, options)
 }
 
-/// The parent-child structure of a URDF.
-struct Tree<'a> {
-    urdf: &'a urdf_rs::Robot,
-    /// Joint whose child is the link.
-    parent_joint: BTreeMap<&'a str, &'a urdf_rs::Joint>,
-    /// Joints whose parent is the link.
-    child_joints: BTreeMap<&'a str, Vec<&'a urdf_rs::Joint>>,
-}
-
-impl<'a> Tree<'a> {
-    fn new(urdf: &'a urdf_rs::Robot) -> Self {
-        let mut parent_joint = BTreeMap::new();
-        let mut child_joints: BTreeMap<&str, Vec<&urdf_rs::Joint>> = BTreeMap::new();
-        for joint in &urdf.joints {
-            parent_joint.insert(joint.child.link.as_str(), joint);
-            child_joints
-                .entry(joint.parent.link.as_str())
-                .or_default()
-                .push(joint);
-        }
-        Tree {
-            urdf,
-            parent_joint,
-            child_joints,
-        }
-    }
-
-    fn link_names(&self) -> String {
-        let names: Vec<&str> = self.urdf.links.iter().map(|l| l.name.as_str()).collect();
-        names.join(", ")
-    }
-
-    /// `name` if it is a link, else `MissingLink` as `role`.
-    fn link(&self, name: &str, role: &'static str) -> Result<&'a urdf_rs::Link, UrdfError> {
-        self.urdf
-            .links
-            .iter()
-            .find(|l| l.name == name)
-            .ok_or_else(|| UrdfError::MissingLink {
-                role,
-                name: name.into(),
-                known: self.link_names(),
-            })
-    }
-
-    fn root(&self) -> Result<String, UrdfError> {
-        let roots: Vec<&str> = self
-            .urdf
-            .links
-            .iter()
-            .map(|l| l.name.as_str())
-            .filter(|n| !self.parent_joint.contains_key(n))
-            .collect();
-        match roots.as_slice() {
-            [root] => Ok((*root).to_string()),
-            _ => Err(UrdfError::Roots(roots.join(", "))),
-        }
-    }
-
-    fn children(&self, link: &str) -> &[&'a urdf_rs::Joint] {
-        self.child_joints
-            .get(link)
-            .map(Vec::as_slice)
-            .unwrap_or(&[])
-    }
-
-    /// Leaves of the subtree below `base`.
-    fn leaves_below(&self, base: &str) -> Vec<String> {
-        let mut leaves = Vec::new();
-        let mut stack = vec![base.to_string()];
-        while let Some(link) = stack.pop() {
-            let children = self.children(&link);
-            if children.is_empty() {
-                leaves.push(link);
-            }
-            stack.extend(children.iter().map(|j| j.child.link.clone()));
-        }
-        leaves.sort();
-        leaves
-    }
-
-    /// Joints from `base` down to `tip`, base first.
-    fn path(&self, base: &str, tip: &str) -> Result<Vec<&'a urdf_rs::Joint>, UrdfError> {
-        let mut path = Vec::new();
-        let mut link = tip;
-        while link != base {
-            let Some(joint) = self.parent_joint.get(link) else {
-                return Err(UrdfError::NotBelow {
-                    base: base.into(),
-                    tip: tip.into(),
-                });
-            };
-            path.push(*joint);
-            link = joint.parent.link.as_str();
-        }
-        path.reverse();
-        Ok(path)
-    }
-}
-
 /// The chain of an already parsed URDF; `file_name` only goes into the description text.
 pub fn chain_from_urdf(
     urdf: urdf_rs::Robot,
@@ -466,256 +373,4 @@ pub fn chain_from_urdf(
         urdf,
         directory,
     })
-}
-
-/// The only leaf below `base`, or `SeveralLeaves` naming them.
-fn only_leaf(tree: &Tree, base: &str) -> Result<String, UrdfError> {
-    let mut leaves = tree.leaves_below(base);
-    if leaves.len() == 1 {
-        return Ok(leaves.remove(0));
-    }
-    Err(UrdfError::SeveralLeaves {
-        base: base.into(),
-        leaves: leaves.join(", "),
-    })
-}
-
-fn is_movable(joint: &urdf_rs::Joint) -> bool {
-    !matches!(joint.joint_type, urdf_rs::JointType::Fixed)
-}
-
-/// Home angle: 0 when the range holds it, else the middle of the range (rad).
-fn home_angle(joint: &DhJoint) -> f64 {
-    if joint.q_min <= 0.0 && 0.0 <= joint.q_max {
-        0.0
-    } else {
-        0.5 * (joint.q_min + joint.q_max)
-    }
-}
-
-/// A URDF pose as an isometry (R = Rz(yaw) Ry(pitch) Rx(roll)).
-pub(crate) fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
-    let [roll, pitch, yaw] = p.rpy.0;
-    Isometry3::from_parts(
-        Translation3::from(Vector3::from(p.xyz.0)),
-        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-    )
-}
-
-/// Roll, pitch, yaw of a rotation, with pitch by atan2 so it stays accurate near +-pi/2.
-fn rpy_of(rotation: &UnitQuaternion<f64>) -> [f64; 3] {
-    let r: Rotation3<f64> = rotation.to_rotation_matrix();
-    let m = r.matrix();
-    let cos_pitch = m[(0, 0)].hypot(m[(1, 0)]);
-    let pitch = (-m[(2, 0)]).atan2(cos_pitch);
-    if cos_pitch > 1e-12 {
-        [
-            m[(2, 1)].atan2(m[(2, 2)]),
-            pitch,
-            m[(1, 0)].atan2(m[(0, 0)]),
-        ]
-    } else {
-        // Gimbal lock: only roll - yaw (or roll + yaw) is defined; put it all in roll.
-        [(-m[(1, 2)]).atan2(m[(1, 1)]), pitch, 0.0]
-    }
-}
-
-/// The state of walking down the chain from the base.
-struct ChainWalk<'t, 'a> {
-    tree: &'t Tree<'a>,
-    options: &'t UrdfOptions,
-    joints: Vec<DhJoint>,
-    links: Vec<LinkPlacement>,
-    locked_joints: Vec<String>,
-    /// Pose of the current link in the current chain link frame.
-    offset: Isometry3<f64>,
-    /// Whether `offset` is the identity as written (no fixed joint folded in yet).
-    offset_is_identity: bool,
-}
-
-impl<'t, 'a> ChainWalk<'t, 'a> {
-    fn new(tree: &'t Tree<'a>, base: &str, options: &'t UrdfOptions) -> Self {
-        ChainWalk {
-            tree,
-            options,
-            joints: Vec::new(),
-            links: vec![LinkPlacement {
-                name: base.into(),
-                body: 0,
-                offset: Isometry3::identity(),
-            }],
-            locked_joints: Vec::new(),
-            offset: Isometry3::identity(),
-            offset_is_identity: true,
-        }
-    }
-
-    /// Go down one joint of the chain.
-    fn step(&mut self, joint: &urdf_rs::Joint) -> Result<(), UrdfError> {
-        let origin = pose(&joint.origin);
-        if is_movable(joint) {
-            let geometry = if self.offset_is_identity {
-                // Keep the origin exactly as written.
-                JointGeometry::Origin {
-                    xyz: joint.origin.xyz.0,
-                    rpy: joint.origin.rpy.0,
-                    axis: joint.axis.xyz.0,
-                }
-            } else {
-                let placement = self.offset * origin;
-                JointGeometry::Origin {
-                    xyz: placement.translation.vector.into(),
-                    rpy: rpy_of(&placement.rotation),
-                    axis: joint.axis.xyz.0,
-                }
-            };
-            let (q_min, q_max, dq_max, u_max) = joint_limits(joint, self.options)?;
-            self.joints.push(DhJoint {
-                name: joint.name.clone(),
-                geometry,
-                q_min,
-                q_max,
-                dq_max,
-                u_max,
-            });
-            self.offset = Isometry3::identity();
-            self.offset_is_identity = true;
-        } else {
-            self.offset *= origin;
-            self.offset_is_identity = false;
-        }
-        self.links.push(LinkPlacement {
-            name: joint.child.link.clone(),
-            body: self.joints.len(),
-            offset: self.offset,
-        });
-        Ok(())
-    }
-
-    /// Attach every link off the chain to the chain link it hangs from.
-    fn hang_off_chain(&mut self, path: &[&urdf_rs::Joint]) {
-        let on_chain: BTreeSet<&str> = path.iter().map(|j| j.name.as_str()).collect();
-        let mut stack: Vec<LinkPlacement> = self.links.clone();
-        while let Some(link) = stack.pop() {
-            for joint in self.tree.children(&link.name) {
-                if on_chain.contains(joint.name.as_str()) {
-                    continue;
-                }
-                if is_movable(joint) {
-                    self.locked_joints.push(joint.name.clone());
-                }
-                // A locked joint at 0 leaves its child at the joint origin.
-                let placement = LinkPlacement {
-                    name: joint.child.link.clone(),
-                    body: link.body,
-                    offset: link.offset * pose(&joint.origin),
-                };
-                self.links.push(placement.clone());
-                stack.push(placement);
-            }
-        }
-        self.locked_joints.sort();
-    }
-}
-
-/// `(q_min, q_max, dq_max, u_max)` of a movable chain joint, or why it cannot be used.
-fn joint_limits(
-    joint: &urdf_rs::Joint,
-    options: &UrdfOptions,
-) -> Result<(f64, f64, f64, f64), UrdfError> {
-    let error = |reason: String| UrdfError::Joint {
-        joint: joint.name.clone(),
-        reason,
-    };
-    let limit = &joint.limit;
-    let (q_min, q_max) = match joint.joint_type {
-        urdf_rs::JointType::Continuous => (-CONTINUOUS_RANGE, CONTINUOUS_RANGE),
-        urdf_rs::JointType::Revolute => {
-            let lower = if limit.lower.is_finite() {
-                limit.lower
-            } else {
-                -CONTINUOUS_RANGE
-            };
-            let upper = if limit.upper.is_finite() {
-                limit.upper
-            } else {
-                CONTINUOUS_RANGE
-            };
-            if lower >= upper {
-                return Err(error(format!(
-                    "<limit lower=\"{}\" upper=\"{}\"> is an empty range",
-                    limit.lower, limit.upper
-                )));
-            }
-            (lower, upper)
-        }
-        ref other => {
-            return Err(error(format!(
-                "type {other:?} on the chain is not supported (revolute, continuous, fixed are)"
-            )))
-        }
-    };
-    if !(limit.velocity.is_finite() && limit.velocity > 0.0) {
-        return Err(error(format!(
-            "<limit velocity=\"{}\"> must be a positive speed limit (rad/s)",
-            limit.velocity
-        )));
-    }
-    let u_max = match options.input {
-        InputKind::Acceleration => options.accel_limit,
-        InputKind::Torque => {
-            if !(limit.effort.is_finite() && limit.effort > 0.0) {
-                return Err(error(format!(
-                    "<limit effort=\"{}\"> must be a positive torque bound (N.m) for torque input",
-                    limit.effort
-                )));
-            }
-            limit.effort
-        }
-    };
-    Ok((q_min, q_max, limit.velocity, u_max))
-}
-
-/// The inertials of every URDF link rigidly part of chain link `body`, merged, in its frame.
-fn merged_inertial(tree: &Tree, links: &[LinkPlacement], body: usize) -> LinkInertial {
-    let merged = links
-        .iter()
-        .filter(|l| l.body == body)
-        .filter_map(|l| {
-            tree.urdf
-                .links
-                .iter()
-                .find(|u| u.name == l.name)
-                .map(|u| (l, u))
-        })
-        .map(|(placement, link)| link_mass(&placement.offset, &link.inertial))
-        .fold(MassProperties::NONE, |sum, part| sum.absorb(&part));
-    let i = merged.inertia;
-    LinkInertial {
-        mass: merged.mass,
-        com: merged.com.into(),
-        inertia: [
-            i[(0, 0)],
-            i[(0, 1)],
-            i[(0, 2)],
-            i[(1, 1)],
-            i[(1, 2)],
-            i[(2, 2)],
-        ],
-    }
-}
-
-/// One URDF inertial expressed in a frame where its link sits at `offset`.
-fn link_mass(offset: &Isometry3<f64>, inertial: &urdf_rs::Inertial) -> MassProperties {
-    let frame = offset * pose(&inertial.origin);
-    let c = &inertial.inertia;
-    let local = Matrix3::new(
-        c.ixx, c.ixy, c.ixz, c.ixy, c.iyy, c.iyz, c.ixz, c.iyz, c.izz,
-    );
-    let rotation = frame.rotation.to_rotation_matrix();
-    MassProperties {
-        mass: inertial.mass.value,
-        com: Vec3::from(frame.translation.vector),
-        inertia: rotation.matrix() * local * rotation.matrix().transpose(),
-    }
 }
