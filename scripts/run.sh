@@ -3,14 +3,8 @@
 # controller) and a small validation campaign. Results go to out/. Runnable from any cwd.
 # Environment: CAMPAIGN_N (default 200) scenarios per case, SWEEP_N (default 10) per case and
 # configuration of the sweep, JOBS (default 2) worker processes.
-set -euo pipefail
-
-repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$repo_root"
-target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
-
-echo "== setup"
-bash scripts/setup.sh
+# shellcheck source=scripts/prologue.sh
+source "$(dirname "${BASH_SOURCE[0]}")/prologue.sh"
 
 echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
 bash scripts/build_binaries.sh

@@ -1,14 +1,8 @@
 #!/usr/bin/env bash
 # Every test: Rust (cargo test, all targets) and Python (pytest tests/python against the
 # packaged FMUs, which are built and packaged first). Runnable from any cwd.
-set -euo pipefail
-
-repo_root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-cd "$repo_root"
-target_dir="${CARGO_TARGET_DIR:-$repo_root/target}"
-
-echo "== setup"
-bash scripts/setup.sh
+# shellcheck source=scripts/prologue.sh
+source "$(dirname "${BASH_SOURCE[0]}")/prologue.sh"
 
 echo "== ruff check and ruff format --check (scripts/, tests/python; config in ruff.toml)"
 .venv/bin/ruff check scripts tests/python
