@@ -43,6 +43,14 @@ def require_case_fmus() -> None:
             fmu_path(f"{name}_{robot}")
 
 
+def case_studies() -> list:
+    """Both case studies as (key, case), after failing unless their FMUs are packaged."""
+    from corobot import cases
+
+    require_case_fmus()
+    return [(key, cases.CASES[key]) for key in ("A", "B")]
+
+
 @pytest.fixture
 def fmu_dir() -> Path:
     """The directory of the packaged FMUs (all of them must be there)."""

@@ -12,12 +12,10 @@ DURATION = {"A": 40.0, "B": 20.0}
 
 @pytest.fixture(scope="module")
 def runs():
-    from conftest import FMU_DIR, require_case_fmus
+    from conftest import FMU_DIR, case_studies
 
-    require_case_fmus()
     out = {}
-    for key in ("A", "B"):
-        case = cases.CASES[key]
+    for key, case in case_studies():
         out[key] = {
             mode: cases.run_case(case, FMU_DIR, bypass=(mode == "bypass"), duration=DURATION[key])
             for mode in ("safe", "bypass")

@@ -12,12 +12,10 @@ SAMPLE_TIMES = (0.001, 0.01, 0.05)
 
 @pytest.fixture(scope="module")
 def judged():
-    from conftest import FMU_DIR, require_case_fmus
+    from conftest import FMU_DIR, case_studies
 
-    require_case_fmus()
     out = {}
-    for key in ("A", "B"):
-        case = cases.CASES[key]
+    for key, case in case_studies():
         robot = load_robot(FMU_DIR / f"SafetyController_{case.robot}.fmu")
         for dt in SAMPLE_TIMES:
             result = cases.run_case(case, FMU_DIR, parameters={cases.CONTROLLER: {"dt": dt}})
