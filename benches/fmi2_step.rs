@@ -9,15 +9,17 @@
 //! far). `FMI2_STEP_REPEATS` sets how many times each sequence runs (default 3); the table
 //! pools every run.
 
+#[path = "../tests/common/c_logger.rs"]
+mod c_logger;
+
 use std::ffi::{c_char, c_void, CString};
 use std::ptr::null_mut;
 use std::time::Instant;
 
 use corobot_safety::fmi2::{
-    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2DoStep,
-    fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FreeInstance, fmi2GetReal,
-    fmi2Instantiate, fmi2SetReal, fmi2SetupExperiment, fmi2Status, fmi2Status_fmi2OK as OK,
-    fmi2Type_fmi2CoSimulation,
+    fmi2CallbackFunctions, fmi2Component, fmi2DoStep, fmi2EnterInitializationMode,
+    fmi2ExitInitializationMode, fmi2FreeInstance, fmi2GetReal, fmi2Instantiate, fmi2SetReal,
+    fmi2SetupExperiment, fmi2Status, fmi2Status_fmi2OK as OK, fmi2Type_fmi2CoSimulation,
 };
 use corobot_safety::human::{body10_motion, EllipseParams, HumanDescription, Scenario};
 use corobot_safety::models::{Causality, FmuConfig, FmuModel, ModelKind, Phase};
@@ -79,32 +81,6 @@ extern "C" fn print_log(
         let text = unsafe { std::ffi::CStr::from_ptr(message) };
         eprintln!("FMU log (status {status}): {}", text.to_string_lossy());
     }
-}
-
-fn logger() -> fmi2CallbackLogger {
-    type Plain = extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        fmi2Status,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    // SAFETY: on the supported targets a variadic call with one pointer vararg passes it as a
-    // fixed sixth pointer argument would be passed (as the FMI ABI test's logger relies on).
-    Some(unsafe {
-        std::mem::transmute::<
-            Plain,
-            unsafe extern "C" fn(
-                *mut c_void,
-                *const c_char,
-                fmi2Status,
-                *const c_char,
-                *const c_char,
-                ...
-            ),
-        >(print_log as Plain)
-    })
 }
 
 fn ok(status: fmi2Status, what: &str) {
@@ -184,7 +160,7 @@ fn run(sequence: &Sequence) -> Timing {
     let vrs = Vrs::of(&config, dof, 10 * sequence.walks.len());
     let guid = CString::new(config.guid()).unwrap();
     let functions = fmi2CallbackFunctions {
-        logger: logger(),
+        logger: c_logger::variadic_logger(print_log),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,

@@ -4,6 +4,8 @@
 //! The mock integrates its input: x' = u, output y = x + gain * u (direct feedthrough). Every
 //! expected value is computed here from that law, independently of the FMI layer.
 
+#[path = "common/c_logger.rs"]
+mod c_logger;
 mod common;
 
 use std::ffi::{c_char, c_void, CStr, CString};
@@ -243,34 +245,9 @@ extern "C" fn collect(
     });
 }
 
-fn logger() -> fmi2CallbackLogger {
-    type Plain = extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        fmi2Status,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    // SAFETY: see `collect`: the two types are call-compatible for one char* vararg.
-    Some(unsafe {
-        std::mem::transmute::<
-            Plain,
-            unsafe extern "C" fn(
-                *mut c_void,
-                *const c_char,
-                fmi2Status,
-                *const c_char,
-                *const c_char,
-                ...
-            ),
-        >(collect as Plain)
-    })
-}
-
 fn callbacks(log: &Log) -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {
-        logger: logger(),
+        logger: c_logger::variadic_logger(collect),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,

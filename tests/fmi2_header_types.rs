@@ -61,22 +61,6 @@ macro_rules! same_types {
 
 #[test]
 fn scalar_types_and_enum_values_are_the_headers() {
-    same_type(
-        PhantomData::<ours::fmi2Component>,
-        PhantomData::<h::fmi2Component>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2ComponentEnvironment>,
-        PhantomData::<h::fmi2ComponentEnvironment>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2FMUstate>,
-        PhantomData::<h::fmi2FMUstate>,
-    );
-    same_type(
-        PhantomData::<ours::fmi2ValueReference>,
-        PhantomData::<h::fmi2ValueReference>,
-    );
     same_types!(
         fmi2Component,
         fmi2ComponentEnvironment,
