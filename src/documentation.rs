@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use crate::models::description::{causality_name, variability_name};
+use crate::models::description::{causality_name, escape, variability_name};
 use crate::models::enumerations::EnumerationType;
 use crate::models::{Causality, FmuConfig, ModelKind, Start, Variable};
 use crate::robot::InputKind;
@@ -48,21 +48,6 @@ vertical-align:top}th{background:#eee}code{white-space:nowrap}";
 
 fn section(html: &mut String, title: &str, body: &str) {
     let _ = write!(html, "<h2>{title}</h2>\n{body}\n");
-}
-
-/// HTML-escape text.
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 fn names(config: &FmuConfig) -> (String, String) {

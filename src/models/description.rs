@@ -43,8 +43,8 @@ pub fn model_description_xml(config: &FmuConfig, variables: &[Variable]) -> Stri
     xml
 }
 
-/// XML-escape text for an attribute value (also fine as element text).
-fn escape(text: &str) -> String {
+/// XML-escape text for an attribute value (also fine as element text, and as HTML).
+pub(crate) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
