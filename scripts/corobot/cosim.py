@@ -449,9 +449,11 @@ class CoSimulation:
             return float(exp.stepSize)
         raise WiringError("no step size: no SafetyController dt and no default experiment step")
 
-    def run(self, stop_time: float, start_time: float = 0.0, progress=None) -> CoSimResult:
-        """Initialize, run to `stop_time` recording every output at every communication point."""
-        self.initialize(start_time)
+    def _recording(self, start_time: float, stop_time: float):
+        """After initialization: keep the parameter values and allocate the output tables.
+
+        Returns the step size, the number of steps, the zeroed tables by (instance, type) and
+        the communication points."""
         self._parameter_values = {inst.name: inst.parameter_values() for inst in self.order}
         h = self.step_size()
         n_steps = int(round((stop_time - start_time) / h))
@@ -462,6 +464,12 @@ class CoSimulation:
             if vs
         }
         times = start_time + h * np.arange(n_steps + 1)
+        return h, n_steps, tables, times
+
+    def run(self, stop_time: float, start_time: float = 0.0, progress=None) -> CoSimResult:
+        """Initialize, run to `stop_time` recording every output at every communication point."""
+        self.initialize(start_time)
+        h, n_steps, tables, times = self._recording(start_time, stop_time)
         safety_ns = np.zeros(n_steps + 1, dtype=np.int64)
         ctrl = self.roles.get("SafetyController")
         for step in range(n_steps + 1):
@@ -539,16 +547,7 @@ class CoSimulation:
         for inst in self.order:
             inst.fmu.exitInitializationMode()
         exchange(send=False)
-        self._parameter_values = {inst.name: inst.parameter_values() for inst in self.order}
-        h = self.step_size()
-        n_steps = int(round((stop_time - start_time) / h))
-        tables = {
-            (inst.name, t): np.zeros((n_steps + 1, len(vs)), _NP_TYPES[t])
-            for inst in self.order
-            for t, vs in inst.outputs.items()
-            if vs
-        }
-        times = start_time + h * np.arange(n_steps + 1)
+        h, n_steps, tables, times = self._recording(start_time, stop_time)
         for step in range(n_steps + 1):
             if step > 0:
                 for inst, plan in plans:
