@@ -59,6 +59,21 @@ macro_rules! same_types {
     };
 }
 
+/// The function type of fmi2Instantiate with `$callbacks` as its callback-functions struct.
+macro_rules! instantiate_with {
+    ($callbacks:ty) => {
+        unsafe extern "C" fn(
+            h::fmi2String,
+            h::fmi2Type,
+            h::fmi2String,
+            h::fmi2String,
+            *const $callbacks,
+            h::fmi2Boolean,
+            h::fmi2Boolean,
+        ) -> h::fmi2Component
+    };
+}
+
 #[test]
 fn scalar_types_and_enum_values_are_the_headers() {
     same_types!(
@@ -138,26 +153,7 @@ fn callback_struct_has_the_header_layout() {
         offset_of!(Header, componentEnvironment)
     );
     // fmi2Instantiate's signature with the header's struct substituted for ours.
-    type InstantiateWithOurs = unsafe extern "C" fn(
-        h::fmi2String,
-        h::fmi2Type,
-        h::fmi2String,
-        h::fmi2String,
-        *const Ours,
-        h::fmi2Boolean,
-        h::fmi2Boolean,
-    ) -> h::fmi2Component;
-    let _: InstantiateWithOurs = ours::fmi2Instantiate;
+    let _: instantiate_with!(Ours) = ours::fmi2Instantiate;
     let header: h::fmi2InstantiateTYPE = None;
-    let _: Option<
-        unsafe extern "C" fn(
-            h::fmi2String,
-            h::fmi2Type,
-            h::fmi2String,
-            h::fmi2String,
-            *const Header,
-            h::fmi2Boolean,
-            h::fmi2Boolean,
-        ) -> h::fmi2Component,
-    > = header;
+    let _: Option<instantiate_with!(Header)> = header;
 }
