@@ -11,6 +11,14 @@ use corobot_safety::safety::{Controller, ControllerInputs, JointRange, SafetySet
 /// Sample times of the generated cases (s).
 const SAMPLE_TIMES: [f64; 5] = [0.001, 0.005, 0.02, 0.05, 0.2];
 
+/// The generator of `seed`, the sample time it picks and a random range drawn from it.
+fn seeded_case(seed: u64) -> (SplitMix64, f64, JointRange) {
+    let mut rng = SplitMix64::new(seed);
+    let dt = SAMPLE_TIMES[(seed % 5) as usize];
+    let range = random_range(&mut rng);
+    (rng, dt, range)
+}
+
 /// A random joint range, speed limit and deceleration.
 fn random_range(rng: &mut SplitMix64) -> JointRange {
     let q_min = rng.uniform(-3.0, 0.0);
@@ -134,9 +142,7 @@ fn from_the_highest_viable_acceleration_braking_still_stops_before_the_limit() {
 #[test]
 fn random_viable_inputs_never_cross_a_limit_over_long_runs() {
     for seed in 200..230u64 {
-        let mut rng = SplitMix64::new(seed);
-        let dt = SAMPLE_TIMES[(seed % 5) as usize];
-        let range = random_range(&mut rng);
+        let (mut rng, dt, range) = seeded_case(seed);
         let (mut q, mut v) = random_viable_state(&mut rng, &range, dt);
         for _ in 0..2000 {
             let (lo, hi) = range.acceleration_range(q, v, dt, -range.decel, range.decel);
@@ -158,9 +164,7 @@ fn random_viable_inputs_never_cross_a_limit_over_long_runs() {
 #[test]
 fn a_joint_past_its_limit_is_only_brought_back() {
     for seed in 300..330u64 {
-        let mut rng = SplitMix64::new(seed);
-        let dt = SAMPLE_TIMES[(seed % 5) as usize];
-        let range = random_range(&mut rng);
+        let (mut rng, dt, range) = seeded_case(seed);
         let mut q = range.q_max + rng.uniform(0.001, 0.5);
         let mut v = rng.uniform(-range.dq_max, 1.5 * range.dq_max);
         let mut inside_after = None;
