@@ -44,6 +44,19 @@ unsafe impl GlobalAlloc for CountingAllocator {
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
 
+/// A closed loop must have exercised the constraints (`modified` steps) and allocated nothing
+/// in the steps that did not need Clarabel.
+fn assert_constrained_and_allocation_free(modified: usize, fast_path_allocations: usize) {
+    assert!(
+        modified > 50,
+        "the loop must exercise the constraints: {modified} modified steps"
+    );
+    assert_eq!(
+        fast_path_allocations, 0,
+        "allocations in steps that did not need Clarabel"
+    );
+}
+
 #[test]
 fn counter_sees_allocations_of_this_thread_only() {
     let before = allocations();
@@ -115,14 +128,7 @@ fn safety_steps_allocate_nothing_after_construction() {
         dq += out.u * 0.05;
     }
     println!("{modified} modified steps, {relaxed_steps} relaxed, {interior} through Clarabel");
-    assert!(
-        modified > 50,
-        "the loop must exercise the constraints: {modified} modified steps"
-    );
-    assert_eq!(
-        fast_path_allocations, 0,
-        "allocations in steps that did not need Clarabel"
-    );
+    assert_constrained_and_allocation_free(modified, fast_path_allocations);
 }
 
 #[test]
@@ -179,14 +185,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         }
     }
     println!("{modified} modified steps, {relaxed_steps} relaxed");
-    assert!(
-        modified > 50,
-        "the loop must exercise the constraints: {modified} modified steps"
-    );
-    assert_eq!(
-        fast_path_allocations, 0,
-        "allocations in steps that did not need Clarabel"
-    );
+    assert_constrained_and_allocation_free(modified, fast_path_allocations);
 }
 
 /// The relaxation ladder and its fallback (several QP solves, infeasible ones proved by the dual
