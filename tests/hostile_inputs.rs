@@ -56,30 +56,38 @@ fn assert_finite_and_bounded(
     }
 }
 
+/// `check(robot name, controller, home inputs, robot, joint)` for every joint of both built-in
+/// robots, with one controller per robot started at home.
+fn for_every_joint(mut check: impl FnMut(&str, &mut Controller, &ControllerInputs, &Robot, usize)) {
+    for robot_name in ["planar2", "m16ib"] {
+        let (mut controller, home, robot) = controller_at_home(robot_name);
+        for j in 0..robot.dof() {
+            check(robot_name, &mut controller, &home, &robot, j);
+        }
+    }
+}
+
 /// Huge finite speeds, up to the largest double, on each joint in turn, both signs, at several
 /// postures: status 4 and a finite braking input within the bounds (the NaN torques of
 /// finding 1 came from `M (-dq/dt - b)` overflowing in the safe stop).
 #[test]
 fn a_huge_finite_joint_speed_brakes_with_finite_bounded_control() {
-    for robot_name in ["planar2", "m16ib"] {
-        let (mut controller, home, robot) = controller_at_home(robot_name);
+    for_every_joint(|robot_name, controller, home, robot, j| {
         let dq_max = robot.dq_max();
-        for j in 0..robot.dof() {
-            for speed in [11.0 * dq_max[j], 1e20, 1e200, 4e246, 1.7e308, f64::MAX] {
-                for sign in [1.0, -1.0] {
-                    for offset in [0.0, 0.4, -0.7] {
-                        let mut inputs = home.clone();
-                        inputs.q[j] += offset;
-                        inputs.dq[j] = sign * speed;
-                        let out = controller.step(&inputs);
-                        let what = format!("{robot_name} dq[{}] = {:e}", j + 1, sign * speed);
-                        assert_eq!(out.status, Status::InvalidInput, "{what}");
-                        assert_finite_and_bounded(&robot, &out, &what);
-                    }
+        for speed in [11.0 * dq_max[j], 1e20, 1e200, 4e246, 1.7e308, f64::MAX] {
+            for sign in [1.0, -1.0] {
+                for offset in [0.0, 0.4, -0.7] {
+                    let mut inputs = home.clone();
+                    inputs.q[j] += offset;
+                    inputs.dq[j] = sign * speed;
+                    let out = controller.step(&inputs);
+                    let what = format!("{robot_name} dq[{}] = {:e}", j + 1, sign * speed);
+                    assert_eq!(out.status, Status::InvalidInput, "{what}");
+                    assert_finite_and_bounded(robot, &out, &what);
                 }
             }
         }
-    }
+    });
 }
 
 /// A baseline control beyond 1000 u_max is invalid input (status 4, finite braking); one just
@@ -87,26 +95,23 @@ fn a_huge_finite_joint_speed_brakes_with_finite_bounded_control() {
 /// +-inf torques of finding 2 came from u_ref near 1.8e308 with fmi2OK).
 #[test]
 fn a_baseline_control_beyond_a_thousand_times_u_max_is_invalid_input() {
-    for robot_name in ["planar2", "m16ib"] {
-        let (mut controller, home, robot) = controller_at_home(robot_name);
+    for_every_joint(|robot_name, controller, home, robot, j| {
         let u_max = robot.u_max();
-        for j in 0..robot.dof() {
-            for factor in [0.5, 10.0, 999.0, 1000.5, 1e4, 1e300, f64::MAX / u_max[j]] {
-                for sign in [1.0, -1.0] {
-                    let mut inputs = home.clone();
-                    inputs.u_ref[j] = sign * factor * u_max[j];
-                    let out = controller.step(&inputs);
-                    let what = format!("{robot_name} u_ref[{}] = {:e}", j + 1, inputs.u_ref[j]);
-                    if factor > 1000.0 {
-                        assert_eq!(out.status, Status::InvalidInput, "{what}");
-                    } else {
-                        assert_ne!(out.status, Status::InvalidInput, "{what}");
-                    }
-                    assert_finite_and_bounded(&robot, &out, &what);
+        for factor in [0.5, 10.0, 999.0, 1000.5, 1e4, 1e300, f64::MAX / u_max[j]] {
+            for sign in [1.0, -1.0] {
+                let mut inputs = home.clone();
+                inputs.u_ref[j] = sign * factor * u_max[j];
+                let out = controller.step(&inputs);
+                let what = format!("{robot_name} u_ref[{}] = {:e}", j + 1, inputs.u_ref[j]);
+                if factor > 1000.0 {
+                    assert_eq!(out.status, Status::InvalidInput, "{what}");
+                } else {
+                    assert_ne!(out.status, Status::InvalidInput, "{what}");
                 }
+                assert_finite_and_bounded(robot, &out, &what);
             }
         }
-    }
+    });
 }
 
 fn planar_plant() -> Box<dyn FmuModel> {
