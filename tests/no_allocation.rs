@@ -6,11 +6,12 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use corobot_safety::geometry::CapsuleMotion;
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
-use corobot_safety::safety::{Controller, ControllerInputs, SafetySettings, SolveRecord};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, ControllerOutputs, SafetySettings, SolveRecord,
+};
 
 /// Counts every allocation, per thread.
 struct CountingAllocator;
@@ -43,6 +44,17 @@ unsafe impl GlobalAlloc for CountingAllocator {
 
 #[global_allocator]
 static GLOBAL: CountingAllocator = CountingAllocator;
+
+/// One controller step and commit: its outputs, the allocations it made and how it solved.
+fn counted_step(
+    controller: &mut Controller,
+    inputs: &ControllerInputs,
+) -> (ControllerOutputs, usize, SolveRecord) {
+    let before = allocations();
+    let out = controller.step(inputs);
+    controller.commit(inputs);
+    (out, allocations() - before, controller.last_solve())
+}
 
 /// A closed loop must have exercised the constraints (`modified` steps) and allocated nothing
 /// in the steps that did not need Clarabel.
@@ -97,24 +109,13 @@ fn safety_steps_allocate_nothing_after_construction() {
     for k in 0..400 {
         let t = k as f64 * 0.05;
         let (pose, rate) = scenario.sample(t);
-        for (slot, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
-            *slot = CapsuleMotion {
-                a: m.a,
-                b: m.b,
-                va: m.va,
-                vb: m.vb,
-            };
-        }
+        inputs.human.copy_from_slice(&body10_motion(&pose, &rate));
         let mut goal = robot.home();
         goal[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = (goal - q) * 4.0 - dq * 4.0;
-        let before = allocations();
-        let out = controller.step(&inputs);
-        controller.commit(&inputs);
-        let allocated = allocations() - before;
-        let SolveRecord { path, solves } = controller.last_solve();
+        let (out, allocated, SolveRecord { path, solves }) = counted_step(&mut controller, &inputs);
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
         if path == Some(QpPath::InteriorPoint) {
@@ -152,13 +153,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
     let (mut modified, mut fast_path_allocations, mut relaxed_steps) = (0, 0, 0);
     for k in 0..400 {
         let (pose, rate) = scenario.sample(k as f64 * 0.05);
-        let m = disk_motion(pose.x, pose.y, rate.x, rate.y);
-        inputs.human[0] = CapsuleMotion {
-            a: m.a,
-            b: m.b,
-            va: m.va,
-            vb: m.vb,
-        };
+        inputs.human[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
         let mass = robot.mass_matrix(&q).unwrap();
         let bias = robot.bias_forces(&q, &dq).unwrap();
         let mut u_ref = mass * ((goal - q) * 4.0 - dq * 4.0) + bias;
@@ -168,11 +163,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = u_ref;
-        let before = allocations();
-        let out = controller.step(&inputs);
-        controller.commit(&inputs);
-        let allocated = allocations() - before;
-        let SolveRecord { path, solves } = controller.last_solve();
+        let (out, allocated, SolveRecord { path, solves }) = counted_step(&mut controller, &inputs);
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
         if path != Some(QpPath::InteriorPoint) {
