@@ -11,6 +11,8 @@
 
 #[path = "../tests/common/c_logger.rs"]
 mod c_logger;
+#[path = "../tests/common/mod.rs"]
+mod common;
 
 use std::ffi::{c_char, c_void, CString};
 use std::ptr::null_mut;
@@ -97,14 +99,7 @@ struct Vrs {
 impl Vrs {
     fn of(config: &FmuConfig, dof: usize, n_human: usize) -> Self {
         let model = config.build().expect("controller builds");
-        let by_name = |name: &str| {
-            model
-                .variables()
-                .iter()
-                .find(|v| v.name == name)
-                .unwrap_or_else(|| panic!("no variable {name}"))
-                .value_reference
-        };
+        let by_name = |name: &str| common::vr(model.as_ref(), name);
         let mut inputs = Vec::new();
         for signal in ["q", "dq", "u_ref"] {
             inputs.extend((1..=dof).map(|j| by_name(&format!("{signal}[{j}]"))));
