@@ -57,6 +57,12 @@ def status_runs(
     return runs
 
 
+def _plot_without(ax, bypass: CoSimResult | None, values, label: str = "without", **style) -> None:
+    """`values(bypass)` against time, grey dashed, when there is a run without the controller."""
+    if bypass is not None:
+        ax.plot(bypass.time, values(bypass), color="0.45", ls="--", label=label, **style)
+
+
 def case_figure(
     title: str, safe: CoSimResult, bypass: CoSimResult | None, path: str | Path
 ) -> Path:
@@ -103,15 +109,9 @@ def case_figure(
     ax.axhspan(
         lo - 0.05, dmin, color="tab:red", alpha=0.12, label=f"danger zone d < dmin = {dmin:.2f} m"
     )
-    if bypass is not None:
-        ax.plot(
-            bypass.time,
-            bypass.role("SafetyController", "d"),
-            color="0.45",
-            ls="--",
-            lw=1.2,
-            label="without safety controller",
-        )
+    _plot_without(
+        ax, bypass, lambda r: r.role("SafetyController", "d"), "without safety controller", lw=1.2
+    )
     ax.plot(t, d, color="tab:blue", lw=1.5, label="with safety controller")
     ax.set_ylabel("distance d (m)")
     ax.set_ylim(lo - 0.05, None)
@@ -121,10 +121,7 @@ def case_figure(
         ax = axes[2]
         if has_goal:
             ax.plot(t, distance_to_goal(safe), color="tab:blue", label="with safety controller")
-            if bypass is not None:
-                ax.plot(
-                    bypass.time, distance_to_goal(bypass), color="0.45", ls="--", label="without"
-                )
+            _plot_without(ax, bypass, distance_to_goal)
             ax.set_ylabel("distance to\ngoal (rad)")
         else:
             ax.plot(
@@ -133,14 +130,7 @@ def case_figure(
                 color="tab:blue",
                 label="with safety controller",
             )
-            if bypass is not None:
-                ax.plot(
-                    bypass.time,
-                    bypass.role("Baseline", "tracking_error"),
-                    color="0.45",
-                    ls="--",
-                    label="without",
-                )
+            _plot_without(ax, bypass, lambda r: r.role("Baseline", "tracking_error"))
             ax.set_ylabel("tracking\nerror (m)")
         ax.legend(loc="upper right", fontsize=8)
 
