@@ -56,9 +56,7 @@ fn min_distance(
 }
 
 fn settings_for(robot: &Robot, human: &HumanDescription) -> SafetySettings {
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
-    SafetySettings::new(radius, dmin, robot.sample_time())
+    common::human_settings(human, robot.sample_time())
 }
 
 /// Case B: m16ib double integrator working on the +y side while the human walks the authors'

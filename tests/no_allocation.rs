@@ -9,9 +9,7 @@ use std::cell::Cell;
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
-use corobot_safety::safety::{
-    Controller, ControllerInputs, ControllerOutputs, SafetySettings, SolveRecord,
-};
+use corobot_safety::safety::{Controller, ControllerInputs, ControllerOutputs, SolveRecord};
 
 /// Counts every allocation, per thread.
 struct CountingAllocator;
@@ -97,10 +95,8 @@ fn counter_sees_allocations_of_this_thread_only() {
 fn safety_steps_allocate_nothing_after_construction() {
     let robot = Robot::builtin("m16ib").unwrap();
     let human = HumanDescription::body10();
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
     let mut controller =
-        Controller::new(robot.clone(), SafetySettings::new(radius, dmin, 0.05)).unwrap();
+        Controller::new(robot.clone(), common::human_settings(&human, 0.05)).unwrap();
     let scenario = Scenario::ellipse();
     let mut inputs = ControllerInputs::new(10);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
@@ -137,10 +133,8 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
     use corobot_safety::human::{disk_motion, EllipseParams};
     let robot = Robot::builtin("planar2").unwrap();
     let human = HumanDescription::disk_default();
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
     let settings =
-        SafetySettings::new(radius, dmin, 0.05).criterion(corobot_safety::safety::Criterion::Both);
+        common::human_settings(&human, 0.05).criterion(corobot_safety::safety::Criterion::Both);
     let mut controller = Controller::new(robot.clone(), settings).unwrap();
     let scenario = Scenario::Ellipse(EllipseParams {
         center: [0.2, -0.6],

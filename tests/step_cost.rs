@@ -1,6 +1,8 @@
 //! What makes the step cheap must not change what it answers: pair culling against a
 //! controller that evaluates every pair, and the lazily fed predictor against one fed all along.
 
+mod common;
+
 use corobot_safety::geometry::CapsuleMotion;
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
 use corobot_safety::robot::{JointVector, Robot};
@@ -12,9 +14,7 @@ use rand::{Rng, SeedableRng};
 
 fn settings(robot: &Robot) -> SafetySettings {
     let human = HumanDescription::body10();
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
-    SafetySettings::new(radius, dmin, robot.sample_time())
+    common::human_settings(&human, robot.sample_time())
 }
 
 /// A random arm state and baseline, and a walker somewhere within 3 m of the base.

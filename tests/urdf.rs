@@ -15,7 +15,7 @@ use corobot_safety::robot::stl::parse_stl;
 use corobot_safety::robot::urdf::{UrdfError, UrdfOptions};
 use corobot_safety::robot::urdf_capsules::import_urdf;
 use corobot_safety::robot::{InputKind, JointVector, Robot};
-use corobot_safety::safety::{Controller, ControllerInputs, SafetySettings};
+use corobot_safety::safety::{Controller, ControllerInputs};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -36,9 +36,7 @@ fn m16ib_from_urdf() -> Robot {
 
 fn controller(robot: Robot) -> Controller {
     let human = HumanDescription::body10();
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
-    Controller::new(robot, SafetySettings::new(radius, dmin, 0.05)).unwrap()
+    Controller::new(robot, common::human_settings(&human, 0.05)).unwrap()
 }
 
 fn random_joints(rng: &mut StdRng, robot: &Robot, scale: f64) -> JointVector {

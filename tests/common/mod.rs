@@ -12,15 +12,21 @@ use corobot_safety::safety::{
 #[allow(dead_code)]
 pub const HOPELESS_PAIR_INDEX: (f64, f64, f64) = (0.2, 1.0, 0.5);
 
+/// Default settings for `human`: its capsules' radii and minimum distances, sample time `dt` (s).
+#[allow(dead_code)]
+pub fn human_settings(human: &HumanDescription, dt: f64) -> SafetySettings {
+    let radius = human.capsules.iter().map(|c| c.radius).collect();
+    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
+    SafetySettings::new(radius, dmin, dt)
+}
+
 /// The m16ib controller with body10 human and the settings of the hopeless-pair fixture.
 #[allow(dead_code)]
 pub fn hopeless_pair_controller() -> Controller {
     let robot = Robot::builtin("m16ib").unwrap();
     let human = HumanDescription::body10();
-    let radius = human.capsules.iter().map(|c| c.radius).collect();
-    let dmin = human.capsules.iter().map(|c| c.min_distance).collect();
     let (uniform_dmin, gamma, k_d) = HOPELESS_PAIR_INDEX;
-    let settings = SafetySettings::new(radius, dmin, robot.sample_time())
+    let settings = human_settings(&human, robot.sample_time())
         .dmin(uniform_dmin)
         .gamma(gamma)
         .index(SafetyIndex::Quadratic { k_d });
