@@ -57,6 +57,16 @@ def status_runs(
     return runs
 
 
+def _save(fig, title: str, path: str | Path, dpi: int) -> Path:
+    """Title, lay out, write as PNG at `dpi` and close `fig`; returns the path."""
+    fig.suptitle(title)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def _plot_without(ax, bypass: CoSimResult | None, values, label: str = "without", **style) -> None:
     """`values(bypass)` against time, grey dashed, when there is a run without the controller."""
     if bypass is not None:
@@ -162,12 +172,7 @@ def case_figure(
             ncol=len(handles),
             bbox_to_anchor=(1.0, 1.9),
         )
-    fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, title, path, dpi=110)
 
 
 def distance_to_goal(result: CoSimResult) -> np.ndarray:
@@ -250,12 +255,7 @@ def snapshot_figure(
                 f"{status_type(int(status[step])).name}",
                 fontsize=9,
             )
-    fig.suptitle(title)
-    fig.tight_layout()
-    path = Path(path)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return _save(fig, title, path, dpi=100)
 
 
 def snapshot_steps(result: CoSimResult, count: int = 3) -> list[int]:
