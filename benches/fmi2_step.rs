@@ -9,15 +9,19 @@
 //! far). `FMI2_STEP_REPEATS` sets how many times each sequence runs (default 3); the table
 //! pools every run.
 
+#[path = "../tests/common/c_logger.rs"]
+mod c_logger;
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use std::ffi::{c_char, c_void, CString};
 use std::ptr::null_mut;
 use std::time::Instant;
 
 use corobot_safety::fmi2::{
-    fmi2CallbackFunctions, fmi2CallbackLogger, fmi2Component, fmi2DoStep,
-    fmi2EnterInitializationMode, fmi2ExitInitializationMode, fmi2FreeInstance, fmi2GetReal,
-    fmi2Instantiate, fmi2SetReal, fmi2SetupExperiment, fmi2Status, fmi2Status_fmi2OK as OK,
-    fmi2Type_fmi2CoSimulation,
+    fmi2CallbackFunctions, fmi2Component, fmi2DoStep, fmi2EnterInitializationMode,
+    fmi2ExitInitializationMode, fmi2FreeInstance, fmi2GetReal, fmi2Instantiate, fmi2SetReal,
+    fmi2SetupExperiment, fmi2Status, fmi2Status_fmi2OK as OK, fmi2Type_fmi2CoSimulation,
 };
 use corobot_safety::human::{body10_motion, EllipseParams, HumanDescription, Scenario};
 use corobot_safety::models::{Causality, FmuConfig, FmuModel, ModelKind, Phase};
@@ -81,32 +85,6 @@ extern "C" fn print_log(
     }
 }
 
-fn logger() -> fmi2CallbackLogger {
-    type Plain = extern "C" fn(
-        *mut c_void,
-        *const c_char,
-        fmi2Status,
-        *const c_char,
-        *const c_char,
-        *const c_char,
-    );
-    // SAFETY: on the supported targets a variadic call with one pointer vararg passes it as a
-    // fixed sixth pointer argument would be passed (as the FMI ABI test's logger relies on).
-    Some(unsafe {
-        std::mem::transmute::<
-            Plain,
-            unsafe extern "C" fn(
-                *mut c_void,
-                *const c_char,
-                fmi2Status,
-                *const c_char,
-                *const c_char,
-                ...
-            ),
-        >(print_log as Plain)
-    })
-}
-
 fn ok(status: fmi2Status, what: &str) {
     assert_eq!(status, OK, "{what} failed");
 }
@@ -121,14 +99,7 @@ struct Vrs {
 impl Vrs {
     fn of(config: &FmuConfig, dof: usize, n_human: usize) -> Self {
         let model = config.build().expect("controller builds");
-        let by_name = |name: &str| {
-            model
-                .variables()
-                .iter()
-                .find(|v| v.name == name)
-                .unwrap_or_else(|| panic!("no variable {name}"))
-                .value_reference
-        };
+        let by_name = |name: &str| common::vr(model.as_ref(), name);
         let mut inputs = Vec::new();
         for signal in ["q", "dq", "u_ref"] {
             inputs.extend((1..=dof).map(|j| by_name(&format!("{signal}[{j}]"))));
@@ -184,7 +155,7 @@ fn run(sequence: &Sequence) -> Timing {
     let vrs = Vrs::of(&config, dof, 10 * sequence.walks.len());
     let guid = CString::new(config.guid()).unwrap();
     let functions = fmi2CallbackFunctions {
-        logger: logger(),
+        logger: c_logger::variadic_logger(print_log),
         allocateMemory: None,
         freeMemory: None,
         stepFinished: None,
