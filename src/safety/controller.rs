@@ -10,7 +10,7 @@ use crate::geometry::Vec3;
 use crate::predict::{HumanPredictor, PredictorSettings};
 use crate::robot::{InputKind, JointVector, Kinematics, Robot};
 
-use super::braking::safe_stop;
+use super::braking::{safe_stop, HardRows};
 use super::constraint_rows::{RowSet, RowSources};
 use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
@@ -343,7 +343,14 @@ impl Controller {
         );
         let Some(control) = solved else {
             // Braking, but the critical pair is still reported.
-            let stop = self.safe_stop(inputs, Status::NoFeasible);
+            let hard = HardRows {
+                rows: self.rows.limit_rows(),
+                bounds: &bounds,
+            };
+            let (robot, settings) = (&self.robot, &self.effective);
+            let (q, dq) = (&inputs.q, &inputs.dq);
+            let status = Status::NoFeasible;
+            let stop = safe_stop(robot, settings, q, dq, &mut self.qp, status, Some(hard));
             return ControllerOutputs {
                 u: stop.u,
                 active: stop.active,
@@ -364,7 +371,15 @@ impl Controller {
 
     fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
         let (robot, settings) = (&self.robot, &self.effective);
-        safe_stop(robot, settings, &inputs.q, &inputs.dq, &mut self.qp, status)
+        safe_stop(
+            robot,
+            settings,
+            &inputs.q,
+            &inputs.dq,
+            &mut self.qp,
+            status,
+            None,
+        )
     }
 }
 
