@@ -88,10 +88,19 @@ const GRID_POINTS: usize = 65;
 /// Random postures for the mass-matrix bound of a robot with more joints.
 const RANDOM_POSTURES: usize = 4096;
 
+/// Time step (s) of the finite difference that measures how fast a torque robot's
+/// acceleration drifts under a held torque.
+const JERK_PROBE: f64 = 1e-4;
+/// Factor on the sampled drift rate: the maximum is taken over sampled states only.
+const JERK_SAFETY: f64 = 2.0;
+
 /// Every joint's limits and the deceleration it can always produce, fixed per robot.
 #[derive(Clone, Debug)]
 pub(super) struct JointLimits {
     ranges: [JointRange; MAX_DOF],
+    /// Bound on how fast each joint's acceleration drifts under a held torque (rad/s^3);
+    /// zero for acceleration input, whose acceleration is the input itself.
+    jerk: JointVector,
     dof: usize,
 }
 
@@ -121,10 +130,33 @@ impl JointLimits {
                 decel: decel[j],
             };
         }
+        let jerk = match robot.input_kind() {
+            InputKind::Acceleration => JointVector::zeros(),
+            InputKind::Torque => torque_jerk_bound(robot)? * JERK_SAFETY,
+        };
         Ok(Self {
             ranges,
+            jerk,
             dof: robot.dof(),
         })
+    }
+
+    /// Joint `j`'s range for the viability rows of a torque robot over a sample `dt`: the
+    /// position limits moved in by how far the plant can end up from the predicted state. The
+    /// rows hold the acceleration of the sample's start; under the held torque it drifts by at
+    /// most `J t`, so the end of the sample is off by `J dt^3/6` in position and `J dt^2/2` in
+    /// speed, which moves `q + S(v)` by at most `J dt^3/6 + (v_max/D + dt/2) J dt^2/2`.
+    fn drift_safe_range(&self, j: usize, dt: f64) -> JointRange {
+        let range = self.ranges[j];
+        let (jerk, dt2) = (self.jerk[j], dt * dt);
+        let slope = range.dq_max / range.decel + 0.5 * dt;
+        let margin = (jerk * dt2 * dt / 6.0 + slope * jerk * dt2 / 2.0)
+            .min(0.25 * (range.q_max - range.q_min));
+        JointRange {
+            q_min: range.q_min + margin,
+            q_max: range.q_max - margin,
+            ..range
+        }
     }
 
     /// The time to stop from the speed limit at the guaranteed deceleration, slowest joint (s).
@@ -155,7 +187,7 @@ impl JointLimits {
         rows: &mut RowSet,
     ) {
         for j in 0..self.dof {
-            let range = &self.ranges[j];
+            let range = self.drift_safe_range(j, dt);
             let (lo, hi) =
                 range.acceleration_range(q[j], dq[j], dt, f64::NEG_INFINITY, f64::INFINITY);
             let a_row: JointVector = map.a.row(j).transpose();
@@ -169,6 +201,38 @@ impl JointLimits {
             });
         }
     }
+}
+
+/// Largest `|d q''/dt|` of every joint (rad/s^3) under a held torque at a corner of the torque
+/// box, over the postures and speeds of [`dynamics_bounds`]: `q''` at the state and at the
+/// state a short time `JERK_PROBE` later, by finite difference.
+fn torque_jerk_bound(robot: &Robot) -> Result<JointVector, ControllerError> {
+    let n = robot.dof();
+    let failed = |e: crate::robot::RobotError| ControllerError::Settings(e.to_string());
+    let u_max = robot.u_max();
+    let dq_max = robot.dq_max();
+    let mut jerk = JointVector::zeros();
+    let h = JERK_PROBE;
+    let mut rng = SplitMix64::new(0x7e4c_d41f);
+    // Few joints: every speed and torque corner per posture; more: one random corner of each.
+    let corners = if n <= 2 { 1usize << (2 * n) } else { 1 };
+    let sign = |bit: bool| if bit { 1.0 } else { -1.0 };
+    for p in 0..posture_count(n) {
+        let q = sampled_posture(robot, p, &mut rng);
+        for c in 0..corners {
+            let code = if n <= 2 { c } else { rng.next_u64() as usize };
+            let (mut dq, mut u) = (JointVector::zeros(), JointVector::zeros());
+            for j in 0..n {
+                dq[j] = sign(code >> j & 1 == 1) * dq_max[j];
+                u[j] = sign(code >> (j + n) & 1 == 1) * u_max[j];
+            }
+            let ddq = robot.forward_dynamics(&q, &dq, &u).map_err(failed)?;
+            let (q_h, dq_h) = (q + dq * h + ddq * (0.5 * h * h), dq + ddq * h);
+            let ddq_h = robot.forward_dynamics(&q_h, &dq_h, &u).map_err(failed)?;
+            jerk = jerk.zip_map(&((ddq_h - ddq) / h), |a, b| a.max(b.abs()));
+        }
+    }
+    Ok(jerk)
 }
 
 /// The braking deceleration of every joint of a torque robot (see [`JointLimits::of`]).
@@ -198,30 +262,15 @@ fn torque_decelerations(robot: &Robot) -> Result<JointVector, ControllerError> {
 /// limits and speeds in `{-dq_max, 0, dq_max}` per joint.
 fn dynamics_bounds(robot: &Robot) -> Result<(JointMatrix, JointVector), ControllerError> {
     let n = robot.dof();
-    let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+    let dq_max = robot.dq_max();
     let failed = |e: crate::robot::RobotError| ControllerError::Settings(e.to_string());
     let mut mass = JointMatrix::zeros();
     let mut bias = JointVector::zeros();
     let mut rng = SplitMix64::new(0x5afe_b4a6e);
-    let postures = if n <= 2 {
-        GRID_POINTS.pow(n as u32)
-    } else {
-        RANDOM_POSTURES
-    };
+    let postures = posture_count(n);
     let speed_corners = 3usize.pow(n as u32).min(729);
     for p in 0..postures {
-        let mut q = JointVector::zeros();
-        let mut index = p;
-        for j in 0..n {
-            let f = if n <= 2 {
-                let k = index % GRID_POINTS;
-                index /= GRID_POINTS;
-                k as f64 / (GRID_POINTS - 1) as f64
-            } else {
-                rng.next_f64()
-            };
-            q[j] = q_min[j] + f * (q_max[j] - q_min[j]);
-        }
+        let q = sampled_posture(robot, p, &mut rng);
         let m = robot.mass_matrix(&q).map_err(failed)?;
         mass = mass.zip_map(&m, |a, b| a.max(b.abs()));
         for c in 0..speed_corners {
@@ -237,4 +286,33 @@ fn dynamics_bounds(robot: &Robot) -> Result<(JointMatrix, JointVector), Controll
         }
     }
     Ok((mass, bias))
+}
+
+/// How many postures the dynamics bounds sample for a robot with `n` joints.
+fn posture_count(n: usize) -> usize {
+    if n <= 2 {
+        GRID_POINTS.pow(n as u32)
+    } else {
+        RANDOM_POSTURES
+    }
+}
+
+/// Posture `p` of the sampling: a grid point for at most two joints, else a random posture
+/// within the joint limits.
+fn sampled_posture(robot: &Robot, p: usize, rng: &mut SplitMix64) -> JointVector {
+    let n = robot.dof();
+    let (q_min, q_max) = (robot.q_min(), robot.q_max());
+    let mut q = JointVector::zeros();
+    let mut index = p;
+    for j in 0..n {
+        let f = if n <= 2 {
+            let k = index % GRID_POINTS;
+            index /= GRID_POINTS;
+            k as f64 / (GRID_POINTS - 1) as f64
+        } else {
+            rng.next_f64()
+        };
+        q[j] = q_min[j] + f * (q_max[j] - q_min[j]);
+    }
+    q
 }
