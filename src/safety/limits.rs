@@ -316,3 +316,75 @@ fn sampled_posture(robot: &Robot, p: usize, rng: &mut SplitMix64) -> JointVector
     }
     q
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Integrate `q'' = f(q, q', u)` with the torque held over `dt` (fine RK4): the truth.
+    fn held_torque_end(
+        robot: &Robot,
+        q: JointVector,
+        dq: JointVector,
+        u: &JointVector,
+        dt: f64,
+    ) -> (JointVector, JointVector) {
+        let steps = 200;
+        let h = dt / steps as f64;
+        let f = |q: &JointVector, dq: &JointVector| robot.forward_dynamics(q, dq, u).unwrap();
+        let (mut q, mut dq) = (q, dq);
+        for _ in 0..steps {
+            let (k1q, k1v) = (dq, f(&q, &dq));
+            let (k2q, k2v) = (
+                dq + k1v * (h / 2.0),
+                f(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
+            );
+            let (k3q, k3v) = (
+                dq + k2v * (h / 2.0),
+                f(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
+            );
+            let (k4q, k4v) = (dq + k3v * h, f(&(q + k3q * h), &(dq + k3v * h)));
+            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+            dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        }
+        (q, dq)
+    }
+
+    #[test]
+    fn the_drift_margin_covers_the_held_torque_plant_of_planar2() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&robot).unwrap();
+        let mut rng = SplitMix64::new(8);
+        for dt in [0.01, 0.05, 0.1] {
+            for _ in 0..300 {
+                let draw = |rng: &mut SplitMix64, m: f64| m * (2.0 * rng.next_f64() - 1.0);
+                let q = JointVector::from_fn(|j, _| if j < 2 { draw(&mut rng, 3.0) } else { 0.0 });
+                let dq = JointVector::from_fn(|j, _| if j < 2 { draw(&mut rng, 1.0) } else { 0.0 });
+                let u = JointVector::from_fn(|j, _| {
+                    if j < 2 {
+                        draw(&mut rng, robot.u_max()[j])
+                    } else {
+                        0.0
+                    }
+                });
+                let ddq = robot.forward_dynamics(&q, &dq, &u).unwrap();
+                let (q_end, dq_end) = held_torque_end(&robot, q, dq, &u, dt);
+                for j in 0..2 {
+                    let range = limits.ranges[j];
+                    // Error of q + S(v) at the end against the constant-acceleration prediction.
+                    let (q_pred, v_pred) = (
+                        q[j] + dq[j] * dt + 0.5 * ddq[j] * dt * dt,
+                        dq[j] + ddq[j] * dt,
+                    );
+                    let slope = range.dq_max / range.decel + 0.5 * dt;
+                    let error = (q_end[j] - q_pred).abs() + slope * (dq_end[j] - v_pred).abs();
+                    let margin = range.q_max - limits.drift_safe_range(j, dt).q_max;
+                    assert!(
+                        error <= margin,
+                        "joint {j}, dt {dt}: error {error} > margin {margin}"
+                    );
+                }
+            }
+        }
+    }
+}
