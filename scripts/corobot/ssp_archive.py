@@ -120,13 +120,15 @@ def open_archive(path: str | Path) -> tuple[ssp.System, Path]:
 
 
 def main(argv=None) -> None:
-    """Build the archive of every case."""
+    """Build the archives of the shipped case studies (A and B by default)."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmu-dir", default=str(cases.DEFAULT_FMU_DIR))
     parser.add_argument("--out", default=str(cases.REPO_ROOT / "target" / "ssp"))
+    # Case P (the Panda from URDF) is packaged by its own test, not among the shipped FMUs.
+    parser.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES))
     args = parser.parse_args(argv)
-    for case in cases.CASES.values():
-        print(f"wrote {build_archive(case, args.fmu_dir, args.out)}")
+    for name in args.cases:
+        print(f"wrote {build_archive(cases.CASES[name], args.fmu_dir, args.out)}")
 
 
 if __name__ == "__main__":
