@@ -119,13 +119,19 @@ def open_archive(path: str | Path) -> tuple[ssp.System, Path]:
     return ssp.parse_ssd(ssd), root
 
 
+#: The case studies shipped as SSP archives. Case P (the Panda from URDF) is packaged by its
+#: own test, not among the shipped FMUs.
+SHIPPED_CASES = ("A", "B")
+
+
 def main(argv=None) -> None:
     """Build the archives of the shipped case studies (A and B by default)."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--fmu-dir", default=str(cases.DEFAULT_FMU_DIR))
     parser.add_argument("--out", default=str(cases.REPO_ROOT / "target" / "ssp"))
-    # Case P (the Panda from URDF) is packaged by its own test, not among the shipped FMUs.
-    parser.add_argument("--cases", nargs="+", default=["A", "B"], choices=sorted(cases.CASES))
+    parser.add_argument(
+        "--cases", nargs="+", default=list(SHIPPED_CASES), choices=sorted(cases.CASES)
+    )
     args = parser.parse_args(argv)
     for name in args.cases:
         print(f"wrote {build_archive(cases.CASES[name], args.fmu_dir, args.out)}")

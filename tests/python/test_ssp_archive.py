@@ -33,7 +33,7 @@ def archive(key: str):
     return path
 
 
-@pytest.mark.parametrize("key", sorted(cases.CASES))
+@pytest.mark.parametrize("key", ssp_archive.SHIPPED_CASES)
 def test_archive_holds_a_valid_ssd_with_the_step_and_every_fmu(tmp_path, key):
     case = cases.CASES[key]
     with zipfile.ZipFile(archive(key)) as zf:
@@ -66,7 +66,8 @@ def test_archive_holds_a_valid_ssd_with_the_step_and_every_fmu(tmp_path, key):
 
 
 def test_archives_are_reproducible(tmp_path):
-    for key, case in cases.CASES.items():
+    for key in ssp_archive.SHIPPED_CASES:
+        case = cases.CASES[key]
         again = ssp_archive.build_archive(case, REPO_ROOT / "target" / "fmu", tmp_path)
         assert again.read_bytes() == archive(key).read_bytes(), key
 
@@ -95,7 +96,7 @@ def libcosim_run(key: str, n_steps: int, names: dict[str, list[str]]) -> dict[st
     return {k: np.array(v) for k, v in rows.items()}
 
 
-@pytest.mark.parametrize("key", sorted(cases.CASES))
+@pytest.mark.parametrize("key", ssp_archive.SHIPPED_CASES)
 def test_libcosim_runs_the_archive_as_the_project_master_does(key):
     case = cases.CASES[key]
     joints = [f"[{j}]" for j in range(1, case.joints + 1)]
