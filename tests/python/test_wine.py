@@ -20,7 +20,7 @@ import pytest
 from fmpy import read_model_description
 
 from conftest import REPO_ROOT, fmu_path
-from corobot import cases, ssp
+from corobot import cases, ssp, ssp_archive
 from corobot.cosim import CoSimulation
 
 WINE = Path("/usr/lib/wine/wine64")
@@ -129,7 +129,7 @@ def extract(fmu: Path, into: Path) -> Path:
     return into
 
 
-@pytest.mark.parametrize("key", sorted(cases.CASES))
+@pytest.mark.parametrize("key", ssp_archive.SHIPPED_CASES)
 def test_win64_dll_under_wine_matches_linux64(tmp_path, drivers, wine_env, fmu_dir, key):
     win_dir, linux_driver = drivers
     case = cases.CASES[key]
