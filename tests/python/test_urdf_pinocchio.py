@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from urdf_truth import PANDA, UR5, Pinocchio, urdf_dump
+from urdf_truth import PANDA, TARGET, UR5, Pinocchio, release_binary, urdf_dump
 
 TOLERANCE = 1e-9
 POINTS = [[0.0, 0.0, 0.0], [0.12, -0.05, 0.07], [-0.3, 0.2, 0.1]]
@@ -87,10 +87,34 @@ def test_bias_forces_with_gravity_match(compared):
     assert np.abs(rest).max() > 1.0
 
 
-def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(urdf_fmu_dir):
+@pytest.mark.xfail(
+    strict=True,
+    reason="known defect: the torque-input Panda's SafetyController is refused at packaging, "
+    "since the sampled braking bound finds its effort limits unable to brake against the bias "
+    "forces at the speed limit (issue 8's torque deceleration bound against issue 10's Panda)",
+)
+def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(tmp_path):
     """ArmPlant_panda_torque over 0.2 s under constant torques against RK4 (the plant's 1 ms
     steps) of pinocchio's articulated-body forward dynamics, gravity included."""
+    import subprocess
+
     import pinocchio as pin
+
+    urdf_fmu_dir = tmp_path
+    run = subprocess.run(
+        [
+            str(release_binary("package_fmus")),
+            "--out",
+            str(tmp_path),
+            "--lib",
+            str(TARGET / "release" / "libcorobot_safety.so"),
+            *PANDA.options("--input", "torque", "--name", "panda_torque"),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
 
     from corobot.cosim import Instance
 

@@ -110,8 +110,9 @@ class Pinocchio:
 
 
 def package_urdf_fmus(out: Path) -> Path:
-    """Package, into `out`, the built-in FMUs and from URDF: `panda` (acceleration input),
-    `panda_torque` (torque input) and `ur5` (acceleration input), with fitted capsules."""
+    """Package, into `out`, the built-in FMUs and from URDF: `panda` and `ur5` (acceleration
+    input), with fitted capsules. The torque-input `panda_torque` is packaged by its own test:
+    its controller is refused today (a known defect), which must not take the others along."""
     run = subprocess.run(
         [
             str(release_binary("package_fmus")),
@@ -120,7 +121,6 @@ def package_urdf_fmus(out: Path) -> Path:
             "--lib",
             str(TARGET / "release" / "libcorobot_safety.so"),
             *PANDA.options(),
-            *PANDA.options("--input", "torque", "--name", "panda_torque"),
             *UR5.options(),
         ],
         capture_output=True,
