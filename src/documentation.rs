@@ -7,7 +7,8 @@ use std::fmt::Write as _;
 use crate::models::description::{causality_name, escape, variability_name};
 use crate::models::enumerations::EnumerationType;
 use crate::models::{Causality, FmuConfig, ModelKind, Start, Variable};
-use crate::robot::InputKind;
+use crate::robot::{InputKind, Robot};
+use crate::safety::braking_limits;
 
 /// The complete HTML page of one FMU. `platforms` are the `binaries/` directories it carries.
 pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]) -> String {
@@ -60,23 +61,45 @@ fn torque_input(config: &FmuConfig) -> bool {
     config.robot.as_ref().map(|r| r.input) == Some(InputKind::Torque)
 }
 
+/// For a torque robot's controller: the speed limits it enforces and the decelerations its
+/// joint limits count on (from the robot's limits as packaged).
+fn braking_text(config: &FmuConfig) -> String {
+    let Some(robot) = config.robot.clone().filter(|_| torque_input(config)) else {
+        return String::new();
+    };
+    let Ok(robot) = Robot::new(robot) else {
+        return String::new();
+    };
+    match braking_limits(&robot) {
+        Ok(braking) => format!(
+            "<p>Joint limits: every joint stays viable (it can always stop before its position \
+             limits) with the torques at hand against gravity and the velocity-dependent \
+             forces. At the packaged limits the controller enforces {}.</p>",
+            escape(&braking.summary(robot.dof()))
+        ),
+        Err(_) => String::new(),
+    }
+}
+
 fn purpose(config: &FmuConfig) -> String {
     let (robot, human) = names(config);
     match config.kind {
-        ModelKind::SafetyController => format!(
-            "<p>The safe set algorithm of Liu &amp; Tomizuka (ICRA 2016) for robot \
+        ModelKind::SafetyController => {
+            format!(
+                "<p>The safe set algorithm of Liu &amp; Tomizuka (ICRA 2016) for robot \
              <code>{robot}</code> and human <code>{human}</code>. From the joint state \
              <code>q</code>, <code>dq</code>, the baseline control <code>u_ref</code> and the \
              human capsules it computes the safe control <code>u</code> closest to \
              <code>u_ref</code> (a QP weighted by {weight}) that keeps every robot-human \
              capsule pair's safety index decreasing once it is in the safe set's boundary \
              layer, within the input bounds and joint limits.</p>",
-            weight = if torque_input(config) {
-                "the mass matrix <code>M(q)</code>"
-            } else {
-                "the identity"
-            }
-        ),
+                weight = if torque_input(config) {
+                    "the mass matrix <code>M(q)</code>"
+                } else {
+                    "the identity"
+                }
+            ) + &braking_text(config)
+        }
         ModelKind::ArmPlant if torque_input(config) => format!(
             "<p>Rigid-body dynamics of robot <code>{robot}</code>: \
              <code>M(q) q'' + N(q, q') = u</code> (joint torques), integrated with RK4 in \

@@ -8,14 +8,16 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use corobot_safety::geometry::Vec3;
+use corobot_safety::geometry::{CapsuleMotion, Vec3};
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
 use corobot_safety::robot::capsule_fit::fit_capsule;
 use corobot_safety::robot::stl::parse_stl;
 use corobot_safety::robot::urdf::{UrdfError, UrdfOptions};
 use corobot_safety::robot::urdf_capsules::import_urdf;
 use corobot_safety::robot::{InputKind, JointVector, Robot};
-use corobot_safety::safety::{Controller, ControllerInputs};
+use corobot_safety::safety::{
+    braking_limits, Controller, ControllerInputs, SafetySettings, Status,
+};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -528,4 +530,234 @@ fn more_than_eight_movable_joints_are_refused() {
         message.contains("from 'l0' to 'l9' has 9 movable joints; 1..=8"),
         "{message}"
     );
+}
+
+/// A three-joint arm under gravity (a turntable, a shoulder and an elbow) whose speed limits
+/// are `speed` times 1 rad/s (the elbow's 1.25 times that): fast joints for their effort
+/// limits, so that at high `speed` gravity and the velocity-dependent forces leave no torque
+/// to brake with at the URDF speed limit.
+fn fast_arm(speed: f64) -> Robot {
+    let link = |name: &str, com: f64, mass: f64, inertia: f64| {
+        format!(
+            r#"<link name="{name}"><inertial><origin xyz="0 0 {com}"/><mass value="{mass}"/>
+               <inertia ixx="{inertia}" ixy="0" ixz="0" iyy="{inertia}" iyz="0" izz="0.01"/>
+               </inertial><collision><geometry><cylinder radius="0.05" length="{len}"/>
+               </geometry></collision></link>"#,
+            len = 2.0 * com
+        )
+    };
+    let joint = |name: &str,
+                 parent: &str,
+                 child: &str,
+                 z: f64,
+                 axis: &str,
+                 lim: f64,
+                 v: f64,
+                 e: f64| {
+        format!(
+            r#"<joint name="{name}" type="revolute"><parent link="{parent}"/><child link="{child}"/>
+               <origin xyz="0 0 {z}" rpy="0 0 0"/><axis xyz="{axis}"/>
+               <limit lower="-{lim}" upper="{lim}" velocity="{v}" effort="{e}"/></joint>"#
+        )
+    };
+    let urdf = format!(
+        r#"<robot name="fast3"><link name="base"/>{}{}{}{}{}{}</robot>"#,
+        joint("j1", "base", "l1", 0.1, "0 0 1", 2.5, speed, 40.0),
+        link("l1", 0.1, 2.0, 0.02),
+        joint("j2", "l1", "l2", 0.2, "0 1 0", 2.0, speed, 30.0),
+        link("l2", 0.2, 3.0, 0.04),
+        joint("j3", "l2", "l3", 0.4, "0 1 0", 2.5, 1.25 * speed, 12.0),
+        link("l3", 0.15, 2.0, 0.02),
+    );
+    let dir = scratch(&format!("fast_{speed}"));
+    let path = write(&dir, "arm.urdf", urdf.as_bytes());
+    let options = UrdfOptions {
+        input: InputKind::Torque,
+        ..UrdfOptions::default()
+    };
+    let imported = import_urdf(&path, &options, None).unwrap();
+    std::fs::remove_dir_all(&dir).ok();
+    Robot::new(imported.description).unwrap()
+}
+
+/// The speed limits of [`fast_arm`]: slow enough to brake from, and too fast.
+const FAST_ARM_SPEEDS: [f64; 4] = [1.0, 3.0, 6.0, 12.0];
+
+/// The largest torque, relative to the effort limit, that braking every joint at once at
+/// `decel` (every sign pattern: the worst is at a corner, `|M a + N|` being convex in `a`)
+/// needs at state (`q`, `dq`): `M(q) a + N(q, dq)` by the robot's dynamics.
+fn braking_torque_share(
+    robot: &Robot,
+    q: &JointVector,
+    dq: &JointVector,
+    decel: &JointVector,
+) -> f64 {
+    let n = robot.dof();
+    let (m, bias) = (
+        robot.mass_matrix(q).unwrap(),
+        robot.bias_forces(q, dq).unwrap(),
+    );
+    let u_max = robot.u_max();
+    let mut worst = 0.0f64;
+    for signs in 0..1usize << n {
+        let a = JointVector::from_fn(|k, _| match k < n {
+            true if signs >> k & 1 == 1 => decel[k],
+            true => -decel[k],
+            false => 0.0,
+        });
+        let u = m * a + bias;
+        for j in 0..n {
+            worst = worst.max(u[j].abs() / u_max[j]);
+        }
+    }
+    worst
+}
+
+/// A random state: positions within the limits, speeds within `dq_max`, a tenth of them at
+/// a corner of the speed box.
+fn random_state(
+    rng: &mut StdRng,
+    robot: &Robot,
+    dq_max: &JointVector,
+) -> (JointVector, JointVector) {
+    let (lo, hi) = (robot.q_min(), robot.q_max());
+    let corner = rng.gen_bool(0.1);
+    let mut q = JointVector::zeros();
+    let mut dq = JointVector::zeros();
+    for j in 0..robot.dof() {
+        q[j] = rng.gen_range(lo[j]..=hi[j]);
+        dq[j] = match corner {
+            true if rng.gen_bool(0.5) => dq_max[j],
+            true => -dq_max[j],
+            false => rng.gen_range(-dq_max[j]..=dq_max[j]),
+        };
+    }
+    (q, dq)
+}
+
+/// Regression (issue 10): a torque robot that cannot brake from its URDF speed limit (the
+/// Franka Panda) had its controller refused. Now the controller enforces a derated speed
+/// limit, the fastest the bound can always brake from, and says so; a slow arm keeps its own.
+#[test]
+fn a_torque_arm_too_fast_to_brake_from_its_urdf_speed_limit_gets_a_derated_one() {
+    for speed in FAST_ARM_SPEEDS {
+        let robot = fast_arm(speed);
+        let braking = braking_limits(&robot).unwrap();
+        let settings = SafetySettings::new(vec![0.1], vec![0.05], robot.sample_time());
+        Controller::new(robot.clone(), settings).unwrap();
+        let f = braking.speed_fraction;
+        assert!(f > 0.0 && f <= 1.0, "speed {speed}: fraction {f}");
+        for j in 0..robot.dof() {
+            assert!((braking.dq_max[j] - f * robot.dq_max()[j]).abs() <= 1e-12);
+            assert!(braking.decel[j] > 0.0);
+        }
+        // Derated exactly where braking from the URDF limit is not available: some state at
+        // the URDF speed limit needs more than the effort limits to brake at the same D.
+        let mut rng = StdRng::seed_from_u64(speed.to_bits());
+        let worst_at_urdf_speed = (0..4000)
+            .map(|_| {
+                let (q, dq) = random_state(&mut rng, &robot, &robot.dq_max());
+                braking_torque_share(&robot, &q, &dq, &braking.decel)
+            })
+            .fold(0.0, f64::max);
+        println!(
+            "speed {speed}: fraction {f:.3}, worst braking torque share at the URDF speed limit {worst_at_urdf_speed:.3}; {}",
+            braking.summary(robot.dof())
+        );
+        assert_eq!(f < 1.0, speed >= 6.0, "speed {speed}: fraction {f}");
+        if f < 1.0 {
+            assert!(
+                worst_at_urdf_speed > 1.0,
+                "derated although braking was available"
+            );
+        }
+    }
+}
+
+#[test]
+fn braking_at_the_derived_deceleration_needs_torques_within_the_effort_limits() {
+    let mut rng = StdRng::seed_from_u64(10);
+    for speed in FAST_ARM_SPEEDS {
+        let robot = fast_arm(speed);
+        let braking = braking_limits(&robot).unwrap();
+        let worst = (0..4000)
+            .map(|_| {
+                let (q, dq) = random_state(&mut rng, &robot, &braking.dq_max);
+                braking_torque_share(&robot, &q, &dq, &braking.decel)
+            })
+            .fold(0.0, f64::max);
+        println!("speed {speed}: worst braking torque share {worst:.3}");
+        assert!(
+            worst <= 1.0,
+            "speed {speed}: braking needs {worst} of the effort limit"
+        );
+    }
+}
+
+/// The arm's joints pushed at their effort limits into their position limits (the sign
+/// alternating every 2 s) under its controller, the plant its rigid-body dynamics in 1 ms RK4
+/// steps: every joint stays within its limits, and within the enforced speed limit.
+#[test]
+fn a_derated_torque_arm_pushed_into_its_limits_stays_within_them() {
+    let robot = fast_arm(12.0);
+    let braking = braking_limits(&robot).unwrap();
+    let dt = robot.sample_time();
+    let settings = SafetySettings::new(vec![0.1], vec![0.05], dt);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let mut inputs = ControllerInputs::new(1);
+    inputs.human[0] = CapsuleMotion {
+        a: Vec3::new(20.0, 20.0, 0.0),
+        b: Vec3::new(20.0, 20.0, 1.8),
+        va: Vec3::zeros(),
+        vb: Vec3::zeros(),
+    };
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let (mut beyond, mut fastest) = (f64::NEG_INFINITY, 0.0f64);
+    let steps_per_sample = (dt / 1e-3).round() as usize;
+    for k in 0..(8.0 / dt) as usize {
+        inputs.q = q;
+        inputs.dq = dq;
+        let sign = if ((k as f64 * dt) / 2.0) as usize % 2 == 0 {
+            1.0
+        } else {
+            -1.0
+        };
+        inputs.u_ref = robot.u_max() * sign;
+        let out = controller.step(&inputs);
+        controller.commit(&inputs);
+        assert_ne!(out.status, Status::InvalidInput);
+        let f = |q: &JointVector, dq: &JointVector| robot.forward_dynamics(q, dq, &out.u).unwrap();
+        let h = dt / steps_per_sample as f64;
+        for _ in 0..steps_per_sample {
+            let (k1q, k1v) = (dq, f(&q, &dq));
+            let (k2q, k2v) = (
+                dq + k1v * (h / 2.0),
+                f(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
+            );
+            let (k3q, k3v) = (
+                dq + k2v * (h / 2.0),
+                f(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
+            );
+            let (k4q, k4v) = (dq + k3v * h, f(&(q + k3q * h), &(dq + k3v * h)));
+            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
+            dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+            for j in 0..robot.dof() {
+                beyond = beyond
+                    .max(q[j] - robot.q_max()[j])
+                    .max(robot.q_min()[j] - q[j]);
+                fastest = fastest.max(dq[j].abs() / braking.dq_max[j]);
+            }
+        }
+    }
+    println!(
+        "closest to a limit {:.4} rad inside; fastest {fastest:.3} of the enforced speed limit",
+        -beyond
+    );
+    assert!(beyond <= 0.0, "a joint went {beyond} rad past its limit");
+    assert!(
+        fastest <= 1.01,
+        "a joint reached {fastest} of the enforced speed limit"
+    );
+    // The pushes were real: the arm went at least half the enforced speed.
+    assert!(fastest > 0.5);
 }

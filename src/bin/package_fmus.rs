@@ -7,7 +7,7 @@ use std::process::ExitCode;
 
 use corobot_safety::models::builtin_configs;
 use corobot_safety::packaging::urdf::{
-    fit_summary, import_request, write_fitted_capsules, UrdfRequest,
+    braking_summary, fit_summary, import_request, write_fitted_capsules, UrdfRequest,
 };
 use corobot_safety::packaging::{
     cdylib_file_name, multi_human_configs, platform, prepare_all, read_lib, read_robot,
@@ -40,7 +40,9 @@ OPTIONS:
       --tip-link L                  last link (default: the only leaf)
       --input acceleration|torque   what u is (default acceleration)
       --accel-limit A               |u| bound for acceleration input, rad/s^2 (default 10);
-                                    torque input takes the URDF effort limits
+                                    torque input takes the URDF effort limits; its
+                                    controller enforces the speed limits it can always brake
+                                    from (printed; derated below the URDF's where needed)
       --name NAME                   robot name in the FMU names (default: the URDF robot name)
     --humans N                      also package SafetyController_<robot>_h<N> for N humans
                                     (N times the human's capsules; repeatable, N >= 2)
@@ -211,6 +213,9 @@ fn run(options: &Options) -> Result<(), PackageError> {
         println!("wrote {}", path.display());
     }
     for robot in &imported {
+        if let Some(line) = braking_summary(robot) {
+            println!("{line}");
+        }
         if let Some(path) = write_fitted_capsules(robot, &options.out)? {
             println!("wrote {} (fitted capsules):", path.display());
             for line in fit_summary(robot) {

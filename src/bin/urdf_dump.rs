@@ -6,7 +6,8 @@
 //! (`points`: material points in every link frame whose world position and Jacobian are
 //! wanted). Output: link names, joint names and per state every link's world pose
 //! (4x4, row-major), the world position and Jacobian of every point on every link, and, for
-//! torque input, M(q) and N(q, dq).
+//! torque input, M(q) and N(q, dq). With `"braking": true` in the request, also the speed
+//! limit the safety controller enforces and the braking deceleration it counts on.
 
 use std::io::Read;
 use std::path::PathBuf;
@@ -14,6 +15,7 @@ use std::process::ExitCode;
 
 use corobot_safety::robot::urdf::{read_urdf_chain, UrdfChain, UrdfOptions};
 use corobot_safety::robot::{InputKind, JointVector, Robot};
+use corobot_safety::safety::braking_limits;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -23,6 +25,9 @@ struct Request {
     states: Vec<State>,
     #[serde(default)]
     points: Vec<[f64; 3]>,
+    /// Whether to add the controller's braking limits (see `BrakingAnswer`).
+    #[serde(default)]
+    braking: bool,
 }
 
 #[derive(Deserialize)]
@@ -38,6 +43,19 @@ struct Answer {
     joints: Vec<String>,
     links: Vec<String>,
     states: Vec<StateAnswer>,
+    /// The controller's braking limits, when asked for.
+    braking: Option<BrakingAnswer>,
+}
+
+/// The speed limit the safety controller enforces and the deceleration it counts on.
+#[derive(Serialize)]
+struct BrakingAnswer {
+    /// Enforced speed limit per joint (rad/s).
+    dq_max: Vec<f64>,
+    /// Deceleration every joint can always brake with, all at once (rad/s^2).
+    decel: Vec<f64>,
+    /// Enforced over the URDF speed limit.
+    speed_fraction: f64,
 }
 
 #[derive(Serialize)]
@@ -124,6 +142,17 @@ fn state_answer(
     Ok(answer)
 }
 
+/// The braking limits the safety controller of `robot` works with.
+fn braking_answer(robot: &Robot) -> Result<BrakingAnswer, String> {
+    let n = robot.dof();
+    let braking = braking_limits(robot).map_err(|e| e.to_string())?;
+    Ok(BrakingAnswer {
+        dq_max: braking.dq_max.as_slice()[..n].to_vec(),
+        decel: braking.decel.as_slice()[..n].to_vec(),
+        speed_fraction: braking.speed_fraction,
+    })
+}
+
 fn run() -> Result<String, String> {
     let (path, options) = parse_args()?;
     let chain = read_urdf_chain(&path, &options).map_err(|e| e.to_string())?;
@@ -158,6 +187,10 @@ fn run() -> Result<String, String> {
             .collect(),
         links: chain.links.iter().map(|l| l.name.clone()).collect(),
         states,
+        braking: match request.braking {
+            true => Some(braking_answer(&robot)?),
+            false => None,
+        },
     };
     serde_json::to_string(&answer).map_err(|e| e.to_string())
 }

@@ -5,6 +5,8 @@ use std::path::{Path, PathBuf};
 
 use crate::robot::urdf::UrdfOptions;
 use crate::robot::urdf_capsules::{import_urdf, ImportedUrdf};
+use crate::robot::{InputKind, Robot};
+use crate::safety::braking_limits;
 
 use super::archive::write_file;
 use super::PackageError;
@@ -71,4 +73,20 @@ pub fn fit_summary(robot: &ImportedUrdf) -> Vec<String> {
             )
         })
         .collect()
+}
+
+/// For a torque robot, the line saying which speed limits its safety controller enforces and
+/// the decelerations it brakes with (`None` for acceleration input, or where the controller
+/// cannot be built, which packaging reports itself).
+pub fn braking_summary(robot: &ImportedUrdf) -> Option<String> {
+    if robot.description.input != InputKind::Torque {
+        return None;
+    }
+    let arm = Robot::new(robot.description.clone()).ok()?;
+    let braking = braking_limits(&arm).ok()?;
+    Some(format!(
+        "SafetyController_{}: torque input, {}",
+        robot.description.name,
+        braking.summary(arm.dof())
+    ))
 }

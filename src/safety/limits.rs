@@ -105,17 +105,11 @@ pub(super) struct JointLimits {
 }
 
 impl JointLimits {
-    /// The limits of `robot`. Acceleration input: the deceleration is `u_max`. Torque input:
-    /// `D_j = s d_j` with `d_j = u_max_j / max M_jj` and the largest `s` with
-    /// `sum_k max|M_jk| D_k + max|N_j| <= u_max_j` for every joint (maxima over sampled
-    /// postures and speeds up to the limit), times [`TORQUE_HEADROOM_SHARE`]: then braking
-    /// every joint at once at up to `D` is within the torque bounds in every state.
+    /// The limits of `robot`: its position limits, the speed limit and braking deceleration
+    /// of [`braking_limits`], and for torque input the drift rate of the acceleration.
     pub fn of(robot: &Robot) -> Result<Self, ControllerError> {
-        let decel = match robot.input_kind() {
-            InputKind::Acceleration => robot.u_max(),
-            InputKind::Torque => torque_decelerations(robot)?,
-        };
-        let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+        let braking = braking_limits(robot)?;
+        let (q_min, q_max) = (robot.q_min(), robot.q_max());
         let mut ranges = [JointRange {
             q_min: 0.0,
             q_max: 0.0,
@@ -126,13 +120,13 @@ impl JointLimits {
             *range = JointRange {
                 q_min: q_min[j],
                 q_max: q_max[j],
-                dq_max: dq_max[j],
-                decel: decel[j],
+                dq_max: braking.dq_max[j],
+                decel: braking.decel[j],
             };
         }
         let jerk = match robot.input_kind() {
             InputKind::Acceleration => JointVector::zeros(),
-            InputKind::Torque => torque_jerk_bound(robot)? * JERK_SAFETY,
+            InputKind::Torque => torque_jerk_bound(robot, &braking.dq_max)? * JERK_SAFETY,
         };
         Ok(Self {
             ranges,
@@ -204,13 +198,11 @@ impl JointLimits {
 }
 
 /// Largest `|d q''/dt|` of every joint (rad/s^3) under a held torque at a corner of the torque
-/// box, over the postures and speeds of [`dynamics_bounds`]: `q''` at the state and at the
-/// state a short time `JERK_PROBE` later, by finite difference.
-fn torque_jerk_bound(robot: &Robot) -> Result<JointVector, ControllerError> {
+/// box, over the postures of [`dynamics_bounds`] and speeds at the corners of `dq_max`: `q''`
+/// at the state and at the state a short time `JERK_PROBE` later, by finite difference.
+fn torque_jerk_bound(robot: &Robot, dq_max: &JointVector) -> Result<JointVector, ControllerError> {
     let n = robot.dof();
-    let failed = |e: crate::robot::RobotError| ControllerError::Settings(e.to_string());
     let u_max = robot.u_max();
-    let dq_max = robot.dq_max();
     let mut jerk = JointVector::zeros();
     let h = JERK_PROBE;
     let mut rng = SplitMix64::new(0x7e4c_d41f);
@@ -235,8 +227,81 @@ fn torque_jerk_bound(robot: &Robot) -> Result<JointVector, ControllerError> {
     Ok(jerk)
 }
 
-/// The braking deceleration of every joint of a torque robot (see [`JointLimits::of`]).
-fn torque_decelerations(robot: &Robot) -> Result<JointVector, ControllerError> {
+/// A robot error met while bounding the dynamics, as a controller settings error.
+fn failed(e: crate::robot::RobotError) -> ControllerError {
+    ControllerError::Settings(e.to_string())
+}
+
+/// The speed limit a robot's controller enforces and the deceleration every joint can always
+/// brake with from it, all joints at once (see [`braking_limits`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Braking {
+    /// Speed limit the controller enforces (rad/s): `speed_fraction` of the robot's.
+    pub dq_max: JointVector,
+    /// Deceleration every joint can produce at once in every state within the position
+    /// limits and `dq_max` (rad/s^2).
+    pub decel: JointVector,
+    /// The enforced speed limit over the robot's, in (0, 1]; below 1 only for a torque robot
+    /// that cannot brake from its own speed limit.
+    pub speed_fraction: f64,
+}
+
+impl Braking {
+    /// One line for users: the enforced speed limits of the first `dof` joints, what fraction
+    /// of the robot's they are, and the braking decelerations.
+    pub fn summary(&self, dof: usize) -> String {
+        let list = |v: &JointVector, digits: usize| {
+            let items: Vec<String> = v.as_slice()[..dof]
+                .iter()
+                .map(|x| format!("{x:.digits$}"))
+                .collect();
+            format!("[{}]", items.join(", "))
+        };
+        let derated = if self.speed_fraction < 1.0 {
+            format!(
+                "derated to {:.3} of the robot's: braking from it is always available",
+                self.speed_fraction
+            )
+        } else {
+            "the robot's own".to_string()
+        };
+        format!(
+            "speed limits {} rad/s ({derated}); braking decelerations {} rad/s^2",
+            list(&self.dq_max, 3),
+            list(&self.decel, 2)
+        )
+    }
+}
+
+/// The braking limits of `robot`. Acceleration input: the robot's speed limit and `u_max`.
+/// Torque input: the per-posture bound of [`torque_braking_derated`] where it derates the
+/// speed limit; else, at the robot's own speed limit, the entry-wise bound of
+/// [`torque_decelerations`] (the robots before the URDF import keep their numbers), or the
+/// per-posture one where that finds no deceleration.
+pub fn braking_limits(robot: &Robot) -> Result<Braking, ControllerError> {
+    let full_speed = |decel| Braking {
+        dq_max: robot.dq_max(),
+        decel,
+        speed_fraction: 1.0,
+    };
+    match robot.input_kind() {
+        InputKind::Acceleration => Ok(full_speed(robot.u_max())),
+        InputKind::Torque => {
+            let derated = torque_braking_derated(robot)?;
+            if derated.speed_fraction < 1.0 {
+                return Ok(derated);
+            }
+            Ok(torque_decelerations(robot)?.map_or(derated, full_speed))
+        }
+    }
+}
+
+/// The braking deceleration of every joint of a torque robot from its own speed limit:
+/// `D_j = s d_j` with `d_j = u_max_j / max M_jj` and the largest `s` with
+/// `sum_k max|M_jk| D_k + max|N_j| <= u_max_j` for every joint (maxima over sampled postures
+/// and speeds in `{-dq_max, 0, dq_max}`), times [`TORQUE_HEADROOM_SHARE`]; `None` when no
+/// `s > 0` does.
+fn torque_decelerations(robot: &Robot) -> Result<Option<JointVector>, ControllerError> {
     let n = robot.dof();
     let (mass_bound, bias_bound) = dynamics_bounds(robot)?;
     let u_max = robot.u_max();
@@ -249,13 +314,110 @@ fn torque_decelerations(robot: &Robot) -> Result<JointVector, ControllerError> {
         let demand: f64 = (0..n).map(|k| mass_bound[(j, k)] * scale[k]).sum();
         share = share.min((u_max[j] - bias_bound[j]) / demand);
     }
-    if !(share > 0.0 && share.is_finite()) {
+    Ok((share > 0.0 && share.is_finite()).then(|| scale * (share * TORQUE_HEADROOM_SHARE)))
+}
+
+/// What braking needs of joint `j` in one sampled posture `q`: braking every joint at once
+/// at `|q''_k| <= w dq_max_k` at speeds up to `f dq_max` takes at most
+/// `w coupling + gravity + f^2 velocity` of its torque.
+#[derive(Clone, Copy, Debug)]
+struct BrakingDemand {
+    /// `sum_k |M_jk(q)| dq_max_k` (N m per 1/s): the torque of braking at `w = 1`, worst signs.
+    coupling: f64,
+    /// `|g_j(q)|` (N m): the bias at rest.
+    gravity: f64,
+    /// `sum_kl |G_jkl(q)| dq_max_k dq_max_l` (N m), where `N(q, dq) = g(q) + dq^T G_j(q) dq`:
+    /// the bound on the velocity-quadratic bias over every speed up to the speed limit.
+    velocity: f64,
+    /// `u_max_j` (N m).
+    torque: f64,
+}
+
+impl BrakingDemand {
+    /// The largest braking rate `w` (1/s) joint `j` affords in this posture at speed fraction
+    /// `f`: `(u_max - |g| - f^2 V) / C`.
+    fn rate(&self, fraction: f64) -> f64 {
+        (self.torque - self.gravity - fraction * fraction * self.velocity) / self.coupling
+    }
+
+    /// The largest speed fraction at which this posture still affords the braking rate `w`.
+    fn fraction_for(&self, rate: f64) -> f64 {
+        let left = self.torque - self.gravity - rate * self.coupling;
+        if self.velocity > 0.0 {
+            (left.max(0.0) / self.velocity).sqrt()
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
+/// The braking demands of every joint of a torque robot over the sampled postures.
+fn braking_demands(robot: &Robot) -> Result<Vec<BrakingDemand>, ControllerError> {
+    let n = robot.dof();
+    let (dq_max, u_max) = (robot.dq_max(), robot.u_max());
+    let mut rng = SplitMix64::new(0x5afe_b4a6e);
+    let mut demands = Vec::with_capacity(posture_count(n) * n);
+    for p in 0..posture_count(n) {
+        let q = sampled_posture(robot, p, &mut rng);
+        let m = robot.mass_matrix(&q).map_err(failed)?;
+        let g = robot
+            .bias_forces(&q, &JointVector::zeros())
+            .map_err(failed)?;
+        // The velocity-quadratic part at the scaled unit speeds e_k dq_max_k, and by
+        // polarisation its cross terms: c(a + b) - c(a) - c(b) = 2 a^T G b.
+        let unit = |k: usize| JointVector::from_fn(|i, _| if i == k { dq_max[k] } else { 0.0 });
+        let quadratic = |dq: &JointVector| robot.bias_forces(&q, dq).map(|b| b - g);
+        let mut diagonal = [JointVector::zeros(); MAX_DOF];
+        for (k, c) in diagonal.iter_mut().enumerate().take(n) {
+            *c = quadratic(&unit(k)).map_err(failed)?;
+        }
+        let mut velocity = diagonal[..n]
+            .iter()
+            .fold(JointVector::zeros(), |acc, c| acc + c.abs());
+        for k in 0..n {
+            for l in k + 1..n {
+                let both = quadratic(&(unit(k) + unit(l))).map_err(failed)?;
+                velocity += (both - diagonal[k] - diagonal[l]).abs();
+            }
+        }
+        for j in 0..n {
+            demands.push(BrakingDemand {
+                coupling: (0..n).map(|k| m[(j, k)].abs() * dq_max[k]).sum(),
+                gravity: g[j].abs(),
+                velocity: velocity[j],
+                torque: u_max[j],
+            });
+        }
+    }
+    Ok(demands)
+}
+
+/// Braking limits of a torque robot from the per-posture bound. Every joint gets the same
+/// stopping time `f / w` from the enforced speed limit `f dq_max` (speed fraction `f`): its
+/// deceleration is `D = w dq_max`, and in every sampled posture braking every joint at once
+/// needs at most `w coupling + gravity + f^2 velocity <= u_max` ([`BrakingDemand`]: exact
+/// in the accelerations, a bound over every speed up to `f dq_max`). With `w0` the rate at
+/// rest (gravity only), `f` is the largest fraction up to 1 that still leaves the rate
+/// `w0 / 2`: the velocity-dependent bias takes at most half of the torque that gravity and
+/// braking leave. The rate there is used times [`TORQUE_HEADROOM_SHARE`]. A robot whose
+/// torques cannot even hold it against gravity is refused.
+fn torque_braking_derated(robot: &Robot) -> Result<Braking, ControllerError> {
+    let demands = braking_demands(robot)?;
+    let lowest =
+        |f: &dyn Fn(&BrakingDemand) -> f64| demands.iter().map(f).fold(f64::INFINITY, f64::min);
+    let rest_rate = lowest(&|d| d.rate(0.0));
+    if !(rest_rate > 0.0 && rest_rate.is_finite()) {
         return Err(ControllerError::Settings(
-            "the torque bounds cannot brake the robot against its bias forces at the speed limit"
-                .into(),
+            "the torque bounds cannot brake the robot against gravity even at rest".into(),
         ));
     }
-    Ok(scale * (share * TORQUE_HEADROOM_SHARE))
+    let fraction = lowest(&|d| d.fraction_for(0.5 * rest_rate)).min(1.0);
+    let rate = lowest(&|d| d.rate(fraction)) * TORQUE_HEADROOM_SHARE;
+    Ok(Braking {
+        dq_max: robot.dq_max() * fraction,
+        decel: robot.dq_max() * rate,
+        speed_fraction: fraction,
+    })
 }
 
 /// Entry-wise maxima of `|M(q)|` and `|N(q, dq)|` over sampled postures within the joint
@@ -348,6 +510,15 @@ mod tests {
             dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
         }
         (q, dq)
+    }
+
+    #[test]
+    fn planar2_keeps_its_speed_limit_and_the_braking_of_the_entry_wise_bound() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let braking = braking_limits(&robot).unwrap();
+        assert_eq!(braking.speed_fraction, 1.0);
+        assert_eq!(braking.dq_max, robot.dq_max());
+        assert_eq!(Some(braking.decel), torque_decelerations(&robot).unwrap());
     }
 
     #[test]

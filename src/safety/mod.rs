@@ -27,6 +27,7 @@ pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
+pub use limits::{braking_limits, Braking};
 pub use near_pairs::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;

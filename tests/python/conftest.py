@@ -64,4 +64,15 @@ def urdf_fmu_dir(tmp_path_factory) -> Path:
     """FMUs packaged from the URDFs of example-robot-data (see urdf_truth.package_urdf_fmus)."""
     from urdf_truth import package_urdf_fmus
 
-    return package_urdf_fmus(tmp_path_factory.mktemp("urdf_fmu"))
+    out = tmp_path_factory.mktemp("urdf_fmu")
+    package_urdf_fmus(out)
+    return out
+
+
+@pytest.fixture(scope="session")
+def panda_torque_fmus(tmp_path_factory) -> tuple[Path, str]:
+    """The torque-input Panda's FMUs (`panda_torque`) and what package_fmus printed."""
+    from urdf_truth import PANDA_TORQUE, package_urdf_fmus
+
+    out = tmp_path_factory.mktemp("panda_torque_fmu")
+    return out, package_urdf_fmus(out, [PANDA_TORQUE])

@@ -1,13 +1,16 @@
 """Kinematics and dynamics of URDF robots that no one here wrote (the UR5 and Franka Panda of
 example-robot-data) against pinocchio: every link frame, point Jacobians, M(q) and N(q, dq)
-with gravity, at random states within the joint limits, to 1e-9."""
+with gravity, at random states within the joint limits, to 1e-9; the torque Panda's plant
+against pinocchio's forward dynamics, and the braking its controller counts on against
+pinocchio's inverse dynamics."""
 
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
-from urdf_truth import PANDA, TARGET, UR5, Pinocchio, release_binary, urdf_dump
+from urdf_truth import PANDA, PANDA_TORQUE, UR5, Pinocchio, braking_limits, urdf_dump
 
 TOLERANCE = 1e-9
 POINTS = [[0.0, 0.0, 0.0], [0.12, -0.05, 0.07], [-0.3, 0.2, 0.1]]
@@ -87,36 +90,12 @@ def test_bias_forces_with_gravity_match(compared):
     assert np.abs(rest).max() > 1.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="known defect: the torque-input Panda's SafetyController is refused at packaging, "
-    "since the sampled braking bound finds its effort limits unable to brake against the bias "
-    "forces at the speed limit (issue 8's torque deceleration bound against issue 10's Panda)",
-)
-def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(tmp_path):
+def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(panda_torque_fmus):
     """ArmPlant_panda_torque over 0.2 s under constant torques against RK4 (the plant's 1 ms
     steps) of pinocchio's articulated-body forward dynamics, gravity included."""
-    import subprocess
-
-    import pinocchio as pin
-
-    urdf_fmu_dir = tmp_path
-    run = subprocess.run(
-        [
-            str(release_binary("package_fmus")),
-            "--out",
-            str(tmp_path),
-            "--lib",
-            str(TARGET / "release" / "libcorobot_safety.so"),
-            *PANDA.options("--input", "torque", "--name", "panda_torque"),
-        ],
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert run.returncode == 0, run.stderr
-
     from corobot.cosim import Instance
+
+    urdf_fmu_dir, _ = panda_torque_fmus
 
     joints = urdf_dump(PANDA, [], [])["joints"]
     truth = Pinocchio(PANDA, joints)
@@ -161,3 +140,59 @@ def test_torque_plant_of_the_panda_integrates_pinocchios_forward_dynamics(tmp_pa
     assert worst <= TOLERANCE
     # Gravity and the torques moved the arm.
     assert np.abs(q - q0).max() > 1e-3
+
+
+def worst_braking_torque_share(truth: Pinocchio, q, dq, decel) -> float:
+    """The largest |torque| / effort limit that braking every joint at once at |q''| = decel
+    needs at (q, dq), by pinocchio's RNEA. For joint j the worst sign pattern is known:
+    a_k = sign(M_jk N_j) decel_k makes |M_j a + N_j| = sum_k |M_jk| decel_k + |N_j|."""
+    model, data = truth.model, truth.data
+    m, bias = truth.mass_matrix(q), truth.bias_forces(q, dq)
+    worst = 0.0
+    for j in range(model.nv):
+        signs = np.sign(m[j] * (bias[j] if bias[j] != 0.0 else 1.0))
+        tau = pin.rnea(model, data, q, dq, np.where(signs == 0.0, 1.0, signs) * decel)
+        worst = max(worst, abs(tau[j]) / model.effortLimit[j])
+    return worst
+
+
+def test_the_torque_pandas_braking_deceleration_is_within_its_effort_limits(panda_torque_fmus):
+    """At random states within the position limits and the speed limits the controller
+    enforces (and a little beyond: the acceleration drifts within a sample, which the 10 %
+    torque reserve covers), braking every joint at once at the deceleration its joint limits
+    count on needs torques within the URDF effort limits (pinocchio's inverse dynamics). The
+    enforced speed limit is derated below the URDF's, and needs to be: at the URDF's, gravity
+    and the velocity-dependent forces alone take nearly a whole effort limit (the shoulder's),
+    which leaves no deceleration to count on. package_fmus says what it enforces."""
+    braking = braking_limits(PANDA_TORQUE)
+    truth = Pinocchio(PANDA, urdf_dump(PANDA, [], [])["joints"])
+    decel, enforced = np.array(braking["decel"]), np.array(braking["dq_max"])
+    model, rng = truth.model, np.random.default_rng(10)
+    lo, hi = model.lowerPositionLimit, model.upperPositionLimit
+
+    def states(speed_limit: np.ndarray, count: int):
+        for k in range(count):
+            # Every fourth state at a corner of the speed box, where the bias is largest.
+            corner = k % 4 == 0
+            unit = rng.choice([-1.0, 1.0], model.nv) if corner else rng.uniform(-1, 1, model.nv)
+            yield rng.uniform(lo, hi), unit * speed_limit
+
+    within = max(
+        worst_braking_torque_share(truth, q, dq, decel) for q, dq in states(1.05 * enforced, 3000)
+    )
+    bias_at_urdf_speed = max(
+        np.max(np.abs(truth.bias_forces(q, dq)) / model.effortLimit)
+        for q, dq in states(model.velocityLimit, 4000)
+    )
+    print(
+        f"speed fraction {braking['speed_fraction']:.3f}, enforced {enforced.round(3)} rad/s, "
+        f"decel {decel.round(2)} rad/s^2: worst braking torque share {within:.3f} up to 1.05 "
+        f"times the enforced speed limit; at the URDF's the bias alone takes "
+        f"{bias_at_urdf_speed:.3f} of an effort limit"
+    )
+    assert within <= 1.0
+    assert braking["speed_fraction"] < 1.0 and bias_at_urdf_speed > 0.95
+    assert np.allclose(enforced, braking["speed_fraction"] * model.velocityLimit, rtol=1e-12)
+    _, printed = panda_torque_fmus
+    listed = ", ".join(f"{v:.3f}" for v in enforced)
+    assert f"SafetyController_panda_torque: torque input, speed limits [{listed}] rad/s" in printed

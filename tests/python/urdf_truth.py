@@ -109,10 +109,17 @@ class Pinocchio:
         return pin.nonLinearEffects(self.model, self.data, q, dq)
 
 
-def package_urdf_fmus(out: Path) -> Path:
-    """Package, into `out`, the built-in FMUs and from URDF: `panda` and `ur5` (acceleration
-    input), with fitted capsules. The torque-input `panda_torque` is packaged by its own test:
-    its controller is refused today (a known defect), which must not take the others along."""
+#: The robots of the acceleration-input FMUs: `panda` and `ur5`, with fitted capsules.
+ACCELERATION_ROBOTS = (PANDA.options(), UR5.options())
+#: The torque-input Panda, packaged as `panda_torque` (with the disk human, as every torque
+#: robot is).
+PANDA_TORQUE = PANDA.options("--input", "torque", "--name", "panda_torque")
+
+
+def package_urdf_fmus(out: Path, robots=ACCELERATION_ROBOTS) -> str:
+    """Package, into `out`, the built-in FMUs and the URDF robots `robots` (each the
+    command-line options of one `--urdf`, e.g. `PANDA.options("--input", "torque")`);
+    returns what package_fmus printed."""
     run = subprocess.run(
         [
             str(release_binary("package_fmus")),
@@ -120,15 +127,29 @@ def package_urdf_fmus(out: Path) -> Path:
             str(out),
             "--lib",
             str(TARGET / "release" / "libcorobot_safety.so"),
-            *PANDA.options(),
-            *UR5.options(),
+            *(option for robot in robots for option in robot),
         ],
         capture_output=True,
         text=True,
         check=False,
     )
     assert run.returncode == 0, run.stderr
-    return out
+    return run.stdout
+
+
+def braking_limits(options: list[str]) -> dict:
+    """The speed limits the safety controller of the robot of `options` enforces and the
+    deceleration it counts on (urdf_dump's `braking`)."""
+    request = json.dumps({"states": [], "braking": True})
+    run = subprocess.run(
+        [str(release_binary("urdf_dump")), *options],
+        input=request,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    assert run.returncode == 0, run.stderr
+    return json.loads(run.stdout)["braking"]
 
 
 def collision_meshes(case: UrdfCase) -> list[tuple[str, np.ndarray, Path]]:
