@@ -717,11 +717,8 @@ fn a_derated_torque_arm_pushed_into_its_limits_stays_within_them() {
     for k in 0..(8.0 / dt) as usize {
         inputs.q = q;
         inputs.dq = dq;
-        let sign = if ((k as f64 * dt) / 2.0) as usize % 2 == 0 {
-            1.0
-        } else {
-            -1.0
-        };
+        let period = (k as f64 * dt / 2.0) as usize;
+        let sign = if period.is_multiple_of(2) { 1.0 } else { -1.0 };
         inputs.u_ref = robot.u_max() * sign;
         let out = controller.step(&inputs);
         controller.commit(&inputs);
