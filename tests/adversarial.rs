@@ -15,7 +15,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use closed_loop::{Facing, RunReport, Scenario, Subject, Task, Track, TrackBuilder};
+use closed_loop::{Facing, RunReport, Sampling, Scenario, Subject, Task, Track, TrackBuilder};
 use corobot_safety::human::HumanPose;
 use corobot_safety::robot::JointVector;
 use rand::rngs::StdRng;
@@ -411,7 +411,7 @@ fn family_scenarios(subject: &Subject, family: usize, count: usize) -> Vec<Scena
 }
 
 /// Run every scenario on all cores; reports in scenario order.
-fn run_all(subject: &Subject, scenarios: &[Scenario]) -> Vec<RunReport> {
+fn run_all(subject: &Subject, scenarios: &[Scenario], sampling: Sampling) -> Vec<RunReport> {
     let next = AtomicUsize::new(0);
     let reports = Mutex::new(vec![None; scenarios.len()]);
     let workers = std::thread::available_parallelism().map_or(2, |n| n.get());
@@ -420,7 +420,7 @@ fn run_all(subject: &Subject, scenarios: &[Scenario]) -> Vec<RunReport> {
             scope.spawn(|| loop {
                 let i = next.fetch_add(1, Ordering::Relaxed);
                 let Some(s) = scenarios.get(i) else { break };
-                let report = closed_loop::run(subject, s);
+                let report = closed_loop::run_sampled(subject, s, sampling);
                 reports.lock().unwrap()[i] = Some(report);
             });
         }
@@ -466,14 +466,27 @@ fn summary_row(robot: &str, family: &str, reports: &[&RunReport]) -> String {
 
 const TABLE_HEADER: &str = "| robot | family | runs | steps | steps < dmin | robot closing | closing on entry (exempt) | q beyond limit | dq beyond limit | NaN | status 4 | status 3 | min d (m) | worst resume (s) | not resumed | failed runs |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
 
-/// Run every family for one robot, print the table and the failing runs, assert all passed.
+/// Run every family for one robot at its own sample time, print the table and the failing
+/// runs, assert all passed.
 fn suite(subject: &Subject) {
-    let count = runs_per_family();
+    let sampling = Sampling::every(subject.robot.sample_time());
+    assert_all_passed([suite_sampled(subject, sampling, runs_per_family())]);
+}
+
+/// Run `count` scenarios of every family for one robot with the controller's `dt` and the
+/// communication step of `sampling`, print the table and the failing runs; the failure report,
+/// if any run failed.
+fn suite_sampled(subject: &Subject, sampling: Sampling, count: usize) -> Option<String> {
     let scenarios: Vec<Scenario> = (0..FAMILIES.len())
         .flat_map(|f| family_scenarios(subject, f, count))
         .collect();
-    let reports = run_all(subject, &scenarios);
-    let mut table = format!("adversarial suite, {}:\n{TABLE_HEADER}\n", subject.name());
+    let reports = run_all(subject, &scenarios, sampling);
+    let mut table = format!(
+        "adversarial suite, {}, dt {} s, communication step {} s:\n{TABLE_HEADER}\n",
+        subject.name(),
+        sampling.dt,
+        sampling.step
+    );
     let mut failures = String::new();
     for family in FAMILIES {
         let rows: Vec<&RunReport> = scenarios
@@ -493,12 +506,19 @@ fn suite(subject: &Subject) {
         println!("failing runs:\n{failures}");
     }
     let failed = reports.iter().filter(|r| !r.passed()).count();
-    assert_eq!(
-        failed,
-        0,
+    if failed == 0 {
+        return None;
+    }
+    Some(format!(
         "{failed} of {} runs failed:\n{table}\n{failures}",
         reports.len()
-    );
+    ))
+}
+
+/// Assert that no suite reported a failure.
+fn assert_all_passed(failures: impl IntoIterator<Item = Option<String>>) {
+    let failed: Vec<String> = failures.into_iter().flatten().collect();
+    assert!(failed.is_empty(), "{}", failed.join("\n"));
 }
 
 #[test]
@@ -509,6 +529,34 @@ fn m16ib_with_body10_survives_the_adversarial_families() {
 #[test]
 fn planar2_with_disk_survives_the_adversarial_families() {
     suite(&Subject::planar2());
+}
+
+/// Issue 8: safety must not hang on the sample time. The sweep: `ADVERSARIAL_RUNS` runs of
+/// every family for both robots at `dt` = communication step = 1, 2, 5, 10, 20 ms (beyond the
+/// robots' own 50 ms), and with a 200 ms communication step against the default `dt` of 50 ms.
+/// Too slow for a debug build (the 1 ms runs take 50 times the steps):
+/// `cargo test --release --test adversarial -- --ignored --nocapture`. Known to fail at the
+/// short samples: the referee exempts one sample after an entry into dmin, and an arm braking
+/// at its input bound needs several short samples to stop closing (see the README).
+#[test]
+#[ignore]
+fn every_family_at_every_sample_time() {
+    let mut failures = Vec::new();
+    for subject in [Subject::m16ib(), Subject::planar2()] {
+        for dt in [0.001, 0.002, 0.005, 0.01, 0.02] {
+            failures.push(suite_sampled(
+                &subject,
+                Sampling::every(dt),
+                runs_per_family(),
+            ));
+        }
+        let sampling = Sampling {
+            dt: subject.robot.sample_time(),
+            step: 0.2,
+        };
+        failures.push(suite_sampled(&subject, sampling, runs_per_family()));
+    }
+    assert_all_passed(failures);
 }
 
 /// The referee trusts the capsule velocities the tracks hand the controller: they must be the

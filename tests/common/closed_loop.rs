@@ -630,10 +630,12 @@ struct Loop {
 }
 
 impl Loop {
-    fn new(subject: &Subject, q0: &JointVector) -> Self {
+    fn new(subject: &Subject, q0: &JointVector, dt: f64) -> Self {
         let name = subject.name();
         let n = subject.robot.dof();
-        let controller = Wired::build(ModelKind::SafetyController, name);
+        let mut controller = Wired::build(ModelKind::SafetyController, name);
+        let dt_vr = [controller.vr("dt")];
+        controller.set(&dt_vr, &[dt], Phase::Instantiated);
         let mut plant = Wired::build(ModelKind::ArmPlant, name);
         let baseline = Wired::build(ModelKind::Baseline, name);
         let q0_vrs = plant.vrs("q0", n);
@@ -689,12 +691,32 @@ struct StepRecord {
     task_ok: bool,
 }
 
-/// Run a scenario and count what the referee sees.
-pub fn run(subject: &Subject, scenario: &Scenario) -> RunReport {
+/// How a run is sampled: the controller's `dt` parameter and the communication step (s).
+#[derive(Clone, Copy, Debug)]
+pub struct Sampling {
+    /// The controller's `dt` parameter (s).
+    pub dt: f64,
+    /// The communication step of every model (s).
+    pub step: f64,
+}
+
+impl Sampling {
+    /// `dt` = communication step = `seconds`.
+    pub fn every(seconds: f64) -> Self {
+        Self {
+            dt: seconds,
+            step: seconds,
+        }
+    }
+}
+
+/// Run a scenario with the controller's `dt` and the communication step of `sampling`, and
+/// count what the referee sees.
+pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -> RunReport {
     let robot = &subject.robot;
     let n = robot.dof();
-    let dt = robot.sample_time();
-    let mut wired = Loop::new(subject, &scenario.q0);
+    let dt = sampling.step;
+    let mut wired = Loop::new(subject, &scenario.q0, sampling.dt);
     let steps = (scenario.duration() / dt).ceil() as usize;
     let human_dmin: Vec<f64> = subject
         .human
