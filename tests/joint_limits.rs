@@ -373,3 +373,86 @@ fn the_arm_does_not_follow_a_retreating_human_inside_dmin() {
         .sum();
     assert!(followed > 0, "the paper's controller did not follow");
 }
+
+/// With `no_approach` false and `horizon` = `dt`, the controller is the paper's: on the steps of
+/// `tests/data/paper_steps.json`, recorded from the controller before issue 8 (a human inside
+/// dmin retreating from the arm driven after them, and a human walking at the arm; m16ib), it
+/// answers the recorded control (to the QP tolerance) and status, on every step until a joint
+/// comes near a limit, where the viable limits may act earlier than the old ones did.
+#[test]
+fn without_no_approach_the_controller_answers_as_before_issue_8() {
+    let doc: serde_json::Value =
+        serde_json::from_str(include_str!("data/paper_steps.json")).unwrap();
+    let robot = Robot::builtin(doc["robot"].as_str().unwrap()).unwrap();
+    let n = robot.dof();
+    let number = |key: &str| doc[key].as_f64().unwrap();
+    let dt = number("dt");
+    let settings = SafetySettings::new(vec![number("radius")], vec![number("dmin")], dt)
+        .no_approach(false)
+        .horizon(Some(dt));
+    let read = |v: &serde_json::Value, len: usize| -> Vec<f64> {
+        (0..len).map(|k| v[k].as_f64().unwrap()).collect()
+    };
+    let (mut modified, mut ends) = (0, Vec::new());
+    for run in doc["runs"].as_array().unwrap() {
+        let mut controller = Controller::new(robot.clone(), settings.clone()).unwrap();
+        let mut inputs = ControllerInputs::new(1);
+        for (k, step) in run["steps"].as_array().unwrap().iter().enumerate() {
+            let joints = |key: &str| {
+                let mut v = JointVector::zeros();
+                v.as_mut_slice()[..n].copy_from_slice(&read(&step[key], n));
+                v
+            };
+            let point = |key: &str| Vec3::from_iterator(read(&step[key], 3));
+            inputs.q = joints("q");
+            inputs.dq = joints("dq");
+            inputs.u_ref = joints("u_ref");
+            inputs.human[0] = CapsuleMotion {
+                a: point("a"),
+                b: point("b"),
+                va: point("va"),
+                vb: point("vb"),
+            };
+            let out = controller.step(&inputs);
+            controller.commit(&inputs);
+            if near_a_joint_limit(&robot, &inputs.q, &inputs.dq, dt) {
+                // The viable limits may act from here on, before the old one-sample ones did.
+                ends.push(k);
+                break;
+            }
+            let recorded = joints("u");
+            let what = format!("{} step {k}", run["name"]);
+            assert_eq!(
+                out.status as i64,
+                step["status"].as_i64().unwrap(),
+                "{what}"
+            );
+            // The QP solvers' tolerance: an active set met to 1e-8 may round differently.
+            let error = (out.u - recorded).amax();
+            assert!(error <= 1e-6 * (1.0 + recorded.amax()), "{what}: {error}");
+            modified += usize::from(out.status != Status::PassThrough);
+        }
+    }
+    // The fixture matters: the recorded controller modified the control on many steps.
+    assert!(modified > 20, "{modified}");
+    // Both runs end near a limit, but late: most steps are compared.
+    assert!(
+        compared.iter().all(|&k| k > 40),
+        "compared up to {compared:?}"
+    );
+}
+
+/// Whether some joint at `(q, dq)` could come within reach of the position limit it moves
+/// towards in the next samples: nearer to it than twice the travel of one sample plus the
+/// stopping distance, both at the speed one sample of full acceleration can reach (generous on
+/// purpose). A joint on its limit and moving off it, or still up to rounding (the m16ib's home
+/// has two), does not count. A joint at rest on its limit (the m16ib's home has two) is held there by the old
+/// one-sample limits and the viable ones alike.
+fn near_a_joint_limit(robot: &Robot, q: &JointVector, dq: &JointVector, dt: f64) -> bool {
+    let (q_min, q_max, u_max) = (robot.q_min(), robot.q_max(), robot.u_max());
+    (0..robot.dof()).any(|j| {
+        let v = dq[j].abs() + u_max[j] * dt;
+        let reach = v * v / (2.0 * u_max[j]) + 2.0 * v * dt;
+        (dq[j] > 1e-9 && q_max[j] - q[j] < reach) || (dq[j] < -1e-9 && q[j] - q_min[j] < reach)
+    })
+}
