@@ -437,8 +437,8 @@ fn without_no_approach_the_controller_answers_as_before_issue_8() {
     assert!(modified > 20, "{modified}");
     // Both runs end near a limit, but late: most steps are compared.
     assert!(
-        compared.iter().all(|&k| k > 40),
-        "compared up to {compared:?}"
+        ends.iter().all(|&k| k > 40),
+        "compared up to steps {ends:?}"
     );
 }
 
