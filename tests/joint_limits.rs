@@ -456,3 +456,50 @@ fn near_a_joint_limit(robot: &Robot, q: &JointVector, dq: &JointVector, dt: f64)
         (dq[j] > 1e-9 && q_max[j] - q[j] < reach) || (dq[j] < -1e-9 && q[j] - q_min[j] < reach)
     })
 }
+
+/// Regression (issue 8): a joint that a plant ran far past its limit, as the m16ib's joint 1
+/// went to 6.3 rad (+pi limit) while a human circled the arm. The old input check called that
+/// state impossible (more than pi beyond the limit) and answered status 4 with a brake on every
+/// step, so the arm never moved again. Now the joint is brought back into its range, with no
+/// status 4, and the baseline (which keeps pushing out) is not obeyed beyond that.
+#[test]
+fn a_joint_run_far_past_its_limit_is_brought_back_not_frozen() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let dt = robot.sample_time();
+    let settings = SafetySettings::new(vec![0.2], vec![0.2], dt);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let mut inputs = ControllerInputs::new(1);
+    inputs.human[0] = far_human();
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    q[0] = 6.3;
+    dq[0] = 0.5;
+    let mut back_at = None;
+    for k in 0..(20.0 / dt) as usize {
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = JointVector::zeros();
+        inputs.u_ref[0] = robot.u_max()[0];
+        let out = controller.step(&inputs);
+        controller.commit(&inputs);
+        assert_ne!(
+            out.status,
+            Status::InvalidInput,
+            "step {k} at q1 = {}",
+            q[0]
+        );
+        q += dq * dt + out.u * (0.5 * dt * dt);
+        dq += out.u * dt;
+        if back_at.is_none() && q[0] <= robot.q_max()[0] + 1e-9 {
+            back_at = Some(k);
+        }
+        if back_at.is_some() {
+            assert!(
+                q[0] <= robot.q_max()[0] + 1e-9,
+                "left again at step {k}: {}",
+                q[0]
+            );
+        }
+    }
+    // 3.16 rad back at 1 rad/s: a few seconds.
+    assert!(back_at.is_some_and(|k| k as f64 * dt < 5.0), "{back_at:?}");
+}
