@@ -3,11 +3,19 @@
 //! sample, over 800-step closed loops of the 6-DoF M16iB (following the tool circle of its
 //! packaged baseline, as in case B) with one or more body10 walkers (10 capsules each).
 //!
+//! The FMU functions are those of the shipped shared library, loaded with `dlopen` as an
+//! importer loads them: by default the `libcorobot_safety.so` that `cargo bench` builds beside
+//! this benchmark (`target/release/deps`, the cdylib of the same sources), or the file that
+//! `FMI2_STEP_LIBRARY` names (e.g. `binaries/linux64/SafetyController_m16ib.so` unpacked from
+//! a packaged FMU; every controller binary is the same library).
+//!
 //! `cargo bench --bench fmi2_step` prints mean, median, p99 and max per step (µs) of each
 //! sequence: far (every walker 4 m beyond the arm), near (the paper's ellipse), through the
 //! arm (a faster, tighter ellipse), and the many-human sequences (two walkers near, the rest
 //! far). `FMI2_STEP_REPEATS` sets how many times each sequence runs (default 3); the table
-//! pools every run.
+//! pools every run. `FMI2_STEP_STEPS` sets the samples per sequence (default 800). A name
+//! filter argument selects sequences by substring; `scripts/callgrind_fmi2_step.sh` counts
+//! the instructions per step of one sequence under callgrind.
 
 #[path = "../tests/common/c_logger.rs"]
 mod c_logger;
@@ -19,16 +27,101 @@ use std::ptr::null_mut;
 use std::time::Instant;
 
 use corobot_safety::fmi2::{
-    fmi2CallbackFunctions, fmi2Component, fmi2DoStep, fmi2EnterInitializationMode,
-    fmi2ExitInitializationMode, fmi2FreeInstance, fmi2GetReal, fmi2Instantiate, fmi2SetReal,
-    fmi2SetupExperiment, fmi2Status, fmi2Status_fmi2OK as OK, fmi2Type_fmi2CoSimulation,
+    fmi2Boolean, fmi2CallbackFunctions, fmi2Component, fmi2Real, fmi2Status,
+    fmi2Status_fmi2OK as OK, fmi2String, fmi2Type, fmi2Type_fmi2CoSimulation, fmi2ValueReference,
 };
 use corobot_safety::human::{body10_motion, EllipseParams, HumanDescription, Scenario};
 use corobot_safety::models::{Causality, FmuConfig, FmuModel, ModelKind, Phase};
 use corobot_safety::robot::{JointVector, Robot};
 
-/// Samples per sequence.
+/// Samples per sequence unless `FMI2_STEP_STEPS` says otherwise.
 const STEPS: usize = 800;
+
+/// The FMI 2.0 functions the benchmark calls, resolved in the loaded shared library (which
+/// stays loaded as long as this lives).
+struct Fmi2 {
+    _library: libloading::Library,
+    instantiate: unsafe extern "C" fn(
+        fmi2String,
+        fmi2Type,
+        fmi2String,
+        fmi2String,
+        *const fmi2CallbackFunctions,
+        fmi2Boolean,
+        fmi2Boolean,
+    ) -> fmi2Component,
+    setup_experiment: unsafe extern "C" fn(
+        fmi2Component,
+        fmi2Boolean,
+        fmi2Real,
+        fmi2Real,
+        fmi2Boolean,
+        fmi2Real,
+    ) -> fmi2Status,
+    enter_initialization: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    exit_initialization: unsafe extern "C" fn(fmi2Component) -> fmi2Status,
+    free_instance: unsafe extern "C" fn(fmi2Component),
+    set_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *const fmi2Real,
+    ) -> fmi2Status,
+    get_real: unsafe extern "C" fn(
+        fmi2Component,
+        *const fmi2ValueReference,
+        usize,
+        *mut fmi2Real,
+    ) -> fmi2Status,
+    do_step: unsafe extern "C" fn(fmi2Component, fmi2Real, fmi2Real, fmi2Boolean) -> fmi2Status,
+}
+
+impl Fmi2 {
+    /// Load `FMI2_STEP_LIBRARY`, or the cdylib cargo built beside this executable
+    /// (`target/release/deps`).
+    fn load() -> Self {
+        let path = std::env::var_os("FMI2_STEP_LIBRARY")
+            .map(std::path::PathBuf::from)
+            .unwrap_or_else(|| {
+                let exe = std::env::current_exe().expect("benchmark path");
+                exe.with_file_name(format!(
+                    "{}corobot_safety{}",
+                    std::env::consts::DLL_PREFIX,
+                    std::env::consts::DLL_SUFFIX
+                ))
+            });
+        // SAFETY: the library is this crate's cdylib (or an FMU binary of it); loading runs no
+        // initialisation code beyond the Rust runtime's.
+        let library = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| {
+            panic!(
+                "cannot load {}: {e} (`cargo bench --bench fmi2_step` builds it)",
+                path.display()
+            )
+        });
+        // SAFETY: each symbol is the FMI 2.0 function of that name, of the declared type.
+        unsafe {
+            Self {
+                instantiate: *library.get(b"fmi2Instantiate").unwrap(),
+                setup_experiment: *library.get(b"fmi2SetupExperiment").unwrap(),
+                enter_initialization: *library.get(b"fmi2EnterInitializationMode").unwrap(),
+                exit_initialization: *library.get(b"fmi2ExitInitializationMode").unwrap(),
+                free_instance: *library.get(b"fmi2FreeInstance").unwrap(),
+                set_real: *library.get(b"fmi2SetReal").unwrap(),
+                get_real: *library.get(b"fmi2GetReal").unwrap(),
+                do_step: *library.get(b"fmi2DoStep").unwrap(),
+                _library: library,
+            }
+        }
+    }
+}
+
+/// Samples per sequence: `FMI2_STEP_STEPS` or [`STEPS`].
+fn steps() -> usize {
+    std::env::var("FMI2_STEP_STEPS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(STEPS)
+}
 
 /// Where the walkers go.
 #[derive(Clone, Copy)]
@@ -148,7 +241,7 @@ fn controller_config(humans: usize) -> (FmuConfig, CString) {
 }
 
 /// Run `sequence` once through the C ABI and time each step.
-fn run(sequence: &Sequence) -> Timing {
+fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize) -> Timing {
     let robot = Robot::builtin("m16ib").unwrap();
     let dof = robot.dof();
     let (config, uri) = controller_config(sequence.walks.len());
@@ -163,13 +256,13 @@ fn run(sequence: &Sequence) -> Timing {
     };
     let dt = robot.sample_time();
     let mut timing = Timing {
-        steps: Vec::with_capacity(STEPS),
+        steps: Vec::with_capacity(steps),
         active: 0,
     };
     // SAFETY: every pointer handed over points to live memory of the stated length; the
     // component is used only between its instantiation and its release.
     unsafe {
-        let c: fmi2Component = fmi2Instantiate(
+        let c: fmi2Component = (fmi2.instantiate)(
             c"bench".as_ptr(),
             fmi2Type_fmi2CoSimulation,
             guid.as_ptr(),
@@ -179,27 +272,27 @@ fn run(sequence: &Sequence) -> Timing {
             1,
         );
         assert!(!c.is_null(), "instantiation failed");
-        ok(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), "setup");
-        ok(fmi2EnterInitializationMode(c), "enter initialization");
-        ok(fmi2ExitInitializationMode(c), "exit initialization");
+        ok((fmi2.setup_experiment)(c, 0, 0.0, 0.0, 0, 0.0), "setup");
+        ok((fmi2.enter_initialization)(c), "enter initialization");
+        ok((fmi2.exit_initialization)(c), "exit initialization");
         let mut baseline = Baseline::new(&robot);
         let (mut q, mut dq) = (robot.home(), JointVector::zeros());
         let mut values = vec![0.0; vrs.inputs.len()];
         let mut u = vec![0.0; vrs.outputs.len()];
-        for k in 0..STEPS {
+        for k in 0..steps {
             let t = k as f64 * dt;
             let u_ref = baseline.control(&q, &dq);
             fill_inputs(&mut values, sequence, t, (&q, &dq, &u_ref), dof);
             let start = Instant::now();
             ok(
-                fmi2SetReal(c, vrs.inputs.as_ptr(), vrs.inputs.len(), values.as_ptr()),
+                (fmi2.set_real)(c, vrs.inputs.as_ptr(), vrs.inputs.len(), values.as_ptr()),
                 "fmi2SetReal",
             );
             ok(
-                fmi2GetReal(c, vrs.outputs.as_ptr(), vrs.outputs.len(), u.as_mut_ptr()),
+                (fmi2.get_real)(c, vrs.outputs.as_ptr(), vrs.outputs.len(), u.as_mut_ptr()),
                 "fmi2GetReal",
             );
-            ok(fmi2DoStep(c, t, dt, 1), "fmi2DoStep");
+            ok((fmi2.do_step)(c, t, dt, 1), "fmi2DoStep");
             timing.steps.push(start.elapsed().as_secs_f64());
             let u = JointVector::from_fn(|j, _| if j < dof { u[j] } else { 0.0 });
             timing.active += (0..dof).any(|j| u[j] != u_ref[j]) as usize;
@@ -207,7 +300,7 @@ fn run(sequence: &Sequence) -> Timing {
             q += dq * dt + u * (0.5 * dt * dt);
             dq += u * dt;
         }
-        fmi2FreeInstance(c);
+        (fmi2.free_instance)(c);
     }
     assert_eq!(vrs.n_human, 10 * sequence.walks.len());
     timing
@@ -337,6 +430,8 @@ fn main() {
         .unwrap_or(3);
     // `cargo bench` passes `--bench`; a name filter selects sequences by substring.
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
+    let fmi2 = Fmi2::load();
+    let steps = steps();
     println!("| sequence | active | mean | median | p99 | max |");
     println!("|---|---|---|---|---|---|");
     for sequence in sequences() {
@@ -346,7 +441,7 @@ fn main() {
         let mut times = Vec::new();
         let mut active = 0;
         for _ in 0..repeats {
-            let timing = run(&sequence);
+            let timing = run(&fmi2, &sequence, steps);
             times.extend(timing.steps);
             active += timing.active;
         }
