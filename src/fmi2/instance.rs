@@ -237,7 +237,8 @@ impl Instance {
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         let phase = self.phase();
-        set_each(vrs, values, |vr, v| self.model.set_real(vr, v, phase))
+        self.model.set_reals(vrs, values, phase)?;
+        Ok(Status::Ok)
     }
 
     /// `fmi2SetInteger`.

@@ -88,6 +88,14 @@ pub trait FmuModel: Send {
     fn get_real(&mut self, vr: u32) -> Result<f64, ModelError>;
     /// Write a Real variable (inputs, parameters) in the given phase.
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError>;
+    /// Write Real variables in order, as [`FmuModel::set_real`] of each; stops at the first
+    /// refused value (the ones before it stay written).
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64], phase: Phase) -> Result<(), ModelError> {
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.set_real(vr, value, phase)?;
+        }
+        Ok(())
+    }
     /// Read an Integer variable.
     fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError>;
     /// Write an Integer variable.

@@ -69,7 +69,9 @@ pub(crate) trait Model: Send {
     }
 
     /// Whether the Real `vr` is stored as given, even when not finite, because the model
-    /// answers bad values itself (the safety controller's inputs).
+    /// answers bad values itself (the safety controller's inputs). Such a variable must be an
+    /// input (settable in every phase) that [`Model::after_set`] ignores: a batch write
+    /// stores it without either.
     fn stores_any_real(&self, _vr: u32) -> bool {
         false
     }
@@ -149,6 +151,26 @@ impl<M: Model> FmuModel for M {
         set_with(self, (ScalarType::Real, vr, phase), write, |values| {
             values.reals[vr as usize] = old;
         })
+    }
+
+    /// Inputs the model stores as given (settable in every phase, no hook) are written
+    /// directly: when every value is one (an importer setting its inputs), a mask lookup and a
+    /// store per value and the recompute flag set once; else value by value.
+    fn set_reals(&mut self, vrs: &[u32], values: &[f64], phase: Phase) -> Result<(), ModelError> {
+        let n = vrs.len().min(values.len());
+        let (vrs, values) = (&vrs[..n], &values[..n]);
+        if vrs.iter().all(|&vr| self.stores_any_real(vr)) {
+            let (core, stored) = self.parts_mut();
+            for (&vr, &value) in vrs.iter().zip(values) {
+                stored.reals[vr as usize] = value;
+            }
+            core.dirty |= n > 0;
+            return Ok(());
+        }
+        for (&vr, &value) in vrs.iter().zip(values) {
+            self.set_real(vr, value, phase)?;
+        }
+        Ok(())
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
