@@ -15,7 +15,8 @@
 //! far). `FMI2_STEP_REPEATS` sets how many times each sequence runs (default 3); the table
 //! pools every run. `FMI2_STEP_STEPS` sets the samples per sequence (default 800). A name
 //! filter argument selects sequences by substring; `scripts/callgrind_fmi2_step.sh` counts
-//! the instructions per step of one sequence under callgrind.
+//! the instructions per step of one sequence under callgrind. `FMI2_STEP_TRACE=<file>` writes
+//! every output of every step (exact bits) to compare two builds of the library.
 
 #[path = "../tests/common/c_logger.rs"]
 mod c_logger;
@@ -186,6 +187,8 @@ fn ok(status: fmi2Status, what: &str) {
 struct Vrs {
     inputs: Vec<u32>,
     outputs: Vec<u32>,
+    /// `phi`, `d`, `d_dot`: read (untimed) only for the trace.
+    critical: Vec<u32>,
     n_human: usize,
 }
 
@@ -208,9 +211,11 @@ impl Vrs {
             .filter(|v| v.causality == Causality::Output && v.name.starts_with("u["))
             .map(|v| v.value_reference)
             .collect();
+        let critical = ["phi", "d", "d_dot"].map(by_name).to_vec();
         Self {
             inputs,
             outputs,
+            critical,
             n_human,
         }
     }
@@ -240,8 +245,10 @@ fn controller_config(humans: usize) -> (FmuConfig, CString) {
     (config, CString::new(uri).unwrap())
 }
 
-/// Run `sequence` once through the C ABI and time each step.
-fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize) -> Timing {
+/// Run `sequence` once through the C ABI and time each step; with `trace`, append every
+/// step's Real outputs (`u`, `phi`, `d`, `d_dot`) as the bits of the f64 in hex, one line a step.
+fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize, trace: Option<&mut String>) -> Timing {
+    let mut trace = trace;
     let robot = Robot::builtin("m16ib").unwrap();
     let dof = robot.dof();
     let (config, uri) = controller_config(sequence.walks.len());
@@ -294,6 +301,18 @@ fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize) -> Timing {
             );
             ok((fmi2.do_step)(c, t, dt, 1), "fmi2DoStep");
             timing.steps.push(start.elapsed().as_secs_f64());
+            if let Some(text) = trace.as_deref_mut() {
+                let mut extra = [0.0; 3];
+                let n = vrs.critical.len();
+                ok(
+                    (fmi2.get_real)(c, vrs.critical.as_ptr(), n, extra.as_mut_ptr()),
+                    "fmi2GetReal",
+                );
+                for x in u.iter().chain(&extra) {
+                    text.push_str(&format!("{:016x} ", x.to_bits()));
+                }
+                text.push('\n');
+            }
             let u = JointVector::from_fn(|j, _| if j < dof { u[j] } else { 0.0 });
             timing.active += (0..dof).any(|j| u[j] != u_ref[j]) as usize;
             baseline.step(t, dt);
@@ -432,6 +451,9 @@ fn main() {
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
     let fmi2 = Fmi2::load();
     let steps = steps();
+    // FMI2_STEP_TRACE=<file>: every output of every step, to compare two libraries.
+    let trace_path = std::env::var_os("FMI2_STEP_TRACE");
+    let mut trace = String::new();
     println!("| sequence | active | mean | median | p99 | max |");
     println!("|---|---|---|---|---|---|");
     for sequence in sequences() {
@@ -441,7 +463,12 @@ fn main() {
         let mut times = Vec::new();
         let mut active = 0;
         for _ in 0..repeats {
-            let timing = run(&fmi2, &sequence, steps);
+            let timing = run(
+                &fmi2,
+                &sequence,
+                steps,
+                trace_path.is_some().then_some(&mut trace),
+            );
             times.extend(timing.steps);
             active += timing.active;
         }
@@ -451,5 +478,8 @@ fn main() {
             "| {} | {share:.0}% | {mean:.2} µs | {median:.2} µs | {p99:.1} µs | {max:.0} µs |",
             sequence.name
         );
+    }
+    if let Some(path) = trace_path {
+        std::fs::write(&path, trace).expect("trace written");
     }
 }
