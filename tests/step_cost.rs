@@ -189,3 +189,112 @@ fn predictor_is_fed_only_while_its_estimate_is_used() {
         "RLS from the fourth sample on"
     );
 }
+
+/// Where the generated walkers stand, by distance of their centre from the robot base (m).
+#[derive(Clone, Copy, Debug)]
+enum Family {
+    /// 3 to 6 m: every pair is proven far by its bounding volumes.
+    Far,
+    /// 0.8 to 2.5 m: some pairs near, the constraint active on some states.
+    Near,
+    /// Within 0.8 m: capsules overlap the arm.
+    Overlapping,
+}
+
+impl Family {
+    fn radius(self) -> (f64, f64) {
+        match self {
+            Family::Far => (3.0, 6.0),
+            Family::Near => (0.8, 2.5),
+            Family::Overlapping => (0.0, 0.8),
+        }
+    }
+}
+
+/// A random arm state and `humans` walkers, the first of family `near_family` and the others
+/// of `other_family`.
+fn family_inputs(
+    robot: &Robot,
+    rng: &mut StdRng,
+    humans: usize,
+    (near_family, other_family): (Family, Family),
+) -> ControllerInputs {
+    let mut inputs = random_inputs(robot, rng);
+    inputs.human = vec![CapsuleMotion::default(); 10 * humans];
+    for h in 0..humans {
+        let family = if h == 0 { near_family } else { other_family };
+        let (lo, hi) = family.radius();
+        let (r, angle) = (rng.gen_range(lo..hi), rng.gen_range(-3.2..3.2));
+        let pose = HumanPose {
+            x: r * f64::cos(angle),
+            y: r * f64::sin(angle),
+            yaw: rng.gen_range(-3.0..3.0),
+            arm_reach: rng.gen_range(0.0..1.0),
+        };
+        let rate = HumanPoseRate {
+            x: rng.gen_range(-1.6..1.6),
+            y: rng.gen_range(-1.6..1.6),
+            yaw: rng.gen_range(-1.0..1.0),
+            arm_reach: rng.gen_range(-1.0..1.0),
+        };
+        let capsules = body10_motion(&pose, &rate);
+        inputs.human[10 * h..10 * (h + 1)].copy_from_slice(&capsules);
+    }
+    inputs
+}
+
+/// The hierarchical, branch-and-bound pair search answers bit for bit as the controller that
+/// measures every pair and gives every pair the chance of a row, on generated families of
+/// states (far, near, overlapping; one to five walkers, the others far or near), for every
+/// criterion and both velocity sources, over closed sequences (the human history and the
+/// predictor carry over between steps, so one wrong step would spoil the rest).
+#[test]
+fn culled_pairs_answer_as_every_pair_measured() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let one = HumanDescription::body10();
+    let families = [
+        (Family::Far, Family::Far),
+        (Family::Near, Family::Far),
+        (Family::Overlapping, Family::Far),
+        (Family::Near, Family::Near),
+        (Family::Overlapping, Family::Near),
+    ];
+    let mut active = 0;
+    let mut cases = 0;
+    for (seed, humans) in [(21, 1), (22, 2), (23, 5)] {
+        let human = HumanDescription::repeated(&one, humans);
+        for criterion in [
+            Criterion::Reactive,
+            Criterion::ForwardLooking,
+            Criterion::Both,
+        ] {
+            for source in [VelocitySource::Measured, VelocitySource::Estimated] {
+                let settings = common::human_settings(&human, robot.sample_time())
+                    .criterion(criterion)
+                    .velocity_source(source);
+                let mut culled = Controller::new(robot.clone(), settings.clone()).unwrap();
+                let mut everything = Controller::new(robot.clone(), settings).unwrap();
+                everything.set_exhaustive_pairs(true);
+                let mut rng = StdRng::seed_from_u64(seed);
+                for family in families {
+                    for _ in 0..40 {
+                        let inputs = family_inputs(&robot, &mut rng, humans, family);
+                        let a = culled.step(&inputs);
+                        let b = everything.step(&inputs);
+                        let what =
+                            format!("{humans} humans, {family:?}, {criterion:?}, {source:?}");
+                        assert_eq!(format!("{a:?}"), format!("{b:?}"), "{what}");
+                        culled.commit(&inputs);
+                        everything.commit(&inputs);
+                        active += a.active as usize;
+                        cases += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(
+        active > cases / 10,
+        "the states must exercise the constraints: {active} of {cases}"
+    );
+}

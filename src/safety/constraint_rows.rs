@@ -217,14 +217,12 @@ impl RowSources<'_> {
         out: &mut ControllerOutputs,
     ) {
         let (horizon, criterion) = (self.settings.look_ahead(), self.settings.criterion);
+        self.critical_outputs(critical, out);
+        // Only pairs of near human capsules whose phi can reach zero this sample can meet the
+        // criterion; in pair order (robot-major), as the rows' order matters to the QP.
         for robot in 0..self.scene.robot.len() {
-            for human in 0..self.scene.human.len() {
+            for &human in self.pairs.near_humans() {
                 let pair = PairIndex { robot, human };
-                let is_critical = pair == critical;
-                if is_critical {
-                    self.critical_outputs(pair, out);
-                }
-                // A pair whose phi cannot reach zero this sample cannot meet the criterion.
                 if !self.pairs.may_need_row(pair) {
                     continue;
                 }
@@ -253,6 +251,10 @@ impl RowSources<'_> {
     /// The critical pair's outputs: phi, distance, its rate and the 1-based capsules.
     fn critical_outputs(&self, pair: PairIndex, out: &mut ControllerOutputs) {
         let contact = self.pairs.contact(pair);
+        debug_assert!(
+            self.scene.robot[pair.robot].moving,
+            "critical capsule not moved"
+        );
         let d_dot = distance_dot(
             contact,
             &self.scene.robot[pair.robot].motion,
@@ -277,13 +279,18 @@ impl RowSources<'_> {
     /// that cannot stop approaching within the sample brakes along the normal as hard as it
     /// can. Linear in `u`, appended as fixed rows after the safety rows.
     pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
+        // A pair below its dmin belongs to a near human and is measured.
         for robot in 0..self.scene.robot.len() {
-            for human in 0..self.scene.human.len() {
-                let contact = self.pairs.contact(PairIndex { robot, human });
+            for &human in self.pairs.near_humans() {
+                let pair = PairIndex { robot, human };
+                let Some(contact) = self.pairs.measured_contact(pair) else {
+                    continue;
+                };
                 if contact.distance >= self.settings.capsule_dmin(human) {
                     continue;
                 }
                 let state = &self.scene.robot[robot];
+                debug_assert!(state.refined, "capsule of a no-approach row not refined");
                 let (s, n) = (contact.s, contact.normal);
                 let velocity = state.motion.va * (1.0 - s) + state.motion.vb * s;
                 let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
@@ -306,6 +313,7 @@ impl RowSources<'_> {
     fn pair_constraint(&self, pair: PairIndex) -> PairConstraint {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
+        debug_assert!(robot.refined, "capsule of a row not refined");
         let human = &self.scene.human[pair.human];
         let j = pair.human;
         let dmin = self.settings.capsule_dmin(j);

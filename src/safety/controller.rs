@@ -17,8 +17,8 @@ use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{ControlMap, InputBox, JointLimits};
 use super::near_pairs::{CriticalPair, NearPairs};
 use super::predictor_feed::PredictorFeed;
-use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
-use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SolveRecord};
+use super::qp::{QpPath, QpSettings, SafeControlQp, MAX_QP_ROWS};
+use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SafeControl, SolveRecord};
 use super::scene::Scene;
 use super::settings::{SafetySettings, VelocitySource};
 use super::validation::validate;
@@ -111,6 +111,13 @@ impl Controller {
     /// Whether the step uses the predictor's velocity estimates (`velocity_source` 2).
     fn uses_estimate(&self) -> bool {
         self.settings.velocity_source == VelocitySource::Estimated
+    }
+
+    /// With `true`, every pair gets its exact distance and the chance of a constraint row:
+    /// the reference without culling that the culled step must answer bit for bit (tests).
+    #[doc(hidden)]
+    pub fn set_exhaustive_pairs(&mut self, exhaustive: bool) {
+        self.pairs.set_exhaustive(exhaustive);
     }
 
     /// The robot this controller protects.
@@ -265,10 +272,11 @@ impl Controller {
         Some(map)
     }
 
-    /// Candidates and distances in two passes: with the cheap acceleration bounds first (a far
-    /// pair costs its bounding-sphere test only), then, after the bias accelerations of every
-    /// robot capsule with a pair that may need a row, with the exact bounds. The second pass
-    /// marks what one exact pass would, since the cheap bounds are upper bounds.
+    /// Candidates and distances in two passes: with the cheap speed and acceleration bounds
+    /// first (a far human capsule costs one bounding-sphere test against the whole robot),
+    /// then, after the Jacobians and bias accelerations of every robot capsule with a pair that
+    /// may need a row, with the exact bounds. The second pass marks what one exact pass would,
+    /// since the cheap bounds are upper bounds and the marking is monotone in them.
     fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
         let (settings, history) = (&self.effective, &self.human_history);
         self.pairs.bound(&self.scene, settings);
@@ -280,6 +288,17 @@ impl Controller {
         }
         self.pairs.mark_candidates(&self.scene, settings, history);
         self.pairs.measure(&self.scene, settings);
+        // The critical pair's rate needs the robot's velocities, a no-approach row its bias
+        // accelerations too.
+        for i in 0..self.scene.robot.len() {
+            if self.pairs.robot_below_dmin(i, settings) {
+                self.scene.refine_robot(&self.robot, kin, motion, i);
+            }
+        }
+        if let Some(critical) = self.pairs.critical(settings) {
+            self.scene
+                .move_robot(&self.robot, kin, motion.0, critical.robot);
+        }
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -328,19 +347,27 @@ impl Controller {
         if self.effective.no_approach {
             sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
         }
-        let q_weight = qp_weight(&self.robot, q);
-        let terms = QpTerms {
-            weight: &q_weight,
-            u_ref: &inputs.u_ref,
-            bounds: &bounds,
+        let solved = if let Some(u) = self.pass_through(&inputs.u_ref, &bounds) {
+            self.last_solve = SolveRecord {
+                path: Some(QpPath::Unconstrained),
+                solves: 1,
+            };
+            Some(SafeControl { u, relaxed: false })
+        } else {
+            let q_weight = qp_weight(&self.robot, q);
+            let terms = QpTerms {
+                weight: &q_weight,
+                u_ref: &inputs.u_ref,
+                bounds: &bounds,
+            };
+            solve_relaxing(
+                &mut self.qp,
+                &mut self.rows,
+                &self.effective,
+                terms,
+                &mut self.last_solve,
+            )
         };
-        let solved = solve_relaxing(
-            &mut self.qp,
-            &mut self.rows,
-            &self.effective,
-            terms,
-            &mut self.last_solve,
-        );
         let Some(control) = solved else {
             // Braking, but the critical pair is still reported.
             let hard = HardRows {
@@ -369,6 +396,19 @@ impl Controller {
         out
     }
 
+    /// The QP's answer when it has nothing to do: no row at all and `u_ref` inside the box of
+    /// an acceleration robot (weight `I`). The QP then returns its unconstrained solution
+    /// `u_ref + 0` (zero past the joints) after one solve; this is that answer without the
+    /// solve (a test holds the two equal).
+    fn pass_through(&self, u_ref: &JointVector, bounds: &InputBox) -> Option<JointVector> {
+        let n = self.robot.dof();
+        let inside = (0..n).all(|j| bounds.lo[j] <= u_ref[j] && u_ref[j] <= bounds.hi[j]);
+        let trivial = self.rows.rows().is_empty()
+            && self.robot.input_kind() == InputKind::Acceleration
+            && inside;
+        trivial.then(|| JointVector::from_fn(|j, _| if j < n { u_ref[j] + 0.0 } else { 0.0 }))
+    }
+
     fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
         let (robot, settings) = (&self.robot, &self.effective);
         safe_stop(
@@ -392,5 +432,66 @@ fn resolve(settings: &SafetySettings, sample: Option<f64>, limits: &JointLimits)
         dt,
         horizon: Some(horizon),
         ..settings.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// The pass-through shortcut answers what the relaxation ladder and the QP answer for the
+    /// same empty problem, bit for bit, with the same solve record; and it declines whenever
+    /// `u_ref` leaves the box (then the QP must work).
+    #[test]
+    fn pass_through_is_the_qp_answer_without_rows() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let n_human = 1;
+        let settings = SafetySettings::new(vec![0.1; n_human], vec![0.3; n_human], 0.01);
+        let mut controller = Controller::new(robot.clone(), settings.clone()).unwrap();
+        let mut rng = SplitMix64::new(5);
+        let (mut taken, mut declined) = (0, 0);
+        for _ in 0..2000 {
+            let mut bounds = InputBox::of(&robot);
+            let mut u_ref = JointVector::zeros();
+            for j in 0..robot.dof() {
+                let (a, b) = (rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+                (bounds.lo[j], bounds.hi[j]) = (a.min(b), a.max(b));
+                // Inside mostly, on a bound or outside now and then; -0.0 too.
+                u_ref[j] = match rng.next_u64() % 8 {
+                    0 => bounds.lo[j],
+                    1 => bounds.hi[j] + 1e-3,
+                    2 => -0.0,
+                    _ => rng.uniform(bounds.lo[j], bounds.hi[j]),
+                };
+            }
+            controller.rows.clear();
+            let shortcut = controller.pass_through(&u_ref, &bounds);
+            let weight = qp_weight(&robot, &JointVector::zeros());
+            let terms = QpTerms {
+                weight: &weight,
+                u_ref: &u_ref,
+                bounds: &bounds,
+            };
+            let mut record = SolveRecord::default();
+            let (qp, rows) = (&mut controller.qp, &mut controller.rows);
+            let solved = solve_relaxing(qp, rows, &settings, terms, &mut record);
+            match shortcut {
+                Some(u) => {
+                    let solved = solved.expect("the QP solves an empty problem");
+                    let bits = |v: &JointVector| v.map(f64::to_bits);
+                    assert_eq!(bits(&u), bits(&solved.u));
+                    assert!(!solved.relaxed);
+                    assert_eq!(record.path, Some(QpPath::Unconstrained));
+                    assert_eq!(record.solves, 1);
+                    taken += 1;
+                }
+                None => declined += 1,
+            }
+        }
+        assert!(
+            taken > 100 && declined > 100,
+            "{taken} taken, {declined} declined"
+        );
     }
 }

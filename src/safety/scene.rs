@@ -8,9 +8,9 @@ use crate::robot::{JointVector, Kinematics, PointJacobian, Robot};
 use super::io::ControllerInputs;
 use super::settings::{SafetySettings, VelocitySource};
 
-/// Robot capsule `i` at the current state: world capsule, endpoint Jacobians and the
-/// endpoint accelerations at zero joint acceleration (`J' dq`, computed only for capsules whose
-/// pairs may matter, zero for the others).
+/// Robot capsule `i` at the current state: world capsule, and for a capsule whose pairs may
+/// matter its endpoint Jacobians and velocities (`moving`) and accelerations at zero joint
+/// acceleration (`J' dq`, `refined`); stale or zero for the others.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct RobotCapsuleState {
     /// World capsule.
@@ -25,6 +25,10 @@ pub(super) struct RobotCapsuleState {
     pub bias_a: Vec3,
     /// Acceleration of `b` at zero joint acceleration (m/s^2).
     pub bias_b: Vec3,
+    /// Whether this step computed the Jacobians and velocities.
+    pub moving: bool,
+    /// Whether this step computed the bias accelerations too.
+    pub refined: bool,
 }
 
 impl RobotCapsuleState {
@@ -37,6 +41,8 @@ impl RobotCapsuleState {
             jac_b: PointJacobian::zeros(),
             bias_a: Vec3::zeros(),
             bias_b: Vec3::zeros(),
+            moving: false,
+            refined: false,
         }
     }
 }
@@ -50,7 +56,8 @@ pub(super) struct Scene {
     /// Bound on the endpoint accelerations of each robot capsule under `u_ref` (m/s^2): exact
     /// after [`Scene::refine_robot`], a cheaper upper bound before.
     pub robot_accel: Vec<f64>,
-    /// Fastest endpoint of each robot capsule (m/s).
+    /// Fastest endpoint of each robot capsule (m/s): exact after [`Scene::refine_robot`], a
+    /// cheaper upper bound before.
     pub robot_speed: Vec<f64>,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
     pub human_speed: Vec<f64>,
@@ -68,10 +75,10 @@ impl Scene {
         }
     }
 
-    /// World capsules of the robot, their endpoint velocities and Jacobians, and a cheap upper
-    /// bound on their endpoint accelerations under the baseline control (no `J'`): enough to
-    /// prove a pair far. [`Scene::refine_robot`] computes the bias accelerations and the exact
-    /// bound of a capsule whose pairs may matter.
+    /// World capsules of the robot and cheap upper bounds on the speed and the acceleration
+    /// (under the baseline control) of their endpoints, without Jacobians: enough to prove a
+    /// pair far. [`Scene::refine_robot`] computes the Jacobians, velocities, bias accelerations
+    /// and exact bounds of a capsule whose pairs may matter.
     pub fn update_robot(
         &mut self,
         robot: &Robot,
@@ -85,28 +92,42 @@ impl Scene {
             let state = &mut self.robot[i];
             let (a, b) = (capsule.segment.a, capsule.segment.b);
             state.capsule = capsule;
-            state.jac_a = robot.point_jacobian(kin, link, &a);
-            state.jac_b = robot.point_jacobian(kin, link, &b);
-            state.bias_a = Vec3::zeros();
-            state.bias_b = Vec3::zeros();
             state.motion = CapsuleMotion {
                 a,
                 b,
-                va: state.jac_a * dq,
-                vb: state.jac_b * dq,
+                va: Vec3::zeros(),
+                vb: Vec3::zeros(),
             };
-            self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
+            state.moving = false;
+            state.refined = false;
+            let (speed_a, driven_a) = motion_bounds(kin, link, (dq, ddq_ref), &a);
+            let (speed_b, driven_b) = motion_bounds(kin, link, (dq, ddq_ref), &b);
+            self.robot_speed[i] = speed_a.max(speed_b);
             let bias = bias_acceleration_bound(kin, link, dq, &a)
                 .max(bias_acceleration_bound(kin, link, dq, &b));
-            let driven = (state.jac_a * ddq_ref)
-                .norm()
-                .max((state.jac_b * ddq_ref).norm());
-            self.robot_accel[i] = driven + bias;
+            self.robot_accel[i] = driven_a.max(driven_b) + bias;
         }
     }
 
-    /// Bias accelerations (`J' dq`) of robot capsule `i` and the exact bound on its endpoint
-    /// accelerations under the baseline control.
+    /// Jacobians and endpoint velocities of robot capsule `i` and the exact bound on its
+    /// endpoint speeds; once per step (a second call does nothing).
+    pub fn move_robot(&mut self, robot: &Robot, kin: &Kinematics, dq: &JointVector, i: usize) {
+        let link = robot.capsule(i).link;
+        let state = &mut self.robot[i];
+        if state.moving {
+            return;
+        }
+        state.moving = true;
+        let (a, b) = (state.motion.a, state.motion.b);
+        state.jac_a = robot.point_jacobian(kin, link, &a);
+        state.jac_b = robot.point_jacobian(kin, link, &b);
+        state.motion.va = state.jac_a * dq;
+        state.motion.vb = state.jac_b * dq;
+        self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
+    }
+
+    /// [`Scene::move_robot`], the bias accelerations (`J' dq`) of robot capsule `i` and the
+    /// exact bound on its endpoint accelerations under the baseline control; once per step.
     pub fn refine_robot(
         &mut self,
         robot: &Robot,
@@ -114,8 +135,13 @@ impl Scene {
         (dq, ddq_ref): (&JointVector, &JointVector),
         i: usize,
     ) {
+        self.move_robot(robot, kin, dq, i);
         let link = robot.capsule(i).link;
         let state = &mut self.robot[i];
+        if state.refined {
+            return;
+        }
+        state.refined = true;
         let (a, b) = (state.motion.a, state.motion.b);
         state.bias_a = robot.point_jacobian_dot(kin, dq, link, &a) * dq;
         state.bias_b = robot.point_jacobian_dot(kin, dq, link, &b) * dq;
@@ -161,6 +187,24 @@ impl Scene {
     pub fn human_capsule(&self, j: usize, radius: f64) -> Capsule {
         self.human[j].capsule(radius)
     }
+}
+
+/// Upper bounds on the speed `|J dq|` (m/s) and on `|J ddq|` (m/s^2) of point `p` fixed to
+/// `link`: column `k` of `J` is `a_k x (p - o_k)` with a unit axis `a_k`, so
+/// `|J x| <= sum_k |x_k| |p - o_k|`. Inflated by a part in a million against rounding.
+fn motion_bounds(
+    kin: &Kinematics,
+    link: usize,
+    (dq, ddq): (&JointVector, &JointVector),
+    p: &Vec3,
+) -> (f64, f64) {
+    let (mut speed, mut driven) = (0.0, 0.0);
+    for k in 0..link {
+        let reach = (p - kin.joint_origin(k)).norm();
+        speed += dq[k].abs() * reach;
+        driven += ddq[k].abs() * reach;
+    }
+    (speed * (1.0 + 1e-6), driven * (1.0 + 1e-6))
 }
 
 /// Upper bound on `|J' dq|` (m/s^2) of point `p` fixed to `link`: with `W = sum |dq_k|` and `L`
@@ -210,6 +254,33 @@ mod tests {
                 }
             }
             assert!(ratio_sum / count < 50.0, "{name}: bound too loose");
+        }
+    }
+
+    /// The cheap speed and driven-acceleration bounds hold against the exact `|J dq|`,
+    /// `|J ddq|` at random states and points of every link of both built-in robots.
+    #[test]
+    fn motion_bounds_hold_at_random_states() {
+        for (name, seed) in [("m16ib", 3), ("planar2", 4)] {
+            let robot = Robot::builtin(name).unwrap();
+            let mut rng = SplitMix64::new(seed);
+            for _ in 0..2000 {
+                let mut q = JointVector::zeros();
+                let (mut dq, mut ddq) = (JointVector::zeros(), JointVector::zeros());
+                for j in 0..robot.dof() {
+                    q[j] = rng.uniform(-3.0, 3.0);
+                    dq[j] = rng.uniform(-2.0, 2.0);
+                    ddq[j] = rng.uniform(-20.0, 20.0);
+                }
+                let kin = robot.forward_kinematics(&q);
+                let link = 1 + (rng.next_u64() % robot.dof() as u64) as usize;
+                let offset = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.3);
+                let p = (kin.frames[link] * nalgebra::Point3::from(offset)).coords;
+                let jac = robot.point_jacobian(&kin, link, &p);
+                let (speed, driven) = motion_bounds(&kin, link, (&dq, &ddq), &p);
+                assert!((jac * dq).norm() <= speed, "{name}: speed bound");
+                assert!((jac * ddq).norm() <= driven, "{name}: acceleration bound");
+            }
         }
     }
 }

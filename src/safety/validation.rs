@@ -106,6 +106,10 @@ fn check_human_point(
     v: &Vec3,
     limit: f64,
 ) -> Result<(), InvalidInput> {
+    // The common case without a square root: finite and well inside the limit.
+    if v.iter().all(|x| x.is_finite()) && v.norm_squared() < 0.99 * limit * limit {
+        return Ok(());
+    }
     if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
         return Err(InvalidInput {
             signal,
