@@ -44,11 +44,9 @@ fn random_inputs(robot: &Robot, rng: &mut StdRng) -> ControllerInputs {
     inputs
 }
 
-/// With an unbounded pair band every pair gets its exact distance, so no pair is proven far
-/// by its bounding spheres: both controllers must answer bit for bit the same, for every
-/// criterion and seed. (Rows go only to pairs whose phi could reach zero in both; that this
-/// changed no output was checked against the controller before the change on 12,000
-/// generated states, 9,668 of them active.)
+/// The culled controller answers bit for bit as one that measures every pair and gives every
+/// pair the chance of a row (no pair proven far by its bounding volumes, no row culled), for
+/// every criterion and seed, on random arm states with a walker within 3 m of the base.
 #[test]
 fn culled_and_unculled_controllers_answer_the_same() {
     let robot = Robot::builtin("m16ib").unwrap();
@@ -59,11 +57,9 @@ fn culled_and_unculled_controllers_answer_the_same() {
         (13, Criterion::Both),
     ] {
         let culled = settings(&robot).criterion(criterion);
-        // The widest band the settings accept (1 km): every pair of these metre-sized scenes is
-        // within it, so every pair gets its exact distance and rate.
-        let everything = culled.clone().pair_band(1000.0);
+        let mut everything = Controller::new(robot.clone(), culled.clone()).unwrap();
+        everything.set_exhaustive_pairs(true);
         let mut culled = Controller::new(robot.clone(), culled).unwrap();
-        let mut everything = Controller::new(robot.clone(), everything).unwrap();
         let mut rng = StdRng::seed_from_u64(seed);
         for _ in 0..500 {
             let inputs = random_inputs(&robot, &mut rng);
@@ -268,7 +264,14 @@ fn culled_pairs_answer_as_every_pair_measured() {
             Criterion::ForwardLooking,
             Criterion::Both,
         ] {
-            for source in [VelocitySource::Measured, VelocitySource::Estimated] {
+            // The exhaustive reference is slow (every pair's rate, with the estimate's central
+            // differences): both sources with one and two walkers, measured with five.
+            let sources = if humans < 5 {
+                &[VelocitySource::Measured, VelocitySource::Estimated][..]
+            } else {
+                &[VelocitySource::Measured][..]
+            };
+            for &source in sources {
                 let settings = common::human_settings(&human, robot.sample_time())
                     .criterion(criterion)
                     .velocity_source(source);
@@ -277,7 +280,7 @@ fn culled_pairs_answer_as_every_pair_measured() {
                 everything.set_exhaustive_pairs(true);
                 let mut rng = StdRng::seed_from_u64(seed);
                 for family in families {
-                    for _ in 0..40 {
+                    for _ in 0..12 {
                         let inputs = family_inputs(&robot, &mut rng, humans, family);
                         let a = culled.step(&inputs);
                         let b = everything.step(&inputs);

@@ -106,8 +106,9 @@ fn check_human_point(
     v: &Vec3,
     limit: f64,
 ) -> Result<(), InvalidInput> {
-    // The common case without a square root: finite and well inside the limit.
-    if v.iter().all(|x| x.is_finite()) && v.norm_squared() < 0.99 * limit * limit {
+    // The common case without a square root: well inside the limit, hence finite (a NaN or
+    // infinite component, or an overflow, makes the comparison false).
+    if v.norm_squared() < 0.99 * limit * limit {
         return Ok(());
     }
     if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
