@@ -106,6 +106,11 @@ fn check_human_point(
     v: &Vec3,
     limit: f64,
 ) -> Result<(), InvalidInput> {
+    // The common case without a square root: well inside the limit, hence finite (a NaN or
+    // infinite component, or an overflow, makes the comparison false).
+    if v.norm_squared() < 0.99 * limit * limit {
+        return Ok(());
+    }
     if let Some(&x) = v.iter().find(|x| !x.is_finite()) {
         return Err(InvalidInput {
             signal,
