@@ -54,17 +54,13 @@ fn counted_step(
     (out, allocations() - before, controller.last_solve())
 }
 
-/// A closed loop must have exercised the constraints (`modified` steps) and allocated nothing
-/// in the steps that did not need Clarabel.
-fn assert_constrained_and_allocation_free(modified: usize, fast_path_allocations: usize) {
+/// A closed loop must have exercised the constraints (`modified` steps) and allocated nothing.
+fn assert_constrained_and_allocation_free(modified: usize, step_allocations: usize) {
     assert!(
         modified > 50,
         "the loop must exercise the constraints: {modified} modified steps"
     );
-    assert_eq!(
-        fast_path_allocations, 0,
-        "allocations in steps that did not need Clarabel"
-    );
+    assert_eq!(step_allocations, 0, "allocations in safety steps");
 }
 
 #[test]
@@ -100,7 +96,7 @@ fn safety_steps_allocate_nothing_after_construction() {
     let scenario = Scenario::ellipse();
     let mut inputs = ControllerInputs::new(10);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
-    let (mut modified, mut interior, mut fast_path_allocations) = (0, 0, 0);
+    let (mut modified, mut interior, mut step_allocations) = (0, 0, 0);
     let mut relaxed_steps = 0;
     for k in 0..400 {
         let t = k as f64 * 0.05;
@@ -111,21 +107,20 @@ fn safety_steps_allocate_nothing_after_construction() {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = (goal - q) * 4.0 - dq * 4.0;
-        let (out, allocated, SolveRecord { path, solves }) = counted_step(&mut controller, &inputs);
+        let (out, allocated, SolveRecord { path, solves, .. }) =
+            counted_step(&mut controller, &inputs);
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
-        if path == Some(QpPath::InteriorPoint) {
-            // Clarabel's own solve may allocate; everything else must not, relaxation included
-            // (its infeasible attempts end in the dual active set, not in Clarabel).
-            interior += 1;
-        } else {
-            fast_path_allocations += allocated;
-        }
+        // The step never runs Clarabel (it may allocate); everything allocates nothing,
+        // relaxation included (its infeasible attempts end in the dual active set).
+        interior += (path == Some(QpPath::InteriorPoint)) as usize;
+        step_allocations += allocated;
         q += dq * 0.05 + out.u * (0.5 * 0.05 * 0.05);
         dq += out.u * 0.05;
     }
     println!("{modified} modified steps, {relaxed_steps} relaxed, {interior} through Clarabel");
-    assert_constrained_and_allocation_free(modified, fast_path_allocations);
+    assert_eq!(interior, 0, "the step ran Clarabel");
+    assert_constrained_and_allocation_free(modified, step_allocations);
 }
 
 #[test]
@@ -144,7 +139,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
     let mut inputs = ControllerInputs::new(1);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let goal = JointVector::from_column_slice(&[-1.2, 1.0, 0., 0., 0., 0., 0., 0.]);
-    let (mut modified, mut fast_path_allocations, mut relaxed_steps) = (0, 0, 0);
+    let (mut modified, mut step_allocations, mut relaxed_steps) = (0, 0, 0);
     for k in 0..400 {
         let (pose, rate) = scenario.sample(k as f64 * 0.05);
         inputs.human[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
@@ -157,12 +152,12 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = u_ref;
-        let (out, allocated, SolveRecord { path, solves }) = counted_step(&mut controller, &inputs);
+        let (out, allocated, SolveRecord { path, solves, .. }) =
+            counted_step(&mut controller, &inputs);
         modified += out.active as usize;
         relaxed_steps += (solves > 1) as usize;
-        if path != Some(QpPath::InteriorPoint) {
-            fast_path_allocations += allocated;
-        }
+        assert_ne!(path, Some(QpPath::InteriorPoint), "the step ran Clarabel");
+        step_allocations += allocated;
         for _ in 0..50 {
             let ddq = robot.forward_dynamics(&q, &dq, &out.u).unwrap();
             q += dq * 1e-3;
@@ -170,7 +165,7 @@ fn torque_robot_safety_steps_allocate_nothing_after_construction() {
         }
     }
     println!("{modified} modified steps, {relaxed_steps} relaxed");
-    assert_constrained_and_allocation_free(modified, fast_path_allocations);
+    assert_constrained_and_allocation_free(modified, step_allocations);
 }
 
 /// The relaxation ladder and its fallback (several QP solves, infeasible ones proved by the dual
@@ -184,7 +179,7 @@ fn relaxed_safety_steps_allocate_nothing() {
     let before = allocations();
     let out = controller.step(&steps[1]);
     let allocated = allocations() - before;
-    let SolveRecord { path, solves } = controller.last_solve();
+    let SolveRecord { path, solves, .. } = controller.last_solve();
     assert!(
         solves > 1,
         "the fixture must need relaxation: {solves} solve(s)"
@@ -262,4 +257,57 @@ fn rigid_body_dynamics_of_a_urdf_style_chain_allocate_nothing() {
         "allocations in the rigid-body path"
     );
     assert!(std::hint::black_box(sink).is_finite());
+}
+
+/// The capped paths allocate nothing either: a dual active set capped at one step (levels it
+/// cannot finish count as unsolved, the ladder runs out, the safe stop's QP gives up and its
+/// closed form brakes) and a controller for ten humans whose pairs overflow the QP's rows.
+#[test]
+fn capped_and_stopping_steps_allocate_nothing() {
+    use corobot_safety::safety::qp::QpSettings;
+    use corobot_safety::safety::Status;
+    let robot = Robot::builtin("m16ib").unwrap();
+    let body = HumanDescription::body10();
+    for (copies, cap) in [(1, Some(1)), (10, None)] {
+        let mut settings = common::human_settings(&body, 0.05);
+        settings.human_radius = settings.human_radius.repeat(copies);
+        settings.min_distance = settings.min_distance.repeat(copies);
+        let qp = QpSettings::default().max_active_set_steps(cap);
+        let mut controller = Controller::with_qp_settings(robot.clone(), settings, qp).unwrap();
+        let mut inputs = ControllerInputs::new(10 * copies);
+        let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+        let (mut allocated, mut capped, mut stopped, mut modified) = (0, 0, 0, 0);
+        for k in 0..400 {
+            let t = k as f64 * 0.05;
+            for h in 0..copies {
+                let (mut pose, rate) = Scenario::ellipse().sample(t + 1.3 * h as f64);
+                pose.yaw += 0.5 * h as f64;
+                inputs.human[10 * h..10 * h + 10].copy_from_slice(&body10_motion(&pose, &rate));
+            }
+            let mut goal = robot.home();
+            goal[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
+            inputs.q = q;
+            inputs.dq = dq;
+            inputs.u_ref = (goal - q) * 4.0 - dq * 4.0;
+            let (out, n, record) = counted_step(&mut controller, &inputs);
+            allocated += n;
+            capped += record.capped;
+            stopped += (out.status == Status::NoFeasible) as usize;
+            modified += out.active as usize;
+            q += dq * 0.05 + out.u * (0.5 * 0.05 * 0.05);
+            dq += out.u * 0.05;
+        }
+        println!("{copies} human(s), cap {cap:?}: {modified} modified, {capped} capped solves, {stopped} stops");
+        assert_eq!(
+            allocated, 0,
+            "allocations with {copies} human(s), cap {cap:?}"
+        );
+        assert!(modified > 50, "{modified} modified steps");
+        if cap.is_some() {
+            assert!(
+                capped > 0 && stopped > 0,
+                "{capped} capped solves, {stopped} stops"
+            );
+        }
+    }
 }

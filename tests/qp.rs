@@ -571,7 +571,7 @@ fn random_maybe_infeasible_problem(rng: &mut StdRng) -> Problem {
 #[test]
 fn dual_active_set_agrees_with_the_interior_point_solver_on_feasibility() {
     let mut rng = StdRng::seed_from_u64(17);
-    let (mut infeasible, mut solved) = (0, 0);
+    let (mut infeasible, mut solved, mut stuck) = (0, 0, 0);
     for _ in 0..1500 {
         let p = random_maybe_infeasible_problem(&mut rng);
         let fast = p.solve(QpSettings::default());
@@ -585,12 +585,15 @@ fn dual_active_set_agrees_with_the_interior_point_solver_on_feasibility() {
             }
             // Clarabel may stop short of a verdict on a nearly degenerate problem.
             (_, Err(QpError::SolverFailed(_))) => {}
+            // Rounding may break the dual active set's working set; it then says so (no
+            // answer) and the controller treats the level as unsolved.
+            (Err(QpError::NumericallyStuck), _) => stuck += 1,
             _ => panic!("verdicts differ: {fast:?} vs {ipm:?}"),
         }
     }
     assert!(
-        infeasible > 200 && solved > 200,
-        "{infeasible} infeasible, {solved} solved"
+        infeasible > 200 && solved > 200 && stuck <= 3,
+        "{infeasible} infeasible, {solved} solved, {stuck} stuck"
     );
 }
 
@@ -631,4 +634,171 @@ fn interior_point_solver_honours_the_configured_tolerance() {
         tight_error < loose_error,
         "argmin error {tight_error} (tight) vs {loose_error} (loose)"
     );
+}
+
+/// Every general row of `p` and its box, evaluated directly: the largest violation (units of
+/// `a^T u`, relative to the row norm).
+fn worst_violation(p: &Problem, u: &JointVector) -> f64 {
+    p.all_constraints()
+        .iter()
+        .map(|(a, b)| {
+            let au: f64 = (0..p.n).map(|j| a[j] * u[j]).sum();
+            (au - b) / a.norm().max(1.0)
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Rows as the controller writes them for many pairs near at once: up to 128 rows whose
+/// directions cluster around a few gradients (pairs of one robot capsule with the capsules of
+/// one human, reactive and forward-looking twins), right-hand sides that may contradict.
+fn crowded_problem(rng: &mut StdRng) -> Problem {
+    let mut p = random_problem(rng);
+    let n = 6;
+    p.n = n;
+    p.q = random_spd(rng, n);
+    for j in 0..n {
+        p.lo[j] = rng.gen_range(-3.0..-0.5);
+        p.hi[j] = rng.gen_range(0.5..3.0);
+        p.u_ref[j] = rng.gen_range(-4.0..4.0);
+    }
+    let clusters = rng.gen_range(1..=12);
+    let centres: Vec<JointVector> = (0..clusters)
+        .map(|_| JointVector::from_fn(|j, _| if j < n { rng.gen_range(-2.0..2.0) } else { 0.0 }))
+        .collect();
+    let count = rng.gen_range(20..=128);
+    p.rows = (0..count)
+        .map(|k| {
+            let spread = rng.gen_range(0.0..0.3);
+            let a = centres[k % clusters]
+                + JointVector::from_fn(|j, _| {
+                    if j < n {
+                        rng.gen_range(-spread..spread)
+                    } else {
+                        0.0
+                    }
+                });
+            let b = a.dot(&p.u_ref) - rng.gen_range(-1.0..3.0);
+            LinearConstraint::new(a, b)
+        })
+        .collect();
+    p
+}
+
+/// One solve with a QP sized for its rows and the given step cap (`None`: the default).
+fn solve_capped(p: &Problem, cap: Option<u32>) -> Result<QpSolution, QpError> {
+    let settings = QpSettings::default().max_active_set_steps(cap);
+    let mut qp = SafeControlQp::new(p.n, p.rows.len().max(8), settings).unwrap();
+    qp.solve(&p.q, &p.u_ref, &p.rows, &p.lo, &p.hi)
+}
+
+/// The default cap is never the binding limit on generated problems: the most steps any solve
+/// takes, over families of few rows, contradictory rows and crowds of up to 128 rows, stays
+/// well below `4 (rows + 2 n) + 10`. The worst case observed is printed (it justifies the cap
+/// in the README). Every answer of the capped method is feasible by direct evaluation and,
+/// where Clarabel solves too, the same.
+#[test]
+fn dual_active_set_steps_stay_below_the_default_cap_and_agree_with_clarabel() {
+    let mut rng = StdRng::seed_from_u64(41);
+    type Family = fn(&mut StdRng) -> Problem;
+    let families: [(&str, Family, usize); 3] = [
+        ("few rows", random_problem, 1500),
+        ("contradictory", random_maybe_infeasible_problem, 1500),
+        ("crowded, up to 128 rows", crowded_problem, 400),
+    ];
+    for (name, family, count) in families {
+        let (mut most_steps, mut worst_share, mut compared, mut stuck) = (0, 0.0f64, 0, 0);
+        for _ in 0..count {
+            let p = family(&mut rng);
+            let cap = corobot_safety::safety::qp::default_step_cap(p.rows.len(), p.n);
+            match solve_capped(&p, None) {
+                Ok(s) => {
+                    assert!(
+                        worst_violation(&p, &s.u) <= 1e-8,
+                        "{name}: infeasible answer"
+                    );
+                    if s.path == QpPath::ActiveSet {
+                        most_steps = most_steps.max(s.iterations);
+                        worst_share = worst_share.max(f64::from(s.iterations) / f64::from(cap));
+                    }
+                    let ipm = p.solve(QpSettings::default().method(QpMethod::InteriorPointOnly));
+                    if let Ok(ipm) = ipm {
+                        let scale = ipm.u.norm().max(1.0);
+                        assert!(
+                            (s.u - ipm.u).norm() <= 1e-6 * scale,
+                            "{name}: {} vs {}",
+                            s.u,
+                            ipm.u
+                        );
+                        compared += 1;
+                    }
+                }
+                Err(QpError::Infeasible) => {}
+                Err(QpError::NumericallyStuck) => stuck += 1,
+                Err(e) => panic!("{name}: {e}"),
+            }
+        }
+        eprintln!(
+            "{name}: most steps {most_steps}, at most {:.0}% of the cap; {compared} compared with Clarabel, {stuck} stuck",
+            100.0 * worst_share
+        );
+        assert!(
+            worst_share < 0.5,
+            "{name}: a solve used {worst_share} of the cap"
+        );
+        assert!(compared >= count / 10, "{name}: only {compared} compared");
+        assert!(stuck * 100 <= count, "{name}: {stuck} stuck");
+    }
+}
+
+/// A tighter cap is exact or an error, never a wrong answer: a problem the uncapped method
+/// solves in `k` steps is solved identically under any cap `>= k` and is
+/// [`QpError::StepCapReached`] under any cap below `k`.
+#[test]
+fn a_solve_that_reaches_the_step_cap_is_an_error_never_an_answer() {
+    let mut rng = StdRng::seed_from_u64(43);
+    let (mut capped, mut exact) = (0, 0);
+    for _ in 0..400 {
+        let p = crowded_problem(&mut rng);
+        let Ok(full) = solve_capped(&p, None) else {
+            continue;
+        };
+        if full.path != QpPath::ActiveSet {
+            continue;
+        }
+        let cap = rng.gen_range(1..=full.iterations + 2);
+        match solve_capped(&p, Some(cap)) {
+            Ok(s) => {
+                assert!(
+                    cap >= full.iterations,
+                    "answer under cap {cap} < {}",
+                    full.iterations
+                );
+                assert_eq!(s.u, full.u);
+                exact += 1;
+            }
+            Err(QpError::StepCapReached(c)) => {
+                assert_eq!(c, cap);
+                assert!(
+                    cap < full.iterations,
+                    "cap {cap} reached by a {}-step solve",
+                    full.iterations
+                );
+                capped += 1;
+            }
+            Err(e) => panic!("{e}"),
+        }
+    }
+    assert!(
+        capped >= 30 && exact >= 10,
+        "{capped} capped, {exact} exact"
+    );
+}
+
+#[test]
+fn a_zero_step_cap_is_rejected() {
+    let settings = QpSettings::default().max_active_set_steps(Some(0));
+    assert!(matches!(
+        SafeControlQp::new(2, 4, settings),
+        Err(QpError::InvalidProblem(_))
+    ));
 }

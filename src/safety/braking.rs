@@ -1,7 +1,7 @@
 //! The safe stop (status 3 and 4): brake within the input bounds and report the index as at
 //! contact.
 
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot};
+use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::io::{ControllerOutputs, Status};
 use super::limits::{ControlMap, InputBox};
@@ -52,7 +52,11 @@ pub(super) fn safe_stop(
 /// the one whose acceleration is closest to the braking one in the inertia metric (a small QP):
 /// clamping joint by joint would let the coupling speed up another joint. With `hard` rows the
 /// brake is the input closest to that one which keeps them (a plain brake can still close on a
-/// human inside dmin, or run a joint past its limit); if none does, the plain brake.
+/// human inside dmin, or run a joint past its limit).
+///
+/// Bounded: one QP solve of the dual active set within its step cap (no interior point). Should
+/// it fail (cap reached, or no input keeps every hard row), the closed form of
+/// [`closed_form_brake`]: no iteration at all.
 ///
 /// Finite by construction: the speeds are first clamped to the physical range that input
 /// validation accepts (a faster joint is braked as from that speed, with the full input
@@ -76,31 +80,109 @@ fn brake(
         v.clamp(-bound, bound)
     });
     let accel = -dq / dt;
-    let InputBox { lo, hi } = InputBox::of(robot);
-    let clamped = |wanted: JointVector| wanted.zip_zip_map(&lo, &hi, |w, l, h| w.clamp(l, h));
-    // The braking input and the metric in which another input is closest to it.
-    let (wanted, metric) = match robot.input_kind() {
-        InputKind::Acceleration => (accel, JointMatrix::identity()),
-        InputKind::Torque => {
-            let (Some(map), Ok(m)) = (ControlMap::new(robot, q, &dq), robot.mass_matrix(q)) else {
-                return JointVector::zeros();
-            };
-            (m * (accel - map.b), map.a)
-        }
+    let robot_box = InputBox::of(robot);
+    let bounds = hard.map_or(&robot_box, |h| h.bounds);
+    let clamped =
+        |wanted: JointVector| wanted.zip_zip_map(&bounds.lo, &bounds.hi, |w, l, h| w.clamp(l, h));
+    // The braking input, the metric in which another input is closest to it, and the input
+    // per unit acceleration (`u = M (q'' - b)`).
+    let (Some(map), Some(inertia)) = (
+        ControlMap::new(robot, q, &dq),
+        input_per_acceleration(robot, q),
+    ) else {
+        return JointVector::zeros();
     };
-    let kept = hard.and_then(|h| {
-        let b = h.bounds;
-        qp.solve(&metric, &wanted, h.rows, &b.lo, &b.hi).ok()
-    });
-    let u = match kept {
-        Some(solution) => solution.u,
-        // The metric is I for an acceleration robot: the closest input is the clamped one.
-        None if robot.input_kind() == InputKind::Acceleration => clamped(wanted),
-        None => match qp.solve(&metric, &wanted, &[], &lo, &hi) {
-            Ok(solution) => solution.u,
-            Err(_) => clamped(wanted),
-        },
+    let wanted = inertia * (accel - map.b);
+    let rows = hard.map_or(&[][..], |h| h.rows);
+    let u = match qp.solve(&map.a, &wanted, rows, &bounds.lo, &bounds.hi) {
+        Ok(solution) => solution.u,
+        Err(_) => closed_form_brake(&accel, &map, &inertia, rows, bounds),
     };
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
     clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
+}
+
+/// `M(q)` for a torque robot, the identity for an acceleration robot: the input per unit
+/// joint acceleration. `None` when the mass matrix cannot be computed.
+fn input_per_acceleration(robot: &Robot, q: &JointVector) -> Option<JointMatrix> {
+    match robot.input_kind() {
+        InputKind::Acceleration => Some(JointMatrix::identity()),
+        InputKind::Torque => robot.mass_matrix(q).ok(),
+    }
+}
+
+/// Relative size below which an entry of a hard row, written in joint accelerations, counts
+/// as zero: the row then bounds one joint's acceleration.
+const SINGLE_JOINT_TOLERANCE: f64 = 1e-9;
+
+/// The last resort of the safe stop, in closed form: every hard row that bounds a single
+/// joint's acceleration (the joint-limit rows of a torque robot, `A_j u + b_j` within the
+/// joint's viable range) narrows that joint's acceleration range; the braking acceleration
+/// clamped into those ranges, else (if its input leaves the box) the acceleration of zero
+/// input clamped into them, mapped to the input `u = M (q'' - b)`. The first of the two inside
+/// the box keeps every joint-limit row exactly; if neither is, the first, clamped into the box
+/// by the caller. Rows that couple joints (no-approach rows) are not looked at.
+fn closed_form_brake(
+    accel: &JointVector,
+    map: &ControlMap,
+    inertia: &JointMatrix,
+    rows: &[LinearConstraint],
+    bounds: &InputBox,
+) -> JointVector {
+    let (lo, hi) = single_joint_acceleration_ranges(map, inertia, rows);
+    let within =
+        |x: &JointVector| x.zip_zip_map(&lo, &hi, |v, l, h| if l <= h { v.clamp(l, h) } else { v });
+    let input = |ddq: JointVector| inertia * (ddq - map.b);
+    let in_box =
+        |u: &JointVector| (0..MAX_DOF).all(|j| bounds.lo[j] <= u[j] && u[j] <= bounds.hi[j]);
+    let braking = input(within(accel));
+    if in_box(&braking) {
+        return braking;
+    }
+    let coasting = input(within(&map.b));
+    if in_box(&coasting) {
+        coasting
+    } else {
+        braking
+    }
+}
+
+/// Per joint, the acceleration range `[lo, hi]` (rad/s^2, or the unit of `u` per unit `q''`)
+/// that the hard rows bounding only that joint's acceleration allow; infinite where none does.
+/// A row `a^T u <= beta` reads `c^T q'' <= beta + c^T b` with `c = M a` (`u = M (q'' - b)`).
+fn single_joint_acceleration_ranges(
+    map: &ControlMap,
+    inertia: &JointMatrix,
+    rows: &[LinearConstraint],
+) -> (JointVector, JointVector) {
+    let mut lo = JointVector::repeat(f64::NEG_INFINITY);
+    let mut hi = JointVector::repeat(f64::INFINITY);
+    for row in rows {
+        let c = inertia * row.a;
+        let (j, cj) = c
+            .iter()
+            .copied()
+            .enumerate()
+            .fold((0, 0.0_f64), |best, (k, v)| {
+                if v.abs() > best.1.abs() {
+                    (k, v)
+                } else {
+                    best
+                }
+            });
+        let single = cj != 0.0
+            && c.iter()
+                .enumerate()
+                .all(|(k, v)| k == j || v.abs() <= SINGLE_JOINT_TOLERANCE * cj.abs());
+        if !single {
+            continue;
+        }
+        let limit = (row.b + cj * map.b[j]) / cj;
+        if cj > 0.0 {
+            hi[j] = hi[j].min(limit);
+        } else {
+            lo[j] = lo[j].max(limit);
+        }
+    }
+    (lo, hi)
 }

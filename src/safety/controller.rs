@@ -62,7 +62,23 @@ pub struct Controller {
 impl Controller {
     /// A controller for `robot` with `settings` (one entry per human capsule).
     pub fn new(robot: Robot, settings: SafetySettings) -> Result<Self, ControllerError> {
+        Self::with_qp_settings(robot, settings, QpSettings::default())
+    }
+
+    /// [`Controller::new`] with other QP settings (tolerance, the dual active set's step cap);
+    /// the method must be [`super::qp::QpMethod::Auto`], the bounded one: the step never runs
+    /// the interior-point solver.
+    pub fn with_qp_settings(
+        robot: Robot,
+        settings: SafetySettings,
+        qp_settings: QpSettings,
+    ) -> Result<Self, ControllerError> {
         settings.validate()?;
+        if qp_settings.uses_interior_point() {
+            return Err(ControllerError::Qp(
+                "the controller solves with QpMethod::Auto only (bounded work)".into(),
+            ));
+        }
         let n_human = settings.human_radius.len();
         let n_robot = robot.capsule_count();
         // Up to one reactive and one forward-looking row per pair (the criterion is tunable).
@@ -75,7 +91,7 @@ impl Controller {
         // the farthest pairs beyond that are left out (see RowSet::push_safety).
         let safety_rows = (n_robot * n_human * rows_per_pair).min(MAX_QP_ROWS - limit_rows);
         let max_rows = safety_rows + limit_rows;
-        let qp = SafeControlQp::new(robot.dof(), max_rows, QpSettings::default())
+        let qp = SafeControlQp::new(robot.dof(), max_rows, qp_settings)
             .map_err(|e| ControllerError::Qp(e.to_string()))?;
         let predictor = Self::make_predictor(n_human, &settings)?;
         let limits = JointLimits::of(&robot)?;

@@ -5,7 +5,7 @@ use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::constraint_rows::{RowSet, SafetyRow};
 use super::limits::InputBox;
-use super::qp::{LinearConstraint, QpPath, SafeControlQp};
+use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp};
 use super::settings::SafetySettings;
 
 /// How far above the least achievable value a best-effort row is put (phi per second), so
@@ -17,8 +17,15 @@ const BEST_EFFORT_SLACK: f64 = 1e-6;
 pub struct SolveRecord {
     /// Path of the last successful solve; `None`: no QP solved, e.g. a safe stop.
     pub path: Option<QpPath>,
-    /// How many solves the margin relaxation took.
+    /// How many solves the margin relaxation took: at most `2 (2 + ceil(log2(eta_relaxations
+    /// + 1)))` (the strict level, "no worse", a bisection between them; all rows, then the
+    /// critical pair's).
     pub solves: u32,
+    /// How many of them stopped at the dual active set's step cap (a level counted as not
+    /// solved).
+    pub capped: u32,
+    /// Most dual active-set steps any of them took.
+    pub most_steps: u32,
 }
 
 /// The fixed terms of one step's QP: weight, baseline control and input box.
@@ -225,20 +232,31 @@ impl Ladder<'_> {
         }
     }
 
-    /// One QP solve of the current rows; counts the solve.
+    /// One QP solve of the current rows; counts the solve. A solve that reaches the step cap
+    /// (or whose working set rounding broke) counts as not solved, like an infeasible one: the
+    /// ladder goes on to a weaker level, and in the end to the safe stop.
     fn solve_rows(&mut self, relaxed: bool) -> Option<SafeControl> {
         self.record.solves += 1;
         let terms = self.terms;
-        let solution = self
-            .qp
-            .solve(
-                terms.weight,
-                terms.u_ref,
-                self.rows.rows(),
-                &terms.bounds.lo,
-                &terms.bounds.hi,
-            )
-            .ok()?;
+        let solved = self.qp.solve(
+            terms.weight,
+            terms.u_ref,
+            self.rows.rows(),
+            &terms.bounds.lo,
+            &terms.bounds.hi,
+        );
+        let solution = match solved {
+            Ok(solution) => solution,
+            Err(QpError::StepCapReached(cap)) => {
+                self.record.capped += 1;
+                self.record.most_steps = self.record.most_steps.max(cap);
+                return None;
+            }
+            Err(_) => return None,
+        };
+        if solution.path == QpPath::ActiveSet {
+            self.record.most_steps = self.record.most_steps.max(solution.iterations);
+        }
         self.record.path = Some(solution.path);
         Some(SafeControl {
             u: solution.u,

@@ -20,8 +20,11 @@ pub(super) enum DualOutcome {
     Solved(JointVector, u32),
     /// The rows contradict each other or the bounds.
     Infeasible,
-    /// Out of iterations or numerically stuck: ask the interior-point solver.
-    GaveUp,
+    /// The step cap was reached before the optimum.
+    CapReached,
+    /// Rounding broke the working set's independence (its Schur complement is not positive
+    /// definite).
+    Stuck,
 }
 
 /// The rows held active, with their multipliers (at most `n`: a row joins only when
@@ -53,14 +56,15 @@ impl WorkingSet {
 
 /// Solves the problem in `rows`; on success the multipliers of `rows` hold the answer's.
 ///
-/// [`DualOutcome::GaveUp`] (hand over to the interior-point solver) when the step budget runs
-/// out or rounding breaks the working set's independence.
-pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64) -> DualOutcome {
+/// At most `cap` steps (each one `O(n^3)` on the 8x8 blocks plus a scan of the rows):
+/// [`DualOutcome::CapReached`] when they run out, [`DualOutcome::Stuck`] when rounding breaks
+/// the working set's independence.
+pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64, cap: u32) -> DualOutcome {
     let mut working = WorkingSet::default();
     let mut du = JointVector::zeros();
     let mut steps = Steps {
         taken: 0,
-        budget: 4 * (rows.n_general + 2 * rows.n) as u32 + 10,
+        budget: cap,
     };
     while let Some(p) = most_violated_outside(rows, &working, &du, tol) {
         if let Err(outcome) = add_row(rows, metric, &mut working, &mut du, p, &mut steps) {
@@ -111,9 +115,9 @@ fn add_row(
     loop {
         steps.taken += 1;
         if steps.taken > steps.budget {
-            return Err(DualOutcome::GaveUp);
+            return Err(DualOutcome::CapReached);
         }
-        let (z, r) = step_directions(rows, metric, working, p, &w_p).ok_or(DualOutcome::GaveUp)?;
+        let (z, r) = step_directions(rows, metric, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
         let length = step_length(rows, working, p, du, &z, &r, p_gain);
         if length.dependent && length.blocking.is_none() {
             return Err(DualOutcome::Infeasible);
@@ -127,10 +131,7 @@ fn add_row(
         }
         added += t;
         if length.full <= length.partial() {
-            // Independent rows number at most n; one more means rounding hid a dependence.
-            if working.count == rows.n {
-                return Err(DualOutcome::GaveUp);
-            }
+            // Never with n rows working: `p` then counts as dependent, `full` is infinite.
             working.push(p, added);
             return Ok(());
         }
@@ -194,7 +195,9 @@ fn step_length(
         .map(|k| (k, working.multiplier[k] / r[k]))
         .min_by(|a, b| a.1.total_cmp(&b.1));
     let curvature = -rows.dir[p].dot(z);
-    let dependent = curvature <= DEPENDENCE_TOLERANCE * p_gain;
+    // With n independent rows working, every further row depends on them (`z` is zero but
+    // for rounding).
+    let dependent = working.count == rows.n || curvature <= DEPENDENCE_TOLERANCE * p_gain;
     let full = if dependent {
         f64::INFINITY
     } else {

@@ -1,4 +1,5 @@
-//! The interior-point fallback (Clarabel), built once with a fixed dense sparsity pattern and
+//! The interior-point reference solver (Clarabel, only for
+//! [`super::QpMethod::InteriorPointOnly`]), built once with a fixed dense sparsity pattern and
 //! only fed new data each solve, and the active-set polish of its answer.
 
 use clarabel::algebra::CscMatrix;

@@ -12,9 +12,14 @@
 //! 3. otherwise the dual active-set method of Goldfarb and Idnani ([`QpPath::ActiveSet`],
 //!    `dual_active_set.rs`), exact and finite for positive definite `Q`, which also proves
 //!    infeasibility without a solver;
-//! 4. should it give up, the interior-point solver Clarabel ([`QpPath::InteriorPoint`],
-//!    `interior_point.rs`), followed by an active-set polish that makes the KKT conditions hold
-//!    to rounding error.
+//!
+//! Every solve of [`QpMethod::Auto`] is bounded: the dual active set takes at most
+//! [`QpSettings::max_active_set_steps`] steps (default `4 (rows + 2 n) + 10`, see
+//! [`default_step_cap`]); a problem that exhausts them is [`QpError::StepCapReached`], never an
+//! open-ended solve. The interior-point solver Clarabel ([`QpPath::InteriorPoint`],
+//! `interior_point.rs`, followed by an active-set polish that makes the KKT conditions hold to
+//! rounding error) runs only with [`QpMethod::InteriorPointOnly`], a reference for the exact
+//! methods (it may allocate and takes up to 100 iterations); its solvers are built only then.
 //!
 //! Every row is normalised to a unit direction before solving, so the feasibility tolerance is a
 //! distance in the units of `u`. Only the first `n` entries of every vector and the leading
@@ -44,7 +49,8 @@ const SYMMETRY_TOLERANCE: f64 = 1e-9;
 /// Which methods may solve a problem whose `u_ref` is infeasible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum QpMethod {
-    /// Closed form for one active row, else the dual active set, else the interior point.
+    /// Closed form for one active row, else the dual active set within its step cap (bounded
+    /// work, no allocation); never the interior-point solver.
     Auto,
     /// The interior-point solver for every infeasible `u_ref` (a feasible one is still
     /// returned unchanged); a reference for the exact methods.
@@ -62,7 +68,22 @@ settings_with_setters! {
         method: QpMethod,
         /// Whether the interior-point answer is polished on its active set (default true).
         polish: bool,
+        /// Most dual active-set steps of one solve (`Some(k)`, k >= 1); `None` (default):
+        /// [`default_step_cap`] of the problem's rows.
+        max_active_set_steps: Option<u32>,
     }
+}
+
+/// The default cap on the dual active-set steps of one solve with `rows` general rows and `n`
+/// variables: `4 (rows + 2 n) + 10`.
+///
+/// Every step either adds a row to the working set or drops one, and a row joins at most
+/// once per time it is the most violated, so an exact solve takes `rows + 2 n` additions plus
+/// the drops between them; on generated problems (`tests/qp.rs`, up to 26 rows and 6 variables,
+/// and the controller's own problems in the case studies and adversarial families) the most
+/// steps observed are far below this cap (see the README's "Bounded work").
+pub fn default_step_cap(rows: usize, n: usize) -> u32 {
+    4 * (rows + 2 * n) as u32 + 10
 }
 
 impl Default for QpSettings {
@@ -71,17 +92,29 @@ impl Default for QpSettings {
             tolerance: 1e-9,
             method: QpMethod::Auto,
             polish: true,
+            max_active_set_steps: None,
         }
     }
 }
 
 impl QpSettings {
+    /// Whether these settings solve with the interior-point solver
+    /// ([`QpMethod::InteriorPointOnly`]): unbounded work that may allocate.
+    pub fn uses_interior_point(&self) -> bool {
+        self.method == QpMethod::InteriorPointOnly
+    }
+
     fn validate(&self) -> Result<(), QpError> {
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return Err(QpError::InvalidProblem(format!(
                 "tolerance must be positive and finite, got {}",
                 self.tolerance
             )));
+        }
+        if self.max_active_set_steps == Some(0) {
+            return Err(QpError::InvalidProblem(
+                "max_active_set_steps must be at least 1".into(),
+            ));
         }
         Ok(())
     }
@@ -155,18 +188,27 @@ pub enum QpError {
     /// The solver stopped without a trustworthy answer; the text says why.
     #[error("QP solver failed: {0}")]
     SolverFailed(String),
+    /// The dual active set used all its steps (the cap given, see
+    /// [`QpSettings::max_active_set_steps`]) without an answer.
+    #[error("the dual active set reached its cap of {0} steps")]
+    StepCapReached(u32),
+    /// Rounding broke the independence of the dual active set's working rows.
+    #[error("the dual active set lost the independence of its working rows")]
+    NumericallyStuck,
     /// Dimensions, non-finite data or a Q that is not symmetric positive definite.
     #[error("invalid QP: {0}")]
     InvalidProblem(String),
 }
 
-/// The safe-control modification QP with prebuilt interior-point solvers and buffers.
+/// The safe-control modification QP with its buffers (and, for
+/// [`QpMethod::InteriorPointOnly`], prebuilt interior-point solvers).
 pub struct SafeControlQp {
     n: usize,
     max_rows: usize,
     settings: QpSettings,
     rows: RowSet,
-    interior_point: InteriorPoint,
+    /// Built only for [`QpMethod::InteriorPointOnly`].
+    interior_point: Option<InteriorPoint>,
 }
 
 impl std::fmt::Debug for SafeControlQp {
@@ -193,10 +235,14 @@ impl SafeControlQp {
             )));
         }
         settings.validate()?;
+        let interior_point = match settings.method {
+            QpMethod::Auto => None,
+            QpMethod::InteriorPointOnly => Some(InteriorPoint::new(n, max_rows, &settings)?),
+        };
         Ok(Self {
             n,
             max_rows,
-            interior_point: InteriorPoint::new(n, max_rows, &settings)?,
+            interior_point,
             settings,
             rows: RowSet::new(n, max_rows),
         })
@@ -205,7 +251,9 @@ impl SafeControlQp {
     /// Closest control to `u_ref` in the `Q` metric that satisfies `rows` and `lo <= u <= hi`.
     ///
     /// Infinite bounds are allowed (no bound). `lo > hi` or contradictory rows give
-    /// [`QpError::Infeasible`].
+    /// [`QpError::Infeasible`]; with [`QpMethod::Auto`] a problem the dual active set cannot
+    /// finish within its cap gives [`QpError::StepCapReached`] (or
+    /// [`QpError::NumericallyStuck`]), never an interior-point solve.
     pub fn solve(
         &mut self,
         q: &JointMatrix,
@@ -222,21 +270,37 @@ impl SafeControlQp {
             self.rows.clear_multipliers();
             return Ok(self.solution(u_ref, &JointVector::zeros(), QpPath::Unconstrained, 0));
         };
-        if self.settings.method == QpMethod::Auto {
-            if let Some(du) = closed_form::project_onto_row(&mut self.rows, &metric, candidate, tol)
-            {
-                return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
-            }
-            match dual_active_set::solve(&mut self.rows, &metric, tol) {
-                DualOutcome::Solved(du, steps) => {
-                    return Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
-                }
-                DualOutcome::Infeasible => return Err(QpError::Infeasible),
-                DualOutcome::GaveUp => {}
-            }
-        }
-        let (du, iterations) = self.interior_point.solve(q, &metric, &mut self.rows)?;
+        let Some(interior_point) = self.interior_point.as_mut() else {
+            return self.solve_exactly(u_ref, &metric, candidate);
+        };
+        let (du, iterations) = interior_point.solve(q, &metric, &mut self.rows)?;
         Ok(self.solution(u_ref, &du, QpPath::InteriorPoint, iterations))
+    }
+
+    /// The bounded methods of [`QpMethod::Auto`]: the closed form onto `candidate`, the
+    /// farthest violated row, else the dual active set within its step cap.
+    fn solve_exactly(
+        &mut self,
+        u_ref: &JointVector,
+        metric: &Metric,
+        candidate: usize,
+    ) -> Result<QpSolution, QpError> {
+        let tol = self.settings.tolerance;
+        if let Some(du) = closed_form::project_onto_row(&mut self.rows, metric, candidate, tol) {
+            return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
+        }
+        let cap = self
+            .settings
+            .max_active_set_steps
+            .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n));
+        match dual_active_set::solve(&mut self.rows, metric, tol, cap) {
+            DualOutcome::Solved(du, steps) => {
+                Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
+            }
+            DualOutcome::Infeasible => Err(QpError::Infeasible),
+            DualOutcome::CapReached => Err(QpError::StepCapReached(cap)),
+            DualOutcome::Stuck => Err(QpError::NumericallyStuck),
+        }
     }
 
     fn validate_input(
