@@ -56,8 +56,8 @@ llvm-lipo-14 -create \
     "$target_dir/aarch64-apple-darwin/ship/libcorobot_safety.dylib" \
     -output "$darwin64"
 
-echo "== package FMUs into target/fmu (linux64, win64, darwin64)"
-cargo run --quiet --bin package_fmus -- --out target/fmu \
+echo "== package FMUs into target/fmu (linux64, win64, darwin64), and the two-human controllers"
+cargo run --quiet --bin package_fmus -- --out target/fmu --humans 2 \
     --lib-linux64 "$linux64" --lib-win64 "$win64" --lib-darwin64 "$darwin64"
 
 echo "== SSP archives into target/ssp"

@@ -44,6 +44,9 @@ from . import enumerations, ssp
 
 #: Evaluation order of the roles within one communication step.
 ROLE_ORDER = ("ArmPlant", "Human", "Baseline", "SafetyController")
+#: Roles of which a system may hold several components (e.g. two Human FMUs feeding one
+#: `SafetyController_<robot>_h2`); `CoSimResult.role` then names the first of them.
+REPEATABLE_ROLES = ("Human",)
 
 _C_TYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 _NP_TYPES = {"Real": np.float64, "Integer": np.int32, "Boolean": np.int32}
@@ -344,7 +347,9 @@ class CoSimulation:
                     comp.name, Path(fmu_dir) / comp.source, logging_on
                 )
             self.order = self._evaluation_order()
-            self.roles = {inst.role: inst.name for inst in self.order}
+            self.roles = {}
+            for inst in self.order:
+                self.roles.setdefault(inst.role, inst.name)
             self._plans = self._wire()
         except BaseException:
             self.free()
@@ -357,9 +362,11 @@ class CoSimulation:
                     f"{inst.name}: unknown role '{inst.role}' (model {inst.model_identifier}); "
                     f"known: {ROLE_ORDER}"
                 )
-        roles = [i.role for i in self.instances.values()]
+        roles = [i.role for i in self.instances.values() if i.role not in REPEATABLE_ROLES]
         if len(set(roles)) != len(roles):
-            raise WiringError(f"one component per role expected, got {roles}")
+            raise WiringError(
+                f"one component per role expected (except {REPEATABLE_ROLES}), got {roles}"
+            )
         return sorted(self.instances.values(), key=lambda i: ROLE_ORDER.index(i.role))
 
     def _connections(self) -> list[ssp.Connection]:

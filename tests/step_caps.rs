@@ -1,0 +1,336 @@
+//! The caps of a step's iterative parts, hit on purpose: a dual active set capped at a step or
+//! two (every multi-row level then counts as unsolved, the relaxation ladder runs out and the
+//! safe stop's own QP gives up too), and ten humans walking at the arm (more pairs than the
+//! QP's 128 rows). Every control is checked against an independent truth: the input box and
+//! the joint limits one sample later, and the critical pair's safety index by the exact capsule
+//! geometry and finite differences along the motion the control produces.
+
+mod common;
+
+use corobot_safety::geometry::{capsule_distance, CapsuleMotion};
+use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
+use corobot_safety::robot::{JointVector, Robot};
+use corobot_safety::safety::qp::{QpMethod, QpSettings, MAX_QP_ROWS};
+use corobot_safety::safety::{
+    Controller, ControllerInputs, ControllerOutputs, SafetySettings, Status,
+};
+
+/// Time step of the finite differences along the motion (s).
+const PROBE: f64 = 1e-4;
+
+/// Tolerance of the finite-difference check of `phi + h phi'` (phi units).
+const INDEX_TOLERANCE: f64 = 1e-5;
+
+/// What one pair's safety index does under a control `u` of an acceleration robot, from the
+/// exact distance along `q(s) = q + dq s + u s^2/2` and the humans moving at their velocities.
+struct PairIndex {
+    /// Distance over the pair's minimum distance.
+    closeness: f64,
+    /// Safety index now.
+    phi: f64,
+    /// `phi + h phi'` with the look-ahead `h` of the forward-looking rows.
+    forward: f64,
+}
+
+/// The exact distance of robot capsule `r` and human capsule `j` at time `s` along the motion.
+fn distance_at(
+    robot: &Robot,
+    settings: &SafetySettings,
+    inputs: &ControllerInputs,
+    u: &JointVector,
+    (r, j): (usize, usize),
+    s: f64,
+) -> f64 {
+    let q = inputs.q + inputs.dq * s + u * (0.5 * s * s);
+    let arm = robot.capsule_world(&robot.forward_kinematics(&q), r);
+    let m = inputs.human[j];
+    let moved = CapsuleMotion {
+        a: m.a + m.va * s,
+        b: m.b + m.vb * s,
+        ..m
+    };
+    capsule_distance(&arm, &moved.capsule(settings.human_radius[j])).distance
+}
+
+/// [`PairIndex`] of robot capsule `r` and human capsule `j` under `u`, by central differences.
+fn pair_index(
+    controller: &Controller,
+    inputs: &ControllerInputs,
+    u: &JointVector,
+    pair: (usize, usize),
+) -> PairIndex {
+    let (robot, settings) = (controller.robot(), controller.effective_settings());
+    let d = |s| distance_at(robot, settings, inputs, u, pair, s);
+    let (before, now, after) = (d(-PROBE), d(0.0), d(PROBE));
+    let rate = (after - before) / (2.0 * PROBE);
+    let curvature = (after - 2.0 * now + before) / (PROBE * PROBE);
+    let dmin = settings.capsule_dmin(pair.1);
+    let value = settings.index.evaluate(now, rate, dmin, settings.gamma);
+    let phi_rate = value.dphi_dd * rate + value.dphi_ddot * curvature;
+    PairIndex {
+        closeness: now / dmin,
+        phi: value.phi,
+        forward: value.phi + settings.look_ahead() * phi_rate,
+    }
+}
+
+/// The pair with the smallest distance over its minimum distance, by brute force.
+fn critical_pair(controller: &Controller, inputs: &ControllerInputs) -> (usize, usize) {
+    let robot = controller.robot();
+    let mut best = (f64::INFINITY, (0, 0));
+    for r in 0..robot.capsule_count() {
+        for j in 0..inputs.human.len() {
+            let c = pair_index(controller, inputs, &inputs.u_ref, (r, j)).closeness;
+            if c < best.0 {
+                best = (c, (r, j));
+            }
+        }
+    }
+    best.1
+}
+
+/// The least `phi + h phi'` of `pair` over the robot's input box: the index is affine in the
+/// acceleration, so its gradient comes from one difference per joint.
+fn least_forward_in_box(
+    controller: &Controller,
+    inputs: &ControllerInputs,
+    pair: (usize, usize),
+) -> f64 {
+    let robot = controller.robot();
+    let base = JointVector::zeros();
+    let at_base = pair_index(controller, inputs, &base, pair).forward;
+    let u_max = robot.u_max();
+    (0..robot.dof())
+        .map(|j| {
+            let mut unit = base;
+            unit[j] = 1.0;
+            let slope = pair_index(controller, inputs, &unit, pair).forward - at_base;
+            -slope.abs() * u_max[j]
+        })
+        .sum::<f64>()
+        + at_base
+}
+
+/// Counts of what the checked steps were.
+#[derive(Default, Debug)]
+struct Seen {
+    modified: usize,
+    stopped: usize,
+    capped_solves: u32,
+    most_steps: u32,
+}
+
+/// Asserts that `out` is a safe control for `inputs` of an acceleration robot; returns its
+/// status. Input box and joint limits one sample later always; for a modified control the
+/// critical pair (found by brute force) does not get worse over the look-ahead unless no input
+/// in the box can keep it from it; a safe stop brakes (no joint speeds up).
+fn assert_safe(controller: &Controller, inputs: &ControllerInputs, out: &ControllerOutputs) {
+    let robot = controller.robot();
+    let dt = controller.effective_settings().dt;
+    let (u_max, q_min, q_max, dq_max) =
+        (robot.u_max(), robot.q_min(), robot.q_max(), robot.dq_max());
+    for j in 0..robot.dof() {
+        assert!(
+            out.u[j].abs() <= u_max[j] * (1.0 + 1e-12),
+            "u[{j}] = {} outside the box",
+            out.u[j]
+        );
+        let (v, next) = (
+            inputs.dq[j] + out.u[j] * dt,
+            inputs.q[j] + inputs.dq[j] * dt + out.u[j] * (0.5 * dt * dt),
+        );
+        assert!(
+            next >= q_min[j] - 1e-9 && next <= q_max[j] + 1e-9,
+            "joint {j} leaves its range"
+        );
+        assert!(
+            v.abs() <= dq_max[j] + 1e-9,
+            "joint {j} exceeds its speed limit"
+        );
+    }
+    match out.status {
+        Status::PassThrough => assert_eq!(out.u, inputs.u_ref),
+        Status::Modified | Status::Relaxed => {
+            let pair = critical_pair(controller, inputs);
+            let with_ref = pair_index(controller, inputs, &inputs.u_ref, pair);
+            if with_ref.forward < 0.0 {
+                return; // The critical pair asked for no row.
+            }
+            let got = pair_index(controller, inputs, &out.u, pair);
+            let allowed = got
+                .phi
+                .max(0.0)
+                .max(least_forward_in_box(controller, inputs, pair));
+            assert!(
+                got.forward <= allowed + INDEX_TOLERANCE,
+                "status {:?}: critical pair {pair:?} goes to phi + h phi' = {} > {allowed}",
+                out.status,
+                got.forward
+            );
+        }
+        Status::NoFeasible => {
+            for j in 0..robot.dof() {
+                let v = inputs.dq[j] + out.u[j] * dt;
+                assert!(
+                    v.abs() <= inputs.dq[j].abs() + 1e-9,
+                    "the safe stop speeds joint {j} up"
+                );
+            }
+        }
+        Status::InvalidInput => panic!("valid inputs answered status 4"),
+    }
+}
+
+/// A closed loop of the m16ib following a moving goal while `humans` walk (poses at `t`), with
+/// the controller checked at every step by [`assert_safe`].
+fn closed_loop(
+    mut controller: Controller,
+    steps: usize,
+    humans: impl Fn(f64) -> Vec<CapsuleMotion>,
+) -> Seen {
+    let robot = controller.robot().clone();
+    let dt = controller.effective_settings().dt;
+    let mut inputs = ControllerInputs::new(controller.settings().human_radius.len());
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let mut seen = Seen::default();
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        inputs.human.copy_from_slice(&humans(t));
+        let mut goal = robot.home();
+        goal[0] = std::f64::consts::FRAC_PI_2 + 0.6 * (0.5 * t).sin();
+        goal[1] += 0.3 * (0.3 * t).sin();
+        inputs.q = q;
+        inputs.dq = dq;
+        inputs.u_ref = ((goal - q) * 6.0 - dq * 4.0).zip_map(&robot.u_max(), |u, m| u.clamp(-m, m));
+        let out = controller.step(&inputs);
+        controller.commit(&inputs);
+        assert_safe(&controller, &inputs, &out);
+        let record = controller.last_solve();
+        seen.capped_solves += record.capped;
+        seen.most_steps = seen.most_steps.max(record.most_steps);
+        seen.modified += matches!(out.status, Status::Modified | Status::Relaxed) as usize;
+        seen.stopped += (out.status == Status::NoFeasible) as usize;
+        q += dq * dt + out.u * (0.5 * dt * dt);
+        dq += out.u * dt;
+    }
+    seen
+}
+
+/// The m16ib controller with the body10 human `copies` times and the given QP settings.
+fn m16ib_controller(copies: usize, qp: QpSettings) -> Controller {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let body = HumanDescription::body10();
+    let mut settings = common::human_settings(&body, robot.sample_time());
+    settings.human_radius = settings.human_radius.repeat(copies);
+    settings.min_distance = settings.min_distance.repeat(copies);
+    Controller::with_qp_settings(robot, settings, qp).unwrap()
+}
+
+/// A walker passing in front of the arm in a straight line at constant speed: the exact
+/// future of every human capsule is its velocity, as the finite differences assume.
+fn passing_walker(t: f64) -> Vec<CapsuleMotion> {
+    let speed = 0.45;
+    let pose = HumanPose {
+        x: -3.0 + speed * t,
+        y: 0.9,
+        yaw: 0.0,
+        arm_reach: 0.6,
+    };
+    let rate = HumanPoseRate {
+        x: speed,
+        ..HumanPoseRate::default()
+    };
+    body10_motion(&pose, &rate).to_vec()
+}
+
+#[test]
+fn a_dual_active_set_capped_at_one_or_two_steps_still_gives_safe_controls() {
+    for cap in [1, 2] {
+        let qp = QpSettings::default().max_active_set_steps(Some(cap));
+        let seen = closed_loop(m16ib_controller(1, qp), 1500, passing_walker);
+        println!("cap {cap}: {seen:?}");
+        // The caps were hit, the ladder ran out (safe stops), and it still solved elsewhere.
+        assert!(seen.capped_solves > 20, "cap {cap}: {seen:?}");
+        assert!(
+            seen.stopped > 5 && seen.modified > 20,
+            "cap {cap}: {seen:?}"
+        );
+    }
+}
+
+#[test]
+fn the_default_cap_gives_safe_controls_without_stopping_more() {
+    let capped = closed_loop(
+        m16ib_controller(1, QpSettings::default().max_active_set_steps(Some(1))),
+        1500,
+        passing_walker,
+    );
+    let default = closed_loop(
+        m16ib_controller(1, QpSettings::default()),
+        1500,
+        passing_walker,
+    );
+    println!("default cap: {default:?}; one step: {capped:?}");
+    assert_eq!(
+        default.capped_solves, 0,
+        "the default cap was reached: {default:?}"
+    );
+    assert!(default.modified > 50, "{default:?}");
+    assert!(
+        default.stopped < capped.stopped,
+        "{default:?} vs {capped:?}"
+    );
+}
+
+/// Ten humans walking at the arm from all sides: more pairs ask for a row than the QP holds.
+fn ten_humans_closing_in(t: f64) -> Vec<CapsuleMotion> {
+    (0..10)
+        .flat_map(|h| {
+            let azimuth = std::f64::consts::TAU * h as f64 / 10.0 + 0.2;
+            let (start, speed) = (2.2 + 0.1 * (h % 3) as f64, 0.8);
+            let radius = (start - speed * t).max(0.55);
+            let walking = if radius > 0.55 { speed } else { 0.0 };
+            let pose = HumanPose {
+                x: radius * azimuth.cos(),
+                y: radius * azimuth.sin(),
+                yaw: azimuth + std::f64::consts::PI,
+                arm_reach: 0.5,
+            };
+            let rate = HumanPoseRate {
+                x: -walking * azimuth.cos(),
+                y: -walking * azimuth.sin(),
+                ..HumanPoseRate::default()
+            };
+            body10_motion(&pose, &rate)
+        })
+        .collect()
+}
+
+#[test]
+fn ten_humans_near_fill_the_qp_and_still_get_safe_controls() {
+    let controller = m16ib_controller(10, QpSettings::default());
+    // How many pairs would ask for a forward-looking row, counted independently at the
+    // moment the humans stop around the arm.
+    let robot = controller.robot().clone();
+    let mut inputs = ControllerInputs::new(100);
+    inputs.q = robot.home();
+    inputs.human.copy_from_slice(&ten_humans_closing_in(2.0));
+    inputs.u_ref = JointVector::zeros();
+    let asking = (0..robot.capsule_count())
+        .flat_map(|r| (0..100).map(move |j| (r, j)))
+        .filter(|&pair| pair_index(&controller, &inputs, &inputs.u_ref, pair).forward >= 0.0)
+        .count();
+    println!("{asking} pairs ask for a row");
+    assert!(asking > MAX_QP_ROWS, "only {asking} pairs ask for a row");
+    let seen = closed_loop(controller, 300, ten_humans_closing_in);
+    println!("{seen:?}");
+    assert!(seen.modified + seen.stopped > 50, "{seen:?}");
+}
+
+#[test]
+fn the_controller_refuses_the_interior_point_method() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let settings = common::human_settings(&HumanDescription::body10(), robot.sample_time());
+    let qp = QpSettings::default().method(QpMethod::InteriorPointOnly);
+    assert!(Controller::with_qp_settings(robot, settings, qp).is_err());
+}
