@@ -67,12 +67,24 @@ fn h2_controller_declares_twenty_capsules_with_the_body10_clearances() {
 /// robot capsule and all 20 human capsules, for random arm states and two random walkers.
 #[test]
 fn h2_controller_distance_matches_brute_force() {
+    assert_distance_matches_brute_force(2, 200, 21);
+}
+
+/// The same for ten humans (100 capsules), the largest configuration the benchmark runs.
+#[test]
+fn h10_controller_distance_matches_brute_force() {
+    assert_distance_matches_brute_force(10, 60, 22);
+}
+
+/// `states` random arm states and `humans` random walkers: the `_h<humans>` controller's `d`
+/// and critical human capsule against a brute force over every capsule pair.
+fn assert_distance_matches_brute_force(humans: usize, states: usize, seed: u64) {
     let robot = Robot::builtin("m16ib").unwrap();
     let body = HumanDescription::body10();
-    let mut model = controller_h(2).build().unwrap();
+    let mut model = controller_h(humans).build().unwrap();
     model.exit_initialization(0.0).unwrap();
-    let mut rng = StdRng::seed_from_u64(21);
-    for _ in 0..200 {
+    let mut rng = StdRng::seed_from_u64(seed);
+    for _ in 0..states {
         let mut q = robot.home();
         for j in 0..robot.dof() {
             q[j] = rng.gen_range(robot.q_min()[j]..robot.q_max()[j]);
@@ -82,7 +94,7 @@ fn h2_controller_distance_matches_brute_force() {
                 .unwrap();
         }
         let mut capsules = Vec::new();
-        for _ in 0..2 {
+        for _ in 0..humans {
             let pose = HumanPose {
                 x: rng.gen_range(-2.5..2.5),
                 y: rng.gen_range(-2.5..2.5),

@@ -334,3 +334,83 @@ fn the_controller_refuses_the_interior_point_method() {
     let qp = QpSettings::default().method(QpMethod::InteriorPointOnly);
     assert!(Controller::with_qp_settings(robot, settings, qp).is_err());
 }
+
+/// The torque robot under the same caps: its safe stop's QP (joint-limit rows in the inertia
+/// metric) gives up too and the closed-form brake answers. Checked by the plant itself: the
+/// torque within the box, and the joints, integrated over the sample (RK4), within their
+/// position limits, while the baseline drives joint 1 into its limit.
+#[test]
+fn a_capped_torque_robot_keeps_its_box_and_joint_limits() {
+    use corobot_safety::human::{disk_motion, EllipseParams, Scenario};
+    let robot = Robot::builtin("planar2").unwrap();
+    let human = HumanDescription::disk_default();
+    let scenario = Scenario::Ellipse(EllipseParams {
+        center: [0.2, -0.6],
+        semi_axes: [0.05, 0.6],
+        angular_rate: 0.5,
+    });
+    let dt = robot.sample_time();
+    let (u_max, q_min, q_max, dq_max) =
+        (robot.u_max(), robot.q_min(), robot.q_max(), robot.dq_max());
+    for cap in [Some(1), None] {
+        let settings = common::human_settings(&human, dt);
+        let qp = QpSettings::default().max_active_set_steps(cap);
+        let mut controller = Controller::with_qp_settings(robot.clone(), settings, qp).unwrap();
+        let mut inputs = ControllerInputs::new(1);
+        let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+        let (mut capped, mut stopped, mut overshoot) = (0, 0, f64::NEG_INFINITY);
+        for k in 0..1200 {
+            let t = k as f64 * dt;
+            let (pose, rate) = scenario.sample(t);
+            inputs.human[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
+            // Joint 1 is sent past its upper limit and back, joint 2 swings.
+            let mut goal = JointVector::zeros();
+            goal[0] = if (t / 20.0).fract() < 0.5 {
+                q_max[0] + 0.5
+            } else {
+                0.0
+            };
+            goal[1] = 1.0 * (0.4 * t).sin();
+            let mass = robot.mass_matrix(&q).unwrap();
+            let bias = robot.bias_forces(&q, &dq).unwrap();
+            let u_ref = mass * ((goal - q) * 4.0 - dq * 4.0) + bias;
+            inputs.u_ref = u_ref.zip_map(&u_max, |u, m| u.clamp(-m, m));
+            inputs.q = q;
+            inputs.dq = dq;
+            let out = controller.step(&inputs);
+            controller.commit(&inputs);
+            capped += controller.last_solve().capped;
+            stopped += (out.status == Status::NoFeasible) as usize;
+            for j in 0..robot.dof() {
+                assert!(
+                    out.u[j].abs() <= u_max[j] * (1.0 + 1e-12),
+                    "cap {cap:?}: torque {j} outside the box"
+                );
+            }
+            for _ in 0..50 {
+                let u = out.u;
+                common::rk4_step(&mut q, &mut dq, dt / 50.0, |q, dq| {
+                    robot.forward_dynamics(q, dq, &u).unwrap()
+                });
+                for j in 0..robot.dof() {
+                    assert!(
+                        q[j] >= q_min[j] - 1e-6 && q[j] <= q_max[j] + 1e-6,
+                        "cap {cap:?}: joint {j} at {} leaves its range",
+                        q[j]
+                    );
+                    overshoot = overshoot.max(dq[j].abs() - dq_max[j]);
+                }
+            }
+        }
+        // Not asserted: the speed limit is held at the sample's start acceleration and drifts
+        // under the held torque (src/safety/limits.rs); observed up to 1.5e-2 rad/s over
+        // planar2's 1 rad/s in this loop, with the default cap too.
+        println!("cap {cap:?}: {capped} capped solves, {stopped} safe stops, speed overshoot {overshoot:.1e} rad/s");
+        if cap.is_some() {
+            assert!(
+                capped > 20 && stopped > 5,
+                "cap {cap:?}: {capped} capped, {stopped} stops"
+            );
+        }
+    }
+}

@@ -186,3 +186,91 @@ fn single_joint_acceleration_ranges(
     }
     (lo, hi)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+    use crate::safety::constraint_rows::RowSet;
+    use crate::safety::limits::JointLimits;
+    use crate::safety::qp::QpSettings;
+
+    /// planar2's joint-limit rows at a random state within its limits: the closed-form brake
+    /// finds both rows of every joint, and wherever its input is in the box it keeps every row
+    /// (evaluated directly); it always brakes no joint faster than asked.
+    #[test]
+    fn closed_form_brake_keeps_the_joint_limit_rows_of_a_torque_robot() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&robot).unwrap();
+        let (dt, n) = (robot.sample_time(), robot.dof());
+        let bounds = InputBox::of(&robot);
+        let mut rng = SplitMix64::new(5);
+        let mut kept = 0;
+        for _ in 0..500 {
+            let mut q = JointVector::zeros();
+            let mut dq = JointVector::zeros();
+            for j in 0..n {
+                q[j] = rng.uniform(robot.q_min()[j] * 0.9, robot.q_max()[j] * 0.9);
+                dq[j] = rng.uniform(-robot.dq_max()[j], robot.dq_max()[j]) * 0.5;
+            }
+            let map = ControlMap::new(&robot, &q, &dq).unwrap();
+            let inertia = input_per_acceleration(&robot, &q).unwrap();
+            let mut rows = RowSet::with_capacity(0, 4 * n);
+            limits.push_rows(&q, &dq, dt, &map, &mut rows);
+            let (lo, hi) = single_joint_acceleration_ranges(&map, &inertia, rows.rows());
+            assert!((0..n).all(|j| lo[j].is_finite() && hi[j].is_finite()));
+            let accel = -dq / dt;
+            let u = closed_form_brake(&accel, &map, &inertia, rows.rows(), &bounds);
+            let in_box = (0..n).all(|j| bounds.lo[j] <= u[j] && u[j] <= bounds.hi[j]);
+            if in_box {
+                for row in rows.rows() {
+                    let slack = row.b - row.a.dot(&u);
+                    assert!(
+                        slack >= -1e-9 * row.a.norm().max(1.0),
+                        "row violated by {slack}"
+                    );
+                }
+                kept += 1;
+            }
+        }
+        assert!(kept > 250, "only {kept} of 500 brakes inside the box");
+    }
+
+    /// A safe stop whose QP is capped at one step still answers within the box and keeps the
+    /// joint-limit rows where the closed form's input is in the box.
+    #[test]
+    fn a_capped_safe_stop_falls_back_to_the_closed_form() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&robot).unwrap();
+        let dt = robot.sample_time();
+        let bounds = InputBox::of(&robot);
+        let settings = QpSettings::default().max_active_set_steps(Some(1));
+        let mut qp = SafeControlQp::new(robot.dof(), 8, settings).unwrap();
+        let q = JointVector::from_column_slice(&[2.9, -1.0, 0., 0., 0., 0., 0., 0.]);
+        let dq = JointVector::from_column_slice(&[0.9, -0.8, 0., 0., 0., 0., 0., 0.]);
+        let map = ControlMap::new(&robot, &q, &dq).unwrap();
+        let mut rows = RowSet::with_capacity(0, 8);
+        limits.push_rows(&q, &dq, dt, &map, &mut rows);
+        let hard = HardRows {
+            rows: rows.rows(),
+            bounds: &bounds,
+        };
+        let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
+        let inertia = input_per_acceleration(&robot, &q).unwrap();
+        let closed = closed_form_brake(&(-dq / dt), &map, &inertia, rows.rows(), &bounds);
+        let uncapped = brake(
+            &robot,
+            &q,
+            &dq,
+            dt,
+            &mut SafeControlQp::new(robot.dof(), 8, QpSettings::default()).unwrap(),
+            Some(hard),
+        );
+        assert!((0..2).all(|j| bounds.lo[j] <= u[j] && u[j] <= bounds.hi[j]));
+        // Either the capped QP still solved (then as the uncapped one) or the closed form.
+        assert!(
+            u == uncapped || u == closed,
+            "{u} is neither {uncapped} nor {closed}"
+        );
+    }
+}

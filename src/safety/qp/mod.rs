@@ -77,11 +77,11 @@ settings_with_setters! {
 /// The default cap on the dual active-set steps of one solve with `rows` general rows and `n`
 /// variables: `4 (rows + 2 n) + 10`.
 ///
-/// Every step either adds a row to the working set or drops one, and a row joins at most
-/// once per time it is the most violated, so an exact solve takes `rows + 2 n` additions plus
-/// the drops between them; on generated problems (`tests/qp.rs`, up to 26 rows and 6 variables,
-/// and the controller's own problems in the case studies and adversarial families) the most
-/// steps observed are far below this cap (see the README's "Bounded work").
+/// Every step adds the most violated row to the working set or drops one from it, so an
+/// exact solve takes about as many steps as rows end up active, plus the drops. The most
+/// steps observed on generated problems (`tests/qp.rs`: up to 128 clustered rows and 6
+/// variables) and in the controller's closed loops (`tests/step_caps.rs`) stay below 20% of
+/// this cap; it only has to stop a solve that rounding sends cycling.
 pub fn default_step_cap(rows: usize, n: usize) -> u32 {
     4 * (rows + 2 * n) as u32 + 10
 }
