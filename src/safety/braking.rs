@@ -257,7 +257,8 @@ mod tests {
         };
         let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
         let inertia = input_per_acceleration(&robot, &q).unwrap();
-        let closed = closed_form_brake(&(-dq / dt), &map, &inertia, rows.rows(), &bounds);
+        let closed = closed_form_brake(&(-dq / dt), &map, &inertia, rows.rows(), &bounds)
+            .zip_zip_map(&bounds.lo, &bounds.hi, |u, l, h| u.clamp(l, h));
         let uncapped = brake(
             &robot,
             &q,
@@ -267,10 +268,11 @@ mod tests {
             Some(hard),
         );
         assert!((0..2).all(|j| bounds.lo[j] <= u[j] && u[j] <= bounds.hi[j]));
-        // Either the capped QP still solved (then as the uncapped one) or the closed form.
-        assert!(
-            u == uncapped || u == closed,
-            "{u} is neither {uncapped} nor {closed}"
+        // The capped QP gave up: the closed form, clamped into the box, unlike the exact brake.
+        assert_eq!(u, closed);
+        assert_ne!(
+            u, uncapped,
+            "the state must need more than one active-set step"
         );
     }
 }

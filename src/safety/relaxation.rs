@@ -17,9 +17,9 @@ const BEST_EFFORT_SLACK: f64 = 1e-6;
 pub struct SolveRecord {
     /// Path of the last successful solve; `None`: no QP solved, e.g. a safe stop.
     pub path: Option<QpPath>,
-    /// How many solves the margin relaxation took: at most `2 (2 + ceil(log2(eta_relaxations
-    /// + 1)))` (the strict level, "no worse", a bisection between them; all rows, then the
-    /// critical pair's).
+    /// How many solves the margin relaxation took, at most
+    /// `2 (2 + ceil(log2(eta_relaxations + 1)))`: the strict level, "no worse" and a
+    /// bisection between them, over all rows and then over the critical pair's.
     pub solves: u32,
     /// How many of them stopped at the dual active set's step cap (a level counted as not
     /// solved).
