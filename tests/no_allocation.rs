@@ -311,3 +311,38 @@ fn capped_and_stopping_steps_allocate_nothing() {
         }
     }
 }
+
+/// Regression: with ten humans standing around the arm, more pairs asked for safety rows than
+/// the QP's 128 and some were inside dmin; their no-approach rows were appended beyond the
+/// capacity (a heap allocation in the step, and a QP that refused the rows, so the step
+/// braked). Now the farthest pair's safety row gives way to a no-approach row.
+#[test]
+fn no_approach_rows_beyond_the_qp_capacity_allocate_nothing() {
+    use corobot_safety::human::{HumanPose, HumanPoseRate};
+    let robot = Robot::builtin("m16ib").unwrap();
+    let body = HumanDescription::body10();
+    let mut settings = common::human_settings(&body, robot.sample_time());
+    settings.human_radius = settings.human_radius.repeat(10);
+    settings.min_distance = settings.min_distance.repeat(10);
+    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let mut inputs = ControllerInputs::new(100);
+    for h in 0..10 {
+        let azimuth = std::f64::consts::TAU * h as f64 / 10.0 + 0.2;
+        let pose = HumanPose {
+            x: 0.55 * azimuth.cos(),
+            y: 0.55 * azimuth.sin(),
+            yaw: azimuth + std::f64::consts::PI,
+            arm_reach: 0.5,
+        };
+        let capsules = body10_motion(&pose, &HumanPoseRate::default());
+        inputs.human[10 * h..10 * h + 10].copy_from_slice(&capsules);
+    }
+    inputs.q = robot.home();
+    inputs.dq = JointVector::from_element(0.3);
+    inputs.u_ref = JointVector::from_element(1.0);
+    controller.step(&inputs);
+    controller.commit(&inputs);
+    let (out, allocated, _) = counted_step(&mut controller, &inputs);
+    assert_eq!(allocated, 0, "allocations with ten humans around the arm");
+    assert!(out.active);
+}

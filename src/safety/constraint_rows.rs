@@ -64,6 +64,8 @@ pub(super) struct RowSet {
     requests: Vec<SafetyRequest>,
     /// Most safety rows held; beyond, a closer pair's row displaces the farthest one.
     safety_capacity: usize,
+    /// Most rows in all (the QP's capacity).
+    capacity: usize,
 }
 
 impl RowSet {
@@ -74,6 +76,7 @@ impl RowSet {
             rows: Vec::with_capacity(safety_rows + limit_rows),
             requests: Vec::with_capacity(safety_rows),
             safety_capacity: safety_rows,
+            capacity: safety_rows + limit_rows,
         }
     }
 
@@ -109,9 +112,34 @@ impl RowSet {
         }
     }
 
-    /// Append a fixed row (a joint limit), after every safety row.
+    /// Append a fixed row (a joint limit or a no-approach row), after every safety row. When
+    /// the set is full (the QP's capacity, e.g. many humans near) the farthest pair's safety
+    /// row gives way to it; with no safety row left it is not added. Never beyond the
+    /// capacity: no allocation, and the QP always holds the rows.
     pub fn push_limit(&mut self, row: LinearConstraint) {
+        if self.rows.len() >= self.capacity && !self.drop_farthest_safety_row() {
+            return;
+        }
         self.rows.push(row);
+    }
+
+    /// Removes the safety row of the farthest pair; `false` when there is none.
+    fn drop_farthest_safety_row(&mut self) -> bool {
+        let farthest = (0..self.requests.len()).max_by(|&x, &y| {
+            self.requests[x]
+                .closeness
+                .total_cmp(&self.requests[y].closeness)
+        });
+        let Some(r) = farthest else {
+            return false;
+        };
+        // The order of the safety rows does not matter: move the last one into its place.
+        let last = self.requests.len() - 1;
+        self.rows.swap(r, last);
+        self.requests.swap(r, last);
+        self.rows.remove(last);
+        self.requests.pop();
+        true
     }
 
     /// How many safety rows there are.
