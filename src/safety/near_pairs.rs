@@ -4,10 +4,11 @@
 use crate::geometry::{capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3};
 
 use super::human_history::HumanHistory;
+use super::index::SafetyIndex;
 use super::scene::Scene;
 use super::settings::SafetySettings;
 
-/// Pairs whose pessimistic distance one sample ahead is below this (m) always get evaluated.
+/// Pairs whose distance lower bound is below this (m) always get a row if they meet the criterion.
 const NEAR_PAIR_FLOOR: f64 = 0.01;
 
 /// The critical pair of a step (eq. 6): 0-based capsule indices and their distance.
@@ -373,28 +374,225 @@ fn measure_pair(scene: &Scene, settings: &SafetySettings, i: usize, j: usize) ->
     capsule_distance(&scene.robot[i].capsule, &human)
 }
 
-/// Whether phi of a pair at least `lower_bound` apart (m), closing at most at
-/// `closing_speed` (m/s) with the robot side accelerating at most at `robot_accel` (m/s^2),
-/// could be `>= 0` now or one sample ahead (the human holds its velocity, as in eq. 9).
+/// Whether a pair at least `lower_bound` apart (m), closing at most at `closing_speed`
+/// (m/s), its distance's second derivative at least `-(accel + v^2 / L)` (m/s^2: both
+/// sides' acceleration, and the turning of the witness direction), could get a row: phi
+/// `>= 0` (criterion I) or the controller's linear prediction `phi + h phi' >= 0` over the
+/// look-ahead `h` (criterion II, the human holding its velocity as in eq. 9).
+///
+/// Both index forms are `phi = g(d) - k d'` with `g` decreasing and concave for `d > 0`, so
+/// with `|d'| <= v` and `d'' >= -A`,
+/// `phi + h phi' = g(d) + h g'(d) d' - k d' - k h d'' <= G(d) + k v + k h A`,
+/// `G(d) = g(d) + h v |g'(d)|`, and `phi <= g(d) + k v` is below the same bound. `G` rises up
+/// to `d = hv` (quadratic: `G = D - d^2 + 2 h v d`) or `d = (c - 1) h v` (general:
+/// `G = 1 + gamma - s^c + c (h v / dmin) s^(c-1)`, `s = d / dmin`) and falls after, so over
+/// `d >= L` it is at most `G(max(L, peak))`, and `A <= accel + v^2 / L`. Evaluating phi at
+/// a point one horizon ahead instead (`g(L - h v)`) is not an upper bound: `g` is concave,
+/// so its tangent, which the row uses, lies above it (by up to `(h v)^2` for the quadratic
+/// form). The bound is monotone: larger speeds and accelerations, smaller `L`, mark more.
 fn phi_could_reach_zero(
     settings: &SafetySettings,
     lower_bound: f64,
     closing_speed: f64,
-    robot_accel: f64,
+    accel: f64,
     j: usize,
 ) -> bool {
-    // Over the forward-looking horizon, which is at least the sample.
-    let dt = settings.look_ahead();
-    let nearest = lower_bound - closing_speed * dt - 0.5 * robot_accel * dt * dt;
-    if nearest <= NEAR_PAIR_FLOOR {
+    if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
+    let h = settings.look_ahead();
+    let v = closing_speed;
     // The rate of d' also holds the turning of the witness direction, at most v^2 / L.
-    let turning = closing_speed * closing_speed / nearest;
-    let speed = closing_speed + (robot_accel + turning) * dt;
+    let fall = accel + v * v / lower_bound;
+    let peak = match settings.index {
+        SafetyIndex::Quadratic { .. } => h * v,
+        SafetyIndex::General { c, .. } => (c - 1.0) * h * v,
+    };
     let dmin = settings.capsule_dmin(j);
-    let index = settings
+    let at = settings
         .index
-        .evaluate(nearest, -speed, dmin, settings.gamma);
-    index.phi >= 0.0
+        .evaluate(lower_bound.max(peak), -v, dmin, settings.gamma);
+    // phi = g + k v here; dphi_dd = g' <= 0, dphi_ddot = -k.
+    let bound = at.phi - h * v * at.dphi_dd - h * fall * at.dphi_ddot;
+    bound >= 0.0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::CapsuleMotion;
+    use crate::math::SplitMix64;
+    use crate::predict::{HumanPredictor, PredictorSettings};
+    use crate::robot::{JointVector, Robot};
+    use crate::safety::gradient::{pair_phi, phi_gradient, PairState};
+    use crate::safety::io::ControllerInputs;
+    use crate::safety::limits::{ControlMap, InputBox};
+    use crate::safety::settings::Criterion;
+
+    /// A random unit vector.
+    fn direction(rng: &mut SplitMix64) -> Vec3 {
+        loop {
+            let v = Vec3::new(
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            );
+            if v.norm() > 0.1 && v.norm() <= 1.0 {
+                return v.normalize();
+            }
+        }
+    }
+
+    /// Random index form, criterion, look-ahead and sample time.
+    fn settings(rng: &mut SplitMix64, radius: f64) -> SafetySettings {
+        let index = if rng.uniform(0.0, 1.0) < 0.5 {
+            SafetyIndex::Quadratic {
+                k_d: rng.uniform(0.02, 2.0),
+            }
+        } else {
+            SafetyIndex::General {
+                c: [1.5, 2.0, 3.0][(rng.next_u64() % 3) as usize],
+                k1: rng.uniform(0.02, 2.0),
+            }
+        };
+        let criterion = [
+            Criterion::Reactive,
+            Criterion::ForwardLooking,
+            Criterion::Both,
+        ][(rng.next_u64() % 3) as usize];
+        let dt = [0.001, 0.01, 0.05][(rng.next_u64() % 3) as usize];
+        let horizon = [dt, 0.1, 0.3, 0.6, 1.0][(rng.next_u64() % 5) as usize];
+        SafetySettings::new(vec![radius], vec![rng.uniform(0.05, 0.4)], dt)
+            .index(index)
+            .criterion(criterion)
+            .horizon(Some(horizon))
+    }
+
+    /// Robot state with `u_ref` in the input box and one human capsule near a random robot
+    /// capsule, closing fast or slow.
+    fn case(robot: &Robot, rng: &mut SplitMix64) -> (ControllerInputs, f64) {
+        let mut inputs = ControllerInputs::new(1);
+        let bounds = InputBox::of(robot);
+        let speed = [0.2, 1.0, 2.0][(rng.next_u64() % 3) as usize];
+        for j in 0..robot.dof() {
+            inputs.q[j] = rng.uniform(-2.5, 2.5);
+            inputs.dq[j] = rng.uniform(-speed, speed);
+            inputs.u_ref[j] = rng.uniform(bounds.lo[j], bounds.hi[j]);
+        }
+        let kin = robot.forward_kinematics(&inputs.q);
+        let i = (rng.next_u64() % robot.capsule_count() as u64) as usize;
+        let capsule = robot.capsule_world(&kin, i);
+        let centre = (capsule.segment.a + capsule.segment.b) * 0.5;
+        let out = direction(rng);
+        let a = centre + out * (capsule.radius + rng.uniform(0.0, 3.0));
+        let b = a + direction(rng) * rng.uniform(0.0, 0.5);
+        let human_speed = rng.uniform(0.0, 3.0);
+        let toward = -out * human_speed + direction(rng) * rng.uniform(0.0, 0.5);
+        inputs.human[0] = CapsuleMotion {
+            a,
+            b,
+            va: toward,
+            vb: toward + direction(rng) * rng.uniform(0.0, 0.3),
+        };
+        (inputs, rng.uniform(0.0, 0.2))
+    }
+
+    /// phi of the pair and the controller's prediction `phi + h phi'` under `u_ref` (the
+    /// human holds its velocity), from the exact gradient of phi over the whole state.
+    fn row_quantities(
+        robot: &Robot,
+        inputs: &ControllerInputs,
+        settings: &SafetySettings,
+        capsule: usize,
+    ) -> (f64, f64) {
+        let map = ControlMap::new(robot, &inputs.q, &inputs.dq).expect("regular mass matrix");
+        let ddq: JointVector = map.a * inputs.u_ref + map.b;
+        let state = PairState {
+            robot,
+            capsule,
+            q: inputs.q,
+            dq: inputs.dq,
+            human: inputs.human[0],
+            human_radius: settings.human_radius[0],
+            index: settings.index,
+            dmin: settings.capsule_dmin(0),
+            gamma: settings.gamma,
+        };
+        let phi = pair_phi(&state);
+        let g = phi_gradient(&state);
+        let h = &inputs.human[0];
+        let rate =
+            g.q.dot(&inputs.dq) + g.dq.dot(&ddq) + g.human_a.dot(&h.va) + g.human_b.dot(&h.vb);
+        (phi, phi + settings.look_ahead() * rate)
+    }
+
+    /// The culling marks every pair whose row the controller would write: for a pair it says
+    /// cannot reach zero, phi < 0 (no reactive row) and `phi + h phi'` < 0 under the
+    /// baseline control (no forward-looking row), over generated robot states, human capsules
+    /// and velocities, both index forms, every criterion, several horizons and samples.
+    #[test]
+    fn culled_pair_never_needs_a_row_linear_prediction_beyond_bound() {
+        let mut missed = Vec::new();
+        let mut rows = 0;
+        for (name, seed) in [("m16ib", 11), ("planar2", 12)] {
+            let robot = Robot::builtin(name).unwrap();
+            let mut rng = SplitMix64::new(seed);
+            for _ in 0..4000 {
+                let (inputs, radius) = case(&robot, &mut rng);
+                let settings = settings(&mut rng, radius);
+                let predictor =
+                    HumanPredictor::new(2, PredictorSettings::default().dt(settings.dt)).unwrap();
+                let kin = robot.forward_kinematics(&inputs.q);
+                let map = ControlMap::new(&robot, &inputs.q, &inputs.dq).unwrap();
+                let ddq_ref = map.a * inputs.u_ref + map.b;
+                let mut scene = Scene::new(robot.capsule_count(), 1);
+                scene.update_robot(&robot, &kin, &inputs.dq, &ddq_ref);
+                scene.update_human(&inputs, &settings, &predictor);
+                let history = HumanHistory::new(1);
+                let mut pairs = NearPairs::new(robot.capsule_count(), 1);
+                pairs.bound(&scene, &settings);
+                pairs.mark_candidates(&scene, &settings, &history);
+                for i in 0..robot.capsule_count() {
+                    if pairs.robot_may_need_row(i) {
+                        scene.refine_robot(&robot, &kin, (&inputs.dq, &ddq_ref), i);
+                    }
+                }
+                pairs.mark_candidates(&scene, &settings, &history);
+                for i in 0..robot.capsule_count() {
+                    let (phi, next) = row_quantities(&robot, &inputs, &settings, i);
+                    let needs = (settings.criterion.reactive() && phi >= 0.0)
+                        || (settings.criterion.forward() && next >= 0.0);
+                    rows += needs as usize;
+                    let near = pairs.near_humans().contains(&0);
+                    let marked = near && pairs.may_need_row(PairIndex { robot: i, human: 0 });
+                    if needs && !marked {
+                        missed.push(format!(
+                            "{name} capsule {i}: phi {phi:.4}, phi + h phi' {next:.4}, {:?}, \
+                             {:?}, h {} s, dt {} s, closing <= {:.3} m/s",
+                            settings.index,
+                            settings.criterion,
+                            settings.look_ahead(),
+                            settings.dt,
+                            scene.robot_speed[i] + scene.human_speed[0],
+                        ));
+                    }
+                }
+            }
+        }
+        assert!(
+            rows > 500,
+            "only {rows} pairs needed a row: the family is too far"
+        );
+        assert!(
+            missed.is_empty(),
+            "{} pairs culled that need a row, e.g.\n{}",
+            missed.len(),
+            missed
+                .iter()
+                .take(8)
+                .cloned()
+                .collect::<Vec<_>>()
+                .join("\n")
+        );
+    }
 }
