@@ -1541,225 +1541,215 @@
     </ScalarVariable>
     <!-- index 160 -->
     <ScalarVariable
-      name="pair_band"
-      valueReference="155"
-      description="pairs within this band of the critical one get a constraint"
-      causality="parameter"
-      variability="tunable"
-      initial="exact">
-      <Real unit="m" start="0.15"/>
-    </ScalarVariable>
-    <!-- index 161 -->
-    <ScalarVariable
       name="horizon"
-      valueReference="156"
+      valueReference="155"
       description="look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its speed limit"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 162 -->
+    <!-- index 161 -->
     <ScalarVariable
       name="human[1].radius"
-      valueReference="157"
+      valueReference="156"
       description="radius of human capsule 1 (head)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.3"/>
     </ScalarVariable>
-    <!-- index 163 -->
+    <!-- index 162 -->
     <ScalarVariable
       name="human[1].dmin"
-      valueReference="158"
+      valueReference="157"
       description="minimum distance to human capsule 1 (head), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 164 -->
+    <!-- index 163 -->
     <ScalarVariable
       name="human[2].radius"
-      valueReference="159"
+      valueReference="158"
       description="radius of human capsule 2 (trunk)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.22"/>
     </ScalarVariable>
-    <!-- index 165 -->
+    <!-- index 164 -->
     <ScalarVariable
       name="human[2].dmin"
-      valueReference="160"
+      valueReference="159"
       description="minimum distance to human capsule 2 (trunk), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 166 -->
+    <!-- index 165 -->
     <ScalarVariable
       name="human[3].radius"
-      valueReference="161"
+      valueReference="160"
       description="radius of human capsule 3 (right upper arm)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.07"/>
     </ScalarVariable>
-    <!-- index 167 -->
+    <!-- index 166 -->
     <ScalarVariable
       name="human[3].dmin"
-      valueReference="162"
+      valueReference="161"
       description="minimum distance to human capsule 3 (right upper arm), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 168 -->
+    <!-- index 167 -->
     <ScalarVariable
       name="human[4].radius"
-      valueReference="163"
+      valueReference="162"
       description="radius of human capsule 4 (right forearm)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.07"/>
     </ScalarVariable>
-    <!-- index 169 -->
+    <!-- index 168 -->
     <ScalarVariable
       name="human[4].dmin"
-      valueReference="164"
+      valueReference="163"
       description="minimum distance to human capsule 4 (right forearm), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 170 -->
+    <!-- index 169 -->
     <ScalarVariable
       name="human[5].radius"
-      valueReference="165"
+      valueReference="164"
       description="radius of human capsule 5 (left upper arm)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.07"/>
     </ScalarVariable>
-    <!-- index 171 -->
+    <!-- index 170 -->
     <ScalarVariable
       name="human[5].dmin"
-      valueReference="166"
+      valueReference="165"
       description="minimum distance to human capsule 5 (left upper arm), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 172 -->
+    <!-- index 171 -->
     <ScalarVariable
       name="human[6].radius"
-      valueReference="167"
+      valueReference="166"
       description="radius of human capsule 6 (left forearm)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.07"/>
     </ScalarVariable>
-    <!-- index 173 -->
+    <!-- index 172 -->
     <ScalarVariable
       name="human[6].dmin"
-      valueReference="168"
+      valueReference="167"
       description="minimum distance to human capsule 6 (left forearm), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 174 -->
+    <!-- index 173 -->
     <ScalarVariable
       name="human[7].radius"
-      valueReference="169"
+      valueReference="168"
       description="radius of human capsule 7 (right thigh)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.1"/>
     </ScalarVariable>
-    <!-- index 175 -->
+    <!-- index 174 -->
     <ScalarVariable
       name="human[7].dmin"
-      valueReference="170"
+      valueReference="169"
       description="minimum distance to human capsule 7 (right thigh), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 176 -->
+    <!-- index 175 -->
     <ScalarVariable
       name="human[8].radius"
-      valueReference="171"
+      valueReference="170"
       description="radius of human capsule 8 (right calf)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.08"/>
     </ScalarVariable>
-    <!-- index 177 -->
+    <!-- index 176 -->
     <ScalarVariable
       name="human[8].dmin"
-      valueReference="172"
+      valueReference="171"
       description="minimum distance to human capsule 8 (right calf), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 178 -->
+    <!-- index 177 -->
     <ScalarVariable
       name="human[9].radius"
-      valueReference="173"
+      valueReference="172"
       description="radius of human capsule 9 (left thigh)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.1"/>
     </ScalarVariable>
-    <!-- index 179 -->
+    <!-- index 178 -->
     <ScalarVariable
       name="human[9].dmin"
-      valueReference="174"
+      valueReference="173"
       description="minimum distance to human capsule 9 (left thigh), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 180 -->
+    <!-- index 179 -->
     <ScalarVariable
       name="human[10].radius"
-      valueReference="175"
+      valueReference="174"
       description="radius of human capsule 10 (left calf)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.08"/>
     </ScalarVariable>
-    <!-- index 181 -->
+    <!-- index 180 -->
     <ScalarVariable
       name="human[10].dmin"
-      valueReference="176"
+      valueReference="175"
       description="minimum distance to human capsule 10 (left calf), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.2"/>
     </ScalarVariable>
-    <!-- index 182 -->
+    <!-- index 181 -->
     <ScalarVariable
       name="no_approach"
       valueReference="1"
@@ -1769,11 +1759,21 @@
       initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 183 -->
+    <!-- index 182 -->
     <ScalarVariable
       name="u_max[1]"
-      valueReference="177"
+      valueReference="176"
       description="input bound of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad/s2" start="10.0"/>
+    </ScalarVariable>
+    <!-- index 183 -->
+    <ScalarVariable
+      name="u_max[2]"
+      valueReference="177"
+      description="input bound of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1781,9 +1781,9 @@
     </ScalarVariable>
     <!-- index 184 -->
     <ScalarVariable
-      name="u_max[2]"
+      name="u_max[3]"
       valueReference="178"
-      description="input bound of joint 2"
+      description="input bound of joint 3"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1791,9 +1791,9 @@
     </ScalarVariable>
     <!-- index 185 -->
     <ScalarVariable
-      name="u_max[3]"
+      name="u_max[4]"
       valueReference="179"
-      description="input bound of joint 3"
+      description="input bound of joint 4"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1801,9 +1801,9 @@
     </ScalarVariable>
     <!-- index 186 -->
     <ScalarVariable
-      name="u_max[4]"
+      name="u_max[5]"
       valueReference="180"
-      description="input bound of joint 4"
+      description="input bound of joint 5"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1811,9 +1811,9 @@
     </ScalarVariable>
     <!-- index 187 -->
     <ScalarVariable
-      name="u_max[5]"
+      name="u_max[6]"
       valueReference="181"
-      description="input bound of joint 5"
+      description="input bound of joint 6"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1821,39 +1821,39 @@
     </ScalarVariable>
     <!-- index 188 -->
     <ScalarVariable
-      name="u_max[6]"
-      valueReference="182"
-      description="input bound of joint 6"
-      causality="parameter"
-      variability="fixed"
-      initial="exact">
-      <Real unit="rad/s2" start="10.0"/>
-    </ScalarVariable>
-    <!-- index 189 -->
-    <ScalarVariable
       name="q_min[1]"
-      valueReference="183"
+      valueReference="182"
       description="lower position limit of joint 1"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="-3.141592653589793"/>
     </ScalarVariable>
-    <!-- index 190 -->
+    <!-- index 189 -->
     <ScalarVariable
       name="q_min[2]"
-      valueReference="184"
+      valueReference="183"
       description="lower position limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="0.0"/>
     </ScalarVariable>
-    <!-- index 191 -->
+    <!-- index 190 -->
     <ScalarVariable
       name="q_min[3]"
-      valueReference="185"
+      valueReference="184"
       description="lower position limit of joint 3"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="-3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 191 -->
+    <ScalarVariable
+      name="q_min[4]"
+      valueReference="185"
+      description="lower position limit of joint 4"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1861,39 +1861,39 @@
     </ScalarVariable>
     <!-- index 192 -->
     <ScalarVariable
-      name="q_min[4]"
-      valueReference="186"
-      description="lower position limit of joint 4"
-      causality="parameter"
-      variability="fixed"
-      initial="exact">
-      <Real unit="rad" start="-3.141592653589793"/>
-    </ScalarVariable>
-    <!-- index 193 -->
-    <ScalarVariable
       name="q_min[5]"
-      valueReference="187"
+      valueReference="186"
       description="lower position limit of joint 5"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="-1.5707963267948966"/>
     </ScalarVariable>
-    <!-- index 194 -->
+    <!-- index 193 -->
     <ScalarVariable
       name="q_min[6]"
-      valueReference="188"
+      valueReference="187"
       description="lower position limit of joint 6"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="-3.141592653589793"/>
     </ScalarVariable>
-    <!-- index 195 -->
+    <!-- index 194 -->
     <ScalarVariable
       name="q_max[1]"
-      valueReference="189"
+      valueReference="188"
       description="upper position limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 195 -->
+    <ScalarVariable
+      name="q_max[2]"
+      valueReference="189"
+      description="upper position limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1901,9 +1901,9 @@
     </ScalarVariable>
     <!-- index 196 -->
     <ScalarVariable
-      name="q_max[2]"
+      name="q_max[3]"
       valueReference="190"
-      description="upper position limit of joint 2"
+      description="upper position limit of joint 3"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1911,9 +1911,9 @@
     </ScalarVariable>
     <!-- index 197 -->
     <ScalarVariable
-      name="q_max[3]"
+      name="q_max[4]"
       valueReference="191"
-      description="upper position limit of joint 3"
+      description="upper position limit of joint 4"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1921,39 +1921,39 @@
     </ScalarVariable>
     <!-- index 198 -->
     <ScalarVariable
-      name="q_max[4]"
-      valueReference="192"
-      description="upper position limit of joint 4"
-      causality="parameter"
-      variability="fixed"
-      initial="exact">
-      <Real unit="rad" start="3.141592653589793"/>
-    </ScalarVariable>
-    <!-- index 199 -->
-    <ScalarVariable
       name="q_max[5]"
-      valueReference="193"
+      valueReference="192"
       description="upper position limit of joint 5"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="1.5707963267948966"/>
     </ScalarVariable>
-    <!-- index 200 -->
+    <!-- index 199 -->
     <ScalarVariable
       name="q_max[6]"
-      valueReference="194"
+      valueReference="193"
       description="upper position limit of joint 6"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad" start="3.141592653589793"/>
     </ScalarVariable>
-    <!-- index 201 -->
+    <!-- index 200 -->
     <ScalarVariable
       name="dq_max[1]"
-      valueReference="195"
+      valueReference="194"
       description="speed limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad/s" start="1.0"/>
+    </ScalarVariable>
+    <!-- index 201 -->
+    <ScalarVariable
+      name="dq_max[2]"
+      valueReference="195"
+      description="speed limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1961,9 +1961,9 @@
     </ScalarVariable>
     <!-- index 202 -->
     <ScalarVariable
-      name="dq_max[2]"
+      name="dq_max[3]"
       valueReference="196"
-      description="speed limit of joint 2"
+      description="speed limit of joint 3"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1971,9 +1971,9 @@
     </ScalarVariable>
     <!-- index 203 -->
     <ScalarVariable
-      name="dq_max[3]"
+      name="dq_max[4]"
       valueReference="197"
-      description="speed limit of joint 3"
+      description="speed limit of joint 4"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -1981,35 +1981,25 @@
     </ScalarVariable>
     <!-- index 204 -->
     <ScalarVariable
-      name="dq_max[4]"
-      valueReference="198"
-      description="speed limit of joint 4"
-      causality="parameter"
-      variability="fixed"
-      initial="exact">
-      <Real unit="rad/s" start="1.0"/>
-    </ScalarVariable>
-    <!-- index 205 -->
-    <ScalarVariable
       name="dq_max[5]"
-      valueReference="199"
+      valueReference="198"
       description="speed limit of joint 5"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad/s" start="0.5"/>
     </ScalarVariable>
-    <!-- index 206 -->
+    <!-- index 205 -->
     <ScalarVariable
       name="dq_max[6]"
-      valueReference="200"
+      valueReference="199"
       description="speed limit of joint 6"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad/s" start="0.5"/>
     </ScalarVariable>
-    <!-- index 207 -->
+    <!-- index 206 -->
     <ScalarVariable
       name="criterion"
       valueReference="3"
@@ -2019,7 +2009,7 @@
       initial="exact">
       <Enumeration declaredType="Criterion" min="1" max="3" start="2"/>
     </ScalarVariable>
-    <!-- index 208 -->
+    <!-- index 207 -->
     <ScalarVariable
       name="velocity_source"
       valueReference="4"
@@ -2029,7 +2019,7 @@
       initial="exact">
       <Enumeration declaredType="VelocitySource" min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 209 -->
+    <!-- index 208 -->
     <ScalarVariable
       name="index_form"
       valueReference="5"

@@ -421,45 +421,35 @@
     </ScalarVariable>
     <!-- index 36 -->
     <ScalarVariable
-      name="pair_band"
-      valueReference="31"
-      description="pairs within this band of the critical one get a constraint"
-      causality="parameter"
-      variability="tunable"
-      initial="exact">
-      <Real unit="m" start="0.15"/>
-    </ScalarVariable>
-    <!-- index 37 -->
-    <ScalarVariable
       name="horizon"
-      valueReference="32"
+      valueReference="31"
       description="look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its speed limit"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="s" start="0.0"/>
     </ScalarVariable>
-    <!-- index 38 -->
+    <!-- index 37 -->
     <ScalarVariable
       name="human[1].radius"
-      valueReference="33"
+      valueReference="32"
       description="radius of human capsule 1 (disk)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <!-- index 39 -->
+    <!-- index 38 -->
     <ScalarVariable
       name="human[1].dmin"
-      valueReference="34"
+      valueReference="33"
       description="minimum distance to human capsule 1 (disk), eq. (6)"
       causality="parameter"
       variability="tunable"
       initial="exact">
       <Real unit="m" start="0.05"/>
     </ScalarVariable>
-    <!-- index 40 -->
+    <!-- index 39 -->
     <ScalarVariable
       name="no_approach"
       valueReference="1"
@@ -469,31 +459,41 @@
       initial="exact">
       <Boolean start="true"/>
     </ScalarVariable>
-    <!-- index 41 -->
+    <!-- index 40 -->
     <ScalarVariable
       name="u_max[1]"
-      valueReference="35"
+      valueReference="34"
       description="input bound of joint 1"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="N.m" start="5.0"/>
     </ScalarVariable>
-    <!-- index 42 -->
+    <!-- index 41 -->
     <ScalarVariable
       name="u_max[2]"
-      valueReference="36"
+      valueReference="35"
       description="input bound of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="N.m" start="2.0"/>
     </ScalarVariable>
-    <!-- index 43 -->
+    <!-- index 42 -->
     <ScalarVariable
       name="q_min[1]"
-      valueReference="37"
+      valueReference="36"
       description="lower position limit of joint 1"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="rad" start="-3.141592653589793"/>
+    </ScalarVariable>
+    <!-- index 43 -->
+    <ScalarVariable
+      name="q_min[2]"
+      valueReference="37"
+      description="lower position limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -501,19 +501,19 @@
     </ScalarVariable>
     <!-- index 44 -->
     <ScalarVariable
-      name="q_min[2]"
+      name="q_max[1]"
       valueReference="38"
-      description="lower position limit of joint 2"
+      description="upper position limit of joint 1"
       causality="parameter"
       variability="fixed"
       initial="exact">
-      <Real unit="rad" start="-3.141592653589793"/>
+      <Real unit="rad" start="3.141592653589793"/>
     </ScalarVariable>
     <!-- index 45 -->
     <ScalarVariable
-      name="q_max[1]"
+      name="q_max[2]"
       valueReference="39"
-      description="upper position limit of joint 1"
+      description="upper position limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
@@ -521,35 +521,25 @@
     </ScalarVariable>
     <!-- index 46 -->
     <ScalarVariable
-      name="q_max[2]"
-      valueReference="40"
-      description="upper position limit of joint 2"
-      causality="parameter"
-      variability="fixed"
-      initial="exact">
-      <Real unit="rad" start="3.141592653589793"/>
-    </ScalarVariable>
-    <!-- index 47 -->
-    <ScalarVariable
       name="dq_max[1]"
-      valueReference="41"
+      valueReference="40"
       description="speed limit of joint 1"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad/s" start="1.0"/>
     </ScalarVariable>
-    <!-- index 48 -->
+    <!-- index 47 -->
     <ScalarVariable
       name="dq_max[2]"
-      valueReference="42"
+      valueReference="41"
       description="speed limit of joint 2"
       causality="parameter"
       variability="fixed"
       initial="exact">
       <Real unit="rad/s" start="1.0"/>
     </ScalarVariable>
-    <!-- index 49 -->
+    <!-- index 48 -->
     <ScalarVariable
       name="criterion"
       valueReference="3"
@@ -559,7 +549,7 @@
       initial="exact">
       <Enumeration declaredType="Criterion" min="1" max="3" start="3"/>
     </ScalarVariable>
-    <!-- index 50 -->
+    <!-- index 49 -->
     <ScalarVariable
       name="velocity_source"
       valueReference="4"
@@ -569,7 +559,7 @@
       initial="exact">
       <Enumeration declaredType="VelocitySource" min="1" max="2" start="1"/>
     </ScalarVariable>
-    <!-- index 51 -->
+    <!-- index 50 -->
     <ScalarVariable
       name="index_form"
       valueReference="5"

@@ -63,8 +63,6 @@ pub struct SafetySettings {
     pub velocity_source: VelocitySource,
     /// Probability `epsilon` left outside the predictor's confidence set.
     pub epsilon: f64,
-    /// Pairs farther than the critical distance plus this band (m) get no constraint row.
-    pub pair_band: f64,
     /// How many times `eta` is halved before the controller gives up and brakes.
     pub eta_relaxations: u32,
     /// While a pair is below its minimum distance, the robot's own motion may not bring it
@@ -89,7 +87,6 @@ impl SafetySettings {
             dt,
             velocity_source: VelocitySource::Measured,
             epsilon: 0.05,
-            pair_band: 0.15,
             eta_relaxations: 4,
             no_approach: true,
             horizon: None,
@@ -129,12 +126,6 @@ impl SafetySettings {
     /// Set the velocity source.
     pub fn velocity_source(mut self, source: VelocitySource) -> Self {
         self.velocity_source = source;
-        self
-    }
-
-    /// Set the pair band (m).
-    pub fn pair_band(mut self, band: f64) -> Self {
-        self.pair_band = band;
         self
     }
 
@@ -219,9 +210,6 @@ impl SafetySettings {
         if !(self.epsilon > 0.0 && self.epsilon < 1.0) {
             return bad("epsilon", self.epsilon, "must be in (0, 1)");
         }
-        if !(self.pair_band.is_finite() && self.pair_band >= 0.0) {
-            return bad("pair_band", self.pair_band, "must be finite and >= 0");
-        }
         self.check_magnitudes()?;
         self.index.validate()
     }
@@ -229,7 +217,7 @@ impl SafetySettings {
     /// Physical ranges where the index arithmetic could overflow: no distance or radius beyond
     /// [`MAX_SETTING_DISTANCE`], no `gamma` beyond [`MAX_SETTING_GAIN`].
     fn check_magnitudes(&self) -> Result<(), ControllerError> {
-        let distances = [("dmin", self.dmin), ("pair_band", self.pair_band)]
+        let distances = [("dmin", self.dmin)]
             .into_iter()
             .chain(self.min_distance.iter().map(|&m| ("human[i].dmin", m)))
             .chain(self.human_radius.iter().map(|&r| ("human[i].radius", r)));

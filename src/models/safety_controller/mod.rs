@@ -260,7 +260,6 @@ fn settings_from(
         .index(index)
         .criterion(criterion)
         .velocity_source(source)
-        .pair_band(real(vr.pair_band))
         .horizon(horizon)
         .no_approach(values.booleans[vr.no_approach as usize]);
     settings.epsilon = real(vr.epsilon);

@@ -43,7 +43,6 @@ pub(super) struct ControllerVrs {
     pub(super) eta: u32,
     pub(super) dt: u32,
     pub(super) epsilon: u32,
-    pub(super) pair_band: u32,
     pub(super) horizon: u32,
     pub(super) no_approach: u32,
     pub(super) criterion: u32,
@@ -252,13 +251,6 @@ pub(super) fn controller_table(
         defaults.epsilon,
         true,
     );
-    let pair_band = param(
-        "pair_band",
-        "m",
-        "pairs within this band of the critical one get a constraint",
-        defaults.pair_band,
-        true,
-    );
     let horizon = param(
         "horizon",
         "s",
@@ -365,7 +357,6 @@ pub(super) fn controller_table(
         eta,
         dt,
         epsilon,
-        pair_band,
         horizon,
         no_approach,
         criterion,
