@@ -468,12 +468,12 @@ mod tests {
             .horizon(Some(horizon))
     }
 
-    /// Robot state with `u_ref` in the input box and one human capsule near a random robot
-    /// capsule, closing fast or slow.
-    fn case(robot: &Robot, rng: &mut SplitMix64) -> (ControllerInputs, f64) {
+    /// Robot state with `u_ref` in the input box, joints up to `joint_speed` (rad/s), and one
+    /// human capsule near a random robot capsule, closing fast or slow.
+    fn case(robot: &Robot, rng: &mut SplitMix64, joint_speed: f64) -> (ControllerInputs, f64) {
         let mut inputs = ControllerInputs::new(1);
         let bounds = InputBox::of(robot);
-        let speed = [0.2, 1.0, 2.0][(rng.next_u64() % 3) as usize];
+        let speed = [0.2, 1.0, joint_speed][(rng.next_u64() % 3) as usize];
         for j in 0..robot.dof() {
             inputs.q[j] = rng.uniform(-2.5, 2.5);
             inputs.dq[j] = rng.uniform(-speed, speed);
@@ -532,13 +532,28 @@ mod tests {
     /// and velocities, both index forms, every criterion, several horizons and samples.
     #[test]
     fn culled_pair_never_needs_a_row_linear_prediction_beyond_bound() {
+        assert_culled_pairs_need_no_row(2.0);
+    }
+
+    /// Known hole, not fixed: joints up to 6 rad/s. A short robot capsule turning at `w`
+    /// with the human far to its side has `d'' = -w^2 d` from the sliding of the closest
+    /// point, far below `-(accel + v^2 / L)` (planar2 link 2, 0.215 m, 3.1 rad/s, human at
+    /// 1.94 m: `phi + h phi'` = 0.078 culled).
+    #[test]
+    #[ignore = "fails: the turning bound v^2 / L misses the sliding of the closest point"]
+    fn culled_pair_never_needs_a_row_fast_turning_short_capsule() {
+        assert_culled_pairs_need_no_row(6.0);
+    }
+
+    /// The check of the two tests above with joints up to `joint_speed` (rad/s).
+    fn assert_culled_pairs_need_no_row(joint_speed: f64) {
         let mut missed = Vec::new();
         let mut rows = 0;
         for (name, seed) in [("m16ib", 11), ("planar2", 12)] {
             let robot = Robot::builtin(name).unwrap();
             let mut rng = SplitMix64::new(seed);
             for _ in 0..4000 {
-                let (inputs, radius) = case(&robot, &mut rng);
+                let (inputs, radius) = case(&robot, &mut rng, joint_speed);
                 let settings = settings(&mut rng, radius);
                 let predictor =
                     HumanPredictor::new(2, PredictorSettings::default().dt(settings.dt)).unwrap();
