@@ -102,7 +102,8 @@ impl Best {
 /// critical pair. Work is hierarchical: a human capsule far from the ball around the whole
 /// robot costs one ball test; the critical pair is found by branch and bound (the last
 /// critical pair first), so a pair gets its exact distance only if its bounds say it could
-/// be the closest, could reach phi = 0 within the sample, or could be below its `dmin`.
+/// be the closest, could get a row (phi or `phi + h phi'` could be `>= 0`), or could be below
+/// its `dmin`.
 pub(super) struct NearPairs {
     n_human: usize,
     /// Every pair is measured and may need a row (the reference without culling, for tests).
@@ -113,7 +114,7 @@ pub(super) struct NearPairs {
     measured: Vec<bool>,
     /// Per pair of a near human capsule, the bounding-sphere lower bound of its distance (m).
     lower_bounds: Vec<f64>,
-    /// Per pair of a near human capsule, whether its phi could reach zero within a sample:
+    /// Per pair of a near human capsule, whether its phi or `phi + h phi'` could be `>= 0`:
     /// only these can meet the criterion, so only these get a constraint row (and a rate).
     may_reach_zero: Vec<bool>,
     /// Per robot capsule, its bounding sphere.
@@ -181,8 +182,8 @@ impl NearPairs {
         self.measured[k].then(|| &self.contacts[k])
     }
 
-    /// Whether `pair` could meet the criterion this sample (phi could reach zero), so it may
-    /// need a constraint row; `pair.human` must be a near human.
+    /// Whether `pair` could meet the criterion this sample (phi or `phi + h phi'` could be
+    /// `>= 0`), so it may need a constraint row; `pair.human` must be a near human.
     pub fn may_need_row(&self, pair: PairIndex) -> bool {
         self.may_reach_zero[pair.robot * self.n_human + pair.human]
     }
