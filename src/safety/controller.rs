@@ -367,6 +367,7 @@ impl Controller {
             self.last_solve = SolveRecord {
                 path: Some(QpPath::Unconstrained),
                 solves: 1,
+                ..SolveRecord::default()
             };
             Some(SafeControl { u, relaxed: false })
         } else {
