@@ -93,6 +93,9 @@ const RANDOM_POSTURES: usize = 4096;
 const JERK_PROBE: f64 = 1e-4;
 /// Factor on the sampled drift rate: the maximum is taken over sampled states only.
 const JERK_SAFETY: f64 = 2.0;
+/// Largest share of a torque robot's speed limit that the drift margin of a long sample
+/// takes off it.
+const MAX_SPEED_MARGIN: f64 = 0.5;
 
 /// Every joint's limits and the deceleration it can always produce, fixed per robot.
 #[derive(Clone, Debug)]
@@ -136,10 +139,13 @@ impl JointLimits {
     }
 
     /// Joint `j`'s range for the viability rows of a torque robot over a sample `dt`: the
-    /// position limits moved in by how far the plant can end up from the predicted state. The
-    /// rows hold the acceleration of the sample's start; under the held torque it drifts by at
-    /// most `J t`, so the end of the sample is off by `J dt^3/6` in position and `J dt^2/2` in
-    /// speed, which moves `q + S(v)` by at most `J dt^3/6 + (v_max/D + dt/2) J dt^2/2`.
+    /// position and speed limits moved in by how far the plant can end up from the predicted
+    /// state. The rows hold the acceleration of the sample's start; under the held torque it
+    /// drifts by at most `J t`, so the end of the sample is off by `J dt^3/6` in position and
+    /// `J dt^2/2` in speed, which moves `q + S(v)` by at most
+    /// `J dt^3/6 + (v_max/D + dt/2) J dt^2/2`. The speed limit moves in by `J dt^2/2`, at most
+    /// by [`MAX_SPEED_MARGIN`] of it (the drift shrinks with the speed, `J` is its bound at
+    /// the speed limit).
     fn drift_safe_range(&self, j: usize, dt: f64) -> JointRange {
         let range = self.ranges[j];
         let (jerk, dt2) = (self.jerk[j], dt * dt);
@@ -149,6 +155,7 @@ impl JointLimits {
         JointRange {
             q_min: range.q_min + margin,
             q_max: range.q_max - margin,
+            dq_max: range.dq_max - (0.5 * jerk * dt2).min(MAX_SPEED_MARGIN * range.dq_max),
             ..range
         }
     }
@@ -510,6 +517,55 @@ mod tests {
             dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
         }
         (q, dq)
+    }
+
+    /// Regression (issue 8, a 200 ms communication step on planar2): the speed rows held the
+    /// start-of-sample acceleration to the full speed limit, and under the held torque the
+    /// speed drifted past it by the end of the sample. A speed that the rows allow at the end
+    /// of the sample (predicted with the start acceleration) must be within the limit in the
+    /// fine RK4 truth of the plant, from random states up to the speed limit.
+    #[test]
+    fn held_torque_drift_past_the_speed_limit_within_one_long_sample() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&robot).unwrap();
+        let mut rng = SplitMix64::new(21);
+        let mut checked = 0;
+        for dt in [0.01, 0.05, 0.1, 0.2] {
+            for _ in 0..2000 {
+                let draw = |rng: &mut SplitMix64, m: f64| m * (2.0 * rng.next_f64() - 1.0);
+                let q = JointVector::from_fn(|j, _| if j < 2 { draw(&mut rng, 3.0) } else { 0.0 });
+                let dq = JointVector::from_fn(|j, _| {
+                    if j < 2 {
+                        draw(&mut rng, limits.ranges[j].dq_max)
+                    } else {
+                        0.0
+                    }
+                });
+                let u = JointVector::from_fn(|j, _| {
+                    if j < 2 {
+                        robot.u_max()[j] * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 }
+                    } else {
+                        0.0
+                    }
+                });
+                let ddq = robot.forward_dynamics(&q, &dq, &u).unwrap();
+                let (_, dq_end) = held_torque_end(&robot, q, dq, &u, dt);
+                for j in 0..2 {
+                    let allowed = limits.drift_safe_range(j, dt).dq_max;
+                    if (dq[j] + ddq[j] * dt).abs() > allowed {
+                        continue;
+                    }
+                    checked += 1;
+                    let limit = limits.ranges[j].dq_max;
+                    assert!(
+                        dq_end[j].abs() <= limit + 1e-9,
+                        "joint {j}, dt {dt}: end speed {} beyond {limit}",
+                        dq_end[j]
+                    );
+                }
+            }
+        }
+        assert!(checked > 4000, "only {checked} samples within the rows");
     }
 
     #[test]
