@@ -593,3 +593,22 @@ fn track_velocities_are_the_derivatives_of_the_positions() {
         }
     }
 }
+
+/// Regression (issue 8): at short samples the dual active set could answer an input outside
+/// the box it was given, and m16ib's box is where its joint limits are: in this orbit at 5 ms
+/// a joint ran past its speed limit on 7 steps. The answer is now checked and, when it
+/// breaks a bound, not used.
+#[test]
+fn qp_answer_outside_the_box_ran_m16ib_past_its_speed_limit() {
+    let subject = Subject::m16ib();
+    let scenario = family_scenarios(&subject, 0, 8)
+        .into_iter()
+        .find(|s| s.label.starts_with("rate -1.17 rad/s"))
+        .expect("the orbit of the sweep");
+    let report = closed_loop::run_sampled(&subject, &scenario, Sampling::every(0.005));
+    assert_eq!(
+        (report.position_excursions, report.speed_excursions),
+        (0, 0),
+        "{report:?}"
+    );
+}

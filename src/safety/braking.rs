@@ -6,6 +6,7 @@ use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 use super::io::{ControllerOutputs, Status};
 use super::limits::{ControlMap, InputBox};
 use super::qp::{LinearConstraint, SafeControlQp};
+use super::relaxation::answer_keeps;
 use super::settings::SafetySettings;
 use super::validation::JOINT_SPEED_FACTOR;
 
@@ -55,7 +56,7 @@ pub(super) fn safe_stop(
 /// human inside dmin, or run a joint past its limit).
 ///
 /// Bounded: one QP solve of the dual active set within its step cap (no interior point). Should
-/// it fail (cap reached, or no input keeps every hard row), the closed form of
+/// it fail (cap reached, no input keeps every hard row, or an answer that breaks one), the closed form of
 /// [`closed_form_brake`]: no iteration at all.
 ///
 /// Finite by construction: the speeds are first clamped to the physical range that input
@@ -95,8 +96,8 @@ fn brake(
     let wanted = inertia * (accel - map.b);
     let rows = hard.map_or(&[][..], |h| h.rows);
     let u = match qp.solve(&map.a, &wanted, rows, &bounds.lo, &bounds.hi) {
-        Ok(solution) => solution.u,
-        Err(_) => closed_form_brake(&accel, &map, &inertia, rows, bounds),
+        Ok(solution) if answer_keeps(&solution.u, rows, bounds) => solution.u,
+        _ => closed_form_brake(&accel, &map, &inertia, rows, bounds),
     };
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
     clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))

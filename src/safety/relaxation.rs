@@ -12,6 +12,24 @@ use super::settings::SafetySettings;
 /// that several such rows leave the QP a feasible interior.
 const BEST_EFFORT_SLACK: f64 = 1e-6;
 
+/// Relative slack (of `1 + |bound|`, in units of `u`) within which a QP answer counts as
+/// keeping a bound or row: rounding, far below what the joint limits notice.
+const ANSWER_SLACK: f64 = 1e-8;
+
+/// Whether `u` keeps every row (`a^T u <= b`, measured along the unit direction of `a`) and
+/// the box up to [`ANSWER_SLACK`]: a QP answer is only used when it does.
+pub(super) fn answer_keeps(u: &JointVector, rows: &[LinearConstraint], bounds: &InputBox) -> bool {
+    let slack = |bound: f64| ANSWER_SLACK * (1.0 + bound.abs());
+    let in_box = (0..MAX_DOF).all(|j| {
+        u[j] >= bounds.lo[j] - slack(bounds.lo[j]) && u[j] <= bounds.hi[j] + slack(bounds.hi[j])
+    });
+    in_box
+        && rows.iter().all(|r| {
+            let norm = r.a.norm();
+            norm == 0.0 || (r.a.dot(u) - r.b) / norm <= slack(r.b / norm)
+        })
+}
+
 /// How a step's QP was solved (diagnostics).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolveRecord {
@@ -256,6 +274,11 @@ impl Ladder<'_> {
         };
         if solution.path == QpPath::ActiveSet {
             self.record.most_steps = self.record.most_steps.max(solution.iterations);
+        }
+        // The dual active set can answer outside the box it was given (seen at short
+        // samples, a joint then passes its speed limit): such an answer is not a solution.
+        if !answer_keeps(&solution.u, self.rows.rows(), terms.bounds) {
+            return None;
         }
         self.record.path = Some(solution.path);
         Some(SafeControl {
