@@ -16,6 +16,9 @@ use super::validation::JOINT_SPEED_FACTOR;
 pub(super) struct HardRows<'a> {
     /// Rows `a^T u <= b` that are never relaxed.
     pub rows: &'a [LinearConstraint],
+    /// How many of `rows`, at their start, are joint-limit rows: where the rows contradict
+    /// each other, these are kept and the others (no-approach) given up.
+    pub joint_rows: usize,
     /// The input box of the step.
     pub bounds: &'a InputBox,
 }
@@ -95,10 +98,19 @@ fn brake(
     };
     let wanted = inertia * (accel - map.b);
     let rows = hard.map_or(&[][..], |h| h.rows);
-    let u = match qp.solve(&map.a, &wanted, rows, &bounds.lo, &bounds.hi) {
-        Ok(solution) if answer_keeps(&solution.u, rows, bounds) => solution.u,
-        _ => closed_form_brake(&accel, &map, &inertia, rows, bounds),
+    // Joint limits first: a brake that keeps every row, else one that keeps the joint-limit
+    // rows (a no-approach row can contradict a joint coming back from past its limit).
+    let joint_rows = &rows[..hard.map_or(0, |h| h.joint_rows.min(rows.len()))];
+    let mut solve = |rows: &[LinearConstraint]| {
+        qp.solve(&map.a, &wanted, rows, &bounds.lo, &bounds.hi)
+            .ok()
+            .map(|solution| solution.u)
+            .filter(|u| answer_keeps(u, rows, bounds))
     };
+    let fewer = joint_rows.len() < rows.len();
+    let u = solve(rows)
+        .or_else(|| fewer.then(|| solve(joint_rows)).flatten())
+        .unwrap_or_else(|| closed_form_brake(&accel, &map, &inertia, joint_rows, bounds));
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
     clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
 }
@@ -237,6 +249,55 @@ mod tests {
         assert!(kept > 250, "only {kept} of 500 brakes inside the box");
     }
 
+    /// Regression (issue 8, planar2 orbiting at 5 ms): joint 1 a little past its lower limit
+    /// and a no-approach row that bounds joint 1's acceleration from above (a capsule on the
+    /// first link) contradicted the joint-limit row that brings it back; the brake then fell
+    /// to zero torque and the joint drifted on past its limit for 99 steps. The brake must
+    /// give up the no-approach row, not the joint limit: in the fine RK4 truth of the plant
+    /// the joint turns back with at least half its guaranteed deceleration.
+    #[test]
+    fn no_approach_row_against_the_return_from_past_a_joint_limit_coasted_to_zero_torque() {
+        let robot = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&robot).unwrap();
+        let dt = 0.005;
+        let bounds = InputBox::of(&robot);
+        let mut qp = SafeControlQp::new(robot.dof(), 8, QpSettings::default()).unwrap();
+        let mut rng = SplitMix64::new(11);
+        for _ in 0..50 {
+            let past = rng.uniform(1e-6, 1e-4);
+            let mut q = JointVector::zeros();
+            let mut dq = JointVector::zeros();
+            q[0] = robot.q_min()[0] - past;
+            q[1] = rng.uniform(-1.0, 1.0);
+            dq[0] = rng.uniform(-0.005, 0.0);
+            dq[1] = rng.uniform(-0.95, 0.95);
+            let map = ControlMap::new(&robot, &q, &dq).unwrap();
+            let mut rows = RowSet::with_capacity(0, 8);
+            limits.push_rows(&q, &dq, dt, &map, &mut rows);
+            let joint_rows = rows.rows().len();
+            // No approach: joint 1's acceleration at most 1 rad/s^2.
+            let a_row: JointVector = map.a.row(0).transpose();
+            rows.push_limit(LinearConstraint {
+                a: a_row,
+                b: 1.0 - map.b[0],
+            });
+            let hard = HardRows {
+                rows: rows.rows(),
+                joint_rows,
+                bounds: &bounds,
+            };
+            let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
+            let (_, dq_end) = crate::safety::limits::tests::held_torque_end(&robot, q, dq, &u, dt);
+            let decel = crate::safety::limits::braking_limits(&robot).unwrap().decel[0];
+            assert!(
+                dq_end[0] - dq[0] >= 0.5 * decel * dt,
+                "joint 1 does not turn back: {} -> {}",
+                dq[0],
+                dq_end[0]
+            );
+        }
+    }
+
     /// A safe stop whose QP is capped at one step still answers within the box and keeps the
     /// joint-limit rows where the closed form's input is in the box.
     #[test]
@@ -247,13 +308,14 @@ mod tests {
         let bounds = InputBox::of(&robot);
         let settings = QpSettings::default().max_active_set_steps(Some(1));
         let mut qp = SafeControlQp::new(robot.dof(), 8, settings).unwrap();
-        let q = JointVector::from_column_slice(&[2.9, -1.0, 0., 0., 0., 0., 0., 0.]);
-        let dq = JointVector::from_column_slice(&[0.9, -0.8, 0., 0., 0., 0., 0., 0.]);
+        let q = JointVector::from_column_slice(&[2.5, -1.0, 0., 0., 0., 0., 0., 0.]);
+        let dq = JointVector::from_column_slice(&[0.9, 0.8, 0., 0., 0., 0., 0., 0.]);
         let map = ControlMap::new(&robot, &q, &dq).unwrap();
         let mut rows = RowSet::with_capacity(0, 8);
         limits.push_rows(&q, &dq, dt, &map, &mut rows);
         let hard = HardRows {
             rows: rows.rows(),
+            joint_rows: rows.rows().len(),
             bounds: &bounds,
         };
         let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));

@@ -387,8 +387,14 @@ impl Controller {
         };
         let Some(control) = solved else {
             // Braking, but the critical pair is still reported.
+            // The joint-limit rows of a torque robot come first (pushed before no-approach).
+            let joint_rows = match self.robot.input_kind() {
+                InputKind::Torque => 2 * self.robot.dof(),
+                InputKind::Acceleration => 0,
+            };
             let hard = HardRows {
                 rows: self.rows.limit_rows(),
+                joint_rows,
                 bounds: &bounds,
             };
             let (robot, settings) = (&self.robot, &self.effective);

@@ -178,7 +178,8 @@ impl JointLimits {
     }
 
     /// Rows of a torque-driven robot, appended to `rows` after its safety rows: every joint's
-    /// acceleration `A_j u + b_j` within its viable range over the sample `dt`.
+    /// acceleration `A_j u + b_j` within its viable range over the sample `dt`, a return from
+    /// past a limit asked at no more than the guaranteed deceleration `D` (so always met).
     pub fn push_rows(
         &self,
         q: &JointVector,
@@ -191,6 +192,9 @@ impl JointLimits {
             let range = self.drift_safe_range(j, dt);
             let (lo, hi) =
                 range.acceleration_range(q[j], dq[j], dt, f64::NEG_INFINITY, f64::INFINITY);
+            // Past a limit (a plant that overshot) the return may ask for more than the drive
+            // has: ask for the deceleration it always has, which every joint gets at once.
+            let (lo, hi) = (lo.min(range.decel), hi.max(-range.decel));
             let a_row: JointVector = map.a.row(j).transpose();
             rows.push_limit(LinearConstraint {
                 a: a_row,
@@ -487,11 +491,11 @@ fn sampled_posture(robot: &Robot, p: usize, rng: &mut SplitMix64) -> JointVector
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
     /// Integrate `q'' = f(q, q', u)` with the torque held over `dt` (fine RK4): the truth.
-    fn held_torque_end(
+    pub(in crate::safety) fn held_torque_end(
         robot: &Robot,
         q: JointVector,
         dq: JointVector,
