@@ -107,10 +107,17 @@ fn brake(
             .map(|solution| solution.u)
             .filter(|u| answer_keeps(u, rows, bounds))
     };
-    let fewer = joint_rows.len() < rows.len();
+    // An acceleration robot has its joint limits in the box: its rows are all no-approach,
+    // and it brakes as before (the closed form on them).
+    let fewer = !joint_rows.is_empty() && joint_rows.len() < rows.len();
+    let last_rows = if joint_rows.is_empty() {
+        rows
+    } else {
+        joint_rows
+    };
     let u = solve(rows)
         .or_else(|| fewer.then(|| solve(joint_rows)).flatten())
-        .unwrap_or_else(|| closed_form_brake(&accel, &map, &inertia, joint_rows, bounds));
+        .unwrap_or_else(|| closed_form_brake(&accel, &map, &inertia, last_rows, bounds));
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
     clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
 }
