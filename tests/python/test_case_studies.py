@@ -39,7 +39,9 @@ def test_without_the_controller_the_human_gets_too_close(runs, key):
 @pytest.mark.parametrize("key", ["A", "B"])
 def test_controller_acts_only_part_of_the_time(runs, key):
     m = cases.metrics(runs[key]["safe"])
-    assert 0.0 < m["share_active"] < 0.6, m
+    # Case A: 64% since the pair cull became conservative (rows it used to drop); the bound
+    # says the controller is not on all the time.
+    assert 0.0 < m["share_active"] < 0.8, m
 
 
 def test_case_a_reaches_goals(runs):

@@ -29,7 +29,9 @@ SHIM_SOURCE = REPO_ROOT / "tests" / "wine" / "bcryptprimitives_shim.c"
 #: Recorded length of each case (s): case A's disk reaches the arm within 20 s, case B's
 #: ellipse walk passes near and far in one lap.
 DURATION = {"A": 20.0, "B": 16.0}
-TOLERANCE = 1e-12
+#: Relative: the two platforms' libm round sin/cos/sqrt differently in the last bit, which a
+#: 20 s closed loop grows to about 2e-12.
+TOLERANCE = 1e-11
 
 
 def zig_cc(*args: str) -> None:
@@ -197,7 +199,7 @@ def test_win64_dll_under_wine_matches_linux64(tmp_path, drivers, wine_env, fmu_d
     status = int_names.index("status")
     np.testing.assert_array_equal(ints_theirs[:, status], ints_ours[:, status])
     # Two capsules at the same d / dmin to the last bit of a libm call (UCRT against glibc)
-    # may swap as the critical pair; d, phi and u agree to 1e-12 all the same (checked above).
+    # may swap as the critical pair; d, phi and u agree to 1e-11 all the same (checked above).
     swapped = np.any(ints_theirs != ints_ours, axis=1)
     assert swapped.mean() <= 0.01, f"critical pair differs in {int(swapped.sum())} steps"
     d_column = [
