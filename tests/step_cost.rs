@@ -32,12 +32,7 @@ fn random_inputs(robot: &Robot, rng: &mut StdRng) -> ControllerInputs {
         yaw: rng.gen_range(-3.0..3.0),
         arm_reach: rng.gen_range(0.0..1.0),
     };
-    let rate = HumanPoseRate {
-        x: rng.gen_range(-1.6..1.6),
-        y: rng.gen_range(-1.6..1.6),
-        yaw: rng.gen_range(-1.0..1.0),
-        arm_reach: rng.gen_range(-1.0..1.0),
-    };
+    let rate = random_pose_rate(rng);
     for (slot, m) in inputs.human.iter_mut().zip(body10_motion(&pose, &rate)) {
         *slot = m;
     }
@@ -227,12 +222,7 @@ fn family_inputs(
             yaw: rng.gen_range(-3.0..3.0),
             arm_reach: rng.gen_range(0.0..1.0),
         };
-        let rate = HumanPoseRate {
-            x: rng.gen_range(-1.6..1.6),
-            y: rng.gen_range(-1.6..1.6),
-            yaw: rng.gen_range(-1.0..1.0),
-            arm_reach: rng.gen_range(-1.0..1.0),
-        };
+        let rate = random_pose_rate(rng);
         let capsules = body10_motion(&pose, &rate);
         inputs.human[10 * h..10 * (h + 1)].copy_from_slice(&capsules);
     }
@@ -300,4 +290,14 @@ fn culled_pairs_answer_as_every_pair_measured() {
         active > cases / 10,
         "the states must exercise the constraints: {active} of {cases}"
     );
+}
+
+/// A walker's pose rate drawn from the ranges every generated state here uses.
+fn random_pose_rate(rng: &mut StdRng) -> HumanPoseRate {
+    HumanPoseRate {
+        x: rng.gen_range(-1.6..1.6),
+        y: rng.gen_range(-1.6..1.6),
+        yaw: rng.gen_range(-1.0..1.0),
+        arm_reach: rng.gen_range(-1.0..1.0),
+    }
 }

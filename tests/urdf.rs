@@ -726,18 +726,7 @@ fn a_derated_torque_arm_pushed_into_its_limits_stays_within_them() {
         let f = |q: &JointVector, dq: &JointVector| robot.forward_dynamics(q, dq, &out.u).unwrap();
         let h = dt / steps_per_sample as f64;
         for _ in 0..steps_per_sample {
-            let (k1q, k1v) = (dq, f(&q, &dq));
-            let (k2q, k2v) = (
-                dq + k1v * (h / 2.0),
-                f(&(q + k1q * (h / 2.0)), &(dq + k1v * (h / 2.0))),
-            );
-            let (k3q, k3v) = (
-                dq + k2v * (h / 2.0),
-                f(&(q + k2q * (h / 2.0)), &(dq + k2v * (h / 2.0))),
-            );
-            let (k4q, k4v) = (dq + k3v * h, f(&(q + k3q * h), &(dq + k3v * h)));
-            q += (k1q + k2q * 2.0 + k3q * 2.0 + k4q) * (h / 6.0);
-            dq += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+            common::rk4_step(&mut q, &mut dq, h, f);
             for j in 0..robot.dof() {
                 beyond = beyond
                     .max(q[j] - robot.q_max()[j])
