@@ -612,3 +612,36 @@ fn qp_answer_outside_the_box_ran_m16ib_past_its_speed_limit() {
         "{report:?}"
     );
 }
+
+/// The failing runs of `families` (indices into [`FAMILIES`], `count` runs each) for one
+/// robot with `dt` = communication step = `dt`, or `None` when all passed.
+fn families_at(subject: &Subject, families: &[usize], dt: f64, count: usize) -> Option<String> {
+    let scenarios: Vec<Scenario> = families
+        .iter()
+        .flat_map(|&f| family_scenarios(subject, f, count))
+        .collect();
+    let reports = run_all(subject, &scenarios, Sampling::every(dt));
+    let failures: Vec<String> = scenarios
+        .iter()
+        .zip(&reports)
+        .filter(|(_, r)| !r.passed())
+        .map(|(s, r)| format!("  {} / {} at {dt} s: {r:?}", s.family, s.label))
+        .collect();
+    (!failures.is_empty()).then(|| failures.join("\n"))
+}
+
+/// Regression (issue 8, the sweep at 1 and 2 ms): the no-approach rows of several capsules
+/// below dmin each asked for its own best corner of the input box, so they contradicted each
+/// other; every level of the ladder failed and the safe stop, braking joint by joint, kept
+/// closing on the human for hundreds of short samples (m16ib retreat from overlap: 693 steps
+/// at 1 ms, 360 at 2 ms; planar2 retreat and standing human: 169 and 63 at 2 ms). The rows
+/// now share one braking input that keeps them all, and arrive at dmin on a braking curve.
+#[test]
+fn no_approach_rows_of_several_capsules_contradicted_each_other_at_short_samples() {
+    let retreat = 1;
+    let stands_still = 5;
+    assert_all_passed([
+        families_at(&Subject::m16ib(), &[retreat], 0.002, 4),
+        families_at(&Subject::planar2(), &[retreat, stands_still], 0.002, 4),
+    ]);
+}

@@ -21,6 +21,9 @@ pub(super) struct HardRows<'a> {
     pub joint_rows: usize,
     /// The input box of the step.
     pub bounds: &'a InputBox,
+    /// A braking input known to keep every row and the box and to speed no joint up (the
+    /// no-approach rows' braking reference): the brake then, without a solve.
+    pub keeps_all: Option<JointVector>,
 }
 
 /// The outputs of a safe stop with `status`: the braking input (the one closest to braking
@@ -65,7 +68,7 @@ pub(super) fn safe_stop(
 /// Finite by construction: the speeds are first clamped to the physical range that input
 /// validation accepts (a faster joint is braked as from that speed, with the full input
 /// anyway), and any non-finite component left is replaced by zero, within the input box.
-fn brake(
+pub(super) fn brake(
     robot: &Robot,
     q: &JointVector,
     dq: &JointVector,
@@ -115,11 +118,77 @@ fn brake(
     } else {
         joint_rows
     };
-    let u = solve(rows)
+    let u = hard
+        .and_then(|h| h.keeps_all)
+        .or_else(|| solve(rows))
         .or_else(|| fewer.then(|| solve(joint_rows)).flatten())
         .unwrap_or_else(|| closed_form_brake(&accel, &map, &inertia, last_rows, bounds));
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
     clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
+}
+
+/// The input that slows every joint in proportion, `q'' = -lambda dq`, with the largest
+/// `lambda` in `[0, 1/dt]` that keeps the box and `rows` (`a^T u <= b`). Every point of the
+/// arm then keeps its direction of motion and slows by the same factor (bias accelerations
+/// aside), so the robot's closing speed along every pair normal falls at once; a brake
+/// clamped joint by joint can turn a sideways motion into an approach. `None` when no
+/// `lambda` keeps them, or the mass matrix cannot be computed.
+pub(super) fn proportional_brake(
+    robot: &Robot,
+    q: &JointVector,
+    dq: &JointVector,
+    dt: f64,
+    map: &ControlMap,
+    rows: &[LinearConstraint],
+    bounds: &InputBox,
+) -> Option<JointVector> {
+    let inertia = input_per_acceleration(robot, q)?;
+    // u(lambda) = base + lambda slope, from q'' = A u + b.
+    let base = -(inertia * map.b);
+    let slope = -(inertia * dq);
+    let mut range = LambdaRange {
+        lo: 0.0,
+        hi: 1.0 / dt,
+    };
+    for j in 0..robot.dof() {
+        range.keep(base[j], slope[j], bounds.hi[j]);
+        range.keep(-base[j], -slope[j], -bounds.lo[j]);
+    }
+    for row in rows {
+        range.keep(row.a.dot(&base), row.a.dot(&slope), row.b);
+    }
+    (range.lo <= range.hi).then(|| base + slope * range.hi)
+}
+
+/// Relative room (of `1 + |bound|`, in units of `u`) by which the proportional brake may
+/// miss a bound: rounding, well inside what the QP accepts as keeping it.
+const BRAKE_ROOM: f64 = 1e-10;
+
+/// The braking factors `lambda` of [`proportional_brake`] still allowed.
+struct LambdaRange {
+    lo: f64,
+    hi: f64,
+}
+
+impl LambdaRange {
+    /// Narrow to the `lambda` with `offset + lambda gain <= bound`.
+    fn keep(&mut self, offset: f64, gain: f64, bound: f64) {
+        if !bound.is_finite() {
+            return;
+        }
+        // Rounding in the bounds (a joint at rest can get a bound of -1e-19 on the wrong
+        // side of zero) must not rule out a brake.
+        let room = bound - offset + BRAKE_ROOM * (1.0 + bound.abs());
+        if gain.abs() <= SINGLE_JOINT_TOLERANCE * (room.abs() + 1.0) {
+            if room < 0.0 {
+                self.lo = f64::INFINITY;
+            }
+        } else if gain > 0.0 {
+            self.hi = self.hi.min(room / gain);
+        } else {
+            self.lo = self.lo.max(room / gain);
+        }
+    }
 }
 
 /// `M(q)` for a torque robot, the identity for an acceleration robot: the input per unit
@@ -292,6 +361,7 @@ mod tests {
                 rows: rows.rows(),
                 joint_rows,
                 bounds: &bounds,
+                keeps_all: None,
             };
             let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
             let (_, dq_end) = crate::safety::limits::tests::held_torque_end(&robot, q, dq, &u, dt);
@@ -302,6 +372,71 @@ mod tests {
                 dq[0],
                 dq_end[0]
             );
+        }
+    }
+
+    /// The proportional brake, where it exists, slows every joint by one factor: over random
+    /// states of both robots (torque planar2 with its joint-limit rows, acceleration m16ib in
+    /// its tightened box) `q'' = A u + b` is `-lambda dq` with one `lambda` in `[0, 1/dt]`, `u`
+    /// keeps the box and the rows, and a larger `lambda` would leave them (or is past a stop
+    /// within the sample).
+    #[test]
+    fn the_proportional_brake_slows_every_joint_by_one_factor_within_the_bounds() {
+        let mut rng = SplitMix64::new(17);
+        for name in ["planar2", "m16ib"] {
+            let robot = Robot::builtin(name).unwrap();
+            let limits = JointLimits::of(&robot).unwrap();
+            let n = robot.dof();
+            let mut found = 0;
+            for k in 0..400 {
+                let dt = [0.001, 0.01, 0.05][k % 3];
+                let (mut q, mut dq) = (JointVector::zeros(), JointVector::zeros());
+                for j in 0..n {
+                    q[j] = rng.uniform(robot.q_min()[j] * 0.95, robot.q_max()[j] * 0.95);
+                    dq[j] = rng.uniform(-robot.dq_max()[j], robot.dq_max()[j]) * 0.9;
+                }
+                let map = ControlMap::new(&robot, &q, &dq).unwrap();
+                let mut bounds = InputBox::of(&robot);
+                let mut rows = RowSet::with_capacity(0, 4 * n);
+                if robot.input_kind() == InputKind::Torque {
+                    limits.push_rows(&q, &dq, dt, &map, &mut rows);
+                } else {
+                    limits.tighten_box(&q, &dq, dt, &mut bounds);
+                }
+                let rows = rows.rows();
+                let Some(u) = proportional_brake(&robot, &q, &dq, dt, &map, rows, &bounds) else {
+                    continue;
+                };
+                found += 1;
+                let ddq = map.a * u + map.b;
+                let lambda = -ddq.dot(&dq) / dq.dot(&dq);
+                for j in 0..n {
+                    let scale = 1e-7 * (1.0 + (lambda * dq[j]).abs());
+                    assert!((ddq[j] + lambda * dq[j]).abs() <= scale, "{name} joint {j}");
+                }
+                assert!(
+                    lambda >= -1e-9 && lambda <= 1.0 / dt * (1.0 + 1e-9),
+                    "{lambda}"
+                );
+                let keeps = |u: &JointVector| {
+                    let room = |b: f64| 1e-9 * (1.0 + b.abs());
+                    (0..n).all(|j| {
+                        u[j] >= bounds.lo[j] - room(bounds.lo[j])
+                            && u[j] <= bounds.hi[j] + room(bounds.hi[j])
+                    }) && rows.iter().all(|r| r.a.dot(u) <= r.b + room(r.b))
+                };
+                assert!(keeps(&u), "{name}: the brake leaves its bounds");
+                // One percent more braking: past the bounds, unless already a stop.
+                if lambda < 0.99 / dt {
+                    let inertia = input_per_acceleration(&robot, &q).unwrap();
+                    let harder = inertia * (-dq * (lambda * 1.01 + 1e-6) - map.b);
+                    assert!(
+                        !keeps(&harder),
+                        "{name}: lambda {lambda} is not the largest"
+                    );
+                }
+            }
+            assert!(found > 200, "{name}: only {found} of 400 states have one");
         }
     }
 
@@ -324,6 +459,7 @@ mod tests {
             rows: rows.rows(),
             joint_rows: rows.rows().len(),
             bounds: &bounds,
+            keeps_all: None,
         };
         let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
         let inertia = input_per_acceleration(&robot, &q).unwrap();

@@ -19,9 +19,37 @@ use super::settings::{SafetySettings, VelocitySource};
 /// them, so the central difference is exact up to rounding.
 const VELOCITY_PROBE: f64 = 1.0;
 
-/// How far below the best achievable robot contribution to the distance rate a
-/// no-approach row is put (m/s), so that the braking corner leaves the QP an interior.
-const NO_APPROACH_SLACK: f64 = 1e-6;
+/// How far below the robot contribution to the distance rate of the braking input a
+/// no-approach row is put (m/s): the braking input, often a corner of the box, then lies
+/// inside every row, and the QP has an interior. Far below the referee's 0.05 m/s.
+pub(super) const NO_APPROACH_SLACK: f64 = 1e-6;
+
+/// Share of the best deceleration along a pair normal this sample that the no-approach rows
+/// above `d_min` count on for the samples to come (the configuration, and so that best,
+/// changes as the arm brakes).
+const BRAKING_SHARE: f64 = 0.5;
+
+/// Closing speed (m/s) the robot may have along a pair normal at `gap` (m) over `d_min` and
+/// still stop closing before `d_min`, braking at `decel` (m/s^2) from the next sample on
+/// (samples of `dt`, s) while the human approaches along the normal at `human` (m/s, >= 0):
+/// the largest `v` with `v^2 + 2 human v <= 2 decel (gap - dt (v + human))`, the robot's
+/// braking distance plus what the human covers meanwhile. Zero at `gap = 0` or no deceleration.
+pub(super) fn braking_allowance(gap: f64, decel: f64, human: f64, dt: f64) -> f64 {
+    let (decel, human) = (decel.max(0.0), human.max(0.0));
+    let reach = (gap - dt * human).max(0.0);
+    let half_b = human + decel * dt;
+    ((half_b * half_b + 2.0 * decel * reach).sqrt() - half_b).max(0.0)
+}
+
+/// The robot's own separating speed along a pair normal after one sample, `r(u) = r0 + g . u`
+/// (m/s), the human held still and the closest point fixed on its link; the current one; the
+/// human's approach speed along the normal (m/s, >= 0).
+struct NormalRate {
+    r0: f64,
+    g: JointVector,
+    now: f64,
+    human_approach: f64,
+}
 
 /// The largest `g . u` over the box (at a vertex).
 fn highest_in_box(g: &JointVector, bounds: &InputBox) -> f64 {
@@ -54,6 +82,8 @@ pub(super) struct SafetyRequest {
     pub row: SafetyRow,
     /// Distance of the row's pair over its `d_min` (the measure of the critical pair).
     pub closeness: f64,
+    /// The row's pair.
+    pub pair: PairIndex,
 }
 
 /// The QP's constraint rows: safety rows first, each with its request, then the fixed
@@ -157,6 +187,37 @@ impl RowSet {
         &self.rows[self.requests.len()..]
     }
 
+    /// The largest excess `a^T u - b` of `u` over the fixed rows from the `from`-th on
+    /// (negative: `u` keeps them all with that much to spare; `-inf` when there are none).
+    pub fn worst_limit_excess(&self, from: usize, u: &JointVector) -> f64 {
+        self.limit_rows()[from.min(self.limit_rows().len())..]
+            .iter()
+            .map(|r| r.a.dot(u) - r.b)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The fixed row (from the `from`-th on) that `u` exceeds most.
+    pub fn worst_limit_row(&self, from: usize, u: &JointVector) -> Option<&LinearConstraint> {
+        let rows = self.limit_rows();
+        rows[from.min(rows.len())..]
+            .iter()
+            .max_by(|x, y| (x.a.dot(u) - x.b).total_cmp(&(y.a.dot(u) - y.b)))
+    }
+
+    /// Loosen the fixed rows from the `from`-th on just so far that `u` keeps each of them
+    /// with `slack` to spare.
+    pub fn loosen_limit_rows_for(&mut self, from: usize, u: &JointVector, slack: f64) {
+        let start = self.requests.len() + from;
+        for row in self.rows.iter_mut().skip(start) {
+            row.b = row.b.max(row.a.dot(u)) + slack;
+        }
+    }
+
+    /// Whether some safety row belongs to `pair`.
+    pub fn has_safety_row(&self, pair: PairIndex) -> bool {
+        self.requests.iter().any(|r| r.pair == pair)
+    }
+
     /// Safety row `r`.
     pub fn safety_row(&self, r: usize) -> &LinearConstraint {
         &self.rows[r]
@@ -258,11 +319,16 @@ impl RowSources<'_> {
                 let contact = self.pairs.contact(pair);
                 let closeness = contact.distance / self.settings.capsule_dmin(human);
                 let dev = constraint.uncertainty;
+                let request = |row| SafetyRequest {
+                    row,
+                    closeness,
+                    pair,
+                };
                 if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
                     // phi' = c + a u <= -eta in the worst case
                     let rate_offset = constraint.rate_offset + dev.rate;
                     let row = SafetyRow::Reactive { rate_offset };
-                    rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
+                    rows.push_safety(constraint.rate_gain, request(row));
                 }
                 let next = constraint.phi
                     + horizon * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
@@ -270,7 +336,7 @@ impl RowSources<'_> {
                     // phi + h (c + a u) <= -eta h in the worst case
                     let (phi, rate_offset) = (constraint.phi + dev.next, constraint.rate_offset);
                     let row = SafetyRow::Forward { phi, rate_offset };
-                    rows.push_safety(constraint.rate_gain, SafetyRequest { row, closeness });
+                    rows.push_safety(constraint.rate_gain, request(row));
                 }
             }
         }
@@ -300,40 +366,76 @@ impl RowSources<'_> {
         out.critical_human = pair.human as u32 + 1;
     }
 
-    /// No-approach rows (`no_approach`): for every pair below its minimum distance, the
-    /// robot's own contribution to the distance rate after this sample, the human held still
-    /// and the closest points fixed on their links, `r = -n . (v_c + dt a_c(u))`, must be
-    /// `>= min(0, best)`, where `best` is the largest `r` an input in `bounds` gives: a robot
-    /// that cannot stop approaching within the sample brakes along the normal as hard as it
-    /// can. Linear in `u`, appended as fixed rows after the safety rows.
+    /// No-approach rows (`no_approach`), hard rows after the safety rows. For every measured
+    /// pair below dmin and every pair with a safety row above it, the robot's own separating speed along the pair normal
+    /// after this sample, the human held still and the closest point fixed on its link,
+    /// `r(u) = -n . (v_c + dt a_c(u))` (m/s), must be `>= -allowance`: below `d_min` the
+    /// allowance is zero (the robot only moves away or sideways); above it, the closing speed
+    /// from which the robot still stops before `d_min` while the human keeps approaching
+    /// ([`braking_allowance`], speed and separation monitoring as in ISO/TS 15066), so that it
+    /// does not arrive at `d_min` closing faster than one sample can brake. A robot that
+    /// cannot meet them within the sample is then held to a common braking input by
+    /// [`RowSet::loosen_limit_rows_for`]. Rows no input in `bounds` can violate are left out.
     pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
-        // A pair below its dmin belongs to a near human and is measured.
         for robot in 0..self.scene.robot.len() {
+            if !self.scene.robot[robot].refined {
+                continue;
+            }
             for &human in self.pairs.near_humans() {
                 let pair = PairIndex { robot, human };
                 let Some(contact) = self.pairs.measured_contact(pair) else {
                     continue;
                 };
-                if contact.distance >= self.settings.capsule_dmin(human) {
+                let gap = contact.distance - self.settings.capsule_dmin(human);
+                // Above dmin only pairs that met the criterion (the set culling provably
+                // keeps, so that a culled controller answers as one measuring every pair).
+                if gap >= 0.0 && !rows.has_safety_row(pair) {
                     continue;
                 }
-                let state = &self.scene.robot[robot];
-                debug_assert!(state.refined, "capsule of a no-approach row not refined");
-                let (s, n) = (contact.s, contact.normal);
-                let velocity = state.motion.va * (1.0 - s) + state.motion.vb * s;
-                let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
-                let jac_c = state.jac_a * (1.0 - s) + state.jac_b * s;
-                let drift = bias + jac_c * self.map.b;
-                // r(u) = r0 + g . u; the row is -g . u <= r0 - min(0, best).
-                let r0 = -n.dot(&(velocity + drift * dt));
-                let g: JointVector = self.map.a.transpose() * (jac_c.transpose() * n) * -dt;
-                let best = r0 + highest_in_box(&g, bounds);
-                let floor = best.min(0.0) - NO_APPROACH_SLACK;
+                let rate = self.normal_rate(robot, human, contact, dt);
+                let allowance = if gap < 0.0 {
+                    0.0
+                } else {
+                    let best = rate.r0 + highest_in_box(&rate.g, bounds);
+                    let decel = BRAKING_SHARE * (best - rate.now) / dt;
+                    braking_allowance(gap, decel, rate.human_approach, dt)
+                };
+                let floor = -allowance;
+                let lowest = rate.r0 - highest_in_box(&-rate.g, bounds);
+                if lowest >= floor {
+                    continue;
+                }
+                // r(u) = r0 + g . u >= floor, i.e. -g . u <= r0 - floor.
                 rows.push_limit(LinearConstraint {
-                    a: -g,
-                    b: r0 - floor,
+                    a: -rate.g,
+                    b: rate.r0 - floor,
                 });
             }
+        }
+    }
+
+    /// The robot's separating speed along the normal of `contact` (robot capsule `robot`,
+    /// refined, and human capsule `human`) after a sample of `dt` (s) as an affine function of
+    /// `u`, the current one, and the human's approach speed along the normal.
+    fn normal_rate(
+        &self,
+        robot: usize,
+        human: usize,
+        contact: &CapsuleContact,
+        dt: f64,
+    ) -> NormalRate {
+        let state = &self.scene.robot[robot];
+        debug_assert!(state.refined, "capsule of a no-approach row not refined");
+        let (s, n) = (contact.s, contact.normal);
+        let velocity = state.motion.velocity_at(s);
+        let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
+        let jac_c = state.jac_a * (1.0 - s) + state.jac_b * s;
+        let drift = bias + jac_c * self.map.b;
+        NormalRate {
+            r0: -n.dot(&(velocity + drift * dt)),
+            g: self.map.a.transpose() * (jac_c.transpose() * n) * -dt,
+            now: -n.dot(&velocity),
+            human_approach: (-n.dot(&self.scene.human[human].velocity_at(contact.t))).max(0.0),
         }
     }
 
@@ -453,5 +555,56 @@ impl RowSources<'_> {
             rate: deviation(grad_rate),
             next: deviation(next),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::braking_allowance;
+
+    /// Whether a robot closing at `v0` (m/s) on a human approaching at `human` (m/s) stops
+    /// closing before the `gap` (m) is used up, braking at `decel` from the next sample of
+    /// `dt` on: the discrete motion itself, step by step.
+    fn stops_within(v0: f64, gap: f64, decel: f64, human: f64, dt: f64) -> bool {
+        let (mut v, mut left) = (v0, gap - dt * (v0 + human));
+        while v > 0.0 {
+            let next = (v - decel * dt).max(0.0);
+            // Exact distance over the sample at constant deceleration.
+            let t_stop = (v / decel).min(dt);
+            left -= v * t_stop - 0.5 * decel * t_stop * t_stop + human * t_stop;
+            v = next;
+        }
+        left >= -1e-9
+    }
+
+    /// The allowance is the braking curve: a robot at it stops within the gap while the
+    /// human keeps coming, and one a little faster does not (simulated, over a family of
+    /// gaps, decelerations, human speeds and samples).
+    #[test]
+    fn the_braking_allowance_is_the_largest_speed_that_stops_within_the_gap() {
+        for dt in [0.001, 0.01, 0.05] {
+            for decel in [0.5, 2.0, 10.0] {
+                for human in [0.0, 0.5, 1.6] {
+                    for gap in [0.0, 0.01, 0.1, 0.5] {
+                        let v = braking_allowance(gap, decel, human, dt);
+                        let case = format!("dt {dt} a {decel} human {human} gap {gap}: {v}");
+                        // Within one sample of the human no speed is enough: zero.
+                        if gap >= dt * human {
+                            assert!(stops_within(v, gap, decel, human, dt), "{case}");
+                        } else {
+                            assert_eq!(v, 0.0, "{case}");
+                        }
+                        let over = v * 1.05 + 0.02;
+                        if v > 0.0 || gap > dt * human + 0.01 {
+                            assert!(!stops_within(over, gap, decel, human, dt), "{case}");
+                        }
+                        // The human's approach only ever takes allowance away.
+                        assert!(v <= braking_allowance(gap, decel, 0.0, dt) + 1e-12);
+                    }
+                }
+            }
+        }
+        assert_eq!(braking_allowance(0.0, 3.0, 0.0, 0.01), 0.0);
+        assert_eq!(braking_allowance(0.2, 0.0, 0.0, 0.01), 0.0);
     }
 }

@@ -10,8 +10,8 @@ use crate::geometry::Vec3;
 use crate::predict::{HumanPredictor, PredictorSettings};
 use crate::robot::{InputKind, JointVector, Kinematics, Robot};
 
-use super::braking::{safe_stop, HardRows};
-use super::constraint_rows::{RowSet, RowSources};
+use super::braking::{brake, proportional_brake, safe_stop, HardRows};
+use super::constraint_rows::{RowSet, RowSources, NO_APPROACH_SLACK};
 use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{ControlMap, InputBox, JointLimits};
@@ -360,8 +360,16 @@ impl Controller {
         if self.robot.input_kind() == InputKind::Torque {
             self.limits.push_rows(q, dq, dt, &map, &mut self.rows);
         }
-        if self.effective.no_approach {
+        let refined = (0..self.scene.robot.len()).any(|i| self.scene.robot[i].refined);
+        let mut braking_reference = None;
+        if self.effective.no_approach && refined {
+            let from = self.rows.limit_rows().len();
             sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
+            if self.rows.limit_rows().len() > from {
+                let u = self.braking_reference(inputs, &map, &bounds, from);
+                self.rows.loosen_limit_rows_for(from, &u, NO_APPROACH_SLACK);
+                braking_reference = Some(u);
+            }
         }
         let solved = if let Some(u) = self.pass_through(&inputs.u_ref, &bounds) {
             self.last_solve = SolveRecord {
@@ -396,6 +404,7 @@ impl Controller {
                 rows: self.rows.limit_rows(),
                 joint_rows,
                 bounds: &bounds,
+                keeps_all: braking_reference,
             };
             let (robot, settings) = (&self.robot, &self.effective);
             let (q, dq) = (&inputs.q, &inputs.dq);
@@ -417,6 +426,46 @@ impl Controller {
             (true, true) => Status::Relaxed,
         };
         out
+    }
+
+    /// The braking input that the no-approach rows (the fixed rows from the `from`-th on)
+    /// are loosened to keep, so that they never contradict each other or the joint limits:
+    /// of the proportional brake (every point slows along its path) and the safe stop's
+    /// brake within the joint-limit rows, the one that closes least beyond them (at long
+    /// samples the bias accelerations of a fast arm can make either close on some pair).
+    fn braking_reference(
+        &mut self,
+        inputs: &ControllerInputs,
+        map: &ControlMap,
+        bounds: &InputBox,
+        from: usize,
+    ) -> JointVector {
+        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
+        let joint_rows = &self.rows.limit_rows()[..from];
+        let proportional = proportional_brake(&self.robot, q, dq, dt, map, joint_rows, bounds);
+        let hard = HardRows {
+            rows: joint_rows,
+            joint_rows: from,
+            bounds,
+            keeps_all: None,
+        };
+        let stop = brake(&self.robot, q, dq, dt, &mut self.qp, Some(hard));
+        let excess = |u: &JointVector| self.rows.worst_limit_excess(from, u);
+        let mut best = match proportional {
+            Some(p) if excess(&p) <= excess(&stop) => p,
+            _ => stop,
+        };
+        // An acceleration robot (its joint limits are in the box) may also take the braking
+        // corner that serves the row it closes most on: what a single pair would get.
+        if self.robot.input_kind() == InputKind::Acceleration {
+            if let Some(worst) = self.rows.worst_limit_row(from, &best) {
+                let corner = braking_corner(&worst.a, dq, dt, bounds);
+                if excess(&corner) < excess(&best) {
+                    best = corner;
+                }
+            }
+        }
+        best
     }
 
     /// The QP's answer when it has nothing to do: no row at all and `u_ref` inside the box of
@@ -444,6 +493,26 @@ impl Controller {
             None,
         )
     }
+}
+
+/// The joint accelerations in `bounds` that minimise `a^T q''` among those that speed no
+/// joint up over the sample (`|dq + q'' dt| <= |dq|`, a joint at rest held); where the box
+/// leaves no such acceleration (a joint returning from past its limit), the box's nearest.
+fn braking_corner(a: &JointVector, dq: &JointVector, dt: f64, bounds: &InputBox) -> JointVector {
+    JointVector::from_fn(|j, _| {
+        let full = -2.0 * dq[j] / dt;
+        let (lo, hi) = (
+            full.min(0.0).max(bounds.lo[j]),
+            full.max(0.0).min(bounds.hi[j]),
+        );
+        if lo > hi {
+            0.0f64.clamp(bounds.lo[j], bounds.hi[j])
+        } else if a[j] > 0.0 {
+            lo
+        } else {
+            hi
+        }
+    })
 }
 
 /// `settings` with the actual `sample` as `dt` and the horizon resolved: the given one or the
