@@ -519,7 +519,10 @@ fn braking_corner(a: &JointVector, dq: &JointVector, dt: f64, bounds: &InputBox)
 /// robot's stopping time from its speed limit, at least the sample.
 fn resolve(settings: &SafetySettings, sample: Option<f64>, limits: &JointLimits) -> SafetySettings {
     let dt = sample.unwrap_or(settings.dt);
-    let horizon = settings.horizon.unwrap_or(limits.stopping_time()).max(dt);
+    let horizon = settings
+        .horizon
+        .unwrap_or(limits.nominal_stopping_time())
+        .max(dt);
     SafetySettings {
         dt,
         horizon: Some(horizon),

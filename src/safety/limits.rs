@@ -104,6 +104,8 @@ pub(super) struct JointLimits {
     /// Bound on how fast each joint's acceleration drifts under a held torque (rad/s^3);
     /// zero for acceleration input, whose acceleration is the input itself.
     jerk: JointVector,
+    /// The default look-ahead (s), see [`JointLimits::nominal_stopping_time`].
+    nominal_stop: f64,
     dof: usize,
 }
 
@@ -131,8 +133,10 @@ impl JointLimits {
             InputKind::Acceleration => JointVector::zeros(),
             InputKind::Torque => torque_jerk_bound(robot, &braking.dq_max)? * JERK_SAFETY,
         };
+        let nominal_stop = nominal_stopping_time(robot, &braking.dq_max)?;
         Ok(Self {
             ranges,
+            nominal_stop,
             jerk,
             dof: robot.dof(),
         })
@@ -160,7 +164,17 @@ impl JointLimits {
         }
     }
 
+    /// The time to stop from the enforced speed limit at each joint's own input bound,
+    /// slowest joint (s): the default look-ahead. For torque input at `u_max_j / max M_jj`
+    /// over the sampled postures, without the reserve for coupling and bias forces that the
+    /// guaranteed deceleration keeps (which makes that one several times longer, and a
+    /// forward-looking row over it several times weaker).
+    pub fn nominal_stopping_time(&self) -> f64 {
+        self.nominal_stop
+    }
+
     /// The time to stop from the speed limit at the guaranteed deceleration, slowest joint (s).
+    #[cfg(test)]
     pub fn stopping_time(&self) -> f64 {
         self.ranges[..self.dof]
             .iter()
@@ -305,6 +319,18 @@ pub fn braking_limits(robot: &Robot) -> Result<Braking, ControllerError> {
             Ok(torque_decelerations(robot)?.map_or(derated, full_speed))
         }
     }
+}
+
+/// [`JointLimits::nominal_stopping_time`] of `robot` with the enforced speed limits `dq_max`.
+fn nominal_stopping_time(robot: &Robot, dq_max: &JointVector) -> Result<f64, ControllerError> {
+    let u_max = robot.u_max();
+    let inertia = match robot.input_kind() {
+        InputKind::Acceleration => JointMatrix::identity(),
+        InputKind::Torque => dynamics_bounds(robot)?.0,
+    };
+    Ok((0..robot.dof())
+        .map(|j| dq_max[j] * inertia[(j, j)] / u_max[j])
+        .fold(0.0, f64::max))
 }
 
 /// The braking deceleration of every joint of a torque robot from its own speed limit:
@@ -579,6 +605,38 @@ pub(super) mod tests {
         assert_eq!(braking.speed_fraction, 1.0);
         assert_eq!(braking.dq_max, robot.dq_max());
         assert_eq!(Some(braking.decel), torque_decelerations(&robot).unwrap());
+    }
+
+    /// The default look-ahead is the stop from the enforced speed limit at the input bound
+    /// alone: `dq_max / u_max` for an acceleration robot; for a torque robot no shorter than
+    /// that stop at the inertia of any sampled posture (`M_jj(q)`, by the CRBA) and no longer
+    /// than the stop at the guaranteed deceleration, which keeps a reserve for coupling.
+    #[test]
+    fn the_default_look_ahead_is_the_stop_at_the_input_bound() {
+        let m16ib = Robot::builtin("m16ib").unwrap();
+        let limits = JointLimits::of(&m16ib).unwrap();
+        let direct = (0..m16ib.dof())
+            .map(|j| m16ib.dq_max()[j] / m16ib.u_max()[j])
+            .fold(0.0, f64::max);
+        assert!((limits.nominal_stopping_time() - direct).abs() < 1e-12);
+        let planar = Robot::builtin("planar2").unwrap();
+        let limits = JointLimits::of(&planar).unwrap();
+        let braking = braking_limits(&planar).unwrap();
+        let mut rng = SplitMix64::new(3);
+        for _ in 0..200 {
+            let q = JointVector::from_fn(|j, _| if j < 2 { rng.uniform(-3.1, 3.1) } else { 0.0 });
+            let m = planar.mass_matrix(&q).unwrap();
+            for j in 0..2 {
+                let stop = braking.dq_max[j] * m[(j, j)] / planar.u_max()[j];
+                assert!(limits.nominal_stopping_time() >= stop * (1.0 - 1e-9));
+            }
+        }
+        assert!(limits.nominal_stopping_time() < limits.stopping_time());
+        println!(
+            "planar2: {:.3} s at the input bound, {:.3} s at the guaranteed deceleration",
+            limits.nominal_stopping_time(),
+            limits.stopping_time()
+        );
     }
 
     #[test]

@@ -425,9 +425,11 @@ pub struct RunReport {
     /// Steps in which some pair was below its dmin (independent distance).
     pub below_dmin: usize,
     /// Steps below dmin in which the robot's own motion closed a pair faster than
-    /// [`CLOSING_SPEED_LIMIT`], the first step of each entry into dmin excepted.
+    /// [`CLOSING_SPEED_LIMIT`], the first step of each entry into dmin (or direction flip) excepted.
     pub closing: usize,
-    /// First steps of an entry into dmin with the robot closing (the braking transient).
+    /// First steps of an entry into dmin, or after the human's capsule crossed the robot
+    /// capsule's axis (the pair's direction flipped), with the robot closing (the braking
+    /// transient).
     pub closing_on_entry: usize,
     /// Largest closing speed (m/s) counted in `closing`.
     pub worst_closing_speed: f64,
@@ -535,6 +537,56 @@ fn signed_distance(a: (&[f64; 3], &[f64; 3], f64), b: (&[f64; 3], &[f64; 3], f64
     .expect("parry supports segments")
     .distance;
     axis - a.2 - b.2
+}
+
+/// Unit direction from the robot capsule's axis to the human capsule's axis at their closest
+/// points, by parry; `None` where the axes touch (no direction).
+fn axis_normal(a: (&[f64; 3], &[f64; 3], f64), b: (&[f64; 3], &[f64; 3], f64)) -> Option<[f64; 3]> {
+    use parry3d_f64::math::{Pose, Vector};
+    use parry3d_f64::query::ClosestPoints;
+    use parry3d_f64::shape::Segment;
+    let segment = |p: &[f64; 3], q: &[f64; 3]| {
+        Segment::new(Vector::new(p[0], p[1], p[2]), Vector::new(q[0], q[1], q[2]))
+    };
+    let points = parry3d_f64::query::closest_points(
+        &Pose::IDENTITY,
+        &segment(a.0, a.1),
+        &Pose::IDENTITY,
+        &segment(b.0, b.1),
+        f64::MAX,
+    )
+    .expect("parry supports segments");
+    let ClosestPoints::WithinMargin(p, q) = points else {
+        return None;
+    };
+    let n = q - p;
+    let length = n.length();
+    (length > 1e-12).then(|| [n.x / length, n.y / length, n.z / length])
+}
+
+/// [`axis_normal`] of every robot-human pair, row-major by robot capsule.
+fn pair_normals(
+    robot: &[([f64; 3], [f64; 3], f64)],
+    human: &[([f64; 3], [f64; 3], f64)],
+) -> Vec<Option<[f64; 3]>> {
+    robot
+        .iter()
+        .flat_map(|r| {
+            human
+                .iter()
+                .map(move |h| axis_normal((&r.0, &r.1, r.2), (&h.0, &h.1, h.2)))
+        })
+        .collect()
+}
+
+/// Whether the closest-point direction of a pair turned by more than a right angle between
+/// two samples (or has none): the human's capsule crossed the robot's axis, and the robot's
+/// motion away from it became a motion towards it by the human's passage alone.
+fn normal_flipped(before: Option<[f64; 3]>, now: Option<[f64; 3]>) -> bool {
+    match (before, now) {
+        (Some(b), Some(n)) => b[0] * n[0] + b[1] * n[1] + b[2] * n[2] < 0.0,
+        _ => true,
+    }
 }
 
 /// Smallest signed surface distance (m) between the robot at `q` and the human at `pose`,
@@ -731,6 +783,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
         ..RunReport::default()
     };
     let mut below_before = vec![false; robot.capsule_count() * h_count];
+    let mut normals_before = vec![None; robot.capsule_count() * h_count];
     let mut records = Vec::with_capacity(steps);
     let mut goals_at_leave: Option<i32> = None;
     for k in 0..steps {
@@ -749,6 +802,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
             .enumerate()
             .map(|(p, x)| *x < human_dmin[p % h_count])
             .collect();
+        let normals = pair_normals(&robot_capsules(robot, &q), &human);
         if below.iter().any(|b| *b) {
             report.below_dmin += 1;
             let ahead = pair_distances(&robot_capsules(robot, &(q + dq * RATE_STEP)), &human);
@@ -756,7 +810,10 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
             let (mut closing, mut on_entry) = (0.0f64, 0.0f64);
             for p in (0..d.len()).filter(|&p| below[p]) {
                 let speed = -(ahead[p] - behind[p]) / (2.0 * RATE_STEP);
-                if below_before[p] {
+                // A pair that was below dmin and whose direction did not flip: the braking
+                // transient of its entry (or of the human crossing the robot's axis) is over.
+                let flipped = normal_flipped(normals_before[p], normals[p]);
+                if below_before[p] && !flipped {
                     closing = closing.max(speed);
                 } else {
                     on_entry = on_entry.max(speed);
@@ -770,6 +827,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
             }
         }
         below_before = below;
+        normals_before = normals;
         count_limits(&mut report, robot, &q, &dq);
         report.non_finite += usize::from(!finite);
         report.invalid_input += usize::from(status == 4);

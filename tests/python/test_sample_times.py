@@ -86,14 +86,7 @@ REACTIVE_A_HITS = pytest.mark.xfail(
     reason="reactive criterion: no look-ahead, the human walks into the retreating arm",
     strict=True,
 )
-#: Case A at 5 ms went below dmin after the merges of issue 9's QP and pair-cull changes and
-#: issue 8's joint-limit fixes (0.034 m, 309 steps below dmin, none robot-caused: the disk
-#: walks into the arm). Open (issue 8); strict, so a fix shows.
-A_5MS_HITS = pytest.mark.xfail(
-    reason="case A at 5 ms: the human walks into the arm below dmin (open, issue 8)",
-    strict=True,
-)
-KNOWN_HITS = {("A", "reactive 50 ms"): REACTIVE_A_HITS, ("A", 0.005): A_5MS_HITS}
+KNOWN_HITS = {("A", "reactive 50 ms"): REACTIVE_A_HITS}
 DISTANCE_RUNS = [
     pytest.param(*run, marks=KNOWN_HITS[run]) if run in KNOWN_HITS else run for run in RUNS
 ]
