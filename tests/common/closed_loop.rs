@@ -520,14 +520,16 @@ fn human_vrs(controller: &Wired, count: usize) -> Vec<[Vec<u32>; 4]> {
         .collect()
 }
 
+/// A capsule's axis as a parry segment.
+fn segment(p: &[f64; 3], q: &[f64; 3]) -> parry3d_f64::shape::Segment {
+    use parry3d_f64::math::Vector;
+    parry3d_f64::shape::Segment::new(Vector::new(p[0], p[1], p[2]), Vector::new(q[0], q[1], q[2]))
+}
+
 /// Signed surface distance (m) of two capsules, by parry's segment-segment distance of the
 /// axes minus both radii (negative: overlap).
 fn signed_distance(a: (&[f64; 3], &[f64; 3], f64), b: (&[f64; 3], &[f64; 3], f64)) -> f64 {
-    use parry3d_f64::math::{Pose, Vector};
-    use parry3d_f64::shape::Segment;
-    let segment = |p: &[f64; 3], q: &[f64; 3]| {
-        Segment::new(Vector::new(p[0], p[1], p[2]), Vector::new(q[0], q[1], q[2]))
-    };
+    use parry3d_f64::math::Pose;
     let axis = parry3d_f64::query::distance(
         &Pose::IDENTITY,
         &segment(a.0, a.1),
@@ -542,12 +544,8 @@ fn signed_distance(a: (&[f64; 3], &[f64; 3], f64), b: (&[f64; 3], &[f64; 3], f64
 /// Unit direction from the robot capsule's axis to the human capsule's axis at their closest
 /// points, by parry; `None` where the axes touch (no direction).
 fn axis_normal(a: (&[f64; 3], &[f64; 3], f64), b: (&[f64; 3], &[f64; 3], f64)) -> Option<[f64; 3]> {
-    use parry3d_f64::math::{Pose, Vector};
+    use parry3d_f64::math::Pose;
     use parry3d_f64::query::ClosestPoints;
-    use parry3d_f64::shape::Segment;
-    let segment = |p: &[f64; 3], q: &[f64; 3]| {
-        Segment::new(Vector::new(p[0], p[1], p[2]), Vector::new(q[0], q[1], q[2]))
-    };
     let points = parry3d_f64::query::closest_points(
         &Pose::IDENTITY,
         &segment(a.0, a.1),
