@@ -65,6 +65,8 @@ pub(super) enum SafetyRow {
     Reactive {
         /// `c` of the worst case (phi per second).
         rate_offset: f64,
+        /// `phi` of the worst case (>= 0: the row exists because the pair is unsafe).
+        phi: f64,
     },
     /// Criterion II: `phi + h phi' <= target` over the look-ahead `h`; `phi` and `rate_offset` as in the worst case.
     Forward {
@@ -327,7 +329,8 @@ impl RowSources<'_> {
                 if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
                     // phi' = c + a u <= -eta in the worst case
                     let rate_offset = constraint.rate_offset + dev.rate;
-                    let row = SafetyRow::Reactive { rate_offset };
+                    let phi = constraint.phi + dev.phi;
+                    let row = SafetyRow::Reactive { rate_offset, phi };
                     rows.push_safety(constraint.rate_gain, request(row));
                 }
                 let next = constraint.phi

@@ -217,7 +217,12 @@ impl Ladder<'_> {
             1.0 - 0.5f64.powi(level)
         };
         match self.rows.request(r).row {
-            SafetyRow::Reactive { rate_offset } => -rate_offset - margin,
+            // Beyond the paper's `phi' <= -eta`: phi also returns to zero within the horizon
+            // (relaxed with the levels like the forward row's target), since `eta` alone lets
+            // an unsafe pair stay unsafe for as long as `phi / eta`.
+            SafetyRow::Reactive { rate_offset, phi } => {
+                -rate_offset - margin - (1.0 - rho) * phi.max(0.0) / horizon
+            }
             SafetyRow::Forward { phi, rate_offset } => {
                 let target = if level == 0 { 0.0 } else { rho * phi.max(0.0) };
                 (target - phi) / horizon - rate_offset - margin

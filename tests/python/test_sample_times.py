@@ -1,8 +1,8 @@
 """Issue 8: safety must not depend on the sample time. Both case studies with the controller's
 `dt` (and with it the communication step) at 1, 2, 5, 10, 20 and 50 ms, case A also with the
-reactive criterion at 50 ms (no robot-caused step, no joint-limit excursion; its distance is a
-known failure), and case B with a 200 ms communication step against the default `dt` of 50 ms;
-all judged from the recorded plant and human signals by the numpy geometry, not
+reactive criterion at 50 ms (it came to -0.072 m before issue 8, the disk walking into the arm
+while the paper's `phi' <= -eta` let phi stay positive), and case B with a 200 ms
+communication step against the default `dt` of 50 ms; all judged from the recorded plant and human signals by the numpy geometry, not
 by the controller's own `d`."""
 
 import pytest
@@ -79,17 +79,7 @@ def judged():
 
 
 RUNS = [(key, dt) for key in ("A", "B") for dt in SAMPLE_TIMES] + list(VARIANTS)
-#: The reactive criterion acts only once phi >= 0, with no look-ahead: in case A the disk walks
-#: into the planar arm while it backs away at its speed limit (-0.071 m, 28 steps below dmin,
-#: none robot-caused). Where the guarantee ends, see the README; strict, so a fix shows.
-REACTIVE_A_HITS = pytest.mark.xfail(
-    reason="reactive criterion: no look-ahead, the human walks into the retreating arm",
-    strict=True,
-)
-KNOWN_HITS = {("A", "reactive 50 ms"): REACTIVE_A_HITS}
-DISTANCE_RUNS = [
-    pytest.param(*run, marks=KNOWN_HITS[run]) if run in KNOWN_HITS else run for run in RUNS
-]
+DISTANCE_RUNS = RUNS
 
 
 @pytest.mark.parametrize(("key", "run"), DISTANCE_RUNS)
