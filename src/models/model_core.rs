@@ -76,6 +76,21 @@ pub(crate) trait Model: Send {
         false
     }
 
+    /// Store the leading values of a batch whose Reals [`Model::stores_any_real`] accepts,
+    /// in order, up to the first it does not; how many were stored. The recompute flag is the
+    /// caller's. A model with a faster way to tell its inputs overrides this.
+    fn store_leading_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        let mut stored = 0;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            if !self.stores_any_real(vr) {
+                break;
+            }
+            self.parts_mut().1.reals[vr as usize] = value;
+            stored += 1;
+        }
+        stored
+    }
+
     /// `fmi2ExitInitializationMode`: validate parameters, set the initial state.
     fn initialize(&mut self, start_time: f64) -> Result<(), ModelError>;
     /// Commit the current sample and advance from `time` by `step` (s), `step > 0`.
@@ -154,20 +169,16 @@ impl<M: Model> FmuModel for M {
     }
 
     /// Inputs the model stores as given (settable in every phase, no hook) are written
-    /// directly: when every value is one (an importer setting its inputs), a mask lookup and a
-    /// store per value and the recompute flag set once; else value by value.
+    /// directly: a mask lookup and a store per value and the recompute flag set once, up to
+    /// the first value that is not one (an importer setting its inputs writes only those); from
+    /// there value by value, in order, as `set_real` would.
     fn set_reals(&mut self, vrs: &[u32], values: &[f64], phase: Phase) -> Result<(), ModelError> {
         let n = vrs.len().min(values.len());
         let (vrs, values) = (&vrs[..n], &values[..n]);
-        if vrs.iter().all(|&vr| self.stores_any_real(vr)) {
-            let (core, stored) = self.parts_mut();
-            for (&vr, &value) in vrs.iter().zip(values) {
-                stored.reals[vr as usize] = value;
-            }
-            core.dirty |= n > 0;
-            return Ok(());
-        }
-        for (&vr, &value) in vrs.iter().zip(values) {
+        let stored_directly = self.store_leading_inputs(vrs, values);
+        self.parts_mut().0.dirty |= stored_directly > 0;
+        let rest = stored_directly..n;
+        for (&vr, &value) in vrs[rest.clone()].iter().zip(&values[rest]) {
             self.set_real(vr, value, phase)?;
         }
         Ok(())

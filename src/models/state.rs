@@ -130,9 +130,20 @@ impl Values {
 
     /// Copy consecutive Reals into a joint-style array (entries past the range untouched).
     pub fn read_reals(&self, vrs: &std::ops::Range<u32>, out: &mut [f64]) {
-        for (o, vr) in out.iter_mut().zip(vrs.clone()) {
-            *o = self.reals[vr as usize];
+        let stored = &self.reals[vrs.start as usize..vrs.end as usize];
+        for (o, &x) in out.iter_mut().zip(stored) {
+            *o = x;
         }
+    }
+
+    /// The 3-vector of three consecutive Reals starting at `vrs.start` (`vrs` is 3 long).
+    pub fn read_vec3(&self, vrs: &std::ops::Range<u32>) -> crate::geometry::Vec3 {
+        debug_assert_eq!(vrs.len(), 3, "a 3-vector's value references");
+        let start = vrs.start as usize;
+        let &[x, y, z] = &self.reals[start..start + 3] else {
+            unreachable!("a slice of 3")
+        };
+        crate::geometry::Vec3::new(x, y, z)
     }
 
     /// Write consecutive Reals from a slice.

@@ -162,7 +162,7 @@ impl VariableTable {
         self.by_vr[ty.slot()]
             .get(vr as usize)
             .map(|&i| &self.variables[i])
-            .ok_or(ModelError::UnknownValueReference { vr, ty: ty.name() })
+            .ok_or_else(|| ModelError::UnknownValueReference { vr, ty: ty.name() })
     }
 
     /// The variable of a name, if any (for tests and tools wiring by name).

@@ -51,6 +51,9 @@ pub struct SafetyControllerModel {
     /// Per Real value reference, whether it is an input: built once, so `fmi2SetReal` asks a
     /// slot instead of searching every human's ranges for every value.
     is_input_real: Vec<bool>,
+    /// The Real inputs' value references when they are one consecutive block (as the table
+    /// declares them): a batch of them in order is stored with one copy.
+    input_block: Option<Range<usize>>,
     /// Whether a communication step other than `dt` has been reported.
     step_warned: bool,
 }
@@ -76,6 +79,7 @@ impl SafetyControllerModel {
             state: initial.clone(),
             initial,
             is_input_real: input_mask(&vr, values_len(&vr)),
+            input_block: consecutive_block(&input_mask(&vr, values_len(&vr))),
             vr,
             last_invalid: None,
             step_warned: false,
@@ -88,10 +92,10 @@ impl SafetyControllerModel {
         values.read_reals(&self.vr.dq, self.inputs.dq.as_mut_slice());
         values.read_reals(&self.vr.u_ref, self.inputs.u_ref.as_mut_slice());
         for (h, vrs) in self.inputs.human.iter_mut().zip(&self.vr.human) {
-            values.read_reals(&vrs.a, h.a.as_mut_slice());
-            values.read_reals(&vrs.b, h.b.as_mut_slice());
-            values.read_reals(&vrs.va, h.va.as_mut_slice());
-            values.read_reals(&vrs.vb, h.vb.as_mut_slice());
+            h.a = values.read_vec3(&vrs.a);
+            h.b = values.read_vec3(&vrs.b);
+            h.va = values.read_vec3(&vrs.va);
+            h.vb = values.read_vec3(&vrs.vb);
         }
     }
 
@@ -209,6 +213,13 @@ fn values_len(vr: &ControllerVrs) -> usize {
         .unwrap_or(0) as usize
 }
 
+/// The references whose `mask` entry is set, when they are one consecutive block.
+fn consecutive_block(mask: &[bool]) -> Option<Range<usize>> {
+    let start = mask.iter().position(|&m| m)?;
+    let end = mask.iter().rposition(|&m| m)? + 1;
+    mask[start..end].iter().all(|&m| m).then_some(start..end)
+}
+
 /// Per Real value reference below `len`, whether it is an input (joint state, baseline control,
 /// human capsules).
 fn input_mask(vr: &ControllerVrs, len: usize) -> Vec<bool> {
@@ -302,6 +313,35 @@ impl Model for SafetyControllerModel {
     /// Inputs are stored even when not finite: the controller answers them with a safe stop.
     fn stores_any_real(&self, vr: u32) -> bool {
         self.is_input(vr)
+    }
+
+    /// A batch of consecutive inputs in order is one copy; else the input mask and the stored
+    /// Reals are borrowed once for the whole batch.
+    fn store_leading_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
+        let n = vrs.len().min(values.len());
+        if let (Some(block), Some(&first)) = (&self.input_block, vrs.first()) {
+            // No early exit: the comparison runs as vector instructions.
+            let in_order = vrs[..n]
+                .iter()
+                .zip(0u32..)
+                .fold(true, |ok, (&vr, k)| ok & (vr == first.wrapping_add(k)));
+            let start = first as usize;
+            if in_order && start >= block.start && start + n <= block.end {
+                self.state.values.reals[start..start + n].copy_from_slice(&values[..n]);
+                return n;
+            }
+        }
+        let (mask, reals) = (&self.is_input_real, &mut self.state.values.reals);
+        let mut stored = 0;
+        for (&vr, &value) in vrs.iter().zip(values) {
+            // Every masked reference is a stored Real (the mask is no longer than the Reals).
+            match reals.get_mut(vr as usize) {
+                Some(slot) if mask.get(vr as usize) == Some(&true) => *slot = value,
+                _ => break,
+            }
+            stored += 1;
+        }
+        stored
     }
 
     fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
