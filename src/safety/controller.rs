@@ -55,6 +55,8 @@ pub struct Controller {
     /// The QP's rows: safety rows with their requests, then joint limits.
     rows: RowSet,
     last_invalid: Option<InvalidInput>,
+    /// Whether the inputs of the last [`Controller::step`] were valid, until its commit.
+    step_validity: Option<bool>,
     outputs: ControllerOutputs,
     last_solve: SolveRecord,
 }
@@ -105,6 +107,7 @@ impl Controller {
             positions: vec![Vec3::zeros(); 2 * n_human],
             rows: RowSet::with_capacity(safety_rows, limit_rows),
             last_invalid: None,
+            step_validity: None,
             outputs: ControllerOutputs::default(),
             last_solve: SolveRecord::default(),
             robot,
@@ -160,6 +163,7 @@ impl Controller {
         }
         self.settings = settings;
         self.effective = effective;
+        self.step_validity = None;
         if self.uses_estimate() {
             self.predictor.catch_up();
         }
@@ -220,6 +224,7 @@ impl Controller {
         self.predictor.reset();
         self.human_history = HumanHistory::new(self.human_count());
         self.last_invalid = None;
+        self.step_validity = None;
         self.outputs = ControllerOutputs::default();
     }
 
@@ -245,12 +250,24 @@ impl Controller {
         }
         self.predictor = state.predictor;
         self.human_history = state.human_history;
+        self.step_validity = None;
         Ok(())
     }
 
-    /// Commit a sample: feed the human positions to the predictor (called once per step).
+    /// Commit a sample: feed the human positions to the predictor (called once per step, after
+    /// the [`Controller::step`] of the same `inputs`, whose validation and human capsules it
+    /// takes; without a step since the last commit the inputs are validated again).
     pub fn commit(&mut self, inputs: &ControllerInputs) {
-        if validate(&self.robot, &self.effective, inputs).is_err() {
+        let valid = match self.step_validity.take() {
+            Some(valid) => valid,
+            None => validate(&self.robot, &self.effective, inputs).is_ok(),
+        };
+        debug_assert_eq!(
+            valid,
+            validate(&self.robot, &self.effective, inputs).is_ok(),
+            "commit of other inputs than the last step's"
+        );
+        if !valid {
             return;
         }
         for (j, h) in inputs.human.iter().enumerate() {
@@ -288,21 +305,31 @@ impl Controller {
         Some(map)
     }
 
-    /// Candidates and distances in two passes: with the cheap speed and acceleration bounds
-    /// first (a far human capsule costs one bounding-sphere test against the whole robot),
-    /// then, after the Jacobians and bias accelerations of every robot capsule with a pair that
-    /// may need a row, with the exact bounds. The second pass marks what one exact pass would,
-    /// since the cheap bounds are upper bounds and the marking is monotone in them.
+    /// Candidates and distances: the near human capsules with the whole robot's ball and
+    /// motion bounds (a far human capsule costs that one test), then their pairs in two
+    /// passes: with each robot capsule's cheap speed and acceleration bounds first, then, after
+    /// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
+    /// row, with the exact bounds. The second pass marks what one exact pass would, since the
+    /// cheap bounds are upper bounds and the marking is monotone in them.
     fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
         let (settings, history) = (&self.effective, &self.human_history);
         self.pairs.bound(&self.scene, settings);
-        self.pairs.mark_candidates(&self.scene, settings, history);
-        for i in 0..self.scene.robot.len() {
-            if self.pairs.robot_may_need_row(i) {
-                self.scene.refine_robot(&self.robot, kin, motion, i);
+        self.pairs.mark_near_humans(&self.scene, settings, history);
+        if !self.pairs.near_humans().is_empty() {
+            self.scene.bound_capsules(&self.robot, kin, motion);
+            self.pairs.mark_pairs(&self.scene, settings, history);
+            let mut refined = false;
+            for i in 0..self.scene.robot.len() {
+                if self.pairs.robot_may_need_row(i) {
+                    self.scene.refine_robot(&self.robot, kin, motion, i);
+                    refined = true;
+                }
+            }
+            // Without a refined capsule the bounds are unchanged and so would be the marks.
+            if refined {
+                self.pairs.mark_pairs(&self.scene, settings, history);
             }
         }
-        self.pairs.mark_candidates(&self.scene, settings, history);
         self.pairs.measure(&self.scene, settings);
         // The critical pair's rate needs the robot's velocities, a no-approach row its bias
         // accelerations too.
@@ -319,7 +346,9 @@ impl Controller {
 
     /// One safety step: the minimally modified safe control for these inputs.
     pub fn step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        self.outputs = match validate(&self.robot, &self.effective, inputs) {
+        let validity = validate(&self.robot, &self.effective, inputs);
+        self.step_validity = Some(validity.is_ok());
+        self.outputs = match validity {
             Err(bad) => {
                 self.last_invalid = Some(bad);
                 self.safe_stop(inputs, Status::InvalidInput)

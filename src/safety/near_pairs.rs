@@ -121,8 +121,10 @@ pub(super) struct NearPairs {
     robot_spheres: Vec<BoundingSphere>,
     /// The ball around every robot capsule.
     robot_sphere: BoundingSphere,
-    /// Fastest endpoint of any robot capsule (m/s).
+    /// Bound on the speed of every robot capsule endpoint (m/s).
     robot_speed: f64,
+    /// Bound on the acceleration of every robot capsule endpoint (m/s^2).
+    robot_accel: f64,
     /// Per human capsule, its bounding sphere.
     human_spheres: Vec<BoundingSphere>,
     /// Per human capsule, a lower bound of its distance to every robot capsule (m).
@@ -130,6 +132,9 @@ pub(super) struct NearPairs {
     /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
     /// the only ones whose pairs the rows look at.
     near_humans: Vec<usize>,
+    /// Per human capsule, whether its phi could reach zero against the whole robot (valid
+    /// for the near ones).
+    group_reaches: Vec<bool>,
     /// The critical pair of this step.
     critical: Option<Best>,
 }
@@ -150,9 +155,11 @@ impl NearPairs {
             robot_spheres: vec![BoundingSphere::default(); n_robot],
             robot_sphere: BoundingSphere::default(),
             robot_speed: 0.0,
+            robot_accel: 0.0,
             human_spheres: vec![BoundingSphere::default(); n_human],
             human_gaps: vec![0.0; n_human],
             near_humans: Vec::with_capacity(n_human),
+            group_reaches: vec![false; n_human],
             critical: None,
         }
     }
@@ -195,7 +202,7 @@ impl NearPairs {
             *sphere = BoundingSphere::around(&r.capsule);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
-        self.robot_speed = scene.robot_speed.iter().copied().fold(0.0, f64::max);
+        (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
@@ -204,31 +211,38 @@ impl NearPairs {
         self.measured.fill(false);
     }
 
-    /// Mark, with the scene's current acceleration bounds, the pairs whose phi could reach
-    /// zero within a sample and the near human capsules. Larger bounds mark a superset.
-    pub fn mark_candidates(
+    /// Mark the near human capsules: those whose phi could reach zero within a sample
+    /// against the whole robot (its ball and the scene's whole-robot bounds) or that could be
+    /// within their `dmin` of it. Only their pairs can need a row or be below `dmin`.
+    pub fn mark_near_humans(
         &mut self,
         scene: &Scene,
         settings: &SafetySettings,
         history: &HumanHistory,
     ) {
-        let n_human = self.n_human;
-        let robot_accel = scene.robot_accel.iter().copied().fold(0.0, f64::max);
         self.near_humans.clear();
-        for j in 0..n_human {
-            let dmin = settings.capsule_dmin(j);
-            let (gap, human_speed) = (self.human_gaps[j], scene.human_speed[j]);
-            let human_accel = history.peak_acceleration(j);
-            // The whole robot first: phi is monotone in the bounds, so a group that cannot
-            // reach zero has no pair that can.
-            let closing = self.robot_speed + human_speed;
-            let accel = robot_accel + human_accel;
-            let group_reaches =
-                self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
-            if !group_reaches && gap >= dmin {
-                continue;
+        for j in 0..self.n_human {
+            let gap = self.human_gaps[j];
+            // phi is monotone in the bounds, so a group that cannot reach zero has no pair
+            // that can.
+            let closing = self.robot_speed + scene.human_speed[j];
+            let accel = self.robot_accel + history.peak_acceleration(j);
+            let reaches = self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
+            self.group_reaches[j] = reaches;
+            if reaches || gap < settings.capsule_dmin(j) {
+                self.near_humans.push(j);
             }
-            self.near_humans.push(j);
+        }
+    }
+
+    /// Mark, with the scene's current per-capsule bounds (after [`Scene::bound_capsules`]),
+    /// the pairs of the near human capsules whose phi could reach zero within a sample.
+    /// Larger bounds mark a superset.
+    pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
+        let n_human = self.n_human;
+        for &j in &self.near_humans {
+            let human_speed = scene.human_speed[j];
+            let human_accel = history.peak_acceleration(j);
             let human = &self.human_spheres[j];
             for (i, robot) in self.robot_spheres.iter().enumerate() {
                 let k = i * n_human + j;
@@ -237,7 +251,8 @@ impl NearPairs {
                 let closing = scene.robot_speed[i] + human_speed;
                 let accel = scene.robot_accel[i] + human_accel;
                 self.may_reach_zero[k] = self.exhaustive
-                    || (group_reaches && phi_could_reach_zero(settings, lb, closing, accel, j));
+                    || (self.group_reaches[j]
+                        && phi_could_reach_zero(settings, lb, closing, accel, j));
             }
         }
     }
@@ -566,14 +581,17 @@ mod tests {
                 scene.update_human(&inputs, &settings, &predictor);
                 let history = HumanHistory::new(1);
                 let mut pairs = NearPairs::new(robot.capsule_count(), 1);
+                let motion = (&inputs.dq, &ddq_ref);
                 pairs.bound(&scene, &settings);
-                pairs.mark_candidates(&scene, &settings, &history);
+                pairs.mark_near_humans(&scene, &settings, &history);
+                scene.bound_capsules(&robot, &kin, motion);
+                pairs.mark_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
                     if pairs.robot_may_need_row(i) {
-                        scene.refine_robot(&robot, &kin, (&inputs.dq, &ddq_ref), i);
+                        scene.refine_robot(&robot, &kin, motion, i);
                     }
                 }
-                pairs.mark_candidates(&scene, &settings, &history);
+                pairs.mark_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
                     let (phi, next) = row_quantities(&robot, &inputs, &settings, i);
                     let needs = (settings.criterion.reactive() && phi >= 0.0)

@@ -54,11 +54,20 @@ pub(super) struct Scene {
     /// Per human capsule, with measured or estimated velocities.
     pub human: Vec<CapsuleMotion>,
     /// Bound on the endpoint accelerations of each robot capsule under `u_ref` (m/s^2): exact
-    /// after [`Scene::refine_robot`], a cheaper upper bound before.
+    /// after [`Scene::refine_robot`], a cheaper upper bound after [`Scene::bound_capsules`],
+    /// stale before.
     pub robot_accel: Vec<f64>,
     /// Fastest endpoint of each robot capsule (m/s): exact after [`Scene::refine_robot`], a
-    /// cheaper upper bound before.
+    /// cheaper upper bound after [`Scene::bound_capsules`], stale before.
     pub robot_speed: Vec<f64>,
+    /// Upper bound on the speed of every robot capsule endpoint (m/s), from balls around the
+    /// points each joint moves: what [`Scene::update_robot`] gives without per-capsule work.
+    pub robot_speed_bound: f64,
+    /// Upper bound on the acceleration under `u_ref` of every robot capsule endpoint (m/s^2),
+    /// as `robot_speed_bound`.
+    pub robot_accel_bound: f64,
+    /// Whether `robot_speed` and `robot_accel` hold this step's per-capsule bounds.
+    capsules_bounded: bool,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
     pub human_speed: Vec<f64>,
 }
@@ -71,14 +80,19 @@ impl Scene {
             human: vec![CapsuleMotion::default(); n_human],
             robot_accel: vec![0.0; n_robot],
             robot_speed: vec![0.0; n_robot],
+            robot_speed_bound: 0.0,
+            robot_accel_bound: 0.0,
+            capsules_bounded: false,
             human_speed: vec![0.0; n_human],
         }
     }
 
-    /// World capsules of the robot and cheap upper bounds on the speed and the acceleration
-    /// (under the baseline control) of their endpoints, without Jacobians: enough to prove a
-    /// pair far. [`Scene::refine_robot`] computes the Jacobians, velocities, bias accelerations
-    /// and exact bounds of a capsule whose pairs may matter.
+    /// World capsules of the robot and one upper bound on the speed and one on the
+    /// acceleration (under the baseline control) of all their endpoints, from a ball around
+    /// the points each joint moves: enough to prove a far human capsule far.
+    /// [`Scene::bound_capsules`] bounds each capsule, [`Scene::refine_robot`] computes the
+    /// Jacobians, velocities, bias accelerations and exact bounds of a capsule whose pairs may
+    /// matter.
     pub fn update_robot(
         &mut self,
         robot: &Robot,
@@ -88,7 +102,6 @@ impl Scene {
     ) {
         for i in 0..self.robot.len() {
             let capsule = robot.capsule_world(kin, i);
-            let link = robot.capsule(i).link;
             let state = &mut self.robot[i];
             let (a, b) = (capsule.segment.a, capsule.segment.b);
             state.capsule = capsule;
@@ -100,6 +113,28 @@ impl Scene {
             };
             state.moving = false;
             state.refined = false;
+        }
+        self.capsules_bounded = false;
+        (self.robot_speed_bound, self.robot_accel_bound) =
+            whole_robot_bounds(robot, kin, &self.robot, (dq, ddq_ref));
+    }
+
+    /// Cheap upper bounds on the speed and the acceleration (under the baseline control) of
+    /// each robot capsule's endpoints, without Jacobians; once per step (a second call does
+    /// nothing), after [`Scene::update_robot`].
+    pub fn bound_capsules(
+        &mut self,
+        robot: &Robot,
+        kin: &Kinematics,
+        (dq, ddq_ref): (&JointVector, &JointVector),
+    ) {
+        if self.capsules_bounded {
+            return;
+        }
+        self.capsules_bounded = true;
+        for i in 0..self.robot.len() {
+            let link = robot.capsule(i).link;
+            let (a, b) = (self.robot[i].motion.a, self.robot[i].motion.b);
             let (speed_a, driven_a) = motion_bounds(kin, link, (dq, ddq_ref), &a);
             let (speed_b, driven_b) = motion_bounds(kin, link, (dq, ddq_ref), &b);
             self.robot_speed[i] = speed_a.max(speed_b);
@@ -127,7 +162,8 @@ impl Scene {
     }
 
     /// [`Scene::move_robot`], the bias accelerations (`J' dq`) of robot capsule `i` and the
-    /// exact bound on its endpoint accelerations under the baseline control; once per step.
+    /// exact bound on its endpoint accelerations under the baseline control; once per step,
+    /// after [`Scene::bound_capsules`].
     pub fn refine_robot(
         &mut self,
         robot: &Robot,
@@ -135,6 +171,7 @@ impl Scene {
         (dq, ddq_ref): (&JointVector, &JointVector),
         i: usize,
     ) {
+        debug_assert!(self.capsules_bounded, "refine after bound_capsules");
         self.move_robot(robot, kin, dq, i);
         let link = robot.capsule(i).link;
         let state = &mut self.robot[i];
@@ -187,6 +224,88 @@ impl Scene {
     pub fn human_capsule(&self, j: usize, radius: f64) -> Capsule {
         self.human[j].capsule(radius)
     }
+}
+
+/// Added to every reach of [`whole_robot_bounds`] (m): it then holds whatever the rounding of
+/// the balls (errors of a few ulps of the coordinates).
+const REACH_SLACK: f64 = 1e-9;
+
+/// A ball: centre and radius (m).
+#[derive(Clone, Copy, Debug)]
+struct Ball {
+    centre: Vec3,
+    radius: f64,
+}
+
+impl Ball {
+    /// The ball around the segment `a`-`b`, centred at its midpoint.
+    fn around_segment(a: &Vec3, b: &Vec3) -> Self {
+        Self {
+            centre: (a + b) * 0.5,
+            radius: (b - a).norm() * 0.5,
+        }
+    }
+
+    /// The smallest ball holding both balls.
+    fn union(self, other: Self) -> Self {
+        let offset = other.centre - self.centre;
+        let d = offset.norm();
+        if d + other.radius <= self.radius {
+            return self;
+        }
+        if d + self.radius <= other.radius {
+            return other;
+        }
+        // d > 0 here: concentric balls hold one another.
+        let radius = 0.5 * (d + self.radius + other.radius);
+        Self {
+            centre: self.centre + offset * ((radius - self.radius) / d),
+            radius,
+        }
+    }
+}
+
+/// Upper bounds on the speed (m/s) and on the acceleration under the joint acceleration
+/// `ddq` (m/s^2) of every endpoint of `capsules` (the world capsules of `robot` at the posture
+/// of `kin`). Joint `k` moves the capsules of links `> k`; with `R_k` the reach of a ball
+/// around their endpoints from the joint's origin (`|c_k - o_k| + r_k`), every endpoint `p`
+/// has `|p - o_k| <= R_k`, so [`motion_bounds`] and [`bias_acceleration_bound`] are at most
+/// `sum_k |dq_k| R_k`, `sum_k |ddq_k| R_k` and `2 W^2 max_k R_k` (`W` the sum of the moving
+/// joints' `|dq_k|`). One norm per capsule and per joint instead of per endpoint and joint.
+fn whole_robot_bounds(
+    robot: &Robot,
+    kin: &Kinematics,
+    capsules: &[RobotCapsuleState],
+    (dq, ddq): (&JointVector, &JointVector),
+) -> (f64, f64) {
+    let mut moved: Option<Ball> = None;
+    let (mut speed, mut driven, mut speed_sum, mut reach_max) = (0.0, 0.0, 0.0, 0.0f64);
+    for k in (0..kin.dof).rev() {
+        for (i, state) in capsules.iter().enumerate() {
+            if robot.capsule(i).link == k + 1 {
+                let segment = &state.capsule.segment;
+                let ball = Ball::around_segment(&segment.a, &segment.b);
+                moved = Some(moved.map_or(ball, |m| m.union(ball)));
+            }
+        }
+        let Some(ball) = moved else { continue };
+        let reach_from = |o: Vec3| (ball.centre - o).norm() + ball.radius + REACH_SLACK;
+        let (joint, frame) = (kin.joint_origin(k), kin.origin(k));
+        let reach = reach_from(joint);
+        // Equal for a DH chain: the joint sits at its frame's origin.
+        let frame_reach = if frame == joint {
+            reach
+        } else {
+            reach_from(frame)
+        };
+        speed += dq[k].abs() * reach;
+        driven += ddq[k].abs() * reach;
+        speed_sum += dq[k].abs();
+        reach_max = reach_max.max(frame_reach);
+    }
+    let inflate = 1.0 + 1e-6;
+    let bias = 2.0 * speed_sum * speed_sum * reach_max;
+    (speed * inflate, (driven + bias) * inflate)
 }
 
 /// Upper bounds on the speed `|J dq|` (m/s) and on `|J ddq|` (m/s^2) of point `p` fixed to
