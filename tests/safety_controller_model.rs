@@ -738,3 +738,93 @@ fn reset_returns_to_the_construction_values_and_behaviour() {
         );
     }
 }
+
+/// A batch `set_reals` stores what `set_real` value by value stores and fails where that
+/// fails: every input in declared order (one copy), runs of inputs, shuffled inputs, with a
+/// tunable parameter, an out-of-range parameter value or an output among them, non-finite
+/// input values, in both phases the inputs are set in; every Real read back bit for bit.
+#[test]
+fn batch_set_of_reals_stores_what_value_by_value_stores() {
+    use rand::seq::SliceRandom;
+    use rand::{Rng, SeedableRng};
+    let fixture = Fixture::new("m16ib");
+    let probe = fixture.model();
+    let real = |v: &&corobot_safety::models::Variable| v.scalar_type() == ScalarType::Real;
+    let inputs: Vec<u32> = probe
+        .variables()
+        .iter()
+        .filter(real)
+        .filter(|v| v.causality == corobot_safety::models::Causality::Input)
+        .map(|v| v.value_reference)
+        .collect();
+    let stored: Vec<u32> = probe
+        .variables()
+        .iter()
+        .filter(real)
+        .filter(|v| v.causality != corobot_safety::models::Causality::Output)
+        .map(|v| v.value_reference)
+        .collect();
+    let (gamma, phi) = (vr(probe.as_ref(), "gamma"), vr(probe.as_ref(), "phi"));
+    let mut rng = rand::rngs::StdRng::seed_from_u64(17);
+    let (mut refused, mut accepted) = (0, 0);
+    for case in 0..300 {
+        let mut batch = match case % 5 {
+            0 => inputs.clone(),
+            1 => {
+                let start = rng.gen_range(0..inputs.len());
+                let end = rng.gen_range(start..=inputs.len());
+                inputs[start..end].to_vec()
+            }
+            _ => {
+                let mut some = inputs.clone();
+                some.shuffle(&mut rng);
+                some.truncate(rng.gen_range(1..=inputs.len()));
+                some
+            }
+        };
+        let mut values: Vec<f64> = batch.iter().map(|_| rng.gen_range(-2.0..2.0)).collect();
+        match case % 5 {
+            3 => {
+                let at = rng.gen_range(0..=batch.len());
+                batch.insert(at, gamma);
+                // gamma must be > 0: a negative one is refused by the parameter check.
+                values.insert(at, [0.05, -1.0][rng.gen_range(0..2)]);
+            }
+            4 => {
+                let at = rng.gen_range(0..=batch.len());
+                batch.insert(at, phi);
+                values.insert(at, 0.0);
+            }
+            _ => {}
+        }
+        if rng.gen_bool(0.2) {
+            let at = rng.gen_range(0..values.len());
+            values[at] = [f64::NAN, f64::INFINITY][rng.gen_range(0..2)];
+        }
+        let phase = [Phase::Initialization, Phase::Running][case % 2];
+        let (mut batched, mut single) = (fixture.model(), fixture.model());
+        let got = batched.set_reals(&batch, &values, phase);
+        let want = batch
+            .iter()
+            .zip(&values)
+            .try_for_each(|(&r, &x)| single.set_real(r, x, phase));
+        assert_eq!(
+            got.is_ok(),
+            want.is_ok(),
+            "case {case}: {got:?} vs {want:?}"
+        );
+        if got.is_ok() {
+            accepted += 1;
+        } else {
+            refused += 1;
+        }
+        for &r in &stored {
+            let (a, b) = (batched.get_real(r).unwrap(), single.get_real(r).unwrap());
+            assert_eq!(a.to_bits(), b.to_bits(), "case {case}: value reference {r}");
+        }
+    }
+    assert!(
+        refused > 20 && accepted > 100,
+        "{refused} refused, {accepted} accepted"
+    );
+}

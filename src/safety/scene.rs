@@ -376,6 +376,46 @@ mod tests {
         }
     }
 
+    /// The whole-robot bounds hold against the exact endpoint speeds `|J dq|` and
+    /// accelerations `|J ddq + J' dq|` of every capsule of both built-in robots at random
+    /// states, and are at least every capsule's cheap bounds (so the near set they give holds
+    /// the one those would give).
+    #[test]
+    fn whole_robot_bounds_hold_at_random_states() {
+        for (name, seed) in [("m16ib", 5), ("planar2", 6)] {
+            let robot = Robot::builtin(name).unwrap();
+            let mut rng = SplitMix64::new(seed);
+            let mut scene = Scene::new(robot.capsule_count(), 0);
+            for _ in 0..2000 {
+                let mut q = JointVector::zeros();
+                let (mut dq, mut ddq) = (JointVector::zeros(), JointVector::zeros());
+                for j in 0..robot.dof() {
+                    q[j] = rng.uniform(-3.0, 3.0);
+                    // A quarter of the joints at rest.
+                    let moving = rng.uniform(0.0, 1.0) < 0.75;
+                    dq[j] = if moving { rng.uniform(-2.0, 2.0) } else { 0.0 };
+                    ddq[j] = rng.uniform(-20.0, 20.0);
+                }
+                let kin = robot.forward_kinematics(&q);
+                scene.update_robot(&robot, &kin, &dq, &ddq);
+                scene.bound_capsules(&robot, &kin, (&dq, &ddq));
+                let (speed, accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
+                for i in 0..robot.capsule_count() {
+                    assert!(scene.robot_speed[i] <= speed, "{name}: capsule {i} speed");
+                    assert!(scene.robot_accel[i] <= accel, "{name}: capsule {i} accel");
+                    let link = robot.capsule(i).link;
+                    let segment = scene.robot[i].capsule.segment;
+                    for p in [segment.a, segment.b] {
+                        let jac = robot.point_jacobian(&kin, link, &p);
+                        let bias = robot.point_jacobian_dot(&kin, &dq, link, &p) * dq;
+                        assert!((jac * dq).norm() <= speed, "{name}: exact speed");
+                        assert!((jac * ddq + bias).norm() <= accel, "{name}: exact accel");
+                    }
+                }
+            }
+        }
+    }
+
     /// The cheap speed and driven-acceleration bounds hold against the exact `|J dq|`,
     /// `|J ddq|` at random states and points of every link of both built-in robots.
     #[test]
