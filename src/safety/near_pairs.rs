@@ -83,6 +83,89 @@ fn axis_gap(robot: &Capsule, centre: &Vec3, reach: f64) -> f64 {
     point_segment_closest(centre, &robot.segment).distance - reach - robot.radius - BOUND_SLACK
 }
 
+/// Human capsules are grouped in runs of this many (one body10 walker) for the slab bounds
+/// of the critical-pair search: one direction per group.
+const SLAB_GROUP: usize = 10;
+
+/// Lower bounds of pair distances along one direction `u` (a slab test): any point `p` of a
+/// robot capsule and `h` of a human capsule have
+/// `|h - p| >= u.(h - p) >= min_h u.h - max_p u.p`. For a far walker, with `u` from the robot towards it, this is
+/// nearly its distance and it needs no square root per pair.
+#[derive(Clone, Debug, Default)]
+struct Slabs {
+    /// Per human capsule group and robot capsule (group-major), `max_p u.p` over the robot
+    /// capsule (m).
+    robot_reach: Vec<f64>,
+    /// Per human capsule group, the largest `robot_reach` (m).
+    robot_front: Vec<f64>,
+    /// Per human capsule, `min_h u.h` over the capsule, along its group's direction (m).
+    human_back: Vec<f64>,
+}
+
+impl Slabs {
+    fn new(n_robot: usize, n_human: usize) -> Self {
+        let groups = n_human.div_ceil(SLAB_GROUP);
+        Self {
+            robot_reach: vec![0.0; groups * n_robot],
+            robot_front: vec![0.0; groups],
+            human_back: vec![0.0; n_human],
+        }
+    }
+
+    /// The projections of this step, each group along the direction from `robot_centre` to
+    /// the mean of its capsules' ball centres (any unit vector if they coincide).
+    fn project(
+        &mut self,
+        scene: &Scene,
+        radii: &[f64],
+        spheres: &[BoundingSphere],
+        robot_centre: &Vec3,
+    ) {
+        let n_robot = scene.robot.len();
+        for (g, group) in spheres.chunks(SLAB_GROUP).enumerate() {
+            let sum = group.iter().fold(Vec3::zeros(), |acc, s| acc + s.centre);
+            let toward = sum / group.len() as f64 - robot_centre;
+            let length = toward.norm();
+            let u = if length > 0.0 {
+                toward / length
+            } else {
+                Vec3::x()
+            };
+            let along = |a: &Vec3, b: &Vec3| {
+                let (x, y) = (u.dot(a), u.dot(b));
+                (x.min(y), x.max(y))
+            };
+            let mut front = f64::NEG_INFINITY;
+            for (i, r) in scene.robot.iter().enumerate() {
+                let reach = along(&r.capsule.segment.a, &r.capsule.segment.b).1 + r.capsule.radius;
+                self.robot_reach[g * n_robot + i] = reach;
+                front = front.max(reach);
+            }
+            self.robot_front[g] = front;
+            let first = g * SLAB_GROUP;
+            let members = first..first + group.len();
+            let backs = self.human_back[members.clone()].iter_mut();
+            for ((back, h), radius) in backs
+                .zip(&scene.human[members.clone()])
+                .zip(&radii[members])
+            {
+                *back = along(&h.a, &h.b).0 - radius;
+            }
+        }
+    }
+
+    /// Lower bound of the distance of human capsule `j` to every robot capsule (m).
+    fn human_gap(&self, j: usize) -> f64 {
+        self.human_back[j] - self.robot_front[j / SLAB_GROUP] - BOUND_SLACK
+    }
+
+    /// Lower bound of the distance of robot capsule `i` (of `n_robot`) and human capsule `j`.
+    fn pair_gap(&self, i: usize, j: usize, n_robot: usize) -> f64 {
+        let reach = self.robot_reach[(j / SLAB_GROUP) * n_robot + i];
+        self.human_back[j] - reach - BOUND_SLACK
+    }
+}
+
 /// The pair with the smallest `d / dmin` found so far: ratio and flat index.
 #[derive(Clone, Copy, Debug)]
 struct Best {
@@ -129,6 +212,8 @@ pub(super) struct NearPairs {
     human_spheres: Vec<BoundingSphere>,
     /// Per human capsule, a lower bound of its distance to every robot capsule (m).
     human_gaps: Vec<f64>,
+    /// Slab bounds of the critical-pair search.
+    slabs: Slabs,
     /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
     /// the only ones whose pairs the rows look at.
     near_humans: Vec<usize>,
@@ -158,6 +243,7 @@ impl NearPairs {
             robot_accel: 0.0,
             human_spheres: vec![BoundingSphere::default(); n_human],
             human_gaps: vec![0.0; n_human],
+            slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
             critical: None,
@@ -314,17 +400,24 @@ impl NearPairs {
         settings: &SafetySettings,
         best: &mut Option<Best>,
     ) {
-        let n_human = self.n_human;
+        let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
+        let radii = &settings.human_radius;
+        let robot_centre = self.robot_sphere.centre;
+        self.slabs
+            .project(scene, radii, &self.human_spheres, &robot_centre);
         for j in 0..n_human {
             let dmin = settings.capsule_dmin(j);
             let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
-            if beyond(self.human_gaps[j], best) {
+            if beyond(self.slabs.human_gap(j), best) || beyond(self.human_gaps[j], best) {
                 continue;
             }
             let human = self.human_spheres[j];
-            for i in 0..self.robot_spheres.len() {
+            for i in 0..n_robot {
                 let k = i * n_human + j;
-                if self.measured[k] || beyond(self.robot_spheres[i].gap(&human), best) {
+                if self.measured[k]
+                    || beyond(self.slabs.pair_gap(i, j, n_robot), best)
+                    || beyond(self.robot_spheres[i].gap(&human), best)
+                {
                     continue;
                 }
                 let capsule = &scene.robot[i].capsule;
@@ -540,6 +633,67 @@ mod tests {
         let rate =
             g.q.dot(&inputs.dq) + g.dq.dot(&ddq) + g.human_a.dot(&h.va) + g.human_b.dot(&h.vb);
         (phi, phi + settings.look_ahead() * rate)
+    }
+
+    /// The slab bounds are lower bounds of the exact capsule distances: per pair and per
+    /// human capsule against the whole robot, for walkers of 10 capsules scattered from
+    /// touching the arm to metres away, one to three walkers (several slab groups).
+    #[test]
+    fn slab_bounds_are_below_the_exact_distances() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let n_robot = robot.capsule_count();
+        let mut rng = SplitMix64::new(21);
+        let mut tight = 0;
+        for _ in 0..500 {
+            let n_human = SLAB_GROUP * (1 + (rng.next_u64() % 3) as usize);
+            let mut inputs = ControllerInputs::new(n_human);
+            for j in 0..robot.dof() {
+                inputs.q[j] = rng.uniform(-2.5, 2.5);
+            }
+            let radii: Vec<f64> = (0..n_human).map(|_| rng.uniform(0.0, 0.2)).collect();
+            for g in 0..n_human / SLAB_GROUP {
+                let spread = rng.uniform(0.0, 6.0);
+                let centre = direction(&mut rng) * spread;
+                for j in g * SLAB_GROUP..(g + 1) * SLAB_GROUP {
+                    let a = centre + direction(&mut rng) * rng.uniform(0.0, 1.0);
+                    let b = a + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    inputs.human[j] = CapsuleMotion {
+                        a,
+                        b,
+                        ..CapsuleMotion::default()
+                    };
+                }
+            }
+            let settings = SafetySettings::new(radii.clone(), vec![0.2; n_human], 0.05);
+            let kin = robot.forward_kinematics(&inputs.q);
+            let zero = JointVector::zeros();
+            let mut scene = Scene::new(n_robot, n_human);
+            scene.update_robot(&robot, &kin, &zero, &zero);
+            let predictor = HumanPredictor::new(2 * n_human, PredictorSettings::default()).unwrap();
+            scene.update_human(&inputs, &settings, &predictor);
+            let mut pairs = NearPairs::new(n_robot, n_human);
+            pairs.bound(&scene, &settings);
+            let mut slabs = Slabs::new(n_robot, n_human);
+            let centre = pairs.robot_sphere.centre;
+            slabs.project(&scene, &radii, &pairs.human_spheres, &centre);
+            for (j, &radius) in radii.iter().enumerate() {
+                let human = scene.human_capsule(j, radius);
+                let mut nearest = f64::INFINITY;
+                for i in 0..n_robot {
+                    let d = capsule_distance(&scene.robot[i].capsule, &human).distance;
+                    let lb = slabs.pair_gap(i, j, n_robot);
+                    assert!(lb <= d, "pair ({i}, {j}): slab {lb} > distance {d}");
+                    tight += (d - lb < 0.05) as usize;
+                    nearest = nearest.min(d);
+                }
+                let lb = slabs.human_gap(j);
+                assert!(lb <= nearest, "human {j}: slab {lb} > distance {nearest}");
+            }
+        }
+        assert!(
+            tight > 1000,
+            "only {tight} slab bounds within 5 cm: the family is loose"
+        );
     }
 
     /// The culling marks every pair whose row the controller would write: for a pair it says
