@@ -55,22 +55,32 @@ pub struct Chain {
     base: Isometry3<f64>,
     /// Joints from base to tip.
     joints: Vec<ChainJoint>,
+    /// Per joint, whether its placement and its link offset are the identity (a DH joint's
+    /// placement, a URDF joint's link offset): forward kinematics skips those products,
+    /// which could only change the sign of a zero.
+    identity: Vec<[bool; 2]>,
 }
 
 impl Chain {
     /// The chain of a (validated) description: base translated to `base`, one joint per entry.
     pub fn new(description: &RobotDescription) -> Self {
+        let joints: Vec<ChainJoint> = description
+            .joints
+            .iter()
+            .map(|j| ChainJoint::new(&j.geometry))
+            .collect();
+        let one = Isometry3::identity();
         Chain {
             base: Isometry3::translation(
                 description.base[0],
                 description.base[1],
                 description.base[2],
             ),
-            joints: description
-                .joints
+            identity: joints
                 .iter()
-                .map(|j| ChainJoint::new(&j.geometry))
+                .map(|j| [j.placement == one, j.link_offset == one])
                 .collect(),
+            joints,
         }
     }
 
@@ -93,13 +103,20 @@ impl Chain {
             dof: self.joints.len(),
         };
         kin.frames[0] = self.base;
-        for (i, joint) in self.joints.iter().enumerate() {
-            let joint_frame = kin.frames[i] * joint.placement;
+        for (i, (joint, &[fixed, offset])) in self.joints.iter().zip(&self.identity).enumerate() {
+            let followed_by = |frame: Isometry3<f64>, next: &Isometry3<f64>, identity: bool| {
+                if identity {
+                    frame
+                } else {
+                    frame * next
+                }
+            };
+            let joint_frame = followed_by(kin.frames[i], &joint.placement, fixed);
             let axis_world = joint_frame.rotation * joint.axis.into_inner();
             kin.joint_axes[i] = axis_world;
             kin.joint_origins[i] = joint_frame.translation.vector;
             let turn = UnitQuaternion::from_axis_angle(&joint.axis, q[i]);
-            kin.frames[i + 1] = joint_frame * turn * joint.link_offset;
+            kin.frames[i + 1] = followed_by(joint_frame * turn, &joint.link_offset, offset);
         }
         kin
     }

@@ -249,7 +249,7 @@ impl Controller {
             ));
         }
         self.predictor = state.predictor;
-        self.human_history = state.human_history;
+        self.human_history = state.human_history.restored();
         self.step_validity = None;
         Ok(())
     }
@@ -327,7 +327,8 @@ impl Controller {
             }
             // Without a refined capsule the bounds are unchanged and so would be the marks.
             if refined {
-                self.pairs.mark_pairs(&self.scene, settings, history);
+                self.pairs
+                    .mark_refined_pairs(&self.scene, settings, history);
             }
         }
         self.pairs.measure(&self.scene, settings);

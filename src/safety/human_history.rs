@@ -18,6 +18,10 @@ pub(super) struct HumanHistory {
     acceleration: Vec<[u64; 6]>,
     /// Whether `velocity` holds a sample yet.
     started: bool,
+    /// Per capsule, [`HumanHistory::peak_acceleration`] of the stored accelerations (m/s^2):
+    /// derived, so not saved (rebuilt by [`HumanHistory::restored`]).
+    #[serde(skip)]
+    peak: Vec<f64>,
 }
 
 impl HumanHistory {
@@ -27,7 +31,16 @@ impl HumanHistory {
             velocity: vec![[0; 6]; n_human],
             acceleration: vec![[0; 6]; n_human],
             started: false,
+            peak: vec![0.0; n_human],
         }
+    }
+
+    /// A deserialized history with its derived peaks rebuilt.
+    pub fn restored(mut self) -> Self {
+        self.peak = (0..self.acceleration.len())
+            .map(|j| peak_of(&self.acceleration(j)))
+            .collect();
+        self
     }
 
     /// How many human capsules this history covers.
@@ -38,33 +51,39 @@ impl HumanHistory {
     /// Take the velocities of a committed sample; the acceleration is their change over `dt`,
     /// bounded by what a human can do.
     pub fn record(&mut self, human: &[CapsuleMotion], dt: f64) {
+        let bounded = |now: Vec3, before: Vec3| {
+            let a = (now - before) / dt;
+            a * (HUMAN_ACCELERATION_LIMIT / a.norm().max(HUMAN_ACCELERATION_LIMIT))
+        };
         for (j, h) in human.iter().enumerate() {
             let now = [h.va, h.vb];
-            let before = unpack(&self.velocity[j]);
             let accel = if self.started {
-                [0, 1].map(|e| {
-                    let a = (now[e] - before[e]) / dt;
-                    a * (HUMAN_ACCELERATION_LIMIT / a.norm().max(HUMAN_ACCELERATION_LIMIT))
-                })
+                let [before_a, before_b] = unpack(&self.velocity[j]);
+                [bounded(h.va, before_a), bounded(h.vb, before_b)]
             } else {
                 [Vec3::zeros(); 2]
             };
             self.velocity[j] = pack(&now);
             self.acceleration[j] = pack(&accel);
+            self.peak[j] = peak_of(&accel);
         }
         self.started = true;
     }
 
     /// Largest endpoint acceleration of human capsule `j` (m/s^2).
     pub fn peak_acceleration(&self, j: usize) -> f64 {
-        let [a, b] = self.acceleration(j);
-        a.norm().max(b.norm())
+        self.peak[j]
     }
 
     /// Accelerations of the endpoints of human capsule `j` (m/s^2).
     pub fn acceleration(&self, j: usize) -> [Vec3; 2] {
         unpack(&self.acceleration[j])
     }
+}
+
+/// The larger norm of two endpoint accelerations (m/s^2).
+fn peak_of([a, b]: &[Vec3; 2]) -> f64 {
+    a.norm().max(b.norm())
 }
 
 /// The bit patterns of two 3-vectors, `a` then `b`.

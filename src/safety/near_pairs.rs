@@ -325,12 +325,37 @@ impl NearPairs {
     /// the pairs of the near human capsules whose phi could reach zero within a sample.
     /// Larger bounds mark a superset.
     pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
+        self.mark_pairs_of(scene, settings, history, |_| true);
+    }
+
+    /// [`Self::mark_pairs`] again for the robot capsules refined since (exact bounds): the
+    /// other capsules' bounds, hence their marks, are unchanged.
+    pub fn mark_refined_pairs(
+        &mut self,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+    ) {
+        self.mark_pairs_of(scene, settings, history, |i| scene.robot[i].refined);
+    }
+
+    /// [`Self::mark_pairs`] for the robot capsules `i` with `include(i)`.
+    fn mark_pairs_of(
+        &mut self,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+        include: impl Fn(usize) -> bool,
+    ) {
         let n_human = self.n_human;
         for &j in &self.near_humans {
             let human_speed = scene.human_speed[j];
             let human_accel = history.peak_acceleration(j);
             let human = &self.human_spheres[j];
             for (i, robot) in self.robot_spheres.iter().enumerate() {
+                if !include(i) {
+                    continue;
+                }
                 let k = i * n_human + j;
                 let lb = robot.gap(human);
                 self.lower_bounds[k] = lb;
