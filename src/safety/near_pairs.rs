@@ -321,49 +321,56 @@ impl NearPairs {
         }
     }
 
-    /// Mark, with the scene's current per-capsule bounds (after [`Scene::bound_capsules`]),
-    /// the pairs of the near human capsules whose phi could reach zero within a sample.
-    /// Larger bounds mark a superset.
+    /// Mark, with the scene's per-capsule bounds (after [`Scene::bound_capsules`]), the
+    /// pairs of the near human capsules whose phi could reach zero within a sample, per robot
+    /// capsule up to its first marked pair: enough for [`Self::robot_may_need_row`], and every
+    /// capsule with a marked pair is then refined and marked again with
+    /// [`Self::mark_refined_pairs`] (its later pairs hold stale marks until then). Larger
+    /// bounds mark a superset.
     pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
-        self.mark_pairs_of(scene, settings, history, |_| true);
+        for i in 0..self.robot_spheres.len() {
+            self.mark_pairs_of(i, scene, settings, history, false);
+        }
     }
 
-    /// [`Self::mark_pairs`] again for the robot capsules refined since (exact bounds): the
-    /// other capsules' bounds, hence their marks, are unchanged.
+    /// Every pair of the robot capsules refined since [`Self::mark_pairs`], with their exact
+    /// bounds: the other capsules' bounds, hence their marks, are unchanged.
     pub fn mark_refined_pairs(
         &mut self,
         scene: &Scene,
         settings: &SafetySettings,
         history: &HumanHistory,
     ) {
-        self.mark_pairs_of(scene, settings, history, |i| scene.robot[i].refined);
+        for i in 0..self.robot_spheres.len() {
+            if scene.robot[i].refined {
+                self.mark_pairs_of(i, scene, settings, history, true);
+            }
+        }
     }
 
-    /// [`Self::mark_pairs`] for the robot capsules `i` with `include(i)`.
+    /// The pairs of robot capsule `i` and the near human capsules, all of them (`complete`)
+    /// or up to the first marked one.
     fn mark_pairs_of(
         &mut self,
+        i: usize,
         scene: &Scene,
         settings: &SafetySettings,
         history: &HumanHistory,
-        include: impl Fn(usize) -> bool,
+        complete: bool,
     ) {
-        let n_human = self.n_human;
+        let robot = &self.robot_spheres[i];
+        let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
         for &j in &self.near_humans {
-            let human_speed = scene.human_speed[j];
-            let human_accel = history.peak_acceleration(j);
-            let human = &self.human_spheres[j];
-            for (i, robot) in self.robot_spheres.iter().enumerate() {
-                if !include(i) {
-                    continue;
-                }
-                let k = i * n_human + j;
-                let lb = robot.gap(human);
-                self.lower_bounds[k] = lb;
-                let closing = scene.robot_speed[i] + human_speed;
-                let accel = scene.robot_accel[i] + human_accel;
-                self.may_reach_zero[k] = self.exhaustive
-                    || (self.group_reaches[j]
-                        && phi_could_reach_zero(settings, lb, closing, accel, j));
+            let k = i * self.n_human + j;
+            let lb = robot.gap(&self.human_spheres[j]);
+            self.lower_bounds[k] = lb;
+            let closing = speed + scene.human_speed[j];
+            let accel = accel + history.peak_acceleration(j);
+            let marked = self.exhaustive
+                || (self.group_reaches[j] && phi_could_reach_zero(settings, lb, closing, accel, j));
+            self.may_reach_zero[k] = marked;
+            if marked && !complete {
+                return;
             }
         }
     }
@@ -770,7 +777,7 @@ mod tests {
                         scene.refine_robot(&robot, &kin, motion, i);
                     }
                 }
-                pairs.mark_pairs(&scene, &settings, &history);
+                pairs.mark_refined_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
                     let (phi, next) = row_quantities(&robot, &inputs, &settings, i);
                     let needs = (settings.criterion.reactive() && phi >= 0.0)
