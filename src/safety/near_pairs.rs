@@ -307,17 +307,68 @@ impl NearPairs {
         history: &HumanHistory,
     ) {
         self.near_humans.clear();
-        for j in 0..self.n_human {
-            let gap = self.human_gaps[j];
-            // phi is monotone in the bounds, so a group that cannot reach zero has no pair
-            // that can.
-            let closing = self.robot_speed + scene.human_speed[j];
-            let accel = self.robot_accel + history.peak_acceleration(j);
-            let reaches = self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
-            self.group_reaches[j] = reaches;
-            if reaches || gap < settings.capsule_dmin(j) {
-                self.near_humans.push(j);
+        for first in (0..self.n_human).step_by(SLAB_GROUP) {
+            let members = first..(first + SLAB_GROUP).min(self.n_human);
+            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings, history) {
+                self.group_reaches[members].fill(false);
+                continue;
             }
+            for j in members {
+                self.mark_if_near(j, scene, settings, history);
+            }
+        }
+    }
+
+    /// Whether no capsule of the walker `members` (a slab group of equal `dmin`) can be near:
+    /// beyond its `dmin` and, with its smallest gap and largest speed and acceleration, phi
+    /// below zero by more than the rounding of the bound (a millionth of a millionth of its
+    /// terms' size). The bound is monotone in those, so then every capsule's is below zero.
+    fn walker_is_far(
+        &self,
+        members: std::ops::Range<usize>,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+    ) -> bool {
+        let dmin = settings.capsule_dmin(members.start);
+        if members.clone().any(|j| settings.capsule_dmin(j) != dmin) {
+            return false;
+        }
+        let gap = members
+            .clone()
+            .map(|j| self.human_gaps[j])
+            .fold(f64::INFINITY, f64::min);
+        if gap <= NEAR_PAIR_FLOOR || gap < dmin {
+            return false;
+        }
+        let (mut speed, mut accel) = (0.0, 0.0);
+        for j in members {
+            speed = f64::max(speed, scene.human_speed[j]);
+            accel = f64::max(accel, history.peak_acceleration(j));
+        }
+        let (closing, accel) = (self.robot_speed + speed, self.robot_accel + accel);
+        let reach = reach_bound(settings, gap, closing, accel, dmin);
+        reach.bound < -1e-12 * reach.scale
+    }
+
+    /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
+    /// could be within its `dmin` of it.
+    fn mark_if_near(
+        &mut self,
+        j: usize,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+    ) {
+        let gap = self.human_gaps[j];
+        // phi is monotone in the bounds, so a group that cannot reach zero has no pair that
+        // can.
+        let closing = self.robot_speed + scene.human_speed[j];
+        let accel = self.robot_accel + history.peak_acceleration(j);
+        let reaches = self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
+        self.group_reaches[j] = reaches;
+        if reaches || gap < settings.capsule_dmin(j) {
+            self.near_humans.push(j);
         }
     }
 
@@ -541,6 +592,29 @@ fn phi_could_reach_zero(
     if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
+    let dmin = settings.capsule_dmin(j);
+    reach_bound(settings, lower_bound, closing_speed, accel, dmin).bound >= 0.0
+}
+
+/// The bound of [`phi_could_reach_zero`] and the size of its terms.
+struct ReachBound {
+    /// Upper bound of phi and of `phi + h phi'`.
+    bound: f64,
+    /// At least the magnitude of every term the bound sums (the index's constant, its
+    /// distance and rate terms, the look-ahead terms): its rounding error is a few ulps of it.
+    scale: f64,
+}
+
+/// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
+/// closing speed (m/s), an acceleration (m/s^2) and `dmin` (m).
+#[inline]
+fn reach_bound(
+    settings: &SafetySettings,
+    lower_bound: f64,
+    closing_speed: f64,
+    accel: f64,
+    dmin: f64,
+) -> ReachBound {
     let h = settings.look_ahead();
     let v = closing_speed;
     // The rate of d' also holds the turning of the witness direction, at most v^2 / L.
@@ -549,13 +623,17 @@ fn phi_could_reach_zero(
         SafetyIndex::Quadratic { .. } => h * v,
         SafetyIndex::General { c, .. } => (c - 1.0) * h * v,
     };
-    let dmin = settings.capsule_dmin(j);
-    let at = settings
-        .index
-        .evaluate(lower_bound.max(peak), -v, dmin, settings.gamma);
+    let d = lower_bound.max(peak);
+    let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
     // phi = g + k v here; dphi_dd = g' <= 0, dphi_ddot = -k.
-    let bound = at.phi - h * v * at.dphi_dd - h * fall * at.dphi_ddot;
-    bound >= 0.0
+    let (slope, rate) = (h * v * at.dphi_dd, h * fall * at.dphi_ddot);
+    // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term, and
+    // the constant is at most |phi| plus both.
+    let terms = d * at.dphi_dd.abs() + v * at.dphi_ddot.abs();
+    ReachBound {
+        bound: at.phi - slope - rate,
+        scale: at.phi.abs() + 2.0 * terms + slope.abs() + rate.abs(),
+    }
 }
 
 #[cfg(test)]
@@ -725,6 +803,82 @@ mod tests {
         assert!(
             tight > 1000,
             "only {tight} slab bounds within 5 cm: the family is loose"
+        );
+    }
+
+    /// A walker the group test calls far has no capsule the per-capsule test calls near, over
+    /// walkers from touching the arm to metres away, moving and accelerating, both index
+    /// forms, one to three walkers; and it calls a good share far (not vacuous).
+    #[test]
+    fn a_far_walker_has_no_near_capsule() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let n_robot = robot.capsule_count();
+        let mut rng = SplitMix64::new(23);
+        let (mut far, mut groups) = (0, 0);
+        for _ in 0..2000 {
+            let walkers = 1 + (rng.next_u64() % 3) as usize;
+            let n_human = SLAB_GROUP * walkers;
+            let mut inputs = ControllerInputs::new(n_human);
+            let mut before = vec![CapsuleMotion::default(); n_human];
+            for j in 0..robot.dof() {
+                inputs.q[j] = rng.uniform(-2.5, 2.5);
+                inputs.dq[j] = rng.uniform(-1.5, 1.5);
+                inputs.u_ref[j] = rng.uniform(-5.0, 5.0);
+            }
+            for g in 0..walkers {
+                let centre = direction(&mut rng) * rng.uniform(0.0, 7.0);
+                let speed = rng.uniform(0.0, 2.5);
+                let velocity = direction(&mut rng) * speed;
+                let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
+                let now = inputs.human[members.clone()].iter_mut();
+                for (human, earlier) in now.zip(&mut before[members]) {
+                    let a = centre + direction(&mut rng) * rng.uniform(0.0, 0.9);
+                    let b = a + direction(&mut rng) * rng.uniform(0.0, 0.4);
+                    let va = velocity + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    let vb = velocity + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    *human = CapsuleMotion { a, b, va, vb };
+                    *earlier = CapsuleMotion {
+                        va: va + direction(&mut rng) * rng.uniform(0.0, 0.05),
+                        ..*human
+                    };
+                }
+            }
+            let mut settings = settings(&mut rng, 0.1);
+            settings.human_radius = (0..n_human).map(|_| rng.uniform(0.0, 0.2)).collect();
+            settings.min_distance = vec![settings.min_distance[0]; n_human];
+            let mut history = HumanHistory::new(n_human);
+            history.record(&before, settings.dt);
+            history.record(&inputs.human, settings.dt);
+            let kin = robot.forward_kinematics(&inputs.q);
+            let map = ControlMap::new(&robot, &inputs.q, &inputs.dq).unwrap();
+            let ddq_ref = map.a * inputs.u_ref + map.b;
+            let mut scene = Scene::new(n_robot, n_human);
+            scene.update_robot(&robot, &kin, &inputs.dq, &ddq_ref);
+            let predictor = HumanPredictor::new(2 * n_human, PredictorSettings::default()).unwrap();
+            scene.update_human(&inputs, &settings, &predictor);
+            let mut pairs = NearPairs::new(n_robot, n_human);
+            pairs.bound(&scene, &settings);
+            for g in 0..walkers {
+                let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
+                groups += 1;
+                if !pairs.walker_is_far(members.clone(), &scene, &settings, &history) {
+                    continue;
+                }
+                far += 1;
+                for j in members {
+                    pairs.mark_if_near(j, &scene, &settings, &history);
+                    assert!(
+                        pairs.near_humans.is_empty(),
+                        "walker {g} called far, capsule {j} near: gap {}, {:?}",
+                        pairs.human_gaps[j],
+                        settings.index
+                    );
+                }
+            }
+        }
+        assert!(
+            far > groups / 10 && far < groups,
+            "{far} of {groups} walkers far"
         );
     }
 
