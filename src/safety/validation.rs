@@ -25,6 +25,18 @@ pub(super) fn validate(
     settings: &SafetySettings,
     inputs: &ControllerInputs,
 ) -> Result<(), InvalidInput> {
+    if plainly_valid(robot, settings, inputs) {
+        return Ok(());
+    }
+    first_invalid(robot, settings, inputs)
+}
+
+/// [`validate`] check by check.
+fn first_invalid(
+    robot: &Robot,
+    settings: &SafetySettings,
+    inputs: &ControllerInputs,
+) -> Result<(), InvalidInput> {
     validate_joints(robot, inputs)?;
     let n_human = settings.human_radius.len();
     if inputs.human.len() != n_human {
@@ -51,6 +63,29 @@ pub(super) fn validate(
         check_human_point(Signal::HumanVb, i, &h.vb, HUMAN_SPEED_LIMIT)?;
     }
     Ok(())
+}
+
+/// Whether every check of [`validate`] passes, each human point well inside its limit: one
+/// pass without early exit (vector instructions); when it says no, [`validate`] runs the
+/// checks one by one to name the first failure (or find none, for a point just inside).
+fn plainly_valid(robot: &Robot, settings: &SafetySettings, inputs: &ControllerInputs) -> bool {
+    let (q_min, q_max, dq_max) = (robot.q_min(), robot.q_max(), robot.dq_max());
+    let u_max = robot.u_max();
+    let mut valid = inputs.human.len() == settings.human_radius.len();
+    for j in 0..robot.dof() {
+        let (q, dq, u) = (inputs.q[j], inputs.dq[j], inputs.u_ref[j]);
+        valid &= q.is_finite() & (q >= q_min[j] - JOINT_RANGE_SLACK);
+        valid &= q <= q_max[j] + JOINT_RANGE_SLACK;
+        valid &= dq.is_finite() & (dq.abs() <= JOINT_SPEED_FACTOR * dq_max[j]);
+        valid &= u.is_finite() & (u.abs() <= U_REF_FACTOR * u_max[j]);
+    }
+    let inside = |v: &Vec3, limit: f64| v.norm_squared() < 0.99 * limit * limit;
+    for (h, &r) in inputs.human.iter().zip(&settings.human_radius) {
+        valid &= r.is_finite() & (r >= 0.0);
+        valid &= inside(&h.a, HUMAN_POSITION_LIMIT) & inside(&h.b, HUMAN_POSITION_LIMIT);
+        valid &= inside(&h.va, HUMAN_SPEED_LIMIT) & inside(&h.vb, HUMAN_SPEED_LIMIT);
+    }
+    valid
 }
 
 /// First bad joint position, speed or baseline control, joint by joint.
@@ -133,4 +168,87 @@ fn check_human_point(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// A value near `limit` (either sign): inside, on it, just beyond, far beyond, or not a
+    /// number.
+    fn near_limit(rng: &mut SplitMix64, limit: f64) -> f64 {
+        let sign = if rng.uniform(0.0, 1.0) < 0.5 {
+            -1.0
+        } else {
+            1.0
+        };
+        let scale = [0.5, 0.995, 1.0, 1.0 + 1e-12, 2.0][(rng.next_u64() % 5) as usize];
+        match rng.next_u64() % 40 {
+            0 => f64::NAN,
+            1 => f64::INFINITY * sign,
+            _ => sign * limit * scale,
+        }
+    }
+
+    /// The one-pass shortcut answers what the checks one by one answer, on inputs drawn
+    /// around every limit (joints, baseline control, human points and speeds, radii), with
+    /// NaN and infinities; and it takes the common case.
+    #[test]
+    fn shortcut_validation_answers_as_the_checks_one_by_one() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let (q_min, q_max, dq_max, u_max) =
+            (robot.q_min(), robot.q_max(), robot.dq_max(), robot.u_max());
+        let mut rng = SplitMix64::new(31);
+        let (mut shortcut, mut bad) = (0, 0);
+        for _ in 0..20000 {
+            let n_human = 1 + (rng.next_u64() % 3) as usize;
+            let mut inputs = ControllerInputs::new(n_human);
+            let rare = |rng: &mut SplitMix64| rng.next_u64().is_multiple_of(30);
+            for j in 0..robot.dof() {
+                inputs.q[j] = rng.uniform(q_min[j], q_max[j]);
+                if rare(&mut rng) {
+                    inputs.q[j] = q_max[j] + near_limit(&mut rng, JOINT_RANGE_SLACK);
+                }
+                inputs.dq[j] = rng.uniform(-dq_max[j], dq_max[j]);
+                if rare(&mut rng) {
+                    inputs.dq[j] = near_limit(&mut rng, JOINT_SPEED_FACTOR * dq_max[j]);
+                }
+                inputs.u_ref[j] = rng.uniform(-u_max[j], u_max[j]);
+                if rare(&mut rng) {
+                    inputs.u_ref[j] = near_limit(&mut rng, U_REF_FACTOR * u_max[j]);
+                }
+            }
+            let mut radius = vec![0.1; n_human];
+            for (h, r) in inputs.human.iter_mut().zip(&mut radius) {
+                for (v, limit) in [
+                    (&mut h.a, HUMAN_POSITION_LIMIT),
+                    (&mut h.b, HUMAN_POSITION_LIMIT),
+                    (&mut h.va, HUMAN_SPEED_LIMIT),
+                    (&mut h.vb, HUMAN_SPEED_LIMIT),
+                ] {
+                    *v = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.5);
+                    if rare(&mut rng) {
+                        v[(rng.next_u64() % 3) as usize] = near_limit(&mut rng, limit);
+                    }
+                }
+                if rare(&mut rng) {
+                    *r = [-0.1, f64::NAN, 0.0][(rng.next_u64() % 3) as usize];
+                }
+            }
+            let settings = SafetySettings::new(radius, vec![0.2; n_human], 0.05);
+            let want = first_invalid(&robot, &settings, &inputs);
+            let got = validate(&robot, &settings, &inputs);
+            let key = |r: &Result<(), InvalidInput>| {
+                r.map_err(|e| (e.signal, e.index, e.value.to_bits(), e.why))
+            };
+            assert_eq!(key(&got), key(&want), "{inputs:?}");
+            shortcut += plainly_valid(&robot, &settings, &inputs) as usize;
+            bad += want.is_err() as usize;
+        }
+        assert!(
+            shortcut > 5000 && bad > 2000,
+            "{shortcut} shortcuts, {bad} invalid"
+        );
+    }
 }
