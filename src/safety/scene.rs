@@ -135,11 +135,10 @@ impl Scene {
         for i in 0..self.robot.len() {
             let link = robot.capsule(i).link;
             let (a, b) = (self.robot[i].motion.a, self.robot[i].motion.b);
-            let (speed_a, driven_a) = motion_bounds(kin, link, (dq, ddq_ref), &a);
-            let (speed_b, driven_b) = motion_bounds(kin, link, (dq, ddq_ref), &b);
+            let (speed_a, driven_a, bias_a) = endpoint_bounds(kin, link, (dq, ddq_ref), &a);
+            let (speed_b, driven_b, bias_b) = endpoint_bounds(kin, link, (dq, ddq_ref), &b);
             self.robot_speed[i] = speed_a.max(speed_b);
-            let bias = bias_acceleration_bound(kin, link, dq, &a)
-                .max(bias_acceleration_bound(kin, link, dq, &b));
+            let bias = bias_a.max(bias_b);
             self.robot_accel[i] = driven_a.max(driven_b) + bias;
         }
     }
@@ -269,7 +268,7 @@ impl Ball {
 /// `ddq` (m/s^2) of every endpoint of `capsules` (the world capsules of `robot` at the posture
 /// of `kin`). Joint `k` moves the capsules of links `> k`; with `R_k` the reach of a ball
 /// around their endpoints from the joint's origin (`|c_k - o_k| + r_k`), every endpoint `p`
-/// has `|p - o_k| <= R_k`, so [`motion_bounds`] and [`bias_acceleration_bound`] are at most
+/// has `|p - o_k| <= R_k`, so the bounds of [`endpoint_bounds`] are at most
 /// `sum_k |dq_k| R_k`, `sum_k |ddq_k| R_k` and `2 W^2 max_k R_k` (`W` the sum of the moving
 /// joints' `|dq_k|`). One norm per capsule and per joint instead of per endpoint and joint.
 fn whole_robot_bounds(
@@ -308,34 +307,38 @@ fn whole_robot_bounds(
     (speed * inflate, (driven + bias) * inflate)
 }
 
-/// Upper bounds on the speed `|J dq|` (m/s) and on `|J ddq|` (m/s^2) of point `p` fixed to
-/// `link`: column `k` of `J` is `a_k x (p - o_k)` with a unit axis `a_k`, so
-/// `|J x| <= sum_k |x_k| |p - o_k|`. Inflated by a part in a million against rounding.
-fn motion_bounds(
+/// Upper bounds on the speed `|J dq|` (m/s), on `|J ddq|` (m/s^2) and on `|J' dq|` (m/s^2)
+/// of point `p` fixed to `link`. Column `k` of `J` is `a_k x (p - o_k)` with a unit axis
+/// `a_k`, so `|J x| <= sum_k |x_k| |p - o_k|`. With `W = sum |dq_k|` and `L` the largest
+/// distance of `p` from the origins of the frames that move it, both the turning of each
+/// joint axis and the relative velocity of `p` about it are at most `W L`, so
+/// `|J' dq| <= sum_k |dq_k| 2 W L = 2 W^2 L`. Each inflated by a part in a million against
+/// rounding. A DH joint sits at its frame's origin: one distance serves both sums.
+fn endpoint_bounds(
     kin: &Kinematics,
     link: usize,
     (dq, ddq): (&JointVector, &JointVector),
     p: &Vec3,
-) -> (f64, f64) {
-    let (mut speed, mut driven) = (0.0, 0.0);
+) -> (f64, f64, f64) {
+    let (mut speed, mut driven, mut reach_max) = (0.0, 0.0, 0.0f64);
     for k in 0..link {
-        let reach = (p - kin.joint_origin(k)).norm();
+        let joint = kin.joint_origin(k);
+        let reach = (p - joint).norm();
         speed += dq[k].abs() * reach;
         driven += ddq[k].abs() * reach;
+        let frame = kin.origin(k);
+        // Equal points (up to the sign of a zero) are equally far from p.
+        let frame_reach = if frame == joint {
+            reach
+        } else {
+            (p - frame).norm()
+        };
+        reach_max = reach_max.max(frame_reach);
     }
-    (speed * (1.0 + 1e-6), driven * (1.0 + 1e-6))
-}
-
-/// Upper bound on `|J' dq|` (m/s^2) of point `p` fixed to `link`: with `W = sum |dq_k|` and `L`
-/// the largest distance of `p` from the origins of the joints that move it, both the turning
-/// of each joint axis and the relative velocity of `p` about it are at most `W L`, so
-/// `|J' dq| <= sum_k |dq_k| 2 W L = 2 W^2 L`. Inflated by a part in a million against rounding.
-fn bias_acceleration_bound(kin: &Kinematics, link: usize, dq: &JointVector, p: &Vec3) -> f64 {
     let speed_sum: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
-    let reach = (0..link)
-        .map(|k| (p - kin.origin(k)).norm())
-        .fold(0.0, f64::max);
-    2.0 * speed_sum * speed_sum * reach * (1.0 + 1e-6)
+    let inflate = 1.0 + 1e-6;
+    let bias = 2.0 * speed_sum * speed_sum * reach_max * inflate;
+    (speed * inflate, driven * inflate, bias)
 }
 
 #[cfg(test)]
@@ -365,7 +368,7 @@ mod tests {
                 let p = kin.frames[link] * nalgebra::Point3::from(offset);
                 let p = p.coords;
                 let exact = (robot.point_jacobian_dot(&kin, &dq, link, &p) * dq).norm();
-                let bound = bias_acceleration_bound(&kin, link, &dq, &p);
+                let bound = endpoint_bounds(&kin, link, (&dq, &dq), &p).2;
                 assert!(exact <= bound, "{name}: |J' dq| = {exact} > bound {bound}");
                 if exact > 1e-9 {
                     ratio_sum += bound / exact;
@@ -436,7 +439,7 @@ mod tests {
                 let offset = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.3);
                 let p = (kin.frames[link] * nalgebra::Point3::from(offset)).coords;
                 let jac = robot.point_jacobian(&kin, link, &p);
-                let (speed, driven) = motion_bounds(&kin, link, (&dq, &ddq), &p);
+                let (speed, driven, _) = endpoint_bounds(&kin, link, (&dq, &ddq), &p);
                 assert!((jac * dq).norm() <= speed, "{name}: speed bound");
                 assert!((jac * ddq).norm() <= driven, "{name}: acceleration bound");
             }
