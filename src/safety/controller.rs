@@ -335,7 +335,7 @@ impl Controller {
         // The critical pair's rate needs the robot's velocities, a no-approach row its bias
         // accelerations too.
         for i in 0..self.scene.robot.len() {
-            if self.pairs.robot_below_dmin(i, settings) {
+            if self.pairs.robot_below_dmin(i) {
                 self.scene.refine_robot(&self.robot, kin, motion, i);
             }
         }

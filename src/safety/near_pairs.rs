@@ -195,6 +195,8 @@ pub(super) struct NearPairs {
     contacts: Vec<CapsuleContact>,
     /// Per pair, whether `contacts` holds its exact contact of this step.
     measured: Vec<bool>,
+    /// Per robot capsule, whether a pair of it measured this step is below its `dmin`.
+    below_dmin: Vec<bool>,
     /// Per pair of a near human capsule, the bounding-sphere lower bound of its distance (m).
     lower_bounds: Vec<f64>,
     /// Per pair of a near human capsule, whether its phi or `phi + h phi'` could be `>= 0`:
@@ -235,6 +237,7 @@ impl NearPairs {
             exhaustive: false,
             contacts: vec![placeholder; n_pairs],
             measured: vec![false; n_pairs],
+            below_dmin: vec![false; n_robot],
             lower_bounds: vec![0.0; n_pairs],
             may_reach_zero: vec![false; n_pairs],
             robot_spheres: vec![BoundingSphere::default(); n_robot],
@@ -295,6 +298,7 @@ impl NearPairs {
             self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
         }
         self.measured.fill(false);
+        self.below_dmin.fill(false);
     }
 
     /// Mark the near human capsules: those whose phi could reach zero within a sample
@@ -435,13 +439,10 @@ impl NearPairs {
     }
 
     /// Whether robot capsule `i` is in a measured pair below its `dmin` (a no-approach row);
-    /// such a pair always belongs to a near human. Call after [`Self::measure`].
-    pub fn robot_below_dmin(&self, i: usize, settings: &SafetySettings) -> bool {
-        let row = i * self.n_human;
-        self.near_humans.iter().any(|&j| {
-            let k = row + j;
-            self.measured[k] && self.contacts[k].distance < settings.capsule_dmin(j)
-        })
+    /// such a pair always belongs to a near human (the others are at least their gap, at
+    /// least `dmin`, apart). Call after [`Self::measure`].
+    pub fn robot_below_dmin(&self, i: usize) -> bool {
+        self.below_dmin[i]
     }
 
     /// Exact distances of the pairs that may need a row or be below their `dmin`, then the
@@ -523,7 +524,9 @@ impl NearPairs {
     ) {
         self.contacts[k] = contact;
         self.measured[k] = true;
-        let ratio = contact.distance / settings.capsule_dmin(k % self.n_human);
+        let dmin = settings.capsule_dmin(k % self.n_human);
+        self.below_dmin[k / self.n_human] |= contact.distance < dmin;
+        let ratio = contact.distance / dmin;
         if best.is_none_or(|b| b.beaten_by(ratio, k)) {
             *best = Some(Best { ratio, index: k });
         }
