@@ -360,6 +360,31 @@ fn point_jacobian_dot_matches_central_differences_along_a_trajectory() {
     }
 }
 
+/// Both endpoints at once answer, bit for bit, what each point alone answers (the shared
+/// joint velocities are the same arithmetic), at random postures, speeds and points of every
+/// link.
+#[test]
+fn segment_jacobian_dots_equal_the_single_point_ones() {
+    let mut rng = StdRng::seed_from_u64(6);
+    for robot in [m16ib(), planar2()] {
+        for _ in 0..20 {
+            let kin = robot.forward_kinematics(&random_posture(&robot, &mut rng));
+            let dq = random_speeds(&robot, &mut rng);
+            let points = test_points(&robot, &mut rng);
+            for pair in points.windows(2) {
+                let [(link, a), (_, b)] = [pair[0], pair[1]];
+                let a = (kin.frames[link] * a).coords;
+                let b = (kin.frames[link] * b).coords;
+                let [rate_a, rate_b] = robot.segment_jacobian_dots(&kin, &dq, link, [&a, &b]);
+                let bits = |m: &PointJacobian| m.map(f64::to_bits);
+                let alone = |p: &Vec3| bits(&robot.point_jacobian_dot(&kin, &dq, link, p));
+                assert_eq!(bits(&rate_a), alone(&a), "{} link {link}", robot.name());
+                assert_eq!(bits(&rate_b), alone(&b), "{} link {link}", robot.name());
+            }
+        }
+    }
+}
+
 #[test]
 fn base_frame_points_do_not_move() {
     let robot = m16ib();

@@ -68,15 +68,27 @@ pub(crate) fn point_jacobian_dot(
     link: usize,
     p: &Vec3,
 ) -> PointJacobian {
+    let [jacobian_dot] = point_jacobian_dots(kin, dq, link, [p]);
+    jacobian_dot
+}
+
+/// [`point_jacobian_dot`] of several points fixed to the same `link`, sharing the link and
+/// joint velocities.
+pub(crate) fn point_jacobian_dots<const N: usize>(
+    kin: &Kinematics,
+    dq: &JointVector,
+    link: usize,
+    points: [&Vec3; N],
+) -> [PointJacobian; N] {
     assert!(
         link <= kin.dof,
         "frame {link} beyond the {} joints",
         kin.dof
     );
-    let mut jacobian_dot = PointJacobian::zeros();
+    let mut jacobian_dots = [PointJacobian::zeros(); N];
     if link == 0 {
         // A point on the base does not move.
-        return jacobian_dot;
+        return jacobian_dots;
     }
     // angular[b]: angular velocity of link b; origin_velocity[j]: velocity of joint point j.
     let mut angular = [Vec3::zeros(); MAX_DOF + 1];
@@ -89,13 +101,16 @@ pub(crate) fn point_jacobian_dot(
         }
     }
     let last = link - 1;
-    let point_velocity = origin_velocity[last] + angular[link].cross(&(p - kin.joint_origin(last)));
-    for j in 0..link {
-        let axis = kin.joint_axis(j);
-        let axis_rate = angular[j].cross(&axis);
-        let column = axis_rate.cross(&(p - kin.joint_origin(j)))
-            + axis.cross(&(point_velocity - origin_velocity[j]));
-        jacobian_dot.set_column(j, &column);
+    for (p, jacobian_dot) in points.into_iter().zip(&mut jacobian_dots) {
+        let point_velocity =
+            origin_velocity[last] + angular[link].cross(&(p - kin.joint_origin(last)));
+        for j in 0..link {
+            let axis = kin.joint_axis(j);
+            let axis_rate = angular[j].cross(&axis);
+            let column = axis_rate.cross(&(p - kin.joint_origin(j)))
+                + axis.cross(&(point_velocity - origin_velocity[j]));
+            jacobian_dot.set_column(j, &column);
+        }
     }
-    jacobian_dot
+    jacobian_dots
 }
