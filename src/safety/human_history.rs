@@ -51,21 +51,31 @@ impl HumanHistory {
     /// Take the velocities of a committed sample; the acceleration is their change over `dt`,
     /// bounded by what a human can do.
     pub fn record(&mut self, human: &[CapsuleMotion], dt: f64) {
+        // The bounded acceleration and its norm: below the limit the scale is exactly 1, so
+        // the norm is the one already taken.
         let bounded = |now: Vec3, before: Vec3| {
             let a = (now - before) / dt;
-            a * (HUMAN_ACCELERATION_LIMIT / a.norm().max(HUMAN_ACCELERATION_LIMIT))
+            let norm = a.norm();
+            let bounded = a * (HUMAN_ACCELERATION_LIMIT / norm.max(HUMAN_ACCELERATION_LIMIT));
+            let bounded_norm = if norm <= HUMAN_ACCELERATION_LIMIT {
+                norm
+            } else {
+                bounded.norm()
+            };
+            (bounded, bounded_norm)
         };
         for (j, h) in human.iter().enumerate() {
             let now = [h.va, h.vb];
-            let accel = if self.started {
+            let (accel, peak) = if self.started {
                 let [before_a, before_b] = unpack(&self.velocity[j]);
-                [bounded(h.va, before_a), bounded(h.vb, before_b)]
+                let ((a, norm_a), (b, norm_b)) = (bounded(h.va, before_a), bounded(h.vb, before_b));
+                ([a, b], norm_a.max(norm_b))
             } else {
-                [Vec3::zeros(); 2]
+                ([Vec3::zeros(); 2], 0.0)
             };
             self.velocity[j] = pack(&now);
             self.acceleration[j] = pack(&accel);
-            self.peak[j] = peak_of(&accel);
+            self.peak[j] = peak;
         }
         self.started = true;
     }
@@ -100,4 +110,49 @@ fn unpack(bits: &[u64; 6]) -> [Vec3; 2] {
             f64::from_bits(bits[3 * e + 2]),
         )
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// The kept peak is the larger norm of the stored accelerations, bit for bit, below and
+    /// beyond the human limit, and a serialized history restores it.
+    #[test]
+    fn kept_peak_is_the_norm_of_the_stored_accelerations() {
+        let mut rng = SplitMix64::new(41);
+        let mut history = HumanHistory::new(4);
+        let mut limited = 0;
+        for _ in 0..500 {
+            let speed = [0.01, 0.5, 3.0][(rng.next_u64() % 3) as usize];
+            let mut v = || {
+                Vec3::new(
+                    rng.uniform(-speed, speed),
+                    rng.uniform(-speed, speed),
+                    rng.uniform(-speed, speed),
+                )
+            };
+            let human: Vec<CapsuleMotion> = (0..4)
+                .map(|_| CapsuleMotion {
+                    va: v(),
+                    vb: v(),
+                    ..CapsuleMotion::default()
+                })
+                .collect();
+            history.record(&human, 0.05);
+            for j in 0..4 {
+                let [a, b] = history.acceleration(j);
+                let want = a.norm().max(b.norm());
+                assert_eq!(history.peak_acceleration(j).to_bits(), want.to_bits());
+                limited += (want >= 0.999 * HUMAN_ACCELERATION_LIMIT) as usize;
+            }
+            let bytes = serde_json::to_vec(&history).unwrap();
+            let restored = serde_json::from_slice::<HumanHistory>(&bytes)
+                .unwrap()
+                .restored();
+            assert_eq!(restored, history);
+        }
+        assert!(limited > 100, "only {limited} capsules at the limit");
+    }
 }
