@@ -145,9 +145,9 @@ impl<M: Model> FmuModel for M {
     }
 
     fn get_real(&mut self, vr: u32) -> Result<f64, ModelError> {
+        // The lookup in refresh_for checked the reference: read the value directly.
         refresh_for(self, ScalarType::Real, vr)?;
-        let (core, values) = self.parts();
-        values.get_real(&core.table, vr)
+        Ok(self.parts().1.reals[vr as usize])
     }
 
     fn set_real(&mut self, vr: u32, value: f64, phase: Phase) -> Result<(), ModelError> {
