@@ -312,9 +312,10 @@ impl Controller {
     /// row, with the exact bounds. The second pass marks what one exact pass would, since the
     /// cheap bounds are upper bounds and the marking is monotone in them.
     fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
-        let (settings, history) = (&self.effective, &self.human_history);
+        let (settings, history) = (&self.effective, &mut self.human_history);
         self.pairs.bound(&self.scene, settings);
         self.pairs.mark_near_humans(&self.scene, settings, history);
+        let history = &*history;
         if !self.pairs.near_humans().is_empty() {
             self.scene.bound_capsules(&self.robot, kin, motion);
             self.pairs.mark_pairs(&self.scene, settings, history);

@@ -6,22 +6,40 @@ use crate::geometry::{CapsuleMotion, Vec3};
 
 /// Human accelerations estimated from velocity changes are bounded by this (m/s^2): a sprint
 /// start, a stumble.
-const HUMAN_ACCELERATION_LIMIT: f64 = 10.0;
+pub(super) const HUMAN_ACCELERATION_LIMIT: f64 = 10.0;
 
-/// Human endpoint velocities at the last committed sample and the accelerations they imply.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Human endpoint velocities at the last two committed samples and the accelerations they
+/// imply, computed only for the capsules a step asks for ([`HumanHistory::refresh`]): a far
+/// walker's capsules never need theirs.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub(super) struct HumanHistory {
     /// Per capsule, the velocities of `a` and `b` at the last sample (m/s), as bit patterns so a
     /// saved state restores exactly.
     velocity: Vec<[u64; 6]>,
-    /// Per capsule, the accelerations of `a` and `b` (m/s^2), bit patterns.
-    acceleration: Vec<[u64; 6]>,
+    /// Per capsule, the velocities at the sample before (m/s), bit patterns.
+    previous: Vec<[u64; 6]>,
+    /// The time between those two samples (s), bit pattern.
+    interval: u64,
+    /// Whether `previous` holds a sample (before the second sample, no acceleration).
+    accelerating: bool,
     /// Whether `velocity` holds a sample yet.
     started: bool,
-    /// Per capsule, [`HumanHistory::peak_acceleration`] of the stored accelerations (m/s^2):
-    /// derived, so not saved (rebuilt by [`HumanHistory::restored`]).
+    /// Derived (not saved): per capsule, its accelerations and their larger norm, valid where
+    /// `fresh`.
     #[serde(skip)]
-    peak: Vec<f64>,
+    derived: Vec<([Vec3; 2], f64)>,
+    /// Per capsule, whether `derived` holds this sample's values.
+    #[serde(skip)]
+    fresh: Vec<bool>,
+}
+
+/// Equal histories hold the same samples (the derived values follow from them).
+impl PartialEq for HumanHistory {
+    fn eq(&self, other: &Self) -> bool {
+        (&self.velocity, &self.previous, self.interval)
+            == (&other.velocity, &other.previous, other.interval)
+            && (self.accelerating, self.started) == (other.accelerating, other.started)
+    }
 }
 
 impl HumanHistory {
@@ -29,17 +47,20 @@ impl HumanHistory {
     pub fn new(n_human: usize) -> Self {
         Self {
             velocity: vec![[0; 6]; n_human],
-            acceleration: vec![[0; 6]; n_human],
+            previous: vec![[0; 6]; n_human],
+            interval: 0,
+            accelerating: false,
             started: false,
-            peak: vec![0.0; n_human],
+            derived: vec![([Vec3::zeros(); 2], 0.0); n_human],
+            fresh: vec![false; n_human],
         }
     }
 
-    /// A deserialized history with its derived peaks rebuilt.
+    /// A deserialized history with room for its derived values.
     pub fn restored(mut self) -> Self {
-        self.peak = (0..self.acceleration.len())
-            .map(|j| peak_of(&self.acceleration(j)))
-            .collect();
+        let n = self.velocity.len();
+        self.derived = vec![([Vec3::zeros(); 2], 0.0); n];
+        self.fresh = vec![false; n];
         self
     }
 
@@ -48,11 +69,36 @@ impl HumanHistory {
         self.velocity.len()
     }
 
-    /// Take the velocities of a committed sample; the acceleration is their change over `dt`,
-    /// bounded by what a human can do.
+    /// Take the velocities of a committed sample (`dt` after the last one, s).
     pub fn record(&mut self, human: &[CapsuleMotion], dt: f64) {
-        // The bounded acceleration and its norm: below the limit the scale is exactly 1, so
-        // the norm is the one already taken.
+        if self.started {
+            std::mem::swap(&mut self.previous, &mut self.velocity);
+        }
+        for (slot, h) in self.velocity.iter_mut().zip(human) {
+            *slot = pack(&[h.va, h.vb]);
+        }
+        self.accelerating = self.started;
+        self.started = true;
+        self.interval = dt.to_bits();
+        self.fresh.fill(false);
+    }
+
+    /// Compute the accelerations of capsule `j` for this sample, once.
+    pub fn refresh(&mut self, j: usize) {
+        if !self.fresh[j] {
+            self.derived[j] = self.compute(j);
+            self.fresh[j] = true;
+        }
+    }
+
+    /// The accelerations of capsule `j` and their larger norm: the change of its endpoint
+    /// velocities over the last sample, bounded by what a human can do. Below the limit the
+    /// bounded acceleration is the raw one, so its norm is the one already taken.
+    fn compute(&self, j: usize) -> ([Vec3; 2], f64) {
+        if !self.accelerating {
+            return ([Vec3::zeros(); 2], 0.0);
+        }
+        let dt = f64::from_bits(self.interval);
         let bounded = |now: Vec3, before: Vec3| {
             let a = (now - before) / dt;
             let norm = a.norm();
@@ -64,36 +110,29 @@ impl HumanHistory {
             };
             (bounded, bounded_norm)
         };
-        for (j, h) in human.iter().enumerate() {
-            let now = [h.va, h.vb];
-            let (accel, peak) = if self.started {
-                let [before_a, before_b] = unpack(&self.velocity[j]);
-                let ((a, norm_a), (b, norm_b)) = (bounded(h.va, before_a), bounded(h.vb, before_b));
-                ([a, b], norm_a.max(norm_b))
-            } else {
-                ([Vec3::zeros(); 2], 0.0)
-            };
-            self.velocity[j] = pack(&now);
-            self.acceleration[j] = pack(&accel);
-            self.peak[j] = peak;
-        }
-        self.started = true;
+        let [now_a, now_b] = unpack(&self.velocity[j]);
+        let [before_a, before_b] = unpack(&self.previous[j]);
+        let ((a, norm_a), (b, norm_b)) = (bounded(now_a, before_a), bounded(now_b, before_b));
+        ([a, b], norm_a.max(norm_b))
     }
 
     /// Largest endpoint acceleration of human capsule `j` (m/s^2).
     pub fn peak_acceleration(&self, j: usize) -> f64 {
-        self.peak[j]
+        if self.fresh[j] {
+            self.derived[j].1
+        } else {
+            self.compute(j).1
+        }
     }
 
     /// Accelerations of the endpoints of human capsule `j` (m/s^2).
     pub fn acceleration(&self, j: usize) -> [Vec3; 2] {
-        unpack(&self.acceleration[j])
+        if self.fresh[j] {
+            self.derived[j].0
+        } else {
+            self.compute(j).0
+        }
     }
-}
-
-/// The larger norm of two endpoint accelerations (m/s^2).
-fn peak_of([a, b]: &[Vec3; 2]) -> f64 {
-    a.norm().max(b.norm())
 }
 
 /// The bit patterns of two 3-vectors, `a` then `b`.

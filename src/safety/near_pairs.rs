@@ -3,7 +3,7 @@
 
 use crate::geometry::{capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3};
 
-use super::human_history::HumanHistory;
+use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
 use super::index::SafetyIndex;
 use super::scene::Scene;
 use super::settings::SafetySettings;
@@ -303,28 +303,31 @@ impl NearPairs {
 
     /// Mark the near human capsules: those whose phi could reach zero within a sample
     /// against the whole robot (its ball and the scene's whole-robot bounds) or that could be
-    /// within their `dmin` of it. Only their pairs can need a row or be below `dmin`.
+    /// within their `dmin` of it. Only their pairs can need a row or be below `dmin`. The
+    /// capsules of a walker that is not far get their accelerations computed in `history`.
     pub fn mark_near_humans(
         &mut self,
         scene: &Scene,
         settings: &SafetySettings,
-        history: &HumanHistory,
+        history: &mut HumanHistory,
     ) {
         self.near_humans.clear();
         for first in (0..self.n_human).step_by(SLAB_GROUP) {
             let members = first..(first + SLAB_GROUP).min(self.n_human);
-            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings, history) {
+            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings) {
                 self.group_reaches[members].fill(false);
                 continue;
             }
             for j in members {
+                history.refresh(j);
                 self.mark_if_near(j, scene, settings, history);
             }
         }
     }
 
     /// Whether no capsule of the walker `members` (a slab group of equal `dmin`) can be near:
-    /// beyond its `dmin` and, with its smallest gap and largest speed and acceleration, phi
+    /// beyond its `dmin` and, with its smallest gap, largest speed and the human acceleration
+    /// limit (every capsule's bounded acceleration is at most that, up to rounding), phi
     /// below zero by more than the rounding of the bound (a millionth of a millionth of its
     /// terms' size). The bound is monotone in those, so then every capsule's is below zero.
     fn walker_is_far(
@@ -332,7 +335,6 @@ impl NearPairs {
         members: std::ops::Range<usize>,
         scene: &Scene,
         settings: &SafetySettings,
-        history: &HumanHistory,
     ) -> bool {
         let dmin = settings.capsule_dmin(members.start);
         if members.clone().any(|j| settings.capsule_dmin(j) != dmin) {
@@ -345,12 +347,9 @@ impl NearPairs {
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
             return false;
         }
-        let (mut speed, mut accel) = (0.0, 0.0);
-        for j in members {
-            speed = f64::max(speed, scene.human_speed[j]);
-            accel = f64::max(accel, history.peak_acceleration(j));
-        }
-        let (closing, accel) = (self.robot_speed + speed, self.robot_accel + accel);
+        let speed = members.map(|j| scene.human_speed[j]).fold(0.0, f64::max);
+        let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
+        let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
         let reach = reach_bound(settings, gap, closing, accel, dmin);
         reach.bound < -1e-12 * reach.scale
     }
@@ -864,7 +863,7 @@ mod tests {
             for g in 0..walkers {
                 let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
                 groups += 1;
-                if !pairs.walker_is_far(members.clone(), &scene, &settings, &history) {
+                if !pairs.walker_is_far(members.clone(), &scene, &settings) {
                     continue;
                 }
                 far += 1;
@@ -922,11 +921,11 @@ mod tests {
                 let mut scene = Scene::new(robot.capsule_count(), 1);
                 scene.update_robot(&robot, &kin, &inputs.dq, &ddq_ref);
                 scene.update_human(&inputs, &settings, &predictor);
-                let history = HumanHistory::new(1);
+                let mut history = HumanHistory::new(1);
                 let mut pairs = NearPairs::new(robot.capsule_count(), 1);
                 let motion = (&inputs.dq, &ddq_ref);
                 pairs.bound(&scene, &settings);
-                pairs.mark_near_humans(&scene, &settings, &history);
+                pairs.mark_near_humans(&scene, &settings, &mut history);
                 scene.bound_capsules(&robot, &kin, motion);
                 pairs.mark_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
