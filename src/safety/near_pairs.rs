@@ -3,7 +3,7 @@
 
 use crate::geometry::{capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3};
 
-use super::human_history::HumanHistory;
+use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
 use super::index::SafetyIndex;
 use super::scene::Scene;
 use super::settings::SafetySettings;
@@ -83,6 +83,89 @@ fn axis_gap(robot: &Capsule, centre: &Vec3, reach: f64) -> f64 {
     point_segment_closest(centre, &robot.segment).distance - reach - robot.radius - BOUND_SLACK
 }
 
+/// Human capsules are grouped in runs of this many (one body10 walker) for the slab bounds
+/// of the critical-pair search: one direction per group.
+const SLAB_GROUP: usize = 10;
+
+/// Lower bounds of pair distances along one direction `u` (a slab test): any point `p` of a
+/// robot capsule and `h` of a human capsule have
+/// `|h - p| >= u.(h - p) >= min_h u.h - max_p u.p`. For a far walker, with `u` from the robot towards it, this is
+/// nearly its distance and it needs no square root per pair.
+#[derive(Clone, Debug, Default)]
+struct Slabs {
+    /// Per human capsule group and robot capsule (group-major), `max_p u.p` over the robot
+    /// capsule (m).
+    robot_reach: Vec<f64>,
+    /// Per human capsule group, the largest `robot_reach` (m).
+    robot_front: Vec<f64>,
+    /// Per human capsule, `min_h u.h` over the capsule, along its group's direction (m).
+    human_back: Vec<f64>,
+}
+
+impl Slabs {
+    fn new(n_robot: usize, n_human: usize) -> Self {
+        let groups = n_human.div_ceil(SLAB_GROUP);
+        Self {
+            robot_reach: vec![0.0; groups * n_robot],
+            robot_front: vec![0.0; groups],
+            human_back: vec![0.0; n_human],
+        }
+    }
+
+    /// The projections of this step, each group along the direction from `robot_centre` to
+    /// the mean of its capsules' ball centres (any unit vector if they coincide).
+    fn project(
+        &mut self,
+        scene: &Scene,
+        radii: &[f64],
+        spheres: &[BoundingSphere],
+        robot_centre: &Vec3,
+    ) {
+        let n_robot = scene.robot.len();
+        for (g, group) in spheres.chunks(SLAB_GROUP).enumerate() {
+            let sum = group.iter().fold(Vec3::zeros(), |acc, s| acc + s.centre);
+            let toward = sum / group.len() as f64 - robot_centre;
+            let length = toward.norm();
+            let u = if length > 0.0 {
+                toward / length
+            } else {
+                Vec3::x()
+            };
+            let along = |a: &Vec3, b: &Vec3| {
+                let (x, y) = (u.dot(a), u.dot(b));
+                (x.min(y), x.max(y))
+            };
+            let mut front = f64::NEG_INFINITY;
+            for (i, r) in scene.robot.iter().enumerate() {
+                let reach = along(&r.capsule.segment.a, &r.capsule.segment.b).1 + r.capsule.radius;
+                self.robot_reach[g * n_robot + i] = reach;
+                front = front.max(reach);
+            }
+            self.robot_front[g] = front;
+            let first = g * SLAB_GROUP;
+            let members = first..first + group.len();
+            let backs = self.human_back[members.clone()].iter_mut();
+            for ((back, h), radius) in backs
+                .zip(&scene.human[members.clone()])
+                .zip(&radii[members])
+            {
+                *back = along(&h.a, &h.b).0 - radius;
+            }
+        }
+    }
+
+    /// Lower bound of the distance of human capsule `j` to every robot capsule (m).
+    fn human_gap(&self, j: usize) -> f64 {
+        self.human_back[j] - self.robot_front[j / SLAB_GROUP] - BOUND_SLACK
+    }
+
+    /// Lower bound of the distance of robot capsule `i` (of `n_robot`) and human capsule `j`.
+    fn pair_gap(&self, i: usize, j: usize, n_robot: usize) -> f64 {
+        let reach = self.robot_reach[(j / SLAB_GROUP) * n_robot + i];
+        self.human_back[j] - reach - BOUND_SLACK
+    }
+}
+
 /// The pair with the smallest `d / dmin` found so far: ratio and flat index.
 #[derive(Clone, Copy, Debug)]
 struct Best {
@@ -112,6 +195,8 @@ pub(super) struct NearPairs {
     contacts: Vec<CapsuleContact>,
     /// Per pair, whether `contacts` holds its exact contact of this step.
     measured: Vec<bool>,
+    /// Per robot capsule, whether a pair of it measured this step is below its `dmin`.
+    below_dmin: Vec<bool>,
     /// Per pair of a near human capsule, the bounding-sphere lower bound of its distance (m).
     lower_bounds: Vec<f64>,
     /// Per pair of a near human capsule, whether its phi or `phi + h phi'` could be `>= 0`:
@@ -121,15 +206,22 @@ pub(super) struct NearPairs {
     robot_spheres: Vec<BoundingSphere>,
     /// The ball around every robot capsule.
     robot_sphere: BoundingSphere,
-    /// Fastest endpoint of any robot capsule (m/s).
+    /// Bound on the speed of every robot capsule endpoint (m/s).
     robot_speed: f64,
+    /// Bound on the acceleration of every robot capsule endpoint (m/s^2).
+    robot_accel: f64,
     /// Per human capsule, its bounding sphere.
     human_spheres: Vec<BoundingSphere>,
     /// Per human capsule, a lower bound of its distance to every robot capsule (m).
     human_gaps: Vec<f64>,
+    /// Slab bounds of the critical-pair search.
+    slabs: Slabs,
     /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
     /// the only ones whose pairs the rows look at.
     near_humans: Vec<usize>,
+    /// Per human capsule, whether its phi could reach zero against the whole robot (valid
+    /// for the near ones).
+    group_reaches: Vec<bool>,
     /// The critical pair of this step.
     critical: Option<Best>,
 }
@@ -145,14 +237,18 @@ impl NearPairs {
             exhaustive: false,
             contacts: vec![placeholder; n_pairs],
             measured: vec![false; n_pairs],
+            below_dmin: vec![false; n_robot],
             lower_bounds: vec![0.0; n_pairs],
             may_reach_zero: vec![false; n_pairs],
             robot_spheres: vec![BoundingSphere::default(); n_robot],
             robot_sphere: BoundingSphere::default(),
             robot_speed: 0.0,
+            robot_accel: 0.0,
             human_spheres: vec![BoundingSphere::default(); n_human],
             human_gaps: vec![0.0; n_human],
+            slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
+            group_reaches: vec![false; n_human],
             critical: None,
         }
     }
@@ -195,49 +291,140 @@ impl NearPairs {
             *sphere = BoundingSphere::around(&r.capsule);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
-        self.robot_speed = scene.robot_speed.iter().copied().fold(0.0, f64::max);
+        (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
             self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
         }
         self.measured.fill(false);
+        self.below_dmin.fill(false);
     }
 
-    /// Mark, with the scene's current acceleration bounds, the pairs whose phi could reach
-    /// zero within a sample and the near human capsules. Larger bounds mark a superset.
-    pub fn mark_candidates(
+    /// Mark the near human capsules: those whose phi could reach zero within a sample
+    /// against the whole robot (its ball and the scene's whole-robot bounds) or that could be
+    /// within their `dmin` of it. Only their pairs can need a row or be below `dmin`. The
+    /// capsules of a walker that is not far get their accelerations computed in `history`.
+    pub fn mark_near_humans(
+        &mut self,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &mut HumanHistory,
+    ) {
+        self.near_humans.clear();
+        for first in (0..self.n_human).step_by(SLAB_GROUP) {
+            let members = first..(first + SLAB_GROUP).min(self.n_human);
+            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings) {
+                self.group_reaches[members].fill(false);
+                continue;
+            }
+            for j in members {
+                history.refresh(j);
+                self.mark_if_near(j, scene, settings, history);
+            }
+        }
+    }
+
+    /// Whether no capsule of the walker `members` (a slab group of equal `dmin`) can be near:
+    /// beyond its `dmin` and, with its smallest gap, largest speed and the human acceleration
+    /// limit (every capsule's bounded acceleration is at most that, up to rounding), phi
+    /// below zero by more than the rounding of the bound (a millionth of a millionth of its
+    /// terms' size). The bound is monotone in those, so then every capsule's is below zero.
+    fn walker_is_far(
+        &self,
+        members: std::ops::Range<usize>,
+        scene: &Scene,
+        settings: &SafetySettings,
+    ) -> bool {
+        let dmin = settings.capsule_dmin(members.start);
+        if members.clone().any(|j| settings.capsule_dmin(j) != dmin) {
+            return false;
+        }
+        let gap = members
+            .clone()
+            .map(|j| self.human_gaps[j])
+            .fold(f64::INFINITY, f64::min);
+        if gap <= NEAR_PAIR_FLOOR || gap < dmin {
+            return false;
+        }
+        let speed = members.map(|j| scene.human_speed[j]).fold(0.0, f64::max);
+        let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
+        let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
+        let reach = reach_bound(settings, gap, closing, accel, dmin);
+        reach.bound < -1e-12 * reach.scale
+    }
+
+    /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
+    /// could be within its `dmin` of it.
+    fn mark_if_near(
+        &mut self,
+        j: usize,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+    ) {
+        let gap = self.human_gaps[j];
+        // phi is monotone in the bounds, so a group that cannot reach zero has no pair that
+        // can.
+        let closing = self.robot_speed + scene.human_speed[j];
+        let accel = self.robot_accel + history.peak_acceleration(j);
+        let reaches = self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
+        self.group_reaches[j] = reaches;
+        if reaches || gap < settings.capsule_dmin(j) {
+            self.near_humans.push(j);
+        }
+    }
+
+    /// Mark, with the scene's per-capsule bounds (after [`Scene::bound_capsules`]), the
+    /// pairs of the near human capsules whose phi could reach zero within a sample, per robot
+    /// capsule up to its first marked pair: enough for [`Self::robot_may_need_row`], and every
+    /// capsule with a marked pair is then refined and marked again with
+    /// [`Self::mark_refined_pairs`] (its later pairs hold stale marks until then). Larger
+    /// bounds mark a superset.
+    pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
+        for i in 0..self.robot_spheres.len() {
+            self.mark_pairs_of(i, scene, settings, history, false);
+        }
+    }
+
+    /// Every pair of the robot capsules refined since [`Self::mark_pairs`], with their exact
+    /// bounds: the other capsules' bounds, hence their marks, are unchanged.
+    pub fn mark_refined_pairs(
         &mut self,
         scene: &Scene,
         settings: &SafetySettings,
         history: &HumanHistory,
     ) {
-        let n_human = self.n_human;
-        let robot_accel = scene.robot_accel.iter().copied().fold(0.0, f64::max);
-        self.near_humans.clear();
-        for j in 0..n_human {
-            let dmin = settings.capsule_dmin(j);
-            let (gap, human_speed) = (self.human_gaps[j], scene.human_speed[j]);
-            let human_accel = history.peak_acceleration(j);
-            // The whole robot first: phi is monotone in the bounds, so a group that cannot
-            // reach zero has no pair that can.
-            let closing = self.robot_speed + human_speed;
-            let accel = robot_accel + human_accel;
-            let group_reaches =
-                self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
-            if !group_reaches && gap >= dmin {
-                continue;
+        for i in 0..self.robot_spheres.len() {
+            if scene.robot[i].refined {
+                self.mark_pairs_of(i, scene, settings, history, true);
             }
-            self.near_humans.push(j);
-            let human = &self.human_spheres[j];
-            for (i, robot) in self.robot_spheres.iter().enumerate() {
-                let k = i * n_human + j;
-                let lb = robot.gap(human);
-                self.lower_bounds[k] = lb;
-                let closing = scene.robot_speed[i] + human_speed;
-                let accel = scene.robot_accel[i] + human_accel;
-                self.may_reach_zero[k] = self.exhaustive
-                    || (group_reaches && phi_could_reach_zero(settings, lb, closing, accel, j));
+        }
+    }
+
+    /// The pairs of robot capsule `i` and the near human capsules, all of them (`complete`)
+    /// or up to the first marked one.
+    fn mark_pairs_of(
+        &mut self,
+        i: usize,
+        scene: &Scene,
+        settings: &SafetySettings,
+        history: &HumanHistory,
+        complete: bool,
+    ) {
+        let robot = &self.robot_spheres[i];
+        let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
+        for &j in &self.near_humans {
+            let k = i * self.n_human + j;
+            let lb = robot.gap(&self.human_spheres[j]);
+            self.lower_bounds[k] = lb;
+            let closing = speed + scene.human_speed[j];
+            let accel = accel + history.peak_acceleration(j);
+            let marked = self.exhaustive
+                || (self.group_reaches[j] && phi_could_reach_zero(settings, lb, closing, accel, j));
+            self.may_reach_zero[k] = marked;
+            if marked && !complete {
+                return;
             }
         }
     }
@@ -251,13 +438,10 @@ impl NearPairs {
     }
 
     /// Whether robot capsule `i` is in a measured pair below its `dmin` (a no-approach row);
-    /// such a pair always belongs to a near human. Call after [`Self::measure`].
-    pub fn robot_below_dmin(&self, i: usize, settings: &SafetySettings) -> bool {
-        let row = i * self.n_human;
-        self.near_humans.iter().any(|&j| {
-            let k = row + j;
-            self.measured[k] && self.contacts[k].distance < settings.capsule_dmin(j)
-        })
+    /// such a pair always belongs to a near human (the others are at least their gap, at
+    /// least `dmin`, apart). Call after [`Self::measure`].
+    pub fn robot_below_dmin(&self, i: usize) -> bool {
+        self.below_dmin[i]
     }
 
     /// Exact distances of the pairs that may need a row or be below their `dmin`, then the
@@ -299,17 +483,24 @@ impl NearPairs {
         settings: &SafetySettings,
         best: &mut Option<Best>,
     ) {
-        let n_human = self.n_human;
+        let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
+        let radii = &settings.human_radius;
+        let robot_centre = self.robot_sphere.centre;
+        self.slabs
+            .project(scene, radii, &self.human_spheres, &robot_centre);
         for j in 0..n_human {
             let dmin = settings.capsule_dmin(j);
             let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
-            if beyond(self.human_gaps[j], best) {
+            if beyond(self.slabs.human_gap(j), best) || beyond(self.human_gaps[j], best) {
                 continue;
             }
             let human = self.human_spheres[j];
-            for i in 0..self.robot_spheres.len() {
+            for i in 0..n_robot {
                 let k = i * n_human + j;
-                if self.measured[k] || beyond(self.robot_spheres[i].gap(&human), best) {
+                if self.measured[k]
+                    || beyond(self.slabs.pair_gap(i, j, n_robot), best)
+                    || beyond(self.robot_spheres[i].gap(&human), best)
+                {
                     continue;
                 }
                 let capsule = &scene.robot[i].capsule;
@@ -332,7 +523,9 @@ impl NearPairs {
     ) {
         self.contacts[k] = contact;
         self.measured[k] = true;
-        let ratio = contact.distance / settings.capsule_dmin(k % self.n_human);
+        let dmin = settings.capsule_dmin(k % self.n_human);
+        self.below_dmin[k / self.n_human] |= contact.distance < dmin;
+        let ratio = contact.distance / dmin;
         if best.is_none_or(|b| b.beaten_by(ratio, k)) {
             *best = Some(Best { ratio, index: k });
         }
@@ -401,6 +594,29 @@ fn phi_could_reach_zero(
     if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
+    let dmin = settings.capsule_dmin(j);
+    reach_bound(settings, lower_bound, closing_speed, accel, dmin).bound >= 0.0
+}
+
+/// The bound of [`phi_could_reach_zero`] and the size of its terms.
+struct ReachBound {
+    /// Upper bound of phi and of `phi + h phi'`.
+    bound: f64,
+    /// At least the magnitude of every term the bound sums (the index's constant, its
+    /// distance and rate terms, the look-ahead terms): its rounding error is a few ulps of it.
+    scale: f64,
+}
+
+/// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
+/// closing speed (m/s), an acceleration (m/s^2) and `dmin` (m).
+#[inline]
+fn reach_bound(
+    settings: &SafetySettings,
+    lower_bound: f64,
+    closing_speed: f64,
+    accel: f64,
+    dmin: f64,
+) -> ReachBound {
     let h = settings.look_ahead();
     let v = closing_speed;
     // The rate of d' also holds the turning of the witness direction, at most v^2 / L.
@@ -409,13 +625,17 @@ fn phi_could_reach_zero(
         SafetyIndex::Quadratic { .. } => h * v,
         SafetyIndex::General { c, .. } => (c - 1.0) * h * v,
     };
-    let dmin = settings.capsule_dmin(j);
-    let at = settings
-        .index
-        .evaluate(lower_bound.max(peak), -v, dmin, settings.gamma);
+    let d = lower_bound.max(peak);
+    let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
     // phi = g + k v here; dphi_dd = g' <= 0, dphi_ddot = -k.
-    let bound = at.phi - h * v * at.dphi_dd - h * fall * at.dphi_ddot;
-    bound >= 0.0
+    let (slope, rate) = (h * v * at.dphi_dd, h * fall * at.dphi_ddot);
+    // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term, and
+    // the constant is at most |phi| plus both.
+    let terms = d * at.dphi_dd.abs() + v * at.dphi_ddot.abs();
+    ReachBound {
+        bound: at.phi - slope - rate,
+        scale: at.phi.abs() + 2.0 * terms + slope.abs() + rate.abs(),
+    }
 }
 
 #[cfg(test)]
@@ -527,6 +747,143 @@ mod tests {
         (phi, phi + settings.look_ahead() * rate)
     }
 
+    /// The slab bounds are lower bounds of the exact capsule distances: per pair and per
+    /// human capsule against the whole robot, for walkers of 10 capsules scattered from
+    /// touching the arm to metres away, one to three walkers (several slab groups).
+    #[test]
+    fn slab_bounds_are_below_the_exact_distances() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let n_robot = robot.capsule_count();
+        let mut rng = SplitMix64::new(21);
+        let mut tight = 0;
+        for _ in 0..500 {
+            let n_human = SLAB_GROUP * (1 + (rng.next_u64() % 3) as usize);
+            let mut inputs = ControllerInputs::new(n_human);
+            for j in 0..robot.dof() {
+                inputs.q[j] = rng.uniform(-2.5, 2.5);
+            }
+            let radii: Vec<f64> = (0..n_human).map(|_| rng.uniform(0.0, 0.2)).collect();
+            for g in 0..n_human / SLAB_GROUP {
+                let spread = rng.uniform(0.0, 6.0);
+                let centre = direction(&mut rng) * spread;
+                for j in g * SLAB_GROUP..(g + 1) * SLAB_GROUP {
+                    let a = centre + direction(&mut rng) * rng.uniform(0.0, 1.0);
+                    let b = a + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    inputs.human[j] = CapsuleMotion {
+                        a,
+                        b,
+                        ..CapsuleMotion::default()
+                    };
+                }
+            }
+            let settings = SafetySettings::new(radii.clone(), vec![0.2; n_human], 0.05);
+            let kin = robot.forward_kinematics(&inputs.q);
+            let zero = JointVector::zeros();
+            let mut scene = Scene::new(n_robot, n_human);
+            scene.update_robot(&robot, &kin, &zero, &zero);
+            let predictor = HumanPredictor::new(2 * n_human, PredictorSettings::default()).unwrap();
+            scene.update_human(&inputs, &settings, &predictor);
+            let mut pairs = NearPairs::new(n_robot, n_human);
+            pairs.bound(&scene, &settings);
+            let mut slabs = Slabs::new(n_robot, n_human);
+            let centre = pairs.robot_sphere.centre;
+            slabs.project(&scene, &radii, &pairs.human_spheres, &centre);
+            for (j, &radius) in radii.iter().enumerate() {
+                let human = scene.human_capsule(j, radius);
+                let mut nearest = f64::INFINITY;
+                for i in 0..n_robot {
+                    let d = capsule_distance(&scene.robot[i].capsule, &human).distance;
+                    let lb = slabs.pair_gap(i, j, n_robot);
+                    assert!(lb <= d, "pair ({i}, {j}): slab {lb} > distance {d}");
+                    tight += (d - lb < 0.05) as usize;
+                    nearest = nearest.min(d);
+                }
+                let lb = slabs.human_gap(j);
+                assert!(lb <= nearest, "human {j}: slab {lb} > distance {nearest}");
+            }
+        }
+        assert!(
+            tight > 1000,
+            "only {tight} slab bounds within 5 cm: the family is loose"
+        );
+    }
+
+    /// A walker the group test calls far has no capsule the per-capsule test calls near, over
+    /// walkers from touching the arm to metres away, moving and accelerating, both index
+    /// forms, one to three walkers; and it calls a good share far (not vacuous).
+    #[test]
+    fn a_far_walker_has_no_near_capsule() {
+        let robot = Robot::builtin("m16ib").unwrap();
+        let n_robot = robot.capsule_count();
+        let mut rng = SplitMix64::new(23);
+        let (mut far, mut groups) = (0, 0);
+        for _ in 0..2000 {
+            let walkers = 1 + (rng.next_u64() % 3) as usize;
+            let n_human = SLAB_GROUP * walkers;
+            let mut inputs = ControllerInputs::new(n_human);
+            let mut before = vec![CapsuleMotion::default(); n_human];
+            for j in 0..robot.dof() {
+                inputs.q[j] = rng.uniform(-2.5, 2.5);
+                inputs.dq[j] = rng.uniform(-1.5, 1.5);
+                inputs.u_ref[j] = rng.uniform(-5.0, 5.0);
+            }
+            for g in 0..walkers {
+                let centre = direction(&mut rng) * rng.uniform(0.0, 7.0);
+                let speed = rng.uniform(0.0, 2.5);
+                let velocity = direction(&mut rng) * speed;
+                let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
+                let now = inputs.human[members.clone()].iter_mut();
+                for (human, earlier) in now.zip(&mut before[members]) {
+                    let a = centre + direction(&mut rng) * rng.uniform(0.0, 0.9);
+                    let b = a + direction(&mut rng) * rng.uniform(0.0, 0.4);
+                    let va = velocity + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    let vb = velocity + direction(&mut rng) * rng.uniform(0.0, 0.5);
+                    *human = CapsuleMotion { a, b, va, vb };
+                    *earlier = CapsuleMotion {
+                        va: va + direction(&mut rng) * rng.uniform(0.0, 0.05),
+                        ..*human
+                    };
+                }
+            }
+            let mut settings = settings(&mut rng, 0.1);
+            settings.human_radius = (0..n_human).map(|_| rng.uniform(0.0, 0.2)).collect();
+            settings.min_distance = vec![settings.min_distance[0]; n_human];
+            let mut history = HumanHistory::new(n_human);
+            history.record(&before, settings.dt);
+            history.record(&inputs.human, settings.dt);
+            let kin = robot.forward_kinematics(&inputs.q);
+            let map = ControlMap::new(&robot, &inputs.q, &inputs.dq).unwrap();
+            let ddq_ref = map.a * inputs.u_ref + map.b;
+            let mut scene = Scene::new(n_robot, n_human);
+            scene.update_robot(&robot, &kin, &inputs.dq, &ddq_ref);
+            let predictor = HumanPredictor::new(2 * n_human, PredictorSettings::default()).unwrap();
+            scene.update_human(&inputs, &settings, &predictor);
+            let mut pairs = NearPairs::new(n_robot, n_human);
+            pairs.bound(&scene, &settings);
+            for g in 0..walkers {
+                let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
+                groups += 1;
+                if !pairs.walker_is_far(members.clone(), &scene, &settings) {
+                    continue;
+                }
+                far += 1;
+                for j in members {
+                    pairs.mark_if_near(j, &scene, &settings, &history);
+                    assert!(
+                        pairs.near_humans.is_empty(),
+                        "walker {g} called far, capsule {j} near: gap {}, {:?}",
+                        pairs.human_gaps[j],
+                        settings.index
+                    );
+                }
+            }
+        }
+        assert!(
+            far > groups / 10 && far < groups,
+            "{far} of {groups} walkers far"
+        );
+    }
+
     /// The culling marks every pair whose row the controller would write: for a pair it says
     /// cannot reach zero, phi < 0 (no reactive row) and `phi + h phi'` < 0 under the
     /// baseline control (no forward-looking row), over generated robot states, human capsules
@@ -564,16 +921,19 @@ mod tests {
                 let mut scene = Scene::new(robot.capsule_count(), 1);
                 scene.update_robot(&robot, &kin, &inputs.dq, &ddq_ref);
                 scene.update_human(&inputs, &settings, &predictor);
-                let history = HumanHistory::new(1);
+                let mut history = HumanHistory::new(1);
                 let mut pairs = NearPairs::new(robot.capsule_count(), 1);
+                let motion = (&inputs.dq, &ddq_ref);
                 pairs.bound(&scene, &settings);
-                pairs.mark_candidates(&scene, &settings, &history);
+                pairs.mark_near_humans(&scene, &settings, &mut history);
+                scene.bound_capsules(&robot, &kin, motion);
+                pairs.mark_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
                     if pairs.robot_may_need_row(i) {
-                        scene.refine_robot(&robot, &kin, (&inputs.dq, &ddq_ref), i);
+                        scene.refine_robot(&robot, &kin, motion, i);
                     }
                 }
-                pairs.mark_candidates(&scene, &settings, &history);
+                pairs.mark_refined_pairs(&scene, &settings, &history);
                 for i in 0..robot.capsule_count() {
                     let (phi, next) = row_quantities(&robot, &inputs, &settings, i);
                     let needs = (settings.criterion.reactive() && phi >= 0.0)
