@@ -2,8 +2,8 @@
 `dt` (and with it the communication step) at 1, 2, 5, 10, 20 and 50 ms, case A also with the
 reactive criterion at 50 ms (it came to -0.072 m before issue 8, the disk walking into the arm
 while the paper's `phi' <= -eta` let phi stay positive), and case B with a 200 ms
-communication step against the default `dt` of 50 ms; all judged from the recorded plant and human signals by the numpy geometry, not
-by the controller's own `d`."""
+communication step against the default `dt` of 50 ms; all judged from the recorded plant and
+human signals by the numpy geometry, not by the controller's own `d`."""
 
 import pytest
 
