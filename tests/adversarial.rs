@@ -638,8 +638,8 @@ fn families_at(subject: &Subject, families: &[usize], dt: f64, count: usize) -> 
 /// now share one braking input that keeps them all, and arrive at dmin on a braking curve.
 #[test]
 fn no_approach_rows_of_several_capsules_contradicted_each_other_at_short_samples() {
-    let retreat = 1;
-    let stands_still = 5;
+    let family = |name: &str| FAMILIES.iter().position(|f| *f == name).unwrap();
+    let (retreat, stands_still) = (family("retreat from overlap"), family("stands still"));
     assert_all_passed([
         families_at(&Subject::m16ib(), &[retreat], 0.002, 4),
         families_at(&Subject::planar2(), &[retreat, stands_still], 0.002, 4),

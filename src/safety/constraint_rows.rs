@@ -192,10 +192,8 @@ impl RowSet {
     /// The largest excess `a^T u - b` of `u` over the fixed rows from the `from`-th on
     /// (negative: `u` keeps them all with that much to spare; `-inf` when there are none).
     pub fn worst_limit_excess(&self, from: usize, u: &JointVector) -> f64 {
-        self.limit_rows()[from.min(self.limit_rows().len())..]
-            .iter()
-            .map(|r| r.a.dot(u) - r.b)
-            .fold(f64::NEG_INFINITY, f64::max)
+        self.worst_limit_row(from, u)
+            .map_or(f64::NEG_INFINITY, |r| r.a.dot(u) - r.b)
     }
 
     /// The fixed row (from the `from`-th on) that `u` exceeds most.

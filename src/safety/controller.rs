@@ -391,14 +391,16 @@ impl Controller {
         if self.robot.input_kind() == InputKind::Torque {
             self.limits.push_rows(q, dq, dt, &map, &mut self.rows);
         }
+        // The fixed rows so far are the joint-limit rows; no-approach rows follow them.
+        let joint_rows = self.rows.limit_rows().len();
         let refined = (0..self.scene.robot.len()).any(|i| self.scene.robot[i].refined);
         let mut braking_reference = None;
         if self.effective.no_approach && refined {
-            let from = self.rows.limit_rows().len();
             sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
-            if self.rows.limit_rows().len() > from {
-                let u = self.braking_reference(inputs, &map, &bounds, from);
-                self.rows.loosen_limit_rows_for(from, &u, NO_APPROACH_SLACK);
+            if self.rows.limit_rows().len() > joint_rows {
+                let u = self.braking_reference(inputs, &map, &bounds, joint_rows);
+                self.rows
+                    .loosen_limit_rows_for(joint_rows, &u, NO_APPROACH_SLACK);
                 braking_reference = Some(u);
             }
         }
@@ -426,11 +428,6 @@ impl Controller {
         };
         let Some(control) = solved else {
             // Braking, but the critical pair is still reported.
-            // The joint-limit rows of a torque robot come first (pushed before no-approach).
-            let joint_rows = match self.robot.input_kind() {
-                InputKind::Torque => 2 * self.robot.dof(),
-                InputKind::Acceleration => 0,
-            };
             let hard = HardRows {
                 rows: self.rows.limit_rows(),
                 joint_rows,
@@ -461,9 +458,10 @@ impl Controller {
 
     /// The braking input that the no-approach rows (the fixed rows from the `from`-th on)
     /// are loosened to keep, so that they never contradict each other or the joint limits:
-    /// of the proportional brake (every point slows along its path) and the safe stop's
-    /// brake within the joint-limit rows, the one that closes least beyond them (at long
-    /// samples the bias accelerations of a fast arm can make either close on some pair).
+    /// of the proportional brake (every point slows along its path), the safe stop's brake
+    /// within the joint-limit rows and, for an acceleration robot, the braking corner of the
+    /// row the better of those closes most on, the one that closes least beyond the rows (at
+    /// long samples the bias accelerations of a fast arm can make any one close on a pair).
     fn braking_reference(
         &mut self,
         inputs: &ControllerInputs,
