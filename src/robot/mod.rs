@@ -93,6 +93,9 @@ pub struct Robot {
     tool: Point3<f64>,
     /// Capsule endpoints in their link frames (m).
     capsule_points: Vec<[Point3<f64>; 2]>,
+    /// `(link, capsule index)` of every capsule, by link from the tip down, by index within
+    /// a link.
+    capsules_tip_first: Vec<(usize, usize)>,
     /// Per-joint limits, zero past dof.
     limits: JointLimits,
     /// Home posture (rad), zero past dof.
@@ -139,6 +142,11 @@ impl Robot {
             .iter()
             .map(|c| [Point3::from(c.p1), Point3::from(c.p2)])
             .collect();
+        let mut capsules_tip_first: Vec<(usize, usize)> = (description.capsules.iter())
+            .enumerate()
+            .map(|(i, c)| (c.link, i))
+            .collect();
+        capsules_tip_first.sort_by_key(|&(link, i)| (std::cmp::Reverse(link), i));
         let mut home = JointVector::zeros();
         home.rows_mut(0, description.home.len())
             .copy_from_slice(&description.home);
@@ -155,6 +163,7 @@ impl Robot {
             chain,
             tool: Point3::from(description.tool),
             capsule_points,
+            capsules_tip_first,
             limits: JointLimits::new(&description.joints),
             home,
             dynamics,
@@ -264,6 +273,12 @@ impl Robot {
     /// World poses of the base (frame 0) and of frame i after joint i, at joint angles `q` (rad).
     pub fn forward_kinematics(&self, q: &JointVector) -> Kinematics {
         self.chain.forward_kinematics(q)
+    }
+
+    /// `(link, capsule index)` of every capsule, by link from the tip down, by index within a
+    /// link.
+    pub fn capsules_tip_first(&self) -> &[(usize, usize)] {
+        &self.capsules_tip_first
     }
 
     /// Capsule `index` (0-based) in the world frame at the posture of `kin`.

@@ -208,7 +208,8 @@ impl Scene {
                 va,
                 vb,
             };
-            let mut speed = va.norm().max(vb.norm());
+            // sqrt is monotone and correctly rounded: one root gives the larger norm exactly.
+            let mut speed = va.norm_squared().max(vb.norm_squared()).sqrt();
             if estimated {
                 // Largest deviation inside the confidence ellipsoid: scale * sqrt(largest
                 // eigenvalue), bounded by the trace.
@@ -280,13 +281,12 @@ fn whole_robot_bounds(
 ) -> (f64, f64) {
     let mut moved: Option<Ball> = None;
     let (mut speed, mut driven, mut speed_sum, mut reach_max) = (0.0, 0.0, 0.0, 0.0f64);
+    let mut tip_first = robot.capsules_tip_first().iter().peekable();
     for k in (0..kin.dof).rev() {
-        for (i, state) in capsules.iter().enumerate() {
-            if robot.capsule(i).link == k + 1 {
-                let segment = &state.capsule.segment;
-                let ball = Ball::around_segment(&segment.a, &segment.b);
-                moved = Some(moved.map_or(ball, |m| m.union(ball)));
-            }
+        while let Some(&(_, i)) = tip_first.next_if(|&&(link, _)| link == k + 1) {
+            let segment = &capsules[i].capsule.segment;
+            let ball = Ball::around_segment(&segment.a, &segment.b);
+            moved = Some(moved.map_or(ball, |m| m.union(ball)));
         }
         let Some(ball) = moved else { continue };
         let reach_from = |o: Vec3| (ball.centre - o).norm() + ball.radius + REACH_SLACK;
