@@ -136,16 +136,6 @@ impl Values {
         }
     }
 
-    /// The 3-vector of three consecutive Reals starting at `vrs.start` (`vrs` is 3 long).
-    pub fn read_vec3(&self, vrs: &std::ops::Range<u32>) -> crate::geometry::Vec3 {
-        debug_assert_eq!(vrs.len(), 3, "a 3-vector's value references");
-        let start = vrs.start as usize;
-        let &[x, y, z] = &self.reals[start..start + 3] else {
-            unreachable!("a slice of 3")
-        };
-        crate::geometry::Vec3::new(x, y, z)
-    }
-
     /// Write consecutive Reals from a slice.
     pub fn write_reals(&mut self, vrs: &std::ops::Range<u32>, values: &[f64]) {
         for (vr, &x) in vrs.clone().zip(values) {

@@ -15,13 +15,14 @@ use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::ScalarType;
 use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
+use crate::geometry::Vec3;
 use crate::human::HumanDescription;
 use crate::robot::{Robot, RobotDescription};
 use crate::safety::{
     Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
     SafetySettings, Status, VelocitySource,
 };
-use table::{controller_table, ControllerVrs};
+use table::{controller_table, ControllerVrs, HUMAN_INPUTS};
 
 mod table;
 
@@ -91,11 +92,17 @@ impl SafetyControllerModel {
         values.read_reals(&self.vr.q, self.inputs.q.as_mut_slice());
         values.read_reals(&self.vr.dq, self.inputs.dq.as_mut_slice());
         values.read_reals(&self.vr.u_ref, self.inputs.u_ref.as_mut_slice());
-        for (h, vrs) in self.inputs.human.iter_mut().zip(&self.vr.human) {
-            h.a = values.read_vec3(&vrs.a);
-            h.b = values.read_vec3(&vrs.b);
-            h.va = values.read_vec3(&vrs.va);
-            h.vb = values.read_vec3(&vrs.vb);
+        // One block of a, b, va, vb per capsule, capsule after capsule (the table's layout).
+        let start = self.vr.human.first().map_or(0, |h| h.a.start as usize);
+        let block = &values.reals[start..start + HUMAN_INPUTS * self.inputs.human.len()];
+        for (h, c) in self
+            .inputs
+            .human
+            .iter_mut()
+            .zip(block.chunks_exact(HUMAN_INPUTS))
+        {
+            let vec3 = |k: usize| Vec3::new(c[k], c[k + 1], c[k + 2]);
+            (h.a, h.b, h.va, h.vb) = (vec3(0), vec3(3), vec3(6), vec3(9));
         }
     }
 

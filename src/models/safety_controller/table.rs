@@ -9,6 +9,9 @@ use crate::models::variables::{Causality, ScalarType, Variability, VariableTable
 use crate::robot::{InputKind, Robot};
 use crate::safety::{Criterion, SafetyIndex, SafetySettings, Status};
 
+/// Inputs per human capsule: `a`, `b`, `va`, `vb`, consecutive value references.
+pub(super) const HUMAN_INPUTS: usize = 12;
+
 /// Value references of one human capsule's inputs and parameters.
 #[derive(Clone, Debug)]
 pub(super) struct HumanVrs {
@@ -104,6 +107,14 @@ pub(super) fn controller_table(
             radius: 0,
             dmin: 0,
         });
+    }
+    // The controller reads the human inputs as one block of HUMAN_INPUTS per capsule.
+    let first = humans.first().map_or(0, |h| h.a.start);
+    for (i, h) in humans.iter().enumerate() {
+        let at = first + (HUMAN_INPUTS * i) as u32;
+        let ranges = [&h.a, &h.b, &h.va, &h.vb];
+        let consecutive = (0..4).all(|k| *ranges[k] == (at + 3 * k as u32..at + 3 * k as u32 + 3));
+        assert!(consecutive, "human capsule {i}'s inputs are not one block");
     }
     // Every input (q, dq, u_ref, human capsules) is one consecutive block of value references.
     let all_inputs = q.start..humans.last().map_or(u_ref.end, |h| h.vb.end);
