@@ -360,11 +360,11 @@ fn point_jacobian_dot_matches_central_differences_along_a_trajectory() {
     }
 }
 
-/// Both endpoints at once answer, bit for bit, what each point alone answers (the shared
-/// joint velocities are the same arithmetic), at random postures, speeds and points of every
-/// link.
+/// The bias accelerations `J' dq` of both endpoints, summed without forming `J'`, are bit for
+/// bit the product of each point's Jacobian rate with `dq` (the same arithmetic in the same
+/// order), at random postures, speeds and points of every link.
 #[test]
-fn segment_jacobian_dots_equal_the_single_point_ones() {
+fn segment_bias_accelerations_equal_the_jacobian_rate_times_the_speeds() {
     let mut rng = StdRng::seed_from_u64(6);
     for robot in [m16ib(), planar2()] {
         for _ in 0..20 {
@@ -375,11 +375,11 @@ fn segment_jacobian_dots_equal_the_single_point_ones() {
                 let [(link, a), (_, b)] = [pair[0], pair[1]];
                 let a = (kin.frames[link] * a).coords;
                 let b = (kin.frames[link] * b).coords;
-                let [rate_a, rate_b] = robot.segment_jacobian_dots(&kin, &dq, link, [&a, &b]);
-                let bits = |m: &PointJacobian| m.map(f64::to_bits);
-                let alone = |p: &Vec3| bits(&robot.point_jacobian_dot(&kin, &dq, link, p));
-                assert_eq!(bits(&rate_a), alone(&a), "{} link {link}", robot.name());
-                assert_eq!(bits(&rate_b), alone(&b), "{} link {link}", robot.name());
+                let [bias_a, bias_b] = robot.segment_bias_accelerations(&kin, &dq, link, [&a, &b]);
+                let bits = |v: &Vec3| v.map(f64::to_bits);
+                let product = |p: &Vec3| bits(&(robot.point_jacobian_dot(&kin, &dq, link, p) * dq));
+                assert_eq!(bits(&bias_a), product(&a), "{} link {link}", robot.name());
+                assert_eq!(bits(&bias_b), product(&b), "{} link {link}", robot.name());
             }
         }
     }

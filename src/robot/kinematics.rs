@@ -68,49 +68,95 @@ pub(crate) fn point_jacobian_dot(
     link: usize,
     p: &Vec3,
 ) -> PointJacobian {
-    let [jacobian_dot] = point_jacobian_dots(kin, dq, link, [p]);
+    check_link(kin, link);
+    let mut jacobian_dot = PointJacobian::zeros();
+    if link == 0 {
+        // A point on the base does not move.
+        return jacobian_dot;
+    }
+    let velocities = ChainVelocities::new(kin, dq, link);
+    let point_velocity = velocities.point(kin, link, p);
+    for j in 0..link {
+        let column = velocities.jacobian_dot_column(kin, j, p, &point_velocity);
+        jacobian_dot.set_column(j, &column);
+    }
     jacobian_dot
 }
 
-/// [`point_jacobian_dot`] of several points fixed to the same `link`, sharing the link and
-/// joint velocities.
-pub(crate) fn point_jacobian_dots<const N: usize>(
+/// Angular velocities of links `0..=link` and velocities of the joint points `0..link` at
+/// joint speeds `dq` (rad/s): `w_{j+1} = w_j + a_j dq_j`, `o_j' = o_{j-1}' + w_j x (o_j - o_{j-1})`.
+struct ChainVelocities {
+    /// `angular[b]`: angular velocity of link b (rad/s).
+    angular: [Vec3; MAX_DOF + 1],
+    /// `origin[j]`: velocity of the point of joint j (m/s).
+    origin: [Vec3; MAX_DOF],
+}
+
+impl ChainVelocities {
+    /// The velocities up to `link` (`1..=dof`).
+    fn new(kin: &Kinematics, dq: &JointVector, link: usize) -> Self {
+        let mut v = Self {
+            angular: [Vec3::zeros(); MAX_DOF + 1],
+            origin: [Vec3::zeros(); MAX_DOF],
+        };
+        for j in 0..link {
+            v.angular[j + 1] = v.angular[j] + kin.joint_axis(j) * dq[j];
+            if j > 0 {
+                let lever = kin.joint_origin(j) - kin.joint_origin(j - 1);
+                v.origin[j] = v.origin[j - 1] + v.angular[j].cross(&lever);
+            }
+        }
+        v
+    }
+
+    /// Velocity of the material point `p` fixed to `link` (m/s).
+    fn point(&self, kin: &Kinematics, link: usize, p: &Vec3) -> Vec3 {
+        let last = link - 1;
+        self.origin[last] + self.angular[link].cross(&(p - kin.joint_origin(last)))
+    }
+
+    /// Column j of the Jacobian rate of `p` moving at `point_velocity` (m/s).
+    fn jacobian_dot_column(
+        &self,
+        kin: &Kinematics,
+        j: usize,
+        p: &Vec3,
+        point_velocity: &Vec3,
+    ) -> Vec3 {
+        let axis = kin.joint_axis(j);
+        let axis_rate = self.angular[j].cross(&axis);
+        axis_rate.cross(&(p - kin.joint_origin(j))) + axis.cross(&(point_velocity - self.origin[j]))
+    }
+}
+
+/// `J' dq` (m/s^2) of several points fixed to `link`: their accelerations at zero joint
+/// acceleration, summed column by column in joint order without forming `J'`.
+pub(crate) fn point_bias_accelerations<const N: usize>(
     kin: &Kinematics,
     dq: &JointVector,
     link: usize,
     points: [&Vec3; N],
-) -> [PointJacobian; N] {
+) -> [Vec3; N] {
+    check_link(kin, link);
+    let mut accelerations = [Vec3::zeros(); N];
+    if link == 0 {
+        return accelerations;
+    }
+    let velocities = ChainVelocities::new(kin, dq, link);
+    for (p, acceleration) in points.into_iter().zip(&mut accelerations) {
+        let point_velocity = velocities.point(kin, link, p);
+        for j in 0..link {
+            *acceleration += velocities.jacobian_dot_column(kin, j, p, &point_velocity) * dq[j];
+        }
+    }
+    accelerations
+}
+
+/// Panics if `link` is beyond the chain's frames.
+fn check_link(kin: &Kinematics, link: usize) {
     assert!(
         link <= kin.dof,
         "frame {link} beyond the {} joints",
         kin.dof
     );
-    let mut jacobian_dots = [PointJacobian::zeros(); N];
-    if link == 0 {
-        // A point on the base does not move.
-        return jacobian_dots;
-    }
-    // angular[b]: angular velocity of link b; origin_velocity[j]: velocity of joint point j.
-    let mut angular = [Vec3::zeros(); MAX_DOF + 1];
-    let mut origin_velocity = [Vec3::zeros(); MAX_DOF];
-    for j in 0..link {
-        angular[j + 1] = angular[j] + kin.joint_axis(j) * dq[j];
-        if j > 0 {
-            let lever = kin.joint_origin(j) - kin.joint_origin(j - 1);
-            origin_velocity[j] = origin_velocity[j - 1] + angular[j].cross(&lever);
-        }
-    }
-    let last = link - 1;
-    for (p, jacobian_dot) in points.into_iter().zip(&mut jacobian_dots) {
-        let point_velocity =
-            origin_velocity[last] + angular[link].cross(&(p - kin.joint_origin(last)));
-        for j in 0..link {
-            let axis = kin.joint_axis(j);
-            let axis_rate = angular[j].cross(&axis);
-            let column = axis_rate.cross(&(p - kin.joint_origin(j)))
-                + axis.cross(&(point_velocity - origin_velocity[j]));
-            jacobian_dot.set_column(j, &column);
-        }
-    }
-    jacobian_dots
 }

@@ -316,16 +316,16 @@ impl Robot {
         kinematics::point_jacobian_dot(kin, dq, link, p_world)
     }
 
-    /// [`Robot::point_jacobian_dot`] of both endpoints of a segment fixed to `link`, sharing
-    /// the joint velocities. Panics if link > dof.
-    pub fn segment_jacobian_dots(
+    /// `J' dq` (m/s^2) of both endpoints of a segment fixed to `link`: their accelerations at
+    /// zero joint acceleration, without forming `J'`. Panics if link > dof.
+    pub fn segment_bias_accelerations(
         &self,
         kin: &Kinematics,
         dq: &JointVector,
         link: usize,
         [a, b]: [&Vec3; 2],
-    ) -> [PointJacobian; 2] {
-        kinematics::point_jacobian_dots(kin, dq, link, [a, b])
+    ) -> [Vec3; 2] {
+        kinematics::point_bias_accelerations(kin, dq, link, [a, b])
     }
 
     /// The rigid-body model, or `NoDynamics` for an acceleration-driven robot.

@@ -179,9 +179,7 @@ impl Scene {
         }
         state.refined = true;
         let (a, b) = (state.motion.a, state.motion.b);
-        let [rate_a, rate_b] = robot.segment_jacobian_dots(kin, dq, link, [&a, &b]);
-        state.bias_a = rate_a * dq;
-        state.bias_b = rate_b * dq;
+        [state.bias_a, state.bias_b] = robot.segment_bias_accelerations(kin, dq, link, [&a, &b]);
         let accel_a = state.bias_a + state.jac_a * ddq_ref;
         let accel_b = state.bias_b + state.jac_b * ddq_ref;
         self.robot_accel[i] = accel_a.norm().max(accel_b.norm());
