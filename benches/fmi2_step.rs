@@ -10,7 +10,9 @@
 //! a packaged FMU; every controller binary is the same library).
 //!
 //! `cargo bench --bench fmi2_step` prints mean, median, p99 and max per step (µs) of each
-//! sequence: far (every walker 4 m beyond the arm), near (the paper's ellipse), through the
+//! sequence, pooled over the runs, and the worst step by its least time over the runs (each
+//! run computes the same steps, so preemption of one run does not count, but the cost of
+//! that step's work does): far (every walker 4 m beyond the arm), near (the paper's ellipse), through the
 //! arm (a faster, tighter ellipse), and the many-human sequences (two walkers near, the rest
 //! far). `FMI2_STEP_REPEATS` sets how many times each sequence runs (default 3); the table
 //! pools every run. `FMI2_STEP_STEPS` sets the samples per sequence (default 800). A name
@@ -454,14 +456,17 @@ fn main() {
     // FMI2_STEP_TRACE=<file>: every output of every step, to compare two libraries.
     let trace_path = std::env::var_os("FMI2_STEP_TRACE");
     let mut trace = String::new();
-    println!("| sequence | active | mean | median | p99 | max |");
-    println!("|---|---|---|---|---|---|");
+    println!("| sequence | active | mean | median | p99 | max | worst, least of the runs |");
+    println!("|---|---|---|---|---|---|---|");
     for sequence in sequences() {
         if filter.as_ref().is_some_and(|f| !sequence.name.contains(f)) {
             continue;
         }
         let mut times = Vec::new();
         let mut active = 0;
+        // Per step, its least time over the runs: every run computes the same steps, so this
+        // is the step's own work with preemption and cold caches of one run filtered out.
+        let mut least = vec![f64::INFINITY; steps];
         for _ in 0..repeats {
             let timing = run(
                 &fmi2,
@@ -469,13 +474,19 @@ fn main() {
                 steps,
                 trace_path.is_some().then_some(&mut trace),
             );
+            for (l, &t) in least.iter_mut().zip(&timing.steps) {
+                *l = l.min(t);
+            }
             times.extend(timing.steps);
             active += timing.active;
         }
         let share = active as f64 / times.len() as f64 * 100.0;
         let [mean, median, p99, max] = summary(&mut times);
+        let (worst_step, worst) = (least.iter().enumerate())
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map_or((0, 0.0), |(k, &t)| (k, t * 1e6));
         println!(
-            "| {} | {share:.0}% | {mean:.2} µs | {median:.2} µs | {p99:.1} µs | {max:.0} µs |",
+            "| {} | {share:.0}% | {mean:.2} µs | {median:.2} µs | {p99:.1} µs | {max:.0} µs | {worst:.0} µs (step {worst_step}) |",
             sequence.name
         );
     }
