@@ -1543,7 +1543,7 @@
     <ScalarVariable
       name="horizon"
       valueReference="155"
-      description="look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its speed limit"
+      description="look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its enforced speed limit at its input bound alone"
       causality="parameter"
       variability="tunable"
       initial="exact">

@@ -265,7 +265,7 @@ pub(super) fn controller_table(
     let horizon = param(
         "horizon",
         "s",
-        "look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its speed limit",
+        "look-ahead of the forward-looking criterion, at least dt; 0: the time the slowest joint needs to stop from its enforced speed limit at its input bound alone",
         0.0,
         true,
     );
