@@ -193,29 +193,29 @@ impl Scene {
         settings: &SafetySettings,
         predictor: &HumanPredictor,
     ) {
-        let estimated = settings.velocity_source == VelocitySource::Estimated;
+        // sqrt is monotone and correctly rounded: one root gives the larger norm exactly.
+        let speed = |m: &CapsuleMotion| m.va.norm_squared().max(m.vb.norm_squared()).sqrt();
+        if settings.velocity_source != VelocitySource::Estimated {
+            self.human.copy_from_slice(&inputs.human);
+            for (s, m) in self.human_speed.iter_mut().zip(&self.human) {
+                *s = speed(m);
+            }
+            return;
+        }
+        // Largest deviation inside the confidence ellipsoid: scale * sqrt(largest eigenvalue),
+        // bounded by the trace.
+        let scale = HumanPredictor::confidence_scale(0.5 * settings.epsilon);
+        let spread = |p: usize| predictor.velocity_covariance(p).trace().max(0.0).sqrt();
         for (j, h) in inputs.human.iter().enumerate() {
-            let (va, vb) = if estimated {
-                (predictor.velocity(2 * j), predictor.velocity(2 * j + 1))
-            } else {
-                (h.va, h.vb)
-            };
+            let (va, vb) = (predictor.velocity(2 * j), predictor.velocity(2 * j + 1));
             self.human[j] = CapsuleMotion {
                 a: h.a,
                 b: h.b,
                 va,
                 vb,
             };
-            // sqrt is monotone and correctly rounded: one root gives the larger norm exactly.
-            let mut speed = va.norm_squared().max(vb.norm_squared()).sqrt();
-            if estimated {
-                // Largest deviation inside the confidence ellipsoid: scale * sqrt(largest
-                // eigenvalue), bounded by the trace.
-                let scale = HumanPredictor::confidence_scale(0.5 * settings.epsilon);
-                let spread = |p: usize| predictor.velocity_covariance(p).trace().max(0.0).sqrt();
-                speed += scale * spread(2 * j).max(spread(2 * j + 1));
-            }
-            self.human_speed[j] = speed;
+            self.human_speed[j] =
+                speed(&self.human[j]) + scale * spread(2 * j).max(spread(2 * j + 1));
         }
     }
 
