@@ -4,10 +4,11 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
-use crate::robot::JointVector;
+use crate::robot::{JointVector, PointJacobian};
 
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
 use super::human_history::HumanHistory;
+use super::index::IndexValue;
 use super::io::ControllerOutputs;
 use super::limits::{ControlMap, InputBox};
 use super::near_pairs::{NearPairs, PairIndex};
@@ -98,6 +99,9 @@ pub(super) struct RowSet {
     safety_capacity: usize,
     /// Most rows in all (the QP's capacity).
     capacity: usize,
+    /// The normal gains the safety rows of this step built, for the no-approach rows (up to
+    /// `safety_capacity` of them; beyond, those rows build their own).
+    pair_gains: Vec<NormalGain>,
 }
 
 impl RowSet {
@@ -109,13 +113,27 @@ impl RowSet {
             requests: Vec::with_capacity(safety_rows),
             safety_capacity: safety_rows,
             capacity: safety_rows + limit_rows,
+            pair_gains: Vec::with_capacity(safety_rows),
         }
     }
 
-    /// Remove every row.
+    /// Remove every row and every kept gain.
     pub fn clear(&mut self) {
         self.rows.clear();
         self.requests.clear();
+        self.pair_gains.clear();
+    }
+
+    /// Keep a pair's normal gain for its no-approach row, while there is room.
+    fn keep_pair_gain(&mut self, gain: NormalGain) {
+        if self.pair_gains.len() < self.pair_gains.capacity() {
+            self.pair_gains.push(gain);
+        }
+    }
+
+    /// The normal gain kept for `pair` this step, if any.
+    fn pair_gain(&self, pair: PairIndex) -> Option<&NormalGain> {
+        self.pair_gains.iter().find(|g| g.pair == pair)
     }
 
     /// Append a safety row with gradient `a`; its right-hand side is set per relaxation level.
@@ -259,13 +277,60 @@ impl RowSet {
     }
 }
 
-/// One candidate constraint: `phi' = c + a^T u` and the current phi of the pair.
+/// One candidate pair's `phi`, the offset of its rate `phi' = c + a^T u` and `a^T u_ref`
+/// computed another way, with a bound on its rounding: enough to decide whether the
+/// forward-looking row could be needed before the gain `a` is built.
 #[derive(Clone, Copy, Debug)]
-struct PairConstraint {
+struct PairTerms {
     phi: f64,
     rate_offset: f64,
-    rate_gain: JointVector,
+    /// `dphi/dd'` of the pair.
+    dphi_ddot: f64,
+    /// `a^T u_ref` summed as `kappa n . J_c (A u_ref)` (phi per second).
+    input_rate: f64,
+    /// `kappa |n| . |J_c| |A| |u_ref|`: at least every partial sum of `a^T u_ref` in either
+    /// order of summation (phi per second).
+    input_bound: f64,
     uncertainty: Uncertainty,
+}
+
+/// Relative rounding allowed between two summation orders of the forward prediction; each
+/// is within a few dozen ulps (1e-14) of the exact value, far inside this.
+const PREDICTION_ROUNDING: f64 = 1e-12;
+
+impl PairTerms {
+    /// Whether the forward-looking row `phi + h (c + a^T u_ref) + worst case >= 0` could be
+    /// met as the rows compute it: `false` only when it is below zero by more than any
+    /// difference of rounding between the two orders of `a^T u_ref`.
+    fn forward_may_reach_zero(&self, horizon: f64) -> bool {
+        let dev = self.uncertainty.next;
+        let next = self.phi + horizon * (self.rate_offset + self.input_rate) + dev;
+        let scale =
+            self.phi.abs() + horizon * (self.rate_offset.abs() + self.input_bound) + dev.abs();
+        // NaN compares false: such a pair keeps the exact test.
+        !(next < -PREDICTION_ROUNDING * scale)
+    }
+}
+
+/// The Jacobian of a pair's robot closest point and `A^T J_c^T n`, shared by its safety and
+/// no-approach rows.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct NormalGain {
+    pair: PairIndex,
+    jac_c: PointJacobian,
+    gain: JointVector,
+}
+
+/// What one robot capsule contributes to each of its pairs' rows.
+struct RobotMotion {
+    /// Endpoint velocities and accelerations at `u = 0`.
+    direction: SegmentDirection,
+    /// Endpoint accelerations due to `u_ref`, `J (A u_ref)` (m/s^2).
+    input_a: Vec3,
+    input_b: Vec3,
+    /// `|J| |A| |u_ref|` per endpoint (m/s^2).
+    input_bound_a: Vec3,
+    input_bound_b: Vec3,
 }
 
 /// How much the worst case over the velocity confidence set adds to each quantity of a pair.
@@ -309,35 +374,46 @@ impl RowSources<'_> {
         self.critical_outputs(critical, out);
         // Only pairs of near human capsules whose phi can reach zero this sample can meet the
         // criterion; in pair order (robot-major), as the rows' order matters to the QP.
+        let mut input = None;
         for robot in 0..self.scene.robot.len() {
+            let mut motion = None;
             for &human in self.pairs.near_humans() {
                 let pair = PairIndex { robot, human };
                 if !self.pairs.may_need_row(pair) {
                     continue;
                 }
-                let constraint = self.pair_constraint(pair);
+                let input = input.get_or_insert_with(|| self.input_acceleration(u_ref));
+                let motion = motion.get_or_insert_with(|| self.robot_motion(robot, input));
+                let terms = self.pair_terms(pair, motion);
+                let dev = terms.uncertainty;
+                let reactive = criterion.reactive() && terms.phi + dev.phi >= 0.0;
+                let forward_may = criterion.forward() && terms.forward_may_reach_zero(horizon);
+                if !reactive && !forward_may {
+                    continue;
+                }
+                let normal = self.normal_gain(pair);
+                let rate_gain = normal.gain * -terms.dphi_ddot;
+                rows.keep_pair_gain(normal);
                 let contact = self.pairs.contact(pair);
                 let closeness = contact.distance / self.settings.capsule_dmin(human);
-                let dev = constraint.uncertainty;
                 let request = |row| SafetyRequest {
                     row,
                     closeness,
                     pair,
                 };
-                if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
+                if reactive {
                     // phi' = c + a u <= -eta in the worst case
-                    let rate_offset = constraint.rate_offset + dev.rate;
-                    let phi = constraint.phi + dev.phi;
+                    let rate_offset = terms.rate_offset + dev.rate;
+                    let phi = terms.phi + dev.phi;
                     let row = SafetyRow::Reactive { rate_offset, phi };
-                    rows.push_safety(constraint.rate_gain, request(row));
+                    rows.push_safety(rate_gain, request(row));
                 }
-                let next = constraint.phi
-                    + horizon * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
+                let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
                 if criterion.forward() && next + dev.next >= 0.0 {
                     // phi + h (c + a u) <= -eta h in the worst case
-                    let (phi, rate_offset) = (constraint.phi + dev.next, constraint.rate_offset);
+                    let (phi, rate_offset) = (terms.phi + dev.next, terms.rate_offset);
                     let row = SafetyRow::Forward { phi, rate_offset };
-                    rows.push_safety(constraint.rate_gain, request(row));
+                    rows.push_safety(rate_gain, request(row));
                 }
             }
         }
@@ -393,7 +469,8 @@ impl RowSources<'_> {
                 if gap >= 0.0 && !rows.has_safety_row(pair) {
                     continue;
                 }
-                let rate = self.normal_rate(robot, human, contact, dt);
+                let known = rows.pair_gain(pair);
+                let rate = self.normal_rate(pair, contact, dt, known);
                 let allowance = if gap < 0.0 {
                     0.0
                 } else {
@@ -417,78 +494,121 @@ impl RowSources<'_> {
 
     /// The robot's separating speed along the normal of `contact` (robot capsule `robot`,
     /// refined, and human capsule `human`) after a sample of `dt` (s) as an affine function of
-    /// `u`, the current one, and the human's approach speed along the normal.
+    /// `u`, the current one, and the human's approach speed along the normal. The Jacobian
+    /// and gain along the normal come from `known` when the safety rows built them.
     fn normal_rate(
         &self,
-        robot: usize,
-        human: usize,
+        pair: PairIndex,
         contact: &CapsuleContact,
         dt: f64,
+        known: Option<&NormalGain>,
     ) -> NormalRate {
-        let state = &self.scene.robot[robot];
+        let state = &self.scene.robot[pair.robot];
         debug_assert!(state.refined, "capsule of a no-approach row not refined");
         let (s, n) = (contact.s, contact.normal);
         let velocity = state.motion.velocity_at(s);
         let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
-        let jac_c = state.jac_a * (1.0 - s) + state.jac_b * s;
-        let drift = bias + jac_c * self.map.b;
+        let built;
+        let normal = match known {
+            Some(normal) => normal,
+            None => {
+                built = self.normal_gain(pair);
+                &built
+            }
+        };
+        let drift = bias + normal.jac_c * self.map.b;
         NormalRate {
             r0: -n.dot(&(velocity + drift * dt)),
-            g: self.map.a.transpose() * (jac_c.transpose() * n) * -dt,
+            g: normal.gain * -dt,
             now: -n.dot(&velocity),
-            human_approach: (-n.dot(&self.scene.human[human].velocity_at(contact.t))).max(0.0),
+            human_approach: (-n.dot(&self.scene.human[pair.human].velocity_at(contact.t))).max(0.0),
         }
     }
 
-    /// `phi` of `pair` and the affine rate `phi' = c + a^T u` (eq. 9).
-    fn pair_constraint(&self, pair: PairIndex) -> PairConstraint {
+    /// The Jacobian of the closest point of `pair`'s robot capsule and the gain of `u` on the
+    /// robot point's acceleration along the normal, `A^T J_c^T n`.
+    fn normal_gain(&self, pair: PairIndex) -> NormalGain {
+        let contact = self.pairs.contact(pair);
+        let robot = &self.scene.robot[pair.robot];
+        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
+        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
+        let gain: JointVector = self.map.a.transpose() * (jac_c.transpose() * contact.normal);
+        NormalGain { pair, jac_c, gain }
+    }
+
+    /// The joint accelerations `A u_ref` (rad/s^2) that `u_ref` adds, and `|A| |u_ref|`.
+    fn input_acceleration(&self, u_ref: &JointVector) -> [JointVector; 2] {
+        [self.map.a * u_ref, self.map.a.abs() * u_ref.abs()]
+    }
+
+    /// What robot capsule `robot` (refined) contributes to every pair of it: the drift of its
+    /// endpoints' accelerations (`u = 0`) and their acceleration from `input`
+    /// ([`Self::input_acceleration`]) with its bound.
+    fn robot_motion(&self, robot: usize, input: &[JointVector; 2]) -> RobotMotion {
+        let state = &self.scene.robot[robot];
+        let [a_u, abs_a_u] = input;
+        RobotMotion {
+            direction: SegmentDirection {
+                rho_a: state.motion.va,
+                rho_b: state.motion.vb,
+                alpha_a: state.bias_a + state.jac_a * self.map.b,
+                alpha_b: state.bias_b + state.jac_b * self.map.b,
+            },
+            input_a: state.jac_a * a_u,
+            input_b: state.jac_b * a_u,
+            input_bound_a: state.jac_a.abs() * abs_a_u,
+            input_bound_b: state.jac_b.abs() * abs_a_u,
+        }
+    }
+
+    /// `phi` of `pair`, the offset `c` of its rate `phi' = c + a^T u` (eq. 9) and what its
+    /// gain makes of `u_ref` (without the gain itself, see [`Self::normal_gain`]).
+    fn pair_terms(&self, pair: PairIndex, motion: &RobotMotion) -> PairTerms {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
         debug_assert!(robot.refined, "capsule of a row not refined");
         let human = &self.scene.human[pair.human];
         let j = pair.human;
         let dmin = self.settings.capsule_dmin(j);
-        let index = self.settings.index;
-        let value = index.evaluate(
+        let value = self.settings.index.evaluate(
             contact.distance,
             distance_dot(contact, &robot.motion, human),
             dmin,
             self.settings.gamma,
         );
-        let rate_offset = self.rate_offset(contact, robot, human, j);
-        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
-        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
-        let gain: JointVector = self.map.a.transpose() * (jac_c.transpose() * contact.normal);
-        let mut constraint = PairConstraint {
+        let rate_offset = self.rate_offset(contact, robot, &motion.direction, human, j, &value);
+        let (w0, w1) = (1.0 - contact.s, contact.s);
+        let n = contact.normal;
+        let kappa = -value.dphi_ddot;
+        let uncertainty = if self.settings.velocity_source == VelocitySource::Estimated {
+            self.velocity_uncertainty(j, contact, robot, &motion.direction, human, &value)
+        } else {
+            Uncertainty::default()
+        };
+        PairTerms {
             phi: value.phi,
             rate_offset,
-            rate_gain: gain * -value.dphi_ddot,
-            uncertainty: Uncertainty::default(),
-        };
-        if self.settings.velocity_source == VelocitySource::Estimated {
-            constraint.uncertainty =
-                self.velocity_uncertainty(j, contact, robot, human, value.dphi_ddot);
+            dphi_ddot: value.dphi_ddot,
+            input_rate: kappa * n.dot(&(motion.input_a * w0 + motion.input_b * w1)),
+            input_bound: kappa.abs()
+                * n.abs()
+                    .dot(&(motion.input_bound_a * w0 + motion.input_bound_b * w1)),
+            uncertainty,
         }
-        constraint
     }
 
-    /// The part of `phi'` that does not depend on `u`.
+    /// The part of `phi'` that does not depend on `u`, with the robot capsule's direction
+    /// `robot_dir` (velocities and drift accelerations) and the index's partial derivatives
+    /// `value` at this distance (they do not depend on `d'`).
     fn rate_offset(
         &self,
         contact: &CapsuleContact,
         robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
         human: &CapsuleMotion,
         j: usize,
+        value: &IndexValue,
     ) -> f64 {
-        let dmin = self.settings.capsule_dmin(j);
-        let drift_a = robot.bias_a + robot.jac_a * self.map.b;
-        let drift_b = robot.bias_b + robot.jac_b * self.map.b;
-        let robot_dir = SegmentDirection {
-            rho_a: robot.motion.va,
-            rho_b: robot.motion.vb,
-            alpha_a: drift_a,
-            alpha_b: drift_b,
-        };
         // Human accelerations: the change of the velocities over the last sample.
         let [alpha_a, alpha_b] = self.history.acceleration(j);
         let human_dir = SegmentDirection {
@@ -497,12 +617,7 @@ impl RowSources<'_> {
             alpha_a,
             alpha_b,
         };
-        let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
-        let d_dot = distance_dot(contact, &robot.motion, human);
-        let value =
-            self.settings
-                .index
-                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        let rate = pair_rate(contact, &robot.motion, human, robot_dir, &human_dir);
         value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
     }
 
@@ -514,9 +629,11 @@ impl RowSources<'_> {
         j: usize,
         contact: &CapsuleContact,
         robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
         human: &CapsuleMotion,
-        dphi_ddot: f64,
+        value: &IndexValue,
     ) -> Uncertainty {
+        let dphi_ddot = value.dphi_ddot;
         let mut grad_rate = [Vec3::zeros(); 2];
         for (e, g) in grad_rate.iter_mut().enumerate() {
             for k in 0..3 {
@@ -527,7 +644,7 @@ impl RowSources<'_> {
                     } else {
                         moved.vb[k] += h;
                     }
-                    self.rate_offset(contact, robot, &moved, j)
+                    self.rate_offset(contact, robot, robot_dir, &moved, j, value)
                 };
                 g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
             }
