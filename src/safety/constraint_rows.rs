@@ -236,6 +236,11 @@ impl RowSet {
         self.requests.iter().any(|r| r.pair == pair)
     }
 
+    /// Whether some safety row belongs to a pair of robot capsule `robot`.
+    fn has_safety_row_of(&self, robot: usize) -> bool {
+        self.requests.iter().any(|r| r.pair.robot == robot)
+    }
+
     /// Safety row `r`.
     pub fn safety_row(&self, r: usize) -> &LinearConstraint {
         &self.rows[r]
@@ -455,7 +460,10 @@ impl RowSources<'_> {
     /// [`RowSet::loosen_limit_rows_for`]. Rows no input in `bounds` can violate are left out.
     pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
         for robot in 0..self.scene.robot.len() {
-            if !self.scene.robot[robot].refined {
+            // A capsule with no pair below its dmin and no safety row has no such row (rows are
+            // only ever dropped here, never added).
+            let none = !self.pairs.robot_below_dmin(robot) && !rows.has_safety_row_of(robot);
+            if !self.scene.robot[robot].refined || none {
                 continue;
             }
             for &human in self.pairs.near_humans() {
