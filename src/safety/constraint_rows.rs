@@ -4,7 +4,7 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
-use crate::robot::{JointVector, PointJacobian};
+use crate::robot::{JointMatrix, JointVector, PointJacobian};
 
 use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
 use super::human_history::HumanHistory;
@@ -330,12 +330,54 @@ pub(super) struct NormalGain {
 struct RobotMotion {
     /// Endpoint velocities and accelerations at `u = 0`.
     direction: SegmentDirection,
-    /// Endpoint accelerations due to `u_ref`, `J (A u_ref)` (m/s^2).
-    input_a: Vec3,
-    input_b: Vec3,
-    /// `|J| |A| |u_ref|` per endpoint (m/s^2).
-    input_bound_a: Vec3,
-    input_bound_b: Vec3,
+    /// What `u_ref` adds to the endpoint accelerations.
+    input: EndpointInput,
+}
+
+/// The endpoint accelerations of a robot capsule due to `u_ref` and their bound.
+#[derive(Clone, Copy, Debug)]
+struct EndpointInput {
+    /// `J_a (A u_ref)`, `J_b (A u_ref)` (m/s^2).
+    a: Vec3,
+    b: Vec3,
+    /// `|J_a| |A| |u_ref|`, `|J_b| |A| |u_ref|` (m/s^2).
+    bound_a: Vec3,
+    bound_b: Vec3,
+}
+
+impl EndpointInput {
+    /// Of capsule `state` from `A u_ref` and `|A| |u_ref|`.
+    fn of(state: &RobotCapsuleState, a_u: &JointVector, abs_a_u: &JointVector) -> Self {
+        Self {
+            a: state.jac_a * a_u,
+            b: state.jac_b * a_u,
+            bound_a: state.jac_a.abs() * abs_a_u,
+            bound_b: state.jac_b.abs() * abs_a_u,
+        }
+    }
+
+    /// `kappa n . J_c (A u_ref)` at the robot closest point of `contact`, which is
+    /// `a^T u_ref` of the pair's row summed in another order, and its bound
+    /// `|kappa| |n| . |J_c| |A| |u_ref|`.
+    fn along(&self, contact: &CapsuleContact, kappa: f64) -> (f64, f64) {
+        let (w0, w1, n) = (1.0 - contact.s, contact.s, contact.normal);
+        let rate = kappa * n.dot(&(self.a * w0 + self.b * w1));
+        let bound = kappa.abs() * n.abs().dot(&(self.bound_a * w0 + self.bound_b * w1));
+        (rate, bound)
+    }
+}
+
+/// The Jacobian `J_c` of the robot closest point of `contact` on capsule `robot` and the gain
+/// `A^T J_c^T n` of `u` on that point's acceleration along the normal.
+fn gain_along_normal(
+    robot: &RobotCapsuleState,
+    contact: &CapsuleContact,
+    a: &JointMatrix,
+) -> (PointJacobian, JointVector) {
+    // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
+    let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
+    let gain: JointVector = a.transpose() * (jac_c.transpose() * contact.normal);
+    (jac_c, gain)
 }
 
 /// How much the worst case over the velocity confidence set adds to each quantity of a pair.
@@ -394,6 +436,10 @@ impl RowSources<'_> {
                 let reactive = criterion.reactive() && terms.phi + dev.phi >= 0.0;
                 let forward_may = criterion.forward() && terms.forward_may_reach_zero(horizon);
                 if !reactive && !forward_may {
+                    debug_assert!(
+                        !(criterion.forward() && self.exact_next(pair, &terms, u_ref) >= 0.0),
+                        "pair {pair:?} skipped whose forward row is needed"
+                    );
                     continue;
                 }
                 let normal = self.normal_gain(pair);
@@ -422,6 +468,14 @@ impl RowSources<'_> {
                 }
             }
         }
+    }
+
+    /// `phi + h (c + a^T u_ref)` plus its worst case as the rows compute it (debug checks).
+    fn exact_next(&self, pair: PairIndex, terms: &PairTerms, u_ref: &JointVector) -> f64 {
+        let rate_gain = self.normal_gain(pair).gain * -terms.dphi_ddot;
+        let horizon = self.settings.look_ahead();
+        let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
+        next + terms.uncertainty.next
     }
 
     /// The critical pair's outputs: phi, distance, its rate and the 1-based capsules.
@@ -538,9 +592,7 @@ impl RowSources<'_> {
     fn normal_gain(&self, pair: PairIndex) -> NormalGain {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
-        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
-        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
-        let gain: JointVector = self.map.a.transpose() * (jac_c.transpose() * contact.normal);
+        let (jac_c, gain) = gain_along_normal(robot, contact, &self.map.a);
         NormalGain { pair, jac_c, gain }
     }
 
@@ -562,10 +614,7 @@ impl RowSources<'_> {
                 alpha_a: state.bias_a + state.jac_a * self.map.b,
                 alpha_b: state.bias_b + state.jac_b * self.map.b,
             },
-            input_a: state.jac_a * a_u,
-            input_b: state.jac_b * a_u,
-            input_bound_a: state.jac_a.abs() * abs_a_u,
-            input_bound_b: state.jac_b.abs() * abs_a_u,
+            input: EndpointInput::of(state, a_u, abs_a_u),
         }
     }
 
@@ -585,9 +634,7 @@ impl RowSources<'_> {
             self.settings.gamma,
         );
         let rate_offset = self.rate_offset(contact, robot, &motion.direction, human, j, &value);
-        let (w0, w1) = (1.0 - contact.s, contact.s);
-        let n = contact.normal;
-        let kappa = -value.dphi_ddot;
+        let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
         let uncertainty = if self.settings.velocity_source == VelocitySource::Estimated {
             self.velocity_uncertainty(j, contact, robot, &motion.direction, human, &value)
         } else {
@@ -597,10 +644,8 @@ impl RowSources<'_> {
             phi: value.phi,
             rate_offset,
             dphi_ddot: value.dphi_ddot,
-            input_rate: kappa * n.dot(&(motion.input_a * w0 + motion.input_b * w1)),
-            input_bound: kappa.abs()
-                * n.abs()
-                    .dot(&(motion.input_bound_a * w0 + motion.input_bound_b * w1)),
+            input_rate,
+            input_bound,
             uncertainty,
         }
     }
@@ -686,7 +731,95 @@ impl RowSources<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::braking_allowance;
+    use super::*;
+    use crate::geometry::{capsule_distance, Capsule};
+    use crate::math::SplitMix64;
+
+    /// A random 3-vector with entries in `[-scale, scale]`.
+    fn vec3(rng: &mut SplitMix64, scale: f64) -> Vec3 {
+        Vec3::from_fn(|_, _| rng.uniform(-scale, scale))
+    }
+
+    /// The forward test before the gain is built never skips a pair whose row the exact sum
+    /// `phi + h (c + a^T u_ref)` (+ worst case) asks for, with that sum put at zero to the
+    /// last few ulps, over random Jacobians, control maps (entries over six decades, so that
+    /// the sum cancels), inputs, contacts, gains and horizons; and it skips the pairs below
+    /// zero by a millionth of their scale (not vacuous).
+    #[test]
+    fn forward_test_before_the_gain_never_skips_a_needed_row() {
+        let mut rng = SplitMix64::new(31);
+        let (mut kept_at_zero, mut skipped_below) = (0, 0);
+        let cases = 20000;
+        for case in 0..cases {
+            let dof = 1 + (rng.next_u64() % 8) as usize;
+            let spread = 10f64.powf(rng.uniform(-3.0, 3.0));
+            let mut state = RobotCapsuleState {
+                capsule: Capsule::sphere(Vec3::zeros(), 0.0),
+                motion: CapsuleMotion::default(),
+                jac_a: PointJacobian::zeros(),
+                jac_b: PointJacobian::zeros(),
+                bias_a: Vec3::zeros(),
+                bias_b: Vec3::zeros(),
+                moving: true,
+                refined: true,
+            };
+            let mut a = JointMatrix::zeros();
+            let mut u_ref = JointVector::zeros();
+            for j in 0..dof {
+                for r in 0..3 {
+                    state.jac_a[(r, j)] = rng.uniform(-2.0, 2.0);
+                    state.jac_b[(r, j)] = rng.uniform(-2.0, 2.0);
+                }
+                for k in 0..dof {
+                    a[(k, j)] = rng.uniform(-1.0, 1.0) * spread.powf(rng.uniform(-1.0, 1.0));
+                }
+                u_ref[j] = rng.uniform(-100.0, 100.0);
+            }
+            let robot = Capsule::new(vec3(&mut rng, 1.0), vec3(&mut rng, 1.0), 0.1);
+            let human = Capsule::new(vec3(&mut rng, 2.0), vec3(&mut rng, 2.0), 0.1);
+            let contact = capsule_distance(&robot, &human);
+            let kappa = rng.uniform(0.01, 20.0);
+            let (_, gain) = gain_along_normal(&state, &contact, &a);
+            let exact_input = (gain * kappa).dot(&u_ref);
+            let input = EndpointInput::of(&state, &(a * u_ref), &(a.abs() * u_ref.abs()));
+            let (input_rate, input_bound) = input.along(&contact, kappa);
+            let horizon = rng.uniform(0.001, 1.0);
+            let rate_offset = rng.uniform(-10.0, 10.0);
+            let dev = if case % 2 == 0 {
+                0.0
+            } else {
+                rng.uniform(0.0, 1.0)
+            };
+            let zero_phi = -(horizon * (rate_offset + exact_input)) - dev;
+            let terms = |phi: f64| PairTerms {
+                phi,
+                rate_offset,
+                dphi_ddot: -kappa,
+                input_rate,
+                input_bound,
+                uncertainty: Uncertainty {
+                    next: dev,
+                    ..Uncertainty::default()
+                },
+            };
+            for ulps in -4i64..=4 {
+                let phi = f64::from_bits((zero_phi.to_bits() as i64 + ulps) as u64);
+                let exact = phi + horizon * (rate_offset + exact_input) + dev;
+                if exact >= 0.0 {
+                    kept_at_zero += 1;
+                    assert!(
+                        terms(phi).forward_may_reach_zero(horizon),
+                        "case {case}: exact {exact:e} >= 0 skipped"
+                    );
+                }
+            }
+            let scale = zero_phi.abs() + horizon * (rate_offset.abs() + input_bound) + dev;
+            let below = zero_phi - 1e-6 * scale;
+            skipped_below += !terms(below).forward_may_reach_zero(horizon) as usize;
+        }
+        assert!(kept_at_zero > cases, "only {kept_at_zero} cases at zero");
+        assert_eq!(skipped_below, cases, "cases below zero kept");
+    }
 
     /// Whether a robot closing at `v0` (m/s) on a human approaching at `human` (m/s) stops
     /// closing before the `gap` (m) is used up, braking at `decel` from the next sample of
