@@ -6,7 +6,7 @@ use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
 use crate::robot::{JointMatrix, JointVector, PointJacobian};
 
-use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
+use super::distance_rate::{distance_dot, motion_rate, PairRate, SegmentDirection};
 use super::human_history::HumanHistory;
 use super::index::IndexValue;
 use super::io::ControllerOutputs;
@@ -627,13 +627,13 @@ impl RowSources<'_> {
         let human = &self.scene.human[pair.human];
         let j = pair.human;
         let dmin = self.settings.capsule_dmin(j);
-        let value = self.settings.index.evaluate(
-            contact.distance,
-            distance_dot(contact, &robot.motion, human),
-            dmin,
-            self.settings.gamma,
-        );
-        let rate_offset = self.rate_offset(contact, robot, &motion.direction, human, j, &value);
+        let rate = self.motion_rate(contact, robot, &motion.direction, human, j);
+        // rate.d is d'.
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, rate.d, dmin, self.settings.gamma);
+        let rate_offset = value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot;
         let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
         let uncertainty = if self.settings.velocity_source == VelocitySource::Estimated {
             self.velocity_uncertainty(j, contact, robot, &motion.direction, human, &value)
@@ -650,9 +650,30 @@ impl RowSources<'_> {
         }
     }
 
-    /// The part of `phi'` that does not depend on `u`, with the robot capsule's direction
-    /// `robot_dir` (velocities and drift accelerations) and the index's partial derivatives
-    /// `value` at this distance (they do not depend on `d'`).
+    /// `d'` and the rate of `d'` at zero input, with the robot capsule's drift accelerations
+    /// in `robot_dir` and the human capsule `j` moving as `human`.
+    fn motion_rate(
+        &self,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
+        human: &CapsuleMotion,
+        j: usize,
+    ) -> PairRate {
+        // Human accelerations: the change of the velocities over the last sample.
+        let [alpha_a, alpha_b] = self.history.acceleration(j);
+        let human_dir = SegmentDirection {
+            rho_a: human.va,
+            rho_b: human.vb,
+            alpha_a,
+            alpha_b,
+        };
+        motion_rate(contact, &robot.motion, human, robot_dir, &human_dir)
+    }
+
+    /// The part of `phi'` that does not depend on `u`, the human capsule `j` moving as
+    /// `human`, with the index's partial derivatives `value` at this distance (they do not
+    /// depend on `d'`).
     fn rate_offset(
         &self,
         contact: &CapsuleContact,
@@ -662,15 +683,7 @@ impl RowSources<'_> {
         j: usize,
         value: &IndexValue,
     ) -> f64 {
-        // Human accelerations: the change of the velocities over the last sample.
-        let [alpha_a, alpha_b] = self.history.acceleration(j);
-        let human_dir = SegmentDirection {
-            rho_a: human.va,
-            rho_b: human.vb,
-            alpha_a,
-            alpha_b,
-        };
-        let rate = pair_rate(contact, &robot.motion, human, robot_dir, &human_dir);
+        let rate = self.motion_rate(contact, robot, robot_dir, human, j);
         value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
     }
 

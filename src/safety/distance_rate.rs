@@ -46,11 +46,44 @@ pub fn pair_rate(
     dp: &SegmentDirection,
     dq: &SegmentDirection,
 ) -> PairRate {
+    let (s, t) = (contact.s, contact.t);
+    let rho_rel = lerp(&dq.rho_a, &dq.rho_b, t) - lerp(&dp.rho_a, &dp.rho_b, s);
+    let w = q.velocity_at(t) - p.velocity_at(s);
+    rate_given(contact, p, q, dp, dq, &rho_rel, &w)
+}
+
+/// [`pair_rate`] along the capsules' own motion: the endpoint rates are their velocities
+/// (`rho` of `dp` and `dq` is ignored, only their accelerations `alpha` count), so `d` of
+/// the result is [`distance_dot`] and the relative velocity is computed once.
+pub fn motion_rate(
+    contact: &CapsuleContact,
+    p: &CapsuleMotion,
+    q: &CapsuleMotion,
+    dp: &SegmentDirection,
+    dq: &SegmentDirection,
+) -> PairRate {
+    let w = q.velocity_at(contact.t) - p.velocity_at(contact.s);
+    let own = |motion: &CapsuleMotion, d: &SegmentDirection| SegmentDirection {
+        rho_a: motion.va,
+        rho_b: motion.vb,
+        ..*d
+    };
+    rate_given(contact, p, q, &own(p, dp), &own(q, dq), &w, &w)
+}
+
+/// [`pair_rate`] with the relative endpoint rate `rho_rel` and relative velocity `w` of the
+/// closest points given.
+fn rate_given(
+    contact: &CapsuleContact,
+    p: &CapsuleMotion,
+    q: &CapsuleMotion,
+    dp: &SegmentDirection,
+    dq: &SegmentDirection,
+    rho_rel: &Vec3,
+    w: &Vec3,
+) -> PairRate {
     let (s, t, n) = (contact.s, contact.t, contact.normal);
-    let rho_p = lerp(&dp.rho_a, &dp.rho_b, s);
-    let rho_q = lerp(&dq.rho_a, &dq.rho_b, t);
-    let rho_rel = rho_q - rho_p;
-    let (s_rate, t_rate) = sliding_rates(contact, p, q, dp, dq, &rho_rel);
+    let (s_rate, t_rate) = sliding_rates(contact, p, q, dp, dq, rho_rel);
     let alpha_rel = lerp(&dq.alpha_a, &dq.alpha_b, t) - lerp(&dp.alpha_a, &dp.alpha_b, s);
     let sliding_velocity = (q.vb - q.va) * t_rate - (p.vb - p.va) * s_rate;
     let normal_rate = if contact.axis_distance < TOLERANCE {
@@ -60,10 +93,9 @@ pub fn pair_rate(
         let c_rate = rho_rel + (q.b - q.a) * t_rate - (p.b - p.a) * s_rate;
         (c_rate - n * n.dot(&c_rate)) / contact.axis_distance
     };
-    let w = q.velocity_at(t) - p.velocity_at(s);
     PairRate {
-        d: n.dot(&rho_rel),
-        d_dot: normal_rate.dot(&w) + n.dot(&(alpha_rel + sliding_velocity)),
+        d: n.dot(rho_rel),
+        d_dot: normal_rate.dot(w) + n.dot(&(alpha_rel + sliding_velocity)),
     }
 }
 
@@ -106,6 +138,63 @@ fn sliding_rates(
                 let t_rate = (pp * r_q - pq * r_p) / det;
                 (s_rate, t_rate)
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{capsule_distance, Capsule};
+    use crate::math::SplitMix64;
+
+    fn vec3(rng: &mut SplitMix64, scale: f64) -> Vec3 {
+        Vec3::from_fn(|_, _| rng.uniform(-scale, scale))
+    }
+
+    fn motion(rng: &mut SplitMix64) -> CapsuleMotion {
+        let a = vec3(rng, 1.0);
+        // Some segments are points, some parallel to the x axis.
+        let b = match rng.next_u64() % 4 {
+            0 => a,
+            1 => a + Vec3::x() * rng.uniform(0.1, 1.0),
+            _ => vec3(rng, 1.0),
+        };
+        CapsuleMotion {
+            a,
+            b,
+            va: vec3(rng, 2.0),
+            vb: vec3(rng, 2.0),
+        }
+    }
+
+    /// Along the capsules' own motion the rates are those of [`pair_rate`] with the
+    /// velocities as endpoint rates, bit for bit, and `d` is `d'`, over random pairs (points,
+    /// parallel and crossing segments) and accelerations.
+    #[test]
+    fn motion_rate_is_pair_rate_along_the_velocities() {
+        let mut rng = SplitMix64::new(41);
+        for _ in 0..5000 {
+            let (p, q) = (motion(&mut rng), motion(&mut rng));
+            let contact =
+                capsule_distance(&Capsule::new(p.a, p.b, 0.1), &Capsule::new(q.a, q.b, 0.05));
+            let direction = |m: &CapsuleMotion, rng: &mut SplitMix64| SegmentDirection {
+                rho_a: m.va,
+                rho_b: m.vb,
+                alpha_a: vec3(rng, 3.0),
+                alpha_b: vec3(rng, 3.0),
+            };
+            let (dp, dq) = (direction(&p, &mut rng), direction(&q, &mut rng));
+            let general = pair_rate(&contact, &p, &q, &dp, &dq);
+            // Its own rho fields are not read.
+            let ignored = |d: &SegmentDirection| SegmentDirection {
+                rho_a: Vec3::repeat(f64::NAN),
+                ..*d
+            };
+            let own = motion_rate(&contact, &p, &q, &ignored(&dp), &ignored(&dq));
+            assert_eq!(own.d.to_bits(), general.d.to_bits());
+            assert_eq!(own.d_dot.to_bits(), general.d_dot.to_bits());
+            assert_eq!(own.d.to_bits(), distance_dot(&contact, &p, &q).to_bits());
         }
     }
 }
