@@ -312,8 +312,8 @@ impl PairTerms {
         let next = self.phi + horizon * (self.rate_offset + self.input_rate) + dev;
         let scale =
             self.phi.abs() + horizon * (self.rate_offset.abs() + self.input_bound) + dev.abs();
-        // NaN compares false: such a pair keeps the exact test.
-        !(next < -PREDICTION_ROUNDING * scale)
+        // A NaN keeps the pair for the exact test.
+        next >= -PREDICTION_ROUNDING * scale || next.is_nan() || scale.is_nan()
     }
 }
 
