@@ -4,10 +4,11 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
-use crate::robot::JointVector;
+use crate::robot::{JointMatrix, JointVector, PointJacobian};
 
-use super::distance_rate::{distance_dot, pair_rate, SegmentDirection};
+use super::distance_rate::{distance_dot, motion_rate, PairRate, SegmentDirection};
 use super::human_history::HumanHistory;
+use super::index::IndexValue;
 use super::io::ControllerOutputs;
 use super::limits::{ControlMap, InputBox};
 use super::near_pairs::{NearPairs, PairIndex};
@@ -98,6 +99,9 @@ pub(super) struct RowSet {
     safety_capacity: usize,
     /// Most rows in all (the QP's capacity).
     capacity: usize,
+    /// The normal gains the safety rows of this step built, for the no-approach rows (up to
+    /// `safety_capacity` of them; beyond, those rows build their own).
+    pair_gains: Vec<NormalGain>,
 }
 
 impl RowSet {
@@ -109,13 +113,27 @@ impl RowSet {
             requests: Vec::with_capacity(safety_rows),
             safety_capacity: safety_rows,
             capacity: safety_rows + limit_rows,
+            pair_gains: Vec::with_capacity(safety_rows),
         }
     }
 
-    /// Remove every row.
+    /// Remove every row and every kept gain.
     pub fn clear(&mut self) {
         self.rows.clear();
         self.requests.clear();
+        self.pair_gains.clear();
+    }
+
+    /// Keep a pair's normal gain for its no-approach row, while there is room.
+    fn keep_pair_gain(&mut self, gain: NormalGain) {
+        if self.pair_gains.len() < self.pair_gains.capacity() {
+            self.pair_gains.push(gain);
+        }
+    }
+
+    /// The normal gain kept for `pair` this step, if any.
+    fn pair_gain(&self, pair: PairIndex) -> Option<&NormalGain> {
+        self.pair_gains.iter().find(|g| g.pair == pair)
     }
 
     /// Append a safety row with gradient `a`; its right-hand side is set per relaxation level.
@@ -218,6 +236,11 @@ impl RowSet {
         self.requests.iter().any(|r| r.pair == pair)
     }
 
+    /// Whether some safety row belongs to a pair of robot capsule `robot`.
+    fn has_safety_row_of(&self, robot: usize) -> bool {
+        self.requests.iter().any(|r| r.pair.robot == robot)
+    }
+
     /// Safety row `r`.
     pub fn safety_row(&self, r: usize) -> &LinearConstraint {
         &self.rows[r]
@@ -259,13 +282,102 @@ impl RowSet {
     }
 }
 
-/// One candidate constraint: `phi' = c + a^T u` and the current phi of the pair.
+/// One candidate pair's `phi`, the offset of its rate `phi' = c + a^T u` and `a^T u_ref`
+/// computed another way, with a bound on its rounding: enough to decide whether the
+/// forward-looking row could be needed before the gain `a` is built.
 #[derive(Clone, Copy, Debug)]
-struct PairConstraint {
+struct PairTerms {
     phi: f64,
     rate_offset: f64,
-    rate_gain: JointVector,
+    /// `dphi/dd'` of the pair.
+    dphi_ddot: f64,
+    /// `a^T u_ref` summed as `kappa n . J_c (A u_ref)` (phi per second).
+    input_rate: f64,
+    /// `kappa |n| . |J_c| |A| |u_ref|`: at least every partial sum of `a^T u_ref` in either
+    /// order of summation (phi per second).
+    input_bound: f64,
     uncertainty: Uncertainty,
+}
+
+/// Relative rounding allowed between two summation orders of the forward prediction; each
+/// is within a few dozen ulps (1e-14) of the exact value, far inside this.
+const PREDICTION_ROUNDING: f64 = 1e-12;
+
+impl PairTerms {
+    /// Whether the forward-looking row `phi + h (c + a^T u_ref) + worst case >= 0` could be
+    /// met as the rows compute it: `false` only when it is below zero by more than any
+    /// difference of rounding between the two orders of `a^T u_ref`.
+    fn forward_may_reach_zero(&self, horizon: f64) -> bool {
+        let dev = self.uncertainty.next;
+        let next = self.phi + horizon * (self.rate_offset + self.input_rate) + dev;
+        let scale =
+            self.phi.abs() + horizon * (self.rate_offset.abs() + self.input_bound) + dev.abs();
+        // A NaN keeps the pair for the exact test.
+        next >= -PREDICTION_ROUNDING * scale || next.is_nan() || scale.is_nan()
+    }
+}
+
+/// The Jacobian of a pair's robot closest point and `A^T J_c^T n`, shared by its safety and
+/// no-approach rows.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct NormalGain {
+    pair: PairIndex,
+    jac_c: PointJacobian,
+    gain: JointVector,
+}
+
+/// What one robot capsule contributes to each of its pairs' rows.
+struct RobotMotion {
+    /// Endpoint velocities and accelerations at `u = 0`.
+    direction: SegmentDirection,
+    /// What `u_ref` adds to the endpoint accelerations.
+    input: EndpointInput,
+}
+
+/// The endpoint accelerations of a robot capsule due to `u_ref` and their bound.
+#[derive(Clone, Copy, Debug)]
+struct EndpointInput {
+    /// `J_a (A u_ref)`, `J_b (A u_ref)` (m/s^2).
+    a: Vec3,
+    b: Vec3,
+    /// `|J_a| |A| |u_ref|`, `|J_b| |A| |u_ref|` (m/s^2).
+    bound_a: Vec3,
+    bound_b: Vec3,
+}
+
+impl EndpointInput {
+    /// Of capsule `state` from `A u_ref` and `|A| |u_ref|`.
+    fn of(state: &RobotCapsuleState, a_u: &JointVector, abs_a_u: &JointVector) -> Self {
+        Self {
+            a: state.jac_a * a_u,
+            b: state.jac_b * a_u,
+            bound_a: state.jac_a.abs() * abs_a_u,
+            bound_b: state.jac_b.abs() * abs_a_u,
+        }
+    }
+
+    /// `kappa n . J_c (A u_ref)` at the robot closest point of `contact`, which is
+    /// `a^T u_ref` of the pair's row summed in another order, and its bound
+    /// `|kappa| |n| . |J_c| |A| |u_ref|`.
+    fn along(&self, contact: &CapsuleContact, kappa: f64) -> (f64, f64) {
+        let (w0, w1, n) = (1.0 - contact.s, contact.s, contact.normal);
+        let rate = kappa * n.dot(&(self.a * w0 + self.b * w1));
+        let bound = kappa.abs() * n.abs().dot(&(self.bound_a * w0 + self.bound_b * w1));
+        (rate, bound)
+    }
+}
+
+/// The Jacobian `J_c` of the robot closest point of `contact` on capsule `robot` and the gain
+/// `A^T J_c^T n` of `u` on that point's acceleration along the normal.
+fn gain_along_normal(
+    robot: &RobotCapsuleState,
+    contact: &CapsuleContact,
+    a: &JointMatrix,
+) -> (PointJacobian, JointVector) {
+    // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
+    let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
+    let gain: JointVector = a.transpose() * (jac_c.transpose() * contact.normal);
+    (jac_c, gain)
 }
 
 /// How much the worst case over the velocity confidence set adds to each quantity of a pair.
@@ -309,38 +421,61 @@ impl RowSources<'_> {
         self.critical_outputs(critical, out);
         // Only pairs of near human capsules whose phi can reach zero this sample can meet the
         // criterion; in pair order (robot-major), as the rows' order matters to the QP.
+        let mut input = None;
         for robot in 0..self.scene.robot.len() {
+            let mut motion = None;
             for &human in self.pairs.near_humans() {
                 let pair = PairIndex { robot, human };
                 if !self.pairs.may_need_row(pair) {
                     continue;
                 }
-                let constraint = self.pair_constraint(pair);
+                let input = input.get_or_insert_with(|| self.input_acceleration(u_ref));
+                let motion = motion.get_or_insert_with(|| self.robot_motion(robot, input));
+                let terms = self.pair_terms(pair, motion);
+                let dev = terms.uncertainty;
+                let reactive = criterion.reactive() && terms.phi + dev.phi >= 0.0;
+                let forward_may = criterion.forward() && terms.forward_may_reach_zero(horizon);
+                if !reactive && !forward_may {
+                    debug_assert!(
+                        !(criterion.forward() && self.exact_next(pair, &terms, u_ref) >= 0.0),
+                        "pair {pair:?} skipped whose forward row is needed"
+                    );
+                    continue;
+                }
+                let normal = self.normal_gain(pair);
+                let rate_gain = normal.gain * -terms.dphi_ddot;
+                rows.keep_pair_gain(normal);
                 let contact = self.pairs.contact(pair);
                 let closeness = contact.distance / self.settings.capsule_dmin(human);
-                let dev = constraint.uncertainty;
                 let request = |row| SafetyRequest {
                     row,
                     closeness,
                     pair,
                 };
-                if criterion.reactive() && constraint.phi + dev.phi >= 0.0 {
+                if reactive {
                     // phi' = c + a u <= -eta in the worst case
-                    let rate_offset = constraint.rate_offset + dev.rate;
-                    let phi = constraint.phi + dev.phi;
+                    let rate_offset = terms.rate_offset + dev.rate;
+                    let phi = terms.phi + dev.phi;
                     let row = SafetyRow::Reactive { rate_offset, phi };
-                    rows.push_safety(constraint.rate_gain, request(row));
+                    rows.push_safety(rate_gain, request(row));
                 }
-                let next = constraint.phi
-                    + horizon * (constraint.rate_offset + constraint.rate_gain.dot(u_ref));
+                let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
                 if criterion.forward() && next + dev.next >= 0.0 {
                     // phi + h (c + a u) <= -eta h in the worst case
-                    let (phi, rate_offset) = (constraint.phi + dev.next, constraint.rate_offset);
+                    let (phi, rate_offset) = (terms.phi + dev.next, terms.rate_offset);
                     let row = SafetyRow::Forward { phi, rate_offset };
-                    rows.push_safety(constraint.rate_gain, request(row));
+                    rows.push_safety(rate_gain, request(row));
                 }
             }
         }
+    }
+
+    /// `phi + h (c + a^T u_ref)` plus its worst case as the rows compute it (debug checks).
+    fn exact_next(&self, pair: PairIndex, terms: &PairTerms, u_ref: &JointVector) -> f64 {
+        let rate_gain = self.normal_gain(pair).gain * -terms.dphi_ddot;
+        let horizon = self.settings.look_ahead();
+        let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
+        next + terms.uncertainty.next
     }
 
     /// The critical pair's outputs: phi, distance, its rate and the 1-based capsules.
@@ -379,7 +514,10 @@ impl RowSources<'_> {
     /// [`RowSet::loosen_limit_rows_for`]. Rows no input in `bounds` can violate are left out.
     pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
         for robot in 0..self.scene.robot.len() {
-            if !self.scene.robot[robot].refined {
+            // A capsule with no pair below its dmin and no safety row has no such row (rows are
+            // only ever dropped here, never added).
+            let none = !self.pairs.robot_below_dmin(robot) && !rows.has_safety_row_of(robot);
+            if !self.scene.robot[robot].refined || none {
                 continue;
             }
             for &human in self.pairs.near_humans() {
@@ -393,7 +531,8 @@ impl RowSources<'_> {
                 if gap >= 0.0 && !rows.has_safety_row(pair) {
                     continue;
                 }
-                let rate = self.normal_rate(robot, human, contact, dt);
+                let known = rows.pair_gain(pair);
+                let rate = self.normal_rate(pair, contact, dt, known);
                 let allowance = if gap < 0.0 {
                     0.0
                 } else {
@@ -417,78 +556,110 @@ impl RowSources<'_> {
 
     /// The robot's separating speed along the normal of `contact` (robot capsule `robot`,
     /// refined, and human capsule `human`) after a sample of `dt` (s) as an affine function of
-    /// `u`, the current one, and the human's approach speed along the normal.
+    /// `u`, the current one, and the human's approach speed along the normal. The Jacobian
+    /// and gain along the normal come from `known` when the safety rows built them.
     fn normal_rate(
         &self,
-        robot: usize,
-        human: usize,
+        pair: PairIndex,
         contact: &CapsuleContact,
         dt: f64,
+        known: Option<&NormalGain>,
     ) -> NormalRate {
-        let state = &self.scene.robot[robot];
+        let state = &self.scene.robot[pair.robot];
         debug_assert!(state.refined, "capsule of a no-approach row not refined");
         let (s, n) = (contact.s, contact.normal);
         let velocity = state.motion.velocity_at(s);
         let bias = state.bias_a * (1.0 - s) + state.bias_b * s;
-        let jac_c = state.jac_a * (1.0 - s) + state.jac_b * s;
-        let drift = bias + jac_c * self.map.b;
+        let built;
+        let normal = match known {
+            Some(normal) => normal,
+            None => {
+                built = self.normal_gain(pair);
+                &built
+            }
+        };
+        let drift = bias + normal.jac_c * self.map.b;
         NormalRate {
             r0: -n.dot(&(velocity + drift * dt)),
-            g: self.map.a.transpose() * (jac_c.transpose() * n) * -dt,
+            g: normal.gain * -dt,
             now: -n.dot(&velocity),
-            human_approach: (-n.dot(&self.scene.human[human].velocity_at(contact.t))).max(0.0),
+            human_approach: (-n.dot(&self.scene.human[pair.human].velocity_at(contact.t))).max(0.0),
         }
     }
 
-    /// `phi` of `pair` and the affine rate `phi' = c + a^T u` (eq. 9).
-    fn pair_constraint(&self, pair: PairIndex) -> PairConstraint {
+    /// The Jacobian of the closest point of `pair`'s robot capsule and the gain of `u` on the
+    /// robot point's acceleration along the normal, `A^T J_c^T n`.
+    fn normal_gain(&self, pair: PairIndex) -> NormalGain {
+        let contact = self.pairs.contact(pair);
+        let robot = &self.scene.robot[pair.robot];
+        let (jac_c, gain) = gain_along_normal(robot, contact, &self.map.a);
+        NormalGain { pair, jac_c, gain }
+    }
+
+    /// The joint accelerations `A u_ref` (rad/s^2) that `u_ref` adds, and `|A| |u_ref|`.
+    fn input_acceleration(&self, u_ref: &JointVector) -> [JointVector; 2] {
+        [self.map.a * u_ref, self.map.a.abs() * u_ref.abs()]
+    }
+
+    /// What robot capsule `robot` (refined) contributes to every pair of it: the drift of its
+    /// endpoints' accelerations (`u = 0`) and their acceleration from `input`
+    /// ([`Self::input_acceleration`]) with its bound.
+    fn robot_motion(&self, robot: usize, input: &[JointVector; 2]) -> RobotMotion {
+        let state = &self.scene.robot[robot];
+        let [a_u, abs_a_u] = input;
+        RobotMotion {
+            direction: SegmentDirection {
+                rho_a: state.motion.va,
+                rho_b: state.motion.vb,
+                alpha_a: state.bias_a + state.jac_a * self.map.b,
+                alpha_b: state.bias_b + state.jac_b * self.map.b,
+            },
+            input: EndpointInput::of(state, a_u, abs_a_u),
+        }
+    }
+
+    /// `phi` of `pair`, the offset `c` of its rate `phi' = c + a^T u` (eq. 9) and what its
+    /// gain makes of `u_ref` (without the gain itself, see [`Self::normal_gain`]).
+    fn pair_terms(&self, pair: PairIndex, motion: &RobotMotion) -> PairTerms {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
         debug_assert!(robot.refined, "capsule of a row not refined");
         let human = &self.scene.human[pair.human];
         let j = pair.human;
         let dmin = self.settings.capsule_dmin(j);
-        let index = self.settings.index;
-        let value = index.evaluate(
-            contact.distance,
-            distance_dot(contact, &robot.motion, human),
-            dmin,
-            self.settings.gamma,
-        );
-        let rate_offset = self.rate_offset(contact, robot, human, j);
-        // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
-        let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
-        let gain: JointVector = self.map.a.transpose() * (jac_c.transpose() * contact.normal);
-        let mut constraint = PairConstraint {
+        let rate = self.motion_rate(contact, robot, &motion.direction, human, j);
+        // rate.d is d'.
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, rate.d, dmin, self.settings.gamma);
+        let rate_offset = value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot;
+        let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
+        let uncertainty = if self.settings.velocity_source == VelocitySource::Estimated {
+            self.velocity_uncertainty(j, contact, robot, &motion.direction, human, &value)
+        } else {
+            Uncertainty::default()
+        };
+        PairTerms {
             phi: value.phi,
             rate_offset,
-            rate_gain: gain * -value.dphi_ddot,
-            uncertainty: Uncertainty::default(),
-        };
-        if self.settings.velocity_source == VelocitySource::Estimated {
-            constraint.uncertainty =
-                self.velocity_uncertainty(j, contact, robot, human, value.dphi_ddot);
+            dphi_ddot: value.dphi_ddot,
+            input_rate,
+            input_bound,
+            uncertainty,
         }
-        constraint
     }
 
-    /// The part of `phi'` that does not depend on `u`.
-    fn rate_offset(
+    /// `d'` and the rate of `d'` at zero input, with the robot capsule's drift accelerations
+    /// in `robot_dir` and the human capsule `j` moving as `human`.
+    fn motion_rate(
         &self,
         contact: &CapsuleContact,
         robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
         human: &CapsuleMotion,
         j: usize,
-    ) -> f64 {
-        let dmin = self.settings.capsule_dmin(j);
-        let drift_a = robot.bias_a + robot.jac_a * self.map.b;
-        let drift_b = robot.bias_b + robot.jac_b * self.map.b;
-        let robot_dir = SegmentDirection {
-            rho_a: robot.motion.va,
-            rho_b: robot.motion.vb,
-            alpha_a: drift_a,
-            alpha_b: drift_b,
-        };
+    ) -> PairRate {
         // Human accelerations: the change of the velocities over the last sample.
         let [alpha_a, alpha_b] = self.history.acceleration(j);
         let human_dir = SegmentDirection {
@@ -497,12 +668,22 @@ impl RowSources<'_> {
             alpha_a,
             alpha_b,
         };
-        let rate = pair_rate(contact, &robot.motion, human, &robot_dir, &human_dir);
-        let d_dot = distance_dot(contact, &robot.motion, human);
-        let value =
-            self.settings
-                .index
-                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        motion_rate(contact, &robot.motion, human, robot_dir, &human_dir)
+    }
+
+    /// The part of `phi'` that does not depend on `u`, the human capsule `j` moving as
+    /// `human`, with the index's partial derivatives `value` at this distance (they do not
+    /// depend on `d'`).
+    fn rate_offset(
+        &self,
+        contact: &CapsuleContact,
+        robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
+        human: &CapsuleMotion,
+        j: usize,
+        value: &IndexValue,
+    ) -> f64 {
+        let rate = self.motion_rate(contact, robot, robot_dir, human, j);
         value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
     }
 
@@ -514,9 +695,11 @@ impl RowSources<'_> {
         j: usize,
         contact: &CapsuleContact,
         robot: &RobotCapsuleState,
+        robot_dir: &SegmentDirection,
         human: &CapsuleMotion,
-        dphi_ddot: f64,
+        value: &IndexValue,
     ) -> Uncertainty {
+        let dphi_ddot = value.dphi_ddot;
         let mut grad_rate = [Vec3::zeros(); 2];
         for (e, g) in grad_rate.iter_mut().enumerate() {
             for k in 0..3 {
@@ -527,7 +710,7 @@ impl RowSources<'_> {
                     } else {
                         moved.vb[k] += h;
                     }
-                    self.rate_offset(contact, robot, &moved, j)
+                    self.rate_offset(contact, robot, robot_dir, &moved, j, value)
                 };
                 g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
             }
@@ -561,7 +744,95 @@ impl RowSources<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::braking_allowance;
+    use super::*;
+    use crate::geometry::{capsule_distance, Capsule};
+    use crate::math::SplitMix64;
+
+    /// A random 3-vector with entries in `[-scale, scale]`.
+    fn vec3(rng: &mut SplitMix64, scale: f64) -> Vec3 {
+        Vec3::from_fn(|_, _| rng.uniform(-scale, scale))
+    }
+
+    /// The forward test before the gain is built never skips a pair whose row the exact sum
+    /// `phi + h (c + a^T u_ref)` (+ worst case) asks for, with that sum put at zero to the
+    /// last few ulps, over random Jacobians, control maps (entries over six decades, so that
+    /// the sum cancels), inputs, contacts, gains and horizons; and it skips the pairs below
+    /// zero by a millionth of their scale (not vacuous).
+    #[test]
+    fn forward_test_before_the_gain_never_skips_a_needed_row() {
+        let mut rng = SplitMix64::new(31);
+        let (mut kept_at_zero, mut skipped_below) = (0, 0);
+        let cases = 20000;
+        for case in 0..cases {
+            let dof = 1 + (rng.next_u64() % 8) as usize;
+            let spread = 10f64.powf(rng.uniform(-3.0, 3.0));
+            let mut state = RobotCapsuleState {
+                capsule: Capsule::sphere(Vec3::zeros(), 0.0),
+                motion: CapsuleMotion::default(),
+                jac_a: PointJacobian::zeros(),
+                jac_b: PointJacobian::zeros(),
+                bias_a: Vec3::zeros(),
+                bias_b: Vec3::zeros(),
+                moving: true,
+                refined: true,
+            };
+            let mut a = JointMatrix::zeros();
+            let mut u_ref = JointVector::zeros();
+            for j in 0..dof {
+                for r in 0..3 {
+                    state.jac_a[(r, j)] = rng.uniform(-2.0, 2.0);
+                    state.jac_b[(r, j)] = rng.uniform(-2.0, 2.0);
+                }
+                for k in 0..dof {
+                    a[(k, j)] = rng.uniform(-1.0, 1.0) * spread.powf(rng.uniform(-1.0, 1.0));
+                }
+                u_ref[j] = rng.uniform(-100.0, 100.0);
+            }
+            let robot = Capsule::new(vec3(&mut rng, 1.0), vec3(&mut rng, 1.0), 0.1);
+            let human = Capsule::new(vec3(&mut rng, 2.0), vec3(&mut rng, 2.0), 0.1);
+            let contact = capsule_distance(&robot, &human);
+            let kappa = rng.uniform(0.01, 20.0);
+            let (_, gain) = gain_along_normal(&state, &contact, &a);
+            let exact_input = (gain * kappa).dot(&u_ref);
+            let input = EndpointInput::of(&state, &(a * u_ref), &(a.abs() * u_ref.abs()));
+            let (input_rate, input_bound) = input.along(&contact, kappa);
+            let horizon = rng.uniform(0.001, 1.0);
+            let rate_offset = rng.uniform(-10.0, 10.0);
+            let dev = if case % 2 == 0 {
+                0.0
+            } else {
+                rng.uniform(0.0, 1.0)
+            };
+            let zero_phi = -(horizon * (rate_offset + exact_input)) - dev;
+            let terms = |phi: f64| PairTerms {
+                phi,
+                rate_offset,
+                dphi_ddot: -kappa,
+                input_rate,
+                input_bound,
+                uncertainty: Uncertainty {
+                    next: dev,
+                    ..Uncertainty::default()
+                },
+            };
+            for ulps in -4i64..=4 {
+                let phi = f64::from_bits((zero_phi.to_bits() as i64 + ulps) as u64);
+                let exact = phi + horizon * (rate_offset + exact_input) + dev;
+                if exact >= 0.0 {
+                    kept_at_zero += 1;
+                    assert!(
+                        terms(phi).forward_may_reach_zero(horizon),
+                        "case {case}: exact {exact:e} >= 0 skipped"
+                    );
+                }
+            }
+            let scale = zero_phi.abs() + horizon * (rate_offset.abs() + input_bound) + dev;
+            let below = zero_phi - 1e-6 * scale;
+            skipped_below += !terms(below).forward_may_reach_zero(horizon) as usize;
+        }
+        assert!(kept_at_zero > cases, "only {kept_at_zero} cases at zero");
+        assert_eq!(skipped_below, cases, "cases below zero kept");
+    }
 
     /// Whether a robot closing at `v0` (m/s) on a human approaching at `human` (m/s) stops
     /// closing before the `gap` (m) is used up, braking at `decel` from the next sample of
