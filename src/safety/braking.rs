@@ -105,7 +105,7 @@ pub(super) fn brake(
     // rows (a no-approach row can contradict a joint coming back from past its limit).
     let joint_rows = &rows[..hard.map_or(0, |h| h.joint_rows.min(rows.len()))];
     let mut solve = |rows: &[LinearConstraint]| {
-        qp.solve(&map.a, &wanted, rows, &bounds.lo, &bounds.hi)
+        qp.solve_control(&map.a, &wanted, rows, &bounds.lo, &bounds.hi)
             .ok()
             .map(|solution| solution.u)
             .filter(|u| answer_keeps(u, rows, bounds))

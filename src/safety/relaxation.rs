@@ -261,7 +261,7 @@ impl Ladder<'_> {
     fn solve_rows(&mut self, relaxed: bool) -> Option<SafeControl> {
         self.record.solves += 1;
         let terms = self.terms;
-        let solved = self.qp.solve(
+        let solved = self.qp.solve_control(
             terms.weight,
             terms.u_ref,
             self.rows.rows(),

@@ -7,7 +7,7 @@
 //! blocking one. Exact and finite for a positive definite `Q`, and it proves infeasibility: a
 //! violated row that depends on the working set with no positive multiplier to trade.
 
-use super::rows::{Metric, PaddedCholesky, RowSet};
+use super::rows::{LeadingCholesky, Metric, RowSet};
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
 /// Relative size below which a row counts as depending on the working set (and a dual
@@ -27,25 +27,29 @@ pub(super) enum DualOutcome {
     Stuck,
 }
 
-/// The rows held active, with their multipliers (at most `n`: a row joins only when
-/// independent of the others).
+/// The rows held active, with their multipliers and their `Q^-1 a` (at most `n`: a row
+/// joins only when independent of the others).
 #[derive(Default)]
 struct WorkingSet {
     rows: [usize; MAX_DOF],
     multiplier: [f64; MAX_DOF],
+    /// `Q^-1 a_i` of each working row, solved once when it joins.
+    inverse_dir: [JointVector; MAX_DOF],
     count: usize,
 }
 
 impl WorkingSet {
-    fn push(&mut self, row: usize, multiplier: f64) {
+    fn push(&mut self, row: usize, multiplier: f64, inverse_dir: JointVector) {
         self.rows[self.count] = row;
         self.multiplier[self.count] = multiplier;
+        self.inverse_dir[self.count] = inverse_dir;
         self.count += 1;
     }
 
     fn remove(&mut self, k: usize) {
         self.rows.copy_within(k + 1..self.count, k);
         self.multiplier.copy_within(k + 1..self.count, k);
+        self.inverse_dir.copy_within(k + 1..self.count, k);
         self.count -= 1;
     }
 
@@ -117,7 +121,7 @@ fn add_row(
         if steps.taken > steps.budget {
             return Err(DualOutcome::CapReached);
         }
-        let (z, r) = step_directions(rows, metric, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
+        let (z, r) = step_directions(rows, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
         let length = step_length(rows, working, p, du, &z, &r, p_gain);
         if length.dependent && length.blocking.is_none() {
             return Err(DualOutcome::Infeasible);
@@ -132,7 +136,7 @@ fn add_row(
         added += t;
         if length.full <= length.partial() {
             // Never with n rows working: `p` then counts as dependent, `full` is infinite.
-            working.push(p, added);
+            working.push(p, added, w_p);
             return Ok(());
         }
         working.remove(length.blocking.map_or(0, |(k, _)| k));
@@ -144,13 +148,13 @@ fn add_row(
 /// `w_p = Q^-1 a_p`. `None` when the working set's Schur complement is not positive definite.
 fn step_directions(
     rows: &RowSet,
-    metric: &Metric,
     working: &WorkingSet,
     p: usize,
     w_p: &JointVector,
 ) -> Option<(JointVector, JointVector)> {
     let count = working.count;
-    let (w, schur) = schur_complement(rows, metric, working.active());
+    let w = &working.inverse_dir;
+    let schur = schur_factor(rows, working.active(), w);
     let mut coupling = JointVector::zeros();
     for (k, wk) in w.iter().enumerate().take(count) {
         coupling[k] = wk.dot(&rows.dir[p]);
@@ -216,18 +220,29 @@ fn schur_complement(
     rows: &RowSet,
     metric: &Metric,
     active: &[usize],
-) -> ([JointVector; MAX_DOF], Option<PaddedCholesky>) {
+) -> ([JointVector; MAX_DOF], Option<LeadingCholesky>) {
     let mut w = [JointVector::zeros(); MAX_DOF];
     for (r, &i) in active.iter().enumerate() {
         w[r] = metric.solve(&rows.dir[i]);
     }
+    let schur = schur_factor(rows, active, &w);
+    (w, schur)
+}
+
+/// The factor of the Schur complement `S_ij = a_i^T w_j` of the rows of `active`, with
+/// `w_j = Q^-1 a_j` given (identity-padded; `None` when not positive definite).
+fn schur_factor(
+    rows: &RowSet,
+    active: &[usize],
+    w: &[JointVector; MAX_DOF],
+) -> Option<LeadingCholesky> {
     let mut schur = JointMatrix::identity();
     for (r, &i) in active.iter().enumerate() {
         for (c, wc) in w.iter().enumerate().take(active.len()) {
             schur[(r, c)] = rows.dir[i].dot(wc);
         }
     }
-    (w, PaddedCholesky::new(schur))
+    LeadingCholesky::new(schur, active.len())
 }
 
 /// Minimum of `du^T Q du` with the rows of `active` held as equalities: `du = -sum w_i l_i`,

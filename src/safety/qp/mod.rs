@@ -179,6 +179,17 @@ impl QpSolution {
     }
 }
 
+/// The control of a solve without its multipliers ([`SafeControlQp::solve_control`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QpControl {
+    /// Optimal control (entries past `n` are zero).
+    pub u: JointVector,
+    /// Method that produced it.
+    pub path: QpPath,
+    /// Dual active-set steps or interior-point iterations (0 for the other paths).
+    pub iterations: u32,
+}
+
 /// Why the QP has no answer.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum QpError {
@@ -262,41 +273,70 @@ impl SafeControlQp {
         lo: &JointVector,
         hi: &JointVector,
     ) -> Result<QpSolution, QpError> {
+        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
+        Ok(self.solution(u_ref, &du, path, iterations))
+    }
+
+    /// [`SafeControlQp::solve`] without the multipliers: the control, the method and its
+    /// iterations (what a caller that only applies the control needs, without assembling
+    /// [`QpSolution`]'s multiplier arrays). The control is the same, bit for bit.
+    pub fn solve_control(
+        &mut self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<QpControl, QpError> {
+        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
+        Ok(QpControl {
+            u: control(u_ref, &du, self.n),
+            path,
+            iterations,
+        })
+    }
+
+    /// The modification `du`, the method and its iterations; the multipliers stay in `rows`.
+    fn solve_modification(
+        &mut self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<(JointVector, QpPath, u32), QpError> {
         self.validate_input(q, u_ref, rows, lo, hi)?;
         let metric = Metric::factor(q, self.n)?;
         let tol = self.settings.tolerance;
         self.rows.load(u_ref, rows, lo, hi, tol)?;
         let Some(candidate) = closed_form::farthest_violated_row(&self.rows, &metric, tol) else {
             self.rows.clear_multipliers();
-            return Ok(self.solution(u_ref, &JointVector::zeros(), QpPath::Unconstrained, 0));
+            return Ok((JointVector::zeros(), QpPath::Unconstrained, 0));
         };
         let Some(interior_point) = self.interior_point.as_mut() else {
-            return self.solve_exactly(u_ref, &metric, candidate);
+            return self.solve_exactly(&metric, candidate);
         };
         let (du, iterations) = interior_point.solve(q, &metric, &mut self.rows)?;
-        Ok(self.solution(u_ref, &du, QpPath::InteriorPoint, iterations))
+        Ok((du, QpPath::InteriorPoint, iterations))
     }
 
     /// The bounded methods of [`QpMethod::Auto`]: the closed form onto `candidate`, the
     /// farthest violated row, else the dual active set within its step cap.
     fn solve_exactly(
         &mut self,
-        u_ref: &JointVector,
         metric: &Metric,
         candidate: usize,
-    ) -> Result<QpSolution, QpError> {
+    ) -> Result<(JointVector, QpPath, u32), QpError> {
         let tol = self.settings.tolerance;
         if let Some(du) = closed_form::project_onto_row(&mut self.rows, metric, candidate, tol) {
-            return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
+            return Ok((du, QpPath::ClosedForm, 0));
         }
         let cap = self
             .settings
             .max_active_set_steps
             .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n));
         match dual_active_set::solve(&mut self.rows, metric, tol, cap) {
-            DualOutcome::Solved(du, steps) => {
-                Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
-            }
+            DualOutcome::Solved(du, steps) => Ok((du, QpPath::ActiveSet, steps)),
             DualOutcome::Infeasible => Err(QpError::Infeasible),
             DualOutcome::CapReached => Err(QpError::StepCapReached(cap)),
             DualOutcome::Stuck => Err(QpError::NumericallyStuck),
@@ -342,10 +382,7 @@ impl SafeControlQp {
     /// Assembles the solution, converting unit-row multipliers to the caller's row scaling.
     fn solution(&self, u_ref: &JointVector, du: &JointVector, path: QpPath, it: u32) -> QpSolution {
         let n = self.n;
-        let mut u = JointVector::zeros();
-        for j in 0..n {
-            u[j] = u_ref[j] + du[j];
-        }
+        let u = control(u_ref, du, n);
         let row_count = self.rows.n_general;
         let mut row_multipliers = [0.0; MAX_QP_ROWS];
         for (i, m) in row_multipliers.iter_mut().enumerate().take(row_count) {
@@ -369,6 +406,15 @@ impl SafeControlQp {
             row_count,
         }
     }
+}
+
+/// `u_ref + du` in the first `n` entries, zero past them.
+fn control(u_ref: &JointVector, du: &JointVector, n: usize) -> JointVector {
+    let mut u = JointVector::zeros();
+    for j in 0..n {
+        u[j] = u_ref[j] + du[j];
+    }
+    u
 }
 
 /// An error unless the leading `n x n` block of `q` is finite and symmetric to

@@ -27,6 +27,13 @@ pub(super) struct RowSet {
     pub(super) norm: Vec<f64>,
     /// KKT multipliers of the unit rows, written by the method that solved.
     pub(super) multiplier: Vec<f64>,
+    /// The caller's row `a` each general row was last normalised from, and `a^T u_ref` for
+    /// [`RowSet::loaded_reference`]: a row loaded again with the same `a` and `u_ref` (the
+    /// relaxation ladder changes only right-hand sides) reuses them, bit for bit.
+    source: Vec<JointVector>,
+    reference_dot: Vec<f64>,
+    /// The `u_ref` of the last load (`None` before the first).
+    loaded_reference: Option<JointVector>,
 }
 
 impl RowSet {
@@ -41,6 +48,9 @@ impl RowSet {
             rhs: vec![UNUSED_ROW_RHS; total],
             norm: vec![0.0; total],
             multiplier: vec![0.0; total],
+            source: vec![JointVector::zeros(); max_rows],
+            reference_dot: vec![0.0; max_rows],
+            loaded_reference: None,
         }
     }
 
@@ -48,6 +58,10 @@ impl RowSet {
         self.dir[i] = JointVector::zeros();
         self.rhs[i] = UNUSED_ROW_RHS;
         self.norm[i] = 0.0;
+        if i < self.max_rows {
+            // A zero source never matches a used row again without normalising.
+            self.source[i] = JointVector::zeros();
+        }
     }
 
     /// Whether row `i` constrains anything.
@@ -56,6 +70,7 @@ impl RowSet {
     }
 
     /// `dir_i^T du - rhs_i`: positive means violated (units of `u`).
+    #[inline]
     pub(super) fn violation(&self, i: usize, du: &JointVector) -> f64 {
         self.dir[i].dot(du) - self.rhs[i]
     }
@@ -99,7 +114,14 @@ impl RowSet {
         for i in rows.len()..previous.max(rows.len()) {
             self.set_unused(i);
         }
+        let same_reference = self.loaded_reference.is_some_and(|r| same_bits(&r, u_ref));
+        self.loaded_reference = Some(*u_ref);
         for (i, row) in rows.iter().enumerate() {
+            if same_reference && self.is_used(i) && same_bits(&self.source[i], &row.a) {
+                // Only the right-hand side changed: the same division as below.
+                self.rhs[i] = (row.b - self.reference_dot[i]) / self.norm[i];
+                continue;
+            }
             self.load_general_row(i, row, u_ref, tol)?;
         }
         for j in 0..n {
@@ -119,7 +141,8 @@ impl RowSet {
         let mut a = JointVector::zeros();
         a.rows_mut(0, self.n).copy_from(&row.a.rows(0, self.n));
         let norm = a.norm();
-        let slack = row.b - a.rows(0, self.n).dot(&u_ref.rows(0, self.n));
+        let reference_dot = a.rows(0, self.n).dot(&u_ref.rows(0, self.n));
+        let slack = row.b - reference_dot;
         // A zero row is either always true or never true: no geometry to hand to a solver.
         if norm == 0.0 {
             self.set_unused(i);
@@ -132,6 +155,8 @@ impl RowSet {
         self.dir[i] = a / norm;
         self.rhs[i] = slack / norm;
         self.norm[i] = norm;
+        self.source[i] = row.a;
+        self.reference_dot[i] = reference_dot;
         Ok(())
     }
 
@@ -149,28 +174,241 @@ impl RowSet {
     }
 }
 
+/// Whether `x` and `y` hold the same bits in every entry (`-0.0` differs from `0.0`).
+fn same_bits(x: &JointVector, y: &JointVector) -> bool {
+    x.iter()
+        .zip(y.iter())
+        .all(|(a, b)| a.to_bits() == b.to_bits())
+}
+
 /// Factor of a symmetric positive definite `n x n` block padded to 8x8.
 pub(super) type PaddedCholesky = Cholesky<f64, nalgebra::Const<MAX_DOF>>;
 
+/// Cholesky factor of the leading `count x count` block of a symmetric matrix (the dual
+/// active set's Schur complements, `count <= n`), factored and solved in nalgebra's order of
+/// operations: the factor and every solve are those of [`PaddedCholesky`] on the
+/// identity-padded matrix (up to the sign of an exact zero), without touching the padding.
+pub(super) struct LeadingCholesky {
+    /// Lower factor in the leading block (the rest is left as given).
+    l: JointMatrix,
+    count: usize,
+}
+
+impl LeadingCholesky {
+    /// Factors the leading `count x count` block of `m` (only its lower triangle is read);
+    /// `None` when it is not positive definite.
+    pub(super) fn new(mut m: JointMatrix, count: usize) -> Option<Self> {
+        for j in 0..count {
+            for k in 0..j {
+                let factor = -m[(j, k)];
+                for i in j..count {
+                    m[(i, j)] += factor * m[(i, k)];
+                }
+            }
+            let diag = m[(j, j)];
+            // As nalgebra: a zero, negative or NaN pivot is no factor.
+            if diag == 0.0 || diag.is_nan() || diag < 0.0 {
+                return None;
+            }
+            let denom = diag.sqrt();
+            m[(j, j)] = denom;
+            for i in j + 1..count {
+                m[(i, j)] /= denom;
+            }
+        }
+        Some(Self { l: m, count })
+    }
+
+    /// The solution `x` of `M x = b` in the first `count` entries; the others are `b`'s.
+    pub(super) fn solve(&self, b: &JointVector) -> JointVector {
+        let (l, count) = (&self.l, self.count);
+        let mut x = *b;
+        for i in 0..count {
+            let coeff = x[i] / l[(i, i)];
+            x[i] = coeff;
+            for r in i + 1..count {
+                x[r] += -coeff * l[(r, i)];
+            }
+        }
+        for i in (0..count).rev() {
+            let mut dot = 0.0;
+            for r in i + 1..count {
+                dot += l[(r, i)] * x[r];
+            }
+            x[i] = (x[i] - dot) / l[(i, i)];
+        }
+        x
+    }
+}
+
 /// Factorised metric `Q` (leading `n x n` block, identity padding so the 8x8 factor exists).
+///
+/// An exact identity block (the weight of an acceleration robot) is not factored: its
+/// Cholesky factor is the identity, whose solve returns `v` unchanged.
 pub(super) struct Metric {
-    chol: PaddedCholesky,
+    /// `None`: `Q` is the identity.
+    chol: Option<PaddedCholesky>,
 }
 
 impl Metric {
     /// Factors the leading `n x n` block of `q`; an error when it is not positive definite.
     pub(super) fn factor(q: &JointMatrix, n: usize) -> Result<Self, QpError> {
+        let identity = (0..n).all(|i| (0..n).all(|j| q[(i, j)] == if i == j { 1.0 } else { 0.0 }));
+        if identity {
+            return Ok(Metric { chol: None });
+        }
         let mut padded = JointMatrix::identity();
         padded
             .view_mut((0, 0), (n, n))
             .copy_from(&q.view((0, 0), (n, n)));
         Cholesky::new(padded)
-            .map(|chol| Metric { chol })
+            .map(|chol| Metric { chol: Some(chol) })
             .ok_or_else(|| QpError::InvalidProblem("Q is not positive definite".into()))
     }
 
     /// `Q^-1 v`.
+    #[inline]
     pub(super) fn solve(&self, v: &JointVector) -> JointVector {
-        self.chol.solve(v)
+        match &self.chol {
+            Some(chol) => chol.solve(v),
+            None => *v,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    fn bits(v: &JointVector) -> [u64; MAX_DOF] {
+        std::array::from_fn(|j| v[j].to_bits())
+    }
+
+    /// A random symmetric positive definite matrix in the leading `count x count` block
+    /// (`G G^T + eps I`, sometimes nearly singular), zero elsewhere.
+    fn spd(rng: &mut SplitMix64, count: usize) -> JointMatrix {
+        let mut g = JointMatrix::zeros();
+        for i in 0..count {
+            for j in 0..count {
+                g[(i, j)] = rng.uniform(-2.0, 2.0);
+            }
+        }
+        let eps = if rng.next_u64().is_multiple_of(4) {
+            1e-9
+        } else {
+            0.1
+        };
+        let mut m = g * g.transpose();
+        for i in 0..count {
+            m[(i, i)] += eps;
+        }
+        m
+    }
+
+    /// The leading-block factor answers, in the first `count` entries, exactly what nalgebra's
+    /// Cholesky of the identity-padded matrix answers (the order of operations is the same),
+    /// and refuses the same matrices (indefinite ones included).
+    #[test]
+    fn leading_cholesky_solves_bit_for_bit_like_the_padded_one() {
+        let mut rng = SplitMix64::new(17);
+        let (mut solved, mut refused) = (0, 0);
+        for trial in 0..4000 {
+            let count = 1 + trial % 6;
+            let mut m = spd(&mut rng, count);
+            if trial.is_multiple_of(7) {
+                // Indefinite: a negative pivot somewhere.
+                let k = (rng.next_u64() as usize) % count;
+                m[(k, k)] = -m[(k, k)] - 0.5;
+            }
+            let mut padded = JointMatrix::identity();
+            padded
+                .view_mut((0, 0), (count, count))
+                .copy_from(&m.view((0, 0), (count, count)));
+            let reference = PaddedCholesky::new(padded);
+            let leading = LeadingCholesky::new(m, count);
+            assert_eq!(reference.is_some(), leading.is_some(), "trial {trial}");
+            let (Some(reference), Some(leading)) = (reference, leading) else {
+                refused += 1;
+                continue;
+            };
+            let mut b = JointVector::zeros();
+            for j in 0..count {
+                b[j] = rng.uniform(-5.0, 5.0);
+            }
+            let (x, y) = (reference.solve(&b), leading.solve(&b));
+            assert_eq!(bits(&x)[..count], bits(&y)[..count], "trial {trial}");
+            solved += 1;
+        }
+        assert!(
+            solved > 2000 && refused > 200,
+            "{solved} solved, {refused} refused"
+        );
+    }
+
+    /// The identity metric's solve is the Cholesky solve of the identity, bit for bit, and a
+    /// metric that is not the identity is still factored.
+    #[test]
+    fn identity_metric_solves_like_its_factor() {
+        let mut rng = SplitMix64::new(3);
+        let chol = PaddedCholesky::new(JointMatrix::identity()).unwrap();
+        for n in 1..=MAX_DOF {
+            let metric = Metric::factor(&JointMatrix::identity(), n).unwrap();
+            assert!(metric.chol.is_none());
+            for _ in 0..200 {
+                let v =
+                    JointVector::from_fn(|j, _| if j < n { rng.uniform(-3.0, 3.0) } else { 0.0 });
+                assert_eq!(bits(&metric.solve(&v)), bits(&chol.solve(&v)));
+            }
+        }
+        let mut q = JointMatrix::identity();
+        q[(0, 1)] = 0.25;
+        q[(1, 0)] = 0.25;
+        assert!(Metric::factor(&q, 2).unwrap().chol.is_some());
+    }
+
+    /// Loading rows again with other right-hand sides (what the relaxation ladder does) gives
+    /// the rows a fresh row set gives, bit for bit, and so does a changed `a` or `u_ref`.
+    #[test]
+    fn reloaded_rows_equal_freshly_loaded_ones() {
+        let (n, max_rows) = (6, 12);
+        let mut rng = SplitMix64::new(11);
+        let mut reused = RowSet::new(n, max_rows);
+        let random = |rng: &mut SplitMix64| {
+            JointVector::from_fn(|j, _| if j < n { rng.uniform(-2.0, 2.0) } else { 0.0 })
+        };
+        let lo = JointVector::repeat(-1.0);
+        let hi = JointVector::repeat(1.0);
+        let mut u_ref = random(&mut rng);
+        let mut rows: Vec<LinearConstraint> = (0..8)
+            .map(|_| LinearConstraint::new(random(&mut rng), rng.uniform(-1.0, 1.0)))
+            .collect();
+        for round in 0..300 {
+            match round % 5 {
+                0 => u_ref = random(&mut rng),
+                1 => {
+                    let k = (rng.next_u64() as usize) % rows.len();
+                    rows[k].a = random(&mut rng);
+                }
+                2 => rows.truncate(3 + (rng.next_u64() as usize) % 5),
+                3 => {
+                    while rows.len() < 8 {
+                        rows.push(LinearConstraint::new(random(&mut rng), 0.3));
+                    }
+                }
+                _ => {}
+            }
+            for row in rows.iter_mut() {
+                row.b = rng.uniform(-1.0, 1.0);
+            }
+            let mut fresh = RowSet::new(n, max_rows);
+            fresh.load(&u_ref, &rows, &lo, &hi, 1e-9).unwrap();
+            reused.load(&u_ref, &rows, &lo, &hi, 1e-9).unwrap();
+            for i in fresh.live_rows() {
+                assert_eq!(bits(&fresh.dir[i]), bits(&reused.dir[i]), "round {round}");
+                assert_eq!(fresh.rhs[i].to_bits(), reused.rhs[i].to_bits());
+                assert_eq!(fresh.norm[i].to_bits(), reused.norm[i].to_bits());
+            }
+        }
     }
 }
