@@ -39,6 +39,9 @@ pub struct SolveRecord {
     /// `2 (2 + ceil(log2(eta_relaxations + 1)))`: the strict level, "no worse" and a
     /// bisection between them, over all rows and then over the critical pair's.
     pub solves: u32,
+    /// How many levels were found infeasible without a solve: the certificate of an earlier
+    /// infeasible level still proved them so (not counted in `solves`).
+    pub proven_infeasible: u32,
     /// How many of them stopped at the dual active set's step cap (a level counted as not
     /// solved).
     pub capped: u32,
@@ -259,8 +262,18 @@ impl Ladder<'_> {
     /// (or whose working set rounding broke) counts as not solved, like an infeasible one: the
     /// ladder goes on to a weaker level, and in the end to the safe stop.
     fn solve_rows(&mut self, relaxed: bool) -> Option<SafeControl> {
-        self.record.solves += 1;
         let terms = self.terms;
+        // A stricter level's contradiction that persists at this level's bounds: the solve
+        // could only fail or answer a control that `answer_keeps` rejects.
+        let (u_ref, lo, hi) = (terms.u_ref, &terms.bounds.lo, &terms.bounds.hi);
+        if self
+            .qp
+            .proves_infeasible(u_ref, self.rows.rows(), lo, hi, ANSWER_SLACK)
+        {
+            self.record.proven_infeasible += 1;
+            return None;
+        }
+        self.record.solves += 1;
         let solved = self.qp.solve_control(
             terms.weight,
             terms.u_ref,

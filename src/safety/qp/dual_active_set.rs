@@ -18,13 +18,45 @@ const DEPENDENCE_TOLERANCE: f64 = 1e-12;
 pub(super) enum DualOutcome {
     /// The optimal modification and the steps it took.
     Solved(JointVector, u32),
-    /// The rows contradict each other or the bounds.
-    Infeasible,
+    /// The rows contradict each other or the bounds, as the certificate shows.
+    Infeasible(Certificate),
     /// The step cap was reached before the optimum.
     CapReached,
     /// Rounding broke the working set's independence (its Schur complement is not positive
     /// definite).
     Stuck,
+}
+
+/// Farkas certificate of infeasibility: weights `y_i >= 0` on some rows with
+/// `sum y_i dir_i = 0` (up to rounding) and `sum y_i rhs_i < 0`, so no `du` keeps them all.
+/// It stays a proof for other right-hand sides of the same rows while that sum stays
+/// negative enough (see `SafeControlQp::proves_infeasible`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Certificate {
+    /// Rows of the combination (the violated row and the working rows).
+    pub(super) rows: [usize; MAX_DOF + 1],
+    /// Their weights.
+    pub(super) weight: [f64; MAX_DOF + 1],
+    /// How many there are.
+    pub(super) count: usize,
+}
+
+impl Certificate {
+    /// The violated row `p`, dependent on the working rows with coefficients `r` of which
+    /// none is positive: `a_p - sum r_k a_k = 0`.
+    fn of_dependent_row(p: usize, working: &WorkingSet, r: &JointVector) -> Self {
+        let mut certificate = Certificate {
+            rows: [p; MAX_DOF + 1],
+            weight: [0.0; MAX_DOF + 1],
+            count: 1 + working.count,
+        };
+        certificate.weight[0] = 1.0;
+        for k in 0..working.count {
+            certificate.rows[1 + k] = working.rows[k];
+            certificate.weight[1 + k] = (-r[k]).max(0.0);
+        }
+        certificate
+    }
 }
 
 /// The rows held active, with their multipliers and their `Q^-1 a` (at most `n`: a row
@@ -105,6 +137,8 @@ fn most_violated_outside(
 
 /// Steps primal and dual until violated row `p` joins the working set, removing the rows
 /// whose multipliers reach zero on the way. `Err` carries the verdict when it cannot join.
+// The verdict carries the certificate by value: boxing it would allocate on the hot path.
+#[allow(clippy::result_large_err)]
 fn add_row(
     rows: &RowSet,
     metric: &Metric,
@@ -124,7 +158,9 @@ fn add_row(
         let (z, r) = step_directions(rows, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
         let length = step_length(rows, working, p, du, &z, &r, p_gain);
         if length.dependent && length.blocking.is_none() {
-            return Err(DualOutcome::Infeasible);
+            return Err(DualOutcome::Infeasible(Certificate::of_dependent_row(
+                p, working, &r,
+            )));
         }
         let t = length.full.min(length.partial());
         if !length.dependent {

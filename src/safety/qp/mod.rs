@@ -34,7 +34,7 @@ use thiserror::Error;
 
 use crate::builder::settings_with_setters;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
-use dual_active_set::DualOutcome;
+use dual_active_set::{Certificate, DualOutcome};
 use interior_point::InteriorPoint;
 use rows::{Metric, RowSet};
 
@@ -220,6 +220,9 @@ pub struct SafeControlQp {
     rows: RowSet,
     /// Built only for [`QpMethod::InteriorPointOnly`].
     interior_point: Option<InteriorPoint>,
+    /// The certificate of the last solve the dual active set found infeasible, with the
+    /// generation of the row directions it holds for.
+    infeasibility: Option<(Certificate, u64)>,
 }
 
 impl std::fmt::Debug for SafeControlQp {
@@ -256,6 +259,7 @@ impl SafeControlQp {
             interior_point,
             settings,
             rows: RowSet::new(n, max_rows),
+            infeasibility: None,
         })
     }
 
@@ -337,10 +341,78 @@ impl SafeControlQp {
             .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n));
         match dual_active_set::solve(&mut self.rows, metric, tol, cap) {
             DualOutcome::Solved(du, steps) => Ok((du, QpPath::ActiveSet, steps)),
-            DualOutcome::Infeasible => Err(QpError::Infeasible),
+            DualOutcome::Infeasible(certificate) => {
+                self.infeasibility = Some((certificate, self.rows.generation));
+                Err(QpError::Infeasible)
+            }
             DualOutcome::CapReached => Err(QpError::StepCapReached(cap)),
             DualOutcome::Stuck => Err(QpError::NumericallyStuck),
         }
+    }
+
+    /// Whether the last infeasible solve's certificate proves that no `u` keeps `rows` (the
+    /// rows of that solve, each with the same `a`; any right-hand sides), `lo <= u <= hi`
+    /// and the same `u_ref`, even with each row and bound loosened by
+    /// `relative_slack (1 + |bound|)` (the bound in units of `u`, a row measured along its
+    /// unit direction): then [`SafeControlQp::solve`] can only fail or answer a `u` that
+    /// breaks one of them by more, and need not run. Costs one pass over the certificate's
+    /// at most `n + 1` rows; `false` whenever it cannot tell.
+    pub fn proves_infeasible(
+        &self,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+        relative_slack: f64,
+    ) -> bool {
+        let Some((certificate, generation)) = &self.infeasibility else {
+            return false;
+        };
+        let loaded = &self.rows;
+        if *generation != loaded.generation || rows.len() != loaded.n_general {
+            return false;
+        }
+        let (n, max_rows) = (self.n, loaded.max_rows);
+        // gap = -sum y_i rhs_i; residual = sum y_i dir_i; allowed = sum y_i slack_i.
+        let (mut gap, mut allowed) = (0.0, 0.0);
+        let mut residual = JointVector::zeros();
+        for (&i, &y) in certificate
+            .rows
+            .iter()
+            .zip(&certificate.weight)
+            .take(certificate.count)
+        {
+            let (rhs, bound) = if i < max_rows {
+                if i >= rows.len() || !loaded.loaded_from(i, &rows[i].a, u_ref) {
+                    return false;
+                }
+                let b = rows[i].b;
+                (loaded.reloaded_rhs(i, b), b / loaded.norm[i])
+            } else if i < max_rows + n {
+                let j = i - max_rows;
+                (hi[j] - u_ref[j], hi[j])
+            } else {
+                let j = i - max_rows - n;
+                (u_ref[j] - lo[j], lo[j])
+            };
+            if !loaded.is_used(i) {
+                return false;
+            }
+            gap -= y * rhs;
+            allowed += y * relative_slack * (1.0 + bound.abs());
+            residual += loaded.dir[i] * y;
+        }
+        // |residual^T du| over every u within its slack of the box.
+        let reach = (0..n)
+            .map(|j| {
+                let widest = (hi[j] - u_ref[j]).abs().max((u_ref[j] - lo[j]).abs());
+                let slack = relative_slack * (1.0 + lo[j].abs().max(hi[j].abs()));
+                residual[j].abs() * (widest + slack)
+            })
+            .sum::<f64>();
+        // Some row then misses by more than twice its slack: a margin for rounding.
+        let proven = gap - reach > 2.0 * allowed;
+        proven && gap.is_finite() && reach.is_finite()
     }
 
     fn validate_input(
@@ -432,4 +504,73 @@ fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// Random problems of `rows` rows in 6 variables, infeasible at first; then the same rows
+    /// with loosened right-hand sides. Wherever the first solve's certificate claims the
+    /// loosened problem infeasible, the interior-point solver (an independent method) finds it
+    /// infeasible too and the dual active set answers nothing; the claim is made for some of
+    /// the loosened problems and for none of those the dual active set solves.
+    #[test]
+    fn infeasibility_certificate_only_claims_infeasible_problems() {
+        let n = 6;
+        let mut rng = SplitMix64::new(23);
+        let mut exact = SafeControlQp::new(n, 16, QpSettings::default()).unwrap();
+        let reference_settings = QpSettings::default().method(QpMethod::InteriorPointOnly);
+        let mut reference = SafeControlQp::new(n, 16, reference_settings).unwrap();
+        let weight = JointMatrix::identity();
+        let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+        let random = |rng: &mut SplitMix64, scale: f64| {
+            JointVector::from_fn(|j, _| {
+                if j < n {
+                    rng.uniform(-scale, scale)
+                } else {
+                    0.0
+                }
+            })
+        };
+        let (mut claimed, mut solved, mut infeasible_starts) = (0, 0, 0);
+        for _ in 0..400 {
+            let u_ref = random(&mut rng, 0.5);
+            // Rows that ask a^T u <= -c with c large: often contradictory with the box.
+            let mut rows: Vec<LinearConstraint> = (0..8)
+                .map(|_| {
+                    let a = random(&mut rng, 1.0);
+                    let b = -rng.uniform(0.0, 2.0) * a.norm();
+                    LinearConstraint::new(a, b)
+                })
+                .collect();
+            if exact.solve(&weight, &u_ref, &rows, &lo, &hi) != Err(QpError::Infeasible) {
+                continue;
+            }
+            infeasible_starts += 1;
+            for _ in 0..6 {
+                let loosen = rng.uniform(0.0, 1.5);
+                for row in rows.iter_mut() {
+                    row.b += loosen * rng.next_f64() * row.a.norm();
+                }
+                let claim = exact.proves_infeasible(&u_ref, &rows, &lo, &hi, 1e-8);
+                let answer = exact.solve(&weight, &u_ref, &rows, &lo, &hi);
+                if claim {
+                    claimed += 1;
+                    assert!(answer.is_err(), "claimed infeasible, solved: {answer:?}");
+                    let independent = reference.solve(&weight, &u_ref, &rows, &lo, &hi);
+                    assert_eq!(independent, Err(QpError::Infeasible));
+                }
+                if answer.is_ok() {
+                    solved += 1;
+                    break;
+                }
+            }
+        }
+        assert!(
+            infeasible_starts > 50 && claimed > 20 && solved > 20,
+            "{infeasible_starts} infeasible starts, {claimed} claims, {solved} solved"
+        );
+    }
 }

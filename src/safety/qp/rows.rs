@@ -34,6 +34,9 @@ pub(super) struct RowSet {
     reference_dot: Vec<f64>,
     /// The `u_ref` of the last load (`None` before the first).
     loaded_reference: Option<JointVector>,
+    /// Changes whenever a general row's direction does (an infeasibility certificate of
+    /// these directions is only valid while it stays).
+    pub(super) generation: u64,
 }
 
 impl RowSet {
@@ -51,6 +54,7 @@ impl RowSet {
             source: vec![JointVector::zeros(); max_rows],
             reference_dot: vec![0.0; max_rows],
             loaded_reference: None,
+            generation: 0,
         }
     }
 
@@ -61,6 +65,7 @@ impl RowSet {
         if i < self.max_rows {
             // A zero source never matches a used row again without normalising.
             self.source[i] = JointVector::zeros();
+            self.generation += 1;
         }
     }
 
@@ -119,7 +124,7 @@ impl RowSet {
         for (i, row) in rows.iter().enumerate() {
             if same_reference && self.is_used(i) && same_bits(&self.source[i], &row.a) {
                 // Only the right-hand side changed: the same division as below.
-                self.rhs[i] = (row.b - self.reference_dot[i]) / self.norm[i];
+                self.rhs[i] = self.reloaded_rhs(i, row.b);
                 continue;
             }
             self.load_general_row(i, row, u_ref, tol)?;
@@ -157,7 +162,22 @@ impl RowSet {
         self.norm[i] = norm;
         self.source[i] = row.a;
         self.reference_dot[i] = reference_dot;
+        self.generation += 1;
         Ok(())
+    }
+
+    /// Whether general row `i` was last loaded from `a` with `u_ref` (then only its
+    /// right-hand side can differ in a new load).
+    pub(super) fn loaded_from(&self, i: usize, a: &JointVector, u_ref: &JointVector) -> bool {
+        self.is_used(i)
+            && same_bits(&self.source[i], a)
+            && self.loaded_reference.is_some_and(|r| same_bits(&r, u_ref))
+    }
+
+    /// Right-hand side in `du` coordinates that a load of general row `i` (see
+    /// [`RowSet::loaded_from`]) with right-hand side `b` gives.
+    pub(super) fn reloaded_rhs(&self, i: usize, b: f64) -> f64 {
+        (b - self.reference_dot[i]) / self.norm[i]
     }
 
     /// Bound row `sign * du_j <= slack`; an infinite slack means no bound.
