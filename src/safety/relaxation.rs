@@ -5,7 +5,7 @@ use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::constraint_rows::{RowSet, SafetyRow};
 use super::limits::InputBox;
-use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp};
+use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp, MAX_QP_ROWS};
 use super::settings::SafetySettings;
 
 /// How far above the least achievable value a best-effort row is put (phi per second), so
@@ -19,13 +19,24 @@ const ANSWER_SLACK: f64 = 1e-8;
 /// Whether `u` keeps every row (`a^T u <= b`, measured along the unit direction of `a`) and
 /// the box up to [`ANSWER_SLACK`]: a QP answer is only used when it does.
 pub(super) fn answer_keeps(u: &JointVector, rows: &[LinearConstraint], bounds: &InputBox) -> bool {
+    answer_keeps_measured(u, rows, bounds, |r, _| r.a.norm())
+}
+
+/// [`answer_keeps`] with the norm of row `i` given by `norm(row, i)` (the same value,
+/// computed once per row set by the ladder).
+fn answer_keeps_measured(
+    u: &JointVector,
+    rows: &[LinearConstraint],
+    bounds: &InputBox,
+    norm: impl Fn(&LinearConstraint, usize) -> f64,
+) -> bool {
     let slack = |bound: f64| ANSWER_SLACK * (1.0 + bound.abs());
     let in_box = (0..MAX_DOF).all(|j| {
         u[j] >= bounds.lo[j] - slack(bounds.lo[j]) && u[j] <= bounds.hi[j] + slack(bounds.hi[j])
     });
     in_box
-        && rows.iter().all(|r| {
-            let norm = r.a.norm();
+        && rows.iter().enumerate().all(|(i, r)| {
+            let norm = norm(r, i);
             norm == 0.0 || (r.a.dot(u) - r.b) / norm <= slack(r.b / norm)
         })
 }
@@ -112,6 +123,8 @@ pub(super) fn solve_relaxing(
         settings,
         terms,
         record,
+        lowest: [0.0; MAX_QP_ROWS],
+        norm: [0.0; MAX_QP_ROWS],
     };
     if let Some(found) = ladder.climb() {
         return Some(found);
@@ -137,11 +150,21 @@ struct Ladder<'a> {
     settings: &'a SafetySettings,
     terms: QpTerms<'a>,
     record: &'a mut SolveRecord,
+    /// Per row of the current row set (its `a` stays while the levels change only `b`):
+    /// the least `a^T u` over the box, and `|a|`.
+    lowest: [f64; MAX_QP_ROWS],
+    norm: [f64; MAX_QP_ROWS],
 }
 
 impl Ladder<'_> {
     /// The levels of [`solve_relaxing`] over the current safety rows.
     fn climb(&mut self) -> Option<SafeControl> {
+        // The controller sizes its row set to the QP's capacity, at most MAX_QP_ROWS.
+        debug_assert!(self.rows.rows().len() <= MAX_QP_ROWS);
+        for (i, row) in self.rows.rows().iter().enumerate() {
+            self.lowest[i] = lowest_in_box(row, self.terms.bounds);
+            self.norm[i] = row.a.norm();
+        }
         // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
         // one, no level helps.
         let bounds = self.terms.bounds;
@@ -196,8 +219,7 @@ impl Ladder<'_> {
 
     /// Whether no input in the box keeps the pair of safety row `r` from getting worse.
     fn beyond_help(&self, r: usize) -> bool {
-        lowest_in_box(self.rows.safety_row(r), self.terms.bounds)
-            > self.level_bound(r, self.no_worse_level())
+        self.lowest[r] > self.level_bound(r, self.no_worse_level())
     }
 
     /// The last relaxation level: no pair gets worse.
@@ -240,7 +262,7 @@ impl Ladder<'_> {
     /// `u_ref` would.
     fn row_bound(&self, r: usize, level: i32, closest: f64) -> RowBound {
         let row = self.rows.safety_row(r);
-        let lowest = lowest_in_box(row, self.terms.bounds);
+        let lowest = self.lowest[r];
         for l in level..=self.no_worse_level() {
             let b = self.level_bound(r, l);
             if lowest <= b {
@@ -295,7 +317,8 @@ impl Ladder<'_> {
         }
         // The dual active set can answer outside the box it was given (seen at short
         // samples, a joint then passes its speed limit): such an answer is not a solution.
-        if !answer_keeps(&solution.u, self.rows.rows(), terms.bounds) {
+        let norm = |_: &LinearConstraint, i: usize| self.norm[i];
+        if !answer_keeps_measured(&solution.u, self.rows.rows(), terms.bounds, norm) {
             return None;
         }
         self.record.path = Some(solution.path);
