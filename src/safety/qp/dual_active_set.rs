@@ -88,6 +88,11 @@ impl WorkingSet {
     fn active(&self) -> &[usize] {
         &self.rows[..self.count]
     }
+
+    /// Whether row `i` is working.
+    fn holds(&self, i: usize) -> bool {
+        self.rows[..self.count].contains(&i)
+    }
 }
 
 /// Solves the problem in `rows`; on success the multipliers of `rows` hold the answer's.
@@ -127,12 +132,19 @@ fn most_violated_outside(
     du: &JointVector,
     tol: f64,
 ) -> Option<usize> {
-    rows.live_rows()
-        .filter(|&i| rows.is_used(i) && !working.active().contains(&i))
-        .map(|i| (i, rows.violation(i, du)))
-        .filter(|&(_, v)| v > tol)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(i, _)| i)
+    let mut best: Option<(usize, f64)> = None;
+    let bound_rows = rows.max_rows..rows.max_rows + 2 * rows.n;
+    for i in (0..rows.n_general).chain(bound_rows) {
+        if !rows.is_used(i) || working.holds(i) {
+            continue;
+        }
+        let v = rows.violation(i, du);
+        // The last of equally violated rows, as `Iterator::max_by` picks.
+        if v > tol && best.is_none_or(|(_, b)| v.total_cmp(&b).is_ge()) {
+            best = Some((i, v));
+        }
+    }
+    best.map(|(i, _)| i)
 }
 
 /// Steps primal and dual until violated row `p` joins the working set, removing the rows
