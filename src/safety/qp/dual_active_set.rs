@@ -99,8 +99,26 @@ impl WorkingSet {
 ///
 /// At most `cap` steps (each one `O(n^3)` on the 8x8 blocks plus a scan of the rows):
 /// [`DualOutcome::CapReached`] when they run out, [`DualOutcome::Stuck`] when rounding breaks
-/// the working set's independence.
-pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64, cap: u32) -> DualOutcome {
+/// the working set's independence. `taken` receives the steps taken (at most `cap`).
+pub(super) fn solve(
+    rows: &mut RowSet,
+    metric: &Metric,
+    tol: f64,
+    cap: u32,
+    taken: &mut u32,
+) -> DualOutcome {
+    let outcome = solve_counting(rows, metric, tol, cap, taken);
+    *taken = (*taken).min(cap);
+    outcome
+}
+
+fn solve_counting(
+    rows: &mut RowSet,
+    metric: &Metric,
+    tol: f64,
+    cap: u32,
+    taken: &mut u32,
+) -> DualOutcome {
     let mut working = WorkingSet::default();
     let mut du = JointVector::zeros();
     let mut steps = Steps {
@@ -108,7 +126,9 @@ pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64, cap: u32) -> D
         budget: cap,
     };
     while let Some(p) = most_violated_outside(rows, &working, &du, tol) {
-        if let Err(outcome) = add_row(rows, metric, &mut working, &mut du, p, &mut steps) {
+        let added = add_row(rows, metric, &mut working, &mut du, p, &mut steps);
+        *taken = steps.taken;
+        if let Err(outcome) = added {
             return outcome;
         }
     }

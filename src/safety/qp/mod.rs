@@ -223,6 +223,11 @@ pub struct SafeControlQp {
     /// The certificate of the last solve the dual active set found infeasible, with the
     /// generation of the row directions it holds for.
     infeasibility: Option<(Certificate, u64)>,
+    /// A further cap on the dual active-set steps of each solve (see
+    /// [`SafeControlQp::set_step_limit`]).
+    step_limit: Option<u32>,
+    /// Dual active-set steps of the last solve (0 when it took another path).
+    last_steps: u32,
 }
 
 impl std::fmt::Debug for SafeControlQp {
@@ -260,6 +265,8 @@ impl SafeControlQp {
             settings,
             rows: RowSet::new(n, max_rows),
             infeasibility: None,
+            step_limit: None,
+            last_steps: 0,
         })
     }
 
@@ -309,6 +316,7 @@ impl SafeControlQp {
         lo: &JointVector,
         hi: &JointVector,
     ) -> Result<(JointVector, QpPath, u32), QpError> {
+        self.last_steps = 0;
         self.validate_input(q, u_ref, rows, lo, hi)?;
         let metric = Metric::factor(q, self.n)?;
         let tol = self.settings.tolerance;
@@ -338,8 +346,11 @@ impl SafeControlQp {
         let cap = self
             .settings
             .max_active_set_steps
-            .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n));
-        match dual_active_set::solve(&mut self.rows, metric, tol, cap) {
+            .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n))
+            .min(self.step_limit.unwrap_or(u32::MAX))
+            .max(1);
+        let steps = &mut self.last_steps;
+        match dual_active_set::solve(&mut self.rows, metric, tol, cap, steps) {
             DualOutcome::Solved(du, steps) => Ok((du, QpPath::ActiveSet, steps)),
             DualOutcome::Infeasible(certificate) => {
                 self.infeasibility = Some((certificate, self.rows.generation));
@@ -348,6 +359,17 @@ impl SafeControlQp {
             DualOutcome::CapReached => Err(QpError::StepCapReached(cap)),
             DualOutcome::Stuck => Err(QpError::NumericallyStuck),
         }
+    }
+
+    /// Caps the dual active-set steps of every following solve at `limit` as well (at least
+    /// one step), until set again; `None`: only the settings' cap.
+    pub fn set_step_limit(&mut self, limit: Option<u32>) {
+        self.step_limit = limit;
+    }
+
+    /// How many dual active-set steps the last solve took (0 on the other paths).
+    pub fn last_active_set_steps(&self) -> u32 {
+        self.last_steps
     }
 
     /// Whether the last infeasible solve's certificate proves that no `u` keeps `rows` (the
