@@ -595,4 +595,64 @@ mod tests {
             "{infeasible_starts} infeasible starts, {claimed} claims, {solved} solved"
         );
     }
+
+    /// A solve that needs `s` dual active-set steps reports them; with the step limit at
+    /// `s` it answers the same control bit for bit, at `s - 1` it stops at that cap (and
+    /// reports it as the steps taken); clearing the limit restores the settings' cap.
+    #[test]
+    fn step_limit_caps_each_solve_and_reports_its_steps() {
+        let n = 6;
+        let mut rng = SplitMix64::new(31);
+        let mut qp = SafeControlQp::new(n, 24, QpSettings::default()).unwrap();
+        let weight = JointMatrix::identity();
+        let (lo, hi) = (JointVector::repeat(-5.0), JointVector::repeat(5.0));
+        let mut limited = 0;
+        for _ in 0..300 {
+            // Rows that `u_star` keeps, most of them broken at `u_ref`.
+            let mut random = |scale: f64| {
+                JointVector::from_fn(|j, _| {
+                    if j < n {
+                        rng.uniform(-scale, scale)
+                    } else {
+                        0.0
+                    }
+                })
+            };
+            let u_star = random(1.0);
+            let u_ref = u_star + random(2.0);
+            let rows: Vec<LinearConstraint> = (0..20)
+                .map(|_| {
+                    let a = random(1.0);
+                    let b = a.dot(&u_star) + 0.1 * random(1.0)[0].abs();
+                    LinearConstraint::new(a, b)
+                })
+                .collect();
+            let Ok(free) = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi) else {
+                continue;
+            };
+            let steps = qp.last_active_set_steps();
+            assert_eq!(
+                steps,
+                if free.path == QpPath::ActiveSet {
+                    free.iterations
+                } else {
+                    0
+                }
+            );
+            if steps < 2 {
+                continue;
+            }
+            qp.set_step_limit(Some(steps));
+            let same = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).unwrap();
+            assert_eq!(same.u.map(f64::to_bits), free.u.map(f64::to_bits));
+            qp.set_step_limit(Some(steps - 1));
+            let capped = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi);
+            assert_eq!(capped, Err(QpError::StepCapReached(steps - 1)));
+            assert_eq!(qp.last_active_set_steps(), steps - 1);
+            qp.set_step_limit(None);
+            assert!(qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).is_ok());
+            limited += 1;
+        }
+        assert!(limited > 50, "{limited} problems needed two steps or more");
+    }
 }
