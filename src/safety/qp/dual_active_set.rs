@@ -67,11 +67,20 @@ struct WorkingSet {
     multiplier: [f64; MAX_DOF],
     /// `Q^-1 a_i` of each working row, solved once when it joins.
     inverse_dir: [JointVector; MAX_DOF],
+    /// Schur complement `S_ij = a_i^T Q^-1 a_j` of the working rows (leading block), kept as
+    /// rows join and leave: the same dot products a rebuild would take.
+    schur: JointMatrix,
     count: usize,
 }
 
 impl WorkingSet {
-    fn push(&mut self, row: usize, multiplier: f64, inverse_dir: JointVector) {
+    fn push(&mut self, rows: &RowSet, row: usize, multiplier: f64, inverse_dir: JointVector) {
+        let c = self.count;
+        for k in 0..c {
+            self.schur[(k, c)] = rows.dir[self.rows[k]].dot(&inverse_dir);
+            self.schur[(c, k)] = rows.dir[row].dot(&self.inverse_dir[k]);
+        }
+        self.schur[(c, c)] = rows.dir[row].dot(&inverse_dir);
         self.rows[self.count] = row;
         self.multiplier[self.count] = multiplier;
         self.inverse_dir[self.count] = inverse_dir;
@@ -79,14 +88,20 @@ impl WorkingSet {
     }
 
     fn remove(&mut self, k: usize) {
+        for r in 0..self.count {
+            for c in k..self.count - 1 {
+                self.schur[(r, c)] = self.schur[(r, c + 1)];
+            }
+        }
+        for r in k..self.count - 1 {
+            for c in 0..self.count - 1 {
+                self.schur[(r, c)] = self.schur[(r + 1, c)];
+            }
+        }
         self.rows.copy_within(k + 1..self.count, k);
         self.multiplier.copy_within(k + 1..self.count, k);
         self.inverse_dir.copy_within(k + 1..self.count, k);
         self.count -= 1;
-    }
-
-    fn active(&self) -> &[usize] {
-        &self.rows[..self.count]
     }
 
     /// Whether row `i` is working.
@@ -204,7 +219,7 @@ fn add_row(
         added += t;
         if length.full <= length.partial() {
             // Never with n rows working: `p` then counts as dependent, `full` is infinite.
-            working.push(p, added, w_p);
+            working.push(rows, p, added, w_p);
             return Ok(());
         }
         working.remove(length.blocking.map_or(0, |(k, _)| k));
@@ -222,7 +237,7 @@ fn step_directions(
 ) -> Option<(JointVector, JointVector)> {
     let count = working.count;
     let w = &working.inverse_dir;
-    let schur = schur_factor(rows, working.active(), w);
+    let schur = LeadingCholesky::new(working.schur, count);
     let mut coupling = JointVector::zeros();
     for (k, wk) in w.iter().enumerate().take(count) {
         coupling[k] = wk.dot(&rows.dir[p]);
