@@ -5,7 +5,7 @@ use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::constraint_rows::{RowSet, SafetyRow};
 use super::limits::InputBox;
-use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp};
+use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp, MAX_QP_ROWS};
 use super::settings::SafetySettings;
 
 /// How far above the least achievable value a best-effort row is put (phi per second), so
@@ -19,16 +19,36 @@ const ANSWER_SLACK: f64 = 1e-8;
 /// Whether `u` keeps every row (`a^T u <= b`, measured along the unit direction of `a`) and
 /// the box up to [`ANSWER_SLACK`]: a QP answer is only used when it does.
 pub(super) fn answer_keeps(u: &JointVector, rows: &[LinearConstraint], bounds: &InputBox) -> bool {
+    answer_keeps_measured(u, rows, bounds, |r, _| r.a.norm())
+}
+
+/// [`answer_keeps`] with the norm of row `i` given by `norm(row, i)` (the same value,
+/// computed once per row set by the ladder).
+fn answer_keeps_measured(
+    u: &JointVector,
+    rows: &[LinearConstraint],
+    bounds: &InputBox,
+    norm: impl Fn(&LinearConstraint, usize) -> f64,
+) -> bool {
     let slack = |bound: f64| ANSWER_SLACK * (1.0 + bound.abs());
     let in_box = (0..MAX_DOF).all(|j| {
         u[j] >= bounds.lo[j] - slack(bounds.lo[j]) && u[j] <= bounds.hi[j] + slack(bounds.hi[j])
     });
     in_box
-        && rows.iter().all(|r| {
-            let norm = r.a.norm();
+        && rows.iter().enumerate().all(|(i, r)| {
+            let norm = norm(r, i);
             norm == 0.0 || (r.a.dot(u) - r.b) / norm <= slack(r.b / norm)
         })
 }
+
+/// Most dual active-set steps that all solves of one step's ladder take together. With the
+/// per-solve cap (`default_step_cap`) alone, ten solves of 128 rows could take thousands of
+/// steps; this bounds the ladder's work per step at about 64 steps of at most 140 rows each
+/// plus ten row loads. The closed loops of the benchmark take at most 37 (the arm's
+/// through-the-human sequence, before any level is proven infeasible without a solve 48); a
+/// solve that the budget stops counts as capped (not solved), like one that reaches its own
+/// cap: the ladder goes on to weaker levels and in the end brakes (status 3).
+pub const LADDER_STEP_BUDGET: u32 = 64;
 
 /// How a step's QP was solved (diagnostics).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -39,9 +59,15 @@ pub struct SolveRecord {
     /// `2 (2 + ceil(log2(eta_relaxations + 1)))`: the strict level, "no worse" and a
     /// bisection between them, over all rows and then over the critical pair's.
     pub solves: u32,
-    /// How many of them stopped at the dual active set's step cap (a level counted as not
-    /// solved).
+    /// How many levels were found infeasible without a solve: the certificate of an earlier
+    /// infeasible level still proved them so (not counted in `solves`).
+    pub proven_infeasible: u32,
+    /// How many of them stopped at the dual active set's step cap or at the ladder's
+    /// [`LADDER_STEP_BUDGET`] (a level counted as not solved); a level left unsolved because
+    /// the budget was spent counts here too.
     pub capped: u32,
+    /// Dual active-set steps of all solves together, at most [`LADDER_STEP_BUDGET`].
+    pub total_steps: u32,
     /// Most dual active-set steps any of them took.
     pub most_steps: u32,
 }
@@ -109,15 +135,18 @@ pub(super) fn solve_relaxing(
         settings,
         terms,
         record,
+        lowest: [0.0; MAX_QP_ROWS],
+        norm: [0.0; MAX_QP_ROWS],
     };
-    if let Some(found) = ladder.climb() {
-        return Some(found);
-    }
-    ladder.rows.keep_closest_pair_rows();
-    ladder.climb().map(|found| SafeControl {
-        relaxed: true,
-        ..found
-    })
+    let found = ladder.climb().or_else(|| {
+        ladder.rows.keep_closest_pair_rows();
+        ladder.climb().map(|found| SafeControl {
+            relaxed: true,
+            ..found
+        })
+    });
+    ladder.qp.set_step_limit(None);
+    found
 }
 
 /// The least `a^T u` over the box `[lo, hi]` (at a vertex).
@@ -134,11 +163,21 @@ struct Ladder<'a> {
     settings: &'a SafetySettings,
     terms: QpTerms<'a>,
     record: &'a mut SolveRecord,
+    /// Per row of the current row set (its `a` stays while the levels change only `b`):
+    /// the least `a^T u` over the box, and `|a|`.
+    lowest: [f64; MAX_QP_ROWS],
+    norm: [f64; MAX_QP_ROWS],
 }
 
 impl Ladder<'_> {
     /// The levels of [`solve_relaxing`] over the current safety rows.
     fn climb(&mut self) -> Option<SafeControl> {
+        // The controller sizes its row set to the QP's capacity, at most MAX_QP_ROWS.
+        debug_assert!(self.rows.rows().len() <= MAX_QP_ROWS);
+        for (i, row) in self.rows.rows().iter().enumerate() {
+            self.lowest[i] = lowest_in_box(row, self.terms.bounds);
+            self.norm[i] = row.a.norm();
+        }
         // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
         // one, no level helps.
         let bounds = self.terms.bounds;
@@ -193,8 +232,7 @@ impl Ladder<'_> {
 
     /// Whether no input in the box keeps the pair of safety row `r` from getting worse.
     fn beyond_help(&self, r: usize) -> bool {
-        lowest_in_box(self.rows.safety_row(r), self.terms.bounds)
-            > self.level_bound(r, self.no_worse_level())
+        self.lowest[r] > self.level_bound(r, self.no_worse_level())
     }
 
     /// The last relaxation level: no pair gets worse.
@@ -237,7 +275,7 @@ impl Ladder<'_> {
     /// `u_ref` would.
     fn row_bound(&self, r: usize, level: i32, closest: f64) -> RowBound {
         let row = self.rows.safety_row(r);
-        let lowest = lowest_in_box(row, self.terms.bounds);
+        let lowest = self.lowest[r];
         for l in level..=self.no_worse_level() {
             let b = self.level_bound(r, l);
             if lowest <= b {
@@ -259,15 +297,32 @@ impl Ladder<'_> {
     /// (or whose working set rounding broke) counts as not solved, like an infeasible one: the
     /// ladder goes on to a weaker level, and in the end to the safe stop.
     fn solve_rows(&mut self, relaxed: bool) -> Option<SafeControl> {
-        self.record.solves += 1;
         let terms = self.terms;
-        let solved = self.qp.solve(
+        // A stricter level's contradiction that persists at this level's bounds: the solve
+        // could only fail or answer a control that `answer_keeps` rejects.
+        let (u_ref, lo, hi) = (terms.u_ref, &terms.bounds.lo, &terms.bounds.hi);
+        if self
+            .qp
+            .proves_infeasible(u_ref, self.rows.rows(), lo, hi, ANSWER_SLACK)
+        {
+            self.record.proven_infeasible += 1;
+            return None;
+        }
+        let budget = LADDER_STEP_BUDGET - self.record.total_steps;
+        if budget == 0 {
+            self.record.capped += 1;
+            return None;
+        }
+        self.record.solves += 1;
+        self.qp.set_step_limit(Some(budget));
+        let solved = self.qp.solve_control(
             terms.weight,
             terms.u_ref,
             self.rows.rows(),
             &terms.bounds.lo,
             &terms.bounds.hi,
         );
+        self.record.total_steps += self.qp.last_active_set_steps().min(budget);
         let solution = match solved {
             Ok(solution) => solution,
             Err(QpError::StepCapReached(cap)) => {
@@ -282,7 +337,8 @@ impl Ladder<'_> {
         }
         // The dual active set can answer outside the box it was given (seen at short
         // samples, a joint then passes its speed limit): such an answer is not a solution.
-        if !answer_keeps(&solution.u, self.rows.rows(), terms.bounds) {
+        let norm = |_: &LinearConstraint, i: usize| self.norm[i];
+        if !answer_keeps_measured(&solution.u, self.rows.rows(), terms.bounds, norm) {
             return None;
         }
         self.record.path = Some(solution.path);

@@ -7,7 +7,7 @@
 //! blocking one. Exact and finite for a positive definite `Q`, and it proves infeasibility: a
 //! violated row that depends on the working set with no positive multiplier to trade.
 
-use super::rows::{Metric, PaddedCholesky, RowSet};
+use super::rows::{LeadingCholesky, Metric, RowSet};
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
 /// Relative size below which a row counts as depending on the working set (and a dual
@@ -18,8 +18,8 @@ const DEPENDENCE_TOLERANCE: f64 = 1e-12;
 pub(super) enum DualOutcome {
     /// The optimal modification and the steps it took.
     Solved(JointVector, u32),
-    /// The rows contradict each other or the bounds.
-    Infeasible,
+    /// The rows contradict each other or the bounds, as the certificate shows.
+    Infeasible(Certificate),
     /// The step cap was reached before the optimum.
     CapReached,
     /// Rounding broke the working set's independence (its Schur complement is not positive
@@ -27,30 +27,86 @@ pub(super) enum DualOutcome {
     Stuck,
 }
 
-/// The rows held active, with their multipliers (at most `n`: a row joins only when
-/// independent of the others).
+/// Farkas certificate of infeasibility: weights `y_i >= 0` on some rows with
+/// `sum y_i dir_i = 0` (up to rounding) and `sum y_i rhs_i < 0`, so no `du` keeps them all.
+/// It stays a proof for other right-hand sides of the same rows while that sum stays
+/// negative enough (see `SafeControlQp::proves_infeasible`).
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Certificate {
+    /// Rows of the combination (the violated row and the working rows).
+    pub(super) rows: [usize; MAX_DOF + 1],
+    /// Their weights.
+    pub(super) weight: [f64; MAX_DOF + 1],
+    /// How many there are.
+    pub(super) count: usize,
+}
+
+impl Certificate {
+    /// The violated row `p`, dependent on the working rows with coefficients `r` of which
+    /// none is positive: `a_p - sum r_k a_k = 0`.
+    fn of_dependent_row(p: usize, working: &WorkingSet, r: &JointVector) -> Self {
+        let mut certificate = Certificate {
+            rows: [p; MAX_DOF + 1],
+            weight: [0.0; MAX_DOF + 1],
+            count: 1 + working.count,
+        };
+        certificate.weight[0] = 1.0;
+        for k in 0..working.count {
+            certificate.rows[1 + k] = working.rows[k];
+            certificate.weight[1 + k] = (-r[k]).max(0.0);
+        }
+        certificate
+    }
+}
+
+/// The rows held active, with their multipliers and their `Q^-1 a` (at most `n`: a row
+/// joins only when independent of the others).
 #[derive(Default)]
 struct WorkingSet {
     rows: [usize; MAX_DOF],
     multiplier: [f64; MAX_DOF],
+    /// `Q^-1 a_i` of each working row, solved once when it joins.
+    inverse_dir: [JointVector; MAX_DOF],
+    /// Schur complement `S_ij = a_i^T Q^-1 a_j` of the working rows (leading block), kept as
+    /// rows join and leave: the same dot products a rebuild would take.
+    schur: JointMatrix,
     count: usize,
 }
 
 impl WorkingSet {
-    fn push(&mut self, row: usize, multiplier: f64) {
+    fn push(&mut self, rows: &RowSet, row: usize, multiplier: f64, inverse_dir: JointVector) {
+        let c = self.count;
+        for k in 0..c {
+            self.schur[(k, c)] = rows.dir[self.rows[k]].dot(&inverse_dir);
+            self.schur[(c, k)] = rows.dir[row].dot(&self.inverse_dir[k]);
+        }
+        self.schur[(c, c)] = rows.dir[row].dot(&inverse_dir);
         self.rows[self.count] = row;
         self.multiplier[self.count] = multiplier;
+        self.inverse_dir[self.count] = inverse_dir;
         self.count += 1;
     }
 
     fn remove(&mut self, k: usize) {
+        for r in 0..self.count {
+            for c in k..self.count - 1 {
+                self.schur[(r, c)] = self.schur[(r, c + 1)];
+            }
+        }
+        for r in k..self.count - 1 {
+            for c in 0..self.count - 1 {
+                self.schur[(r, c)] = self.schur[(r + 1, c)];
+            }
+        }
         self.rows.copy_within(k + 1..self.count, k);
         self.multiplier.copy_within(k + 1..self.count, k);
+        self.inverse_dir.copy_within(k + 1..self.count, k);
         self.count -= 1;
     }
 
-    fn active(&self) -> &[usize] {
-        &self.rows[..self.count]
+    /// Whether row `i` is working.
+    fn holds(&self, i: usize) -> bool {
+        self.rows[..self.count].contains(&i)
     }
 }
 
@@ -58,8 +114,26 @@ impl WorkingSet {
 ///
 /// At most `cap` steps (each one `O(n^3)` on the 8x8 blocks plus a scan of the rows):
 /// [`DualOutcome::CapReached`] when they run out, [`DualOutcome::Stuck`] when rounding breaks
-/// the working set's independence.
-pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64, cap: u32) -> DualOutcome {
+/// the working set's independence. `taken` receives the steps taken (at most `cap`).
+pub(super) fn solve(
+    rows: &mut RowSet,
+    metric: &Metric,
+    tol: f64,
+    cap: u32,
+    taken: &mut u32,
+) -> DualOutcome {
+    let outcome = solve_counting(rows, metric, tol, cap, taken);
+    *taken = (*taken).min(cap);
+    outcome
+}
+
+fn solve_counting(
+    rows: &mut RowSet,
+    metric: &Metric,
+    tol: f64,
+    cap: u32,
+    taken: &mut u32,
+) -> DualOutcome {
     let mut working = WorkingSet::default();
     let mut du = JointVector::zeros();
     let mut steps = Steps {
@@ -67,7 +141,9 @@ pub(super) fn solve(rows: &mut RowSet, metric: &Metric, tol: f64, cap: u32) -> D
         budget: cap,
     };
     while let Some(p) = most_violated_outside(rows, &working, &du, tol) {
-        if let Err(outcome) = add_row(rows, metric, &mut working, &mut du, p, &mut steps) {
+        let added = add_row(rows, metric, &mut working, &mut du, p, &mut steps);
+        *taken = steps.taken;
+        if let Err(outcome) = added {
             return outcome;
         }
     }
@@ -91,16 +167,25 @@ fn most_violated_outside(
     du: &JointVector,
     tol: f64,
 ) -> Option<usize> {
-    rows.live_rows()
-        .filter(|&i| rows.is_used(i) && !working.active().contains(&i))
-        .map(|i| (i, rows.violation(i, du)))
-        .filter(|&(_, v)| v > tol)
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(i, _)| i)
+    let mut best: Option<(usize, f64)> = None;
+    let bound_rows = rows.max_rows..rows.max_rows + 2 * rows.n;
+    for i in (0..rows.n_general).chain(bound_rows) {
+        if !rows.is_used(i) || working.holds(i) {
+            continue;
+        }
+        let v = rows.violation(i, du);
+        // The last of equally violated rows, as `Iterator::max_by` picks.
+        if v > tol && best.is_none_or(|(_, b)| v.total_cmp(&b).is_ge()) {
+            best = Some((i, v));
+        }
+    }
+    best.map(|(i, _)| i)
 }
 
 /// Steps primal and dual until violated row `p` joins the working set, removing the rows
 /// whose multipliers reach zero on the way. `Err` carries the verdict when it cannot join.
+// The verdict carries the certificate by value: boxing it would allocate on the hot path.
+#[allow(clippy::result_large_err)]
 fn add_row(
     rows: &RowSet,
     metric: &Metric,
@@ -117,10 +202,12 @@ fn add_row(
         if steps.taken > steps.budget {
             return Err(DualOutcome::CapReached);
         }
-        let (z, r) = step_directions(rows, metric, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
+        let (z, r) = step_directions(rows, working, p, &w_p).ok_or(DualOutcome::Stuck)?;
         let length = step_length(rows, working, p, du, &z, &r, p_gain);
         if length.dependent && length.blocking.is_none() {
-            return Err(DualOutcome::Infeasible);
+            return Err(DualOutcome::Infeasible(Certificate::of_dependent_row(
+                p, working, &r,
+            )));
         }
         let t = length.full.min(length.partial());
         if !length.dependent {
@@ -132,7 +219,7 @@ fn add_row(
         added += t;
         if length.full <= length.partial() {
             // Never with n rows working: `p` then counts as dependent, `full` is infinite.
-            working.push(p, added);
+            working.push(rows, p, added, w_p);
             return Ok(());
         }
         working.remove(length.blocking.map_or(0, |(k, _)| k));
@@ -144,13 +231,13 @@ fn add_row(
 /// `w_p = Q^-1 a_p`. `None` when the working set's Schur complement is not positive definite.
 fn step_directions(
     rows: &RowSet,
-    metric: &Metric,
     working: &WorkingSet,
     p: usize,
     w_p: &JointVector,
 ) -> Option<(JointVector, JointVector)> {
     let count = working.count;
-    let (w, schur) = schur_complement(rows, metric, working.active());
+    let w = &working.inverse_dir;
+    let schur = LeadingCholesky::new(working.schur, count);
     let mut coupling = JointVector::zeros();
     for (k, wk) in w.iter().enumerate().take(count) {
         coupling[k] = wk.dot(&rows.dir[p]);
@@ -216,18 +303,29 @@ fn schur_complement(
     rows: &RowSet,
     metric: &Metric,
     active: &[usize],
-) -> ([JointVector; MAX_DOF], Option<PaddedCholesky>) {
+) -> ([JointVector; MAX_DOF], Option<LeadingCholesky>) {
     let mut w = [JointVector::zeros(); MAX_DOF];
     for (r, &i) in active.iter().enumerate() {
         w[r] = metric.solve(&rows.dir[i]);
     }
+    let schur = schur_factor(rows, active, &w);
+    (w, schur)
+}
+
+/// The factor of the Schur complement `S_ij = a_i^T w_j` of the rows of `active`, with
+/// `w_j = Q^-1 a_j` given (identity-padded; `None` when not positive definite).
+fn schur_factor(
+    rows: &RowSet,
+    active: &[usize],
+    w: &[JointVector; MAX_DOF],
+) -> Option<LeadingCholesky> {
     let mut schur = JointMatrix::identity();
     for (r, &i) in active.iter().enumerate() {
         for (c, wc) in w.iter().enumerate().take(active.len()) {
             schur[(r, c)] = rows.dir[i].dot(wc);
         }
     }
-    (w, PaddedCholesky::new(schur))
+    LeadingCholesky::new(schur, active.len())
 }
 
 /// Minimum of `du^T Q du` with the rows of `active` held as equalities: `du = -sum w_i l_i`,

@@ -34,7 +34,7 @@ use thiserror::Error;
 
 use crate::builder::settings_with_setters;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
-use dual_active_set::DualOutcome;
+use dual_active_set::{Certificate, DualOutcome};
 use interior_point::InteriorPoint;
 use rows::{Metric, RowSet};
 
@@ -179,6 +179,17 @@ impl QpSolution {
     }
 }
 
+/// The control of a solve without its multipliers ([`SafeControlQp::solve_control`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct QpControl {
+    /// Optimal control (entries past `n` are zero).
+    pub u: JointVector,
+    /// Method that produced it.
+    pub path: QpPath,
+    /// Dual active-set steps or interior-point iterations (0 for the other paths).
+    pub iterations: u32,
+}
+
 /// Why the QP has no answer.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum QpError {
@@ -209,6 +220,14 @@ pub struct SafeControlQp {
     rows: RowSet,
     /// Built only for [`QpMethod::InteriorPointOnly`].
     interior_point: Option<InteriorPoint>,
+    /// The certificate of the last solve the dual active set found infeasible, with the
+    /// generation of the row directions it holds for.
+    infeasibility: Option<(Certificate, u64)>,
+    /// A further cap on the dual active-set steps of each solve (see
+    /// [`SafeControlQp::set_step_limit`]).
+    step_limit: Option<u32>,
+    /// Dual active-set steps of the last solve (0 when it took another path).
+    last_steps: u32,
 }
 
 impl std::fmt::Debug for SafeControlQp {
@@ -245,6 +264,9 @@ impl SafeControlQp {
             interior_point,
             settings,
             rows: RowSet::new(n, max_rows),
+            infeasibility: None,
+            step_limit: None,
+            last_steps: 0,
         })
     }
 
@@ -262,45 +284,157 @@ impl SafeControlQp {
         lo: &JointVector,
         hi: &JointVector,
     ) -> Result<QpSolution, QpError> {
+        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
+        Ok(self.solution(u_ref, &du, path, iterations))
+    }
+
+    /// [`SafeControlQp::solve`] without the multipliers: the control, the method and its
+    /// iterations (what a caller that only applies the control needs, without assembling
+    /// [`QpSolution`]'s multiplier arrays). The control is the same, bit for bit.
+    pub fn solve_control(
+        &mut self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<QpControl, QpError> {
+        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
+        Ok(QpControl {
+            u: control(u_ref, &du, self.n),
+            path,
+            iterations,
+        })
+    }
+
+    /// The modification `du`, the method and its iterations; the multipliers stay in `rows`.
+    fn solve_modification(
+        &mut self,
+        q: &JointMatrix,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+    ) -> Result<(JointVector, QpPath, u32), QpError> {
+        self.last_steps = 0;
         self.validate_input(q, u_ref, rows, lo, hi)?;
         let metric = Metric::factor(q, self.n)?;
         let tol = self.settings.tolerance;
         self.rows.load(u_ref, rows, lo, hi, tol)?;
         let Some(candidate) = closed_form::farthest_violated_row(&self.rows, &metric, tol) else {
             self.rows.clear_multipliers();
-            return Ok(self.solution(u_ref, &JointVector::zeros(), QpPath::Unconstrained, 0));
+            return Ok((JointVector::zeros(), QpPath::Unconstrained, 0));
         };
         let Some(interior_point) = self.interior_point.as_mut() else {
-            return self.solve_exactly(u_ref, &metric, candidate);
+            return self.solve_exactly(&metric, candidate);
         };
         let (du, iterations) = interior_point.solve(q, &metric, &mut self.rows)?;
-        Ok(self.solution(u_ref, &du, QpPath::InteriorPoint, iterations))
+        Ok((du, QpPath::InteriorPoint, iterations))
     }
 
     /// The bounded methods of [`QpMethod::Auto`]: the closed form onto `candidate`, the
     /// farthest violated row, else the dual active set within its step cap.
     fn solve_exactly(
         &mut self,
-        u_ref: &JointVector,
         metric: &Metric,
         candidate: usize,
-    ) -> Result<QpSolution, QpError> {
+    ) -> Result<(JointVector, QpPath, u32), QpError> {
         let tol = self.settings.tolerance;
         if let Some(du) = closed_form::project_onto_row(&mut self.rows, metric, candidate, tol) {
-            return Ok(self.solution(u_ref, &du, QpPath::ClosedForm, 0));
+            return Ok((du, QpPath::ClosedForm, 0));
         }
         let cap = self
             .settings
             .max_active_set_steps
-            .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n));
-        match dual_active_set::solve(&mut self.rows, metric, tol, cap) {
-            DualOutcome::Solved(du, steps) => {
-                Ok(self.solution(u_ref, &du, QpPath::ActiveSet, steps))
+            .unwrap_or_else(|| default_step_cap(self.rows.n_general, self.n))
+            .min(self.step_limit.unwrap_or(u32::MAX))
+            .max(1);
+        let steps = &mut self.last_steps;
+        match dual_active_set::solve(&mut self.rows, metric, tol, cap, steps) {
+            DualOutcome::Solved(du, steps) => Ok((du, QpPath::ActiveSet, steps)),
+            DualOutcome::Infeasible(certificate) => {
+                self.infeasibility = Some((certificate, self.rows.generation));
+                Err(QpError::Infeasible)
             }
-            DualOutcome::Infeasible => Err(QpError::Infeasible),
             DualOutcome::CapReached => Err(QpError::StepCapReached(cap)),
             DualOutcome::Stuck => Err(QpError::NumericallyStuck),
         }
+    }
+
+    /// Caps the dual active-set steps of every following solve at `limit` as well (at least
+    /// one step), until set again; `None`: only the settings' cap.
+    pub fn set_step_limit(&mut self, limit: Option<u32>) {
+        self.step_limit = limit;
+    }
+
+    /// How many dual active-set steps the last solve took (0 on the other paths).
+    pub fn last_active_set_steps(&self) -> u32 {
+        self.last_steps
+    }
+
+    /// Whether the last infeasible solve's certificate proves that no `u` keeps `rows` (the
+    /// rows of that solve, each with the same `a`; any right-hand sides), `lo <= u <= hi`
+    /// and the same `u_ref`, even with each row and bound loosened by
+    /// `relative_slack (1 + |bound|)` (the bound in units of `u`, a row measured along its
+    /// unit direction): then [`SafeControlQp::solve`] can only fail or answer a `u` that
+    /// breaks one of them by more, and need not run. Costs one pass over the certificate's
+    /// at most `n + 1` rows; `false` whenever it cannot tell.
+    pub fn proves_infeasible(
+        &self,
+        u_ref: &JointVector,
+        rows: &[LinearConstraint],
+        lo: &JointVector,
+        hi: &JointVector,
+        relative_slack: f64,
+    ) -> bool {
+        let Some((certificate, generation)) = &self.infeasibility else {
+            return false;
+        };
+        let loaded = &self.rows;
+        if *generation != loaded.generation || rows.len() != loaded.n_general {
+            return false;
+        }
+        let (n, max_rows) = (self.n, loaded.max_rows);
+        // gap = -sum y_i rhs_i; residual = sum y_i dir_i; allowed = sum y_i slack_i.
+        let (mut gap, mut allowed) = (0.0, 0.0);
+        let mut residual = JointVector::zeros();
+        for (&i, &y) in certificate
+            .rows
+            .iter()
+            .zip(&certificate.weight)
+            .take(certificate.count)
+        {
+            let (rhs, bound) = if i < max_rows {
+                if i >= rows.len() || !loaded.loaded_from(i, &rows[i].a, u_ref) {
+                    return false;
+                }
+                let b = rows[i].b;
+                (loaded.reloaded_rhs(i, b), b / loaded.norm[i])
+            } else if i < max_rows + n {
+                let j = i - max_rows;
+                (hi[j] - u_ref[j], hi[j])
+            } else {
+                let j = i - max_rows - n;
+                (u_ref[j] - lo[j], lo[j])
+            };
+            if !loaded.is_used(i) {
+                return false;
+            }
+            gap -= y * rhs;
+            allowed += y * relative_slack * (1.0 + bound.abs());
+            residual += loaded.dir[i] * y;
+        }
+        // |residual^T du| over every u within its slack of the box.
+        let reach = (0..n)
+            .map(|j| {
+                let widest = (hi[j] - u_ref[j]).abs().max((u_ref[j] - lo[j]).abs());
+                let slack = relative_slack * (1.0 + lo[j].abs().max(hi[j].abs()));
+                residual[j].abs() * (widest + slack)
+            })
+            .sum::<f64>();
+        // Some row then misses by more than twice its slack: a margin for rounding.
+        let proven = gap - reach > 2.0 * allowed;
+        proven && gap.is_finite() && reach.is_finite()
     }
 
     fn validate_input(
@@ -342,10 +476,7 @@ impl SafeControlQp {
     /// Assembles the solution, converting unit-row multipliers to the caller's row scaling.
     fn solution(&self, u_ref: &JointVector, du: &JointVector, path: QpPath, it: u32) -> QpSolution {
         let n = self.n;
-        let mut u = JointVector::zeros();
-        for j in 0..n {
-            u[j] = u_ref[j] + du[j];
-        }
+        let u = control(u_ref, du, n);
         let row_count = self.rows.n_general;
         let mut row_multipliers = [0.0; MAX_QP_ROWS];
         for (i, m) in row_multipliers.iter_mut().enumerate().take(row_count) {
@@ -371,6 +502,15 @@ impl SafeControlQp {
     }
 }
 
+/// `u_ref + du` in the first `n` entries, zero past them.
+fn control(u_ref: &JointVector, du: &JointVector, n: usize) -> JointVector {
+    let mut u = JointVector::zeros();
+    for j in 0..n {
+        u[j] = u_ref[j] + du[j];
+    }
+    u
+}
+
 /// An error unless the leading `n x n` block of `q` is finite and symmetric to
 /// [`SYMMETRY_TOLERANCE`] relative to its largest diagonal entry.
 fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
@@ -386,4 +526,133 @@ fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::SplitMix64;
+
+    /// Random problems of `rows` rows in 6 variables, infeasible at first; then the same rows
+    /// with loosened right-hand sides. Wherever the first solve's certificate claims the
+    /// loosened problem infeasible, the interior-point solver (an independent method) finds it
+    /// infeasible too and the dual active set answers nothing; the claim is made for some of
+    /// the loosened problems and for none of those the dual active set solves.
+    #[test]
+    fn infeasibility_certificate_only_claims_infeasible_problems() {
+        let n = 6;
+        let mut rng = SplitMix64::new(23);
+        let mut exact = SafeControlQp::new(n, 16, QpSettings::default()).unwrap();
+        let reference_settings = QpSettings::default().method(QpMethod::InteriorPointOnly);
+        let mut reference = SafeControlQp::new(n, 16, reference_settings).unwrap();
+        let weight = JointMatrix::identity();
+        let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+        let random = |rng: &mut SplitMix64, scale: f64| {
+            JointVector::from_fn(|j, _| {
+                if j < n {
+                    rng.uniform(-scale, scale)
+                } else {
+                    0.0
+                }
+            })
+        };
+        let (mut claimed, mut solved, mut infeasible_starts) = (0, 0, 0);
+        for _ in 0..400 {
+            let u_ref = random(&mut rng, 0.5);
+            // Rows that ask a^T u <= -c with c large: often contradictory with the box.
+            let mut rows: Vec<LinearConstraint> = (0..8)
+                .map(|_| {
+                    let a = random(&mut rng, 1.0);
+                    let b = -rng.uniform(0.0, 2.0) * a.norm();
+                    LinearConstraint::new(a, b)
+                })
+                .collect();
+            if exact.solve(&weight, &u_ref, &rows, &lo, &hi) != Err(QpError::Infeasible) {
+                continue;
+            }
+            infeasible_starts += 1;
+            for _ in 0..6 {
+                let loosen = rng.uniform(0.0, 1.5);
+                for row in rows.iter_mut() {
+                    row.b += loosen * rng.next_f64() * row.a.norm();
+                }
+                let claim = exact.proves_infeasible(&u_ref, &rows, &lo, &hi, 1e-8);
+                let answer = exact.solve(&weight, &u_ref, &rows, &lo, &hi);
+                if claim {
+                    claimed += 1;
+                    assert!(answer.is_err(), "claimed infeasible, solved: {answer:?}");
+                    let independent = reference.solve(&weight, &u_ref, &rows, &lo, &hi);
+                    assert_eq!(independent, Err(QpError::Infeasible));
+                }
+                if answer.is_ok() {
+                    solved += 1;
+                    break;
+                }
+            }
+        }
+        assert!(
+            infeasible_starts > 50 && claimed > 20 && solved > 20,
+            "{infeasible_starts} infeasible starts, {claimed} claims, {solved} solved"
+        );
+    }
+
+    /// A solve that needs `s` dual active-set steps reports them; with the step limit at
+    /// `s` it answers the same control bit for bit, at `s - 1` it stops at that cap (and
+    /// reports it as the steps taken); clearing the limit restores the settings' cap.
+    #[test]
+    fn step_limit_caps_each_solve_and_reports_its_steps() {
+        let n = 6;
+        let mut rng = SplitMix64::new(31);
+        let mut qp = SafeControlQp::new(n, 24, QpSettings::default()).unwrap();
+        let weight = JointMatrix::identity();
+        let (lo, hi) = (JointVector::repeat(-5.0), JointVector::repeat(5.0));
+        let mut limited = 0;
+        for _ in 0..300 {
+            // Rows that `u_star` keeps, most of them broken at `u_ref`.
+            let mut random = |scale: f64| {
+                JointVector::from_fn(|j, _| {
+                    if j < n {
+                        rng.uniform(-scale, scale)
+                    } else {
+                        0.0
+                    }
+                })
+            };
+            let u_star = random(1.0);
+            let u_ref = u_star + random(2.0);
+            let rows: Vec<LinearConstraint> = (0..20)
+                .map(|_| {
+                    let a = random(1.0);
+                    let b = a.dot(&u_star) + 0.1 * random(1.0)[0].abs();
+                    LinearConstraint::new(a, b)
+                })
+                .collect();
+            let Ok(free) = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi) else {
+                continue;
+            };
+            let steps = qp.last_active_set_steps();
+            assert_eq!(
+                steps,
+                if free.path == QpPath::ActiveSet {
+                    free.iterations
+                } else {
+                    0
+                }
+            );
+            if steps < 2 {
+                continue;
+            }
+            qp.set_step_limit(Some(steps));
+            let same = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).unwrap();
+            assert_eq!(same.u.map(f64::to_bits), free.u.map(f64::to_bits));
+            qp.set_step_limit(Some(steps - 1));
+            let capped = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi);
+            assert_eq!(capped, Err(QpError::StepCapReached(steps - 1)));
+            assert_eq!(qp.last_active_set_steps(), steps - 1);
+            qp.set_step_limit(None);
+            assert!(qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).is_ok());
+            limited += 1;
+        }
+        assert!(limited > 50, "{limited} problems needed two steps or more");
+    }
 }
