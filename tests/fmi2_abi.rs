@@ -10,7 +10,7 @@ mod common;
 
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 
 use common::variable;
 use corobot_safety::fmi2::*;
@@ -41,6 +41,8 @@ struct Mock {
     steps: i32,
     label: String,
     log: Vec<(LogCategory, String)>,
+    /// Every `set_log_categories` the instance made: per category (declaration order), wanted.
+    told: Arc<Mutex<Vec<[bool; LogCategory::COUNT]>>>,
 }
 
 impl Mock {
@@ -60,6 +62,7 @@ impl Mock {
             steps: 0,
             label: "start".into(),
             log: Vec::new(),
+            told: Arc::default(),
         }
     }
 }
@@ -181,6 +184,9 @@ impl FmuModel for Mock {
         let f = |i: usize| f64::from_le_bytes(bytes[8 * i..8 * i + 8].try_into().unwrap());
         (self.x, self.u, self.gain, self.steps) = (f(0), f(1), f(2), f(3) as i32);
         Ok(())
+    }
+    fn set_log_categories(&mut self, wanted: &dyn Fn(LogCategory) -> bool) {
+        self.told.lock().unwrap().push(LogCategory::ALL.map(wanted));
     }
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
         for (category, message) in self.log.drain(..) {
@@ -624,6 +630,52 @@ fn logging_follows_categories_and_never_uses_the_message_as_format() {
         fmi2FreeInstance(no_logger);
     }
     drop(silent);
+}
+
+/// The instance tells its model which log categories reach the importer, at instantiation
+/// and after every fmi2SetDebugLogging (so a model formats no line the logger would drop):
+/// the FMI rules of the logger, with errors on even when `loggingOn` is false.
+#[test]
+fn the_model_is_told_which_log_categories_reach_the_importer() {
+    let mock = Mock::new();
+    let told = Arc::clone(&mock.told);
+    let log = Box::<Log>::default();
+    let functions = callbacks(&log);
+    let c =
+        unsafe { instantiate_with_model(Box::new(mock), GUID, "told", Some(&functions), false) };
+    assert!(!c.is_null());
+    let last = || *told.lock().unwrap().last().expect("the model was told");
+    // [Warning, Error, SafetyIntervention, All]
+    assert_eq!(
+        last(),
+        [false, true, false, false],
+        "loggingOn = false: errors only"
+    );
+    let intervention = [c"logSafetyIntervention".as_ptr()];
+    unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 1, intervention.as_ptr()), OK) };
+    assert_eq!(
+        last(),
+        [false, true, true, false],
+        "one category switched on"
+    );
+    unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), OK) };
+    assert_eq!(last(), [true; 4], "no categories: all of them");
+    let errors = [c"logStatusError".as_ptr()];
+    unsafe { assert_eq!(fmi2SetDebugLogging(c, 0, 1, errors.as_ptr()), OK) };
+    assert_eq!(
+        last(),
+        [true, false, true, true],
+        "errors switched off explicitly"
+    );
+    let calls = told.lock().unwrap().len();
+    let bogus = [c"logBogus".as_ptr()];
+    unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 1, bogus.as_ptr()), ERROR) };
+    assert_eq!(
+        told.lock().unwrap().len(),
+        calls,
+        "a refused call changes nothing"
+    );
+    unsafe { fmi2FreeInstance(c) };
 }
 
 /// Run `n` unit steps of input `u` from `t`.

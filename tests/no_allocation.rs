@@ -7,6 +7,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
+use corobot_safety::models::{FmuConfig, LogCategory, ModelKind, Phase};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
 use corobot_safety::safety::{Controller, ControllerInputs, ControllerOutputs, SolveRecord};
@@ -345,4 +346,94 @@ fn no_approach_rows_beyond_the_qp_capacity_allocate_nothing() {
     let (out, allocated, _) = counted_step(&mut controller, &inputs);
     assert_eq!(allocated, 0, "allocations with ten humans around the arm");
     assert!(out.active);
+}
+
+/// Through the model (the FMU's calculate, its status log and its commit), a closed loop
+/// whose status changes allocates nothing while the safety-intervention log is off, and with
+/// it on hands over one line per status change: the filter drops only unwanted lines.
+#[test]
+fn status_changes_allocate_nothing_with_their_log_off() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    let dof = robot.dof();
+    let mut counts = Vec::new();
+    for intervention_log in [false, true] {
+        let config = FmuConfig {
+            kind: ModelKind::SafetyController,
+            robot: Some(robot.description().clone()),
+            human: Some(HumanDescription::body10()),
+        };
+        let mut model = config.build().expect("controller builds");
+        model.set_log_categories(&|c| intervention_log || c != LogCategory::SafetyIntervention);
+        model.exit_initialization(0.0).expect("initializes");
+        let vr = |name: String| common::vr(model.as_ref(), &name);
+        let joint = |signal: &str| (1..=dof).map(|j| vr(format!("{signal}[{j}]"))).collect();
+        let (vq, vdq, vu_ref, vu): (Vec<u32>, Vec<u32>, Vec<u32>, Vec<u32>) =
+            (joint("q"), joint("dq"), joint("u_ref"), joint("u"));
+        let mut human = Vec::new();
+        for i in 1..=10 {
+            for signal in ["a", "b", "va", "vb"] {
+                human.extend((1..=3).map(|k| vr(format!("human[{i}].{signal}[{k}]"))));
+            }
+        }
+        let status = vr("status".into());
+        let scenario = Scenario::ellipse();
+        let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+        let (mut changes, mut last, mut allocated, mut lines) = (0, 0, 0, 0);
+        for k in 0..400 {
+            let t = k as f64 * 0.05;
+            let (pose, rate) = scenario.sample(t);
+            let motion = body10_motion(&pose, &rate);
+            let mut goal = robot.home();
+            goal[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
+            let u_ref = (goal - q) * 4.0 - dq * 4.0;
+            let values = motion
+                .iter()
+                .flat_map(|m| [m.a, m.b, m.va, m.vb])
+                .flat_map(|v| [v.x, v.y, v.z]);
+            let before = allocations();
+            for j in 0..dof {
+                model.set_real(vq[j], q[j], Phase::Running).unwrap();
+                model.set_real(vdq[j], dq[j], Phase::Running).unwrap();
+                model.set_real(vu_ref[j], u_ref[j], Phase::Running).unwrap();
+            }
+            for (&r, x) in human.iter().zip(values) {
+                model.set_real(r, x, Phase::Running).unwrap();
+            }
+            let u = JointVector::from_fn(|j, _| {
+                if j < dof {
+                    model.get_real(vu[j]).unwrap()
+                } else {
+                    0.0
+                }
+            });
+            let code = model.get_integer(status).unwrap();
+            model.do_step(t, 0.05).unwrap();
+            allocated += allocations() - before;
+            changes += (code != last) as usize;
+            last = code;
+            model.drain_log(&mut |category, _| {
+                lines += (category == LogCategory::SafetyIntervention) as usize
+            });
+            q += dq * 0.05 + u * (0.5 * 0.05 * 0.05);
+            dq += u * 0.05;
+        }
+        counts.push((changes, allocated, lines));
+    }
+    let [(changes_off, allocated_off, lines_off), (changes_on, _, lines_on)] = counts[..] else {
+        unreachable!("two runs")
+    };
+    assert!(
+        changes_off > 5,
+        "the loop must change status: {changes_off} changes"
+    );
+    assert_eq!(changes_on, changes_off, "the log changes nothing else");
+    assert_eq!(
+        allocated_off, 0,
+        "allocations with the intervention log off"
+    );
+    assert_eq!(lines_off, 0, "intervention lines while their log is off");
+    assert_eq!(
+        lines_on, changes_on,
+        "one intervention line per status change"
+    );
 }

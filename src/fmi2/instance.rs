@@ -70,7 +70,7 @@ pub struct Instance {
 impl Instance {
     /// A fresh instance in state `instantiated`.
     pub fn new(model: Box<dyn FmuModel>, guid: String, logger: Logger) -> Instance {
-        Instance {
+        let mut instance = Instance {
             model,
             guid,
             state: CallState::Instantiated,
@@ -79,7 +79,9 @@ impl Instance {
             logger,
             saved: StateRegistry::default(),
             strings: Vec::new(),
-        }
+        };
+        instance.tell_model_the_log_categories();
+        instance
     }
 
     /// Forward the model's pending log messages; answers fmi2Warning if one was a warning or an
@@ -195,8 +197,16 @@ impl Instance {
     ) -> CallResult {
         self.logger
             .set_debug_logging(logging_on, categories)
-            .map(|()| Status::Ok)
-            .map_err(Failure::error)
+            .map_err(Failure::error)?;
+        self.tell_model_the_log_categories();
+        Ok(Status::Ok)
+    }
+
+    /// The model formats only the lines the logger would pass on.
+    fn tell_model_the_log_categories(&mut self) {
+        let logger = &self.logger;
+        self.model
+            .set_log_categories(&|c| logger.is_enabled(Category::of_model(c).0));
     }
 
     /// `fmi2GetReal`.

@@ -65,6 +65,18 @@ pub enum LogCategory {
     All,
 }
 
+impl LogCategory {
+    /// How many categories there are.
+    pub const COUNT: usize = 4;
+    /// Every category, in declaration order.
+    pub const ALL: [LogCategory; LogCategory::COUNT] = [
+        LogCategory::Warning,
+        LogCategory::Error,
+        LogCategory::SafetyIntervention,
+        LogCategory::All,
+    ];
+}
+
 /// The phase of the FMI call sequence a model is told about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Phase {
@@ -121,6 +133,11 @@ pub trait FmuModel: Send {
     /// Restore what `save_state` wrote; on error the model is unchanged.
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
 
+    /// Which log categories are wanted: a model may then skip formatting the others' lines
+    /// (the FMI logger drops them anyway). By default it keeps producing every line.
+    fn set_log_categories(&mut self, wanted: &dyn Fn(LogCategory) -> bool) {
+        let _ = wanted;
+    }
     /// Hand over the log messages produced since the last call.
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str));
 }

@@ -17,6 +17,9 @@ pub(crate) struct ModelCore {
     pub dirty: bool,
     /// Log lines produced since the last drain.
     pub log: Vec<(LogCategory, String)>,
+    /// Per [`LogCategory`] (in declaration order), whether its lines are wanted: the FMI layer
+    /// switches off what its logger would drop, so nothing is formatted for it.
+    enabled: [bool; LogCategory::COUNT],
 }
 
 impl ModelCore {
@@ -26,12 +29,20 @@ impl ModelCore {
             table,
             dirty: true,
             log: Vec::new(),
+            enabled: [true; LogCategory::COUNT],
         }
     }
 
-    /// Queue a log line.
+    /// Whether lines of `category` are wanted (all are, until the FMI layer says otherwise).
+    pub fn logs(&self, category: LogCategory) -> bool {
+        self.enabled[category as usize]
+    }
+
+    /// Queue a log line, if its category is wanted.
     pub fn log(&mut self, category: LogCategory, text: String) {
-        self.log.push((category, text));
+        if self.logs(category) {
+            self.log.push((category, text));
+        }
     }
 }
 
@@ -262,6 +273,13 @@ impl<M: Model> FmuModel for M {
         self.load(bytes)?;
         self.parts_mut().0.dirty = true;
         Ok(())
+    }
+
+    fn set_log_categories(&mut self, wanted: &dyn Fn(LogCategory) -> bool) {
+        let core = self.parts_mut().0;
+        for category in LogCategory::ALL {
+            core.enabled[category as usize] = wanted(category);
+        }
     }
 
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {

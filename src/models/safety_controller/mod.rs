@@ -140,7 +140,10 @@ impl SafetyControllerModel {
                     stop.item_name()
                 ),
             );
-        } else if invalid.is_none() && status != self.state.last_status {
+        } else if invalid.is_none()
+            && status != self.state.last_status
+            && self.core.logs(LogCategory::SafetyIntervention)
+        {
             let mut text = format!(
                 "t = {t} s: status {} -> {status} ({}), critical pair robot capsule {} / human capsule {}, d = {:.4} m, phi = {:.4}",
                 self.state.last_status,
