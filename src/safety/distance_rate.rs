@@ -168,6 +168,107 @@ mod tests {
         }
     }
 
+    /// A pair of generated motions for the rate-floor check: random, short, near-parallel
+    /// (the second segment a small rotation of the first, offset sideways) or turning fast
+    /// about a point off the segment.
+    fn floor_case(rng: &mut SplitMix64) -> (CapsuleMotion, CapsuleMotion) {
+        let mut p = motion(rng);
+        let mut q = motion(rng);
+        match rng.next_u64() % 4 {
+            0 => {
+                // Short robot-like link turning fast.
+                let e = vec3(rng, 0.15);
+                let w = vec3(rng, 6.0);
+                p.b = p.a + e;
+                p.vb = p.va + w.cross(&e);
+            }
+            1 => {
+                // Near-parallel pair, both closest points likely interior.
+                let e = vec3(rng, 1.0);
+                let size = 10f64.powf(rng.uniform(-6.0, -1.0));
+                let tilt = vec3(rng, size);
+                let side = vec3(rng, 1.0);
+                q.a = p.a + side;
+                q.b = q.a + e + tilt;
+                p.b = p.a + e;
+            }
+            2 => {
+                // Both segments rigidly turning about their own points.
+                for m in [&mut p, &mut q] {
+                    let w = vec3(rng, 4.0);
+                    m.vb = m.va + w.cross(&(m.b - m.a));
+                }
+            }
+            _ => {}
+        }
+        (p, q)
+    }
+
+    /// The floor of the `d'` rate that [`motion_rate`] computes, over generated pairs: with
+    /// `A = |alpha_rel|`, `|w|` the closest points' relative speed, `W = |dv_p| / |e_p| +
+    /// |dv_q| / |e_q|` (each counted only if its closest point is interior, the segments'
+    /// turning rates), the rate is at least `-(A + 2 |w| W' + ad W'^2)` with `W' = W` when
+    /// at most one closest point slides (or the code's parallel branch) and `W' = W / sin`
+    /// (`sin` of the angle of the segments) when both do: the latter is unbounded near
+    /// parallel, and the check that it is needed (some both-sliding pair below the
+    /// one-sided floor) keeps that claim honest.
+    #[test]
+    fn d_dot_rate_is_above_the_turning_floor() {
+        let mut rng = SplitMix64::new(43);
+        let (mut one_sided, mut both_below) = (0, 0);
+        for _ in 0..200_000 {
+            let (p, q) = floor_case(&mut rng);
+            let contact =
+                capsule_distance(&Capsule::new(p.a, p.b, 0.1), &Capsule::new(q.a, q.b, 0.05));
+            if contact.axis_distance < 1e-6 {
+                continue;
+            }
+            let direction = |m: &CapsuleMotion, rng: &mut SplitMix64| SegmentDirection {
+                rho_a: m.va,
+                rho_b: m.vb,
+                alpha_a: vec3(rng, 3.0),
+                alpha_b: vec3(rng, 3.0),
+            };
+            let (dp, dq) = (direction(&p, &mut rng), direction(&q, &mut rng));
+            let rate = motion_rate(&contact, &p, &q, &dp, &dq).d_dot;
+            let (s, t) = (contact.s, contact.t);
+            let alpha = lerp(&dq.alpha_a, &dq.alpha_b, t) - lerp(&dp.alpha_a, &dp.alpha_b, s);
+            let w = q.velocity_at(t) - p.velocity_at(s);
+            let (e_p, e_q) = (p.b - p.a, q.b - q.a);
+            let turning = |free: bool, m: &CapsuleMotion, e: &Vec3| {
+                if free && e.norm() > 1e-12 {
+                    (m.vb - m.va).norm() / e.norm()
+                } else {
+                    0.0
+                }
+            };
+            let (s_free, t_free) = (s > 0.0 && s < 1.0, t > 0.0 && t < 1.0);
+            let turn = turning(s_free, &p, &e_p) + turning(t_free, &q, &e_q);
+            let floor = |turn: f64| {
+                -(alpha.norm() + 2.0 * w.norm() * turn + contact.axis_distance * turn * turn)
+            };
+            let scale = 1e-7 * (1.0 + alpha.norm() + w.norm_squared() + floor(turn).abs());
+            let sin = e_p.cross(&e_q).norm() / (e_p.norm() * e_q.norm()).max(1e-300);
+            if s_free && t_free && sin > 1e-6 {
+                assert!(
+                    rate >= floor(turn / sin) - scale / (sin * sin),
+                    "both sliding: {rate} < {} (sin {sin})",
+                    floor(turn / sin)
+                );
+                both_below += (rate < floor(turn) - scale) as usize;
+            } else {
+                assert!(
+                    rate >= floor(turn) - scale,
+                    "at most one sliding: {rate} < {}, s {s}, t {t}",
+                    floor(turn)
+                );
+                one_sided += (s_free || t_free) as usize;
+            }
+        }
+        assert!(one_sided > 10_000, "only {one_sided} one-sided pairs");
+        assert!(both_below > 0, "no both-sliding pair below the one-sided floor");
+    }
+
     /// Along the capsules' own motion the rates are those of [`pair_rate`] with the
     /// velocities as endpoint rates, bit for bit, and `d` is `d'`, over random pairs (points,
     /// parallel and crossing segments) and accelerations.
