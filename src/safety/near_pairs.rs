@@ -1,7 +1,9 @@
 //! Near-pair search: which robot/human capsule pairs need their exact distance and a
 //! constraint row, and which pair is critical (eq. 6).
 
-use crate::geometry::{capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3};
+use crate::geometry::{
+    capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3, TOLERANCE,
+};
 
 use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
 use super::index::SafetyIndex;
@@ -210,6 +212,16 @@ pub(super) struct NearPairs {
     robot_speed: f64,
     /// Bound on the acceleration of every robot capsule endpoint (m/s^2).
     robot_accel: f64,
+    /// Per robot capsule, its axis length (m; 0 for a point, see [`axis_length`]).
+    robot_lengths: Vec<f64>,
+    /// Bound on the turning rate of every robot capsule axis that a closest point can slide
+    /// along (rad/s): twice the endpoint speed bound over the shortest such axis.
+    robot_turn: f64,
+    /// The largest robot capsule radius (m).
+    robot_radius: f64,
+    /// Per human capsule, the turning rate `|vb - va| / |b - a|` of its axis (rad/s; 0 for a
+    /// point, along which nothing slides).
+    human_turns: Vec<f64>,
     /// Per human capsule, its bounding sphere.
     human_spheres: Vec<BoundingSphere>,
     /// Per human capsule, a lower bound of its distance to every robot capsule (m).
@@ -244,6 +256,10 @@ impl NearPairs {
             robot_sphere: BoundingSphere::default(),
             robot_speed: 0.0,
             robot_accel: 0.0,
+            robot_lengths: vec![0.0; n_robot],
+            robot_turn: 0.0,
+            robot_radius: 0.0,
+            human_turns: vec![0.0; n_human],
             human_spheres: vec![BoundingSphere::default(); n_human],
             human_gaps: vec![0.0; n_human],
             slabs: Slabs::new(n_robot, n_human),
@@ -287,15 +303,26 @@ impl NearPairs {
     /// Bounding spheres of every capsule and of the whole robot, and a lower bound of each
     /// human capsule's distance to the robot; call before [`Self::mark_candidates`].
     pub fn bound(&mut self, scene: &Scene, settings: &SafetySettings) {
-        for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
-            *sphere = BoundingSphere::around(&r.capsule);
+        let mut shortest = f64::INFINITY;
+        self.robot_radius = 0.0;
+        for (i, r) in scene.robot.iter().enumerate() {
+            self.robot_spheres[i] = BoundingSphere::around(&r.capsule);
+            let length = axis_length(&r.capsule);
+            self.robot_lengths[i] = length;
+            if length > 0.0 {
+                shortest = shortest.min(length);
+            }
+            self.robot_radius = self.robot_radius.max(r.capsule.radius);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
+        self.robot_turn = turning_bound(2.0 * self.robot_speed, shortest);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
             self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
+            let motion = &scene.human[j];
+            self.human_turns[j] = turning_bound((motion.vb - motion.va).norm(), axis_length(&human));
         }
         self.measured.fill(false);
         self.below_dmin.fill(false);
@@ -347,10 +374,15 @@ impl NearPairs {
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
             return false;
         }
-        let speed = members.map(|j| scene.human_speed[j]).fold(0.0, f64::max);
+        let most = |values: &[f64]| values[members.clone()].iter().copied().fold(0.0, f64::max);
+        let speed = most(&scene.human_speed);
         let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
         let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
-        let reach = reach_bound(settings, gap, closing, accel, dmin);
+        let turn = Turning {
+            rate: self.robot_turn + most(&self.human_turns),
+            radii: self.robot_radius + most(&settings.human_radius),
+        };
+        let reach = reach_bound(settings, gap, closing, accel, turn, dmin);
         reach.bound < -1e-12 * reach.scale
     }
 
@@ -368,7 +400,12 @@ impl NearPairs {
         // can.
         let closing = self.robot_speed + scene.human_speed[j];
         let accel = self.robot_accel + history.peak_acceleration(j);
-        let reaches = self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, j);
+        let turn = Turning {
+            rate: self.robot_turn + self.human_turns[j],
+            radii: self.robot_radius + settings.human_radius[j],
+        };
+        let reaches =
+            self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, turn, j);
         self.group_reaches[j] = reaches;
         if reaches || gap < settings.capsule_dmin(j) {
             self.near_humans.push(j);
@@ -414,14 +451,28 @@ impl NearPairs {
     ) {
         let robot = &self.robot_spheres[i];
         let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
+        let state = &scene.robot[i];
+        // Exact once the capsule moved, else from the endpoint speed bound.
+        let spread = if state.moving {
+            (state.motion.vb - state.motion.va).norm()
+        } else {
+            2.0 * speed
+        };
+        let robot_turn = turning_bound(spread, self.robot_lengths[i]);
+        let radius = state.capsule.radius;
         for &j in &self.near_humans {
             let k = i * self.n_human + j;
             let lb = robot.gap(&self.human_spheres[j]);
             self.lower_bounds[k] = lb;
             let closing = speed + scene.human_speed[j];
             let accel = accel + history.peak_acceleration(j);
+            let turn = Turning {
+                rate: robot_turn + self.human_turns[j],
+                radii: radius + settings.human_radius[j],
+            };
             let marked = self.exhaustive
-                || (self.group_reaches[j] && phi_could_reach_zero(settings, lb, closing, accel, j));
+                || (self.group_reaches[j]
+                    && phi_could_reach_zero(settings, lb, closing, accel, turn, j));
             self.may_reach_zero[k] = marked;
             if marked && !complete {
                 return;
@@ -568,34 +619,75 @@ fn measure_pair(scene: &Scene, settings: &SafetySettings, i: usize, j: usize) ->
     capsule_distance(&scene.robot[i].capsule, &human)
 }
 
+/// The axis length of `capsule` (m), or 0 when it is a point for the closest-point rates
+/// (no longer than [`TOLERANCE`]: nothing slides along it).
+fn axis_length(capsule: &Capsule) -> f64 {
+    let e = capsule.segment.b - capsule.segment.a;
+    if e.norm_squared() > TOLERANCE * TOLERANCE {
+        e.norm()
+    } else {
+        0.0
+    }
+}
+
+/// A bound on the turning rate `|vb - va| / |b - a|` (rad/s) of an axis of `length` (m;
+/// 0 for a point, then 0) whose endpoint velocities differ by at most `spread` (m/s),
+/// inflated against rounding.
+fn turning_bound(spread: f64, length: f64) -> f64 {
+    if length > 0.0 {
+        spread / length * (1.0 + 1e-9)
+    } else {
+        0.0
+    }
+}
+
+/// What the sliding of the closest points adds to the rate of `d'`.
+#[derive(Clone, Copy, Debug)]
+struct Turning {
+    /// Bound on the sum of both axes' turning rates `|vb - va| / |b - a|` (rad/s).
+    rate: f64,
+    /// At least the sum of both radii (m): the axis distance is `d` plus it.
+    radii: f64,
+}
+
 /// Whether a pair at least `lower_bound` apart (m), closing at most at `closing_speed`
-/// (m/s), its distance's second derivative at least `-(accel + v^2 / L)` (m/s^2: both
-/// sides' acceleration, and the turning of the witness direction), could get a row: phi
-/// `>= 0` (criterion I) or the controller's linear prediction `phi + h phi' >= 0` over the
-/// look-ahead `h` (criterion II, the human holding its velocity as in eq. 9).
+/// (m/s), could get a row: phi `>= 0` (criterion I) or the controller's linear prediction
+/// `phi + h phi' >= 0` over the look-ahead `h` (criterion II, the human holding its velocity
+/// as in eq. 9). The rate of `d'` the controller computes (`motion_rate`) is at least
+/// `-A(d)`, `A(d) = accel + v^2 / L + 2 v W + (d + R) W^2` with `accel` both sides'
+/// acceleration, `W` and `R` of `turn`: with no closest point sliding (or the code's
+/// parallel branch) it is `n.alpha + |w_perp|^2 / ad >= -accel`; with one sliding (or both,
+/// on perpendicular axes) `n.alpha + (|w_perp|^2 - r^T G^-1 r) / ad` (`G` the Gram matrix of
+/// the sliding axes, `r = E^T w + ad (n.dv_p, n.dv_q)`, `ad = d + R` the axis distance), at
+/// least `n.alpha - 2 |w| W - ad W^2` (`d_dot_rate_is_above_the_turning_floor` checks it;
+/// `v^2 / L` is the older term, not needed, kept so the marks stay a superset of the older
+/// ones). When both slide on axes at an angle of sine `sin`, `W / sin` replaces `W`:
+/// unbounded near parallel, not covered here.
 ///
 /// Both index forms are `phi = g(d) - k d'` with `g` decreasing and concave for `d > 0`, so
-/// with `|d'| <= v` and `d'' >= -A`,
-/// `phi + h phi' = g(d) + h g'(d) d' - k d' - k h d'' <= G(d) + k v + k h A`,
-/// `G(d) = g(d) + h v |g'(d)|`, and `phi <= g(d) + k v` is below the same bound. `G` rises up
-/// to `d = hv` (quadratic: `G = D - d^2 + 2 h v d`) or `d = (c - 1) h v` (general:
-/// `G = 1 + gamma - s^c + c (h v / dmin) s^(c-1)`, `s = d / dmin`) and falls after, so over
-/// `d >= L` it is at most `G(max(L, peak))`, and `A <= accel + v^2 / L`. Evaluating phi at
-/// a point one horizon ahead instead (`g(L - h v)`) is not an upper bound: `g` is concave,
-/// so its tangent, which the row uses, lies above it (by up to `(h v)^2` for the quadratic
-/// form). The bound is monotone: larger speeds and accelerations, smaller `L`, mark more.
+/// with `|d'| <= v`, `phi + h phi' = g(d) + h g'(d) d' - k d' - k h d''
+/// <= F(d) = g(d) + h v |g'(d)| + k v + k h A(d)`, and `phi <= g(d) + k v` is below it. `F`
+/// is unimodal over `d > 0` (concave for the quadratic form and `c <= 2`; for `c > 2` its
+/// slope rises then falls, from `k h W^2 >= 0` at 0), so over `d >= L` it is `F(L)` if it
+/// falls at `L`, else at most its value at its peak: exact for the quadratic form
+/// (`d = h v + k h W^2 / 2`), bracketed by bisection otherwise and bounded over the bracket
+/// term by term (each term is monotone). Evaluating phi at a point one horizon ahead
+/// instead is not an upper bound: `g` is concave, so its tangent, which the row uses, lies
+/// above it. The bound is monotone: larger speeds, accelerations, turning rates and radii,
+/// smaller `L`, mark more.
 fn phi_could_reach_zero(
     settings: &SafetySettings,
     lower_bound: f64,
     closing_speed: f64,
     accel: f64,
+    turn: Turning,
     j: usize,
 ) -> bool {
     if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
     let dmin = settings.capsule_dmin(j);
-    reach_bound(settings, lower_bound, closing_speed, accel, dmin).bound >= 0.0
+    reach_bound(settings, lower_bound, closing_speed, accel, turn, dmin).bound >= 0.0
 }
 
 /// The bound of [`phi_could_reach_zero`] and the size of its terms.
@@ -607,35 +699,78 @@ struct ReachBound {
     scale: f64,
 }
 
+/// Bisection steps that bracket the peak of the general index form's bound when the axes
+/// turn: each halves the bracket, so the bound over it is close to the peak value.
+const PEAK_BISECTIONS: usize = 12;
+
 /// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
-/// closing speed (m/s), an acceleration (m/s^2) and `dmin` (m).
+/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m).
 #[inline]
 fn reach_bound(
     settings: &SafetySettings,
     lower_bound: f64,
     closing_speed: f64,
     accel: f64,
+    turn: Turning,
     dmin: f64,
 ) -> ReachBound {
     let h = settings.look_ahead();
     let v = closing_speed;
-    // The rate of d' also holds the turning of the witness direction, at most v^2 / L.
-    let fall = accel + v * v / lower_bound;
-    let peak = match settings.index {
-        SafetyIndex::Quadratic { .. } => h * v,
-        SafetyIndex::General { c, .. } => (c - 1.0) * h * v,
+    let w = turn.rate;
+    // The part of -d'' that does not grow with d; the turning's d W^2 is `spin d` below.
+    let fall = accel + v * v / lower_bound + 2.0 * v * w + turn.radii * w * w;
+    let spin = settings.index.kappa(dmin) * h * w * w;
+    let (near, far) = match settings.index {
+        SafetyIndex::Quadratic { .. } => {
+            let d = lower_bound.max(h * v + 0.5 * spin);
+            (d, d)
+        }
+        SafetyIndex::General { c, .. } => general_peak(c, h * v, spin, lower_bound, dmin),
     };
-    let d = lower_bound.max(peak);
-    let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
-    // phi = g + k v here; dphi_dd = g' <= 0, dphi_ddot = -k.
-    let (slope, rate) = (h * v * at.dphi_dd, h * fall * at.dphi_ddot);
+    // phi = g + k v at `near` (g falls with d); h v |g'| and spin d at `far` (they rise).
+    let at_near = settings.index.evaluate(near, -v, dmin, settings.gamma);
+    let at_far = settings.index.evaluate(far, -v, dmin, settings.gamma);
+    let slope = h * v * at_far.dphi_dd;
+    let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
     // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term, and
     // the constant is at most |phi| plus both.
-    let terms = d * at.dphi_dd.abs() + v * at.dphi_ddot.abs();
+    let terms = far * at_far.dphi_dd.abs() + v * at_near.dphi_ddot.abs();
     ReachBound {
-        bound: at.phi - slope - rate,
-        scale: at.phi.abs() + 2.0 * terms + slope.abs() + rate.abs(),
+        bound: at_near.phi - slope - rate + turning,
+        scale: at_near.phi.abs() + 2.0 * terms + slope.abs() + rate.abs() + turning,
     }
+}
+
+/// For the general form `g = 1 + gamma - (d / dmin)^c`, a bracket `(near, far)`, `near >= L`,
+/// of the peak over `d >= L` of `F = g(d) + reach |g'(d)| + spin d` (`reach = h v`, m;
+/// `spin = k h W^2`, 1/m): `(d, d)` at the exact peak without turning, `(L, L)` if `F`
+/// falls at `L`, else bisected from `[L, hi]`. `F' dmin^c / c = B + (c-1) reach d^(c-2) -
+/// d^(c-1)` with `B = spin dmin^c / c`; beyond `2 (c-1) reach` the middle term is at most
+/// half the last, so `F` falls beyond `hi = max(2 (c-1) reach, (2 B)^(1 / (c-1)))`.
+fn general_peak(c: f64, reach: f64, spin: f64, lower_bound: f64, dmin: f64) -> (f64, f64) {
+    if spin <= 0.0 {
+        let d = lower_bound.max((c - 1.0) * reach);
+        return (d, d);
+    }
+    let b = spin * dmin.powf(c) / c;
+    let rising = |d: f64| {
+        let power = d.powf(c - 1.0);
+        b + (c - 1.0) * reach * power / d > power
+    };
+    if !rising(lower_bound) {
+        return (lower_bound, lower_bound);
+    }
+    let falls_beyond = (2.0 * (c - 1.0) * reach).max((2.0 * b).powf(1.0 / (c - 1.0)));
+    let (mut lo, mut hi) = (lower_bound, lower_bound.max(falls_beyond * (1.0 + 1e-9)));
+    for _ in 0..PEAK_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if rising(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo, hi)
 }
 
 #[cfg(test)]
@@ -893,12 +1028,11 @@ mod tests {
         assert_culled_pairs_need_no_row(2.0);
     }
 
-    /// Known hole, not fixed: joints up to 6 rad/s. A short robot capsule turning at `w`
-    /// with the human far to its side has `d'' = -w^2 d` from the sliding of the closest
-    /// point, far below `-(accel + v^2 / L)` (planar2 link 2, 0.215 m, 3.1 rad/s, human at
-    /// 1.94 m: `phi + h phi'` = 0.078 culled).
+    /// Joints up to 6 rad/s: a short robot capsule turning at `w` with the human far to its
+    /// side has `d'' = -w^2 d` from the sliding of the closest point, far below
+    /// `-(accel + v^2 / L)` (failed before the turning terms: planar2 link 2, 0.215 m,
+    /// 3.1 rad/s, human at 1.94 m, `phi + h phi'` = 0.078 culled).
     #[test]
-    #[ignore = "fails: the turning bound v^2 / L misses the sliding of the closest point"]
     fn culled_pair_never_needs_a_row_fast_turning_short_capsule() {
         assert_culled_pairs_need_no_row(6.0);
     }
