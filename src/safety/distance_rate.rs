@@ -266,7 +266,10 @@ mod tests {
             }
         }
         assert!(one_sided > 10_000, "only {one_sided} one-sided pairs");
-        assert!(both_below > 0, "no both-sliding pair below the one-sided floor");
+        assert!(
+            both_below > 0,
+            "no both-sliding pair below the one-sided floor"
+        );
     }
 
     /// Along the capsules' own motion the rates are those of [`pair_rate`] with the

@@ -322,7 +322,8 @@ impl NearPairs {
             self.human_spheres[j] = BoundingSphere::around(&human);
             self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
             let motion = &scene.human[j];
-            self.human_turns[j] = turning_bound((motion.vb - motion.va).norm(), axis_length(&human));
+            self.human_turns[j] =
+                turning_bound((motion.vb - motion.va).norm(), axis_length(&human));
         }
         self.measured.fill(false);
         self.below_dmin.fill(false);
@@ -945,7 +946,9 @@ mod tests {
 
     /// A walker the group test calls far has no capsule the per-capsule test calls near, over
     /// walkers from touching the arm to metres away, moving and accelerating, both index
-    /// forms, one to three walkers; and it calls a good share far (not vacuous).
+    /// forms, one to three walkers; and it calls a share far (not vacuous: a few percent, as
+    /// the capsules' ends move apart at up to 1 m/s on axes down to zero length, so the
+    /// sliding of the closest points keeps most walkers near).
     #[test]
     fn a_far_walker_has_no_near_capsule() {
         let robot = Robot::builtin("m16ib").unwrap();
@@ -1014,7 +1017,7 @@ mod tests {
             }
         }
         assert!(
-            far > groups / 10 && far < groups,
+            far > groups / 40 && far < groups,
             "{far} of {groups} walkers far"
         );
     }
@@ -1035,6 +1038,143 @@ mod tests {
     #[test]
     fn culled_pair_never_needs_a_row_fast_turning_short_capsule() {
         assert_culled_pairs_need_no_row(6.0);
+    }
+
+    /// A generated pair at rest-free motion: a short or long axis turning fast about a
+    /// point of it (`w` up to `turn` rad/s) and a human-like axis, near-parallel (a tilt of
+    /// 1e-6 to 0.1) when `parallel`, else in a random direction, from touching to metres
+    /// apart.
+    fn turning_pair(
+        rng: &mut SplitMix64,
+        turn: f64,
+        parallel: bool,
+    ) -> (CapsuleMotion, CapsuleMotion) {
+        let a = direction(rng) * rng.uniform(0.0, 1.0);
+        let e = direction(rng) * rng.uniform(0.05, 1.0);
+        let spin =
+            |rng: &mut SplitMix64, e: &Vec3| direction(rng).cross(e) * rng.uniform(0.0, turn);
+        let va = direction(rng) * rng.uniform(0.0, 2.0);
+        let p = CapsuleMotion {
+            a,
+            b: a + e,
+            va,
+            vb: va + spin(rng, &e),
+        };
+        let f = if parallel {
+            let tilt = 10f64.powf(rng.uniform(-6.0, -1.0));
+            (e.normalize() + direction(rng) * tilt) * rng.uniform(0.2, 1.0)
+        } else {
+            direction(rng) * rng.uniform(0.0, 0.6)
+        };
+        let qa = a + e * rng.uniform(-0.5, 1.0) + direction(rng) * rng.uniform(0.0, 4.0);
+        let qv = direction(rng) * rng.uniform(0.0, 2.0);
+        let q = CapsuleMotion {
+            a: qa,
+            b: qa + f,
+            va: qv,
+            vb: qv + spin(rng, &f),
+        };
+        (p, q)
+    }
+
+    /// The controller's phi and `phi + h phi'` of a pair (its own motion, accelerations
+    /// `alpha_p`, `alpha_q` at both ends) against [`reach_bound`] with the pair's exact
+    /// distance as the lower bound, the endpoint speeds, accelerations and turning rates:
+    /// `(bound - prediction, whether both closest points slide)` or `None` at the floor.
+    fn bound_margin(
+        settings: &SafetySettings,
+        (p, q): (&CapsuleMotion, &CapsuleMotion),
+        (alpha_p, alpha_q): (Vec3, Vec3),
+        radii: (f64, f64),
+    ) -> Option<(f64, f64, bool)> {
+        use crate::safety::distance_rate::{distance_dot, motion_rate, SegmentDirection};
+        let contact = capsule_distance(&p.capsule(radii.0), &q.capsule(radii.1));
+        if contact.distance <= NEAR_PAIR_FLOOR {
+            return None;
+        }
+        let own = |alpha: Vec3| SegmentDirection {
+            alpha_a: alpha,
+            alpha_b: alpha,
+            ..SegmentDirection::default()
+        };
+        let (d, d_dot) = (contact.distance, distance_dot(&contact, p, q));
+        let d_ddot = motion_rate(&contact, p, q, &own(alpha_p), &own(alpha_q)).d_dot;
+        let dmin = settings.capsule_dmin(0);
+        let at = settings.index.evaluate(d, d_dot, dmin, settings.gamma);
+        let next = at.phi + settings.look_ahead() * (at.dphi_dd * d_dot + at.dphi_ddot * d_ddot);
+        let speed = |m: &CapsuleMotion| m.va.norm().max(m.vb.norm());
+        let turning =
+            |m: &CapsuleMotion| turning_bound((m.vb - m.va).norm(), axis_length(&m.capsule(0.0)));
+        let turn = Turning {
+            rate: turning(p) + turning(q),
+            radii: radii.0 + radii.1,
+        };
+        let accel = (alpha_p.norm() + alpha_q.norm()) * (1.0 + 1e-9);
+        let reach = reach_bound(settings, d, speed(p) + speed(q), accel, turn, dmin);
+        let both = contact.s > 0.0 && contact.s < 1.0 && contact.t > 0.0 && contact.t < 1.0;
+        let bound = reach.bound + 1e-9 * reach.scale;
+        Some((bound - at.phi.max(next), reach.scale, both))
+    }
+
+    /// [`reach_bound`] is above phi and the controller's `phi + h phi'` of every pair whose
+    /// closest points do not both slide, over generated pairs (axes turning at up to 8
+    /// rad/s, short and long, random and near-parallel directions, both index forms, every
+    /// look-ahead), and it is tight on some (not vacuous).
+    #[test]
+    fn reach_bound_holds_unless_both_closest_points_slide() {
+        let mut rng = SplitMix64::new(31);
+        let (mut checked, mut tight) = (0, 0);
+        for _ in 0..100_000 {
+            let settings = settings(&mut rng, 0.1);
+            let parallel = rng.uniform(0.0, 1.0) < 0.3;
+            let (p, q) = turning_pair(&mut rng, 8.0, parallel);
+            let alphas = (
+                direction(&mut rng) * rng.uniform(0.0, 5.0),
+                direction(&mut rng) * rng.uniform(0.0, 5.0),
+            );
+            let radii = (rng.uniform(0.0, 0.2), 0.1);
+            let Some((margin, scale, both)) = bound_margin(&settings, (&p, &q), alphas, radii)
+            else {
+                continue;
+            };
+            if both {
+                continue;
+            }
+            checked += 1;
+            assert!(
+                margin >= 0.0,
+                "bound below the prediction by {margin} (scale {scale}): {p:?} {q:?} {:?}",
+                settings.index
+            );
+            tight += (margin < 0.05 * scale) as usize;
+        }
+        assert!(
+            checked > 30_000 && tight > 100,
+            "{checked} checked, {tight} tight"
+        );
+    }
+
+    /// Known hole: when both closest points slide on near-parallel axes the rate of `d'` is
+    /// `-W^2 ad / sin^2` (sin of the axes' angle; the controller's 2x2 solve only stops at
+    /// `sin^2 <= 1e-12`), which no bound in speeds and turning rates covers: the cull can
+    /// drop a pair whose prediction the controller would give a row.
+    #[test]
+    #[ignore = "open: both closest points sliding on near-parallel axes is not bounded"]
+    fn reach_bound_holds_when_both_closest_points_slide_near_parallel() {
+        let mut rng = SplitMix64::new(32);
+        let mut checked = 0;
+        for _ in 0..100_000 {
+            let settings = settings(&mut rng, 0.1);
+            let (p, q) = turning_pair(&mut rng, 8.0, true);
+            let radii = (rng.uniform(0.0, 0.2), 0.1);
+            let zero = (Vec3::zeros(), Vec3::zeros());
+            let Some((margin, _, true)) = bound_margin(&settings, (&p, &q), zero, radii) else {
+                continue;
+            };
+            checked += 1;
+            assert!(margin >= 0.0, "bound below the prediction by {margin}");
+        }
+        assert!(checked > 1000, "{checked} checked");
     }
 
     /// The check of the two tests above with joints up to `joint_speed` (rad/s).
