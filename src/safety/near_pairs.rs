@@ -215,7 +215,8 @@ pub(super) struct NearPairs {
     /// Per robot capsule, its axis length (m; 0 for a point, see [`axis_length`]).
     robot_lengths: Vec<f64>,
     /// Bound on the turning rate of every robot capsule axis that a closest point can slide
-    /// along (rad/s): twice the endpoint speed bound over the shortest such axis.
+    /// along (rad/s): twice the endpoint speed bound over the shortest such axis, or the
+    /// scene's joint-speed bound if smaller.
     robot_turn: f64,
     /// The largest robot capsule radius (m).
     robot_radius: f64,
@@ -316,7 +317,8 @@ impl NearPairs {
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
-        self.robot_turn = turning_bound(2.0 * self.robot_speed, shortest);
+        self.robot_turn =
+            turning_bound(2.0 * self.robot_speed, shortest).min(scene.robot_turn_bound);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
@@ -459,7 +461,7 @@ impl NearPairs {
         } else {
             2.0 * speed
         };
-        let robot_turn = turning_bound(spread, self.robot_lengths[i]);
+        let robot_turn = turning_bound(spread, self.robot_lengths[i]).min(scene.robot_turns[i]);
         let radius = state.capsule.radius;
         for &j in &self.near_humans {
             let k = i * self.n_human + j;

@@ -66,6 +66,12 @@ pub(super) struct Scene {
     /// Upper bound on the acceleration under `u_ref` of every robot capsule endpoint (m/s^2),
     /// as `robot_speed_bound`.
     pub robot_accel_bound: f64,
+    /// Upper bound on the turning rate of every robot capsule axis (rad/s): the sum of the
+    /// joint speeds (every joint revolute), inflated against rounding.
+    pub robot_turn_bound: f64,
+    /// Per robot capsule, the sum of the speeds of the joints that move it (rad/s), inflated
+    /// as `robot_turn_bound`: a bound on its axis's turning rate.
+    pub robot_turns: Vec<f64>,
     /// Whether `robot_speed` and `robot_accel` hold this step's per-capsule bounds.
     capsules_bounded: bool,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
@@ -82,6 +88,8 @@ impl Scene {
             robot_speed: vec![0.0; n_robot],
             robot_speed_bound: 0.0,
             robot_accel_bound: 0.0,
+            robot_turn_bound: 0.0,
+            robot_turns: vec![0.0; n_robot],
             capsules_bounded: false,
             human_speed: vec![0.0; n_human],
         }
@@ -113,7 +121,12 @@ impl Scene {
             };
             state.moving = false;
             state.refined = false;
+            let link = robot.capsule(i).link;
+            let turn: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
+            self.robot_turns[i] = turn * (1.0 + 1e-9);
         }
+        let turn: f64 = dq.iter().map(|x| x.abs()).sum();
+        self.robot_turn_bound = turn * (1.0 + 1e-9);
         self.capsules_bounded = false;
         (self.robot_speed_bound, self.robot_accel_bound) =
             whole_robot_bounds(robot, kin, &self.robot, (dq, ddq_ref));
@@ -414,6 +427,18 @@ mod tests {
                         let bias = robot.point_jacobian_dot(&kin, &dq, link, &p) * dq;
                         assert!((jac * dq).norm() <= speed, "{name}: exact speed");
                         assert!((jac * ddq + bias).norm() <= accel, "{name}: exact accel");
+                    }
+                    // The axis's turning rate |vb - va| / |b - a| is at most its joints'.
+                    let e = segment.b - segment.a;
+                    if e.norm() > 1e-9 {
+                        let jac_a = robot.point_jacobian(&kin, link, &segment.a);
+                        let jac_b = robot.point_jacobian(&kin, link, &segment.b);
+                        let turn = ((jac_b - jac_a) * dq).norm() / e.norm();
+                        assert!(turn <= scene.robot_turns[i], "{name}: capsule {i} turn");
+                        assert!(
+                            scene.robot_turns[i] <= scene.robot_turn_bound,
+                            "{name}: turn"
+                        );
                     }
                 }
             }
