@@ -657,15 +657,15 @@ struct Turning {
 /// (m/s), could get a row: phi `>= 0` (criterion I) or the controller's linear prediction
 /// `phi + h phi' >= 0` over the look-ahead `h` (criterion II, the human holding its velocity
 /// as in eq. 9). The rate of `d'` the controller computes (`motion_rate`) is at least
-/// `-A(d)`, `A(d) = accel + v^2 / L + 2 v W + (d + R) W^2` with `accel` both sides'
+/// `-A(d)`, `A(d) = accel + 2 v W + (d + R) W^2` with `accel` both sides'
 /// acceleration, `W` and `R` of `turn`: with no closest point sliding (or the code's
 /// parallel branch) it is `n.alpha + |w_perp|^2 / ad >= -accel`; with one sliding (or both,
 /// on perpendicular axes) `n.alpha + (|w_perp|^2 - r^T G^-1 r) / ad` (`G` the Gram matrix of
 /// the sliding axes, `r = E^T w + ad (n.dv_p, n.dv_q)`, `ad = d + R` the axis distance), at
-/// least `n.alpha - 2 |w| W - ad W^2` (`d_dot_rate_is_above_the_turning_floor` checks it;
-/// `v^2 / L` is the older term, not needed, kept so the marks stay a superset of the older
-/// ones). When both slide on axes at an angle of sine `sin`, `W / sin` replaces `W`:
-/// unbounded near parallel, not covered here.
+/// least `n.alpha - 2 |w| W - ad W^2` (`d_dot_rate_is_above_the_turning_floor` checks it).
+/// The turning of the witness direction adds `|w_perp|^2 / ad >= 0`: the older `v^2 / L`
+/// for it is not needed. When both slide on axes at an angle of sine `sin`, `W / sin`
+/// replaces `W`: unbounded near parallel, not covered here.
 ///
 /// Both index forms are `phi = g(d) - k d'` with `g` decreasing and concave for `d > 0`, so
 /// with `|d'| <= v`, `phi + h phi' = g(d) + h g'(d) d' - k d' - k h d''
@@ -721,7 +721,7 @@ fn reach_bound(
     let v = closing_speed;
     let w = turn.rate;
     // The part of -d'' that does not grow with d; the turning's d W^2 is `spin d` below.
-    let fall = accel + v * v / lower_bound + 2.0 * v * w + turn.radii * w * w;
+    let fall = accel + 2.0 * v * w + turn.radii * w * w;
     let spin = settings.index.kappa(dmin) * h * w * w;
     let (near, far) = match settings.index {
         SafetyIndex::Quadratic { .. } => {
