@@ -3,17 +3,78 @@
 //! safe stop's own QP gives up too), and ten humans walking at the arm (more pairs than the
 //! QP's 128 rows). Every control is checked against an independent truth: the input box and
 //! the joint limits one sample later, and the critical pair's safety index by the exact capsule
-//! geometry and finite differences along the motion the control produces.
+//! geometry and finite differences along the motion the control produces. The ladder's step
+//! budget is lowered until it is spent (the production value is `LADDER_STEP_BUDGET`), and a
+//! counting allocator checks that a spent budget allocates nothing either.
 
 mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 
 use corobot_safety::geometry::{capsule_distance, CapsuleMotion};
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
 use corobot_safety::robot::{JointVector, Robot};
-use corobot_safety::safety::qp::{QpMethod, QpSettings, MAX_QP_ROWS};
+use corobot_safety::safety::qp::{QpMethod, QpSettings, LADDER_STEP_BUDGET, MAX_QP_ROWS};
 use corobot_safety::safety::{
     Controller, ControllerInputs, ControllerOutputs, SafetySettings, Status,
 };
+
+/// Counts every allocation, per thread (the harness's other threads allocate meanwhile).
+struct CountingAllocator;
+
+thread_local! {
+    /// Allocations made by this thread.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+/// Allocations made so far by the calling thread.
+fn allocations() -> usize {
+    ALLOCATIONS.with(Cell::get)
+}
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // `try_with`: a thread being torn down may still allocate; it is not counted.
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: forwarded unchanged to the system allocator.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: CountingAllocator = CountingAllocator;
+
+/// One controller step and commit, its outputs and the allocations it made; asserts that the
+/// ladder kept within `budget` steps and that no NaN reached the control.
+fn counted_step(
+    controller: &mut Controller,
+    inputs: &ControllerInputs,
+    budget: u32,
+    seen: &mut Seen,
+) -> ControllerOutputs {
+    let before = allocations();
+    let out = controller.step(inputs);
+    controller.commit(inputs);
+    seen.allocations += allocations() - before;
+    let record = controller.last_solve();
+    assert!(
+        record.total_steps <= budget,
+        "{record:?} over the budget {budget}"
+    );
+    assert!(out.u.iter().all(|u| u.is_finite()), "control {:?}", out.u);
+    seen.capped_solves += record.capped;
+    seen.most_steps = seen.most_steps.max(record.most_steps);
+    // Spent: the last solve was stopped by what was left of the budget.
+    seen.budget_spent += (record.capped > 0 && record.total_steps == budget) as usize;
+    seen.stopped += (out.status == Status::NoFeasible) as usize;
+    out
+}
 
 /// Time step of the finite differences along the motion (s).
 const PROBE: f64 = 1e-4;
@@ -118,6 +179,10 @@ struct Seen {
     stopped: usize,
     capped_solves: u32,
     most_steps: u32,
+    /// Steps whose ladder spent its whole step budget and still had a level to solve.
+    budget_spent: usize,
+    /// Allocations of all steps and commits.
+    allocations: usize,
 }
 
 /// Asserts that `out` is a safe control for `inputs` of an acceleration robot; returns its
@@ -182,9 +247,10 @@ fn assert_safe(controller: &Controller, inputs: &ControllerInputs, out: &Control
 }
 
 /// A closed loop of the m16ib following a moving goal while `humans` walk (poses at `t`), with
-/// the controller checked at every step by [`assert_safe`].
+/// the controller (ladder step budget `budget`) checked at every step by [`assert_safe`].
 fn closed_loop(
     mut controller: Controller,
+    budget: u32,
     steps: usize,
     humans: impl Fn(f64) -> Vec<CapsuleMotion>,
 ) -> Seen {
@@ -202,14 +268,9 @@ fn closed_loop(
         inputs.q = q;
         inputs.dq = dq;
         inputs.u_ref = ((goal - q) * 6.0 - dq * 4.0).zip_map(&robot.u_max(), |u, m| u.clamp(-m, m));
-        let out = controller.step(&inputs);
-        controller.commit(&inputs);
+        let out = counted_step(&mut controller, &inputs, budget, &mut seen);
         assert_safe(&controller, &inputs, &out);
-        let record = controller.last_solve();
-        seen.capped_solves += record.capped;
-        seen.most_steps = seen.most_steps.max(record.most_steps);
         seen.modified += matches!(out.status, Status::Modified | Status::Relaxed) as usize;
-        seen.stopped += (out.status == Status::NoFeasible) as usize;
         q += dq * dt + out.u * (0.5 * dt * dt);
         dq += out.u * dt;
     }
@@ -247,7 +308,12 @@ fn passing_walker(t: f64) -> Vec<CapsuleMotion> {
 fn a_dual_active_set_capped_at_one_or_two_steps_still_gives_safe_controls() {
     for cap in [1, 2] {
         let qp = QpSettings::default().max_active_set_steps(Some(cap));
-        let seen = closed_loop(m16ib_controller(1, qp), 1500, passing_walker);
+        let seen = closed_loop(
+            m16ib_controller(1, qp),
+            LADDER_STEP_BUDGET,
+            1500,
+            passing_walker,
+        );
         println!("cap {cap}: {seen:?}");
         // The caps were hit, the ladder ran out (safe stops), and it still solved elsewhere.
         assert!(seen.capped_solves > 20, "cap {cap}: {seen:?}");
@@ -262,11 +328,13 @@ fn a_dual_active_set_capped_at_one_or_two_steps_still_gives_safe_controls() {
 fn the_default_cap_gives_safe_controls_without_stopping_more() {
     let capped = closed_loop(
         m16ib_controller(1, QpSettings::default().max_active_set_steps(Some(1))),
+        LADDER_STEP_BUDGET,
         1500,
         passing_walker,
     );
     let default = closed_loop(
         m16ib_controller(1, QpSettings::default()),
+        LADDER_STEP_BUDGET,
         1500,
         passing_walker,
     );
@@ -322,7 +390,7 @@ fn ten_humans_near_fill_the_qp_and_still_get_safe_controls() {
         .count();
     println!("{asking} pairs ask for a row");
     assert!(asking > MAX_QP_ROWS, "only {asking} pairs ask for a row");
-    let seen = closed_loop(controller, 300, ten_humans_closing_in);
+    let seen = closed_loop(controller, LADDER_STEP_BUDGET, 300, ten_humans_closing_in);
     println!("{seen:?}");
     assert!(seen.modified + seen.stopped > 50, "{seen:?}");
 }
@@ -335,12 +403,11 @@ fn the_controller_refuses_the_interior_point_method() {
     assert!(Controller::with_qp_settings(robot, settings, qp).is_err());
 }
 
-/// The torque robot under the same caps: its safe stop's QP (joint-limit rows in the inertia
-/// metric) gives up too and the closed-form brake answers. Checked by the plant itself: the
-/// torque within the box, and the joints, integrated over the sample (RK4), within their
-/// position limits, while the baseline drives joint 1 into its limit.
-#[test]
-fn a_capped_torque_robot_keeps_its_box_and_joint_limits() {
+/// The planar2 torque robot following a goal that sends joint 1 past its upper limit and back
+/// while the disk human walks an ellipse through it, with the QP settings `qp` (ladder step
+/// budget `budget`). Checked by the plant itself at every step: the torque within the box, and
+/// the joints, integrated over the sample (RK4), within their position limits.
+fn torque_closed_loop(qp: QpSettings, budget: u32, steps: usize) -> Seen {
     use corobot_safety::human::{disk_motion, EllipseParams, Scenario};
     let robot = Robot::builtin("planar2").unwrap();
     let human = HumanDescription::disk_default();
@@ -352,65 +419,130 @@ fn a_capped_torque_robot_keeps_its_box_and_joint_limits() {
     let dt = robot.sample_time();
     let (u_max, q_min, q_max, dq_max) =
         (robot.u_max(), robot.q_min(), robot.q_max(), robot.dq_max());
-    for cap in [Some(1), None] {
-        let settings = common::human_settings(&human, dt);
-        let qp = QpSettings::default().max_active_set_steps(cap);
-        let mut controller = Controller::with_qp_settings(robot.clone(), settings, qp).unwrap();
-        let mut inputs = ControllerInputs::new(1);
-        let (mut q, mut dq) = (robot.home(), JointVector::zeros());
-        let (mut capped, mut stopped, mut overshoot) = (0, 0, f64::NEG_INFINITY);
-        for k in 0..1200 {
-            let t = k as f64 * dt;
-            let (pose, rate) = scenario.sample(t);
-            inputs.human[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
-            // Joint 1 is sent past its upper limit and back, joint 2 swings.
-            let mut goal = JointVector::zeros();
-            goal[0] = if (t / 20.0).fract() < 0.5 {
-                q_max[0] + 0.5
-            } else {
-                0.0
-            };
-            goal[1] = 1.0 * (0.4 * t).sin();
-            let mass = robot.mass_matrix(&q).unwrap();
-            let bias = robot.bias_forces(&q, &dq).unwrap();
-            let u_ref = mass * ((goal - q) * 4.0 - dq * 4.0) + bias;
-            inputs.u_ref = u_ref.zip_map(&u_max, |u, m| u.clamp(-m, m));
-            inputs.q = q;
-            inputs.dq = dq;
-            let out = controller.step(&inputs);
-            controller.commit(&inputs);
-            capped += controller.last_solve().capped;
-            stopped += (out.status == Status::NoFeasible) as usize;
+    let settings = common::human_settings(&human, dt);
+    let mut controller = Controller::with_qp_settings(robot.clone(), settings, qp.clone()).unwrap();
+    let mut inputs = ControllerInputs::new(1);
+    let (mut q, mut dq) = (robot.home(), JointVector::zeros());
+    let (mut seen, mut overshoot) = (Seen::default(), f64::NEG_INFINITY);
+    for k in 0..steps {
+        let t = k as f64 * dt;
+        let (pose, rate) = scenario.sample(t);
+        inputs.human[0] = disk_motion(pose.x, pose.y, rate.x, rate.y);
+        // Joint 1 is sent past its upper limit and back, joint 2 swings.
+        let mut goal = JointVector::zeros();
+        goal[0] = if (t / 20.0).fract() < 0.5 {
+            q_max[0] + 0.5
+        } else {
+            0.0
+        };
+        goal[1] = 1.0 * (0.4 * t).sin();
+        let mass = robot.mass_matrix(&q).unwrap();
+        let bias = robot.bias_forces(&q, &dq).unwrap();
+        let u_ref = mass * ((goal - q) * 4.0 - dq * 4.0) + bias;
+        inputs.u_ref = u_ref.zip_map(&u_max, |u, m| u.clamp(-m, m));
+        inputs.q = q;
+        inputs.dq = dq;
+        let out = counted_step(&mut controller, &inputs, budget, &mut seen);
+        seen.modified += matches!(out.status, Status::Modified | Status::Relaxed) as usize;
+        for j in 0..robot.dof() {
+            assert!(
+                out.u[j].abs() <= u_max[j] * (1.0 + 1e-12),
+                "{qp:?}: torque {j} outside the box"
+            );
+        }
+        for _ in 0..50 {
+            let u = out.u;
+            common::rk4_step(&mut q, &mut dq, dt / 50.0, |q, dq| {
+                robot.forward_dynamics(q, dq, &u).unwrap()
+            });
             for j in 0..robot.dof() {
                 assert!(
-                    out.u[j].abs() <= u_max[j] * (1.0 + 1e-12),
-                    "cap {cap:?}: torque {j} outside the box"
+                    q[j] >= q_min[j] - 1e-6 && q[j] <= q_max[j] + 1e-6,
+                    "{qp:?}: joint {j} at {} leaves its range",
+                    q[j]
                 );
-            }
-            for _ in 0..50 {
-                let u = out.u;
-                common::rk4_step(&mut q, &mut dq, dt / 50.0, |q, dq| {
-                    robot.forward_dynamics(q, dq, &u).unwrap()
-                });
-                for j in 0..robot.dof() {
-                    assert!(
-                        q[j] >= q_min[j] - 1e-6 && q[j] <= q_max[j] + 1e-6,
-                        "cap {cap:?}: joint {j} at {} leaves its range",
-                        q[j]
-                    );
-                    overshoot = overshoot.max(dq[j].abs() - dq_max[j]);
-                }
+                overshoot = overshoot.max(dq[j].abs() - dq_max[j]);
             }
         }
-        // Not asserted: the speed limit is held at the sample's start acceleration and drifts
-        // under the held torque (src/safety/limits.rs); observed up to 1.5e-2 rad/s over
-        // planar2's 1 rad/s in this loop, with the default cap too.
-        println!("cap {cap:?}: {capped} capped solves, {stopped} safe stops, speed overshoot {overshoot:.1e} rad/s");
+    }
+    // Not asserted: the speed limit is held at the sample's start acceleration and drifts
+    // under the held torque (src/safety/limits.rs); observed up to 1.5e-2 rad/s over
+    // planar2's 1 rad/s in this loop, with the default cap too.
+    println!("{qp:?}: {seen:?}, speed overshoot {overshoot:.1e} rad/s");
+    seen
+}
+
+#[test]
+fn the_controller_refuses_an_empty_ladder_step_budget() {
+    let qp = QpSettings::default().ladder_step_budget(0);
+    let Err(err) = Controller::with_qp_settings(
+        Robot::builtin("m16ib").unwrap(),
+        common::human_settings(&HumanDescription::body10(), 0.01),
+        qp,
+    ) else {
+        panic!("an empty ladder step budget was accepted");
+    };
+    assert!(err.to_string().contains("ladder_step_budget"), "{err}");
+}
+
+/// The torque robot under the same caps: its safe stop's QP (joint-limit rows in the inertia
+/// metric) gives up too and the closed-form brake answers, while the baseline drives joint 1
+/// into its limit.
+#[test]
+fn a_capped_torque_robot_keeps_its_box_and_joint_limits() {
+    for cap in [Some(1), None] {
+        let qp = QpSettings::default().max_active_set_steps(cap);
+        let seen = torque_closed_loop(qp, LADDER_STEP_BUDGET, 1200);
         if cap.is_some() {
             assert!(
-                capped > 20 && stopped > 5,
-                "cap {cap:?}: {capped} capped, {stopped} stops"
+                seen.capped_solves > 20 && seen.stopped > 5,
+                "cap {cap:?}: {seen:?}"
             );
+        }
+    }
+}
+
+/// The ladder's step budget spent: every step's solves together stop at the budget, the level
+/// the budget stops counts as not solved, and the control is still safe (checked as above by
+/// the exact geometry, the joint limits and, for the torque robot, the plant), finite and made
+/// without allocation. Lowered budgets on both robots with one walker and ten humans, and the
+/// production budget, which the ten humans around the arm spend.
+#[test]
+fn a_spent_ladder_step_budget_still_gives_safe_controls() {
+    for budget in [1, 2, 4, LADDER_STEP_BUDGET] {
+        let qp = QpSettings::default().ladder_step_budget(budget);
+        let walker = closed_loop(
+            m16ib_controller(1, qp.clone()),
+            budget,
+            1500,
+            passing_walker,
+        );
+        let crowd = closed_loop(
+            m16ib_controller(10, qp.clone()),
+            budget,
+            300,
+            ten_humans_closing_in,
+        );
+        let torque = torque_closed_loop(qp, budget, 1200);
+        println!("budget {budget}: walker {walker:?}\n crowd {crowd:?}\n torque {torque:?}");
+        for (name, seen) in [("walker", &walker), ("crowd", &crowd), ("torque", &torque)] {
+            assert_eq!(seen.allocations, 0, "budget {budget}, {name}: {seen:?}");
+        }
+        // The ten humans spend even the production budget (a 128-row ladder at every step).
+        assert!(crowd.budget_spent > 10, "budget {budget}: crowd {crowd:?}");
+        assert!(
+            crowd.modified + crowd.stopped > 250,
+            "budget {budget}: {crowd:?}"
+        );
+        if budget < LADDER_STEP_BUDGET {
+            // The one walker's ladder spends a lowered budget, and still solves where it
+            // suffices; the torque robot's (two joints, one disk) rarely needs two steps.
+            assert!(walker.budget_spent > 5, "budget {budget}: {walker:?}");
+            assert!(walker.modified > 20, "budget {budget}: {walker:?}");
+            assert!(torque.modified > 20, "budget {budget}: {torque:?}");
+        }
+        if budget == 1 {
+            assert!(torque.budget_spent > 10, "budget {budget}: {torque:?}");
         }
     }
 }

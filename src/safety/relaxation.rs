@@ -41,15 +41,6 @@ fn answer_keeps_measured(
         })
 }
 
-/// Most dual active-set steps that all solves of one step's ladder take together. With the
-/// per-solve cap (`default_step_cap`) alone, ten solves of 128 rows could take thousands of
-/// steps; this bounds the ladder's work per step at about 64 steps of at most 140 rows each
-/// plus ten row loads. The closed loops of the benchmark take at most 37 (the arm's
-/// through-the-human sequence, before any level is proven infeasible without a solve 48); a
-/// solve that the budget stops counts as capped (not solved), like one that reaches its own
-/// cap: the ladder goes on to weaker levels and in the end brakes (status 3).
-pub const LADDER_STEP_BUDGET: u32 = 64;
-
 /// How a step's QP was solved (diagnostics).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolveRecord {
@@ -62,11 +53,12 @@ pub struct SolveRecord {
     /// How many levels were found infeasible without a solve: the certificate of an earlier
     /// infeasible level still proved them so (not counted in `solves`).
     pub proven_infeasible: u32,
-    /// How many of them stopped at the dual active set's step cap or at the ladder's
-    /// [`LADDER_STEP_BUDGET`] (a level counted as not solved); a level left unsolved because
-    /// the budget was spent counts here too.
+    /// How many of them stopped at the dual active set's step cap or at the ladder's step
+    /// budget ([`LADDER_STEP_BUDGET`](super::qp::LADDER_STEP_BUDGET) unless the QP settings
+    /// lower it; a level counted as not solved); a level left unsolved because the budget was spent counts
+    /// here too.
     pub capped: u32,
-    /// Dual active-set steps of all solves together, at most [`LADDER_STEP_BUDGET`].
+    /// Dual active-set steps of all solves together, at most the ladder's step budget.
     pub total_steps: u32,
     /// Most dual active-set steps any of them took.
     pub most_steps: u32,
@@ -308,7 +300,7 @@ impl Ladder<'_> {
             self.record.proven_infeasible += 1;
             return None;
         }
-        let budget = LADDER_STEP_BUDGET - self.record.total_steps;
+        let budget = self.qp.ladder_step_budget() - self.record.total_steps;
         if budget == 0 {
             self.record.capped += 1;
             return None;

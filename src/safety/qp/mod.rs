@@ -71,8 +71,23 @@ settings_with_setters! {
         /// Most dual active-set steps of one solve (`Some(k)`, k >= 1); `None` (default):
         /// [`default_step_cap`] of the problem's rows.
         max_active_set_steps: Option<u32>,
+        /// Most dual active-set steps that all solves of one controller step take together
+        /// (default [`LADDER_STEP_BUDGET`], at least 1): read by the controller's relaxation
+        /// ladder, not by a single solve. Lower it only to test what a spent budget does.
+        ladder_step_budget: u32,
     }
 }
+
+/// The default of [`QpSettings`]' `ladder_step_budget`: most dual active-set steps that all
+/// solves of one step's relaxation ladder take together. With the per-solve cap
+/// ([`default_step_cap`]) alone, ten solves of 128 rows could take thousands of steps; this
+/// bounds the ladder's work per step at about 64 steps of at most 140 rows each plus ten row
+/// loads. The closed loops of the benchmark take at most 37 (the arm's through-the-human
+/// sequence, before any level is proven infeasible without a solve 48); ten humans standing
+/// around the arm (`tests/step_caps.rs`, more pairs than the QP's rows) spend it at 37 of 300
+/// steps. A solve that the budget stops counts as capped (not solved), like one that reaches
+/// its own cap: the ladder goes on to weaker levels and in the end brakes (status 3).
+pub const LADDER_STEP_BUDGET: u32 = 64;
 
 /// The default cap on the dual active-set steps of one solve with `rows` general rows and `n`
 /// variables: `4 (rows + 2 n) + 10`.
@@ -93,6 +108,7 @@ impl Default for QpSettings {
             method: QpMethod::Auto,
             polish: true,
             max_active_set_steps: None,
+            ladder_step_budget: LADDER_STEP_BUDGET,
         }
     }
 }
@@ -114,6 +130,11 @@ impl QpSettings {
         if self.max_active_set_steps == Some(0) {
             return Err(QpError::InvalidProblem(
                 "max_active_set_steps must be at least 1".into(),
+            ));
+        }
+        if self.ladder_step_budget == 0 {
+            return Err(QpError::InvalidProblem(
+                "ladder_step_budget must be at least 1".into(),
             ));
         }
         Ok(())
@@ -365,6 +386,12 @@ impl SafeControlQp {
     /// one step), until set again; `None`: only the settings' cap.
     pub fn set_step_limit(&mut self, limit: Option<u32>) {
         self.step_limit = limit;
+    }
+
+    /// Most dual active-set steps all solves of one controller step take together (the
+    /// settings' `ladder_step_budget`).
+    pub fn ladder_step_budget(&self) -> u32 {
+        self.settings.ladder_step_budget
     }
 
     /// How many dual active-set steps the last solve took (0 on the other paths).
