@@ -394,14 +394,24 @@ impl Controller {
         // The fixed rows so far are the joint-limit rows; no-approach rows follow them.
         let joint_rows = self.rows.limit_rows().len();
         let refined = (0..self.scene.robot.len()).any(|i| self.scene.robot[i].refined);
-        let mut braking_reference = None;
+        let (mut braking_reference, mut reference_deferred) = (None, false);
         if self.effective.no_approach && refined {
             sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
             if self.rows.limit_rows().len() > joint_rows {
-                let u = self.braking_reference(inputs, &map, &bounds, joint_rows);
+                // A proportional brake that keeps every row is loosened for as the reference
+                // would be (each row by the slack alone): the reference, with its QP brake,
+                // waits for a safe stop.
+                let proportional =
+                    self.joint_limited_proportional_brake(inputs, &map, &bounds, joint_rows);
+                let excess = |u: &JointVector| self.rows.worst_limit_excess(joint_rows, u);
+                let keeping = proportional.filter(|p| excess(p) <= 0.0);
+                reference_deferred = keeping.is_some();
+                let u = keeping.unwrap_or_else(|| {
+                    self.braking_reference(inputs, &bounds, joint_rows, proportional)
+                });
                 self.rows
                     .loosen_limit_rows_for(joint_rows, &u, NO_APPROACH_SLACK);
-                braking_reference = Some(u);
+                braking_reference = (!reference_deferred).then_some(u);
             }
         }
         let solved = if let Some(u) = self.pass_through(&inputs.u_ref, &bounds) {
@@ -427,6 +437,13 @@ impl Controller {
             )
         };
         let Some(control) = solved else {
+            if reference_deferred {
+                let (map, bounds) = (&map, &bounds);
+                let proportional =
+                    self.joint_limited_proportional_brake(inputs, map, bounds, joint_rows);
+                let u = self.braking_reference(inputs, bounds, joint_rows, proportional);
+                braking_reference = Some(u);
+            }
             // Braking, but the critical pair is still reported.
             let hard = HardRows {
                 rows: self.rows.limit_rows(),
@@ -462,16 +479,16 @@ impl Controller {
     /// within the joint-limit rows and, for an acceleration robot, the braking corner of the
     /// row the better of those closes most on, the one that closes least beyond the rows (at
     /// long samples the bias accelerations of a fast arm can make any one close on a pair).
+    /// `proportional`: that proportional brake (within the box and the joint-limit rows).
     fn braking_reference(
         &mut self,
         inputs: &ControllerInputs,
-        map: &ControlMap,
         bounds: &InputBox,
         from: usize,
+        proportional: Option<JointVector>,
     ) -> JointVector {
         let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
         let joint_rows = &self.rows.limit_rows()[..from];
-        let proportional = proportional_brake(&self.robot, q, dq, dt, map, joint_rows, bounds);
         let hard = HardRows {
             rows: joint_rows,
             joint_rows: from,
@@ -495,6 +512,20 @@ impl Controller {
             }
         }
         best
+    }
+
+    /// The proportional brake within the box and the joint-limit rows (the fixed rows before
+    /// the `from`-th); `None` where none keeps them.
+    fn joint_limited_proportional_brake(
+        &self,
+        inputs: &ControllerInputs,
+        map: &ControlMap,
+        bounds: &InputBox,
+        from: usize,
+    ) -> Option<JointVector> {
+        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
+        let joint_rows = &self.rows.limit_rows()[..from];
+        proportional_brake(&self.robot, q, dq, dt, map, joint_rows, bounds)
     }
 
     /// The QP's answer when it has nothing to do: no row at all and `u_ref` inside the box of
