@@ -6,7 +6,7 @@ use crate::geometry::{
 };
 
 use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
-use super::index::SafetyIndex;
+use super::index::{IndexValue, SafetyIndex};
 use super::scene::Scene;
 use super::settings::SafetySettings;
 
@@ -235,6 +235,8 @@ pub(super) struct NearPairs {
     /// Per human capsule, whether its phi could reach zero against the whole robot (valid
     /// for the near ones).
     group_reaches: Vec<bool>,
+    /// The largest bounds over the near human capsules, for [`Self::reach_limit`].
+    near_most: NearMost,
     /// The critical pair of this step.
     critical: Option<Best>,
 }
@@ -266,6 +268,7 @@ impl NearPairs {
             slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
+            near_most: NearMost::default(),
             critical: None,
         }
     }
@@ -352,6 +355,45 @@ impl NearPairs {
                 history.refresh(j);
                 self.mark_if_near(j, scene, settings, history);
             }
+        }
+        self.near_most = NearMost::default();
+        for &j in &self.near_humans {
+            let most = &mut self.near_most;
+            most.speed = most.speed.max(scene.human_speed[j]);
+            most.accel = most.accel.max(history.peak_acceleration(j));
+            most.turn = most.turn.max(self.human_turns[j]);
+            most.radius = most.radius.max(settings.human_radius[j]);
+            most.dmin = most.dmin.max(settings.capsule_dmin(j));
+        }
+    }
+
+    /// A distance (m) beyond which no pair of a robot capsule with endpoint speed bound
+    /// `speed` (m/s), acceleration bound `accel` (m/s^2), axis turning bound `turn` (rad/s)
+    /// and `radius` (m) and a near human capsule can reach zero, so [`Self::mark_pairs_of`]
+    /// skips the pair's [`reach_bound`]. For the quadratic index with the near humans'
+    /// largest bounds, `reach_bound` is `F(d) = C + p^2 - (d - p)^2` beyond its peak `p`
+    /// (`C = D + k v + k h fall`), below zero beyond `p + sqrt(p^2 + C)`; every pair's bounds
+    /// are at most those and the bound is monotone in them. Inflated against rounding;
+    /// infinite (nothing skipped) for the general form or a NaN.
+    fn reach_limit(
+        &self,
+        settings: &SafetySettings,
+        (speed, accel, turn, radius): (f64, f64, f64, f64),
+    ) -> f64 {
+        let SafetyIndex::Quadratic { k_d } = settings.index else {
+            return f64::INFINITY;
+        };
+        let most = &self.near_most;
+        let h = settings.look_ahead();
+        let (v, w) = (speed + most.speed, turn + most.turn);
+        let fall = accel + most.accel + 2.0 * v * w + (radius + most.radius) * w * w;
+        let p = h * v + 0.5 * k_d * h * w * w;
+        let c = most.dmin * most.dmin * (1.0 + settings.gamma) + k_d * v + k_d * h * fall;
+        let root = p + (p * p + c).sqrt();
+        if root.is_nan() {
+            f64::INFINITY
+        } else {
+            root * (1.0 + 1e-6) + 1e-9
         }
     }
 
@@ -452,7 +494,6 @@ impl NearPairs {
         history: &HumanHistory,
         complete: bool,
     ) {
-        let robot = &self.robot_spheres[i];
         let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
         let state = &scene.robot[i];
         // Exact once the capsule moved, else from the endpoint speed bound.
@@ -463,10 +504,15 @@ impl NearPairs {
         };
         let robot_turn = turning_bound(spread, self.robot_lengths[i]).min(scene.robot_turns[i]);
         let radius = state.capsule.radius;
+        let limit = self.reach_limit(settings, (speed, accel, robot_turn, radius));
         for &j in &self.near_humans {
             let k = i * self.n_human + j;
-            let lb = robot.gap(&self.human_spheres[j]);
+            let lb = self.robot_spheres[i].gap(&self.human_spheres[j]);
             self.lower_bounds[k] = lb;
+            if lb > limit && !self.exhaustive {
+                self.may_reach_zero[k] = false;
+                continue;
+            }
             let closing = speed + scene.human_speed[j];
             let accel = accel + history.peak_acceleration(j);
             let turn = Turning {
@@ -644,6 +690,22 @@ fn turning_bound(spread: f64, length: f64) -> f64 {
     }
 }
 
+/// The largest bounds over the near human capsules (of this step's
+/// [`NearPairs::mark_near_humans`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct NearMost {
+    /// Largest endpoint speed (m/s).
+    speed: f64,
+    /// Largest peak acceleration (m/s^2).
+    accel: f64,
+    /// Largest axis turning rate (rad/s).
+    turn: f64,
+    /// Largest radius (m).
+    radius: f64,
+    /// Largest `dmin` (m).
+    dmin: f64,
+}
+
 /// What the sliding of the closest points adds to the rate of `d'`.
 #[derive(Clone, Copy, Debug)]
 struct Turning {
@@ -678,6 +740,7 @@ struct Turning {
 /// instead is not an upper bound: `g` is concave, so its tangent, which the row uses, lies
 /// above it. The bound is monotone: larger speeds, accelerations, turning rates and radii,
 /// smaller `L`, mark more.
+#[inline(always)]
 fn phi_could_reach_zero(
     settings: &SafetySettings,
     lower_bound: f64,
@@ -707,8 +770,9 @@ struct ReachBound {
 const PEAK_BISECTIONS: usize = 12;
 
 /// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
-/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m).
-#[inline]
+/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m). Inlined
+/// into each caller: the per-pair test only reads `bound`, so the `scale` is not computed.
+#[inline(always)]
 fn reach_bound(
     settings: &SafetySettings,
     lower_bound: f64,
@@ -723,25 +787,70 @@ fn reach_bound(
     // The part of -d'' that does not grow with d; the turning's d W^2 is `spin d` below.
     let fall = accel + 2.0 * v * w + turn.radii * w * w;
     let spin = settings.index.kappa(dmin) * h * w * w;
-    let (near, far) = match settings.index {
+    let terms = PeakTerms { h, v, fall, spin };
+    match settings.index {
         SafetyIndex::Quadratic { .. } => {
+            // The peak is closed form and one evaluation serves every term.
             let d = lower_bound.max(h * v + 0.5 * spin);
-            (d, d)
+            let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
+            terms.bound((d, at), (d, at))
         }
-        SafetyIndex::General { c, .. } => general_peak(c, h * v, spin, lower_bound, dmin),
-    };
-    // phi = g + k v at `near` (g falls with d); h v |g'| and spin d at `far` (they rise).
-    let at_near = settings.index.evaluate(near, -v, dmin, settings.gamma);
-    let at_far = settings.index.evaluate(far, -v, dmin, settings.gamma);
-    let slope = h * v * at_far.dphi_dd;
-    let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
-    // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term, and
-    // the constant is at most |phi| plus both.
-    let terms = far * at_far.dphi_dd.abs() + v * at_near.dphi_ddot.abs();
-    ReachBound {
-        bound: at_near.phi - slope - rate + turning,
-        scale: at_near.phi.abs() + 2.0 * terms + slope.abs() + rate.abs() + turning,
+        SafetyIndex::General { c, .. } => {
+            general_reach_bound(settings, terms, c, lower_bound, dmin)
+        }
     }
+}
+
+/// The look-ahead `h` (s), closing speed `v` (m/s), `fall` (m/s^2) and `spin` (1/m) of
+/// [`reach_bound`].
+#[derive(Clone, Copy)]
+struct PeakTerms {
+    h: f64,
+    v: f64,
+    fall: f64,
+    spin: f64,
+}
+
+impl PeakTerms {
+    /// The bound from the index at `near` (its phi and `d'` weight: g falls with d) and at
+    /// `far` (its slope and the turning: `h v |g'|` and `spin d` rise with d).
+    #[inline(always)]
+    fn bound(
+        &self,
+        (_, at_near): (f64, IndexValue),
+        (far, at_far): (f64, IndexValue),
+    ) -> ReachBound {
+        let PeakTerms { h, v, fall, spin } = *self;
+        let slope = h * v * at_far.dphi_dd;
+        let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
+        // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term,
+        // and the constant is at most |phi| plus both.
+        let terms = far * at_far.dphi_dd.abs() + v * at_near.dphi_ddot.abs();
+        ReachBound {
+            bound: at_near.phi - slope - rate + turning,
+            scale: at_near.phi.abs() + 2.0 * terms + slope.abs() + rate.abs() + turning,
+        }
+    }
+}
+
+/// [`reach_bound`] for the general index form (exponent `c`), its peak bracketed by
+/// [`general_peak`]; out of line, as the benchmark's default is the quadratic form.
+#[inline(never)]
+fn general_reach_bound(
+    settings: &SafetySettings,
+    terms: PeakTerms,
+    c: f64,
+    lower_bound: f64,
+    dmin: f64,
+) -> ReachBound {
+    let (near, far) = general_peak(c, terms.h * terms.v, terms.spin, lower_bound, dmin);
+    let at = |d: f64| {
+        (
+            d,
+            settings.index.evaluate(d, -terms.v, dmin, settings.gamma),
+        )
+    };
+    terms.bound(at(near), at(far))
 }
 
 /// For the general form `g = 1 + gamma - (d / dmin)^c`, a bracket `(near, far)`, `near >= L`,
@@ -1153,6 +1262,73 @@ mod tests {
         assert!(
             checked > 30_000 && tight > 100,
             "{checked} checked, {tight} tight"
+        );
+    }
+
+    /// Beyond [`NearPairs::reach_limit`] the per-pair bound is below zero for every pair
+    /// whose bounds are at most the near humans' largest (generated: quadratic index, every
+    /// look-ahead, speeds, accelerations, turning rates, radii, `dmin`), and just inside it
+    /// the bound with the largest bounds is not (the limit is the root, not a loose distance);
+    /// the general form skips nothing.
+    #[test]
+    fn reach_limit_skips_only_pairs_that_cannot_reach_zero() {
+        let mut rng = SplitMix64::new(33);
+        let mut pairs = NearPairs::new(1, 1);
+        let (mut beyond, mut inside) = (0, 0);
+        for _ in 0..100_000 {
+            let settings = settings(&mut rng, 0.1);
+            let robot = (
+                rng.uniform(0.0, 3.0),
+                rng.uniform(0.0, 30.0),
+                rng.uniform(0.0, 10.0),
+                rng.uniform(0.0, 0.3),
+            );
+            pairs.near_most = NearMost {
+                speed: rng.uniform(0.0, 3.0),
+                accel: rng.uniform(0.0, 20.0),
+                turn: rng.uniform(0.0, 10.0),
+                radius: rng.uniform(0.0, 0.3),
+                dmin: settings.capsule_dmin(0) * rng.uniform(1.0, 2.0),
+            };
+            let limit = pairs.reach_limit(&settings, robot);
+            if !matches!(settings.index, SafetyIndex::Quadratic { .. }) {
+                assert_eq!(limit, f64::INFINITY);
+                continue;
+            }
+            let most = pairs.near_most;
+            // The pair's own share of the near humans' largest bounds (all of them half the time).
+            let share = if rng.uniform(0.0, 1.0) < 0.5 {
+                1.0
+            } else {
+                rng.uniform(0.0, 1.0)
+            };
+            let turn = Turning {
+                rate: robot.2 + share * most.turn,
+                radii: robot.3 + share * most.radius,
+            };
+            let (closing, accel) = (robot.0 + share * most.speed, robot.1 + share * most.accel);
+            let dmin = most.dmin * share.max(0.1);
+            let lb = limit * rng.uniform(1.0, 3.0);
+            let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+            assert!(
+                bound < 0.0,
+                "bound {bound} at {lb} m beyond the limit {limit} m"
+            );
+            beyond += 1;
+            if share == 1.0 && dmin == most.dmin {
+                let root = (limit - 1e-9) / (1.0 + 1e-6);
+                let lb = root * (1.0 - 1e-3);
+                let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+                assert!(
+                    bound >= 0.0,
+                    "bound {bound} at {lb} m inside the limit {limit} m"
+                );
+                inside += 1;
+            }
+        }
+        assert!(
+            beyond > 30_000 && inside > 10_000,
+            "{beyond} beyond, {inside} inside"
         );
     }
 
