@@ -214,6 +214,12 @@ pub(super) struct NearPairs {
     robot_accel: f64,
     /// Per robot capsule, its axis length (m; 0 for a point, see [`axis_length`]).
     robot_lengths: Vec<f64>,
+    /// The shortest robot capsule axis that is not a point (m; infinite if none).
+    robot_shortest: f64,
+    /// Whether `robot_lengths`, `robot_shortest` and `robot_radius` are known: the robot's
+    /// capsules are rigid, so they are measured at the first [`Self::bound`] (later world
+    /// lengths agree to rounding, far inside the turning bound's inflation).
+    robot_measured: bool,
     /// Bound on the turning rate of every robot capsule axis that a closest point can slide
     /// along (rad/s): twice the endpoint speed bound over the shortest such axis, or the
     /// scene's joint-speed bound if smaller.
@@ -260,6 +266,8 @@ impl NearPairs {
             robot_speed: 0.0,
             robot_accel: 0.0,
             robot_lengths: vec![0.0; n_robot],
+            robot_shortest: f64::INFINITY,
+            robot_measured: false,
             robot_turn: 0.0,
             robot_radius: 0.0,
             human_turns: vec![0.0; n_human],
@@ -307,21 +315,16 @@ impl NearPairs {
     /// Bounding spheres of every capsule and of the whole robot, and a lower bound of each
     /// human capsule's distance to the robot; call before [`Self::mark_candidates`].
     pub fn bound(&mut self, scene: &Scene, settings: &SafetySettings) {
-        let mut shortest = f64::INFINITY;
-        self.robot_radius = 0.0;
-        for (i, r) in scene.robot.iter().enumerate() {
-            self.robot_spheres[i] = BoundingSphere::around(&r.capsule);
-            let length = axis_length(&r.capsule);
-            self.robot_lengths[i] = length;
-            if length > 0.0 {
-                shortest = shortest.min(length);
-            }
-            self.robot_radius = self.robot_radius.max(r.capsule.radius);
+        if !self.robot_measured {
+            self.measure_robot(scene);
+        }
+        for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
+            *sphere = BoundingSphere::around(&r.capsule);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
         self.robot_turn =
-            turning_bound(2.0 * self.robot_speed, shortest).min(scene.robot_turn_bound);
+            turning_bound(2.0 * self.robot_speed, self.robot_shortest).min(scene.robot_turn_bound);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
@@ -332,6 +335,20 @@ impl NearPairs {
         }
         self.measured.fill(false);
         self.below_dmin.fill(false);
+    }
+
+    /// The robot capsules' axis lengths, the shortest of them and the largest radius.
+    fn measure_robot(&mut self, scene: &Scene) {
+        self.robot_radius = 0.0;
+        for (i, r) in scene.robot.iter().enumerate() {
+            let length = axis_length(&r.capsule);
+            self.robot_lengths[i] = length;
+            if length > 0.0 {
+                self.robot_shortest = self.robot_shortest.min(length);
+            }
+            self.robot_radius = self.robot_radius.max(r.capsule.radius);
+        }
+        self.robot_measured = true;
     }
 
     /// Mark the near human capsules: those whose phi could reach zero within a sample
@@ -409,23 +426,25 @@ impl NearPairs {
         settings: &SafetySettings,
     ) -> bool {
         let dmin = settings.capsule_dmin(members.start);
-        if members.clone().any(|j| settings.capsule_dmin(j) != dmin) {
-            return false;
+        // One pass over the members: their smallest gap and largest speed, turning and radius.
+        let (mut gap, mut speed, mut turn, mut radius) = (f64::INFINITY, 0.0, 0.0, 0.0);
+        for j in members {
+            if settings.capsule_dmin(j) != dmin {
+                return false;
+            }
+            gap = gap.min(self.human_gaps[j]);
+            speed = f64::max(speed, scene.human_speed[j]);
+            turn = f64::max(turn, self.human_turns[j]);
+            radius = f64::max(radius, settings.human_radius[j]);
         }
-        let gap = members
-            .clone()
-            .map(|j| self.human_gaps[j])
-            .fold(f64::INFINITY, f64::min);
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
             return false;
         }
-        let most = |values: &[f64]| values[members.clone()].iter().copied().fold(0.0, f64::max);
-        let speed = most(&scene.human_speed);
         let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
         let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
         let turn = Turning {
-            rate: self.robot_turn + most(&self.human_turns),
-            radii: self.robot_radius + most(&settings.human_radius),
+            rate: self.robot_turn + turn,
+            radii: self.robot_radius + radius,
         };
         let reach = reach_bound(settings, gap, closing, accel, turn, dmin);
         reach.bound < -1e-12 * reach.scale

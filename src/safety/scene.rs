@@ -3,7 +3,7 @@
 
 use crate::geometry::{Capsule, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
-use crate::robot::{JointVector, Kinematics, PointJacobian, Robot};
+use crate::robot::{JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
 
 use super::io::ControllerInputs;
 use super::settings::{SafetySettings, VelocitySource};
@@ -108,6 +108,11 @@ impl Scene {
         dq: &JointVector,
         ddq_ref: &JointVector,
     ) {
+        // The joint speeds' running sums: a capsule's joints are the first `link`.
+        let mut turn_sums = [0.0; MAX_DOF + 1];
+        for (l, x) in dq.iter().enumerate() {
+            turn_sums[l + 1] = turn_sums[l] + x.abs();
+        }
         for i in 0..self.robot.len() {
             let capsule = robot.capsule_world(kin, i);
             let state = &mut self.robot[i];
@@ -121,12 +126,9 @@ impl Scene {
             };
             state.moving = false;
             state.refined = false;
-            let link = robot.capsule(i).link;
-            let turn: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
-            self.robot_turns[i] = turn * (1.0 + 1e-9);
+            self.robot_turns[i] = turn_sums[robot.capsule(i).link] * (1.0 + 1e-9);
         }
-        let turn: f64 = dq.iter().map(|x| x.abs()).sum();
-        self.robot_turn_bound = turn * (1.0 + 1e-9);
+        self.robot_turn_bound = turn_sums[MAX_DOF] * (1.0 + 1e-9);
         self.capsules_bounded = false;
         (self.robot_speed_bound, self.robot_accel_bound) =
             whole_robot_bounds(robot, kin, &self.robot, (dq, ddq_ref));
