@@ -241,7 +241,7 @@ pub(super) struct NearPairs {
     /// Per human capsule, whether its phi could reach zero against the whole robot (valid
     /// for the near ones).
     group_reaches: Vec<bool>,
-    /// The largest bounds over the near human capsules, for [`Self::reach_limit`].
+    /// The largest bounds over the near human capsules, for [`Self::pair_reach_limit`].
     near_most: NearMost,
     /// The critical pair of this step.
     critical: Option<Best>,
@@ -364,11 +364,21 @@ impl NearPairs {
         self.near_humans.clear();
         for first in (0..self.n_human).step_by(SLAB_GROUP) {
             let members = first..(first + SLAB_GROUP).min(self.n_human);
-            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings) {
+            let limit = if self.exhaustive {
+                f64::INFINITY
+            } else if let Some(limit) = self.walker_reach(members.clone(), scene, settings) {
+                limit
+            } else {
                 self.group_reaches[members].fill(false);
                 continue;
-            }
+            };
             for j in members {
+                // Beyond the walker's limit and its dmin, a capsule is not near: no history.
+                let gap = self.human_gaps[j];
+                if gap > limit && gap >= settings.capsule_dmin(j) {
+                    self.group_reaches[j] = false;
+                    continue;
+                }
                 history.refresh(j);
                 self.mark_if_near(j, scene, settings, history);
             }
@@ -387,50 +397,41 @@ impl NearPairs {
     /// A distance (m) beyond which no pair of a robot capsule with endpoint speed bound
     /// `speed` (m/s), acceleration bound `accel` (m/s^2), axis turning bound `turn` (rad/s)
     /// and `radius` (m) and a near human capsule can reach zero, so [`Self::mark_pairs_of`]
-    /// skips the pair's [`reach_bound`]. For the quadratic index with the near humans'
-    /// largest bounds, `reach_bound` is `F(d) = C + p^2 - (d - p)^2` beyond its peak `p`
-    /// (`C = D + k v + k h fall`), below zero beyond `p + sqrt(p^2 + C)`; every pair's bounds
-    /// are at most those and the bound is monotone in them. Inflated against rounding;
-    /// infinite (nothing skipped) for the general form or a NaN.
-    fn reach_limit(
+    /// skips the pair's [`reach_bound`]: the [`reach_limit`] of the near humans' largest
+    /// bounds, which every pair's are at most.
+    fn pair_reach_limit(
         &self,
         settings: &SafetySettings,
         (speed, accel, turn, radius): (f64, f64, f64, f64),
     ) -> f64 {
-        let SafetyIndex::Quadratic { k_d } = settings.index else {
-            return f64::INFINITY;
-        };
         let most = &self.near_most;
-        let h = settings.look_ahead();
-        let (v, w) = (speed + most.speed, turn + most.turn);
-        let fall = accel + most.accel + 2.0 * v * w + (radius + most.radius) * w * w;
-        let p = h * v + 0.5 * k_d * h * w * w;
-        let c = most.dmin * most.dmin * (1.0 + settings.gamma) + k_d * v + k_d * h * fall;
-        let root = p + (p * p + c).sqrt();
-        if root.is_nan() {
-            f64::INFINITY
-        } else {
-            root * (1.0 + 1e-6) + 1e-9
-        }
+        let turn = Turning {
+            rate: turn + most.turn,
+            radii: radius + most.radius,
+        };
+        let (closing, accel) = (speed + most.speed, accel + most.accel);
+        reach_limit(settings, closing, accel, turn, most.dmin)
     }
 
-    /// Whether no capsule of the walker `members` (a slab group of equal `dmin`) can be near:
-    /// beyond its `dmin` and, with its smallest gap, largest speed and the human acceleration
-    /// limit (every capsule's bounded acceleration is at most that, up to rounding), phi
-    /// below zero by more than the rounding of the bound (a millionth of a millionth of its
-    /// terms' size). The bound is monotone in those, so then every capsule's is below zero.
-    fn walker_is_far(
+    /// `None` if no capsule of the walker `members` (a slab group of equal `dmin`) can be
+    /// near: beyond its `dmin` and, with its smallest gap, largest speed and turning and the
+    /// human acceleration limit (every capsule's bounded acceleration is at most that, up to
+    /// rounding), phi below zero by more than the rounding of the bound (a millionth of a
+    /// millionth of its terms' size). The bound is monotone in those, so then every capsule's
+    /// is below zero. Else the [`reach_limit`] of those bounds (m): a member whose gap is
+    /// beyond it cannot reach zero (infinite when the members' `dmin` differ).
+    fn walker_reach(
         &self,
         members: std::ops::Range<usize>,
         scene: &Scene,
         settings: &SafetySettings,
-    ) -> bool {
+    ) -> Option<f64> {
         let dmin = settings.capsule_dmin(members.start);
         // One pass over the members: their smallest gap and largest speed, turning and radius.
         let (mut gap, mut speed, mut turn, mut radius) = (f64::INFINITY, 0.0, 0.0, 0.0);
         for j in members {
             if settings.capsule_dmin(j) != dmin {
-                return false;
+                return Some(f64::INFINITY);
             }
             gap = gap.min(self.human_gaps[j]);
             speed = f64::max(speed, scene.human_speed[j]);
@@ -438,7 +439,7 @@ impl NearPairs {
             radius = f64::max(radius, settings.human_radius[j]);
         }
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
-            return false;
+            return Some(f64::INFINITY);
         }
         let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
         let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
@@ -447,7 +448,11 @@ impl NearPairs {
             radii: self.robot_radius + radius,
         };
         let reach = reach_bound(settings, gap, closing, accel, turn, dmin);
-        reach.bound < -1e-12 * reach.scale
+        if reach.bound < -1e-12 * reach.scale {
+            None
+        } else {
+            Some(reach_limit(settings, closing, accel, turn, dmin))
+        }
     }
 
     /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
@@ -523,7 +528,7 @@ impl NearPairs {
         };
         let robot_turn = turning_bound(spread, self.robot_lengths[i]).min(scene.robot_turns[i]);
         let radius = state.capsule.radius;
-        let limit = self.reach_limit(settings, (speed, accel, robot_turn, radius));
+        let limit = self.pair_reach_limit(settings, (speed, accel, robot_turn, radius));
         for &j in &self.near_humans {
             let k = i * self.n_human + j;
             let lb = self.robot_spheres[i].gap(&self.human_spheres[j]);
@@ -723,6 +728,35 @@ struct NearMost {
     radius: f64,
     /// Largest `dmin` (m).
     dmin: f64,
+}
+
+/// A distance (m) beyond which [`reach_bound`] is below zero for a closing speed (m/s), an
+/// acceleration (m/s^2), the axes' turning and `dmin` (m), and for any smaller of those
+/// (the bound is monotone in them). For the quadratic index it is
+/// `F(d) = C + p^2 - (d - p)^2` beyond its peak `p = h v + k h W^2 / 2`
+/// (`C = D + k v + k h fall`), below zero beyond `p + sqrt(p^2 + C)`; inflated against
+/// rounding and at least [`NEAR_PAIR_FLOOR`]; infinite for the general form or a NaN.
+fn reach_limit(
+    settings: &SafetySettings,
+    closing_speed: f64,
+    accel: f64,
+    turn: Turning,
+    dmin: f64,
+) -> f64 {
+    let SafetyIndex::Quadratic { k_d } = settings.index else {
+        return f64::INFINITY;
+    };
+    let h = settings.look_ahead();
+    let (v, w) = (closing_speed, turn.rate);
+    let fall = accel + 2.0 * v * w + turn.radii * w * w;
+    let p = h * v + 0.5 * k_d * h * w * w;
+    let c = dmin * dmin * (1.0 + settings.gamma) + k_d * v + k_d * h * fall;
+    let root = p + (p * p + c).sqrt();
+    if root.is_nan() {
+        f64::INFINITY
+    } else {
+        (root * (1.0 + 1e-6) + 1e-9).max(NEAR_PAIR_FLOOR)
+    }
 }
 
 /// What the sliding of the closest points adds to the rate of `d'`.
@@ -1131,7 +1165,10 @@ mod tests {
             for g in 0..walkers {
                 let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
                 groups += 1;
-                if !pairs.walker_is_far(members.clone(), &scene, &settings) {
+                if pairs
+                    .walker_reach(members.clone(), &scene, &settings)
+                    .is_some()
+                {
                     continue;
                 }
                 far += 1;
@@ -1284,7 +1321,7 @@ mod tests {
         );
     }
 
-    /// Beyond [`NearPairs::reach_limit`] the per-pair bound is below zero for every pair
+    /// Beyond [`NearPairs::pair_reach_limit`] (and [`reach_limit`]) the per-pair bound is below zero for every pair
     /// whose bounds are at most the near humans' largest (generated: quadratic index, every
     /// look-ahead, speeds, accelerations, turning rates, radii, `dmin`), and just inside it
     /// the bound with the largest bounds is not (the limit is the root, not a loose distance);
@@ -1309,7 +1346,7 @@ mod tests {
                 radius: rng.uniform(0.0, 0.3),
                 dmin: settings.capsule_dmin(0) * rng.uniform(1.0, 2.0),
             };
-            let limit = pairs.reach_limit(&settings, robot);
+            let limit = pairs.pair_reach_limit(&settings, robot);
             if !matches!(settings.index, SafetyIndex::Quadratic { .. }) {
                 assert_eq!(limit, f64::INFINITY);
                 continue;
@@ -1334,7 +1371,7 @@ mod tests {
                 "bound {bound} at {lb} m beyond the limit {limit} m"
             );
             beyond += 1;
-            if share == 1.0 && dmin == most.dmin {
+            if share == 1.0 && dmin == most.dmin && limit > NEAR_PAIR_FLOOR {
                 let root = (limit - 1e-9) / (1.0 + 1e-6);
                 let lb = root * (1.0 - 1e-3);
                 let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
