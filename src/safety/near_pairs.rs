@@ -6,7 +6,7 @@ use crate::geometry::{
 };
 
 use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
-use super::index::SafetyIndex;
+use super::index::{IndexValue, SafetyIndex};
 use super::scene::Scene;
 use super::settings::SafetySettings;
 
@@ -214,6 +214,12 @@ pub(super) struct NearPairs {
     robot_accel: f64,
     /// Per robot capsule, its axis length (m; 0 for a point, see [`axis_length`]).
     robot_lengths: Vec<f64>,
+    /// The shortest robot capsule axis that is not a point (m; infinite if none).
+    robot_shortest: f64,
+    /// Whether `robot_lengths`, `robot_shortest` and `robot_radius` are known: the robot's
+    /// capsules are rigid, so they are measured at the first [`Self::bound`] (later world
+    /// lengths agree to rounding, far inside the turning bound's inflation).
+    robot_measured: bool,
     /// Bound on the turning rate of every robot capsule axis that a closest point can slide
     /// along (rad/s): twice the endpoint speed bound over the shortest such axis, or the
     /// scene's joint-speed bound if smaller.
@@ -235,6 +241,8 @@ pub(super) struct NearPairs {
     /// Per human capsule, whether its phi could reach zero against the whole robot (valid
     /// for the near ones).
     group_reaches: Vec<bool>,
+    /// The largest bounds over the near human capsules, for [`Self::pair_reach_limit`].
+    near_most: NearMost,
     /// The critical pair of this step.
     critical: Option<Best>,
 }
@@ -258,6 +266,8 @@ impl NearPairs {
             robot_speed: 0.0,
             robot_accel: 0.0,
             robot_lengths: vec![0.0; n_robot],
+            robot_shortest: f64::INFINITY,
+            robot_measured: false,
             robot_turn: 0.0,
             robot_radius: 0.0,
             human_turns: vec![0.0; n_human],
@@ -266,6 +276,7 @@ impl NearPairs {
             slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
+            near_most: NearMost::default(),
             critical: None,
         }
     }
@@ -304,21 +315,16 @@ impl NearPairs {
     /// Bounding spheres of every capsule and of the whole robot, and a lower bound of each
     /// human capsule's distance to the robot; call before [`Self::mark_candidates`].
     pub fn bound(&mut self, scene: &Scene, settings: &SafetySettings) {
-        let mut shortest = f64::INFINITY;
-        self.robot_radius = 0.0;
-        for (i, r) in scene.robot.iter().enumerate() {
-            self.robot_spheres[i] = BoundingSphere::around(&r.capsule);
-            let length = axis_length(&r.capsule);
-            self.robot_lengths[i] = length;
-            if length > 0.0 {
-                shortest = shortest.min(length);
-            }
-            self.robot_radius = self.robot_radius.max(r.capsule.radius);
+        if !self.robot_measured {
+            self.measure_robot(scene);
+        }
+        for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
+            *sphere = BoundingSphere::around(&r.capsule);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
         self.robot_turn =
-            turning_bound(2.0 * self.robot_speed, shortest).min(scene.robot_turn_bound);
+            turning_bound(2.0 * self.robot_speed, self.robot_shortest).min(scene.robot_turn_bound);
         for j in 0..self.n_human {
             let human = scene.human_capsule(j, settings.human_radius[j]);
             self.human_spheres[j] = BoundingSphere::around(&human);
@@ -329,6 +335,20 @@ impl NearPairs {
         }
         self.measured.fill(false);
         self.below_dmin.fill(false);
+    }
+
+    /// The robot capsules' axis lengths, the shortest of them and the largest radius.
+    fn measure_robot(&mut self, scene: &Scene) {
+        self.robot_radius = 0.0;
+        for (i, r) in scene.robot.iter().enumerate() {
+            let length = axis_length(&r.capsule);
+            self.robot_lengths[i] = length;
+            if length > 0.0 {
+                self.robot_shortest = self.robot_shortest.min(length);
+            }
+            self.robot_radius = self.robot_radius.max(r.capsule.radius);
+        }
+        self.robot_measured = true;
     }
 
     /// Mark the near human capsules: those whose phi could reach zero within a sample
@@ -344,49 +364,95 @@ impl NearPairs {
         self.near_humans.clear();
         for first in (0..self.n_human).step_by(SLAB_GROUP) {
             let members = first..(first + SLAB_GROUP).min(self.n_human);
-            if !self.exhaustive && self.walker_is_far(members.clone(), scene, settings) {
+            let limit = if self.exhaustive {
+                f64::INFINITY
+            } else if let Some(limit) = self.walker_reach(members.clone(), scene, settings) {
+                limit
+            } else {
                 self.group_reaches[members].fill(false);
                 continue;
-            }
+            };
             for j in members {
+                // Beyond the walker's limit and its dmin, a capsule is not near: no history.
+                let gap = self.human_gaps[j];
+                if gap > limit && gap >= settings.capsule_dmin(j) {
+                    self.group_reaches[j] = false;
+                    continue;
+                }
                 history.refresh(j);
                 self.mark_if_near(j, scene, settings, history);
             }
         }
+        self.near_most = NearMost::default();
+        for &j in &self.near_humans {
+            let most = &mut self.near_most;
+            most.speed = most.speed.max(scene.human_speed[j]);
+            most.accel = most.accel.max(history.peak_acceleration(j));
+            most.turn = most.turn.max(self.human_turns[j]);
+            most.radius = most.radius.max(settings.human_radius[j]);
+            most.dmin = most.dmin.max(settings.capsule_dmin(j));
+        }
     }
 
-    /// Whether no capsule of the walker `members` (a slab group of equal `dmin`) can be near:
-    /// beyond its `dmin` and, with its smallest gap, largest speed and the human acceleration
-    /// limit (every capsule's bounded acceleration is at most that, up to rounding), phi
-    /// below zero by more than the rounding of the bound (a millionth of a millionth of its
-    /// terms' size). The bound is monotone in those, so then every capsule's is below zero.
-    fn walker_is_far(
+    /// A distance (m) beyond which no pair of a robot capsule with endpoint speed bound
+    /// `speed` (m/s), acceleration bound `accel` (m/s^2), axis turning bound `turn` (rad/s)
+    /// and `radius` (m) and a near human capsule can reach zero, so [`Self::mark_pairs_of`]
+    /// skips the pair's [`reach_bound`]: the [`reach_limit`] of the near humans' largest
+    /// bounds, which every pair's are at most.
+    fn pair_reach_limit(
+        &self,
+        settings: &SafetySettings,
+        (speed, accel, turn, radius): (f64, f64, f64, f64),
+    ) -> f64 {
+        let most = &self.near_most;
+        let turn = Turning {
+            rate: turn + most.turn,
+            radii: radius + most.radius,
+        };
+        let (closing, accel) = (speed + most.speed, accel + most.accel);
+        reach_limit(settings, closing, accel, turn, most.dmin)
+    }
+
+    /// `None` if no capsule of the walker `members` (a slab group of equal `dmin`) can be
+    /// near: beyond its `dmin` and, with its smallest gap, largest speed and turning and the
+    /// human acceleration limit (every capsule's bounded acceleration is at most that, up to
+    /// rounding), phi below zero by more than the rounding of the bound (a millionth of a
+    /// millionth of its terms' size). The bound is monotone in those, so then every capsule's
+    /// is below zero. Else the [`reach_limit`] of those bounds (m): a member whose gap is
+    /// beyond it cannot reach zero (infinite when the members' `dmin` differ).
+    fn walker_reach(
         &self,
         members: std::ops::Range<usize>,
         scene: &Scene,
         settings: &SafetySettings,
-    ) -> bool {
+    ) -> Option<f64> {
         let dmin = settings.capsule_dmin(members.start);
-        if members.clone().any(|j| settings.capsule_dmin(j) != dmin) {
-            return false;
+        // One pass over the members: their smallest gap and largest speed, turning and radius.
+        let (mut gap, mut speed, mut turn, mut radius) = (f64::INFINITY, 0.0, 0.0, 0.0);
+        for j in members {
+            if settings.capsule_dmin(j) != dmin {
+                return Some(f64::INFINITY);
+            }
+            gap = gap.min(self.human_gaps[j]);
+            speed = f64::max(speed, scene.human_speed[j]);
+            turn = f64::max(turn, self.human_turns[j]);
+            radius = f64::max(radius, settings.human_radius[j]);
         }
-        let gap = members
-            .clone()
-            .map(|j| self.human_gaps[j])
-            .fold(f64::INFINITY, f64::min);
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
-            return false;
+            return Some(f64::INFINITY);
         }
-        let most = |values: &[f64]| values[members.clone()].iter().copied().fold(0.0, f64::max);
-        let speed = most(&scene.human_speed);
         let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
         let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
         let turn = Turning {
-            rate: self.robot_turn + most(&self.human_turns),
-            radii: self.robot_radius + most(&settings.human_radius),
+            rate: self.robot_turn + turn,
+            radii: self.robot_radius + radius,
         };
         let reach = reach_bound(settings, gap, closing, accel, turn, dmin);
-        reach.bound < -1e-12 * reach.scale
+        if reach.bound < -1e-12 * reach.scale {
+            None
+        } else {
+            Some(reach_limit(settings, closing, accel, turn, dmin))
+        }
     }
 
     /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
@@ -452,7 +518,6 @@ impl NearPairs {
         history: &HumanHistory,
         complete: bool,
     ) {
-        let robot = &self.robot_spheres[i];
         let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
         let state = &scene.robot[i];
         // Exact once the capsule moved, else from the endpoint speed bound.
@@ -463,10 +528,15 @@ impl NearPairs {
         };
         let robot_turn = turning_bound(spread, self.robot_lengths[i]).min(scene.robot_turns[i]);
         let radius = state.capsule.radius;
+        let limit = self.pair_reach_limit(settings, (speed, accel, robot_turn, radius));
         for &j in &self.near_humans {
             let k = i * self.n_human + j;
-            let lb = robot.gap(&self.human_spheres[j]);
+            let lb = self.robot_spheres[i].gap(&self.human_spheres[j]);
             self.lower_bounds[k] = lb;
+            if lb > limit && !self.exhaustive {
+                self.may_reach_zero[k] = false;
+                continue;
+            }
             let closing = speed + scene.human_speed[j];
             let accel = accel + history.peak_acceleration(j);
             let turn = Turning {
@@ -644,6 +714,51 @@ fn turning_bound(spread: f64, length: f64) -> f64 {
     }
 }
 
+/// The largest bounds over the near human capsules (of this step's
+/// [`NearPairs::mark_near_humans`]).
+#[derive(Clone, Copy, Debug, Default)]
+struct NearMost {
+    /// Largest endpoint speed (m/s).
+    speed: f64,
+    /// Largest peak acceleration (m/s^2).
+    accel: f64,
+    /// Largest axis turning rate (rad/s).
+    turn: f64,
+    /// Largest radius (m).
+    radius: f64,
+    /// Largest `dmin` (m).
+    dmin: f64,
+}
+
+/// A distance (m) beyond which [`reach_bound`] is below zero for a closing speed (m/s), an
+/// acceleration (m/s^2), the axes' turning and `dmin` (m), and for any smaller of those
+/// (the bound is monotone in them). For the quadratic index it is
+/// `F(d) = C + p^2 - (d - p)^2` beyond its peak `p = h v + k h W^2 / 2`
+/// (`C = D + k v + k h fall`), below zero beyond `p + sqrt(p^2 + C)`; inflated against
+/// rounding and at least [`NEAR_PAIR_FLOOR`]; infinite for the general form or a NaN.
+fn reach_limit(
+    settings: &SafetySettings,
+    closing_speed: f64,
+    accel: f64,
+    turn: Turning,
+    dmin: f64,
+) -> f64 {
+    let SafetyIndex::Quadratic { k_d } = settings.index else {
+        return f64::INFINITY;
+    };
+    let h = settings.look_ahead();
+    let (v, w) = (closing_speed, turn.rate);
+    let fall = accel + 2.0 * v * w + turn.radii * w * w;
+    let p = h * v + 0.5 * k_d * h * w * w;
+    let c = dmin * dmin * (1.0 + settings.gamma) + k_d * v + k_d * h * fall;
+    let root = p + (p * p + c).sqrt();
+    if root.is_nan() {
+        f64::INFINITY
+    } else {
+        (root * (1.0 + 1e-6) + 1e-9).max(NEAR_PAIR_FLOOR)
+    }
+}
+
 /// What the sliding of the closest points adds to the rate of `d'`.
 #[derive(Clone, Copy, Debug)]
 struct Turning {
@@ -678,6 +793,7 @@ struct Turning {
 /// instead is not an upper bound: `g` is concave, so its tangent, which the row uses, lies
 /// above it. The bound is monotone: larger speeds, accelerations, turning rates and radii,
 /// smaller `L`, mark more.
+#[inline(always)]
 fn phi_could_reach_zero(
     settings: &SafetySettings,
     lower_bound: f64,
@@ -707,8 +823,9 @@ struct ReachBound {
 const PEAK_BISECTIONS: usize = 12;
 
 /// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
-/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m).
-#[inline]
+/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m). Inlined
+/// into each caller: the per-pair test only reads `bound`, so the `scale` is not computed.
+#[inline(always)]
 fn reach_bound(
     settings: &SafetySettings,
     lower_bound: f64,
@@ -723,25 +840,70 @@ fn reach_bound(
     // The part of -d'' that does not grow with d; the turning's d W^2 is `spin d` below.
     let fall = accel + 2.0 * v * w + turn.radii * w * w;
     let spin = settings.index.kappa(dmin) * h * w * w;
-    let (near, far) = match settings.index {
+    let terms = PeakTerms { h, v, fall, spin };
+    match settings.index {
         SafetyIndex::Quadratic { .. } => {
+            // The peak is closed form and one evaluation serves every term.
             let d = lower_bound.max(h * v + 0.5 * spin);
-            (d, d)
+            let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
+            terms.bound((d, at), (d, at))
         }
-        SafetyIndex::General { c, .. } => general_peak(c, h * v, spin, lower_bound, dmin),
-    };
-    // phi = g + k v at `near` (g falls with d); h v |g'| and spin d at `far` (they rise).
-    let at_near = settings.index.evaluate(near, -v, dmin, settings.gamma);
-    let at_far = settings.index.evaluate(far, -v, dmin, settings.gamma);
-    let slope = h * v * at_far.dphi_dd;
-    let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
-    // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term, and
-    // the constant is at most |phi| plus both.
-    let terms = far * at_far.dphi_dd.abs() + v * at_near.dphi_ddot.abs();
-    ReachBound {
-        bound: at_near.phi - slope - rate + turning,
-        scale: at_near.phi.abs() + 2.0 * terms + slope.abs() + rate.abs() + turning,
+        SafetyIndex::General { c, .. } => {
+            general_reach_bound(settings, terms, c, lower_bound, dmin)
+        }
     }
+}
+
+/// The look-ahead `h` (s), closing speed `v` (m/s), `fall` (m/s^2) and `spin` (1/m) of
+/// [`reach_bound`].
+#[derive(Clone, Copy)]
+struct PeakTerms {
+    h: f64,
+    v: f64,
+    fall: f64,
+    spin: f64,
+}
+
+impl PeakTerms {
+    /// The bound from the index at `near` (its phi and `d'` weight: g falls with d) and at
+    /// `far` (its slope and the turning: `h v |g'|` and `spin d` rise with d).
+    #[inline(always)]
+    fn bound(
+        &self,
+        (_, at_near): (f64, IndexValue),
+        (far, at_far): (f64, IndexValue),
+    ) -> ReachBound {
+        let PeakTerms { h, v, fall, spin } = *self;
+        let slope = h * v * at_far.dphi_dd;
+        let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
+        // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term,
+        // and the constant is at most |phi| plus both.
+        let terms = far * at_far.dphi_dd.abs() + v * at_near.dphi_ddot.abs();
+        ReachBound {
+            bound: at_near.phi - slope - rate + turning,
+            scale: at_near.phi.abs() + 2.0 * terms + slope.abs() + rate.abs() + turning,
+        }
+    }
+}
+
+/// [`reach_bound`] for the general index form (exponent `c`), its peak bracketed by
+/// [`general_peak`]; out of line, as the benchmark's default is the quadratic form.
+#[inline(never)]
+fn general_reach_bound(
+    settings: &SafetySettings,
+    terms: PeakTerms,
+    c: f64,
+    lower_bound: f64,
+    dmin: f64,
+) -> ReachBound {
+    let (near, far) = general_peak(c, terms.h * terms.v, terms.spin, lower_bound, dmin);
+    let at = |d: f64| {
+        (
+            d,
+            settings.index.evaluate(d, -terms.v, dmin, settings.gamma),
+        )
+    };
+    terms.bound(at(near), at(far))
 }
 
 /// For the general form `g = 1 + gamma - (d / dmin)^c`, a bracket `(near, far)`, `near >= L`,
@@ -1003,7 +1165,10 @@ mod tests {
             for g in 0..walkers {
                 let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
                 groups += 1;
-                if !pairs.walker_is_far(members.clone(), &scene, &settings) {
+                if pairs
+                    .walker_reach(members.clone(), &scene, &settings)
+                    .is_some()
+                {
                     continue;
                 }
                 far += 1;
@@ -1153,6 +1318,73 @@ mod tests {
         assert!(
             checked > 30_000 && tight > 100,
             "{checked} checked, {tight} tight"
+        );
+    }
+
+    /// Beyond [`NearPairs::pair_reach_limit`] (and [`reach_limit`]) the per-pair bound is below zero for every pair
+    /// whose bounds are at most the near humans' largest (generated: quadratic index, every
+    /// look-ahead, speeds, accelerations, turning rates, radii, `dmin`), and just inside it
+    /// the bound with the largest bounds is not (the limit is the root, not a loose distance);
+    /// the general form skips nothing.
+    #[test]
+    fn reach_limit_skips_only_pairs_that_cannot_reach_zero() {
+        let mut rng = SplitMix64::new(33);
+        let mut pairs = NearPairs::new(1, 1);
+        let (mut beyond, mut inside) = (0, 0);
+        for _ in 0..100_000 {
+            let settings = settings(&mut rng, 0.1);
+            let robot = (
+                rng.uniform(0.0, 3.0),
+                rng.uniform(0.0, 30.0),
+                rng.uniform(0.0, 10.0),
+                rng.uniform(0.0, 0.3),
+            );
+            pairs.near_most = NearMost {
+                speed: rng.uniform(0.0, 3.0),
+                accel: rng.uniform(0.0, 20.0),
+                turn: rng.uniform(0.0, 10.0),
+                radius: rng.uniform(0.0, 0.3),
+                dmin: settings.capsule_dmin(0) * rng.uniform(1.0, 2.0),
+            };
+            let limit = pairs.pair_reach_limit(&settings, robot);
+            if !matches!(settings.index, SafetyIndex::Quadratic { .. }) {
+                assert_eq!(limit, f64::INFINITY);
+                continue;
+            }
+            let most = pairs.near_most;
+            // The pair's own share of the near humans' largest bounds (all of them half the time).
+            let share = if rng.uniform(0.0, 1.0) < 0.5 {
+                1.0
+            } else {
+                rng.uniform(0.0, 1.0)
+            };
+            let turn = Turning {
+                rate: robot.2 + share * most.turn,
+                radii: robot.3 + share * most.radius,
+            };
+            let (closing, accel) = (robot.0 + share * most.speed, robot.1 + share * most.accel);
+            let dmin = most.dmin * share.max(0.1);
+            let lb = limit * rng.uniform(1.0, 3.0);
+            let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+            assert!(
+                bound < 0.0,
+                "bound {bound} at {lb} m beyond the limit {limit} m"
+            );
+            beyond += 1;
+            if share == 1.0 && dmin == most.dmin && limit > NEAR_PAIR_FLOOR {
+                let root = (limit - 1e-9) / (1.0 + 1e-6);
+                let lb = root * (1.0 - 1e-3);
+                let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+                assert!(
+                    bound >= 0.0,
+                    "bound {bound} at {lb} m inside the limit {limit} m"
+                );
+                inside += 1;
+            }
+        }
+        assert!(
+            beyond > 30_000 && inside > 10_000,
+            "{beyond} beyond, {inside} inside"
         );
     }
 
