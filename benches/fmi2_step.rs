@@ -223,8 +223,9 @@ impl Vrs {
     }
 }
 
-/// The controller configuration for `humans` walkers and its resources directory.
-fn controller_config(humans: usize) -> (FmuConfig, CString) {
+/// The controller configuration for `humans` walkers, the URI of its resources directory and
+/// that directory (a temporary one, removed after the run).
+fn controller_config(humans: usize) -> (FmuConfig, CString, std::path::PathBuf) {
     let robot = Robot::builtin("m16ib").unwrap();
     let one = HumanDescription::body10();
     let human = if humans == 1 {
@@ -244,7 +245,7 @@ fn controller_config(humans: usize) -> (FmuConfig, CString) {
     std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(dir.join("config.json"), config.to_json()).unwrap();
     let uri = format!("file://{}", dir.display()).replace(' ', "%20");
-    (config, CString::new(uri).unwrap())
+    (config, CString::new(uri).unwrap(), dir)
 }
 
 /// Run `sequence` once through the C ABI and time each step; with `trace`, append every
@@ -253,7 +254,7 @@ fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize, trace: Option<&mut String
     let mut trace = trace;
     let robot = Robot::builtin("m16ib").unwrap();
     let dof = robot.dof();
-    let (config, uri) = controller_config(sequence.walks.len());
+    let (config, uri, resources) = controller_config(sequence.walks.len());
     let vrs = Vrs::of(&config, dof, 10 * sequence.walks.len());
     let guid = CString::new(config.guid()).unwrap();
     let functions = fmi2CallbackFunctions {
@@ -323,6 +324,7 @@ fn run(fmi2: &Fmi2, sequence: &Sequence, steps: usize, trace: Option<&mut String
         }
         (fmi2.free_instance)(c);
     }
+    std::fs::remove_dir_all(&resources).expect("temporary resources removed");
     assert_eq!(vrs.n_human, 10 * sequence.walks.len());
     timing
 }
