@@ -440,6 +440,43 @@ fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
     }
 }
 
+/// Warnings and errors reach the FMI layer whatever its log categories say (it answers
+/// fmi2Warning for them, so a call's status does not depend on the logging settings), while a
+/// category switched off gets no line: a communication step other than `dt` warns, a NaN input
+/// is an error, and the status change back from the safe stop is not logged.
+#[test]
+fn warnings_and_errors_are_kept_with_every_log_category_off() {
+    for robot in ["m16ib", "planar2"] {
+        let fixture = Fixture::new(robot);
+        let n = fixture.n();
+        let (mut model, _inputs, before) = running_close_model(&fixture);
+        model.set_log_categories(&|_| false);
+        model.drain_log(&mut |_, _| {});
+        let dt = fixture.robot.sample_time();
+        model.do_step(0.0, 2.0 * dt).unwrap();
+        let good = get(model.as_mut(), "q[2]");
+        set(model.as_mut(), "q[2]", f64::NAN, Phase::Running).unwrap();
+        assert_eq!(get_outputs(model.as_mut(), n).status, Status::InvalidInput);
+        set(model.as_mut(), "q[2]", good, Phase::Running).unwrap();
+        let recovered = get_outputs(model.as_mut(), n);
+        assert_ne!(
+            recovered.status,
+            Status::InvalidInput,
+            "{robot}: {before:?}"
+        );
+        let mut lines = Vec::new();
+        model.drain_log(&mut |c, text| lines.push((c, text.to_owned())));
+        let count = |category| lines.iter().filter(|(c, _)| *c == category).count();
+        assert_eq!(count(LogCategory::Warning), 1, "{robot}: {lines:?}");
+        assert_eq!(count(LogCategory::Error), 1, "{robot}: {lines:?}");
+        assert_eq!(
+            count(LogCategory::SafetyIntervention),
+            0,
+            "{robot}: {lines:?}"
+        );
+    }
+}
+
 /// Minimum surface distance over all robot/human capsule pairs, and the 1-based pair.
 fn brute_force_distance(fixture: &Fixture, inputs: &ControllerInputs) -> (f64, u32, u32) {
     let kin = fixture.robot.forward_kinematics(&inputs.q);

@@ -134,7 +134,8 @@ pub trait FmuModel: Send {
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), ModelError>;
 
     /// Which log categories are wanted: a model may then skip formatting the others' lines
-    /// (the FMI logger drops them anyway). By default it keeps producing every line.
+    /// (the FMI logger drops them anyway), but never warnings and errors, from which the FMI
+    /// layer derives a call's status. By default it keeps producing every line.
     fn set_log_categories(&mut self, wanted: &dyn Fn(LogCategory) -> bool) {
         let _ = wanted;
     }

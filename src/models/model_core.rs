@@ -34,8 +34,11 @@ impl ModelCore {
     }
 
     /// Whether lines of `category` are wanted (all are, until the FMI layer says otherwise).
+    /// Warnings and errors always are: the FMI layer answers fmi2Warning for them whether or
+    /// not it passes them on, so a call's status never depends on the logging settings.
     pub fn logs(&self, category: LogCategory) -> bool {
-        self.enabled[category as usize]
+        matches!(category, LogCategory::Warning | LogCategory::Error)
+            || self.enabled[category as usize]
     }
 
     /// Queue a log line, if its category is wanted.
