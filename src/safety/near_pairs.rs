@@ -330,8 +330,9 @@ impl NearPairs {
             self.human_spheres[j] = BoundingSphere::around(&human);
             self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
             let motion = &scene.human[j];
-            self.human_turns[j] =
-                turning_bound((motion.vb - motion.va).norm(), axis_length(&human));
+            // Over an estimate's confidence set, vb - va moves by up to the spread.
+            let relative = (motion.vb - motion.va).norm() + scene.human_spread[j];
+            self.human_turns[j] = turning_bound(relative, axis_length(&human));
         }
         self.measured.fill(false);
         self.below_dmin.fill(false);

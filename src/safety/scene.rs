@@ -76,6 +76,9 @@ pub(super) struct Scene {
     capsules_bounded: bool,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
     pub human_speed: Vec<f64>,
+    /// Per human capsule, how far `vb - va` can be from the velocities used, over the
+    /// confidence set of an estimate (m/s; 0 for measured velocities).
+    pub human_spread: Vec<f64>,
 }
 
 impl Scene {
@@ -92,6 +95,7 @@ impl Scene {
             robot_turns: vec![0.0; n_robot],
             capsules_bounded: false,
             human_speed: vec![0.0; n_human],
+            human_spread: vec![0.0; n_human],
         }
     }
 
@@ -215,6 +219,7 @@ impl Scene {
             for (s, m) in self.human_speed.iter_mut().zip(&self.human) {
                 *s = speed(m);
             }
+            self.human_spread.fill(0.0);
             return;
         }
         // Largest deviation inside the confidence ellipsoid: scale * sqrt(largest eigenvalue),
@@ -229,8 +234,9 @@ impl Scene {
                 va,
                 vb,
             };
-            self.human_speed[j] =
-                speed(&self.human[j]) + scale * spread(2 * j).max(spread(2 * j + 1));
+            let (spread_a, spread_b) = (scale * spread(2 * j), scale * spread(2 * j + 1));
+            self.human_speed[j] = speed(&self.human[j]) + spread_a.max(spread_b);
+            self.human_spread[j] = spread_a + spread_b;
         }
     }
 
