@@ -781,7 +781,8 @@ struct Turning {
 /// least `n.alpha - 2 |w| W - ad W^2` (`d_dot_rate_is_above_the_turning_floor` checks it).
 /// The turning of the witness direction adds `|w_perp|^2 / ad >= 0`: the older `v^2 / L`
 /// for it is not needed. When both slide on axes at an angle of sine `sin`, `W / sin`
-/// replaces `W`: unbounded near parallel, not covered here.
+/// replaces `W` (twice the `W^2` term at 45 degrees, unbounded near parallel): not covered
+/// here, at any angle (`reach_bound_holds_when_both_closest_points_slide`, ignored).
 ///
 /// Both index forms are `phi = g(d) - k d'` with `g` decreasing and concave for `d > 0`, so
 /// with `|d'| <= v`, `phi + h phi' = g(d) + h g'(d) d' - k d' - k h d''
@@ -1389,18 +1390,19 @@ mod tests {
         );
     }
 
-    /// Known hole: when both closest points slide on near-parallel axes the rate of `d'` is
-    /// `-W^2 ad / sin^2` (sin of the axes' angle; the controller's 2x2 solve only stops at
-    /// `sin^2 <= 1e-12`), which no bound in speeds and turning rates covers: the cull can
-    /// drop a pair whose prediction the controller would give a row.
+    /// Known hole: when both closest points slide, the rate of `d'` holds `-W^2 ad / sin^2`
+    /// (`sin` of the axes' angle; the controller's 2x2 solve only stops at `sin^2 <= 1e-12`),
+    /// already twice the one-side term at 45 degrees and unbounded near parallel; the cull's
+    /// `W` without the `1 / sin` can drop a pair whose prediction the controller would give a
+    /// row. This family draws the axes at random angles, not near parallel.
     #[test]
-    #[ignore = "open: both closest points sliding on near-parallel axes is not bounded"]
-    fn reach_bound_holds_when_both_closest_points_slide_near_parallel() {
+    #[ignore = "open: both closest points sliding (any angle between the axes) is not bounded"]
+    fn reach_bound_holds_when_both_closest_points_slide() {
         let mut rng = SplitMix64::new(32);
         let mut checked = 0;
         for _ in 0..100_000 {
             let settings = settings(&mut rng, 0.1);
-            let (p, q) = turning_pair(&mut rng, 8.0, true);
+            let (p, q) = turning_pair(&mut rng, 8.0, false);
             let radii = (rng.uniform(0.0, 0.2), 0.1);
             let zero = (Vec3::zeros(), Vec3::zeros());
             let Some((margin, _, true)) = bound_margin(&settings, (&p, &q), zero, radii) else {
