@@ -2,47 +2,15 @@
 //! a closed loop of the m16ib case study.
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "common/counting_allocator.rs"]
+mod counting_allocator;
 
 use corobot_safety::human::{body10_motion, HumanDescription, Scenario};
 use corobot_safety::models::{FmuConfig, LogCategory, ModelKind, Phase};
 use corobot_safety::robot::{JointVector, Robot};
 use corobot_safety::safety::qp::QpPath;
 use corobot_safety::safety::{Controller, ControllerInputs, ControllerOutputs, SolveRecord};
-
-/// Counts every allocation, per thread.
-struct CountingAllocator;
-
-thread_local! {
-    /// Allocations made by this thread. Per thread, because the test harness's own thread
-    /// allocates (reporting a finished test) while the next test runs; a process-wide count
-    /// made this test fail at random.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Allocations made so far by the calling thread.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // `try_with`: a thread being torn down may still allocate; it is not counted.
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
+use counting_allocator::allocations;
 
 /// One controller step and commit: its outputs, the allocations it made and how it solved.
 fn counted_step(

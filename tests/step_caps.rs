@@ -8,9 +8,8 @@
 //! counting allocator checks that a spent budget allocates nothing either.
 
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+#[path = "common/counting_allocator.rs"]
+mod counting_allocator;
 
 use corobot_safety::geometry::{capsule_distance, CapsuleMotion};
 use corobot_safety::human::{body10_motion, HumanDescription, HumanPose, HumanPoseRate};
@@ -19,36 +18,7 @@ use corobot_safety::safety::qp::{QpMethod, QpSettings, LADDER_STEP_BUDGET, MAX_Q
 use corobot_safety::safety::{
     Controller, ControllerInputs, ControllerOutputs, SafetySettings, Status,
 };
-
-/// Counts every allocation, per thread (the harness's other threads allocate meanwhile).
-struct CountingAllocator;
-
-thread_local! {
-    /// Allocations made by this thread.
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-/// Allocations made so far by the calling thread.
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
-
-unsafe impl GlobalAlloc for CountingAllocator {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // `try_with`: a thread being torn down may still allocate; it is not counted.
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: CountingAllocator = CountingAllocator;
+use counting_allocator::allocations;
 
 /// One controller step and commit, its outputs and the allocations it made; asserts that the
 /// ladder kept within `budget` steps and that no NaN reached the control.
