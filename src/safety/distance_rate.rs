@@ -204,6 +204,45 @@ mod tests {
         (p, q)
     }
 
+    /// Two random motions: points, segments parallel to the x axis or any segments.
+    fn random_pair(rng: &mut SplitMix64) -> (CapsuleMotion, CapsuleMotion) {
+        (motion(rng), motion(rng))
+    }
+
+    /// A generated pair of capsules (radii 0.1 and 0.05 m) moving as `p` and `q`, with
+    /// their contact and directions along their own motion with random accelerations.
+    struct MovingPair {
+        p: CapsuleMotion,
+        q: CapsuleMotion,
+        contact: CapsuleContact,
+        dp: SegmentDirection,
+        dq: SegmentDirection,
+    }
+
+    /// The motions `shape` draws, their contact, then accelerations of each endpoint up to
+    /// 3 m/s^2 per axis.
+    fn moving_pair(
+        rng: &mut SplitMix64,
+        shape: fn(&mut SplitMix64) -> (CapsuleMotion, CapsuleMotion),
+    ) -> MovingPair {
+        let (p, q) = shape(rng);
+        let contact = capsule_distance(&Capsule::new(p.a, p.b, 0.1), &Capsule::new(q.a, q.b, 0.05));
+        let mut direction = |m: &CapsuleMotion| SegmentDirection {
+            rho_a: m.va,
+            rho_b: m.vb,
+            alpha_a: vec3(rng, 3.0),
+            alpha_b: vec3(rng, 3.0),
+        };
+        let (dp, dq) = (direction(&p), direction(&q));
+        MovingPair {
+            p,
+            q,
+            contact,
+            dp,
+            dq,
+        }
+    }
+
     /// The floor of the `d'` rate that [`motion_rate`] computes, over generated pairs: with
     /// `A = |alpha_rel|`, `|w|` the closest points' relative speed, `W = |dv_p| / |e_p| +
     /// |dv_q| / |e_q|` (each counted only if its closest point is interior, the segments'
@@ -217,19 +256,16 @@ mod tests {
         let mut rng = SplitMix64::new(43);
         let (mut one_sided, mut both_below) = (0, 0);
         for _ in 0..200_000 {
-            let (p, q) = floor_case(&mut rng);
-            let contact =
-                capsule_distance(&Capsule::new(p.a, p.b, 0.1), &Capsule::new(q.a, q.b, 0.05));
+            let MovingPair {
+                p,
+                q,
+                contact,
+                dp,
+                dq,
+            } = moving_pair(&mut rng, floor_case);
             if contact.axis_distance < 1e-6 {
                 continue;
             }
-            let direction = |m: &CapsuleMotion, rng: &mut SplitMix64| SegmentDirection {
-                rho_a: m.va,
-                rho_b: m.vb,
-                alpha_a: vec3(rng, 3.0),
-                alpha_b: vec3(rng, 3.0),
-            };
-            let (dp, dq) = (direction(&p, &mut rng), direction(&q, &mut rng));
             let rate = motion_rate(&contact, &p, &q, &dp, &dq).d_dot;
             let (s, t) = (contact.s, contact.t);
             let alpha = lerp(&dq.alpha_a, &dq.alpha_b, t) - lerp(&dp.alpha_a, &dp.alpha_b, s);
@@ -279,16 +315,13 @@ mod tests {
     fn motion_rate_is_pair_rate_along_the_velocities() {
         let mut rng = SplitMix64::new(41);
         for _ in 0..5000 {
-            let (p, q) = (motion(&mut rng), motion(&mut rng));
-            let contact =
-                capsule_distance(&Capsule::new(p.a, p.b, 0.1), &Capsule::new(q.a, q.b, 0.05));
-            let direction = |m: &CapsuleMotion, rng: &mut SplitMix64| SegmentDirection {
-                rho_a: m.va,
-                rho_b: m.vb,
-                alpha_a: vec3(rng, 3.0),
-                alpha_b: vec3(rng, 3.0),
-            };
-            let (dp, dq) = (direction(&p, &mut rng), direction(&q, &mut rng));
+            let MovingPair {
+                p,
+                q,
+                contact,
+                dp,
+                dq,
+            } = moving_pair(&mut rng, random_pair);
             let general = pair_rate(&contact, &p, &q, &dp, &dq);
             // Its own rho fields are not read.
             let ignored = |d: &SegmentDirection| SegmentDirection {
