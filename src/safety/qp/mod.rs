@@ -305,13 +305,14 @@ impl SafeControlQp {
         lo: &JointVector,
         hi: &JointVector,
     ) -> Result<QpSolution, QpError> {
-        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
-        Ok(self.solution(u_ref, &du, path, iterations))
+        let control = self.solve_control(q, u_ref, rows, lo, hi)?;
+        Ok(self.solution(control))
     }
 
     /// [`SafeControlQp::solve`] without the multipliers: the control, the method and its
     /// iterations (what a caller that only applies the control needs, without assembling
-    /// [`QpSolution`]'s multiplier arrays). The control is the same, bit for bit.
+    /// [`QpSolution`]'s multiplier arrays). `solve` is this plus the multipliers, so the
+    /// control is the same, bit for bit.
     pub fn solve_control(
         &mut self,
         q: &JointMatrix,
@@ -500,10 +501,15 @@ impl SafeControlQp {
         validate_symmetric(q, n)
     }
 
-    /// Assembles the solution, converting unit-row multipliers to the caller's row scaling.
-    fn solution(&self, u_ref: &JointVector, du: &JointVector, path: QpPath, it: u32) -> QpSolution {
+    /// `control` with the multipliers its solve left in `rows`, converted from unit rows to the
+    /// caller's row scaling.
+    fn solution(&self, control: QpControl) -> QpSolution {
+        let QpControl {
+            u,
+            path,
+            iterations,
+        } = control;
         let n = self.n;
-        let u = control(u_ref, du, n);
         let row_count = self.rows.n_general;
         let mut row_multipliers = [0.0; MAX_QP_ROWS];
         for (i, m) in row_multipliers.iter_mut().enumerate().take(row_count) {
@@ -520,7 +526,7 @@ impl SafeControlQp {
         QpSolution {
             u,
             path,
-            iterations: it,
+            iterations,
             upper_multipliers,
             lower_multipliers,
             row_multipliers,
