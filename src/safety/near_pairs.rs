@@ -102,6 +102,8 @@ struct Slabs {
     robot_front: Vec<f64>,
     /// Per human capsule, `min_h u.h` over the capsule, along its group's direction (m).
     human_back: Vec<f64>,
+    /// Per human capsule group, the smallest `human_back` (m).
+    group_back: Vec<f64>,
 }
 
 impl Slabs {
@@ -111,22 +113,20 @@ impl Slabs {
             robot_reach: vec![0.0; groups * n_robot],
             robot_front: vec![0.0; groups],
             human_back: vec![0.0; n_human],
+            group_back: vec![0.0; groups],
         }
     }
 
     /// The projections of this step, each group along the direction from `robot_centre` to
-    /// the mean of its capsules' ball centres (any unit vector if they coincide).
-    fn project(
-        &mut self,
-        scene: &Scene,
-        radii: &[f64],
-        spheres: &[BoundingSphere],
-        robot_centre: &Vec3,
-    ) {
+    /// the mean of its capsules' ball centres (`centre_sums`: their sum per group; any unit
+    /// vector if they coincide).
+    fn project(&mut self, scene: &Scene, radii: &[f64], centre_sums: &[Vec3], robot_centre: &Vec3) {
         let n_robot = scene.robot.len();
-        for (g, group) in spheres.chunks(SLAB_GROUP).enumerate() {
-            let sum = group.iter().fold(Vec3::zeros(), |acc, s| acc + s.centre);
-            let toward = sum / group.len() as f64 - robot_centre;
+        let n_human = scene.human.len();
+        for (g, sum) in centre_sums.iter().enumerate() {
+            let first = g * SLAB_GROUP;
+            let members = first..(first + SLAB_GROUP).min(n_human);
+            let toward = sum / members.len() as f64 - robot_centre;
             let length = toward.norm();
             let u = if length > 0.0 {
                 toward / length
@@ -144,16 +144,23 @@ impl Slabs {
                 front = front.max(reach);
             }
             self.robot_front[g] = front;
-            let first = g * SLAB_GROUP;
-            let members = first..first + group.len();
             let backs = self.human_back[members.clone()].iter_mut();
+            let mut nearest = f64::INFINITY;
             for ((back, h), radius) in backs
                 .zip(&scene.human[members.clone()])
                 .zip(&radii[members])
             {
                 *back = along(&h.a, &h.b).0 - radius;
+                nearest = nearest.min(*back);
             }
+            self.group_back[g] = nearest;
         }
+    }
+
+    /// Lower bound of the distance of every human capsule of group `g` to every robot
+    /// capsule (m): the smallest of their [`Self::human_gap`].
+    fn group_gap(&self, g: usize) -> f64 {
+        self.group_back[g] - self.robot_front[g] - BOUND_SLACK
     }
 
     /// Lower bound of the distance of human capsule `j` to every robot capsule (m).
@@ -166,6 +173,26 @@ impl Slabs {
         let reach = self.robot_reach[(j / SLAB_GROUP) * n_robot + i];
         self.human_back[j] - reach - BOUND_SLACK
     }
+}
+
+/// Bounds over the capsules of one walker (a slab group), from one pass over their endpoints
+/// and velocities without a root per capsule and the slabs: enough to prove a far walker far
+/// ([`NearPairs::walker_reach`]). Its speed, turning and radius are at least each capsule's
+/// own; its gap is a lower bound of the distances, like each capsule's gap, but not below it.
+#[derive(Clone, Copy, Debug, Default)]
+struct WalkerBounds {
+    /// Lower bound of the distance of every member to every robot capsule (m).
+    gap: f64,
+    /// Largest endpoint speed of a member (m/s).
+    speed: f64,
+    /// At least every member's axis turning bound (rad/s).
+    turn: f64,
+    /// Largest member radius (m).
+    radius: f64,
+    /// Smallest member `dmin` (m).
+    dmin_low: f64,
+    /// Largest member `dmin` (m).
+    dmin_high: f64,
 }
 
 /// The pair with the smallest `d / dmin` found so far: ratio and flat index.
@@ -227,12 +254,20 @@ pub(super) struct NearPairs {
     /// The largest robot capsule radius (m).
     robot_radius: f64,
     /// Per human capsule, the turning rate `|vb - va| / |b - a|` of its axis (rad/s; 0 for a
-    /// point, along which nothing slides).
+    /// point, along which nothing slides); this step's only for a `detailed` walker.
     human_turns: Vec<f64>,
-    /// Per human capsule, its bounding sphere.
+    /// Per human capsule, its bounding sphere; this step's only for a `detailed` walker.
     human_spheres: Vec<BoundingSphere>,
-    /// Per human capsule, a lower bound of its distance to every robot capsule (m).
+    /// Per human capsule, a lower bound of its distance to every robot capsule (m); this
+    /// step's only for a `detailed` walker.
     human_gaps: Vec<f64>,
+    /// Per walker (slab group), the bounds over its capsules.
+    walkers: Vec<WalkerBounds>,
+    /// Per walker, the sum of its capsules' ball centres (m): the slabs' direction.
+    walker_centres: Vec<Vec3>,
+    /// Per walker, whether this step computed its capsules' spheres, gaps and turning rates
+    /// ([`Self::detail`]): only a walker its bounds do not prove far needs them.
+    detailed: Vec<bool>,
     /// Slab bounds of the critical-pair search.
     slabs: Slabs,
     /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
@@ -273,6 +308,9 @@ impl NearPairs {
             human_turns: vec![0.0; n_human],
             human_spheres: vec![BoundingSphere::default(); n_human],
             human_gaps: vec![0.0; n_human],
+            walkers: vec![WalkerBounds::default(); n_human.div_ceil(SLAB_GROUP)],
+            walker_centres: vec![Vec3::zeros(); n_human.div_ceil(SLAB_GROUP)],
+            detailed: vec![false; n_human.div_ceil(SLAB_GROUP)],
             slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
@@ -312,8 +350,10 @@ impl NearPairs {
         self.may_reach_zero[pair.robot * self.n_human + pair.human]
     }
 
-    /// Bounding spheres of every capsule and of the whole robot, and a lower bound of each
-    /// human capsule's distance to the robot; call before [`Self::mark_candidates`].
+    /// Bounding spheres of every robot capsule and of the whole robot, and per walker a lower
+    /// bound of its distance to the robot and upper bounds of its capsules' speeds and
+    /// turning (every capsule's sphere, gap and turning with `exhaustive`, else only for a
+    /// walker that needs them, see [`Self::detail`]); call before [`Self::mark_near_humans`].
     pub fn bound(&mut self, scene: &Scene, settings: &SafetySettings) {
         if !self.robot_measured {
             self.measure_robot(scene);
@@ -325,17 +365,109 @@ impl NearPairs {
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
         self.robot_turn =
             turning_bound(2.0 * self.robot_speed, self.robot_shortest).min(scene.robot_turn_bound);
-        for j in 0..self.n_human {
+        for g in 0..self.walkers.len() {
+            self.summarize(g, scene, settings);
+        }
+        let (radii, robot_centre) = (&settings.human_radius, self.robot_sphere.centre);
+        self.slabs
+            .project(scene, radii, &self.walker_centres, &robot_centre);
+        for g in 0..self.walkers.len() {
+            self.walkers[g].gap = self.slabs.group_gap(g);
+            self.detailed[g] = false;
+            if self.exhaustive {
+                self.detail(g, scene, settings);
+            }
+        }
+        self.measured.fill(false);
+        self.below_dmin.fill(false);
+    }
+
+    /// The capsules of walker `g` (slab group `g`).
+    fn members(&self, g: usize) -> std::ops::Range<usize> {
+        let first = g * SLAB_GROUP;
+        first..(first + SLAB_GROUP).min(self.n_human)
+    }
+
+    /// The [`WalkerBounds`] of walker `g` but its gap, and the sum of its capsules' ball
+    /// centres, in one pass without a root per capsule (for measured velocities): the turning
+    /// from the largest `|vb - va|^2 / |b - a|^2` over the members whose axis is not a point
+    /// (plus the largest spread over length), inflated by two parts in a billion, so at least
+    /// every member's own turning bound (each rounded and inflated by one). The gap comes from
+    /// the slabs ([`Slabs::group_gap`]).
+    fn summarize(&mut self, g: usize, scene: &Scene, settings: &SafetySettings) {
+        let members = self.members(g);
+        let motions = &scene.human[members.clone()];
+        let speeds = &scene.human_speed[members.clone()];
+        let spreads = &scene.human_spread[members.clone()];
+        let radii = &settings.human_radius[members.clone()];
+        let larger = |a: f64, b: f64| if b > a { b } else { a };
+        let (mut dmin_low, mut dmin_high) = (f64::INFINITY, 0.0);
+        for &m in &settings.min_distance[members] {
+            let dmin = settings.dmin.max(m);
+            dmin_low = if dmin < dmin_low { dmin } else { dmin_low };
+            dmin_high = larger(dmin_high, dmin);
+        }
+        let mut centres = Vec3::zeros();
+        let (mut speed, mut radius, mut turn, mut spread) = (0.0, 0.0, 0.0, 0.0);
+        for (((m, &s), &r), &w) in motions.iter().zip(speeds).zip(radii).zip(spreads) {
+            centres += (m.a + m.b) * 0.5;
+            speed = larger(speed, s);
+            radius = larger(radius, r);
+            let length = (m.b - m.a).norm_squared();
+            // As axis_length: the axis of a point turns nothing.
+            if length > TOLERANCE * TOLERANCE {
+                turn = larger(turn, (m.vb - m.va).norm_squared() / length);
+                if w > 0.0 {
+                    spread = larger(spread, w / length.sqrt());
+                }
+            }
+        }
+        self.walkers[g] = WalkerBounds {
+            gap: f64::NEG_INFINITY,
+            speed,
+            turn: (turn.sqrt() + spread) * (1.0 + 2e-9),
+            radius,
+            dmin_low,
+            dmin_high,
+        };
+        self.walker_centres[g] = centres;
+    }
+
+    /// The sphere, gap and turning rate of every capsule of walker `g`; once per step.
+    fn detail(&mut self, g: usize, scene: &Scene, settings: &SafetySettings) {
+        if self.detailed[g] {
+            return;
+        }
+        self.detailed[g] = true;
+        for j in self.members(g) {
             let human = scene.human_capsule(j, settings.human_radius[j]);
-            self.human_spheres[j] = BoundingSphere::around(&human);
-            self.human_gaps[j] = self.robot_sphere.gap(&self.human_spheres[j]) - BOUND_SLACK;
+            (self.human_spheres[j], self.human_gaps[j]) = self.sphere_and_gap(&human);
             let motion = &scene.human[j];
             // Over an estimate's confidence set, vb - va moves by up to the spread.
             let relative = (motion.vb - motion.va).norm() + scene.human_spread[j];
             self.human_turns[j] = turning_bound(relative, axis_length(&human));
         }
-        self.measured.fill(false);
-        self.below_dmin.fill(false);
+    }
+
+    /// The bounding sphere of a human capsule and the lower bound of its distance to every
+    /// robot capsule that the robot's ball gives (m).
+    fn sphere_and_gap(&self, human: &Capsule) -> (BoundingSphere, f64) {
+        let sphere = BoundingSphere::around(human);
+        (sphere, self.robot_sphere.gap(&sphere) - BOUND_SLACK)
+    }
+
+    /// The sphere and gap of human capsule `j`: stored for a detailed walker, else computed.
+    fn human_bounds(
+        &self,
+        j: usize,
+        scene: &Scene,
+        settings: &SafetySettings,
+    ) -> (BoundingSphere, f64) {
+        if self.detailed[j / SLAB_GROUP] {
+            (self.human_spheres[j], self.human_gaps[j])
+        } else {
+            self.sphere_and_gap(&scene.human_capsule(j, settings.human_radius[j]))
+        }
     }
 
     /// The robot capsules' axis lengths, the shortest of them and the largest radius.
@@ -363,15 +495,24 @@ impl NearPairs {
         history: &mut HumanHistory,
     ) {
         self.near_humans.clear();
-        for first in (0..self.n_human).step_by(SLAB_GROUP) {
-            let members = first..(first + SLAB_GROUP).min(self.n_human);
+        for g in 0..self.walkers.len() {
+            let members = self.members(g);
+            // The walker's own bounds first: a far walker needs no per-capsule bound.
             let limit = if self.exhaustive {
                 f64::INFINITY
-            } else if let Some(limit) = self.walker_reach(members.clone(), scene, settings) {
-                limit
-            } else {
+            } else if self.walker_reach(self.walkers[g], settings).is_none() {
                 self.group_reaches[members].fill(false);
                 continue;
+            } else {
+                self.detail(g, scene, settings);
+                let walker = self.detailed_walker(g, scene, settings);
+                match self.walker_reach(walker, settings) {
+                    Some(limit) => limit,
+                    None => {
+                        self.group_reaches[members].fill(false);
+                        continue;
+                    }
+                }
             };
             for j in members {
                 // Beyond the walker's limit and its dmin, a capsule is not near: no history.
@@ -414,30 +555,44 @@ impl NearPairs {
         reach_limit(settings, closing, accel, turn, most.dmin)
     }
 
+    /// The [`WalkerBounds`] of the members' own (detailed) gaps, speeds, turning rates and
+    /// radii: their smallest gap and largest others.
+    fn detailed_walker(&self, g: usize, scene: &Scene, settings: &SafetySettings) -> WalkerBounds {
+        let mut walker = WalkerBounds {
+            gap: f64::INFINITY,
+            speed: 0.0,
+            turn: 0.0,
+            radius: 0.0,
+            ..self.walkers[g]
+        };
+        for j in self.members(g) {
+            walker.gap = walker.gap.min(self.human_gaps[j]);
+            walker.speed = f64::max(walker.speed, scene.human_speed[j]);
+            walker.turn = f64::max(walker.turn, self.human_turns[j]);
+            walker.radius = f64::max(walker.radius, settings.human_radius[j]);
+        }
+        walker
+    }
+
     /// `None` if no capsule of the walker `members` (a slab group of equal `dmin`) can be
-    /// near: beyond its `dmin` and, with its smallest gap, largest speed and turning and the
-    /// human acceleration limit (every capsule's bounded acceleration is at most that, up to
+    /// near: beyond its `dmin` and, with the bounds of `walker` (a lower bound of every
+    /// member's distance, upper bounds of their speeds, turning and radii) and the human
+    /// acceleration limit (every capsule's bounded acceleration is at most that, up to
     /// rounding), phi below zero by more than the rounding of the bound (a millionth of a
     /// millionth of its terms' size). The bound is monotone in those, so then every capsule's
     /// is below zero. Else the [`reach_limit`] of those bounds (m): a member whose gap is
     /// beyond it cannot reach zero (infinite when the members' `dmin` differ).
-    fn walker_reach(
-        &self,
-        members: std::ops::Range<usize>,
-        scene: &Scene,
-        settings: &SafetySettings,
-    ) -> Option<f64> {
-        let dmin = settings.capsule_dmin(members.start);
-        // One pass over the members: their smallest gap and largest speed, turning and radius.
-        let (mut gap, mut speed, mut turn, mut radius) = (f64::INFINITY, 0.0, 0.0, 0.0);
-        for j in members {
-            if settings.capsule_dmin(j) != dmin {
-                return Some(f64::INFINITY);
-            }
-            gap = gap.min(self.human_gaps[j]);
-            speed = f64::max(speed, scene.human_speed[j]);
-            turn = f64::max(turn, self.human_turns[j]);
-            radius = f64::max(radius, settings.human_radius[j]);
+    fn walker_reach(&self, walker: WalkerBounds, settings: &SafetySettings) -> Option<f64> {
+        let WalkerBounds {
+            gap,
+            speed,
+            turn,
+            radius,
+            dmin_low: dmin,
+            dmin_high,
+        } = walker;
+        if dmin != dmin_high {
+            return Some(f64::INFINITY);
         }
         if gap <= NEAR_PAIR_FLOOR || gap < dmin {
             return Some(f64::INFINITY);
@@ -590,7 +745,7 @@ impl NearPairs {
             .critical
             .map(|c| c.index)
             .filter(|&k| k < self.contacts.len())
-            .or_else(|| self.nearest_by_gap(settings));
+            .or_else(|| self.nearest_by_gap(scene, settings));
         if let Some(k) = seed.filter(|&k| !self.measured[k]) {
             let contact = measure_pair(scene, settings, k / n_human, k % n_human);
             self.record(k, contact, settings, &mut best);
@@ -608,33 +763,52 @@ impl NearPairs {
         settings: &SafetySettings,
         best: &mut Option<Best>,
     ) {
-        let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
-        let radii = &settings.human_radius;
-        let robot_centre = self.robot_sphere.centre;
-        self.slabs
-            .project(scene, radii, &self.human_spheres, &robot_centre);
-        for j in 0..n_human {
-            let dmin = settings.capsule_dmin(j);
-            let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
-            if beyond(self.slabs.human_gap(j), best) || beyond(self.human_gaps[j], best) {
+        // The slabs were projected by bound().
+        for g in 0..self.walkers.len() {
+            // Every member is at least the group's gap away: beyond, if positive, at its
+            // largest dmin.
+            let walker = &self.walkers[g];
+            if walker.gap > 0.0 && best.is_some_and(|b| walker.gap / walker.dmin_high > b.ratio) {
                 continue;
             }
-            let human = self.human_spheres[j];
-            for i in 0..n_robot {
-                let k = i * n_human + j;
-                if self.measured[k]
-                    || beyond(self.slabs.pair_gap(i, j, n_robot), best)
-                    || beyond(self.robot_spheres[i].gap(&human), best)
-                {
-                    continue;
-                }
-                let capsule = &scene.robot[i].capsule;
-                if beyond(axis_gap(capsule, &human.centre, human.radius), best) {
-                    continue;
-                }
-                let contact = measure_pair(scene, settings, i, j);
-                self.record(k, contact, settings, best);
+            for j in self.members(g) {
+                self.branch_and_bound_human(j, scene, settings, best);
             }
+        }
+    }
+
+    /// [`Self::branch_and_bound`] for the pairs of human capsule `j`.
+    fn branch_and_bound_human(
+        &mut self,
+        j: usize,
+        scene: &Scene,
+        settings: &SafetySettings,
+        best: &mut Option<Best>,
+    ) {
+        let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
+        let dmin = settings.capsule_dmin(j);
+        let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
+        if beyond(self.slabs.human_gap(j), best) {
+            return;
+        }
+        let (human, gap) = self.human_bounds(j, scene, settings);
+        if beyond(gap, best) {
+            return;
+        }
+        for i in 0..n_robot {
+            let k = i * n_human + j;
+            if self.measured[k]
+                || beyond(self.slabs.pair_gap(i, j, n_robot), best)
+                || beyond(self.robot_spheres[i].gap(&human), best)
+            {
+                continue;
+            }
+            let capsule = &scene.robot[i].capsule;
+            if beyond(axis_gap(capsule, &human.centre, human.radius), best) {
+                continue;
+            }
+            let contact = measure_pair(scene, settings, i, j);
+            self.record(k, contact, settings, best);
         }
     }
 
@@ -658,10 +832,11 @@ impl NearPairs {
 
     /// The pair of the human capsule nearest the robot's ball (by gap over `dmin`) and the
     /// robot capsule nearest it, if any pair exists.
-    fn nearest_by_gap(&self, settings: &SafetySettings) -> Option<usize> {
-        let ratio = |j: usize| self.human_gaps[j] / settings.capsule_dmin(j);
+    fn nearest_by_gap(&self, scene: &Scene, settings: &SafetySettings) -> Option<usize> {
+        let bounds = |j: usize| self.human_bounds(j, scene, settings);
+        let ratio = |j: usize| bounds(j).1 / settings.capsule_dmin(j);
         let j = (0..self.n_human).min_by(|&x, &y| ratio(x).total_cmp(&ratio(y)))?;
-        let human = &self.human_spheres[j];
+        let human = &bounds(j).0;
         let i = (0..self.robot_spheres.len()).min_by(|&x, &y| {
             let gap = |i: usize| self.robot_spheres[i].gap(human);
             gap(x).total_cmp(&gap(y))
@@ -1089,7 +1264,7 @@ mod tests {
             pairs.bound(&scene, &settings);
             let mut slabs = Slabs::new(n_robot, n_human);
             let centre = pairs.robot_sphere.centre;
-            slabs.project(&scene, &radii, &pairs.human_spheres, &centre);
+            slabs.project(&scene, &radii, &pairs.walker_centres, &centre);
             for (j, &radius) in radii.iter().enumerate() {
                 let human = scene.human_capsule(j, radius);
                 let mut nearest = f64::INFINITY;
@@ -1102,6 +1277,11 @@ mod tests {
                 }
                 let lb = slabs.human_gap(j);
                 assert!(lb <= nearest, "human {j}: slab {lb} > distance {nearest}");
+                let lb = slabs.group_gap(j / SLAB_GROUP);
+                assert!(
+                    lb <= nearest,
+                    "group of {j}: slab {lb} > distance {nearest}"
+                );
             }
         }
         assert!(
@@ -1110,17 +1290,19 @@ mod tests {
         );
     }
 
-    /// A walker the group test calls far has no capsule the per-capsule test calls near, over
-    /// walkers from touching the arm to metres away, moving and accelerating, both index
-    /// forms, one to three walkers; and it calls a share far (not vacuous: a few percent, as
-    /// the capsules' ends move apart at up to 1 m/s on axes down to zero length, so the
-    /// sliding of the closest points keeps most walkers near).
+    /// A walker the group test calls far, with its own cheap bounds or with its capsules'
+    /// detailed ones, has no capsule the per-capsule test calls near and no pair that could
+    /// reach zero or be within `dmin` at its exact distance; over walkers from touching the
+    /// arm to metres away, moving and accelerating, both index forms, one to three walkers;
+    /// and it calls a share far (not vacuous: a few percent, as the capsules' ends move apart
+    /// at up to 1 m/s on axes down to zero length, so the sliding of the closest points keeps
+    /// most walkers near), the cheap bounds too.
     #[test]
     fn a_far_walker_has_no_near_capsule() {
         let robot = Robot::builtin("m16ib").unwrap();
         let n_robot = robot.capsule_count();
         let mut rng = SplitMix64::new(23);
-        let (mut far, mut groups) = (0, 0);
+        let (mut far, mut cheap_fars, mut groups) = (0, 0, 0);
         for _ in 0..2000 {
             let walkers = 1 + (rng.next_u64() % 3) as usize;
             let n_human = SLAB_GROUP * walkers;
@@ -1167,27 +1349,58 @@ mod tests {
             for g in 0..walkers {
                 let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
                 groups += 1;
-                if pairs
-                    .walker_reach(members.clone(), &scene, &settings)
-                    .is_some()
-                {
+                let cheap = pairs.walkers[g];
+                let cheap_far = pairs.walker_reach(cheap, &settings).is_none();
+                pairs.detail(g, &scene, &settings);
+                let detailed = pairs.detailed_walker(g, &scene, &settings);
+                let detailed_far = pairs.walker_reach(detailed, &settings).is_none();
+                far += detailed_far as usize;
+                cheap_fars += cheap_far as usize;
+                if !(cheap_far || detailed_far) {
                     continue;
                 }
-                far += 1;
                 for j in members {
+                    let human = scene.human_capsule(j, settings.human_radius[j]);
+                    let nearest = (0..n_robot)
+                        .map(|i| capsule_distance(&scene.robot[i].capsule, &human).distance)
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        cheap.gap <= nearest,
+                        "walker {g}: gap {} > {nearest}",
+                        cheap.gap
+                    );
+                    assert!(
+                        cheap.speed >= scene.human_speed[j] && cheap.turn >= pairs.human_turns[j]
+                    );
+                    let turn = Turning {
+                        rate: pairs.robot_turn + pairs.human_turns[j],
+                        radii: pairs.robot_radius + settings.human_radius[j],
+                    };
+                    let closing = pairs.robot_speed + scene.human_speed[j];
+                    let accel = pairs.robot_accel + history.peak_acceleration(j);
+                    let reaches = phi_could_reach_zero(&settings, nearest, closing, accel, turn, j);
+                    assert!(
+                        !reaches && nearest >= settings.capsule_dmin(j),
+                        "walker {g} called far, capsule {j} at {nearest} could reach zero"
+                    );
                     pairs.mark_if_near(j, &scene, &settings, &history);
                     assert!(
-                        pairs.near_humans.is_empty(),
+                        !detailed_far || pairs.near_humans.is_empty(),
                         "walker {g} called far, capsule {j} near: gap {}, {:?}",
                         pairs.human_gaps[j],
                         settings.index
                     );
+                    pairs.near_humans.clear();
                 }
             }
         }
         assert!(
             far > groups / 40 && far < groups,
             "{far} of {groups} walkers far"
+        );
+        assert!(
+            cheap_fars > groups / 80,
+            "{cheap_fars} of {groups} walkers cheaply far"
         );
     }
 
