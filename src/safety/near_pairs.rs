@@ -85,6 +85,24 @@ fn axis_gap(robot: &Capsule, centre: &Vec3, reach: f64) -> f64 {
     point_segment_closest(centre, &robot.segment).distance - reach - robot.radius - BOUND_SLACK
 }
 
+/// The larger of `a` and `b` (one instruction; the bounds' inputs are finite, validated).
+fn larger(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// The smaller of `a` and `b`, as [`larger`].
+fn smaller(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Human capsules are grouped in runs of this many (one body10 walker) for the slab bounds
 /// of the critical-pair search: one direction per group.
 const SLAB_GROUP: usize = 10;
@@ -135,13 +153,13 @@ impl Slabs {
             };
             let along = |a: &Vec3, b: &Vec3| {
                 let (x, y) = (u.dot(a), u.dot(b));
-                (x.min(y), x.max(y))
+                (smaller(x, y), larger(x, y))
             };
             let mut front = f64::NEG_INFINITY;
             for (i, r) in scene.robot.iter().enumerate() {
                 let reach = along(&r.capsule.segment.a, &r.capsule.segment.b).1 + r.capsule.radius;
                 self.robot_reach[g * n_robot + i] = reach;
-                front = front.max(reach);
+                front = larger(front, reach);
             }
             self.robot_front[g] = front;
             let backs = self.human_back[members.clone()].iter_mut();
@@ -151,7 +169,7 @@ impl Slabs {
                 .zip(&radii[members])
             {
                 *back = along(&h.a, &h.b).0 - radius;
-                nearest = nearest.min(*back);
+                nearest = smaller(nearest, *back);
             }
             self.group_back[g] = nearest;
         }
@@ -268,6 +286,9 @@ pub(super) struct NearPairs {
     /// Per walker, whether this step computed its capsules' spheres, gaps and turning rates
     /// ([`Self::detail`]): only a walker its bounds do not prove far needs them.
     detailed: Vec<bool>,
+    /// Per walker, whether its detailed bounds did not prove it far at its last test: it
+    /// then skips the cheap test (which costs, and would likely fail, again).
+    near_before: Vec<bool>,
     /// Slab bounds of the critical-pair search.
     slabs: Slabs,
     /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
@@ -311,6 +332,7 @@ impl NearPairs {
             walkers: vec![WalkerBounds::default(); n_human.div_ceil(SLAB_GROUP)],
             walker_centres: vec![Vec3::zeros(); n_human.div_ceil(SLAB_GROUP)],
             detailed: vec![false; n_human.div_ceil(SLAB_GROUP)],
+            near_before: vec![false; n_human.div_ceil(SLAB_GROUP)],
             slabs: Slabs::new(n_robot, n_human),
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
@@ -366,7 +388,7 @@ impl NearPairs {
         self.robot_turn =
             turning_bound(2.0 * self.robot_speed, self.robot_shortest).min(scene.robot_turn_bound);
         for g in 0..self.walkers.len() {
-            self.summarize(g, scene, settings);
+            self.summarize(g, settings, scene);
         }
         let (radii, robot_centre) = (&settings.human_radius, self.robot_sphere.centre);
         self.slabs
@@ -388,29 +410,39 @@ impl NearPairs {
         first..(first + SLAB_GROUP).min(self.n_human)
     }
 
-    /// The [`WalkerBounds`] of walker `g` but its gap, and the sum of its capsules' ball
-    /// centres, in one pass without a root per capsule (for measured velocities): the turning
-    /// from the largest `|vb - va|^2 / |b - a|^2` over the members whose axis is not a point
-    /// (plus the largest spread over length), inflated by two parts in a billion, so at least
-    /// every member's own turning bound (each rounded and inflated by one). The gap comes from
-    /// the slabs ([`Slabs::group_gap`]).
-    fn summarize(&mut self, g: usize, scene: &Scene, settings: &SafetySettings) {
+    /// The sum of the ball centres of walker `g`'s capsules and their smallest and largest
+    /// `dmin`, for the slabs and the critical-pair search (the rest of its [`WalkerBounds`]
+    /// comes from [`Self::cheap_walker`] and the slabs).
+    fn summarize(&mut self, g: usize, settings: &SafetySettings, scene: &Scene) {
+        let members = self.members(g);
+        let (mut dmin_low, mut dmin_high) = (f64::INFINITY, 0.0);
+        for &m in &settings.min_distance[members.clone()] {
+            let dmin = larger(settings.dmin, m);
+            dmin_low = smaller(dmin_low, dmin);
+            dmin_high = larger(dmin_high, dmin);
+        }
+        let mut centres = Vec3::zeros();
+        for m in &scene.human[members] {
+            centres += (m.a + m.b) * 0.5;
+        }
+        let walker = &mut self.walkers[g];
+        (walker.dmin_low, walker.dmin_high) = (dmin_low, dmin_high);
+        self.walker_centres[g] = centres;
+    }
+
+    /// The [`WalkerBounds`] of walker `g` from one pass over its capsules without a root per
+    /// capsule (for measured velocities): the gap of the slabs, the largest speed and radius,
+    /// the turning from the largest `|vb - va|^2 / |b - a|^2` over the members whose axis is
+    /// not a point (plus the largest spread over length), inflated by two parts in a billion,
+    /// so at least every member's own turning bound (each rounded and inflated by one).
+    fn cheap_walker(&self, g: usize, scene: &Scene, settings: &SafetySettings) -> WalkerBounds {
         let members = self.members(g);
         let motions = &scene.human[members.clone()];
         let speeds = &scene.human_speed[members.clone()];
         let spreads = &scene.human_spread[members.clone()];
-        let radii = &settings.human_radius[members.clone()];
-        let larger = |a: f64, b: f64| if b > a { b } else { a };
-        let (mut dmin_low, mut dmin_high) = (f64::INFINITY, 0.0);
-        for &m in &settings.min_distance[members] {
-            let dmin = settings.dmin.max(m);
-            dmin_low = if dmin < dmin_low { dmin } else { dmin_low };
-            dmin_high = larger(dmin_high, dmin);
-        }
-        let mut centres = Vec3::zeros();
+        let radii = &settings.human_radius[members];
         let (mut speed, mut radius, mut turn, mut spread) = (0.0, 0.0, 0.0, 0.0);
         for (((m, &s), &r), &w) in motions.iter().zip(speeds).zip(radii).zip(spreads) {
-            centres += (m.a + m.b) * 0.5;
             speed = larger(speed, s);
             radius = larger(radius, r);
             let length = (m.b - m.a).norm_squared();
@@ -422,15 +454,12 @@ impl NearPairs {
                 }
             }
         }
-        self.walkers[g] = WalkerBounds {
-            gap: f64::NEG_INFINITY,
+        WalkerBounds {
             speed,
             turn: (turn.sqrt() + spread) * (1.0 + 2e-9),
             radius,
-            dmin_low,
-            dmin_high,
-        };
-        self.walker_centres[g] = centres;
+            ..self.walkers[g]
+        }
     }
 
     /// The sphere, gap and turning rate of every capsule of walker `g`; once per step.
@@ -498,15 +527,22 @@ impl NearPairs {
         for g in 0..self.walkers.len() {
             let members = self.members(g);
             // The walker's own bounds first: a far walker needs no per-capsule bound.
+            // A walker not far at the last step is likely not now: straight to its capsules.
             let limit = if self.exhaustive {
                 f64::INFINITY
-            } else if self.walker_reach(self.walkers[g], settings).is_none() {
+            } else if !self.near_before[g]
+                && self
+                    .walker_reach(self.cheap_walker(g, scene, settings), settings)
+                    .is_none()
+            {
                 self.group_reaches[members].fill(false);
                 continue;
             } else {
                 self.detail(g, scene, settings);
                 let walker = self.detailed_walker(g, scene, settings);
-                match self.walker_reach(walker, settings) {
+                let reach = self.walker_reach(walker, settings);
+                self.near_before[g] = reach.is_some();
+                match reach {
                     Some(limit) => limit,
                     None => {
                         self.group_reaches[members].fill(false);
@@ -1349,7 +1385,7 @@ mod tests {
             for g in 0..walkers {
                 let members = g * SLAB_GROUP..(g + 1) * SLAB_GROUP;
                 groups += 1;
-                let cheap = pairs.walkers[g];
+                let cheap = pairs.cheap_walker(g, &scene, &settings);
                 let cheap_far = pairs.walker_reach(cheap, &settings).is_none();
                 pairs.detail(g, &scene, &settings);
                 let detailed = pairs.detailed_walker(g, &scene, &settings);
