@@ -181,7 +181,9 @@ impl Slabs {
         self.group_back[g] - self.robot_front[g] - BOUND_SLACK
     }
 
-    /// Lower bound of the distance of human capsule `j` to every robot capsule (m).
+    /// Lower bound of the distance of human capsule `j` to every robot capsule (m); the
+    /// critical-pair search computes it inline, its group's front read once.
+    #[cfg(test)]
     fn human_gap(&self, j: usize) -> f64 {
         self.human_back[j] - self.robot_front[j / SLAB_GROUP] - BOUND_SLACK
     }
@@ -416,13 +418,12 @@ impl NearPairs {
     fn summarize(&mut self, g: usize, settings: &SafetySettings, scene: &Scene) {
         let members = self.members(g);
         let (mut dmin_low, mut dmin_high) = (f64::INFINITY, 0.0);
-        for &m in &settings.min_distance[members.clone()] {
-            let dmin = larger(settings.dmin, m);
+        let mut centres = Vec3::zeros();
+        let min_distances = &settings.min_distance[members.clone()];
+        for (m, &min_distance) in scene.human[members].iter().zip(min_distances) {
+            let dmin = larger(settings.dmin, min_distance);
             dmin_low = smaller(dmin_low, dmin);
             dmin_high = larger(dmin_high, dmin);
-        }
-        let mut centres = Vec3::zeros();
-        for m in &scene.human[members] {
             centres += (m.a + m.b) * 0.5;
         }
         let walker = &mut self.walkers[g];
@@ -807,26 +808,31 @@ impl NearPairs {
             if walker.gap > 0.0 && best.is_some_and(|b| walker.gap / walker.dmin_high > b.ratio) {
                 continue;
             }
+            let front = self.slabs.robot_front[g];
             for j in self.members(g) {
-                self.branch_and_bound_human(j, scene, settings, best);
+                // The slab test of Slabs::human_gap, its group's front read once.
+                let dmin = settings.capsule_dmin(j);
+                let slab = self.slabs.human_back[j] - front - BOUND_SLACK;
+                if best.is_some_and(|b| slab / dmin > b.ratio) {
+                    continue;
+                }
+                self.branch_and_bound_human(j, dmin, scene, settings, best);
             }
         }
     }
 
-    /// [`Self::branch_and_bound`] for the pairs of human capsule `j`.
+    /// [`Self::branch_and_bound`] for the pairs of human capsule `j` (of `dmin`, m), past
+    /// its slab test.
     fn branch_and_bound_human(
         &mut self,
         j: usize,
+        dmin: f64,
         scene: &Scene,
         settings: &SafetySettings,
         best: &mut Option<Best>,
     ) {
         let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
-        let dmin = settings.capsule_dmin(j);
         let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
-        if beyond(self.slabs.human_gap(j), best) {
-            return;
-        }
         let (human, gap) = self.human_bounds(j, scene, settings);
         if beyond(gap, best) {
             return;
