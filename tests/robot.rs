@@ -172,6 +172,33 @@ fn planar2_forward_kinematics_matches_hand_dh_products() {
     assert_random_frames_match(&planar2(), 2);
 }
 
+/// Forward kinematics written over the kinematics of another posture (as the controller's step
+/// reuses one) is bit for bit the fresh one, for both built-in robots at random postures.
+#[test]
+fn forward_kinematics_into_a_used_value_is_the_fresh_one() {
+    let bits = |kin: &Kinematics| {
+        let frames = kin.frames.iter().flat_map(|f| {
+            let (r, t) = (f.rotation.coords, f.translation.vector);
+            [r.x, r.y, r.z, r.w, t.x, t.y, t.z]
+        });
+        let axes = kin.joint_axes.iter().chain(&kin.joint_origins);
+        let points = axes.flat_map(|v| [v.x, v.y, v.z]);
+        (
+            frames.chain(points).map(f64::to_bits).collect::<Vec<_>>(),
+            kin.dof,
+        )
+    };
+    for (robot, seed) in [(m16ib(), 4), (planar2(), 5)] {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let mut reused = robot.forward_kinematics(&random_posture(&robot, &mut rng));
+        for _ in 0..50 {
+            let q = random_posture(&robot, &mut rng);
+            robot.forward_kinematics_into(&q, &mut reused);
+            assert_eq!(bits(&reused), bits(&robot.forward_kinematics(&q)));
+        }
+    }
+}
+
 /// Home q = [0, pi/2, 0, 0, -pi/2, pi], worked on paper (axes as world vectors):
 /// - frame 1: Rx(pi/2): x1 = (1,0,0), y1 = (0,0,1), z1 = (0,-1,0); o1 = (0.15, 0, 0.65).
 /// - frame 2: Rz(pi/2), a = 0.77 along y1: o2 = (0.15, 0, 1.42); x2 = y1 = (0,0,1),

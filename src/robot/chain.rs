@@ -102,6 +102,14 @@ impl Chain {
             joint_origins: [Vec3::zeros(); MAX_DOF],
             dof: self.joints.len(),
         };
+        self.forward_kinematics_into(q, &mut kin);
+        kin
+    }
+
+    /// [`Self::forward_kinematics`] written into `kin` (its entries past the joints kept): no
+    /// fresh value to initialise and copy out, for the per-step path.
+    pub fn forward_kinematics_into(&self, q: &JointVector, kin: &mut Kinematics) {
+        kin.dof = self.joints.len();
         kin.frames[0] = self.base;
         for (i, (joint, &[fixed, offset])) in self.joints.iter().zip(&self.identity).enumerate() {
             let followed_by = |frame: Isometry3<f64>, next: &Isometry3<f64>, identity: bool| {
@@ -118,6 +126,5 @@ impl Chain {
             let turn = UnitQuaternion::from_axis_angle(&joint.axis, q[i]);
             kin.frames[i + 1] = followed_by(joint_frame * turn, &joint.link_offset, offset);
         }
-        kin
     }
 }

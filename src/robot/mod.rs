@@ -275,6 +275,12 @@ impl Robot {
         self.chain.forward_kinematics(q)
     }
 
+    /// [`Robot::forward_kinematics`] written into `kin` (one of this robot's), without a
+    /// fresh value.
+    pub fn forward_kinematics_into(&self, q: &JointVector, kin: &mut Kinematics) {
+        self.chain.forward_kinematics_into(q, kin);
+    }
+
     /// `(link, capsule index)` of every capsule, by link from the tip down, by index within a
     /// link.
     pub fn capsules_tip_first(&self) -> &[(usize, usize)] {

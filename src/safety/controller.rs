@@ -46,6 +46,8 @@ pub struct Controller {
     predictor: PredictorFeed,
     /// Robot and human capsules of the last step and how fast they move.
     scene: Scene,
+    /// The robot's frames, joint axes and origins at the last step's `q`.
+    kin: Kinematics,
     /// Pair distances and which pairs get a constraint row.
     pairs: NearPairs,
     /// Human endpoint velocities and accelerations between committed samples.
@@ -102,6 +104,7 @@ impl Controller {
             sample: None,
             limits,
             scene: Scene::new(n_robot, n_human),
+            kin: robot.forward_kinematics(&robot.home()),
             pairs: NearPairs::new(n_robot, n_human),
             human_history: HumanHistory::new(n_human),
             positions: vec![Vec3::zeros(); 2 * n_human],
@@ -290,18 +293,18 @@ impl Controller {
     /// Control map, robot and human motion and the pair distances of a step; `None` when the
     /// mass matrix is singular.
     fn prepare(&mut self, inputs: &ControllerInputs) -> Option<ControlMap> {
-        let kin = self.robot.forward_kinematics(&inputs.q);
+        self.robot.forward_kinematics_into(&inputs.q, &mut self.kin);
         let map = ControlMap::new(&self.robot, &inputs.q, &inputs.dq)?;
         let ddq_ref = map.a * inputs.u_ref + map.b;
         self.scene
-            .update_robot(&self.robot, &kin, &inputs.dq, &ddq_ref);
+            .update_robot(&self.robot, &self.kin, &inputs.dq, &ddq_ref);
         if self.uses_estimate() {
             // Only after a state restore can samples still be held here (bounded work).
             self.predictor.catch_up();
         }
         self.scene
             .update_human(inputs, &self.effective, self.predictor.predictor());
-        self.find_near_pairs(&kin, (&inputs.dq, &ddq_ref));
+        self.find_near_pairs((&inputs.dq, &ddq_ref));
         Some(map)
     }
 
@@ -311,7 +314,8 @@ impl Controller {
     /// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
     /// row, with the exact bounds. The second pass marks what one exact pass would, since the
     /// cheap bounds are upper bounds and the marking is monotone in them.
-    fn find_near_pairs(&mut self, kin: &Kinematics, motion: (&JointVector, &JointVector)) {
+    fn find_near_pairs(&mut self, motion: (&JointVector, &JointVector)) {
+        let kin = &self.kin;
         let (settings, history) = (&self.effective, &mut self.human_history);
         self.pairs.bound(&self.scene, settings);
         self.pairs.mark_near_humans(&self.scene, settings, history);
