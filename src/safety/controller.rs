@@ -273,9 +273,8 @@ impl Controller {
         if !valid {
             return;
         }
-        for (j, h) in inputs.human.iter().enumerate() {
-            self.positions[2 * j] = h.a;
-            self.positions[2 * j + 1] = h.b;
+        for (ends, h) in self.positions.chunks_exact_mut(2).zip(&inputs.human) {
+            (ends[0], ends[1]) = (h.a, h.b);
         }
         let used = self.uses_estimate();
         self.predictor.commit(&self.positions, used);
