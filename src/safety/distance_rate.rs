@@ -99,6 +99,58 @@ fn rate_given(
     }
 }
 
+/// Relative slack of [`velocity_rate_floor`] against the rounding of the exact rate (a few
+/// ulps of its largest intermediate term).
+const FLOOR_ROUNDING: f64 = 1e-9;
+
+/// A lower bound (m/s^2) of what the velocities alone add to the rate of `d'` that
+/// [`motion_rate`] computes (the turning of the normal and the sliding of the closest points;
+/// the accelerations add `n . alpha_rel` to it), for capsules moving as `p` (capsule 1) and
+/// `q` with relative closest-point velocity `w`: `-(2 |w| W + ad W^2)`, `ad` the axis
+/// distance and `W` the sum of the turning rates `|vb - va| / |b - a|` of the axes whose
+/// closest point slides, over `sqrt(1 - |cos|)` of the angle between the axes when both
+/// slide (the smallest eigenvalue of their unit Gram matrix). 0 when none slides; minus
+/// infinity when the axes touch (the normal has no rate and the sliding no bound there).
+pub fn velocity_rate_floor(
+    contact: &CapsuleContact,
+    p: &CapsuleMotion,
+    q: &CapsuleMotion,
+    w: &Vec3,
+) -> f64 {
+    let ad = contact.axis_distance;
+    if ad < TOLERANCE || ad.is_nan() {
+        return f64::NEG_INFINITY;
+    }
+    let (e_p, e_q) = (p.b - p.a, q.b - q.a);
+    let (pp, qq) = (e_p.norm_squared(), e_q.norm_squared());
+    let tol2 = TOLERANCE * TOLERANCE;
+    // Exactly the classification of `sliding_rates`.
+    let s_free = contact.s > 0.0 && contact.s < 1.0 && pp > tol2;
+    let t_free = contact.t > 0.0 && contact.t < 1.0 && qq > tol2;
+    let turning = |free: bool, m: &CapsuleMotion, length_sq: f64| {
+        if free {
+            ((m.vb - m.va).norm_squared() / length_sq).sqrt()
+        } else {
+            0.0
+        }
+    };
+    let turn = turning(s_free, p, pp) + turning(t_free, q, qq);
+    // Smallest eigenvalue of the unit Gram matrix of the sliding axes (1 for one axis).
+    let gram_min = if s_free && t_free {
+        1.0 - e_p.dot(&e_q).abs() / (pp * qq).sqrt()
+    } else {
+        1.0
+    };
+    if gram_min <= 0.0 || gram_min.is_nan() {
+        return f64::NEG_INFINITY;
+    }
+    let w2 = w.norm_squared();
+    let (speed, turn_sq) = (w2.sqrt(), turn * turn / gram_min);
+    let fall = 2.0 * speed * turn / gram_min.sqrt() + ad * turn_sq;
+    // The exact rate sums terms up to |w|^2 / (ad gram_min): its rounding is below this.
+    -(fall + FLOOR_ROUNDING * (fall + w2 / (ad * gram_min)))
+}
+
 fn lerp(a: &Vec3, b: &Vec3, s: f64) -> Vec3 {
     a * (1.0 - s) + b * s
 }
@@ -333,5 +385,52 @@ mod tests {
             assert_eq!(own.d_dot.to_bits(), general.d_dot.to_bits());
             assert_eq!(own.d.to_bits(), distance_dot(&contact, &p, &q).to_bits());
         }
+    }
+
+    /// [`velocity_rate_floor`] plus `n . alpha_rel` is below the rate of `d'` that
+    /// [`motion_rate`] computes, over generated pairs (random, short fast-turning links,
+    /// near-parallel pairs over five decades of angle, both segments turning) and
+    /// accelerations; the both-sliding branch is needed (some such pair is below the
+    /// one-sided floor), and the floor is close in the cases without sliding (not vacuous).
+    /// Without the angle's factor it fails.
+    #[test]
+    fn velocity_rate_floor_is_below_the_exact_rate() {
+        let mut rng = SplitMix64::new(47);
+        let (mut both_needed, mut tight) = (0, 0);
+        for case in 0..200_000 {
+            let MovingPair {
+                p,
+                q,
+                contact,
+                dp,
+                dq,
+            } = moving_pair(&mut rng, floor_case);
+            let rate = motion_rate(&contact, &p, &q, &dp, &dq).d_dot;
+            let (s, t, n) = (contact.s, contact.t, contact.normal);
+            let alpha = lerp(&dq.alpha_a, &dq.alpha_b, t) - lerp(&dp.alpha_a, &dp.alpha_b, s);
+            let w = q.velocity_at(t) - p.velocity_at(s);
+            let floor = velocity_rate_floor(&contact, &p, &q, &w);
+            let slack = 1e-9 * alpha.abs().sum();
+            assert!(
+                rate >= n.dot(&alpha) + floor - slack,
+                "case {case}: {rate} < {} + {floor}, s {s}, t {t}",
+                n.dot(&alpha)
+            );
+            let (s_free, t_free) = (s > 0.0 && s < 1.0, t > 0.0 && t < 1.0);
+            if s_free && t_free {
+                // The one-sided floor: the turning without the angle's factor.
+                let turn = (p.vb - p.va).norm() / (p.b - p.a).norm()
+                    + (q.vb - q.va).norm() / (q.b - q.a).norm();
+                let one_sided = -(2.0 * w.norm() * turn + contact.axis_distance * turn * turn);
+                both_needed += (rate < n.dot(&alpha) + one_sided - 1e-6) as usize;
+            } else if !s_free && !t_free {
+                tight += (floor > -1e-6 * (1.0 + w.norm_squared())) as usize;
+            }
+        }
+        assert!(
+            both_needed > 0,
+            "no both-sliding pair below the one-sided floor"
+        );
+        assert!(tight > 10_000, "only {tight} tight cases without sliding");
     }
 }
