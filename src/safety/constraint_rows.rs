@@ -2,11 +2,13 @@
 //! safe control `phi' = c + a^T u` written as a linear constraint on `u`, with the worst case
 //! over the velocity confidence set when velocities are estimated.
 
-use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3};
+use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3, TOLERANCE};
 use crate::predict::HumanPredictor;
 use crate::robot::{JointMatrix, JointVector, PointJacobian};
 
-use super::distance_rate::{distance_dot, motion_rate, PairRate, SegmentDirection};
+use super::distance_rate::{
+    distance_dot, motion_rate, velocity_rate_floor, PairRate, SegmentDirection,
+};
 use super::human_history::HumanHistory;
 use super::index::IndexValue;
 use super::io::ControllerOutputs;
@@ -330,6 +332,9 @@ pub(super) struct NormalGain {
 struct RobotMotion {
     /// Endpoint velocities and accelerations at `u = 0`.
     direction: SegmentDirection,
+    /// Turning rate `|vb - va| / |b - a|` of the axis, inflated against rounding (rad/s; 0
+    /// for a point).
+    turn: f64,
     /// What `u_ref` adds to the endpoint accelerations.
     input: EndpointInput,
 }
@@ -431,10 +436,18 @@ impl RowSources<'_> {
                 }
                 let input = input.get_or_insert_with(|| self.input_acceleration(u_ref));
                 let motion = motion.get_or_insert_with(|| self.robot_motion(robot, input));
+                if !self.may_meet_criterion(pair, motion) {
+                    debug_assert!(
+                        !self.exact_meets_criterion(pair, motion, u_ref),
+                        "pair {pair:?} skipped by its velocity floor meets the criterion"
+                    );
+                    continue;
+                }
                 let terms = self.pair_terms(pair, motion);
                 let dev = terms.uncertainty;
                 let reactive = criterion.reactive() && terms.phi + dev.phi >= 0.0;
-                let forward_may = criterion.forward() && terms.forward_may_reach_zero(horizon);
+                let forward_may = criterion.forward()
+                    && (self.pairs.exhaustive() || terms.forward_may_reach_zero(horizon));
                 if !reactive && !forward_may {
                     debug_assert!(
                         !(criterion.forward() && self.exact_next(pair, &terms, u_ref) >= 0.0),
@@ -468,6 +481,110 @@ impl RowSources<'_> {
                 }
             }
         }
+    }
+
+    /// Whether `pair` could meet the criterion, from its exact phi and the exact rate of its
+    /// phi with the velocities' part of the rate of `d'` at its floor
+    /// ([`velocity_rate_floor`]; phi' falls as `d''` rises): a pre-test that costs a fraction
+    /// of [`Self::pair_terms`]. `false` only if neither row could be needed, `true` with a
+    /// velocity estimate (its worst case is not bounded here).
+    fn may_meet_criterion(&self, pair: PairIndex, motion: &RobotMotion) -> bool {
+        if self.settings.velocity_source == VelocitySource::Estimated || self.pairs.exhaustive() {
+            return true;
+        }
+        let criterion = self.settings.criterion;
+        let contact = self.pairs.contact(pair);
+        let robot = &self.scene.robot[pair.robot].motion;
+        let human = &self.scene.human[pair.human];
+        // Bit for bit the d' and phi of `pair_terms`.
+        let w = human.velocity_at(contact.t) - robot.velocity_at(contact.s);
+        let d_dot = contact.normal.dot(&w);
+        let dmin = self.settings.capsule_dmin(pair.human);
+        let value =
+            self.settings
+                .index
+                .evaluate(contact.distance, d_dot, dmin, self.settings.gamma);
+        if criterion.reactive() && (value.phi >= 0.0 || value.phi.is_nan()) {
+            return true;
+        }
+        if !criterion.forward() {
+            return false;
+        }
+        if !self.forward_may_reach_zero_bounded(pair, motion, d_dot, &value) {
+            return false;
+        }
+        let [human_a, human_b] = self.history.acceleration(pair.human);
+        let (s, t, dir) = (contact.s, contact.t, &motion.direction);
+        let alpha =
+            (human_a * (1.0 - t) + human_b * t) - (dir.alpha_a * (1.0 - s) + dir.alpha_b * s);
+        let floor = velocity_rate_floor(contact, robot, human, &w);
+        // The exact rate sums n . alpha in another order: a millionth of a millionth of it.
+        let d_dot_rate = contact.normal.dot(&alpha) + floor - 1e-9 * alpha.abs().sum();
+        let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
+        let terms = PairTerms {
+            phi: value.phi,
+            rate_offset: value.dphi_dd * d_dot + value.dphi_ddot * d_dot_rate,
+            dphi_ddot: value.dphi_ddot,
+            input_rate,
+            input_bound,
+            uncertainty: Uncertainty::default(),
+        };
+        terms.forward_may_reach_zero(self.settings.look_ahead())
+    }
+
+    /// The first, cheaper part of [`Self::may_meet_criterion`]'s forward test: with at most one
+    /// closest point sliding, the rate of `d'` is at least `-(accel + 2 v W + ad W^2)` (`accel`
+    /// and `v` both capsules' acceleration and speed bounds, `W` the sliding axis' turning
+    /// rate, `ad` the axis distance; see [`velocity_rate_floor`]), so `phi + h phi'` is at
+    /// most `phi + h (dphi/dd d' + kappa (accel + 2 v W + ad W^2))` with `d'` and `phi` exact.
+    /// `false` only when that is below zero beyond its rounding; `true` when both slide or the
+    /// axes touch (the exact floor decides).
+    fn forward_may_reach_zero_bounded(
+        &self,
+        pair: PairIndex,
+        motion: &RobotMotion,
+        d_dot: f64,
+        value: &IndexValue,
+    ) -> bool {
+        let contact = self.pairs.contact(pair);
+        let human_turn = self.pairs.human_turn(pair.human);
+        let s_free = contact.s > 0.0 && contact.s < 1.0;
+        let t_free = contact.t > 0.0 && contact.t < 1.0;
+        let turn = match (s_free, t_free) {
+            (true, true) => return true,
+            (true, false) => motion.turn,
+            (false, true) => human_turn,
+            (false, false) => 0.0,
+        };
+        let ad = contact.axis_distance;
+        if ad < TOLERANCE || ad.is_nan() {
+            return true;
+        }
+        let (i, j) = (pair.robot, pair.human);
+        let closing = self.scene.robot_speed[i] + self.scene.human_speed[j];
+        let accel = self.scene.robot_accel[i] + self.history.peak_acceleration(j);
+        let fall = accel + 2.0 * closing * turn + ad * turn * turn;
+        let h = self.settings.look_ahead();
+        let (slope, weight) = (value.dphi_dd * d_dot, -value.dphi_ddot * fall);
+        let next = value.phi + h * (slope + weight);
+        // The exact rate cancels terms of |w|^2 / ad: its rounding is far inside this.
+        let cancelled = -value.dphi_ddot * closing * closing / ad;
+        let scale = value.phi.abs() + h * (slope.abs() + weight.abs() + cancelled);
+        // A NaN keeps the pair for the exact test.
+        next >= -(1e-9 * scale + 1e-12) || next.is_nan() || scale.is_nan()
+    }
+
+    /// Whether the rows of `pair` would meet the criterion (debug checks of the pre-tests).
+    fn exact_meets_criterion(
+        &self,
+        pair: PairIndex,
+        motion: &RobotMotion,
+        u_ref: &JointVector,
+    ) -> bool {
+        let criterion = self.settings.criterion;
+        let terms = self.pair_terms(pair, motion);
+        let reactive = criterion.reactive() && terms.phi + terms.uncertainty.phi >= 0.0;
+        reactive || (criterion.forward() && self.exact_next(pair, &terms, u_ref) >= 0.0)
     }
 
     /// `phi + h (c + a^T u_ref)` plus its worst case as the rows compute it (debug checks).
@@ -607,7 +724,15 @@ impl RowSources<'_> {
     fn robot_motion(&self, robot: usize, input: &[JointVector; 2]) -> RobotMotion {
         let state = &self.scene.robot[robot];
         let [a_u, abs_a_u] = input;
+        let motion = &state.motion;
+        let length_sq = (motion.b - motion.a).norm_squared();
+        let turn = if length_sq > TOLERANCE * TOLERANCE {
+            ((motion.vb - motion.va).norm_squared() / length_sq).sqrt() * (1.0 + 1e-9)
+        } else {
+            0.0
+        };
         RobotMotion {
+            turn,
             direction: SegmentDirection {
                 rho_a: state.motion.va,
                 rho_b: state.motion.vb,

@@ -287,6 +287,12 @@ impl NearPairs {
         self.exhaustive = exhaustive;
     }
 
+    /// Whether every pair is measured and may need a row (the tests' reference): the rows
+    /// then skip their pre-tests too, so that the reference builds every pair's terms.
+    pub fn exhaustive(&self) -> bool {
+        self.exhaustive
+    }
+
     /// The contact of `pair` at the last update; `pair` must be measured (the critical pair,
     /// a pair that may need a row, a pair of a near human below its `dmin`).
     pub fn contact(&self, pair: PairIndex) -> &CapsuleContact {
@@ -304,6 +310,12 @@ impl NearPairs {
     pub fn measured_contact(&self, pair: PairIndex) -> Option<&CapsuleContact> {
         let k = pair.robot * self.n_human + pair.human;
         self.measured[k].then(|| &self.contacts[k])
+    }
+
+    /// A bound on the turning rate `|vb - va| / |b - a|` of human capsule `j`'s axis this step
+    /// (rad/s; 0 for a point), valid for the near human capsules.
+    pub fn human_turn(&self, j: usize) -> f64 {
+        self.human_turns[j]
     }
 
     /// Whether `pair` could meet the criterion this sample (phi or `phi + h phi'` could be
