@@ -3,11 +3,13 @@
 //! A capsule is a segment swept by a ball; a sphere is a capsule whose segment has zero length.
 //! Every query here is exact (analytic) and robust for parallel, crossing and degenerate input.
 
+mod approach_cone;
 mod capsule_capsule;
 mod capsule_motion;
 mod point_segment;
 mod segment_segment;
 
+pub use approach_cone::approach_speed_bound;
 pub use capsule_capsule::{capsule_distance, unit_perpendicular, CapsuleContact};
 pub use capsule_motion::CapsuleMotion;
 pub use point_segment::{point_segment_closest, PointSegmentClosest};

@@ -2,13 +2,14 @@
 //! constraint row, and which pair is critical (eq. 6).
 
 use crate::geometry::{
-    capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3, TOLERANCE,
+    approach_speed_bound, capsule_distance, point_segment_closest, Capsule, CapsuleContact, Vec3,
+    TOLERANCE,
 };
 
 use super::human_history::{HumanHistory, HUMAN_ACCELERATION_LIMIT};
 use super::index::{IndexValue, SafetyIndex};
 use super::scene::Scene;
-use super::settings::SafetySettings;
+use super::settings::{SafetySettings, VelocitySource};
 
 /// Pairs whose distance lower bound is below this (m) always get a row if they meet the criterion.
 const NEAR_PAIR_FLOOR: f64 = 0.01;
@@ -460,7 +461,7 @@ impl NearPairs {
             rate: self.robot_turn + turn,
             radii: self.robot_radius + radius,
         };
-        let reach = reach_bound(settings, gap, closing, accel, turn, dmin);
+        let reach = reach_bound(settings, gap, Closing::at_most(closing), accel, turn, dmin);
         if reach.bound < -1e-12 * reach.scale {
             None
         } else {
@@ -486,8 +487,8 @@ impl NearPairs {
             rate: self.robot_turn + self.human_turns[j],
             radii: self.robot_radius + settings.human_radius[j],
         };
-        let reaches =
-            self.exhaustive || phi_could_reach_zero(settings, gap, closing, accel, turn, j);
+        let reaches = self.exhaustive
+            || phi_could_reach_zero(settings, gap, Closing::at_most(closing), accel, turn, j);
         self.group_reaches[j] = reaches;
         if reaches || gap < settings.capsule_dmin(j) {
             self.near_humans.push(j);
@@ -542,15 +543,35 @@ impl NearPairs {
         let robot_turn = turning_bound(spread, self.robot_lengths[i]).min(scene.robot_turns[i]);
         let radius = state.capsule.radius;
         let limit = self.pair_reach_limit(settings, (speed, accel, robot_turn, radius));
+        // With its endpoint velocities (and the humans' measured ones), the cone between the
+        // axes bounds how fast each pair closes.
+        let cone =
+            complete && state.moving && settings.velocity_source != VelocitySource::Estimated;
+        let robot_sphere = self.robot_spheres[i];
         for &j in &self.near_humans {
             let k = i * self.n_human + j;
-            let lb = self.robot_spheres[i].gap(&self.human_spheres[j]);
+            let human_sphere = &self.human_spheres[j];
+            // Bit for bit `gap`: the norm of the negated difference is the same.
+            let toward = human_sphere.centre - robot_sphere.centre;
+            let centres = toward.norm();
+            let lb = centres - robot_sphere.radius - human_sphere.radius;
             self.lower_bounds[k] = lb;
             if lb > limit && !self.exhaustive {
                 self.may_reach_zero[k] = false;
                 continue;
             }
-            let closing = speed + scene.human_speed[j];
+            let speed = speed + scene.human_speed[j];
+            let closing = if cone {
+                // The balls' radii less the capsules' are the half axis lengths.
+                let rho = (robot_sphere.radius - radius)
+                    + (human_sphere.radius - settings.human_radius[j]);
+                let human = &scene.human[j];
+                let approach =
+                    approach_speed_bound(&state.motion, human, (&toward, centres), rho, speed);
+                Closing { approach, speed }
+            } else {
+                Closing::at_most(speed)
+            };
             let accel = accel + history.peak_acceleration(j);
             let turn = Turning {
                 rate: robot_turn + self.human_turns[j],
@@ -811,7 +832,7 @@ struct Turning {
 fn phi_could_reach_zero(
     settings: &SafetySettings,
     lower_bound: f64,
-    closing_speed: f64,
+    closing: Closing,
     accel: f64,
     turn: Turning,
     j: usize,
@@ -820,7 +841,25 @@ fn phi_could_reach_zero(
         return true;
     }
     let dmin = settings.capsule_dmin(j);
-    reach_bound(settings, lower_bound, closing_speed, accel, turn, dmin).bound >= 0.0
+    reach_bound(settings, lower_bound, closing, accel, turn, dmin).bound >= 0.0
+}
+
+/// How fast a pair's distance can fall: `-d' <= approach` (m/s; negative when it must grow)
+/// and the closest points' relative speed `|w| <= speed` (m/s), `approach <= speed`.
+#[derive(Clone, Copy, Debug)]
+struct Closing {
+    approach: f64,
+    speed: f64,
+}
+
+impl Closing {
+    /// Only the speed bound is known: `-d' <= |w| <= speed`.
+    fn at_most(speed: f64) -> Self {
+        Self {
+            approach: speed,
+            speed,
+        }
+    }
 }
 
 /// The bound of [`phi_could_reach_zero`] and the size of its terms.
@@ -836,30 +875,40 @@ struct ReachBound {
 /// turn: each halves the bracket, so the bound over it is close to the peak value.
 const PEAK_BISECTIONS: usize = 12;
 
-/// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), a
-/// closing speed (m/s), an acceleration (m/s^2), the axes' turning and `dmin` (m). Inlined
-/// into each caller: the per-pair test only reads `bound`, so the `scale` is not computed.
+/// [`phi_could_reach_zero`]'s bound for a lower bound above [`NEAR_PAIR_FLOOR`] (m), how
+/// fast the distance can fall, an acceleration (m/s^2), the axes' turning and `dmin` (m).
+/// With `-d' <= approach`, `h g'(d) d' <= h |g'| max(approach, 0)` and `-k d' <= k approach`;
+/// the turning's `2 |w| W` takes the speed. Inlined into each caller: the per-pair test only
+/// reads `bound`, so the `scale` is not computed.
 #[inline(always)]
 fn reach_bound(
     settings: &SafetySettings,
     lower_bound: f64,
-    closing_speed: f64,
+    closing: Closing,
     accel: f64,
     turn: Turning,
     dmin: f64,
 ) -> ReachBound {
     let h = settings.look_ahead();
-    let v = closing_speed;
+    let Closing { approach, speed } = closing;
+    // Not `approach.max(0.0)`: a NaN stays a NaN.
+    let v = if approach < 0.0 { 0.0 } else { approach };
     let w = turn.rate;
     // The part of -d'' that does not grow with d; the turning's d W^2 is `spin d` below.
-    let fall = accel + 2.0 * v * w + turn.radii * w * w;
+    let fall = accel + 2.0 * speed * w + turn.radii * w * w;
     let spin = settings.index.kappa(dmin) * h * w * w;
-    let terms = PeakTerms { h, v, fall, spin };
+    let terms = PeakTerms {
+        h,
+        v,
+        approach,
+        fall,
+        spin,
+    };
     match settings.index {
         SafetyIndex::Quadratic { .. } => {
             // The peak is closed form and one evaluation serves every term.
             let d = lower_bound.max(h * v + 0.5 * spin);
-            let at = settings.index.evaluate(d, -v, dmin, settings.gamma);
+            let at = settings.index.evaluate(d, -approach, dmin, settings.gamma);
             terms.bound((d, at), (d, at))
         }
         SafetyIndex::General { c, .. } => {
@@ -868,12 +917,13 @@ fn reach_bound(
     }
 }
 
-/// The look-ahead `h` (s), closing speed `v` (m/s), `fall` (m/s^2) and `spin` (1/m) of
-/// [`reach_bound`].
+/// The look-ahead `h` (s), closing speeds `v = max(approach, 0)` and `approach` (m/s),
+/// `fall` (m/s^2) and `spin` (1/m) of [`reach_bound`].
 #[derive(Clone, Copy)]
 struct PeakTerms {
     h: f64,
     v: f64,
+    approach: f64,
     fall: f64,
     spin: f64,
 }
@@ -887,7 +937,9 @@ impl PeakTerms {
         (_, at_near): (f64, IndexValue),
         (far, at_far): (f64, IndexValue),
     ) -> ReachBound {
-        let PeakTerms { h, v, fall, spin } = *self;
+        let PeakTerms {
+            h, v, fall, spin, ..
+        } = *self;
         let slope = h * v * at_far.dphi_dd;
         let (rate, turning) = (h * fall * at_near.dphi_ddot, spin * far);
         // d |g'| is at least g's distance term (d^2, or c (d / dmin)^c), v k the rate term,
@@ -914,7 +966,9 @@ fn general_reach_bound(
     let at = |d: f64| {
         (
             d,
-            settings.index.evaluate(d, -terms.v, dmin, settings.gamma),
+            settings
+                .index
+                .evaluate(d, -terms.approach, dmin, settings.gamma),
         )
     };
     terms.bound(at(near), at(far))
@@ -1291,14 +1345,22 @@ mod tests {
             radii: radii.0 + radii.1,
         };
         let accel = (alpha_p.norm() + alpha_q.norm()) * (1.0 + 1e-9);
-        let reach = reach_bound(settings, d, speed(p) + speed(q), accel, turn, dmin);
+        let speed = speed(p) + speed(q);
+        // The plain speed bound and the cone's (as the refined pass bounds a pair).
+        let centre = |m: &CapsuleMotion| (m.a + m.b) * 0.5;
+        let toward = centre(q) - centre(p);
+        let rho = 0.5 * (axis_length(&p.capsule(0.0)) + axis_length(&q.capsule(0.0)));
+        let approach = approach_speed_bound(p, q, (&toward, toward.norm()), rho, speed);
+        let plain = reach_bound(settings, d, Closing::at_most(speed), accel, turn, dmin);
+        let cone = reach_bound(settings, d, Closing { approach, speed }, accel, turn, dmin);
         let both = contact.s > 0.0 && contact.s < 1.0 && contact.t > 0.0 && contact.t < 1.0;
-        let bound = reach.bound + 1e-9 * reach.scale;
-        Some((bound - at.phi.max(next), reach.scale, both))
+        let bound = (plain.bound + 1e-9 * plain.scale).min(cone.bound + 1e-9 * plain.scale);
+        Some((bound - at.phi.max(next), plain.scale, both))
     }
 
-    /// [`reach_bound`] is above phi and the controller's `phi + h phi'` of every pair whose
-    /// closest points do not both slide, over generated pairs (axes turning at up to 8
+    /// [`reach_bound`], with the plain speed bound and with the cone's
+    /// ([`approach_speed_bound`]), is above phi and the controller's `phi + h phi'` of every
+    /// pair whose closest points do not both slide, over generated pairs (axes turning at up to 8
     /// rad/s, short and long, random and near-parallel directions, both index forms, every
     /// look-ahead), and it is tight on some (not vacuous).
     #[test]
@@ -1379,7 +1441,8 @@ mod tests {
             let (closing, accel) = (robot.0 + share * most.speed, robot.1 + share * most.accel);
             let dmin = most.dmin * share.max(0.1);
             let lb = limit * rng.uniform(1.0, 3.0);
-            let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+            let bound =
+                reach_bound(&settings, lb, Closing::at_most(closing), accel, turn, dmin).bound;
             assert!(
                 bound < 0.0,
                 "bound {bound} at {lb} m beyond the limit {limit} m"
@@ -1388,7 +1451,8 @@ mod tests {
             if share == 1.0 && dmin == most.dmin && limit > NEAR_PAIR_FLOOR {
                 let root = (limit - 1e-9) / (1.0 + 1e-6);
                 let lb = root * (1.0 - 1e-3);
-                let bound = reach_bound(&settings, lb, closing, accel, turn, dmin).bound;
+                let bound =
+                    reach_bound(&settings, lb, Closing::at_most(closing), accel, turn, dmin).bound;
                 assert!(
                     bound >= 0.0,
                     "bound {bound} at {lb} m inside the limit {limit} m"
