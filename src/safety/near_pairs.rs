@@ -1486,7 +1486,14 @@ mod tests {
                     };
                     let closing = pairs.robot_speed + scene.human_speed[j];
                     let accel = pairs.robot_accel + history.peak_acceleration(j);
-                    let reaches = phi_could_reach_zero(&settings, nearest, closing, accel, turn, j);
+                    let reaches = phi_could_reach_zero(
+                        &settings,
+                        nearest,
+                        Closing::at_most(closing),
+                        accel,
+                        turn,
+                        j,
+                    );
                     assert!(
                         !reaches && nearest >= settings.capsule_dmin(j),
                         "walker {g} called far, capsule {j} at {nearest} could reach zero"
