@@ -483,11 +483,15 @@ impl RowSources<'_> {
         }
     }
 
-    /// Whether `pair` could meet the criterion, from its exact phi and the exact rate of its
-    /// phi with the velocities' part of the rate of `d'` at its floor
-    /// ([`velocity_rate_floor`]; phi' falls as `d''` rises): a pre-test that costs a fraction
-    /// of [`Self::pair_terms`]. `false` only if neither row could be needed, `true` with a
-    /// velocity estimate (its worst case is not bounded here).
+    /// Whether `pair` could meet the criterion, from its exact phi and `d'` and a floor of the
+    /// rate of `d'` (phi' falls as `d''` rises), before [`Self::pair_terms`]: the
+    /// accelerations add at least `-accel` (both capsules' bounds); with at most one closest
+    /// point sliding the velocities add at least `-(2 v W + ad W^2)` (`v` both capsules'
+    /// speed bounds, `W` the sliding axis' turning rate, `ad` the axis distance), with both
+    /// sliding [`velocity_rate_floor`] (the pair's own angle). `false` only when
+    /// `phi + h phi'` is below zero beyond its rounding (and phi below zero for criterion I);
+    /// `true` with a velocity estimate (its worst case is not bounded here) and for the
+    /// exhaustive reference.
     fn may_meet_criterion(&self, pair: PairIndex, motion: &RobotMotion) -> bool {
         if self.settings.velocity_source == VelocitySource::Estimated || self.pairs.exhaustive() {
             return true;
@@ -510,67 +514,31 @@ impl RowSources<'_> {
         if !criterion.forward() {
             return false;
         }
-        if !self.forward_may_reach_zero_bounded(pair, motion, d_dot, &value) {
-            return false;
-        }
-        let [human_a, human_b] = self.history.acceleration(pair.human);
-        let (s, t, dir) = (contact.s, contact.t, &motion.direction);
-        let alpha =
-            (human_a * (1.0 - t) + human_b * t) - (dir.alpha_a * (1.0 - s) + dir.alpha_b * s);
-        let floor = velocity_rate_floor(contact, robot, human, &w);
-        // The exact rate sums n . alpha in another order: a millionth of a millionth of it.
-        let d_dot_rate = contact.normal.dot(&alpha) + floor - 1e-9 * alpha.abs().sum();
-        let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
-        let terms = PairTerms {
-            phi: value.phi,
-            rate_offset: value.dphi_dd * d_dot + value.dphi_ddot * d_dot_rate,
-            dphi_ddot: value.dphi_ddot,
-            input_rate,
-            input_bound,
-            uncertainty: Uncertainty::default(),
-        };
-        terms.forward_may_reach_zero(self.settings.look_ahead())
-    }
-
-    /// The first, cheaper part of [`Self::may_meet_criterion`]'s forward test: with at most one
-    /// closest point sliding, the rate of `d'` is at least `-(accel + 2 v W + ad W^2)` (`accel`
-    /// and `v` both capsules' acceleration and speed bounds, `W` the sliding axis' turning
-    /// rate, `ad` the axis distance; see [`velocity_rate_floor`]), so `phi + h phi'` is at
-    /// most `phi + h (dphi/dd d' + kappa (accel + 2 v W + ad W^2))` with `d'` and `phi` exact.
-    /// `false` only when that is below zero beyond its rounding; `true` when both slide or the
-    /// axes touch (the exact floor decides).
-    fn forward_may_reach_zero_bounded(
-        &self,
-        pair: PairIndex,
-        motion: &RobotMotion,
-        d_dot: f64,
-        value: &IndexValue,
-    ) -> bool {
-        let contact = self.pairs.contact(pair);
-        let human_turn = self.pairs.human_turn(pair.human);
-        let s_free = contact.s > 0.0 && contact.s < 1.0;
-        let t_free = contact.t > 0.0 && contact.t < 1.0;
-        let turn = match (s_free, t_free) {
-            (true, true) => return true,
-            (true, false) => motion.turn,
-            (false, true) => human_turn,
-            (false, false) => 0.0,
-        };
         let ad = contact.axis_distance;
         if ad < TOLERANCE || ad.is_nan() {
             return true;
         }
         let (i, j) = (pair.robot, pair.human);
         let closing = self.scene.robot_speed[i] + self.scene.human_speed[j];
-        let accel = self.scene.robot_accel[i] + self.history.peak_acceleration(j);
-        let fall = accel + 2.0 * closing * turn + ad * turn * turn;
+        let (s_free, t_free) = (
+            contact.s > 0.0 && contact.s < 1.0,
+            contact.t > 0.0 && contact.t < 1.0,
+        );
+        let sliding = |turn: f64| 2.0 * closing * turn + ad * turn * turn;
+        let velocities = match (s_free, t_free) {
+            (true, true) => -velocity_rate_floor(contact, robot, human, &w),
+            (true, false) => sliding(motion.turn),
+            (false, true) => sliding(self.pairs.human_turn(j)),
+            (false, false) => 0.0,
+        };
+        let fall = self.scene.robot_accel[i] + self.history.peak_acceleration(j) + velocities;
         let h = self.settings.look_ahead();
         let (slope, weight) = (value.dphi_dd * d_dot, -value.dphi_ddot * fall);
         let next = value.phi + h * (slope + weight);
         // The exact rate cancels terms of |w|^2 / ad: its rounding is far inside this.
         let cancelled = -value.dphi_ddot * closing * closing / ad;
         let scale = value.phi.abs() + h * (slope.abs() + weight.abs() + cancelled);
-        // A NaN keeps the pair for the exact test.
+        // A NaN (or an infinite floor) keeps the pair for the exact terms.
         next >= -(1e-9 * scale + 1e-12) || next.is_nan() || scale.is_nan()
     }
 
