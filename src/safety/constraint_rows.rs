@@ -4,7 +4,7 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3, TOLERANCE};
 use crate::predict::HumanPredictor;
-use crate::robot::{JointMatrix, JointVector, PointJacobian};
+use crate::robot::{JointVector, PointJacobian};
 
 use super::distance_rate::{
     distance_dot, motion_rate, velocity_rate_floor, PairRate, SegmentDirection,
@@ -377,11 +377,11 @@ impl EndpointInput {
 fn gain_along_normal(
     robot: &RobotCapsuleState,
     contact: &CapsuleContact,
-    a: &JointMatrix,
+    map: &ControlMap,
 ) -> (PointJacobian, JointVector) {
     // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
     let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
-    let gain: JointVector = a.transpose() * (jac_c.transpose() * contact.normal);
+    let gain = map.input_gain(&(jac_c.transpose() * contact.normal));
     (jac_c, gain)
 }
 
@@ -663,7 +663,7 @@ impl RowSources<'_> {
                 &built
             }
         };
-        let drift = bias + normal.jac_c * self.map.b;
+        let drift = self.map.drift_acceleration(&bias, &normal.jac_c);
         NormalRate {
             r0: -n.dot(&(velocity + drift * dt)),
             g: normal.gain * -dt,
@@ -677,13 +677,17 @@ impl RowSources<'_> {
     fn normal_gain(&self, pair: PairIndex) -> NormalGain {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
-        let (jac_c, gain) = gain_along_normal(robot, contact, &self.map.a);
+        let (jac_c, gain) = gain_along_normal(robot, contact, self.map);
         NormalGain { pair, jac_c, gain }
     }
 
     /// The joint accelerations `A u_ref` (rad/s^2) that `u_ref` adds, and `|A| |u_ref|`.
     fn input_acceleration(&self, u_ref: &JointVector) -> [JointVector; 2] {
-        [self.map.a * u_ref, self.map.a.abs() * u_ref.abs()]
+        let map = self.map;
+        [
+            map.input_acceleration(u_ref),
+            map.abs_input_acceleration(&u_ref.abs()),
+        ]
     }
 
     /// What robot capsule `robot` (refined) contributes to every pair of it: the drift of its
@@ -704,8 +708,8 @@ impl RowSources<'_> {
             direction: SegmentDirection {
                 rho_a: state.motion.va,
                 rho_b: state.motion.vb,
-                alpha_a: state.bias_a + state.jac_a * self.map.b,
-                alpha_b: state.bias_b + state.jac_b * self.map.b,
+                alpha_a: self.map.drift_acceleration(&state.bias_a, &state.jac_a),
+                alpha_b: self.map.drift_acceleration(&state.bias_b, &state.jac_b),
             },
             input: EndpointInput::of(state, a_u, abs_a_u),
         }
@@ -840,6 +844,7 @@ mod tests {
     use super::*;
     use crate::geometry::{capsule_distance, Capsule};
     use crate::math::SplitMix64;
+    use crate::robot::JointMatrix;
 
     /// A random 3-vector with entries in `[-scale, scale]`.
     fn vec3(rng: &mut SplitMix64, scale: f64) -> Vec3 {
@@ -885,7 +890,8 @@ mod tests {
             let human = Capsule::new(vec3(&mut rng, 2.0), vec3(&mut rng, 2.0), 0.1);
             let contact = capsule_distance(&robot, &human);
             let kappa = rng.uniform(0.01, 20.0);
-            let (_, gain) = gain_along_normal(&state, &contact, &a);
+            let map = ControlMap::general(a, JointVector::zeros(), dof);
+            let (_, gain) = gain_along_normal(&state, &contact, &map);
             let exact_input = (gain * kappa).dot(&u_ref);
             let input = EndpointInput::of(&state, &(a * u_ref), &(a.abs() * u_ref.abs()));
             let (input_rate, input_bound) = input.along(&contact, kappa);

@@ -294,7 +294,7 @@ impl Controller {
     fn prepare(&mut self, inputs: &ControllerInputs) -> Option<ControlMap> {
         self.robot.forward_kinematics_into(&inputs.q, &mut self.kin);
         let map = ControlMap::new(&self.robot, &inputs.q, &inputs.dq)?;
-        let ddq_ref = map.a * inputs.u_ref + map.b;
+        let ddq_ref = map.input_acceleration(&inputs.u_ref) + map.b;
         self.scene
             .update_robot(&self.robot, &self.kin, &inputs.dq, &ddq_ref);
         if self.uses_estimate() {

@@ -5,8 +5,9 @@
 //! deceleration its drive always has. For acceleration input they tighten the input box,
 //! for torque input they are rows on `q'' = A u + b` (the control map).
 
+use crate::geometry::Vec3;
 use crate::math::SplitMix64;
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
+use crate::robot::{InputKind, JointMatrix, JointVector, PointJacobian, Robot, MAX_DOF};
 
 use super::constraint_rows::RowSet;
 use super::qp::LinearConstraint;
@@ -20,6 +21,11 @@ pub(super) struct ControlMap {
     pub a: JointMatrix,
     /// Acceleration at zero input (rad/s^2).
     pub b: JointVector,
+    /// Joints of the robot (the rest of `a` and `b` is zero padding).
+    dof: usize,
+    /// Whether `a` is the identity on the joints and `b` zero (acceleration input): the
+    /// products below are then the vectors themselves, without 8 x 8 arithmetic per row.
+    identity: bool,
 }
 
 impl ControlMap {
@@ -35,6 +41,8 @@ impl ControlMap {
                 Some(Self {
                     a,
                     b: JointVector::zeros(),
+                    dof: n,
+                    identity: true,
                 })
             }
             InputKind::Torque => {
@@ -44,9 +52,67 @@ impl ControlMap {
                 Some(Self {
                     a: m_inv,
                     b: -(m_inv * bias),
+                    dof: n,
+                    identity: false,
                 })
             }
         }
+    }
+
+    /// The map `q'' = a u + b` of a `dof`-joint robot, taken as general (tests).
+    #[cfg(test)]
+    pub fn general(a: JointMatrix, b: JointVector, dof: usize) -> Self {
+        Self {
+            a,
+            b,
+            dof,
+            identity: false,
+        }
+    }
+
+    /// `A v`: the joint accelerations (rad/s^2) that input `v` adds.
+    pub fn input_acceleration(&self, v: &JointVector) -> JointVector {
+        if self.identity {
+            self.on_joints(v)
+        } else {
+            self.a * v
+        }
+    }
+
+    /// `|A| v` (`v` of non-negative entries): a bound on every partial sum of `A v`.
+    pub fn abs_input_acceleration(&self, v: &JointVector) -> JointVector {
+        if self.identity {
+            self.on_joints(v)
+        } else {
+            self.a.abs() * v
+        }
+    }
+
+    /// `A^T g`: the gain on `u` of a row whose gain on `q''` is `g`.
+    pub fn input_gain(&self, g: &JointVector) -> JointVector {
+        if self.identity {
+            self.on_joints(g)
+        } else {
+            self.a.transpose() * g
+        }
+    }
+
+    /// `bias + J b` (m/s^2): the acceleration at zero input of a point whose Jacobian is `jac`
+    /// and whose bias acceleration (`J' dq`) is `bias`.
+    pub fn drift_acceleration(&self, bias: &Vec3, jac: &PointJacobian) -> Vec3 {
+        if self.identity {
+            *bias
+        } else {
+            bias + jac * self.b
+        }
+    }
+
+    /// `v` on the robot's joints, zero on the padding (as the identity's product gives it,
+    /// up to the sign of a zero).
+    fn on_joints(&self, v: &JointVector) -> JointVector {
+        let mut out = *v;
+        out.rows_mut(self.dof, MAX_DOF - self.dof).fill(0.0);
+        out
     }
 }
 
@@ -596,6 +662,50 @@ pub(super) mod tests {
             }
         }
         assert!(checked > 4000, "only {checked} samples within the rows");
+    }
+
+    /// The control map's products (a shortcut for acceleration input) are the matrix
+    /// products `A v`, `|A| v`, `A^T v` and `bias + J b` of its own `a` and `b`, for an
+    /// acceleration robot (m16ib) and a torque robot (planar2) at random states and vectors.
+    #[test]
+    fn control_map_products_are_the_matrix_products() {
+        let mut rng = SplitMix64::new(17);
+        for name in ["m16ib", "planar2"] {
+            let robot = Robot::builtin(name).unwrap();
+            let n = robot.dof();
+            let joints = |rng: &mut SplitMix64, m: f64| {
+                JointVector::from_fn(|j, _| if j < n { rng.uniform(-m, m) } else { 0.0 })
+            };
+            for _ in 0..200 {
+                let (q, dq) = (joints(&mut rng, 3.0), joints(&mut rng, 2.0));
+                let map = ControlMap::new(&robot, &q, &dq).unwrap();
+                let v = joints(&mut rng, 5.0);
+                let jac =
+                    PointJacobian::from_fn(|_, j| if j < n { rng.uniform(-1.0, 1.0) } else { 0.0 });
+                let bias = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.5);
+                let close =
+                    |x: &JointVector, y: &JointVector| (x - y).amax() <= 1e-12 * (1.0 + y.amax());
+                assert!(
+                    close(&map.input_acceleration(&v), &(map.a * v)),
+                    "{name}: A v"
+                );
+                let abs_v = v.abs();
+                assert!(
+                    close(&map.abs_input_acceleration(&abs_v), &(map.a.abs() * abs_v)),
+                    "{name}: |A| v"
+                );
+                assert!(
+                    close(&map.input_gain(&v), &(map.a.transpose() * v)),
+                    "{name}: A^T v"
+                );
+                let drift = map.drift_acceleration(&bias, &jac);
+                assert!(
+                    (drift - (bias + jac * map.b)).amax() <= 1e-12,
+                    "{name}: bias + J b"
+                );
+                assert_eq!(map.identity, robot.input_kind() == InputKind::Acceleration);
+            }
+        }
     }
 
     #[test]
