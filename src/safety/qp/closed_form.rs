@@ -37,9 +37,10 @@ pub(super) fn project_onto_row(
     let gain = rows.dir[i].dot(&w);
     let rhs = rows.rhs[i];
     let du = w * (rhs / gain);
+    let reach = RowSet::reach_of(&du, tol);
     let feasible = rows
         .live_rows()
-        .all(|k| k == i || rows.violation(k, &du) <= tol);
+        .all(|k| k == i || rows.clearly_holds(k, reach) || rows.violation(k, &du) <= tol);
     if !feasible {
         return None;
     }

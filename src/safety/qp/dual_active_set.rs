@@ -169,8 +169,10 @@ fn most_violated_outside(
 ) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
     let bound_rows = rows.max_rows..rows.max_rows + 2 * rows.n;
+    // A row whose slack exceeds |du| + tol is not violated: no dot product for it.
+    let reach = RowSet::reach_of(du, tol);
     for i in (0..rows.n_general).chain(bound_rows) {
-        if !rows.is_used(i) || working.holds(i) {
+        if rows.clearly_holds(i, reach) || !rows.is_used(i) || working.holds(i) {
             continue;
         }
         let v = rows.violation(i, du);

@@ -80,6 +80,21 @@ impl RowSet {
         self.dir[i].dot(du) - self.rhs[i]
     }
 
+    /// Whether unit row `i` holds to any `tol >= 0` without its dot product: its right-hand
+    /// side exceeds `reach` ([`RowSet::reach_of`] of a `du` and `tol`), so
+    /// `dir_i^T du <= |du| < rhs_i - tol`.
+    #[inline]
+    pub(super) fn clearly_holds(&self, i: usize, reach: f64) -> bool {
+        self.rhs[i] > reach
+    }
+
+    /// The `reach` of [`RowSet::clearly_holds`] at `du` and `tol`: `|du| + tol`, with `|du|`
+    /// inflated far beyond the rounding of the norm, of a unit direction and of the dot
+    /// product (a few parts in 1e16). NaN (no row clearly holds) when `du` is not finite.
+    pub(super) fn reach_of(du: &JointVector, tol: f64) -> f64 {
+        du.norm() * (1.0 + 1e-9) + tol
+    }
+
     /// The rows of the current problem: its general rows, then the 2n bound rows.
     pub(super) fn live_rows(&self) -> impl Iterator<Item = usize> {
         (0..self.n_general).chain(self.max_rows..self.max_rows + 2 * self.n)
@@ -430,5 +445,57 @@ mod tests {
                 assert_eq!(fresh.norm[i].to_bits(), reused.norm[i].to_bits());
             }
         }
+    }
+
+    /// A row that [`RowSet::clearly_holds`] skips has a computed violation at most `tol`,
+    /// over random loaded rows (entries over twelve decades, so rounding shows), `du` of
+    /// random lengths and tolerances; the test skips a good share of the rows (not vacuous)
+    /// and the bound is tight: rows just beyond `|du| + tol` along `du` are violated.
+    #[test]
+    fn a_row_that_clearly_holds_is_not_violated() {
+        let mut rng = SplitMix64::new(41);
+        let (n, max_rows) = (6, 16);
+        let (mut skipped, mut checked) = (0, 0);
+        for case in 0..4000 {
+            let scale = 10f64.powf(rng.uniform(-6.0, 6.0));
+            let random = |rng: &mut SplitMix64, m: f64| {
+                JointVector::from_fn(|j, _| if j < n { rng.uniform(-m, m) } else { 0.0 })
+            };
+            let du = random(&mut rng, scale);
+            let tol = if case % 3 == 0 { 0.0 } else { 1e-9 * scale };
+            let rows: Vec<LinearConstraint> = (0..max_rows)
+                .map(|_| {
+                    let magnitude = 10f64.powf(rng.uniform(-6.0, 6.0));
+                    let a = random(&mut rng, magnitude);
+                    LinearConstraint::new(a, rng.uniform(-3.0, 3.0) * scale * a.norm())
+                })
+                .collect();
+            let (lo, hi) = (random(&mut rng, 2.0 * scale), random(&mut rng, 2.0 * scale));
+            let (lo, hi) = (lo.inf(&hi), lo.sup(&hi));
+            let mut set = RowSet::new(n, max_rows);
+            set.load(&JointVector::zeros(), &rows, &lo, &hi, tol)
+                .unwrap();
+            let reach = RowSet::reach_of(&du, tol);
+            for i in set.live_rows().filter(|&i| set.is_used(i)) {
+                checked += 1;
+                if set.clearly_holds(i, reach) {
+                    skipped += 1;
+                    assert!(set.violation(i, &du) <= tol, "case {case}, row {i}");
+                }
+            }
+            // Along du itself a row with slack just below |du| + tol is violated beyond tol.
+            let unit = du / du.norm();
+            let mut along = RowSet::new(n, 1);
+            let slack = du.norm() * (1.0 - 1e-6);
+            let row = LinearConstraint::new(unit, slack);
+            along
+                .load(&JointVector::zeros(), &[row], &lo, &hi, tol)
+                .unwrap();
+            assert!(!along.clearly_holds(0, reach) && along.violation(0, &du) > 0.0);
+        }
+        assert!(
+            skipped * 5 > checked,
+            "only {skipped} of {checked} rows skipped"
+        );
     }
 }
