@@ -8,6 +8,7 @@
 //! violated row that depends on the working set with no positive multiplier to trade.
 
 use super::rows::{LeadingCholesky, Metric, RowSet};
+use super::MAX_QP_ROWS;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
 /// Relative size below which a row counts as depending on the working set (and a dual
@@ -61,9 +62,11 @@ impl Certificate {
 
 /// The rows held active, with their multipliers and their `Q^-1 a` (at most `n`: a row
 /// joins only when independent of the others).
-#[derive(Default)]
 struct WorkingSet {
     rows: [usize; MAX_DOF],
+    /// Per row of the set (general rows, then bound rows), whether it is working: the select
+    /// asks this of every row at every step.
+    working: [bool; MAX_QP_ROWS + 2 * MAX_DOF],
     multiplier: [f64; MAX_DOF],
     /// `Q^-1 a_i` of each working row, solved once when it joins.
     inverse_dir: [JointVector; MAX_DOF],
@@ -71,6 +74,19 @@ struct WorkingSet {
     /// rows join and leave: the same dot products a rebuild would take.
     schur: JointMatrix,
     count: usize,
+}
+
+impl Default for WorkingSet {
+    fn default() -> Self {
+        Self {
+            rows: [0; MAX_DOF],
+            working: [false; MAX_QP_ROWS + 2 * MAX_DOF],
+            multiplier: [0.0; MAX_DOF],
+            inverse_dir: [JointVector::zeros(); MAX_DOF],
+            schur: JointMatrix::zeros(),
+            count: 0,
+        }
+    }
 }
 
 impl WorkingSet {
@@ -81,6 +97,7 @@ impl WorkingSet {
             self.schur[(c, k)] = rows.dir[row].dot(&self.inverse_dir[k]);
         }
         self.schur[(c, c)] = rows.dir[row].dot(&inverse_dir);
+        self.working[row] = true;
         self.rows[self.count] = row;
         self.multiplier[self.count] = multiplier;
         self.inverse_dir[self.count] = inverse_dir;
@@ -88,6 +105,7 @@ impl WorkingSet {
     }
 
     fn remove(&mut self, k: usize) {
+        self.working[self.rows[k]] = false;
         for r in 0..self.count {
             for c in k..self.count - 1 {
                 self.schur[(r, c)] = self.schur[(r, c + 1)];
@@ -106,7 +124,7 @@ impl WorkingSet {
 
     /// Whether row `i` is working.
     fn holds(&self, i: usize) -> bool {
-        self.rows[..self.count].contains(&i)
+        self.working[i]
     }
 }
 
@@ -168,19 +186,21 @@ fn most_violated_outside(
     tol: f64,
 ) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
-    let bound_rows = rows.max_rows..rows.max_rows + 2 * rows.n;
     // A row whose slack exceeds |du| + tol is not violated: no dot product for it.
     let reach = RowSet::reach_of(du, tol);
-    for i in (0..rows.n_general).chain(bound_rows) {
+    let mut consider = |i: usize| {
         if rows.clearly_holds(i, reach) || !rows.is_used(i) || working.holds(i) {
-            continue;
+            return;
         }
         let v = rows.violation(i, du);
         // The last of equally violated rows, as `Iterator::max_by` picks.
         if v > tol && best.is_none_or(|(_, b)| v.total_cmp(&b).is_ge()) {
             best = Some((i, v));
         }
-    }
+    };
+    // General rows, then bound rows (two loops: a chained iterator costs a branch a row).
+    (0..rows.n_general).for_each(&mut consider);
+    (rows.max_rows..rows.max_rows + 2 * rows.n).for_each(&mut consider);
     best.map(|(i, _)| i)
 }
 
