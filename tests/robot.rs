@@ -402,7 +402,10 @@ fn segment_bias_accelerations_equal_the_jacobian_rate_times_the_speeds() {
                 let [(link, a), (_, b)] = [pair[0], pair[1]];
                 let a = (kin.frames[link] * a).coords;
                 let b = (kin.frames[link] * b).coords;
-                let [bias_a, bias_b] = robot.segment_bias_accelerations(&kin, &dq, link, [&a, &b]);
+                // The whole chain's velocities serve every link.
+                let chain = robot.chain_velocities(&kin, &dq);
+                let [bias_a, bias_b] =
+                    robot.segment_bias_accelerations(&kin, &chain, &dq, link, [&a, &b]);
                 let bits = |v: &Vec3| v.map(f64::to_bits);
                 let product = |p: &Vec3| bits(&(robot.point_jacobian_dot(&kin, &dq, link, p) * dq));
                 assert_eq!(bits(&bias_a), product(&a), "{} link {link}", robot.name());

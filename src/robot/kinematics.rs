@@ -85,7 +85,9 @@ pub(crate) fn point_jacobian_dot(
 
 /// Angular velocities of links `0..=link` and velocities of the joint points `0..link` at
 /// joint speeds `dq` (rad/s): `w_{j+1} = w_j + a_j dq_j`, `o_j' = o_{j-1}' + w_j x (o_j - o_{j-1})`.
-struct ChainVelocities {
+/// Each entry depends only on the joints before it, so the whole chain's serve every link.
+#[derive(Clone, Copy, Debug)]
+pub struct ChainVelocities {
     /// `angular[b]`: angular velocity of link b (rad/s).
     angular: [Vec3; MAX_DOF + 1],
     /// `origin[j]`: velocity of the point of joint j (m/s).
@@ -93,6 +95,11 @@ struct ChainVelocities {
 }
 
 impl ChainVelocities {
+    /// The velocities of the whole chain of `kin` at joint speeds `dq` (rad/s).
+    pub fn of_chain(kin: &Kinematics, dq: &JointVector) -> Self {
+        Self::new(kin, dq, kin.dof)
+    }
+
     /// The velocities up to `link` (`1..=dof`).
     fn new(kin: &Kinematics, dq: &JointVector, link: usize) -> Self {
         let mut v = Self {
@@ -131,8 +138,10 @@ impl ChainVelocities {
 
 /// `J' dq` (m/s^2) of several points fixed to `link`: their accelerations at zero joint
 /// acceleration, summed column by column in joint order without forming `J'`.
+/// `velocities` are those of the whole chain ([`ChainVelocities::of_chain`]) at `dq`.
 pub(crate) fn point_bias_accelerations<const N: usize>(
     kin: &Kinematics,
+    velocities: &ChainVelocities,
     dq: &JointVector,
     link: usize,
     points: [&Vec3; N],
@@ -142,7 +151,6 @@ pub(crate) fn point_bias_accelerations<const N: usize>(
     if link == 0 {
         return accelerations;
     }
-    let velocities = ChainVelocities::new(kin, dq, link);
     for (p, acceleration) in points.into_iter().zip(&mut accelerations) {
         let point_velocity = velocities.point(kin, link, p);
         for j in 0..link {

@@ -23,7 +23,7 @@ pub use description::{
     DhJoint, Dynamics, InputKind, JointDescription, JointGeometry, LinkCapsule, LinkInertial,
     Planar2Dynamics, RigidBodyDynamics, RobotDescription,
 };
-pub use kinematics::Kinematics;
+pub use kinematics::{ChainVelocities, Kinematics};
 
 use nalgebra::{Point3, SMatrix, SVector};
 use thiserror::Error;
@@ -322,16 +322,24 @@ impl Robot {
         kinematics::point_jacobian_dot(kin, dq, link, p_world)
     }
 
+    /// The links' angular velocities and the joint points' velocities at joint speeds `dq`
+    /// (rad/s) in the posture of `kin`: what `J' dq` of any point needs, once per sample.
+    pub fn chain_velocities(&self, kin: &Kinematics, dq: &JointVector) -> ChainVelocities {
+        ChainVelocities::of_chain(kin, dq)
+    }
+
     /// `J' dq` (m/s^2) of both endpoints of a segment fixed to `link`: their accelerations at
-    /// zero joint acceleration, without forming `J'`. Panics if link > dof.
+    /// zero joint acceleration, without forming `J'`, from the [`Robot::chain_velocities`]
+    /// `chain` at the same `dq`. Panics if link > dof.
     pub fn segment_bias_accelerations(
         &self,
         kin: &Kinematics,
+        chain: &ChainVelocities,
         dq: &JointVector,
         link: usize,
         [a, b]: [&Vec3; 2],
     ) -> [Vec3; 2] {
-        kinematics::point_bias_accelerations(kin, dq, link, [a, b])
+        kinematics::point_bias_accelerations(kin, chain, dq, link, [a, b])
     }
 
     /// The rigid-body model, or `NoDynamics` for an acceleration-driven robot.

@@ -3,7 +3,7 @@
 
 use crate::geometry::{Capsule, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
-use crate::robot::{JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
+use crate::robot::{ChainVelocities, JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
 
 use super::io::ControllerInputs;
 use super::settings::{SafetySettings, VelocitySource};
@@ -74,6 +74,9 @@ pub(super) struct Scene {
     pub robot_turns: Vec<f64>,
     /// Whether `robot_speed` and `robot_accel` hold this step's per-capsule bounds.
     capsules_bounded: bool,
+    /// The chain's velocities at this step's `dq`, once a capsule was refined: every
+    /// capsule's `J' dq` comes from them.
+    chain: Option<ChainVelocities>,
     /// Fastest endpoint of each human capsule, including the velocity uncertainty (m/s).
     pub human_speed: Vec<f64>,
     /// Per human capsule, how far `vb - va` can be from the velocities used, over the
@@ -94,6 +97,7 @@ impl Scene {
             robot_turn_bound: 0.0,
             robot_turns: vec![0.0; n_robot],
             capsules_bounded: false,
+            chain: None,
             human_speed: vec![0.0; n_human],
             human_spread: vec![0.0; n_human],
         }
@@ -134,6 +138,7 @@ impl Scene {
         }
         self.robot_turn_bound = turn_sums[MAX_DOF] * (1.0 + 1e-9);
         self.capsules_bounded = false;
+        self.chain = None;
         (self.robot_speed_bound, self.robot_accel_bound) =
             whole_robot_bounds(robot, kin, &self.robot, (dq, ddq_ref));
     }
@@ -198,7 +203,11 @@ impl Scene {
         }
         state.refined = true;
         let (a, b) = (state.motion.a, state.motion.b);
-        [state.bias_a, state.bias_b] = robot.segment_bias_accelerations(kin, dq, link, [&a, &b]);
+        let chain = self
+            .chain
+            .get_or_insert_with(|| robot.chain_velocities(kin, dq));
+        [state.bias_a, state.bias_b] =
+            robot.segment_bias_accelerations(kin, chain, dq, link, [&a, &b]);
         let accel_a = state.bias_a + state.jac_a * ddq_ref;
         let accel_b = state.bias_b + state.jac_b * ddq_ref;
         self.robot_accel[i] = accel_a.norm().max(accel_b.norm());
