@@ -304,7 +304,7 @@ mod tests {
             }
             let map = ControlMap::new(&robot, &q, &dq).unwrap();
             let inertia = input_per_acceleration(&robot, &q).unwrap();
-            let mut rows = RowSet::with_capacity(0, 4 * n);
+            let mut rows = RowSet::with_capacity(0, 4 * n, (0, 0));
             limits.push_rows(&q, &dq, dt, &map, &mut rows);
             let (lo, hi) = single_joint_acceleration_ranges(&map, &inertia, rows.rows());
             assert!((0..n).all(|j| lo[j].is_finite() && hi[j].is_finite()));
@@ -348,7 +348,7 @@ mod tests {
             dq[0] = rng.uniform(-0.005, 0.0);
             dq[1] = rng.uniform(-0.95, 0.95);
             let map = ControlMap::new(&robot, &q, &dq).unwrap();
-            let mut rows = RowSet::with_capacity(0, 8);
+            let mut rows = RowSet::with_capacity(0, 8, (0, 0));
             limits.push_rows(&q, &dq, dt, &map, &mut rows);
             let joint_rows = rows.rows().len();
             // No approach: joint 1's acceleration at most 1 rad/s^2.
@@ -397,7 +397,7 @@ mod tests {
                 }
                 let map = ControlMap::new(&robot, &q, &dq).unwrap();
                 let mut bounds = InputBox::of(&robot);
-                let mut rows = RowSet::with_capacity(0, 4 * n);
+                let mut rows = RowSet::with_capacity(0, 4 * n, (0, 0));
                 if robot.input_kind() == InputKind::Torque {
                     limits.push_rows(&q, &dq, dt, &map, &mut rows);
                 } else {
@@ -453,7 +453,7 @@ mod tests {
         let q = JointVector::from_column_slice(&[2.5, -1.0, 0., 0., 0., 0., 0., 0.]);
         let dq = JointVector::from_column_slice(&[0.9, 0.8, 0., 0., 0., 0., 0., 0.]);
         let map = ControlMap::new(&robot, &q, &dq).unwrap();
-        let mut rows = RowSet::with_capacity(0, 8);
+        let mut rows = RowSet::with_capacity(0, 8, (0, 0));
         limits.push_rows(&q, &dq, dt, &map, &mut rows);
         let hard = HardRows {
             rows: rows.rows(),

@@ -104,38 +104,83 @@ pub(super) struct RowSet {
     /// The normal gains the safety rows of this step built, for the no-approach rows (up to
     /// `safety_capacity` of them; beyond, those rows build their own).
     pair_gains: Vec<NormalGain>,
+    /// Human capsules per robot capsule: pair `(i, j)` is entry `i * n_human + j` below.
+    n_human: usize,
+    /// Per pair, how many safety rows it has now (the no-approach rows ask this of every
+    /// measured pair: one lookup instead of a search of the requests).
+    pair_rows: Vec<u8>,
+    /// Per pair, its entry in `pair_gains` (`NO_GAIN`: none).
+    gain_slot: Vec<u32>,
 }
+
+/// `RowSet::gain_slot` of a pair without a kept gain.
+const NO_GAIN: u32 = u32::MAX;
 
 impl RowSet {
     /// An empty set that holds up to `safety_rows` safety rows and `limit_rows` fixed rows
-    /// without allocating.
-    pub fn with_capacity(safety_rows: usize, limit_rows: usize) -> Self {
+    /// without allocating, for the pairs of `n_robot` x `n_human` capsules.
+    pub fn with_capacity(
+        safety_rows: usize,
+        limit_rows: usize,
+        (n_robot, n_human): (usize, usize),
+    ) -> Self {
         Self {
             rows: Vec::with_capacity(safety_rows + limit_rows),
             requests: Vec::with_capacity(safety_rows),
             safety_capacity: safety_rows,
             capacity: safety_rows + limit_rows,
             pair_gains: Vec::with_capacity(safety_rows),
+            n_human,
+            pair_rows: vec![0; n_robot * n_human],
+            gain_slot: vec![NO_GAIN; n_robot * n_human],
         }
     }
 
     /// Remove every row and every kept gain.
     pub fn clear(&mut self) {
+        for r in 0..self.requests.len() {
+            let k = self.pair_entry(self.requests[r].pair);
+            self.pair_rows[k] = 0;
+        }
+        for g in 0..self.pair_gains.len() {
+            let k = self.pair_entry(self.pair_gains[g].pair);
+            self.gain_slot[k] = NO_GAIN;
+        }
         self.rows.clear();
         self.requests.clear();
         self.pair_gains.clear();
     }
 
+    /// The entry of `pair` in the per-pair tables.
+    fn pair_entry(&self, pair: PairIndex) -> usize {
+        pair.robot * self.n_human + pair.human
+    }
+
+    /// Count `request`'s pair as having one more (`true`) or one fewer safety row.
+    fn count_row(&mut self, request: &SafetyRequest, added: bool) {
+        let k = self.pair_entry(request.pair);
+        if added {
+            self.pair_rows[k] += 1;
+        } else {
+            self.pair_rows[k] -= 1;
+        }
+    }
+
     /// Keep a pair's normal gain for its no-approach row, while there is room.
     fn keep_pair_gain(&mut self, gain: NormalGain) {
         if self.pair_gains.len() < self.pair_gains.capacity() {
+            let k = self.pair_entry(gain.pair);
+            if self.gain_slot[k] == NO_GAIN {
+                self.gain_slot[k] = self.pair_gains.len() as u32;
+            }
             self.pair_gains.push(gain);
         }
     }
 
     /// The normal gain kept for `pair` this step, if any.
     fn pair_gain(&self, pair: PairIndex) -> Option<&NormalGain> {
-        self.pair_gains.iter().find(|g| g.pair == pair)
+        let slot = self.gain_slot[self.pair_entry(pair)];
+        (slot != NO_GAIN).then(|| &self.pair_gains[slot as usize])
     }
 
     /// Append a safety row with gradient `a`; its right-hand side is set per relaxation level.
@@ -148,6 +193,7 @@ impl RowSet {
         let row = LinearConstraint { a, b: 0.0 };
         if self.requests.len() < self.safety_capacity {
             self.rows.push(row);
+            self.count_row(&request, true);
             self.requests.push(request);
             return;
         }
@@ -160,6 +206,9 @@ impl RowSet {
         });
         if let Some(r) = farthest.filter(|&r| self.requests[r].closeness > request.closeness) {
             self.rows[r] = row;
+            let displaced = self.requests[r];
+            self.count_row(&displaced, false);
+            self.count_row(&request, true);
             self.requests[r] = request;
         }
     }
@@ -190,7 +239,9 @@ impl RowSet {
         self.rows.swap(r, last);
         self.requests.swap(r, last);
         self.rows.remove(last);
-        self.requests.pop();
+        if let Some(dropped) = self.requests.pop() {
+            self.count_row(&dropped, false);
+        }
         true
     }
 
@@ -235,7 +286,9 @@ impl RowSet {
 
     /// Whether some safety row belongs to `pair`.
     pub fn has_safety_row(&self, pair: PairIndex) -> bool {
-        self.requests.iter().any(|r| r.pair == pair)
+        let counted = self.pair_rows[self.pair_entry(pair)] > 0;
+        debug_assert_eq!(counted, self.requests.iter().any(|r| r.pair == pair));
+        counted
     }
 
     /// Whether some safety row belongs to a pair of robot capsule `robot`.
@@ -280,6 +333,10 @@ impl RowSet {
             }
         }
         self.rows.drain(kept..n_safety);
+        for r in kept..n_safety {
+            let dropped = self.requests[r];
+            self.count_row(&dropped, false);
+        }
         self.requests.truncate(kept);
     }
 }
@@ -618,6 +675,12 @@ impl RowSources<'_> {
                 }
                 let known = rows.pair_gain(pair);
                 let rate = self.normal_rate(pair, contact, dt, known);
+                let lowest = rate.r0 - highest_in_box(&-rate.g, bounds);
+                // The allowance is >= 0 (never NaN): a row no input makes negative is out
+                // without it.
+                if lowest >= 0.0 {
+                    continue;
+                }
                 let allowance = if gap < 0.0 {
                     0.0
                 } else {
@@ -626,7 +689,6 @@ impl RowSources<'_> {
                     braking_allowance(gap, decel, rate.human_approach, dt)
                 };
                 let floor = -allowance;
-                let lowest = rate.r0 - highest_in_box(&-rate.g, bounds);
                 if lowest >= floor {
                     continue;
                 }

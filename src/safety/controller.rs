@@ -108,7 +108,7 @@ impl Controller {
             pairs: NearPairs::new(n_robot, n_human),
             human_history: HumanHistory::new(n_human),
             positions: vec![Vec3::zeros(); 2 * n_human],
-            rows: RowSet::with_capacity(safety_rows, limit_rows),
+            rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
             last_invalid: None,
             step_validity: None,
             outputs: ControllerOutputs::default(),
