@@ -4,7 +4,7 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3, TOLERANCE};
 use crate::predict::HumanPredictor;
-use crate::robot::{JointVector, PointJacobian};
+use crate::robot::JointVector;
 
 use super::distance_rate::{
     distance_dot, motion_rate, velocity_rate_floor, PairRate, SegmentDirection,
@@ -376,12 +376,13 @@ impl PairTerms {
     }
 }
 
-/// The Jacobian of a pair's robot closest point and `A^T J_c^T n`, shared by its safety and
-/// no-approach rows.
+/// What the control map's drift adds to a pair's robot closest point (`J_c b`) and
+/// `A^T J_c^T n`, shared by its safety and no-approach rows.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct NormalGain {
     pair: PairIndex,
-    jac_c: PointJacobian,
+    /// `J_c b` (m/s^2; zero, unused, for acceleration input).
+    input_drift: Vec3,
     gain: JointVector,
 }
 
@@ -429,17 +430,28 @@ impl EndpointInput {
     }
 }
 
-/// The Jacobian `J_c` of the robot closest point of `contact` on capsule `robot` and the gain
-/// `A^T J_c^T n` of `u` on that point's acceleration along the normal.
+/// `J_c b` at the robot closest point of `contact` on capsule `robot` (`J_c` its Jacobian)
+/// and the gain `A^T J_c^T n` of `u` on that point's acceleration along the normal.
 fn gain_along_normal(
     robot: &RobotCapsuleState,
     contact: &CapsuleContact,
     map: &ControlMap,
-) -> (PointJacobian, JointVector) {
+) -> (Vec3, JointVector) {
     // u enters through -n . J_c q'' with q'' = A u + b (b is in the offset).
-    let jac_c = robot.jac_a * (1.0 - contact.s) + robot.jac_b * contact.s;
-    let gain = map.input_gain(&(jac_c.transpose() * contact.normal));
-    (jac_c, gain)
+    let (w0, w1, n) = (1.0 - contact.s, contact.s, contact.normal);
+    if map.is_identity() {
+        // J_c^T n column by column, each entry and sum as the matrix product forms them,
+        // without the 3 x 8 J_c or its padding.
+        let mut gain = JointVector::zeros();
+        for j in 0..map.dof() {
+            let column = robot.jac_a.column(j) * w0 + robot.jac_b.column(j) * w1;
+            gain[j] = column[0] * n[0] + column[1] * n[1] + column[2] * n[2];
+        }
+        return (Vec3::zeros(), gain);
+    }
+    let jac_c = robot.jac_a * w0 + robot.jac_b * w1;
+    let gain = map.input_gain(&(jac_c.transpose() * n));
+    (jac_c * map.b, gain)
 }
 
 /// How much the worst case over the velocity confidence set adds to each quantity of a pair.
@@ -725,7 +737,7 @@ impl RowSources<'_> {
                 &built
             }
         };
-        let drift = self.map.drift_acceleration(&bias, &normal.jac_c);
+        let drift = self.map.with_input_drift(&bias, &normal.input_drift);
         NormalRate {
             r0: -n.dot(&(velocity + drift * dt)),
             g: normal.gain * -dt,
@@ -739,8 +751,12 @@ impl RowSources<'_> {
     fn normal_gain(&self, pair: PairIndex) -> NormalGain {
         let contact = self.pairs.contact(pair);
         let robot = &self.scene.robot[pair.robot];
-        let (jac_c, gain) = gain_along_normal(robot, contact, self.map);
-        NormalGain { pair, jac_c, gain }
+        let (input_drift, gain) = gain_along_normal(robot, contact, self.map);
+        NormalGain {
+            pair,
+            input_drift,
+            gain,
+        }
     }
 
     /// The joint accelerations `A u_ref` (rad/s^2) that `u_ref` adds, and `|A| |u_ref|`.
@@ -927,14 +943,9 @@ mod tests {
             let dof = 1 + (rng.next_u64() % 8) as usize;
             let spread = 10f64.powf(rng.uniform(-3.0, 3.0));
             let mut state = RobotCapsuleState {
-                capsule: Capsule::sphere(Vec3::zeros(), 0.0),
-                motion: CapsuleMotion::default(),
-                jac_a: PointJacobian::zeros(),
-                jac_b: PointJacobian::zeros(),
-                bias_a: Vec3::zeros(),
-                bias_b: Vec3::zeros(),
                 moving: true,
                 refined: true,
+                ..RobotCapsuleState::at_rest()
             };
             let mut a = JointMatrix::zeros();
             let mut u_ref = JointVector::zeros();
@@ -993,6 +1004,52 @@ mod tests {
         }
         assert!(kept_at_zero > cases, "only {kept_at_zero} cases at zero");
         assert_eq!(skipped_below, cases, "cases below zero kept");
+    }
+
+    /// The acceleration robots' gain, formed column by column, is the general path's
+    /// `A^T J_c^T n` with `A` the identity (equal values, zero signs aside) for random
+    /// Jacobians on 1 to 8 joints and random contacts; both add no drift.
+    #[test]
+    fn identity_gain_is_the_matrix_product() {
+        let mut rng = SplitMix64::new(37);
+        let robot = crate::robot::Robot::builtin("m16ib").unwrap();
+        let posture = robot.home();
+        for case in 0..2000 {
+            let dof = if case % 4 == 0 {
+                6
+            } else {
+                1 + (rng.next_u64() % 8) as usize
+            };
+            let mut state = RobotCapsuleState {
+                moving: true,
+                refined: true,
+                ..RobotCapsuleState::at_rest()
+            };
+            for j in 0..dof {
+                for r in 0..3 {
+                    state.jac_a[(r, j)] = rng.uniform(-2.0, 2.0);
+                    state.jac_b[(r, j)] = rng.uniform(-2.0, 2.0);
+                }
+            }
+            let robot_capsule = Capsule::new(vec3(&mut rng, 1.0), vec3(&mut rng, 1.0), 0.1);
+            let human = Capsule::new(vec3(&mut rng, 2.0), vec3(&mut rng, 2.0), 0.1);
+            let contact = capsule_distance(&robot_capsule, &human);
+            let mut a = JointMatrix::zeros();
+            for j in 0..dof {
+                a[(j, j)] = 1.0;
+            }
+            let general = ControlMap::general(a, JointVector::zeros(), dof);
+            let (drift, expected) = gain_along_normal(&state, &contact, &general);
+            let identity = if dof == 6 {
+                ControlMap::new(&robot, &posture, &JointVector::zeros()).unwrap()
+            } else {
+                ControlMap::identity_for_tests(dof)
+            };
+            assert!(identity.is_identity());
+            let (none, gain) = gain_along_normal(&state, &contact, &identity);
+            assert_eq!(gain, expected, "case {case}, {dof} joints");
+            assert_eq!((drift, none), (Vec3::zeros(), Vec3::zeros()));
+        }
     }
 
     /// Whether a robot closing at `v0` (m/s) on a human approaching at `human` (m/s) stops

@@ -70,6 +70,21 @@ impl ControlMap {
         }
     }
 
+    /// The map of a `dof`-joint acceleration robot (tests).
+    #[cfg(test)]
+    pub fn identity_for_tests(dof: usize) -> Self {
+        let mut a = JointMatrix::zeros();
+        for j in 0..dof {
+            a[(j, j)] = 1.0;
+        }
+        Self {
+            a,
+            b: JointVector::zeros(),
+            dof,
+            identity: true,
+        }
+    }
+
     /// `A v`: the joint accelerations (rad/s^2) that input `v` adds.
     pub fn input_acceleration(&self, v: &JointVector) -> JointVector {
         if self.identity {
@@ -105,6 +120,26 @@ impl ControlMap {
         } else {
             bias + jac * self.b
         }
+    }
+
+    /// `bias + J b` (m/s^2) with `J b` given as `input_drift` (from [`Self::drift_acceleration`]'s
+    /// product, or anything for acceleration input, where it is zero and `bias` is returned).
+    pub fn with_input_drift(&self, bias: &Vec3, input_drift: &Vec3) -> Vec3 {
+        if self.identity {
+            *bias
+        } else {
+            bias + input_drift
+        }
+    }
+
+    /// Whether `A` is the identity on the joints and `b` zero (acceleration input).
+    pub fn is_identity(&self) -> bool {
+        self.identity
+    }
+
+    /// The robot's joints (the rest of every vector is zero padding).
+    pub fn dof(&self) -> usize {
+        self.dof
     }
 
     /// `v` on the robot's joints, zero on the padding (as the identity's product gives it,

@@ -33,7 +33,7 @@ pub(super) struct RobotCapsuleState {
 
 impl RobotCapsuleState {
     /// A zero-size capsule at the origin, at rest (before the first step).
-    fn at_rest() -> Self {
+    pub(super) fn at_rest() -> Self {
         Self {
             capsule: Capsule::sphere(Vec3::zeros(), 0.0),
             motion: CapsuleMotion::default(),
