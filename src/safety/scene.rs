@@ -159,8 +159,8 @@ impl Scene {
         for i in 0..self.robot.len() {
             let link = robot.capsule(i).link;
             let (a, b) = (self.robot[i].motion.a, self.robot[i].motion.b);
-            let (speed_a, driven_a, bias_a) = endpoint_bounds(kin, link, (dq, ddq_ref), &a);
-            let (speed_b, driven_b, bias_b) = endpoint_bounds(kin, link, (dq, ddq_ref), &b);
+            let [(speed_a, driven_a, bias_a), (speed_b, driven_b, bias_b)] =
+                endpoints_bounds(kin, link, (dq, ddq_ref), [&a, &b]);
             self.robot_speed[i] = speed_a.max(speed_b);
             let bias = bias_a.max(bias_b);
             self.robot_accel[i] = driven_a.max(driven_b) + bias;
@@ -298,7 +298,7 @@ impl Ball {
 /// `ddq` (m/s^2) of every endpoint of `capsules` (the world capsules of `robot` at the posture
 /// of `kin`). Joint `k` moves the capsules of links `> k`; with `R_k` the reach of a ball
 /// around their endpoints from the joint's origin (`|c_k - o_k| + r_k`), every endpoint `p`
-/// has `|p - o_k| <= R_k`, so the bounds of [`endpoint_bounds`] are at most
+/// has `|p - o_k| <= R_k`, so the bounds of [`endpoints_bounds`] are at most
 /// `sum_k |dq_k| R_k`, `sum_k |ddq_k| R_k` and `2 W^2 max_k R_k` (`W` the sum of the moving
 /// joints' `|dq_k|`). One norm per capsule and per joint instead of per endpoint and joint.
 fn whole_robot_bounds(
@@ -337,37 +337,52 @@ fn whole_robot_bounds(
 }
 
 /// Upper bounds on the speed `|J dq|` (m/s), on `|J ddq|` (m/s^2) and on `|J' dq|` (m/s^2)
-/// of point `p` fixed to `link`. Column `k` of `J` is `a_k x (p - o_k)` with a unit axis
-/// `a_k`, so `|J x| <= sum_k |x_k| |p - o_k|`. With `W = sum |dq_k|` and `L` the largest
-/// distance of `p` from the origins of the frames that move it, both the turning of each
-/// joint axis and the relative velocity of `p` about it are at most `W L`, so
-/// `|J' dq| <= sum_k |dq_k| 2 W L = 2 W^2 L`. Each inflated by a part in a million against
-/// rounding. A DH joint sits at its frame's origin: one distance serves both sums.
-fn endpoint_bounds(
+/// of each point `p` of `points` fixed to `link`. Column `k` of `J` is `a_k x (p - o_k)`
+/// with a unit axis `a_k`, so `|J x| <= sum_k |x_k| |p - o_k|`. With `W = sum |dq_k|` and
+/// `L` the largest distance of `p` from the origins of the frames that move it, both the
+/// turning of each joint axis and the relative velocity of `p` about it are at most `W L`,
+/// so `|J' dq| <= sum_k |dq_k| 2 W L = 2 W^2 L`. Each inflated by a part in a million
+/// against rounding. A DH joint sits at its frame's origin: one distance serves both sums.
+/// One pass over the joints serves every point (each point's sums in the same order as
+/// alone).
+fn endpoints_bounds<const N: usize>(
     kin: &Kinematics,
     link: usize,
     (dq, ddq): (&JointVector, &JointVector),
-    p: &Vec3,
-) -> (f64, f64, f64) {
-    let (mut speed, mut driven, mut reach_max) = (0.0, 0.0, 0.0f64);
+    points: [&Vec3; N],
+) -> [(f64, f64, f64); N] {
+    let (mut speed, mut driven, mut reach_max) = ([0.0; N], [0.0; N], [0.0f64; N]);
     for k in 0..link {
         let joint = kin.joint_origin(k);
-        let reach = (p - joint).norm();
-        speed += dq[k].abs() * reach;
-        driven += ddq[k].abs() * reach;
         let frame = kin.origin(k);
         // Equal points (up to the sign of a zero) are equally far from p.
-        let frame_reach = if frame == joint {
-            reach
-        } else {
-            (p - frame).norm()
-        };
-        reach_max = reach_max.max(frame_reach);
+        let at_joint = frame == joint;
+        let (dq_k, ddq_k) = (dq[k].abs(), ddq[k].abs());
+        for (n, p) in points.iter().enumerate() {
+            let reach = (*p - joint).norm();
+            speed[n] += dq_k * reach;
+            driven[n] += ddq_k * reach;
+            let frame_reach = if at_joint { reach } else { (*p - frame).norm() };
+            reach_max[n] = reach_max[n].max(frame_reach);
+        }
     }
     let speed_sum: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
     let inflate = 1.0 + 1e-6;
-    let bias = 2.0 * speed_sum * speed_sum * reach_max * inflate;
-    (speed * inflate, driven * inflate, bias)
+    std::array::from_fn(|n| {
+        let bias = 2.0 * speed_sum * speed_sum * reach_max[n] * inflate;
+        (speed[n] * inflate, driven[n] * inflate, bias)
+    })
+}
+
+/// [`endpoints_bounds`] of the one point `p` (tests).
+#[cfg(test)]
+fn endpoint_bounds(
+    kin: &Kinematics,
+    link: usize,
+    motion: (&JointVector, &JointVector),
+    p: &Vec3,
+) -> (f64, f64, f64) {
+    endpoints_bounds(kin, link, motion, [p])[0]
 }
 
 #[cfg(test)]
