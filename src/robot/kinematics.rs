@@ -130,8 +130,24 @@ impl ChainVelocities {
         p: &Vec3,
         point_velocity: &Vec3,
     ) -> Vec3 {
+        self.column_rate(kin, j, &self.axis_rate(kin, j), p, point_velocity)
+    }
+
+    /// The rate `w_j x a_j` of joint j's axis (1/s).
+    fn axis_rate(&self, kin: &Kinematics, j: usize) -> Vec3 {
+        self.angular[j].cross(&kin.joint_axis(j))
+    }
+
+    /// [`Self::jacobian_dot_column`] with the axis rate given.
+    fn column_rate(
+        &self,
+        kin: &Kinematics,
+        j: usize,
+        axis_rate: &Vec3,
+        p: &Vec3,
+        point_velocity: &Vec3,
+    ) -> Vec3 {
         let axis = kin.joint_axis(j);
-        let axis_rate = self.angular[j].cross(&axis);
         axis_rate.cross(&(p - kin.joint_origin(j))) + axis.cross(&(point_velocity - self.origin[j]))
     }
 }
@@ -151,10 +167,12 @@ pub(crate) fn point_bias_accelerations<const N: usize>(
     if link == 0 {
         return accelerations;
     }
-    for (p, acceleration) in points.into_iter().zip(&mut accelerations) {
-        let point_velocity = velocities.point(kin, link, p);
-        for j in 0..link {
-            *acceleration += velocities.jacobian_dot_column(kin, j, p, &point_velocity) * dq[j];
+    let point_velocities = points.map(|p| velocities.point(kin, link, p));
+    // Joint by joint, each point's sum in joint order; the axis' turning serves every point.
+    for j in 0..link {
+        let axis_rate = velocities.axis_rate(kin, j);
+        for ((p, v), acceleration) in points.iter().zip(&point_velocities).zip(&mut accelerations) {
+            *acceleration += velocities.column_rate(kin, j, &axis_rate, p, v) * dq[j];
         }
     }
     accelerations
