@@ -188,19 +188,23 @@ fn most_violated_outside(
     let mut best: Option<(usize, f64)> = None;
     // A row whose slack exceeds |du| + tol is not violated: no dot product for it.
     let reach = RowSet::reach_of(du, tol);
-    let mut consider = |i: usize| {
+    let mut consider = |i: usize, bound_row: bool| {
         if rows.clearly_holds(i, reach) || !rows.is_used(i) || working.holds(i) {
             return;
         }
-        let v = rows.violation(i, du);
+        let v = if bound_row {
+            rows.bound_violation(i, du)
+        } else {
+            rows.violation(i, du)
+        };
         // The last of equally violated rows, as `Iterator::max_by` picks.
         if v > tol && best.is_none_or(|(_, b)| v.total_cmp(&b).is_ge()) {
             best = Some((i, v));
         }
     };
     // General rows, then bound rows (two loops: a chained iterator costs a branch a row).
-    (0..rows.n_general).for_each(&mut consider);
-    (rows.max_rows..rows.max_rows + 2 * rows.n).for_each(&mut consider);
+    (0..rows.n_general).for_each(|i| consider(i, false));
+    (rows.max_rows..rows.max_rows + 2 * rows.n).for_each(|i| consider(i, true));
     best.map(|(i, _)| i)
 }
 

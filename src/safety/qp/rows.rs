@@ -95,6 +95,21 @@ impl RowSet {
         du.norm() * (1.0 + 1e-9) + tol
     }
 
+    /// [`RowSet::violation`] of bound row `i` (`max_rows <= i < max_rows + 2n`), whose
+    /// direction is `+-e_j`: `+-du_j - rhs_i`, the same value without the eight products
+    /// (the dot's other terms are zeros; only the sign of a zero result can differ).
+    #[inline]
+    pub(super) fn bound_violation(&self, i: usize, du: &JointVector) -> f64 {
+        let k = i - self.max_rows;
+        let v = if k < self.n {
+            du[k] - self.rhs[i]
+        } else {
+            -du[k - self.n] - self.rhs[i]
+        };
+        debug_assert!(v == self.violation(i, du) || v.is_nan());
+        v
+    }
+
     /// The rows of the current problem: its general rows, then the 2n bound rows.
     pub(super) fn live_rows(&self) -> impl Iterator<Item = usize> {
         (0..self.n_general).chain(self.max_rows..self.max_rows + 2 * self.n)
