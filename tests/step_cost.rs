@@ -233,9 +233,22 @@ fn family_inputs(
 /// measures every pair and gives every pair the chance of a row, on generated families of
 /// states (far, near, overlapping; one to five walkers, the others far or near), for every
 /// criterion and both velocity sources, over closed sequences (the human history and the
-/// predictor carry over between steps, so one wrong step would spoil the rest).
+/// predictor carry over between steps, so one wrong step would spoil the rest), at the
+/// robot's own 50 ms sample.
 #[test]
 fn culled_pairs_answer_as_every_pair_measured() {
+    let robot = Robot::builtin("m16ib").unwrap();
+    culled_pairs_answer_as_every_pair_measured_at(robot.sample_time());
+}
+
+/// [`culled_pairs_answer_as_every_pair_measured`] at a 1 ms sample: the cull's bounds hold
+/// over one sample and its look-ahead, both of which shrink.
+#[test]
+fn culled_pairs_answer_as_every_pair_measured_at_1_ms() {
+    culled_pairs_answer_as_every_pair_measured_at(0.001);
+}
+
+fn culled_pairs_answer_as_every_pair_measured_at(dt: f64) {
     let robot = Robot::builtin("m16ib").unwrap();
     let one = HumanDescription::body10();
     let families = [
@@ -262,7 +275,7 @@ fn culled_pairs_answer_as_every_pair_measured() {
                 &[VelocitySource::Measured][..]
             };
             for &source in sources {
-                let settings = common::human_settings(&human, robot.sample_time())
+                let settings = common::human_settings(&human, dt)
                     .criterion(criterion)
                     .velocity_source(source);
                 let mut culled = Controller::new(robot.clone(), settings.clone()).unwrap();
@@ -274,8 +287,9 @@ fn culled_pairs_answer_as_every_pair_measured() {
                         let inputs = family_inputs(&robot, &mut rng, humans, family);
                         let a = culled.step(&inputs);
                         let b = everything.step(&inputs);
-                        let what =
-                            format!("{humans} humans, {family:?}, {criterion:?}, {source:?}");
+                        let what = format!(
+                            "dt {dt}: {humans} humans, {family:?}, {criterion:?}, {source:?}"
+                        );
                         assert_eq!(format!("{a:?}"), format!("{b:?}"), "{what}");
                         culled.commit(&inputs);
                         everything.commit(&inputs);

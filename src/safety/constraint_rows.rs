@@ -1043,7 +1043,7 @@ mod tests {
             let identity = if dof == 6 {
                 ControlMap::new(&robot, &posture, &JointVector::zeros()).unwrap()
             } else {
-                ControlMap::identity_for_tests(dof)
+                ControlMap::identity(dof)
             };
             assert!(identity.is_identity());
             let (none, gain) = gain_along_normal(&state, &contact, &identity);

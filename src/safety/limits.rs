@@ -33,18 +33,7 @@ impl ControlMap {
     pub fn new(robot: &Robot, q: &JointVector, dq: &JointVector) -> Option<Self> {
         let n = robot.dof();
         match robot.input_kind() {
-            InputKind::Acceleration => {
-                let mut a = JointMatrix::zeros();
-                for j in 0..n {
-                    a[(j, j)] = 1.0;
-                }
-                Some(Self {
-                    a,
-                    b: JointVector::zeros(),
-                    dof: n,
-                    identity: true,
-                })
-            }
+            InputKind::Acceleration => Some(Self::identity(n)),
             InputKind::Torque => {
                 let m = robot.mass_matrix(q).ok()?;
                 let bias = robot.bias_forces(q, dq).ok()?;
@@ -70,9 +59,8 @@ impl ControlMap {
         }
     }
 
-    /// The map of a `dof`-joint acceleration robot (tests).
-    #[cfg(test)]
-    pub fn identity_for_tests(dof: usize) -> Self {
+    /// The map of a `dof`-joint acceleration robot: `q'' = u`.
+    pub fn identity(dof: usize) -> Self {
         let mut a = JointMatrix::zeros();
         for j in 0..dof {
             a[(j, j)] = 1.0;
