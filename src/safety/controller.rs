@@ -318,10 +318,9 @@ impl Controller {
         let (settings, history) = (&self.effective, &mut self.human_history);
         self.pairs.bound(&self.scene, settings);
         self.pairs.mark_near_humans(&self.scene, settings, history);
-        let history = &*history;
         if !self.pairs.near_humans().is_empty() {
             self.scene.bound_capsules(&self.robot, kin, motion);
-            self.pairs.mark_pairs(&self.scene, settings, history);
+            self.pairs.mark_pairs(&self.scene, settings);
             let mut refined = false;
             for i in 0..self.scene.robot.len() {
                 if self.pairs.robot_may_need_row(i) {
@@ -331,8 +330,7 @@ impl Controller {
             }
             // Without a refined capsule the bounds are unchanged and so would be the marks.
             if refined {
-                self.pairs
-                    .mark_refined_pairs(&self.scene, settings, history);
+                self.pairs.mark_refined_pairs(&self.scene, settings);
             }
         }
         self.pairs.measure(&self.scene, settings);

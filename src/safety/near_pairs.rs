@@ -302,6 +302,9 @@ pub(super) struct NearPairs {
     group_reaches: Vec<bool>,
     /// The largest bounds over the near human capsules, for [`Self::pair_reach_limit`].
     near_most: NearMost,
+    /// The bounds of each near human capsule, in the order of `near_humans`: the pair loop
+    /// of [`Self::mark_pairs_of`] reads them in one place.
+    near_bounds: Vec<NearHuman>,
     /// The critical pair of this step.
     critical: Option<Best>,
 }
@@ -340,6 +343,7 @@ impl NearPairs {
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
             near_most: NearMost::default(),
+            near_bounds: Vec::with_capacity(n_human),
             critical: None,
         }
     }
@@ -576,13 +580,25 @@ impl NearPairs {
             }
         }
         self.near_most = NearMost::default();
+        self.near_bounds.clear();
         for &j in &self.near_humans {
+            let human = NearHuman {
+                j,
+                sphere: self.human_spheres[j],
+                speed: scene.human_speed[j],
+                accel: history.peak_acceleration(j),
+                turn: self.human_turns[j],
+                radius: settings.human_radius[j],
+                dmin: settings.capsule_dmin(j),
+                reaches: self.group_reaches[j],
+            };
             let most = &mut self.near_most;
-            most.speed = most.speed.max(scene.human_speed[j]);
-            most.accel = most.accel.max(history.peak_acceleration(j));
-            most.turn = most.turn.max(self.human_turns[j]);
-            most.radius = most.radius.max(settings.human_radius[j]);
-            most.dmin = most.dmin.max(settings.capsule_dmin(j));
+            most.speed = most.speed.max(human.speed);
+            most.accel = most.accel.max(human.accel);
+            most.turn = most.turn.max(human.turn);
+            most.radius = most.radius.max(human.radius);
+            most.dmin = most.dmin.max(human.dmin);
+            self.near_bounds.push(human);
         }
     }
 
@@ -679,8 +695,9 @@ impl NearPairs {
             rate: self.robot_turn + self.human_turns[j],
             radii: self.robot_radius + settings.human_radius[j],
         };
+        let dmin = settings.capsule_dmin(j);
         let reaches = self.exhaustive
-            || phi_could_reach_zero(settings, gap, Closing::at_most(closing), accel, turn, j);
+            || phi_could_reach_zero(settings, gap, Closing::at_most(closing), accel, turn, dmin);
         self.group_reaches[j] = reaches;
         if reaches || gap < settings.capsule_dmin(j) {
             self.near_humans.push(j);
@@ -693,23 +710,18 @@ impl NearPairs {
     /// capsule with a marked pair is then refined and marked again with
     /// [`Self::mark_refined_pairs`] (its later pairs hold stale marks until then). Larger
     /// bounds mark a superset.
-    pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings, history: &HumanHistory) {
+    pub fn mark_pairs(&mut self, scene: &Scene, settings: &SafetySettings) {
         for i in 0..self.robot_spheres.len() {
-            self.mark_pairs_of(i, scene, settings, history, false);
+            self.mark_pairs_of(i, scene, settings, false);
         }
     }
 
     /// Every pair of the robot capsules refined since [`Self::mark_pairs`], with their exact
     /// bounds: the other capsules' bounds, hence their marks, are unchanged.
-    pub fn mark_refined_pairs(
-        &mut self,
-        scene: &Scene,
-        settings: &SafetySettings,
-        history: &HumanHistory,
-    ) {
+    pub fn mark_refined_pairs(&mut self, scene: &Scene, settings: &SafetySettings) {
         for i in 0..self.robot_spheres.len() {
             if scene.robot[i].refined {
-                self.mark_pairs_of(i, scene, settings, history, true);
+                self.mark_pairs_of(i, scene, settings, true);
             }
         }
     }
@@ -721,7 +733,6 @@ impl NearPairs {
         i: usize,
         scene: &Scene,
         settings: &SafetySettings,
-        history: &HumanHistory,
         complete: bool,
     ) {
         let (speed, accel) = (scene.robot_speed[i], scene.robot_accel[i]);
@@ -740,9 +751,10 @@ impl NearPairs {
         let cone =
             complete && state.moving && settings.velocity_source != VelocitySource::Estimated;
         let robot_sphere = self.robot_spheres[i];
-        for &j in &self.near_humans {
-            let k = i * self.n_human + j;
-            let human_sphere = &self.human_spheres[j];
+        let row = i * self.n_human;
+        for near in &self.near_bounds {
+            let (j, k) = (near.j, row + near.j);
+            let human_sphere = &near.sphere;
             // Bit for bit `gap`: the norm of the negated difference is the same.
             let toward = human_sphere.centre - robot_sphere.centre;
             let centres = toward.norm();
@@ -752,11 +764,10 @@ impl NearPairs {
                 self.may_reach_zero[k] = false;
                 continue;
             }
-            let speed = speed + scene.human_speed[j];
+            let speed = speed + near.speed;
             let closing = if cone {
                 // The balls' radii less the capsules' are the half axis lengths.
-                let rho = (robot_sphere.radius - radius)
-                    + (human_sphere.radius - settings.human_radius[j]);
+                let rho = (robot_sphere.radius - radius) + (human_sphere.radius - near.radius);
                 let human = &scene.human[j];
                 let approach =
                     approach_speed_bound(&state.motion, human, (&toward, centres), rho, speed);
@@ -764,14 +775,14 @@ impl NearPairs {
             } else {
                 Closing::at_most(speed)
             };
-            let accel = accel + history.peak_acceleration(j);
+            let accel = accel + near.accel;
             let turn = Turning {
-                rate: robot_turn + self.human_turns[j],
-                radii: radius + settings.human_radius[j],
+                rate: robot_turn + near.turn,
+                radii: radius + near.radius,
             };
             let marked = self.exhaustive
-                || (self.group_reaches[j]
-                    && phi_could_reach_zero(settings, lb, closing, accel, turn, j));
+                || (near.reaches
+                    && phi_could_reach_zero(settings, lb, closing, accel, turn, near.dmin));
             self.may_reach_zero[k] = marked;
             if marked && !complete {
                 return;
@@ -965,6 +976,28 @@ fn turning_bound(spread: f64, length: f64) -> f64 {
     }
 }
 
+/// The bounds of one near human capsule that its pairs' marking reads (of this step's
+/// [`NearPairs::mark_near_humans`]).
+#[derive(Clone, Copy, Debug)]
+struct NearHuman {
+    /// The human capsule (0-based).
+    j: usize,
+    /// Its bounding sphere.
+    sphere: BoundingSphere,
+    /// Its largest endpoint speed (m/s).
+    speed: f64,
+    /// Its peak acceleration (m/s^2).
+    accel: f64,
+    /// Its axis turning rate (rad/s).
+    turn: f64,
+    /// Its radius (m).
+    radius: f64,
+    /// Its `dmin` (m).
+    dmin: f64,
+    /// Whether its phi could reach zero against the whole robot.
+    reaches: bool,
+}
+
 /// The largest bounds over the near human capsules (of this step's
 /// [`NearPairs::mark_near_humans`]).
 #[derive(Clone, Copy, Debug, Default)]
@@ -1052,12 +1085,11 @@ fn phi_could_reach_zero(
     closing: Closing,
     accel: f64,
     turn: Turning,
-    j: usize,
+    dmin: f64,
 ) -> bool {
     if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
-    let dmin = settings.capsule_dmin(j);
     reach_bound(settings, lower_bound, closing, accel, turn, dmin).bound >= 0.0
 }
 
@@ -1492,7 +1524,7 @@ mod tests {
                         Closing::at_most(closing),
                         accel,
                         turn,
-                        j,
+                        settings.capsule_dmin(j),
                     );
                     assert!(
                         !reaches && nearest >= settings.capsule_dmin(j),
@@ -1776,13 +1808,13 @@ mod tests {
                 pairs.bound(&scene, &settings);
                 pairs.mark_near_humans(&scene, &settings, &mut history);
                 scene.bound_capsules(&robot, &kin, motion);
-                pairs.mark_pairs(&scene, &settings, &history);
+                pairs.mark_pairs(&scene, &settings);
                 for i in 0..robot.capsule_count() {
                     if pairs.robot_may_need_row(i) {
                         scene.refine_robot(&robot, &kin, motion, i);
                     }
                 }
-                pairs.mark_refined_pairs(&scene, &settings, &history);
+                pairs.mark_refined_pairs(&scene, &settings);
                 for i in 0..robot.capsule_count() {
                     let (phi, next) = row_quantities(&robot, &inputs, &settings, i);
                     let needs = (settings.criterion.reactive() && phi >= 0.0)
