@@ -491,7 +491,7 @@ impl RowSources<'_> {
         rows: &mut RowSet,
         out: &mut ControllerOutputs,
     ) {
-        let (horizon, criterion) = (self.settings.look_ahead(), self.settings.criterion);
+        let (horizon, criterion) = (self.pairs.look_ahead(), self.settings.criterion);
         self.critical_outputs(critical, out);
         // Only pairs of near human capsules whose phi can reach zero this sample can meet the
         // criterion; in pair order (robot-major), as the rows' order matters to the QP.
@@ -528,7 +528,7 @@ impl RowSources<'_> {
                 let rate_gain = normal.gain * -terms.dphi_ddot;
                 rows.keep_pair_gain(normal);
                 let contact = self.pairs.contact(pair);
-                let closeness = contact.distance / self.settings.capsule_dmin(human);
+                let closeness = contact.distance / self.pairs.dmin(human);
                 let request = |row| SafetyRequest {
                     row,
                     closeness,
@@ -572,7 +572,7 @@ impl RowSources<'_> {
         // Bit for bit the d' and phi of `pair_terms`.
         let w = human.velocity_at(contact.t) - robot.velocity_at(contact.s);
         let d_dot = contact.normal.dot(&w);
-        let dmin = self.settings.capsule_dmin(pair.human);
+        let dmin = self.pairs.dmin(pair.human);
         let value =
             self.settings
                 .index
@@ -601,7 +601,7 @@ impl RowSources<'_> {
             (false, false) => 0.0,
         };
         let fall = self.scene.robot_accel[i] + self.history.peak_acceleration(j) + velocities;
-        let h = self.settings.look_ahead();
+        let h = self.pairs.look_ahead();
         let (slope, weight) = (value.dphi_dd * d_dot, -value.dphi_ddot * fall);
         let next = value.phi + h * (slope + weight);
         // The exact rate cancels terms of |w|^2 / ad: its rounding is far inside this.
@@ -627,7 +627,7 @@ impl RowSources<'_> {
     /// `phi + h (c + a^T u_ref)` plus its worst case as the rows compute it (debug checks).
     fn exact_next(&self, pair: PairIndex, terms: &PairTerms, u_ref: &JointVector) -> f64 {
         let rate_gain = self.normal_gain(pair).gain * -terms.dphi_ddot;
-        let horizon = self.settings.look_ahead();
+        let horizon = self.pairs.look_ahead();
         let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
         next + terms.uncertainty.next
     }
@@ -644,7 +644,7 @@ impl RowSources<'_> {
             &self.scene.robot[pair.robot].motion,
             &self.scene.human[pair.human],
         );
-        let dmin = self.settings.capsule_dmin(pair.human);
+        let dmin = self.pairs.dmin(pair.human);
         let value =
             self.settings
                 .index
@@ -679,7 +679,7 @@ impl RowSources<'_> {
                 let Some(contact) = self.pairs.measured_contact(pair) else {
                     continue;
                 };
-                let gap = contact.distance - self.settings.capsule_dmin(human);
+                let gap = contact.distance - self.pairs.dmin(human);
                 // Above dmin only pairs that met the criterion (the set culling provably
                 // keeps, so that a culled controller answers as one measuring every pair).
                 if gap >= 0.0 && !rows.has_safety_row(pair) {
@@ -801,7 +801,7 @@ impl RowSources<'_> {
         debug_assert!(robot.refined, "capsule of a row not refined");
         let human = &self.scene.human[pair.human];
         let j = pair.human;
-        let dmin = self.settings.capsule_dmin(j);
+        let dmin = self.pairs.dmin(j);
         let rate = self.motion_rate(contact, robot, &motion.direction, human, j);
         // rate.d is d'.
         let value =
@@ -895,7 +895,7 @@ impl RowSources<'_> {
             contact.normal * (dphi_ddot * contact.t),
         ];
         let eps = 0.5 * self.settings.epsilon;
-        let dt = self.settings.look_ahead();
+        let dt = self.pairs.look_ahead();
         let deviation = |g: [Vec3; 2]| -> f64 {
             (0..2)
                 .map(|e| {

@@ -302,6 +302,10 @@ pub(super) struct NearPairs {
     group_reaches: Vec<bool>,
     /// The largest bounds over the near human capsules, for [`Self::pair_reach_limit`].
     near_most: NearMost,
+    /// Per human capsule, its `dmin` (m), and the look-ahead of the forward-looking criterion
+    /// (s): this step's settings, read once by [`Self::bound`].
+    dmins: Vec<f64>,
+    look_ahead: f64,
     /// The bounds of each near human capsule, in the order of `near_humans`: the pair loop
     /// of [`Self::mark_pairs_of`] reads them in one place.
     near_bounds: Vec<NearHuman>,
@@ -343,6 +347,8 @@ impl NearPairs {
             near_humans: Vec::with_capacity(n_human),
             group_reaches: vec![false; n_human],
             near_most: NearMost::default(),
+            dmins: vec![0.0; n_human],
+            look_ahead: 0.0,
             near_bounds: Vec::with_capacity(n_human),
             critical: None,
         }
@@ -391,6 +397,17 @@ impl NearPairs {
         self.may_reach_zero[pair.robot * self.n_human + pair.human]
     }
 
+    /// `dmin` of human capsule `j` (m): [`SafetySettings::capsule_dmin`] of the settings of
+    /// the last [`Self::bound`].
+    pub fn dmin(&self, j: usize) -> f64 {
+        self.dmins[j]
+    }
+
+    /// [`SafetySettings::look_ahead`] of the settings of the last [`Self::bound`] (s).
+    pub fn look_ahead(&self) -> f64 {
+        self.look_ahead
+    }
+
     /// Bounding spheres of every robot capsule and of the whole robot, and per walker a lower
     /// bound of its distance to the robot and upper bounds of its capsules' speeds and
     /// turning (every capsule's sphere, gap and turning with `exhaustive`, else only for a
@@ -399,6 +416,10 @@ impl NearPairs {
         if !self.robot_measured {
             self.measure_robot(scene);
         }
+        for (j, dmin) in self.dmins.iter_mut().enumerate() {
+            *dmin = settings.capsule_dmin(j);
+        }
+        self.look_ahead = settings.look_ahead();
         for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
             *sphere = BoundingSphere::around(&r.capsule);
         }
@@ -571,7 +592,7 @@ impl NearPairs {
             for j in members {
                 // Beyond the walker's limit and its dmin, a capsule is not near: no history.
                 let gap = self.human_gaps[j];
-                if gap > limit && gap >= settings.capsule_dmin(j) {
+                if gap > limit && gap >= self.dmins[j] {
                     self.group_reaches[j] = false;
                     continue;
                 }
@@ -589,7 +610,7 @@ impl NearPairs {
                 accel: history.peak_acceleration(j),
                 turn: self.human_turns[j],
                 radius: settings.human_radius[j],
-                dmin: settings.capsule_dmin(j),
+                dmin: self.dmins[j],
                 reaches: self.group_reaches[j],
             };
             let most = &mut self.near_most;
@@ -618,7 +639,7 @@ impl NearPairs {
             radii: radius + most.radius,
         };
         let (closing, accel) = (speed + most.speed, accel + most.accel);
-        reach_limit(settings, closing, accel, turn, most.dmin)
+        reach_limit(settings, self.look_ahead, closing, accel, turn, most.dmin)
     }
 
     /// The [`WalkerBounds`] of the members' own (detailed) gaps, speeds, turning rates and
@@ -669,11 +690,20 @@ impl NearPairs {
             rate: self.robot_turn + turn,
             radii: self.robot_radius + radius,
         };
-        let reach = reach_bound(settings, gap, Closing::at_most(closing), accel, turn, dmin);
+        let h = self.look_ahead;
+        let reach = reach_bound(
+            settings,
+            h,
+            gap,
+            Closing::at_most(closing),
+            accel,
+            turn,
+            dmin,
+        );
         if reach.bound < -1e-12 * reach.scale {
             None
         } else {
-            Some(reach_limit(settings, closing, accel, turn, dmin))
+            Some(reach_limit(settings, h, closing, accel, turn, dmin))
         }
     }
 
@@ -695,11 +725,19 @@ impl NearPairs {
             rate: self.robot_turn + self.human_turns[j],
             radii: self.robot_radius + settings.human_radius[j],
         };
-        let dmin = settings.capsule_dmin(j);
+        let (dmin, h) = (self.dmins[j], self.look_ahead);
         let reaches = self.exhaustive
-            || phi_could_reach_zero(settings, gap, Closing::at_most(closing), accel, turn, dmin);
+            || phi_could_reach_zero(
+                settings,
+                h,
+                gap,
+                Closing::at_most(closing),
+                accel,
+                turn,
+                dmin,
+            );
         self.group_reaches[j] = reaches;
-        if reaches || gap < settings.capsule_dmin(j) {
+        if reaches || gap < dmin {
             self.near_humans.push(j);
         }
     }
@@ -750,7 +788,7 @@ impl NearPairs {
         // axes bounds how fast each pair closes.
         let cone =
             complete && state.moving && settings.velocity_source != VelocitySource::Estimated;
-        let robot_sphere = self.robot_spheres[i];
+        let (robot_sphere, h) = (self.robot_spheres[i], self.look_ahead);
         let row = i * self.n_human;
         for near in &self.near_bounds {
             let (j, k) = (near.j, row + near.j);
@@ -782,7 +820,7 @@ impl NearPairs {
             };
             let marked = self.exhaustive
                 || (near.reaches
-                    && phi_could_reach_zero(settings, lb, closing, accel, turn, near.dmin));
+                    && phi_could_reach_zero(settings, h, lb, closing, accel, turn, near.dmin));
             self.may_reach_zero[k] = marked;
             if marked && !complete {
                 return;
@@ -812,12 +850,12 @@ impl NearPairs {
         let mut best: Option<Best> = None;
         for n in 0..self.near_humans.len() {
             let j = self.near_humans[n];
-            let dmin = settings.capsule_dmin(j);
+            let dmin = self.dmins[j];
             for i in 0..self.robot_spheres.len() {
                 let k = i * n_human + j;
                 if self.may_reach_zero[k] || self.lower_bounds[k] < dmin || self.exhaustive {
                     let contact = measure_pair(scene, settings, i, j);
-                    self.record(k, contact, settings, &mut best);
+                    self.record(k, contact, &mut best);
                 }
             }
         }
@@ -829,7 +867,7 @@ impl NearPairs {
             .or_else(|| self.nearest_by_gap(scene, settings));
         if let Some(k) = seed.filter(|&k| !self.measured[k]) {
             let contact = measure_pair(scene, settings, k / n_human, k % n_human);
-            self.record(k, contact, settings, &mut best);
+            self.record(k, contact, &mut best);
         }
         self.branch_and_bound(scene, settings, &mut best);
         self.critical = best;
@@ -855,7 +893,7 @@ impl NearPairs {
             let front = self.slabs.robot_front[g];
             for j in self.members(g) {
                 // The slab test of Slabs::human_gap, its group's front read once.
-                let dmin = settings.capsule_dmin(j);
+                let dmin = self.dmins[j];
                 let slab = self.slabs.human_back[j] - front - BOUND_SLACK;
                 if best.is_some_and(|b| slab / dmin > b.ratio) {
                     continue;
@@ -894,21 +932,15 @@ impl NearPairs {
                 continue;
             }
             let contact = measure_pair(scene, settings, i, j);
-            self.record(k, contact, settings, best);
+            self.record(k, contact, best);
         }
     }
 
     /// Store the exact contact of pair `k` and keep the best.
-    fn record(
-        &mut self,
-        k: usize,
-        contact: CapsuleContact,
-        settings: &SafetySettings,
-        best: &mut Option<Best>,
-    ) {
+    fn record(&mut self, k: usize, contact: CapsuleContact, best: &mut Option<Best>) {
         self.contacts[k] = contact;
         self.measured[k] = true;
-        let dmin = settings.capsule_dmin(k % self.n_human);
+        let dmin = self.dmins[k % self.n_human];
         self.below_dmin[k / self.n_human] |= contact.distance < dmin;
         let ratio = contact.distance / dmin;
         if best.is_none_or(|b| b.beaten_by(ratio, k)) {
@@ -920,7 +952,7 @@ impl NearPairs {
     /// robot capsule nearest it, if any pair exists.
     fn nearest_by_gap(&self, scene: &Scene, settings: &SafetySettings) -> Option<usize> {
         let bounds = |j: usize| self.human_bounds(j, scene, settings);
-        let ratio = |j: usize| bounds(j).1 / settings.capsule_dmin(j);
+        let ratio = |j: usize| bounds(j).1 / self.dmins[j];
         let j = (0..self.n_human).min_by(|&x, &y| ratio(x).total_cmp(&ratio(y)))?;
         let human = &bounds(j).0;
         let i = (0..self.robot_spheres.len()).min_by(|&x, &y| {
@@ -1022,6 +1054,7 @@ struct NearMost {
 /// rounding and at least [`NEAR_PAIR_FLOOR`]; infinite for the general form or a NaN.
 fn reach_limit(
     settings: &SafetySettings,
+    h: f64,
     closing_speed: f64,
     accel: f64,
     turn: Turning,
@@ -1030,7 +1063,6 @@ fn reach_limit(
     let SafetyIndex::Quadratic { k_d } = settings.index else {
         return f64::INFINITY;
     };
-    let h = settings.look_ahead();
     let (v, w) = (closing_speed, turn.rate);
     let fall = accel + 2.0 * v * w + turn.radii * w * w;
     let p = h * v + 0.5 * k_d * h * w * w;
@@ -1081,6 +1113,7 @@ struct Turning {
 #[inline(always)]
 fn phi_could_reach_zero(
     settings: &SafetySettings,
+    h: f64,
     lower_bound: f64,
     closing: Closing,
     accel: f64,
@@ -1090,7 +1123,7 @@ fn phi_could_reach_zero(
     if lower_bound <= NEAR_PAIR_FLOOR {
         return true;
     }
-    reach_bound(settings, lower_bound, closing, accel, turn, dmin).bound >= 0.0
+    reach_bound(settings, h, lower_bound, closing, accel, turn, dmin).bound >= 0.0
 }
 
 /// How fast a pair's distance can fall: `-d' <= approach` (m/s; negative when it must grow)
@@ -1132,13 +1165,13 @@ const PEAK_BISECTIONS: usize = 12;
 #[inline(always)]
 fn reach_bound(
     settings: &SafetySettings,
+    h: f64,
     lower_bound: f64,
     closing: Closing,
     accel: f64,
     turn: Turning,
     dmin: f64,
 ) -> ReachBound {
-    let h = settings.look_ahead();
     let Closing { approach, speed } = closing;
     // Not `approach.max(0.0)`: a NaN stays a NaN.
     let v = if approach < 0.0 { 0.0 } else { approach };
@@ -1520,6 +1553,7 @@ mod tests {
                     let accel = pairs.robot_accel + history.peak_acceleration(j);
                     let reaches = phi_could_reach_zero(
                         &settings,
+                        settings.look_ahead(),
                         nearest,
                         Closing::at_most(closing),
                         accel,
@@ -1645,8 +1679,17 @@ mod tests {
         let toward = centre(q) - centre(p);
         let rho = 0.5 * (axis_length(&p.capsule(0.0)) + axis_length(&q.capsule(0.0)));
         let approach = approach_speed_bound(p, q, (&toward, toward.norm()), rho, speed);
-        let plain = reach_bound(settings, d, Closing::at_most(speed), accel, turn, dmin);
-        let cone = reach_bound(settings, d, Closing { approach, speed }, accel, turn, dmin);
+        let h = settings.look_ahead();
+        let plain = reach_bound(settings, h, d, Closing::at_most(speed), accel, turn, dmin);
+        let cone = reach_bound(
+            settings,
+            h,
+            d,
+            Closing { approach, speed },
+            accel,
+            turn,
+            dmin,
+        );
         let both = contact.s > 0.0 && contact.s < 1.0 && contact.t > 0.0 && contact.t < 1.0;
         let bound = (plain.bound + 1e-9 * plain.scale).min(cone.bound + 1e-9 * plain.scale);
         Some((bound - at.phi.max(next), plain.scale, both))
@@ -1716,6 +1759,8 @@ mod tests {
                 radius: rng.uniform(0.0, 0.3),
                 dmin: settings.capsule_dmin(0) * rng.uniform(1.0, 2.0),
             };
+            // As bound() reads it from the settings of the step.
+            pairs.look_ahead = settings.look_ahead();
             let limit = pairs.pair_reach_limit(&settings, robot);
             if !matches!(settings.index, SafetyIndex::Quadratic { .. }) {
                 assert_eq!(limit, f64::INFINITY);
@@ -1735,8 +1780,16 @@ mod tests {
             let (closing, accel) = (robot.0 + share * most.speed, robot.1 + share * most.accel);
             let dmin = most.dmin * share.max(0.1);
             let lb = limit * rng.uniform(1.0, 3.0);
-            let bound =
-                reach_bound(&settings, lb, Closing::at_most(closing), accel, turn, dmin).bound;
+            let bound = reach_bound(
+                &settings,
+                settings.look_ahead(),
+                lb,
+                Closing::at_most(closing),
+                accel,
+                turn,
+                dmin,
+            )
+            .bound;
             assert!(
                 bound < 0.0,
                 "bound {bound} at {lb} m beyond the limit {limit} m"
@@ -1745,8 +1798,16 @@ mod tests {
             if share == 1.0 && dmin == most.dmin && limit > NEAR_PAIR_FLOOR {
                 let root = (limit - 1e-9) / (1.0 + 1e-6);
                 let lb = root * (1.0 - 1e-3);
-                let bound =
-                    reach_bound(&settings, lb, Closing::at_most(closing), accel, turn, dmin).bound;
+                let bound = reach_bound(
+                    &settings,
+                    settings.look_ahead(),
+                    lb,
+                    Closing::at_most(closing),
+                    accel,
+                    turn,
+                    dmin,
+                )
+                .bound;
                 assert!(
                     bound >= 0.0,
                     "bound {bound} at {lb} m inside the limit {limit} m"
