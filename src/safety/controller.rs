@@ -59,6 +59,8 @@ pub struct Controller {
     last_invalid: Option<InvalidInput>,
     /// Whether the inputs of the last [`Controller::step`] were valid, until its commit.
     step_validity: Option<bool>,
+    /// The control map of the last prepared step.
+    map: ControlMap,
     outputs: ControllerOutputs,
     last_solve: SolveRecord,
 }
@@ -109,6 +111,7 @@ impl Controller {
             human_history: HumanHistory::new(n_human),
             positions: vec![Vec3::zeros(); 2 * n_human],
             rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
+            map: ControlMap::identity(robot.dof()),
             last_invalid: None,
             step_validity: None,
             outputs: ControllerOutputs::default(),
@@ -285,15 +288,20 @@ impl Controller {
     /// Critical-pair search: forward kinematics and all capsule distances; the pair with the
     /// smallest `d / dmin`.
     pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<CriticalPair> {
-        self.prepare(inputs)?;
+        if !self.prepare(inputs) {
+            return None;
+        }
         self.pairs.critical_pair(&self.effective)
     }
 
-    /// Control map, robot and human motion and the pair distances of a step; `None` when the
-    /// mass matrix is singular.
-    fn prepare(&mut self, inputs: &ControllerInputs) -> Option<ControlMap> {
+    /// Control map (into `map`), robot and human motion and the pair distances of a step;
+    /// `false` when the mass matrix is singular.
+    fn prepare(&mut self, inputs: &ControllerInputs) -> bool {
         self.robot.forward_kinematics_into(&inputs.q, &mut self.kin);
-        let map = ControlMap::new(&self.robot, &inputs.q, &inputs.dq)?;
+        if !self.map.update(&self.robot, &inputs.q, &inputs.dq) {
+            return false;
+        }
+        let map = &self.map;
         let ddq_ref = map.input_acceleration(&inputs.u_ref) + map.b;
         self.scene
             .update_robot(&self.robot, &self.kin, &inputs.dq, &ddq_ref);
@@ -304,7 +312,7 @@ impl Controller {
         self.scene
             .update_human(inputs, &self.effective, self.predictor.predictor());
         self.find_near_pairs((&inputs.dq, &ddq_ref));
-        Some(map)
+        true
     }
 
     /// Candidates and distances: the near human capsules with the whole robot's ball and
@@ -365,9 +373,10 @@ impl Controller {
     }
 
     fn safe_step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        let Some(map) = self.prepare(inputs) else {
+        if !self.prepare(inputs) {
             return self.safe_stop(inputs, Status::NoFeasible);
-        };
+        }
+        let map = &self.map;
         let mut out = ControllerOutputs {
             u: inputs.u_ref,
             ..ControllerOutputs::default()
@@ -384,13 +393,13 @@ impl Controller {
             pairs: &self.pairs,
             predictor: self.predictor.predictor(),
             history: &self.human_history,
-            map: &map,
+            map,
         };
         if let Some(critical) = self.pairs.critical(&self.effective) {
             sources.push_safety_rows(&inputs.u_ref, critical, &mut self.rows, &mut out);
         }
         if self.robot.input_kind() == InputKind::Torque {
-            self.limits.push_rows(q, dq, dt, &map, &mut self.rows);
+            self.limits.push_rows(q, dq, dt, map, &mut self.rows);
         }
         // The fixed rows so far are the joint-limit rows; no-approach rows follow them.
         let joint_rows = self.rows.limit_rows().len();
@@ -403,7 +412,7 @@ impl Controller {
                 // would be (each row by the slack alone): the reference, with its QP brake,
                 // waits for a safe stop.
                 let proportional =
-                    self.joint_limited_proportional_brake(inputs, &map, &bounds, joint_rows);
+                    self.joint_limited_proportional_brake(inputs, &bounds, joint_rows);
                 let excess = |u: &JointVector| self.rows.worst_limit_excess(joint_rows, u);
                 let keeping = proportional.filter(|p| excess(p) <= 0.0);
                 reference_deferred = keeping.is_some();
@@ -439,9 +448,9 @@ impl Controller {
         };
         let Some(control) = solved else {
             if reference_deferred {
-                let (map, bounds) = (&map, &bounds);
+                let bounds = &bounds;
                 let proportional =
-                    self.joint_limited_proportional_brake(inputs, map, bounds, joint_rows);
+                    self.joint_limited_proportional_brake(inputs, bounds, joint_rows);
                 let u = self.braking_reference(inputs, bounds, joint_rows, proportional);
                 braking_reference = Some(u);
             }
@@ -520,13 +529,12 @@ impl Controller {
     fn joint_limited_proportional_brake(
         &self,
         inputs: &ControllerInputs,
-        map: &ControlMap,
         bounds: &InputBox,
         from: usize,
     ) -> Option<JointVector> {
         let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
         let joint_rows = &self.rows.limit_rows()[..from];
-        proportional_brake(&self.robot, q, dq, dt, map, joint_rows, bounds)
+        proportional_brake(&self.robot, q, dq, dt, &self.map, joint_rows, bounds)
     }
 
     /// The QP's answer when it has nothing to do: no row at all and `u_ref` inside the box of

@@ -48,6 +48,22 @@ impl ControlMap {
         }
     }
 
+    /// [`ControlMap::new`] written into `self`: `false` (and `self` unchanged) when the mass
+    /// matrix is singular. An acceleration robot's map stays the identity it already is.
+    pub fn update(&mut self, robot: &Robot, q: &JointVector, dq: &JointVector) -> bool {
+        if robot.input_kind() == InputKind::Acceleration && self.identity {
+            debug_assert_eq!(self.dof, robot.dof());
+            return true;
+        }
+        match Self::new(robot, q, dq) {
+            Some(map) => {
+                *self = map;
+                true
+            }
+            None => false,
+        }
+    }
+
     /// The map `q'' = a u + b` of a `dof`-joint robot, taken as general (tests).
     #[cfg(test)]
     pub fn general(a: JointMatrix, b: JointVector, dof: usize) -> Self {
