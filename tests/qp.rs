@@ -802,3 +802,62 @@ fn a_zero_step_cap_is_rejected() {
         Err(QpError::InvalidProblem(_))
     ));
 }
+
+/// The branch-free checks of the QP's inputs reject every non-finite entry of `Q`'s leading
+/// block and of a row (each position, each of NaN, +inf and -inf, also in a row after
+/// finite ones) and an asymmetry in either triangle, and pass the same problems when finite
+/// and symmetric; entries past the joints are not looked at.
+#[test]
+fn every_non_finite_or_asymmetric_entry_is_rejected() {
+    let n = 4;
+    let mut qp = SafeControlQp::new(n, 3, QpSettings::default()).unwrap();
+    let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
+    let u = JointVector::zeros();
+    let mut q = JointMatrix::identity();
+    for i in 0..n {
+        for j in 0..i {
+            q[(i, j)] = 0.1 * (i + j) as f64;
+            q[(j, i)] = q[(i, j)];
+        }
+    }
+    let row = LinearConstraint::new(JointVector::from_fn(|j, _| 1.0 - 0.3 * j as f64), 2.0);
+    let invalid = |r: Result<_, QpError>| matches!(r, Err(QpError::InvalidProblem(_)));
+    assert!(qp.solve(&q, &u, &[row, row], &lo, &hi).is_ok());
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for i in 0..n {
+            for j in 0..n {
+                let mut broken = q;
+                broken[(i, j)] = bad;
+                assert!(
+                    invalid(qp.solve(&broken, &u, &[row], &lo, &hi)),
+                    "Q[{i},{j}] = {bad}"
+                );
+            }
+            let mut broken = row;
+            broken.a[i] = bad;
+            assert!(
+                invalid(qp.solve(&q, &u, &[row, broken], &lo, &hi)),
+                "a[{i}] = {bad}"
+            );
+        }
+        let mut broken = row;
+        broken.b = bad;
+        assert!(
+            invalid(qp.solve(&q, &u, &[row, broken], &lo, &hi)),
+            "b = {bad}"
+        );
+        // Past the joints nothing is read.
+        let (mut past_q, mut past_row) = (q, row);
+        past_q[(n, n + 1)] = bad;
+        past_row.a[n] = bad;
+        assert!(qp.solve(&past_q, &u, &[past_row], &lo, &hi).is_ok());
+    }
+    for (i, j) in [(0, 3), (3, 0), (1, 2), (2, 1)] {
+        let mut asymmetric = q;
+        asymmetric[(i, j)] += 1e-3;
+        assert!(
+            invalid(qp.solve(&asymmetric, &u, &[row], &lo, &hi)),
+            "asymmetric at {i},{j}"
+        );
+    }
+}
