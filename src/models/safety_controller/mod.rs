@@ -55,6 +55,8 @@ pub struct SafetyControllerModel {
     /// The Real inputs' value references when they are one consecutive block (as the table
     /// declares them): a batch of them in order is stored with one copy.
     input_block: Option<Range<usize>>,
+    /// The references of `input_block` in order, for a batch to be compared with at once.
+    block_references: Vec<u32>,
     /// Whether a communication step other than `dt` has been reported.
     step_warned: bool,
 }
@@ -81,10 +83,19 @@ impl SafetyControllerModel {
             initial,
             is_input_real: input_mask(&vr, values_len(&vr)),
             input_block: consecutive_block(&input_mask(&vr, values_len(&vr))),
+            block_references: Vec::new(),
             vr,
             last_invalid: None,
             step_warned: false,
-        })
+        }
+        .with_block_references())
+    }
+
+    /// `block_references` of `input_block`.
+    fn with_block_references(mut self) -> Self {
+        let block = self.input_block.clone().unwrap_or_default();
+        self.block_references = (block.start..block.end).map(|vr| vr as u32).collect();
+        self
     }
 
     fn read_inputs(&mut self) {
@@ -330,13 +341,10 @@ impl Model for SafetyControllerModel {
     fn store_leading_inputs(&mut self, vrs: &[u32], values: &[f64]) -> usize {
         let n = vrs.len().min(values.len());
         if let (Some(block), Some(&first)) = (&self.input_block, vrs.first()) {
-            // No early exit: the comparison runs as vector instructions.
-            let in_order = vrs[..n]
-                .iter()
-                .zip(0u32..)
-                .fold(true, |ok, (&vr, k)| ok & (vr == first.wrapping_add(k)));
             let start = first as usize;
-            if in_order && start >= block.start && start + n <= block.end {
+            // One comparison of the batch with the block's references from `first` on.
+            let in_order = || vrs[..n] == self.block_references[start - block.start..][..n];
+            if start >= block.start && start + n <= block.end && in_order() {
                 self.state.values.reals[start..start + n].copy_from_slice(&values[..n]);
                 return n;
             }
