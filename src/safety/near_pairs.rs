@@ -221,6 +221,8 @@ struct WalkerBounds {
 struct Best {
     ratio: f64,
     index: usize,
+    /// The pair of `index`, kept so that no integer division recovers it.
+    pair: PairIndex,
 }
 
 impl Best {
@@ -855,7 +857,7 @@ impl NearPairs {
                 let k = i * n_human + j;
                 if self.may_reach_zero[k] || self.lower_bounds[k] < dmin || self.exhaustive {
                     let contact = measure_pair(scene, settings, i, j);
-                    self.record(k, contact, &mut best);
+                    self.record(PairIndex { robot: i, human: j }, contact, &mut best);
                 }
             }
         }
@@ -866,8 +868,12 @@ impl NearPairs {
             .filter(|&k| k < self.contacts.len())
             .or_else(|| self.nearest_by_gap(scene, settings));
         if let Some(k) = seed.filter(|&k| !self.measured[k]) {
-            let contact = measure_pair(scene, settings, k / n_human, k % n_human);
-            self.record(k, contact, &mut best);
+            let pair = PairIndex {
+                robot: k / n_human,
+                human: k % n_human,
+            };
+            let contact = measure_pair(scene, settings, pair.robot, pair.human);
+            self.record(pair, contact, &mut best);
         }
         self.branch_and_bound(scene, settings, &mut best);
         self.critical = best;
@@ -932,19 +938,24 @@ impl NearPairs {
                 continue;
             }
             let contact = measure_pair(scene, settings, i, j);
-            self.record(k, contact, best);
+            self.record(PairIndex { robot: i, human: j }, contact, best);
         }
     }
 
-    /// Store the exact contact of pair `k` and keep the best.
-    fn record(&mut self, k: usize, contact: CapsuleContact, best: &mut Option<Best>) {
+    /// Store the exact contact of `pair` and keep the best.
+    fn record(&mut self, pair: PairIndex, contact: CapsuleContact, best: &mut Option<Best>) {
+        let k = pair.robot * self.n_human + pair.human;
         self.contacts[k] = contact;
         self.measured[k] = true;
-        let dmin = self.dmins[k % self.n_human];
-        self.below_dmin[k / self.n_human] |= contact.distance < dmin;
+        let dmin = self.dmins[pair.human];
+        self.below_dmin[pair.robot] |= contact.distance < dmin;
         let ratio = contact.distance / dmin;
         if best.is_none_or(|b| b.beaten_by(ratio, k)) {
-            *best = Some(Best { ratio, index: k });
+            *best = Some(Best {
+                ratio,
+                index: k,
+                pair,
+            });
         }
     }
 
@@ -964,10 +975,7 @@ impl NearPairs {
 
     /// The pair with the smallest `d / dmin` (eq. 6), the first in pair order on a tie.
     pub fn critical(&self, _settings: &SafetySettings) -> Option<PairIndex> {
-        self.critical.map(|b| PairIndex {
-            robot: b.index / self.n_human,
-            human: b.index % self.n_human,
-        })
+        self.critical.map(|b| b.pair)
     }
 
     /// [`Self::critical`] with its distance.
