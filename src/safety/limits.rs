@@ -625,6 +625,35 @@ fn sampled_posture(robot: &Robot, p: usize, rng: &mut SplitMix64) -> JointVector
 pub(super) mod tests {
     use super::*;
 
+    /// A map kept in place by `update` is the map `new` builds at every state, for both
+    /// kinds of robot (the torque robot's `M^-1` changes with the state, so a map left from
+    /// the last state would fail), and an acceleration robot's stays the identity.
+    #[test]
+    fn a_map_updated_in_place_is_the_map_of_its_state() {
+        let mut rng = SplitMix64::new(41);
+        for name in ["m16ib", "planar2"] {
+            let robot = Robot::builtin(name).unwrap();
+            let mut map = ControlMap::identity(robot.dof());
+            for _ in 0..200 {
+                let q = JointVector::from_fn(|j, _| {
+                    if j < robot.dof() {
+                        rng.uniform(-2.0, 2.0)
+                    } else {
+                        0.0
+                    }
+                });
+                let dq = q.map(|x| 0.5 * x);
+                assert!(map.update(&robot, &q, &dq));
+                let fresh = ControlMap::new(&robot, &q, &dq).unwrap();
+                assert_eq!((map.a, map.b), (fresh.a, fresh.b), "{name} at {q:?}");
+                assert_eq!(
+                    map.is_identity(),
+                    robot.input_kind() == InputKind::Acceleration
+                );
+            }
+        }
+    }
+
     /// Integrate `q'' = f(q, q', u)` with the torque held over `dt` (fine RK4): the truth.
     pub(in crate::safety) fn held_torque_end(
         robot: &Robot,
