@@ -390,9 +390,6 @@ pub(super) struct NormalGain {
 struct RobotMotion {
     /// Endpoint velocities and accelerations at `u = 0`.
     direction: SegmentDirection,
-    /// Turning rate `|vb - va| / |b - a|` of the axis, inflated against rounding (rad/s; 0
-    /// for a point).
-    turn: f64,
     /// What `u_ref` adds to the endpoint accelerations.
     input: EndpointInput,
 }
@@ -497,21 +494,28 @@ impl RowSources<'_> {
         // criterion; in pair order (robot-major), as the rows' order matters to the QP.
         let mut input = None;
         for robot in 0..self.scene.robot.len() {
-            let mut motion = None;
+            // Each computed at the first pair that needs it: a capsule whose pairs all fail
+            // the pre-test needs only its turning rate.
+            let (mut turn, mut motion) = (None, None);
             for &human in self.pairs.near_humans() {
                 let pair = PairIndex { robot, human };
                 if !self.pairs.may_need_row(pair) {
                     continue;
                 }
-                let input = input.get_or_insert_with(|| self.input_acceleration(u_ref));
-                let motion = motion.get_or_insert_with(|| self.robot_motion(robot, input));
-                if !self.may_meet_criterion(pair, motion) {
+                let turn = *turn.get_or_insert_with(|| self.axis_turn(robot));
+                if !self.may_meet_criterion(pair, turn) {
                     debug_assert!(
-                        !self.exact_meets_criterion(pair, motion, u_ref),
+                        {
+                            let input = self.input_acceleration(u_ref);
+                            let motion = self.robot_motion(robot, &input);
+                            !self.exact_meets_criterion(pair, &motion, u_ref)
+                        },
                         "pair {pair:?} skipped by its velocity floor meets the criterion"
                     );
                     continue;
                 }
+                let input = input.get_or_insert_with(|| self.input_acceleration(u_ref));
+                let motion = motion.get_or_insert_with(|| self.robot_motion(robot, input));
                 let terms = self.pair_terms(pair, motion);
                 let dev = terms.uncertainty;
                 let reactive = criterion.reactive() && terms.phi + dev.phi >= 0.0;
@@ -561,7 +565,7 @@ impl RowSources<'_> {
     /// `phi + h phi'` is below zero beyond its rounding (and phi below zero for criterion I);
     /// `true` with a velocity estimate (its worst case is not bounded here) and for the
     /// exhaustive reference.
-    fn may_meet_criterion(&self, pair: PairIndex, motion: &RobotMotion) -> bool {
+    fn may_meet_criterion(&self, pair: PairIndex, robot_turn: f64) -> bool {
         if self.settings.velocity_source == VelocitySource::Estimated || self.pairs.exhaustive() {
             return true;
         }
@@ -596,7 +600,7 @@ impl RowSources<'_> {
         let sliding = |turn: f64| 2.0 * closing * turn + ad * turn * turn;
         let velocities = match (s_free, t_free) {
             (true, true) => -velocity_rate_floor(contact, robot, human, &w),
-            (true, false) => sliding(motion.turn),
+            (true, false) => sliding(robot_turn),
             (false, true) => sliding(self.pairs.human_turn(j)),
             (false, false) => 0.0,
         };
@@ -774,15 +778,7 @@ impl RowSources<'_> {
     fn robot_motion(&self, robot: usize, input: &[JointVector; 2]) -> RobotMotion {
         let state = &self.scene.robot[robot];
         let [a_u, abs_a_u] = input;
-        let motion = &state.motion;
-        let length_sq = (motion.b - motion.a).norm_squared();
-        let turn = if length_sq > TOLERANCE * TOLERANCE {
-            ((motion.vb - motion.va).norm_squared() / length_sq).sqrt() * (1.0 + 1e-9)
-        } else {
-            0.0
-        };
         RobotMotion {
-            turn,
             direction: SegmentDirection {
                 rho_a: state.motion.va,
                 rho_b: state.motion.vb,
@@ -790,6 +786,18 @@ impl RowSources<'_> {
                 alpha_b: self.map.drift_acceleration(&state.bias_b, &state.jac_b),
             },
             input: EndpointInput::of(state, a_u, abs_a_u),
+        }
+    }
+
+    /// Turning rate `|vb - va| / |b - a|` of robot capsule `robot`'s axis (moved), inflated
+    /// against rounding (rad/s; 0 for a point).
+    fn axis_turn(&self, robot: usize) -> f64 {
+        let motion = &self.scene.robot[robot].motion;
+        let length_sq = (motion.b - motion.a).norm_squared();
+        if length_sq > TOLERANCE * TOLERANCE {
+            ((motion.vb - motion.va).norm_squared() / length_sq).sqrt() * (1.0 + 1e-9)
+        } else {
+            0.0
         }
     }
 
