@@ -286,7 +286,12 @@ impl<M: Model> FmuModel for M {
     }
 
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str)) {
-        for (category, text) in self.parts_mut().0.log.drain(..) {
+        let log = &mut self.parts_mut().0.log;
+        // Every FMI call drains; nearly always there is nothing (no drain to set up and drop).
+        if log.is_empty() {
+            return;
+        }
+        for (category, text) in log.drain(..) {
             sink(category, &text);
         }
     }

@@ -423,7 +423,12 @@ impl NearPairs {
         }
         self.look_ahead = settings.look_ahead();
         for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
-            *sphere = BoundingSphere::around(&r.capsule);
+            // BoundingSphere::around of the capsule, from the ball the scene keeps.
+            *sphere = BoundingSphere {
+                centre: r.midpoint,
+                radius: r.half_axis + r.capsule.radius,
+            };
+            debug_assert_eq!(sphere.radius, BoundingSphere::around(&r.capsule).radius);
         }
         self.robot_sphere = BoundingSphere::enclosing(&self.robot_spheres);
         (self.robot_speed, self.robot_accel) = (scene.robot_speed_bound, scene.robot_accel_bound);

@@ -15,6 +15,9 @@ use super::settings::{SafetySettings, VelocitySource};
 pub(super) struct RobotCapsuleState {
     /// World capsule.
     pub capsule: Capsule,
+    /// The ball around its segment: the midpoint (m) and half the axis length (m).
+    pub midpoint: Vec3,
+    pub half_axis: f64,
     /// Its endpoints and their velocities.
     pub motion: CapsuleMotion,
     /// Jacobian of endpoint `a`.
@@ -36,6 +39,8 @@ impl RobotCapsuleState {
     pub(super) fn at_rest() -> Self {
         Self {
             capsule: Capsule::sphere(Vec3::zeros(), 0.0),
+            midpoint: Vec3::zeros(),
+            half_axis: 0.0,
             motion: CapsuleMotion::default(),
             jac_a: PointJacobian::zeros(),
             jac_b: PointJacobian::zeros(),
@@ -126,6 +131,8 @@ impl Scene {
             let state = &mut self.robot[i];
             let (a, b) = (capsule.segment.a, capsule.segment.b);
             state.capsule = capsule;
+            let ball = Ball::around_segment(&a, &b);
+            (state.midpoint, state.half_axis) = (ball.centre, ball.radius);
             state.motion = CapsuleMotion {
                 a,
                 b,
@@ -312,8 +319,10 @@ fn whole_robot_bounds(
     let mut tip_first = robot.capsules_tip_first().iter().peekable();
     for k in (0..kin.dof).rev() {
         while let Some(&(_, i)) = tip_first.next_if(|&&(link, _)| link == k + 1) {
-            let segment = &capsules[i].capsule.segment;
-            let ball = Ball::around_segment(&segment.a, &segment.b);
+            let ball = Ball {
+                centre: capsules[i].midpoint,
+                radius: capsules[i].half_axis,
+            };
             moved = Some(moved.map_or(ball, |m| m.union(ball)));
         }
         let Some(ball) = moved else { continue };
