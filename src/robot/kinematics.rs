@@ -43,17 +43,29 @@ impl Kinematics {
 
 /// Translational Jacobian of the point `p` fixed in frame `link` (see [`super::Robot::point_jacobian`]).
 pub(crate) fn point_jacobian(kin: &Kinematics, link: usize, p: &Vec3) -> PointJacobian {
+    let mut jacobian = PointJacobian::zeros();
+    point_jacobian_into(kin, link, p, &mut jacobian);
+    jacobian
+}
+
+/// [`point_jacobian`] written into `jacobian` (no 192-byte value to copy out on the per-step
+/// path).
+pub(crate) fn point_jacobian_into(
+    kin: &Kinematics,
+    link: usize,
+    p: &Vec3,
+    jacobian: &mut PointJacobian,
+) {
     assert!(
         link <= kin.dof,
         "frame {link} beyond the {} joints",
         kin.dof
     );
-    let mut jacobian = PointJacobian::zeros();
+    jacobian.fill(0.0);
     for j in 0..link {
         let column = kin.joint_axis(j).cross(&(p - kin.joint_origin(j)));
         jacobian.set_column(j, &column);
     }
-    jacobian
 }
 
 /// Time derivative of [`point_jacobian`] along joint velocities `dq` (rad/s), same material point.

@@ -310,6 +310,17 @@ impl Robot {
         kinematics::point_jacobian(kin, link, p_world)
     }
 
+    /// [`Robot::point_jacobian`] written into `jacobian`.
+    pub fn point_jacobian_into(
+        &self,
+        kin: &Kinematics,
+        link: usize,
+        p_world: &Vec3,
+        jacobian: &mut PointJacobian,
+    ) {
+        kinematics::point_jacobian_into(kin, link, p_world, jacobian);
+    }
+
     /// Time derivative of [`Robot::point_jacobian`] for the same material point moving with joint
     /// speeds `dq` (rad/s). Panics if link > dof.
     pub fn point_jacobian_dot(

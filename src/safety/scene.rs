@@ -184,8 +184,8 @@ impl Scene {
         }
         state.moving = true;
         let (a, b) = (state.motion.a, state.motion.b);
-        state.jac_a = robot.point_jacobian(kin, link, &a);
-        state.jac_b = robot.point_jacobian(kin, link, &b);
+        robot.point_jacobian_into(kin, link, &a, &mut state.jac_a);
+        robot.point_jacobian_into(kin, link, &b, &mut state.jac_b);
         state.motion.va = state.jac_a * dq;
         state.motion.vb = state.jac_b * dq;
         self.robot_speed[i] = state.motion.va.norm().max(state.motion.vb.norm());
