@@ -276,11 +276,13 @@ impl Controller {
         if !valid {
             return;
         }
-        for (ends, h) in self.positions.chunks_exact_mut(2).zip(&inputs.human) {
-            (ends[0], ends[1]) = (h.a, h.b);
-        }
         let used = self.uses_estimate();
-        self.predictor.commit(&self.positions, used);
+        let fill = |positions: &mut [Vec3]| {
+            for (ends, h) in positions.chunks_exact_mut(2).zip(&inputs.human) {
+                (ends[0], ends[1]) = (h.a, h.b);
+            }
+        };
+        self.predictor.commit_with(used, &mut self.positions, fill);
         self.human_history
             .record(&self.scene.human, self.effective.dt);
     }

@@ -56,6 +56,27 @@ impl PredictorFeed {
             let _ = self.predictor.update(positions);
             return;
         }
+        self.hold_with(|slot| slot.copy_from_slice(positions));
+    }
+
+    /// [`Self::commit`] of the positions `fill` writes (one per tracked point, into
+    /// `scratch` when the estimate is `used`): while it is unused, straight into the ring.
+    pub fn commit_with(
+        &mut self,
+        used: bool,
+        scratch: &mut [Vec3],
+        fill: impl FnOnce(&mut [Vec3]),
+    ) {
+        if used {
+            fill(scratch);
+            self.commit(scratch, true);
+        } else {
+            self.hold_with(fill);
+        }
+    }
+
+    /// Hold the sample `fill` writes into the next ring slot, dropping the oldest when full.
+    fn hold_with(&mut self, fill: impl FnOnce(&mut [Vec3])) {
         let points = self.predictor.n_points();
         if self.held == PENDING_SAMPLES {
             self.oldest = (self.oldest + 1) % PENDING_SAMPLES;
@@ -63,7 +84,7 @@ impl PredictorFeed {
             self.dropped = true;
         }
         let slot = (self.oldest + self.held) % PENDING_SAMPLES;
-        self.pending[slot * points..(slot + 1) * points].copy_from_slice(positions);
+        fill(&mut self.pending[slot * points..(slot + 1) * points]);
         self.held += 1;
     }
 
