@@ -216,20 +216,19 @@ struct WalkerBounds {
     dmin_high: f64,
 }
 
-/// The pair with the smallest `d / dmin` found so far: ratio and flat index.
+/// The pair with the smallest `d / dmin` found so far, and that ratio.
 #[derive(Clone, Copy, Debug)]
 struct Best {
     ratio: f64,
-    index: usize,
-    /// The pair of `index`, kept so that no integer division recovers it.
     pair: PairIndex,
 }
 
 impl Best {
-    /// Whether `(ratio, index)` comes before this one (smaller ratio, then lower index, as
-    /// the first minimum of a scan in pair order).
-    fn beaten_by(&self, ratio: f64, index: usize) -> bool {
-        ratio < self.ratio || (ratio == self.ratio && index < self.index)
+    /// Whether `(ratio, pair)` comes before this one (smaller ratio, then earlier in pair
+    /// order, robot-major: the first minimum of a scan in pair order).
+    fn beaten_by(&self, ratio: f64, pair: PairIndex) -> bool {
+        let order = |p: PairIndex| (p.robot, p.human);
+        ratio < self.ratio || (ratio == self.ratio && order(pair) < order(self.pair))
     }
 }
 
@@ -867,16 +866,13 @@ impl NearPairs {
             }
         }
         // Seed: the last critical pair, else the human capsule nearest the robot's ball.
+        let n_robot = self.robot_spheres.len();
         let seed = self
             .critical
-            .map(|c| c.index)
-            .filter(|&k| k < self.contacts.len())
+            .map(|c| c.pair)
+            .filter(|p| p.robot < n_robot && p.human < n_human)
             .or_else(|| self.nearest_by_gap(scene, settings));
-        if let Some(k) = seed.filter(|&k| !self.measured[k]) {
-            let pair = PairIndex {
-                robot: k / n_human,
-                human: k % n_human,
-            };
+        if let Some(pair) = seed.filter(|p| !self.measured[p.robot * n_human + p.human]) {
             let contact = measure_pair(scene, settings, pair.robot, pair.human);
             self.record(pair, contact, &mut best);
         }
@@ -955,18 +951,14 @@ impl NearPairs {
         let dmin = self.dmins[pair.human];
         self.below_dmin[pair.robot] |= contact.distance < dmin;
         let ratio = contact.distance / dmin;
-        if best.is_none_or(|b| b.beaten_by(ratio, k)) {
-            *best = Some(Best {
-                ratio,
-                index: k,
-                pair,
-            });
+        if best.is_none_or(|b| b.beaten_by(ratio, pair)) {
+            *best = Some(Best { ratio, pair });
         }
     }
 
     /// The pair of the human capsule nearest the robot's ball (by gap over `dmin`) and the
     /// robot capsule nearest it, if any pair exists.
-    fn nearest_by_gap(&self, scene: &Scene, settings: &SafetySettings) -> Option<usize> {
+    fn nearest_by_gap(&self, scene: &Scene, settings: &SafetySettings) -> Option<PairIndex> {
         let bounds = |j: usize| self.human_bounds(j, scene, settings);
         let ratio = |j: usize| bounds(j).1 / self.dmins[j];
         let j = (0..self.n_human).min_by(|&x, &y| ratio(x).total_cmp(&ratio(y)))?;
@@ -975,7 +967,7 @@ impl NearPairs {
             let gap = |i: usize| self.robot_spheres[i].gap(human);
             gap(x).total_cmp(&gap(y))
         })?;
-        Some(i * self.n_human + j)
+        Some(PairIndex { robot: i, human: j })
     }
 
     /// The pair with the smallest `d / dmin` (eq. 6), the first in pair order on a tie.
@@ -1792,17 +1784,12 @@ mod tests {
             };
             let (closing, accel) = (robot.0 + share * most.speed, robot.1 + share * most.accel);
             let dmin = most.dmin * share.max(0.1);
+            let bound_at = |lb: f64| {
+                let (h, closing) = (settings.look_ahead(), Closing::at_most(closing));
+                reach_bound(&settings, h, lb, closing, accel, turn, dmin).bound
+            };
             let lb = limit * rng.uniform(1.0, 3.0);
-            let bound = reach_bound(
-                &settings,
-                settings.look_ahead(),
-                lb,
-                Closing::at_most(closing),
-                accel,
-                turn,
-                dmin,
-            )
-            .bound;
+            let bound = bound_at(lb);
             assert!(
                 bound < 0.0,
                 "bound {bound} at {lb} m beyond the limit {limit} m"
@@ -1811,16 +1798,7 @@ mod tests {
             if share == 1.0 && dmin == most.dmin && limit > NEAR_PAIR_FLOOR {
                 let root = (limit - 1e-9) / (1.0 + 1e-6);
                 let lb = root * (1.0 - 1e-3);
-                let bound = reach_bound(
-                    &settings,
-                    settings.look_ahead(),
-                    lb,
-                    Closing::at_most(closing),
-                    accel,
-                    turn,
-                    dmin,
-                )
-                .bound;
+                let bound = bound_at(lb);
                 assert!(
                     bound >= 0.0,
                     "bound {bound} at {lb} m inside the limit {limit} m"
