@@ -47,20 +47,9 @@ impl PredictorFeed {
         &self.predictor
     }
 
-    /// Commit one sample of every point (m): into the predictor when its estimate is `used`,
-    /// else into the ring, dropping the oldest held sample when full.
-    pub fn commit(&mut self, positions: &[Vec3], used: bool) {
-        if used {
-            self.catch_up();
-            // A rejected sample only means a gap in the history; the step itself stays valid.
-            let _ = self.predictor.update(positions);
-            return;
-        }
-        self.hold_with(|slot| slot.copy_from_slice(positions));
-    }
-
-    /// [`Self::commit`] of the positions `fill` writes (one per tracked point, into
-    /// `scratch` when the estimate is `used`): while it is unused, straight into the ring.
+    /// Commit one sample of every point (m), the positions `fill` writes: into the predictor
+    /// when its estimate is `used` (through `scratch`, one slot per point), else straight into
+    /// the ring, dropping the oldest held sample when full.
     pub fn commit_with(
         &mut self,
         used: bool,
@@ -69,7 +58,9 @@ impl PredictorFeed {
     ) {
         if used {
             fill(scratch);
-            self.commit(scratch, true);
+            self.catch_up();
+            // A rejected sample only means a gap in the history; the step itself stays valid.
+            let _ = self.predictor.update(scratch);
         } else {
             self.hold_with(fill);
         }
