@@ -43,9 +43,6 @@ use rows::{Metric, RowSet};
 /// URDF with 17 capsules and the 10-capsule human).
 pub const MAX_QP_ROWS: usize = 128;
 
-/// Relative asymmetry of `Q` above which the problem is rejected.
-const SYMMETRY_TOLERANCE: f64 = 1e-9;
-
 /// Which methods may solve a problem whose `u_ref` is infeasible.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum QpMethod {
@@ -339,7 +336,7 @@ impl SafeControlQp {
         hi: &JointVector,
     ) -> Result<(JointVector, QpPath, u32), QpError> {
         self.last_steps = 0;
-        self.validate_input(q, u_ref, rows, lo, hi)?;
+        self.validate_input(u_ref, rows, lo, hi)?;
         let metric = Metric::factor(q, self.n)?;
         let tol = self.settings.tolerance;
         self.rows.load(u_ref, rows, lo, hi, tol)?;
@@ -467,7 +464,6 @@ impl SafeControlQp {
 
     fn validate_input(
         &self,
-        q: &JointMatrix,
         u_ref: &JointVector,
         rows: &[LinearConstraint],
         lo: &JointVector,
@@ -498,7 +494,7 @@ impl SafeControlQp {
                 "a constraint row is not finite".into(),
             ));
         }
-        validate_symmetric(q, n)
+        Ok(())
     }
 
     /// `control` with the multipliers its solve left in `rows`, converted from unit rows to the
@@ -542,23 +538,6 @@ fn control(u_ref: &JointVector, du: &JointVector, n: usize) -> JointVector {
         u[j] = u_ref[j] + du[j];
     }
     u
-}
-
-/// An error unless the leading `n x n` block of `q` is finite and symmetric to
-/// [`SYMMETRY_TOLERANCE`] relative to its largest diagonal entry.
-fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
-    let scale = (0..n).map(|j| q[(j, j)].abs()).fold(0.0, f64::max);
-    for i in 0..n {
-        for j in 0..n {
-            let qij = q[(i, j)];
-            if !qij.is_finite() || (qij - q[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale {
-                return Err(QpError::InvalidProblem(
-                    "Q is not finite and symmetric".into(),
-                ));
-            }
-        }
-    }
-    Ok(())
 }
 
 #[cfg(test)]

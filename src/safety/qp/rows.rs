@@ -291,6 +291,26 @@ impl LeadingCholesky {
     }
 }
 
+/// Relative asymmetry of `Q` above which the problem is rejected.
+const SYMMETRY_TOLERANCE: f64 = 1e-9;
+
+/// An error unless the leading `n x n` block of `q` is finite and symmetric to
+/// [`SYMMETRY_TOLERANCE`] relative to its largest diagonal entry.
+fn validate_symmetric(q: &JointMatrix, n: usize) -> Result<(), QpError> {
+    let scale = (0..n).map(|j| q[(j, j)].abs()).fold(0.0, f64::max);
+    for i in 0..n {
+        for j in 0..n {
+            let qij = q[(i, j)];
+            if !qij.is_finite() || (qij - q[(j, i)]).abs() > SYMMETRY_TOLERANCE * scale {
+                return Err(QpError::InvalidProblem(
+                    "Q is not finite and symmetric".into(),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Factorised metric `Q` (leading `n x n` block, identity padding so the 8x8 factor exists).
 ///
 /// An exact identity block (the weight of an acceleration robot) is not factored: its
@@ -301,12 +321,15 @@ pub(super) struct Metric {
 }
 
 impl Metric {
-    /// Factors the leading `n x n` block of `q`; an error when it is not positive definite.
+    /// Factors the leading `n x n` block of `q`; an error when it is not finite, symmetric
+    /// and positive definite.
     pub(super) fn factor(q: &JointMatrix, n: usize) -> Result<Self, QpError> {
+        // An exact identity is finite and symmetric: only another weight needs the check.
         let identity = (0..n).all(|i| (0..n).all(|j| q[(i, j)] == if i == j { 1.0 } else { 0.0 }));
         if identity {
             return Ok(Metric { chol: None });
         }
+        validate_symmetric(q, n)?;
         let mut padded = JointMatrix::identity();
         padded
             .view_mut((0, 0), (n, n))
