@@ -293,7 +293,7 @@ impl Controller {
         if !self.prepare(inputs) {
             return None;
         }
-        self.pairs.critical_pair(&self.effective)
+        self.pairs.critical_pair()
     }
 
     /// Control map (into `map`), robot and human motion and the pair distances of a step;
@@ -351,7 +351,7 @@ impl Controller {
                 self.scene.refine_robot(&self.robot, kin, motion, i);
             }
         }
-        if let Some(critical) = self.pairs.critical(settings) {
+        if let Some(critical) = self.pairs.critical() {
             self.scene
                 .move_robot(&self.robot, kin, motion.0, critical.robot);
         }
@@ -397,7 +397,7 @@ impl Controller {
             history: &self.human_history,
             map,
         };
-        if let Some(critical) = self.pairs.critical(&self.effective) {
+        if let Some(critical) = self.pairs.critical() {
             sources.push_safety_rows(&inputs.u_ref, critical, &mut self.rows, &mut out);
         }
         if self.robot.input_kind() == InputKind::Torque {

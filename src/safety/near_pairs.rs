@@ -424,8 +424,8 @@ impl NearPairs {
         for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
             // BoundingSphere::around of the capsule, from the ball the scene keeps.
             *sphere = BoundingSphere {
-                centre: r.midpoint,
-                radius: r.half_axis + r.capsule.radius,
+                centre: r.segment_ball.centre,
+                radius: r.segment_ball.radius + r.capsule.radius,
             };
             debug_assert_eq!(sphere.radius, BoundingSphere::around(&r.capsule).radius);
         }
@@ -691,11 +691,7 @@ impl NearPairs {
             return Some(f64::INFINITY);
         }
         let human_accel = HUMAN_ACCELERATION_LIMIT * (1.0 + 1e-9);
-        let (closing, accel) = (self.robot_speed + speed, self.robot_accel + human_accel);
-        let turn = Turning {
-            rate: self.robot_turn + turn,
-            radii: self.robot_radius + radius,
-        };
+        let (closing, accel, turn) = self.against_robot(speed, human_accel, turn, radius);
         let h = self.look_ahead;
         let reach = reach_bound(
             settings,
@@ -713,6 +709,17 @@ impl NearPairs {
         }
     }
 
+    /// The closing speed (m/s), acceleration (m/s^2) and turning of a human capsule or walker
+    /// of these bounds (speed m/s, acceleration m/s^2, turning rad/s, radius m) against the
+    /// whole robot's bounds of the last [`Self::bound`].
+    fn against_robot(&self, speed: f64, accel: f64, turn: f64, radius: f64) -> (f64, f64, Turning) {
+        let turn = Turning {
+            rate: self.robot_turn + turn,
+            radii: self.robot_radius + radius,
+        };
+        (self.robot_speed + speed, self.robot_accel + accel, turn)
+    }
+
     /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
     /// could be within its `dmin` of it.
     fn mark_if_near(
@@ -725,12 +732,12 @@ impl NearPairs {
         let gap = self.human_gaps[j];
         // phi is monotone in the bounds, so a group that cannot reach zero has no pair that
         // can.
-        let closing = self.robot_speed + scene.human_speed[j];
-        let accel = self.robot_accel + history.peak_acceleration(j);
-        let turn = Turning {
-            rate: self.robot_turn + self.human_turns[j],
-            radii: self.robot_radius + settings.human_radius[j],
-        };
+        let (closing, accel, turn) = self.against_robot(
+            scene.human_speed[j],
+            history.peak_acceleration(j),
+            self.human_turns[j],
+            settings.human_radius[j],
+        );
         let (dmin, h) = (self.dmins[j], self.look_ahead);
         let reaches = self.exhaustive
             || phi_could_reach_zero(
@@ -971,13 +978,13 @@ impl NearPairs {
     }
 
     /// The pair with the smallest `d / dmin` (eq. 6), the first in pair order on a tie.
-    pub fn critical(&self, _settings: &SafetySettings) -> Option<PairIndex> {
+    pub fn critical(&self) -> Option<PairIndex> {
         self.critical.map(|b| b.pair)
     }
 
     /// [`Self::critical`] with its distance.
-    pub fn critical_pair(&self, settings: &SafetySettings) -> Option<CriticalPair> {
-        self.critical(settings).map(|pair| CriticalPair {
+    pub fn critical_pair(&self) -> Option<CriticalPair> {
+        self.critical().map(|pair| CriticalPair {
             robot: pair.robot,
             human: pair.human,
             distance: self.contact(pair).distance,

@@ -15,9 +15,8 @@ use super::settings::{SafetySettings, VelocitySource};
 pub(super) struct RobotCapsuleState {
     /// World capsule.
     pub capsule: Capsule,
-    /// The ball around its segment: the midpoint (m) and half the axis length (m).
-    pub midpoint: Vec3,
-    pub half_axis: f64,
+    /// The ball around its segment (centred at the midpoint, half the axis length).
+    pub segment_ball: Ball,
     /// Its endpoints and their velocities.
     pub motion: CapsuleMotion,
     /// Jacobian of endpoint `a`.
@@ -39,8 +38,10 @@ impl RobotCapsuleState {
     pub(super) fn at_rest() -> Self {
         Self {
             capsule: Capsule::sphere(Vec3::zeros(), 0.0),
-            midpoint: Vec3::zeros(),
-            half_axis: 0.0,
+            segment_ball: Ball {
+                centre: Vec3::zeros(),
+                radius: 0.0,
+            },
             motion: CapsuleMotion::default(),
             jac_a: PointJacobian::zeros(),
             jac_b: PointJacobian::zeros(),
@@ -131,8 +132,7 @@ impl Scene {
             let state = &mut self.robot[i];
             let (a, b) = (capsule.segment.a, capsule.segment.b);
             state.capsule = capsule;
-            let ball = Ball::around_segment(&a, &b);
-            (state.midpoint, state.half_axis) = (ball.centre, ball.radius);
+            state.segment_ball = Ball::around_segment(&a, &b);
             state.motion = CapsuleMotion {
                 a,
                 b,
@@ -268,9 +268,9 @@ const REACH_SLACK: f64 = 1e-9;
 
 /// A ball: centre and radius (m).
 #[derive(Clone, Copy, Debug)]
-struct Ball {
-    centre: Vec3,
-    radius: f64,
+pub(super) struct Ball {
+    pub centre: Vec3,
+    pub radius: f64,
 }
 
 impl Ball {
@@ -319,10 +319,7 @@ fn whole_robot_bounds(
     let mut tip_first = robot.capsules_tip_first().iter().peekable();
     for k in (0..kin.dof).rev() {
         while let Some(&(_, i)) = tip_first.next_if(|&&(link, _)| link == k + 1) {
-            let ball = Ball {
-                centre: capsules[i].midpoint,
-                radius: capsules[i].half_axis,
-            };
+            let ball = capsules[i].segment_ball;
             moved = Some(moved.map_or(ball, |m| m.union(ball)));
         }
         let Some(ball) = moved else { continue };
