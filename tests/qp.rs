@@ -803,23 +803,33 @@ fn a_zero_step_cap_is_rejected() {
     ));
 }
 
-/// The branch-free checks of the QP's inputs reject every non-finite entry of `Q`'s leading
-/// block and of a row (each position, each of NaN, +inf and -inf, also in a row after
-/// finite ones) and an asymmetry in either triangle, and pass the same problems when finite
-/// and symmetric; entries past the joints are not looked at.
+/// The QP's input checks reject every non-finite entry of `Q`'s leading block and of a row
+/// (each position, each of NaN, +inf and -inf, also in a row after finite ones) and an
+/// asymmetry in either triangle, and pass the same problems when finite and symmetric;
+/// entries past the joints are not looked at. Both for a general weight and for the exact
+/// identity (an acceleration robot's), whose factorisation skips the symmetry check: an
+/// identity with one entry broken is no identity.
 #[test]
 fn every_non_finite_or_asymmetric_entry_is_rejected() {
     let n = 4;
+    let mut general = JointMatrix::identity();
+    for i in 0..n {
+        for j in 0..i {
+            general[(i, j)] = 0.1 * (i + j) as f64;
+            general[(j, i)] = general[(i, j)];
+        }
+    }
+    for q in [general, JointMatrix::identity()] {
+        assert_invalid_entries_rejected(&q, n);
+    }
+}
+
+/// [`every_non_finite_or_asymmetric_entry_is_rejected`] for the valid weight `q`.
+fn assert_invalid_entries_rejected(q: &JointMatrix, n: usize) {
     let mut qp = SafeControlQp::new(n, 3, QpSettings::default()).unwrap();
     let (lo, hi) = (JointVector::repeat(-1.0), JointVector::repeat(1.0));
     let u = JointVector::zeros();
-    let mut q = JointMatrix::identity();
-    for i in 0..n {
-        for j in 0..i {
-            q[(i, j)] = 0.1 * (i + j) as f64;
-            q[(j, i)] = q[(i, j)];
-        }
-    }
+    let q = *q;
     let row = LinearConstraint::new(JointVector::from_fn(|j, _| 1.0 - 0.3 * j as f64), 2.0);
     let invalid = |r: Result<_, QpError>| matches!(r, Err(QpError::InvalidProblem(_)));
     assert!(qp.solve(&q, &u, &[row, row], &lo, &hi).is_ok());
