@@ -677,6 +677,8 @@ struct Loop {
     scalars: Vec<u32>,
     status: u32,
     task_progress: u32,
+    /// Digest of every step's controller inputs and outputs (exact bits), for `CLOSED_LOOP_TRACE`.
+    trace: OutputTrace,
 }
 
 impl Loop {
@@ -709,6 +711,7 @@ impl Loop {
             base_dq: baseline.vrs("dq", n),
             base_u_ref: baseline.vrs("u_ref", n),
             task_progress,
+            trace: OutputTrace::default(),
             controller,
             plant,
             baseline,
@@ -839,7 +842,57 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
         report.steps += 1;
     }
     report.resume_time = resume_time(&records, scenario.track.left_at, dt);
+    wired.trace.write(subject.name(), sampling);
     report
+}
+
+/// `CLOSED_LOOP_TRACE=<file>`: one line per run (robot, dt, step, digest of the first step's
+/// inputs, digest of every step's inputs and outputs, bit for bit) appended to the file, so
+/// two builds of the controller can be compared on every closed loop the tests run (sort the
+/// file first: runs finish in any order).
+#[derive(Default)]
+struct OutputTrace {
+    first: Option<u64>,
+    digest: u64,
+    steps: usize,
+}
+
+impl OutputTrace {
+    fn mix(hash: u64, bits: u64) -> u64 {
+        (hash ^ bits).wrapping_mul(0x0000_0100_0000_01b3)
+    }
+
+    fn record(&mut self, vectors: &[&JointVector], scalars: &[f64], status: i32) {
+        let mut hash = 0xcbf2_9ce4_8422_2325;
+        for x in vectors.iter().flat_map(|v| v.iter()).chain(scalars) {
+            hash = Self::mix(hash, x.to_bits());
+        }
+        hash = Self::mix(hash, status as u64);
+        self.first.get_or_insert(hash);
+        self.digest = Self::mix(self.digest.rotate_left(7), hash);
+        self.steps += 1;
+    }
+
+    fn write(&self, robot: &str, sampling: Sampling) {
+        let Some(path) = std::env::var_os("CLOSED_LOOP_TRACE") else {
+            return;
+        };
+        use std::io::Write;
+        let line = format!(
+            "{robot} dt={} step={} first={:016x} steps={} digest={:016x}\n",
+            sampling.dt,
+            sampling.step,
+            self.first.unwrap_or(0),
+            self.steps,
+            self.digest
+        );
+        let mut file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .expect("trace file opens");
+        file.write_all(line.as_bytes()).expect("trace written");
+    }
 }
 
 /// Baseline output (or the test's own PD) for the current state.
@@ -892,6 +945,7 @@ fn control(
     c.get(&wired.scalars, &mut scalars);
     let status = c.model.get_integer(wired.status).expect("status");
     let finite = u.iter().chain(scalars.iter()).all(|x| x.is_finite());
+    wired.trace.record(&[q, dq, u_ref, &u], &scalars, status);
     // A non-finite control would poison the plant; the referee has counted it already.
     if !finite {
         u = JointVector::zeros();
