@@ -1,130 +1,154 @@
-//! The safe stop (status 3 and 4): brake within the input bounds and report the index as at
-//! contact.
+//! The brakes: what a step falls back to when no safe control is found (status 3), when its
+//! input is invalid (status 4), and what the no-approach rows are loosened to keep. One
+//! ordered list, [`SAFE_STOP_BRAKES`]; the first brake that answers is applied.
 
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
+use crate::robot::{JointMatrix, JointVector, Robot, MAX_DOF};
 
-use super::io::{ControllerOutputs, Status};
-use super::limits::{ControlMap, InputBox};
+use super::control_map::{ControlMap, Dynamics, InputBox};
 use super::qp::{LinearConstraint, SafeControlQp};
 use super::relaxation::answer_keeps;
-use super::settings::SafetySettings;
 use super::validation::JOINT_SPEED_FACTOR;
 
-/// The hard constraints of a step that the brake must keep: the joint-limit and no-approach
-/// rows and the input box (tightened by the joint limits for an acceleration robot).
+/// One way to brake, as a safe stop tries them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Brake {
+    /// The no-approach rows' braking reference, known to keep every hard row and the box and
+    /// to speed no joint up: applied without a solve.
+    Reference,
+    /// The input closest to full braking (in the inertia metric) that keeps every hard row
+    /// and the box: one bounded QP solve.
+    HardRows,
+    /// The same keeping the joint-limit rows alone (a no-approach row can contradict a joint
+    /// that comes back from past its limit); tried only when there are other hard rows.
+    JointLimitRows,
+    /// The braking acceleration clamped into the single-joint rows' ranges, in closed form:
+    /// no iteration, always answers ([`closed_form_brake`]).
+    ClosedForm,
+}
+
+/// The brakes of a safe stop, in the order they are tried.
+pub const SAFE_STOP_BRAKES: [Brake; 4] = [
+    Brake::Reference,
+    Brake::HardRows,
+    Brake::JointLimitRows,
+    Brake::ClosedForm,
+];
+
+/// The hard constraints of a step that a brake must keep: the hard rows and the input box
+/// (tightened by the joint limits for an acceleration robot).
 #[derive(Clone, Copy)]
 pub(super) struct HardRows<'a> {
-    /// Rows `a^T u <= b` that are never relaxed.
+    /// Every hard row `a^T u <= b` (never relaxed): joint limits, then no-approach rows.
     pub rows: &'a [LinearConstraint],
-    /// How many of `rows`, at their start, are joint-limit rows: where the rows contradict
-    /// each other, these are kept and the others (no-approach) given up.
-    pub joint_rows: usize,
+    /// The joint-limit rows among them: where the rows contradict each other, these are
+    /// kept and the others given up.
+    pub joint_limits: &'a [LinearConstraint],
     /// The input box of the step.
     pub bounds: &'a InputBox,
-    /// A braking input known to keep every row and the box and to speed no joint up (the
-    /// no-approach rows' braking reference): the brake then, without a solve.
-    pub keeps_all: Option<JointVector>,
+    /// The no-approach rows' braking reference ([`Brake::Reference`]), where known.
+    pub reference: Option<JointVector>,
 }
 
-/// The outputs of a safe stop with `status`: the braking input (the one closest to braking
-/// that keeps `hard`, where given and met) and, since no pair is evaluated, the index of a
-/// pair at contact (no NaN reaches an output).
-pub(super) fn safe_stop(
+/// The joint speeds a brake brakes from: `dq` clamped to the physical range that input
+/// validation accepts (a faster joint is braked as from that speed, with the full input
+/// anyway); `None` where the state or `dt` is not finite (then the brake is zero).
+pub(super) fn brakeable_speeds(
     robot: &Robot,
-    settings: &SafetySettings,
     q: &JointVector,
     dq: &JointVector,
-    qp: &mut SafeControlQp,
-    status: Status,
-    hard: Option<HardRows>,
-) -> ControllerOutputs {
-    let u = brake(robot, q, dq, settings.dt, qp, hard);
-    let dmin = (0..settings.human_radius.len())
-        .map(|j| settings.capsule_dmin(j))
-        .fold(0.0, f64::max);
-    ControllerOutputs {
-        u,
-        phi: dmin * dmin * (1.0 + settings.gamma),
-        d: 0.0,
-        d_dot: 0.0,
-        active: true,
-        critical_robot: 0,
-        critical_human: 0,
-        status,
+    dt: f64,
+) -> Option<JointVector> {
+    let n = robot.dof();
+    let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
+    if !(finite && dt > 0.0 && dt.is_finite()) {
+        return None;
     }
+    let dq_max = robot.dq_max();
+    Some(dq.zip_map(&dq_max, |v, m| {
+        let bound = JOINT_SPEED_FACTOR * m;
+        v.clamp(-bound, bound)
+    }))
 }
 
-/// Safe stop: the input that brings the joints to rest within one sample as far as the input
-/// bounds allow; zero where the state is not finite. For a torque robot the bounded torque is
-/// the one whose acceleration is closest to the braking one in the inertia metric (a small QP):
-/// clamping joint by joint would let the coupling speed up another joint. With `hard` rows the
-/// brake is the input closest to that one which keeps them (a plain brake can still close on a
-/// human inside dmin, or run a joint past its limit).
-///
-/// Bounded: one QP solve of the dual active set within its step cap (no interior point). Should
-/// it fail (cap reached, no input keeps every hard row, or an answer that breaks one), the closed form of
-/// [`closed_form_brake`]: no iteration at all.
-///
-/// Finite by construction: the speeds are first clamped to the physical range that input
-/// validation accepts (a faster joint is braked as from that speed, with the full input
-/// anyway), and any non-finite component left is replaced by zero, within the input box.
-pub(super) fn brake(
+/// The brake of a state whose inputs were not validated (status 4): within the robot's box,
+/// from its own dynamics at the clamped speeds; zero where the state is not finite or the
+/// mass matrix is singular.
+pub(super) fn unvalidated_brake(
     robot: &Robot,
     q: &JointVector,
     dq: &JointVector,
     dt: f64,
     qp: &mut SafeControlQp,
-    hard: Option<HardRows>,
 ) -> JointVector {
-    let n = robot.dof();
-    let finite = (0..n).all(|j| q[j].is_finite() && dq[j].is_finite());
-    if !(finite && dt > 0.0 && dt.is_finite()) {
+    let Some(dq) = brakeable_speeds(robot, q, dq, dt) else {
         return JointVector::zeros();
+    };
+    match Dynamics::at(robot, q, &dq) {
+        Some(dynamics) => brake(&dynamics, &dq, dt, qp, None, robot).0,
+        None => JointVector::zeros(),
     }
-    let dq_max = robot.dq_max();
-    let dq = dq.zip_map(&dq_max, |v, m| {
-        let bound = JOINT_SPEED_FACTOR * m;
-        v.clamp(-bound, bound)
-    });
+}
+
+/// Safe stop: the input that brings the joints to rest within one sample as far as the input
+/// bounds allow, the first of [`SAFE_STOP_BRAKES`] that answers (and which one). For a torque
+/// robot the bounded torque is the one whose acceleration is closest to the braking one in
+/// the inertia metric (a small QP): clamping joint by joint would let the coupling speed up
+/// another joint. With `hard` rows the brake is the input closest to that one which keeps
+/// them (a plain brake can still close on a human inside dmin, or run a joint past its
+/// limit). Bounded: at most two QP solves within their step cap, then the closed form. `dq`
+/// comes from [`brakeable_speeds`]; `dynamics` are the state's. Finite: a non-finite
+/// component left is replaced by zero, within the input box.
+pub(super) fn brake(
+    dynamics: &Dynamics,
+    dq: &JointVector,
+    dt: f64,
+    qp: &mut SafeControlQp,
+    hard: Option<HardRows>,
+    robot: &Robot,
+) -> (JointVector, Brake) {
     let accel = -dq / dt;
     let robot_box = InputBox::of(robot);
     let bounds = hard.map_or(&robot_box, |h| h.bounds);
-    let clamped =
-        |wanted: JointVector| wanted.zip_zip_map(&bounds.lo, &bounds.hi, |w, l, h| w.clamp(l, h));
-    // The braking input, the metric in which another input is closest to it, and the input
-    // per unit acceleration (`u = M (q'' - b)`).
-    let (Some(map), Some(inertia)) = (
-        ControlMap::new(robot, q, &dq),
-        input_per_acceleration(robot, q),
-    ) else {
-        return JointVector::zeros();
-    };
+    let (map, inertia) = (&dynamics.map, &dynamics.inertia);
     let wanted = inertia * (accel - map.b);
     let rows = hard.map_or(&[][..], |h| h.rows);
-    // Joint limits first: a brake that keeps every row, else one that keeps the joint-limit
-    // rows (a no-approach row can contradict a joint coming back from past its limit).
-    let joint_rows = &rows[..hard.map_or(0, |h| h.joint_rows.min(rows.len()))];
+    let joint_limits = hard.map_or(&[][..], |h| h.joint_limits);
     let mut solve = |rows: &[LinearConstraint]| {
         qp.solve_control(&map.a, &wanted, rows, &bounds.lo, &bounds.hi)
             .ok()
             .map(|solution| solution.u)
             .filter(|u| answer_keeps(u, rows, bounds))
     };
-    // An acceleration robot has its joint limits in the box: its rows are all no-approach,
-    // and it brakes as before (the closed form on them).
-    let fewer = !joint_rows.is_empty() && joint_rows.len() < rows.len();
-    let last_rows = if joint_rows.is_empty() {
-        rows
-    } else {
-        joint_rows
-    };
-    let u = hard
-        .and_then(|h| h.keeps_all)
-        .or_else(|| solve(rows))
-        .or_else(|| fewer.then(|| solve(joint_rows)).flatten())
-        .unwrap_or_else(|| closed_form_brake(&accel, &map, &inertia, last_rows, bounds));
+    let mut braked = None;
+    for brake in SAFE_STOP_BRAKES {
+        braked = match brake {
+            Brake::Reference => hard.and_then(|h| h.reference),
+            Brake::HardRows => solve(rows),
+            // An acceleration robot has its joint limits in the box: its rows are all
+            // no-approach, and the closed form takes them.
+            Brake::JointLimitRows => {
+                let fewer = !joint_limits.is_empty() && joint_limits.len() < rows.len();
+                fewer.then(|| solve(joint_limits)).flatten()
+            }
+            Brake::ClosedForm => {
+                let last = if joint_limits.is_empty() {
+                    rows
+                } else {
+                    joint_limits
+                };
+                Some(closed_form_brake(&accel, map, inertia, last, bounds))
+            }
+        }
+        .map(|u| (u, brake));
+        if braked.is_some() {
+            break;
+        }
+    }
+    let (u, by) = braked.expect("the closed form always answers");
     // Guard: clamp propagates NaN, and a QP fed extreme numbers could answer one.
-    clamped(u.map(|x| if x.is_finite() { x } else { 0.0 }))
+    let finite = u.map(|x| if x.is_finite() { x } else { 0.0 });
+    let clamped = finite.zip_zip_map(&bounds.lo, &bounds.hi, |w, l, h| w.clamp(l, h));
+    (clamped, by)
 }
 
 /// The input that slows every joint in proportion, `q'' = -lambda dq`, with the largest
@@ -134,15 +158,13 @@ pub(super) fn brake(
 /// clamped joint by joint can turn a sideways motion into an approach. `None` when no
 /// `lambda` keeps them, or the mass matrix cannot be computed.
 pub(super) fn proportional_brake(
-    robot: &Robot,
-    q: &JointVector,
+    dynamics: &Dynamics,
     dq: &JointVector,
     dt: f64,
-    map: &ControlMap,
     rows: &[LinearConstraint],
     bounds: &InputBox,
 ) -> Option<JointVector> {
-    let inertia = input_per_acceleration(robot, q)?;
+    let (map, inertia) = (&dynamics.map, &dynamics.inertia);
     // u(lambda) = base + lambda slope, from q'' = A u + b.
     let base = -(inertia * map.b);
     let slope = -(inertia * dq);
@@ -150,7 +172,7 @@ pub(super) fn proportional_brake(
         lo: 0.0,
         hi: 1.0 / dt,
     };
-    for j in 0..robot.dof() {
+    for j in 0..map.dof() {
         range.keep(base[j], slope[j], bounds.hi[j]);
         range.keep(-base[j], -slope[j], -bounds.lo[j]);
     }
@@ -191,13 +213,29 @@ impl LambdaRange {
     }
 }
 
-/// `M(q)` for a torque robot, the identity for an acceleration robot: the input per unit
-/// joint acceleration. `None` when the mass matrix cannot be computed.
-fn input_per_acceleration(robot: &Robot, q: &JointVector) -> Option<JointMatrix> {
-    match robot.input_kind() {
-        InputKind::Acceleration => Some(JointMatrix::identity()),
-        InputKind::Torque => robot.mass_matrix(q).ok(),
-    }
+/// The joint accelerations in `bounds` that minimise `a^T q''` among those that speed no
+/// joint up over the sample (`|dq + q'' dt| <= |dq|`, a joint at rest held); where the box
+/// leaves no such acceleration (a joint returning from past its limit), the box's nearest.
+pub(super) fn braking_corner(
+    a: &JointVector,
+    dq: &JointVector,
+    dt: f64,
+    bounds: &InputBox,
+) -> JointVector {
+    JointVector::from_fn(|j, _| {
+        let full = -2.0 * dq[j] / dt;
+        let (lo, hi) = (
+            full.min(0.0).max(bounds.lo[j]),
+            full.max(0.0).min(bounds.hi[j]),
+        );
+        if lo > hi {
+            0.0f64.clamp(bounds.lo[j], bounds.hi[j])
+        } else if a[j] > 0.0 {
+            lo
+        } else {
+            hi
+        }
+    })
 }
 
 /// Relative size below which an entry of a hard row, written in joint accelerations, counts
@@ -280,9 +318,10 @@ fn single_joint_acceleration_ranges(
 mod tests {
     use super::*;
     use crate::math::SplitMix64;
-    use crate::safety::constraint_rows::RowSet;
-    use crate::safety::limits::JointLimits;
+    use crate::robot::InputKind;
+    use crate::safety::joint_limits::JointLimits;
     use crate::safety::qp::QpSettings;
+    use crate::safety::row_set::{RowKind, RowSet};
 
     /// planar2's joint-limit rows at a random state within its limits: the closed-form brake
     /// finds both rows of every joint, and wherever its input is in the box it keeps every row
@@ -303,7 +342,7 @@ mod tests {
                 dq[j] = rng.uniform(-robot.dq_max()[j], robot.dq_max()[j]) * 0.5;
             }
             let map = ControlMap::new(&robot, &q, &dq).unwrap();
-            let inertia = input_per_acceleration(&robot, &q).unwrap();
+            let inertia = Dynamics::at(&robot, &q, &dq).unwrap().inertia;
             let mut rows = RowSet::with_capacity(0, 4 * n, (0, 0));
             limits.push_rows(&q, &dq, dt, &map, &mut rows);
             let (lo, hi) = single_joint_acceleration_ranges(&map, &inertia, rows.rows());
@@ -353,19 +392,26 @@ mod tests {
             let joint_rows = rows.rows().len();
             // No approach: joint 1's acceleration at most 1 rad/s^2.
             let a_row: JointVector = map.a.row(0).transpose();
-            rows.push_limit(LinearConstraint {
-                a: a_row,
-                b: 1.0 - map.b[0],
-            });
+            rows.push_hard(
+                RowKind::NoApproach,
+                LinearConstraint {
+                    a: a_row,
+                    b: 1.0 - map.b[0],
+                },
+            );
             let hard = HardRows {
                 rows: rows.rows(),
-                joint_rows,
+                joint_limits: &rows.rows()[..joint_rows],
                 bounds: &bounds,
-                keeps_all: None,
+                reference: None,
             };
-            let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
-            let (_, dq_end) = crate::safety::limits::tests::held_torque_end(&robot, q, dq, &u, dt);
-            let decel = crate::safety::limits::braking_limits(&robot).unwrap().decel[0];
+            let dynamics = Dynamics::at(&robot, &q, &dq).unwrap();
+            let (u, _) = brake(&dynamics, &dq, dt, &mut qp, Some(hard), &robot);
+            let (_, dq_end) =
+                crate::safety::joint_limits::tests::held_torque_end(&robot, q, dq, &u, dt);
+            let decel = crate::safety::braking_limits::braking_limits(&robot)
+                .unwrap()
+                .decel[0];
             assert!(
                 dq_end[0] - dq[0] >= 0.5 * decel * dt,
                 "joint 1 does not turn back: {} -> {}",
@@ -404,7 +450,8 @@ mod tests {
                     limits.tighten_box(&q, &dq, dt, &mut bounds);
                 }
                 let rows = rows.rows();
-                let Some(u) = proportional_brake(&robot, &q, &dq, dt, &map, rows, &bounds) else {
+                let dynamics = Dynamics::at(&robot, &q, &dq).unwrap();
+                let Some(u) = proportional_brake(&dynamics, &dq, dt, rows, &bounds) else {
                     continue;
                 };
                 found += 1;
@@ -428,7 +475,7 @@ mod tests {
                 assert!(keeps(&u), "{name}: the brake leaves its bounds");
                 // One percent more braking: past the bounds, unless already a stop.
                 if lambda < 0.99 / dt {
-                    let inertia = input_per_acceleration(&robot, &q).unwrap();
+                    let inertia = Dynamics::at(&robot, &q, &dq).unwrap().inertia;
                     let harder = inertia * (-dq * (lambda * 1.01 + 1e-6) - map.b);
                     assert!(
                         !keeps(&harder),
@@ -457,22 +504,18 @@ mod tests {
         limits.push_rows(&q, &dq, dt, &map, &mut rows);
         let hard = HardRows {
             rows: rows.rows(),
-            joint_rows: rows.rows().len(),
+            joint_limits: rows.rows(),
             bounds: &bounds,
-            keeps_all: None,
+            reference: None,
         };
-        let u = brake(&robot, &q, &dq, dt, &mut qp, Some(hard));
-        let inertia = input_per_acceleration(&robot, &q).unwrap();
+        let dynamics = Dynamics::at(&robot, &q, &dq).unwrap();
+        let (u, by) = brake(&dynamics, &dq, dt, &mut qp, Some(hard), &robot);
+        assert_eq!(by, Brake::ClosedForm);
+        let inertia = Dynamics::at(&robot, &q, &dq).unwrap().inertia;
         let closed = closed_form_brake(&(-dq / dt), &map, &inertia, rows.rows(), &bounds)
             .zip_zip_map(&bounds.lo, &bounds.hi, |u, l, h| u.clamp(l, h));
-        let uncapped = brake(
-            &robot,
-            &q,
-            &dq,
-            dt,
-            &mut SafeControlQp::new(robot.dof(), 8, QpSettings::default()).unwrap(),
-            Some(hard),
-        );
+        let mut exact = SafeControlQp::new(robot.dof(), 8, QpSettings::default()).unwrap();
+        let (uncapped, _) = brake(&dynamics, &dq, dt, &mut exact, Some(hard), &robot);
         assert!((0..2).all(|j| bounds.lo[j] <= u[j] && u[j] <= bounds.hi[j]));
         // The capped QP gave up: the closed form, clamped into the box, unlike the exact brake.
         assert_eq!(u, closed);

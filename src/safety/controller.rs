@@ -1,66 +1,77 @@
 //! The safety controller: configured once, then `step(inputs) -> outputs` without allocating.
 //!
-//! One step: validate the inputs, move the robot and human capsules, find the near pairs and
-//! the critical one, write their safety rows and the joint limits, and solve with the
-//! relaxation ladder; brake where that fails.
+//! One step runs five stages, each reading only the previous stages' output and the constant
+//! model (see docs/safety-step.md): [`Frame`] (validated inputs, kinematics, dynamics), the
+//! pair search (near pairs, their distances and the critical pair), [`Assembly::assemble`]
+//! (the QP problem, rows by kind), [`Assembly::decide`] (the first of
+//! [`ATTEMPTS`](super::decide::ATTEMPTS) that answers) and [`report`] (the outputs). What
+//! carries over between samples is the [`Memory`].
 
-use serde::{Deserialize, Serialize};
+use crate::robot::{InputKind, JointVector, Robot};
 
-use crate::geometry::Vec3;
-use crate::predict::{HumanPredictor, PredictorSettings};
-use crate::robot::{InputKind, JointVector, Kinematics, Robot};
-
-use super::braking::{brake, proportional_brake, safe_stop, HardRows};
-use super::constraint_rows::{RowSet, RowSources, NO_APPROACH_SLACK};
-use super::human_history::HumanHistory;
+use super::assemble::{Assembly, BrakingReference, Problem};
+use super::braking::unvalidated_brake;
+use super::control_map::InputBox;
+use super::frame::{Frame, StopReason};
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
-use super::limits::{ControlMap, InputBox, JointLimits};
+use super::joint_limits::JointLimits;
+use super::memory::Memory;
 use super::near_pairs::{CriticalPair, NearPairs};
-use super::predictor_feed::PredictorFeed;
-use super::qp::{QpPath, QpSettings, SafeControlQp, MAX_QP_ROWS};
-use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SafeControl, SolveRecord};
+use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
+use super::relaxation::SolveRecord;
+use super::report::{report, stop_outputs};
+use super::row_set::RowSet;
+use super::safety_rows::RowSources;
 use super::scene::Scene;
 use super::settings::{SafetySettings, VelocitySource};
 use super::validation::validate;
 use super::ControllerError;
 
-/// What the controller carries from one step to the next.
-#[derive(Serialize, Deserialize)]
-struct SavedState {
-    predictor: PredictorFeed,
-    human_history: HumanHistory,
+/// What stays fixed for a controller's life: the robot and its joint limits with their
+/// one-time braking characterisation (shared by a rebuilt controller of the same robot).
+#[derive(Clone)]
+pub struct ControllerModel {
+    robot: Robot,
+    limits: JointLimits,
+}
+
+impl ControllerModel {
+    /// The model of `robot`: its braking characterisation over sampled postures, done once.
+    pub fn new(robot: Robot) -> Result<Self, ControllerError> {
+        let limits = JointLimits::of(&robot)?;
+        Ok(Self { robot, limits })
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &Robot {
+        &self.robot
+    }
+}
+
+/// The per-step workspace: written once per step by the stages, in order.
+struct Workspace {
+    frame: Frame,
+    /// Robot and human capsules of the step and how fast they move.
+    scene: Scene,
+    /// Pair distances and which pairs get a constraint row.
+    pairs: NearPairs,
+    problem: Problem,
+    qp: SafeControlQp,
 }
 
 /// The safe set algorithm of Liu & Tomizuka for one robot and a list of human capsules.
 pub struct Controller {
-    robot: Robot,
+    model: ControllerModel,
     settings: SafetySettings,
     /// `settings` as a step uses them: `dt` the actual sample, the horizon resolved.
     effective: SafetySettings,
     /// The actual sample when it differs from `settings.dt` (s).
     sample: Option<f64>,
-    /// Joint limits and braking decelerations.
-    limits: JointLimits,
-    qp: SafeControlQp,
-    /// The online predictor, fed only while its estimate is used.
-    predictor: PredictorFeed,
-    /// Robot and human capsules of the last step and how fast they move.
-    scene: Scene,
-    /// The robot's frames, joint axes and origins at the last step's `q`.
-    kin: Kinematics,
-    /// Pair distances and which pairs get a constraint row.
-    pairs: NearPairs,
-    /// Human endpoint velocities and accelerations between committed samples.
-    human_history: HumanHistory,
-    /// Human endpoints in predictor order (`a`, `b` of each capsule), m.
-    positions: Vec<Vec3>,
-    /// The QP's rows: safety rows with their requests, then joint limits.
-    rows: RowSet,
+    memory: Memory,
+    work: Workspace,
     last_invalid: Option<InvalidInput>,
     /// Whether the inputs of the last [`Controller::step`] were valid, until its commit.
     step_validity: Option<bool>,
-    /// The control map of the last prepared step.
-    map: ControlMap,
     outputs: ControllerOutputs,
     last_solve: SolveRecord,
 }
@@ -80,57 +91,35 @@ impl Controller {
         qp_settings: QpSettings,
     ) -> Result<Self, ControllerError> {
         settings.validate()?;
+        Self::with_model(ControllerModel::new(robot)?, settings, qp_settings)
+    }
+
+    /// A controller of an already characterised `model` (a rebuild that keeps the robot).
+    pub fn with_model(
+        model: ControllerModel,
+        settings: SafetySettings,
+        qp_settings: QpSettings,
+    ) -> Result<Self, ControllerError> {
+        settings.validate()?;
         if qp_settings.uses_interior_point() {
             return Err(ControllerError::Qp(
                 "the controller solves with QpMethod::Auto only (bounded work)".into(),
             ));
         }
         let n_human = settings.human_radius.len();
-        let n_robot = robot.capsule_count();
-        // Up to one reactive and one forward-looking row per pair (the criterion is tunable).
-        let rows_per_pair = 2;
-        let limit_rows = match robot.input_kind() {
-            InputKind::Torque => 4 * robot.dof(),
-            InputKind::Acceleration => 0,
-        };
-        // The QP holds at most MAX_QP_ROWS rows: with many humans near at once, the rows of
-        // the farthest pairs beyond that are left out (see RowSet::push_safety).
-        let safety_rows = (n_robot * n_human * rows_per_pair).min(MAX_QP_ROWS - limit_rows);
-        let max_rows = safety_rows + limit_rows;
-        let qp = SafeControlQp::new(robot.dof(), max_rows, qp_settings)
-            .map_err(|e| ControllerError::Qp(e.to_string()))?;
-        let predictor = Self::make_predictor(n_human, &settings)?;
-        let limits = JointLimits::of(&robot)?;
+        let work = Workspace::new(&model.robot, n_human, qp_settings)?;
         Ok(Self {
-            effective: resolve(&settings, None, &limits),
+            effective: resolve(&settings, None, &model.limits),
             sample: None,
-            limits,
-            scene: Scene::new(n_robot, n_human),
-            kin: robot.forward_kinematics(&robot.home()),
-            pairs: NearPairs::new(n_robot, n_human),
-            human_history: HumanHistory::new(n_human),
-            positions: vec![Vec3::zeros(); 2 * n_human],
-            rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
-            map: ControlMap::identity(robot.dof()),
+            memory: Memory::new(n_human, settings.dt)?,
+            work,
             last_invalid: None,
             step_validity: None,
             outputs: ControllerOutputs::default(),
             last_solve: SolveRecord::default(),
-            robot,
+            model,
             settings,
-            qp,
-            predictor,
         })
-    }
-
-    fn make_predictor(
-        n_human: usize,
-        settings: &SafetySettings,
-    ) -> Result<PredictorFeed, ControllerError> {
-        let predictor_settings = PredictorSettings::default().dt(settings.dt);
-        HumanPredictor::new(2 * n_human, predictor_settings)
-            .map(PredictorFeed::new)
-            .map_err(|e| ControllerError::Predictor(e.to_string()))
     }
 
     /// Whether the step uses the predictor's velocity estimates (`velocity_source` 2).
@@ -142,12 +131,17 @@ impl Controller {
     /// the reference without culling that the culled step must answer bit for bit (tests).
     #[doc(hidden)]
     pub fn set_exhaustive_pairs(&mut self, exhaustive: bool) {
-        self.pairs.set_exhaustive(exhaustive);
+        self.work.pairs.set_exhaustive(exhaustive);
     }
 
     /// The robot this controller protects.
     pub fn robot(&self) -> &Robot {
-        &self.robot
+        &self.model.robot
+    }
+
+    /// The constant model: the robot and its braking characterisation.
+    pub fn model(&self) -> &ControllerModel {
+        &self.model
     }
 
     /// The current settings.
@@ -163,15 +157,15 @@ impl Controller {
                 "the number of human capsules is fixed".into(),
             ));
         }
-        let effective = resolve(&settings, self.sample, &self.limits);
+        let effective = resolve(&settings, self.sample, &self.model.limits);
         if effective.dt != self.effective.dt {
-            self.predictor = Self::make_predictor(self.human_count(), &effective)?;
+            self.memory.resample(effective.dt)?;
         }
         self.settings = settings;
         self.effective = effective;
         self.step_validity = None;
         if self.uses_estimate() {
-            self.predictor.catch_up();
+            self.memory.predictor.catch_up();
         }
         Ok(())
     }
@@ -187,8 +181,8 @@ impl Controller {
         if self.sample == Some(sample) || (self.sample.is_none() && sample == self.settings.dt) {
             return Ok(());
         }
-        let effective = resolve(&self.settings, Some(sample), &self.limits);
-        self.predictor = Self::make_predictor(self.human_count(), &effective)?;
+        let effective = resolve(&self.settings, Some(sample), &self.model.limits);
+        self.memory.resample(effective.dt)?;
         self.sample = Some(sample);
         self.effective = effective;
         Ok(())
@@ -201,8 +195,8 @@ impl Controller {
 
     /// The online human motion predictor. While the measured velocities are used it is not
     /// fed; it catches up on the last samples when `velocity_source` becomes 2.
-    pub fn predictor(&self) -> &HumanPredictor {
-        self.predictor.predictor()
+    pub fn predictor(&self) -> &crate::predict::HumanPredictor {
+        self.memory.predictor.predictor()
     }
 
     /// Why the last step answered status 4, if it did.
@@ -220,42 +214,22 @@ impl Controller {
         &self.outputs
     }
 
-    /// How many human capsules this controller watches (fixed at construction).
-    fn human_count(&self) -> usize {
-        self.settings.human_radius.len()
-    }
-
     /// Forget the motion history (back to the state after construction).
     pub fn reset(&mut self) {
-        self.predictor.reset();
-        self.human_history = HumanHistory::new(self.human_count());
+        self.memory.forget();
         self.last_invalid = None;
         self.step_validity = None;
         self.outputs = ControllerOutputs::default();
     }
 
-    /// The state that evolves between steps (the predictor), as JSON bytes.
+    /// The state that evolves between steps (the [`Memory`]), as JSON bytes.
     pub fn save_state(&self) -> Vec<u8> {
-        let state = SavedState {
-            predictor: self.predictor.clone(),
-            human_history: self.human_history.clone(),
-        };
-        serde_json::to_vec(&state).expect("controller state serializes")
+        self.memory.to_bytes()
     }
 
     /// Restore what [`Controller::save_state`] wrote; unchanged on error.
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), ControllerError> {
-        let state: SavedState =
-            serde_json::from_slice(bytes).map_err(|e| ControllerError::State(e.to_string()))?;
-        if state.human_history.capsule_count() != self.human_count()
-            || !state.predictor.fits(2 * self.human_count())
-        {
-            return Err(ControllerError::State(
-                "saved human history has the wrong size".into(),
-            ));
-        }
-        self.predictor = state.predictor;
-        self.human_history = state.human_history.restored();
+        self.memory = Memory::from_bytes(bytes, self.settings.human_radius.len())?;
         self.step_validity = None;
         Ok(())
     }
@@ -264,326 +238,189 @@ impl Controller {
     /// the [`Controller::step`] of the same `inputs`, whose validation and human capsules it
     /// takes; without a step since the last commit the inputs are validated again).
     pub fn commit(&mut self, inputs: &ControllerInputs) {
+        let robot = &self.model.robot;
         let valid = match self.step_validity.take() {
             Some(valid) => valid,
-            None => validate(&self.robot, &self.effective, inputs).is_ok(),
+            None => validate(robot, &self.effective, inputs).is_ok(),
         };
         debug_assert_eq!(
             valid,
-            validate(&self.robot, &self.effective, inputs).is_ok(),
+            validate(robot, &self.effective, inputs).is_ok(),
             "commit of other inputs than the last step's"
         );
-        if !valid {
-            return;
+        if valid {
+            let used = self.uses_estimate();
+            let human = &self.work.scene.human;
+            self.memory.commit(inputs, human, used, self.effective.dt);
         }
-        let used = self.uses_estimate();
-        let fill = |positions: &mut [Vec3]| {
-            for (ends, h) in positions.chunks_exact_mut(2).zip(&inputs.human) {
-                (ends[0], ends[1]) = (h.a, h.b);
-            }
+    }
+
+    /// The frame and pair-search stages alone (no control): the critical pair of these
+    /// inputs, with the smallest `d / dmin`; `None` for invalid inputs or without humans.
+    pub fn search_pairs(&mut self, inputs: &ControllerInputs) -> Option<CriticalPair> {
+        let frame = &mut self.work.frame;
+        frame
+            .update(&self.model.robot, &self.effective, inputs)
+            .ok()?;
+        self.search(inputs);
+        self.work.pairs.critical_pair()
+    }
+
+    /// Stage 1: validate `inputs`, their kinematics and dynamics into the frame.
+    fn build_frame(&mut self, inputs: &ControllerInputs) -> Result<(), StopReason> {
+        let frame = &mut self.work.frame;
+        let built = frame.update(&self.model.robot, &self.effective, inputs);
+        self.step_validity = Some(!matches!(built, Err(StopReason::InvalidInput(_))));
+        self.last_invalid = match built {
+            Err(StopReason::InvalidInput(bad)) => Some(bad),
+            _ => None,
         };
-        self.predictor.commit_with(used, &mut self.positions, fill);
-        self.human_history
-            .record(&self.scene.human, self.effective.dt);
+        built
     }
 
-    /// Critical-pair search: forward kinematics and all capsule distances; the pair with the
-    /// smallest `d / dmin`.
-    pub fn critical_pair(&mut self, inputs: &ControllerInputs) -> Option<CriticalPair> {
-        if !self.prepare(inputs) {
-            return None;
-        }
-        self.pairs.critical_pair()
-    }
-
-    /// Control map (into `map`), robot and human motion and the pair distances of a step;
-    /// `false` when the mass matrix is singular.
-    fn prepare(&mut self, inputs: &ControllerInputs) -> bool {
-        self.robot.forward_kinematics_into(&inputs.q, &mut self.kin);
-        if !self.map.update(&self.robot, &inputs.q, &inputs.dq) {
-            return false;
-        }
-        let map = &self.map;
-        let ddq_ref = map.input_acceleration(&inputs.u_ref) + map.b;
-        self.scene
-            .update_robot(&self.robot, &self.kin, &inputs.dq, &ddq_ref);
-        if self.uses_estimate() {
+    /// Stage 2: robot and human capsules of the frame and the pair search over them.
+    fn search(&mut self, inputs: &ControllerInputs) {
+        let (robot, work) = (&self.model.robot, &mut self.work);
+        let frame = &work.frame;
+        work.scene
+            .update_robot(robot, &frame.kin, &inputs.dq, &frame.ddq_ref);
+        if self.settings.velocity_source == VelocitySource::Estimated {
             // Only after a state restore can samples still be held here (bounded work).
-            self.predictor.catch_up();
+            self.memory.predictor.catch_up();
         }
-        self.scene
-            .update_human(inputs, &self.effective, self.predictor.predictor());
-        self.find_near_pairs((&inputs.dq, &ddq_ref));
-        true
-    }
-
-    /// Candidates and distances: the near human capsules with the whole robot's ball and
-    /// motion bounds (a far human capsule costs that one test), then their pairs in two
-    /// passes: with each robot capsule's cheap speed and acceleration bounds first, then, after
-    /// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
-    /// row, with the exact bounds. The second pass marks what one exact pass would, since the
-    /// cheap bounds are upper bounds and the marking is monotone in them.
-    fn find_near_pairs(&mut self, motion: (&JointVector, &JointVector)) {
-        let kin = &self.kin;
-        let (settings, history) = (&self.effective, &mut self.human_history);
-        self.pairs.bound(&self.scene, settings);
-        self.pairs.mark_near_humans(&self.scene, settings, history);
-        if !self.pairs.near_humans().is_empty() {
-            self.scene.bound_capsules(&self.robot, kin, motion);
-            self.pairs.mark_pairs(&self.scene, settings);
-            let mut refined = false;
-            for i in 0..self.scene.robot.len() {
-                if self.pairs.robot_may_need_row(i) {
-                    self.scene.refine_robot(&self.robot, kin, motion, i);
-                    refined = true;
-                }
-            }
-            // Without a refined capsule the bounds are unchanged and so would be the marks.
-            if refined {
-                self.pairs.mark_refined_pairs(&self.scene, settings);
-            }
-        }
-        self.pairs.measure(&self.scene, settings);
-        // The critical pair's rate needs the robot's velocities, a no-approach row its bias
-        // accelerations too.
-        for i in 0..self.scene.robot.len() {
-            if self.pairs.robot_below_dmin(i) {
-                self.scene.refine_robot(&self.robot, kin, motion, i);
-            }
-        }
-        if let Some(critical) = self.pairs.critical() {
-            self.scene
-                .move_robot(&self.robot, kin, motion.0, critical.robot);
-        }
+        let predictor = self.memory.predictor.predictor();
+        work.scene.update_human(inputs, &self.effective, predictor);
+        let history = &mut self.memory.human_history;
+        find_near_pairs(work, robot, &self.effective, history, &inputs.dq);
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
     pub fn step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        let validity = validate(&self.robot, &self.effective, inputs);
-        self.step_validity = Some(validity.is_ok());
-        self.outputs = match validity {
-            Err(bad) => {
-                self.last_invalid = Some(bad);
-                self.safe_stop(inputs, Status::InvalidInput)
-            }
+        self.outputs = match self.build_frame(inputs) {
+            Err(reason) => self.stop(inputs, reason),
             Ok(()) => {
-                self.last_invalid = None;
-                self.safe_step(inputs)
+                self.search(inputs);
+                self.control(inputs)
             }
         };
         self.outputs
     }
 
-    fn safe_step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
-        if !self.prepare(inputs) {
-            return self.safe_stop(inputs, Status::NoFeasible);
-        }
-        let map = &self.map;
-        let mut out = ControllerOutputs {
-            u: inputs.u_ref,
-            ..ControllerOutputs::default()
+    /// Stages 3 to 5: the problem, the decision and the outputs.
+    fn control(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
+        let work = &mut self.work;
+        let assembly = Assembly {
+            robot: &self.model.robot,
+            limits: &self.model.limits,
+            dynamics: &work.frame.dynamics,
+            sources: RowSources {
+                settings: &self.effective,
+                scene: &work.scene,
+                pairs: &work.pairs,
+                predictor: self.memory.predictor.predictor(),
+                history: &self.memory.human_history,
+                map: &work.frame.dynamics.map,
+            },
+            inputs,
         };
-        self.rows.clear();
-        let mut bounds = InputBox::of(&self.robot);
-        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
-        if self.robot.input_kind() == InputKind::Acceleration {
-            self.limits.tighten_box(q, dq, dt, &mut bounds);
-        }
-        let sources = RowSources {
-            settings: &self.effective,
-            scene: &self.scene,
-            pairs: &self.pairs,
-            predictor: self.predictor.predictor(),
-            history: &self.human_history,
-            map,
-        };
-        if let Some(critical) = self.pairs.critical() {
-            sources.push_safety_rows(&inputs.u_ref, critical, &mut self.rows, &mut out);
-        }
-        if self.robot.input_kind() == InputKind::Torque {
-            self.limits.push_rows(q, dq, dt, map, &mut self.rows);
-        }
-        // The fixed rows so far are the joint-limit rows; no-approach rows follow them.
-        let joint_rows = self.rows.limit_rows().len();
-        let refined = (0..self.scene.robot.len()).any(|i| self.scene.robot[i].refined);
-        let (mut braking_reference, mut reference_deferred) = (None, false);
-        if self.effective.no_approach && refined {
-            sources.push_no_approach_rows(dt, &bounds, &mut self.rows);
-            if self.rows.limit_rows().len() > joint_rows {
-                // A proportional brake that keeps every row is loosened for as the reference
-                // would be (each row by the slack alone): the reference, with its QP brake,
-                // waits for a safe stop.
-                let proportional =
-                    self.joint_limited_proportional_brake(inputs, &bounds, joint_rows);
-                let excess = |u: &JointVector| self.rows.worst_limit_excess(joint_rows, u);
-                let keeping = proportional.filter(|p| excess(p) <= 0.0);
-                reference_deferred = keeping.is_some();
-                let u = keeping.unwrap_or_else(|| {
-                    self.braking_reference(inputs, &bounds, joint_rows, proportional)
-                });
-                self.rows
-                    .loosen_limit_rows_for(joint_rows, &u, NO_APPROACH_SLACK);
-                braking_reference = (!reference_deferred).then_some(u);
+        assembly.assemble(&mut work.problem, &mut work.qp);
+        let decision = assembly.decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
+        let critical = work.pairs.critical().map(|pair| (pair, &assembly.sources));
+        report(&decision, &inputs.u_ref, self.model.robot.dof(), critical)
+    }
+
+    /// A stop before the pair search: the brake of the state without hard rows.
+    fn stop(&mut self, inputs: &ControllerInputs, reason: StopReason) -> ControllerOutputs {
+        let (robot, dt) = (&self.model.robot, self.effective.dt);
+        let (u, status) = match reason {
+            StopReason::InvalidInput(_) => {
+                let (q, dq) = (&inputs.q, &inputs.dq);
+                let u = unvalidated_brake(robot, q, dq, dt, &mut self.work.qp);
+                (u, Status::InvalidInput)
             }
-        }
-        let solved = if let Some(u) = self.pass_through(&inputs.u_ref, &bounds) {
-            self.last_solve = SolveRecord {
-                path: Some(QpPath::Unconstrained),
-                solves: 1,
-                ..SolveRecord::default()
-            };
-            Some(SafeControl { u, relaxed: false })
-        } else {
-            let q_weight = qp_weight(&self.robot, q);
-            let terms = QpTerms {
-                weight: &q_weight,
-                u_ref: &inputs.u_ref,
-                bounds: &bounds,
-            };
-            solve_relaxing(
-                &mut self.qp,
-                &mut self.rows,
-                &self.effective,
-                terms,
-                &mut self.last_solve,
-            )
+            StopReason::SingularMassMatrix => (JointVector::zeros(), Status::NoFeasible),
         };
-        let Some(control) = solved else {
-            if reference_deferred {
-                let bounds = &bounds;
-                let proportional =
-                    self.joint_limited_proportional_brake(inputs, bounds, joint_rows);
-                let u = self.braking_reference(inputs, bounds, joint_rows, proportional);
-                braking_reference = Some(u);
-            }
-            // Braking, but the critical pair is still reported.
-            let hard = HardRows {
-                rows: self.rows.limit_rows(),
-                joint_rows,
-                bounds: &bounds,
-                keeps_all: braking_reference,
-            };
-            let (robot, settings) = (&self.robot, &self.effective);
-            let (q, dq) = (&inputs.q, &inputs.dq);
-            let status = Status::NoFeasible;
-            let stop = safe_stop(robot, settings, q, dq, &mut self.qp, status, Some(hard));
-            return ControllerOutputs {
-                u: stop.u,
-                active: stop.active,
-                status: stop.status,
-                ..out
-            };
-        };
-        let relaxed = control.relaxed;
-        out.u = control.u;
-        out.active = (0..self.robot.dof()).any(|j| control.u[j] != inputs.u_ref[j]);
-        out.status = match (out.active, relaxed) {
-            (false, _) => Status::PassThrough,
-            (true, false) => Status::Modified,
-            (true, true) => Status::Relaxed,
-        };
-        out
-    }
-
-    /// The braking input that the no-approach rows (the fixed rows from the `from`-th on)
-    /// are loosened to keep, so that they never contradict each other or the joint limits:
-    /// of the proportional brake (every point slows along its path), the safe stop's brake
-    /// within the joint-limit rows and, for an acceleration robot, the braking corner of the
-    /// row the better of those closes most on, the one that closes least beyond the rows (at
-    /// long samples the bias accelerations of a fast arm can make any one close on a pair).
-    /// `proportional`: that proportional brake (within the box and the joint-limit rows).
-    fn braking_reference(
-        &mut self,
-        inputs: &ControllerInputs,
-        bounds: &InputBox,
-        from: usize,
-        proportional: Option<JointVector>,
-    ) -> JointVector {
-        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
-        let joint_rows = &self.rows.limit_rows()[..from];
-        let hard = HardRows {
-            rows: joint_rows,
-            joint_rows: from,
-            bounds,
-            keeps_all: None,
-        };
-        let stop = brake(&self.robot, q, dq, dt, &mut self.qp, Some(hard));
-        let excess = |u: &JointVector| self.rows.worst_limit_excess(from, u);
-        let mut best = match proportional {
-            Some(p) if excess(&p) <= excess(&stop) => p,
-            _ => stop,
-        };
-        // An acceleration robot (its joint limits are in the box) may also take the braking
-        // corner that serves the row it closes most on: what a single pair would get.
-        if self.robot.input_kind() == InputKind::Acceleration {
-            if let Some(worst) = self.rows.worst_limit_row(from, &best) {
-                let corner = braking_corner(&worst.a, dq, dt, bounds);
-                if excess(&corner) < excess(&best) {
-                    best = corner;
-                }
-            }
-        }
-        best
-    }
-
-    /// The proportional brake within the box and the joint-limit rows (the fixed rows before
-    /// the `from`-th); `None` where none keeps them.
-    fn joint_limited_proportional_brake(
-        &self,
-        inputs: &ControllerInputs,
-        bounds: &InputBox,
-        from: usize,
-    ) -> Option<JointVector> {
-        let (q, dq, dt) = (&inputs.q, &inputs.dq, self.effective.dt);
-        let joint_rows = &self.rows.limit_rows()[..from];
-        proportional_brake(&self.robot, q, dq, dt, &self.map, joint_rows, bounds)
-    }
-
-    /// The QP's answer when it has nothing to do: no row at all and `u_ref` inside the box of
-    /// an acceleration robot (weight `I`). The QP then returns its unconstrained solution
-    /// `u_ref + 0` (zero past the joints) after one solve; this is that answer without the
-    /// solve (a test holds the two equal).
-    fn pass_through(&self, u_ref: &JointVector, bounds: &InputBox) -> Option<JointVector> {
-        let n = self.robot.dof();
-        let inside = (0..n).all(|j| bounds.lo[j] <= u_ref[j] && u_ref[j] <= bounds.hi[j]);
-        let trivial = self.rows.rows().is_empty()
-            && self.robot.input_kind() == InputKind::Acceleration
-            && inside;
-        trivial.then(|| JointVector::from_fn(|j, _| if j < n { u_ref[j] + 0.0 } else { 0.0 }))
-    }
-
-    fn safe_stop(&mut self, inputs: &ControllerInputs, status: Status) -> ControllerOutputs {
-        let (robot, settings) = (&self.robot, &self.effective);
-        safe_stop(
-            robot,
-            settings,
-            &inputs.q,
-            &inputs.dq,
-            &mut self.qp,
-            status,
-            None,
-        )
+        stop_outputs(u, status, &self.effective)
     }
 }
 
-/// The joint accelerations in `bounds` that minimise `a^T q''` among those that speed no
-/// joint up over the sample (`|dq + q'' dt| <= |dq|`, a joint at rest held); where the box
-/// leaves no such acceleration (a joint returning from past its limit), the box's nearest.
-fn braking_corner(a: &JointVector, dq: &JointVector, dt: f64, bounds: &InputBox) -> JointVector {
-    JointVector::from_fn(|j, _| {
-        let full = -2.0 * dq[j] / dt;
-        let (lo, hi) = (
-            full.min(0.0).max(bounds.lo[j]),
-            full.max(0.0).min(bounds.hi[j]),
-        );
-        if lo > hi {
-            0.0f64.clamp(bounds.lo[j], bounds.hi[j])
-        } else if a[j] > 0.0 {
-            lo
-        } else {
-            hi
+impl Workspace {
+    /// Storage for a step of `robot` against `n_human` capsules, sized once.
+    fn new(
+        robot: &Robot,
+        n_human: usize,
+        qp_settings: QpSettings,
+    ) -> Result<Self, ControllerError> {
+        let n_robot = robot.capsule_count();
+        // Up to one reactive and one forward-looking row per pair (the criterion is tunable).
+        let rows_per_pair = 2;
+        let limit_rows = match robot.input_kind() {
+            InputKind::Torque => 4 * robot.dof(),
+            InputKind::Acceleration => 0,
+        };
+        // The QP holds at most MAX_QP_ROWS rows: with many humans near at once, the rows of
+        // the farthest pairs beyond that are left out (see RowSet::push_safety).
+        let safety_rows = (n_robot * n_human * rows_per_pair).min(MAX_QP_ROWS - limit_rows);
+        let max_rows = safety_rows + limit_rows;
+        let qp = SafeControlQp::new(robot.dof(), max_rows, qp_settings)
+            .map_err(|e| ControllerError::Qp(e.to_string()))?;
+        Ok(Self {
+            frame: Frame::new(robot),
+            scene: Scene::new(n_robot, n_human),
+            pairs: NearPairs::new(n_robot, n_human),
+            problem: Problem {
+                bounds: InputBox::of(robot),
+                rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
+                reference: BrakingReference::NotNeeded,
+            },
+            qp,
+        })
+    }
+}
+
+/// Candidates and distances: the near human capsules with the whole robot's ball and
+/// motion bounds (a far human capsule costs that one test), then their pairs in two
+/// passes: with each robot capsule's cheap speed and acceleration bounds first, then, after
+/// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
+/// row, with the exact bounds. The second pass marks what one exact pass would, since the
+/// cheap bounds are upper bounds and the marking is monotone in them.
+fn find_near_pairs(
+    work: &mut Workspace,
+    robot: &Robot,
+    settings: &SafetySettings,
+    history: &mut super::human_history::HumanHistory,
+    dq: &JointVector,
+) {
+    let (kin, motion) = (&work.frame.kin, (dq, &work.frame.ddq_ref));
+    let (scene, pairs) = (&mut work.scene, &mut work.pairs);
+    pairs.bound(scene, settings);
+    pairs.mark_near_humans(scene, settings, history);
+    if !pairs.near_humans().is_empty() {
+        scene.bound_capsules(robot, kin, motion);
+        pairs.mark_pairs(scene, settings);
+        let mut refined = false;
+        for i in 0..scene.robot.len() {
+            if pairs.robot_may_need_row(i) {
+                scene.refine_robot(robot, kin, motion, i);
+                refined = true;
+            }
         }
-    })
+        // Without a refined capsule the bounds are unchanged and so would be the marks.
+        if refined {
+            pairs.mark_refined_pairs(scene, settings);
+        }
+    }
+    pairs.measure(scene, settings);
+    // The critical pair's rate needs the robot's velocities, a no-approach row its bias
+    // accelerations too.
+    for i in 0..scene.robot.len() {
+        if pairs.robot_below_dmin(i) {
+            scene.refine_robot(robot, kin, motion, i);
+        }
+    }
+    if let Some(critical) = pairs.critical() {
+        scene.move_robot(robot, kin, motion.0, critical.robot);
+    }
 }
 
 /// `settings` with the actual `sample` as `dt` and the horizon resolved: the given one or the
@@ -605,15 +442,16 @@ fn resolve(settings: &SafetySettings, sample: Option<f64>, limits: &JointLimits)
 mod tests {
     use super::*;
     use crate::math::SplitMix64;
+    use crate::safety::qp::{unconstrained_answer, QpPath};
+    use crate::safety::relaxation::{solve_relaxing, QpTerms};
 
-    /// The pass-through shortcut answers what the relaxation ladder and the QP answer for the
+    /// The pass-through attempt answers what the relaxation ladder and the QP answer for the
     /// same empty problem, bit for bit, with the same solve record; and it declines whenever
     /// `u_ref` leaves the box (then the QP must work).
     #[test]
     fn pass_through_is_the_qp_answer_without_rows() {
         let robot = Robot::builtin("m16ib").unwrap();
-        let n_human = 1;
-        let settings = SafetySettings::new(vec![0.1; n_human], vec![0.3; n_human], 0.01);
+        let settings = SafetySettings::new(vec![0.1], vec![0.3], 0.01);
         let mut controller = Controller::new(robot.clone(), settings.clone()).unwrap();
         let mut rng = SplitMix64::new(5);
         let (mut taken, mut declined) = (0, 0);
@@ -631,16 +469,17 @@ mod tests {
                     _ => rng.uniform(bounds.lo[j], bounds.hi[j]),
                 };
             }
-            controller.rows.clear();
-            let shortcut = controller.pass_through(&u_ref, &bounds);
-            let weight = qp_weight(&robot, &JointVector::zeros());
+            let work = &mut controller.work;
+            work.problem.rows.clear();
+            let shortcut = unconstrained_answer(&u_ref, &bounds.lo, &bounds.hi, robot.dof());
+            let weight = work.frame.dynamics.qp_weight();
             let terms = QpTerms {
                 weight: &weight,
                 u_ref: &u_ref,
                 bounds: &bounds,
             };
             let mut record = SolveRecord::default();
-            let (qp, rows) = (&mut controller.qp, &mut controller.rows);
+            let (qp, rows) = (&mut work.qp, &mut work.problem.rows);
             let solved = solve_relaxing(qp, rows, &settings, terms, &mut record);
             match shortcut {
                 Some(u) => {

@@ -4,30 +4,41 @@
 //! writes the set of safe control (eq. 9) as a linear constraint on `u`, adds input bounds
 //! (Omega) and joint limits (U_Gamma), and finds the minimally modified control (eq. 10).
 
+mod assemble;
 mod braking;
-mod constraint_rows;
+mod braking_limits;
+mod control_map;
 mod controller;
+mod decide;
 mod distance_rate;
+mod frame;
 mod gradient;
 mod human_history;
 mod index;
 mod io;
-mod limits;
+mod joint_limits;
+mod memory;
 mod near_pairs;
+mod no_approach;
 mod predictor_feed;
 pub mod qp;
 mod relaxation;
+mod report;
+mod row_set;
+mod safety_rows;
 mod scene;
 mod settings;
 mod validation;
 mod viability;
 
-pub use controller::Controller;
+pub use braking::{Brake, SAFE_STOP_BRAKES};
+pub use braking_limits::{braking_limits, Braking};
+pub use controller::{Controller, ControllerModel};
+pub use decide::{Attempt, ATTEMPTS};
 pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
-pub use limits::{braking_limits, Braking};
 pub use near_pairs::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;

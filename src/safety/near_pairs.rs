@@ -1307,9 +1307,9 @@ mod tests {
     use crate::math::SplitMix64;
     use crate::predict::{HumanPredictor, PredictorSettings};
     use crate::robot::{JointVector, Robot};
+    use crate::safety::control_map::{ControlMap, InputBox};
     use crate::safety::gradient::{pair_phi, phi_gradient, PairState};
     use crate::safety::io::ControllerInputs;
-    use crate::safety::limits::{ControlMap, InputBox};
     use crate::safety::settings::Criterion;
 
     /// A random unit vector.

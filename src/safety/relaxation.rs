@@ -1,11 +1,11 @@
 //! The relaxation ladder: solve the QP with the full margin, then relax the safety rows level
 //! by level until some input in the box meets them, and last keep only the closest pair.
 
-use crate::robot::{InputKind, JointMatrix, JointVector, Robot, MAX_DOF};
+use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
-use super::constraint_rows::{RowSet, SafetyRow};
-use super::limits::InputBox;
+use super::control_map::InputBox;
 use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp, MAX_QP_ROWS};
+use super::row_set::{RowSet, SafetyRow};
 use super::settings::SafetySettings;
 
 /// How far above the least achievable value a best-effort row is put (phi per second), so
@@ -75,21 +75,6 @@ pub(super) struct QpTerms<'a> {
     pub bounds: &'a InputBox,
 }
 
-/// QP weight: `M(q)` for torque input (the Hessian of the baseline's cost), else `I`.
-pub(super) fn qp_weight(robot: &Robot, q: &JointVector) -> JointMatrix {
-    let mut w = JointMatrix::identity();
-    // Only a torque robot has a mass matrix; asking an acceleration robot for one would
-    // build an error (and allocate) every step.
-    if robot.input_kind() == InputKind::Torque {
-        if let Ok(m) = robot.mass_matrix(q) {
-            let n = robot.dof();
-            w.view_mut((0, 0), (n, n))
-                .copy_from(&m.view((0, 0), (n, n)));
-        }
-    }
-    w
-}
-
 /// A safe control found by the ladder.
 #[derive(Clone, Copy, Debug)]
 pub(super) struct SafeControl {
@@ -112,7 +97,9 @@ struct RowBound {
 /// current level on, that some input in the box meets, so one pair the robot cannot help
 /// does not relax the others. Where the rows still contradict each other, the critical
 /// pair's rows alone (the single constraint of the paper). Joint limits are never dropped:
-/// a drive cannot exceed them. `None`: brake (status 3).
+/// a drive cannot exceed them. `None`: brake (status 3). The two attempts of
+/// [`Ladder::all_rows`] and [`Ladder::closest_pair`] in order.
+#[cfg(test)]
 pub(super) fn solve_relaxing(
     qp: &mut SafeControlQp,
     rows: &mut RowSet,
@@ -120,25 +107,8 @@ pub(super) fn solve_relaxing(
     terms: QpTerms,
     record: &mut SolveRecord,
 ) -> Option<SafeControl> {
-    *record = SolveRecord::default();
-    let mut ladder = Ladder {
-        qp,
-        rows,
-        settings,
-        terms,
-        record,
-        lowest: [0.0; MAX_QP_ROWS],
-        norm: [0.0; MAX_QP_ROWS],
-    };
-    let found = ladder.climb().or_else(|| {
-        ladder.rows.keep_closest_pair_rows();
-        ladder.climb().map(|found| SafeControl {
-            relaxed: true,
-            ..found
-        })
-    });
-    ladder.qp.set_step_limit(None);
-    found
+    let mut ladder = Ladder::new(qp, rows, settings, terms, record);
+    ladder.all_rows().or_else(|| ladder.closest_pair())
 }
 
 /// The least `a^T u` over the box `[lo, hi]` (at a vertex).
@@ -149,7 +119,8 @@ fn lowest_in_box(row: &LinearConstraint, bounds: &InputBox) -> f64 {
 }
 
 /// One step's relaxation: the QP, its rows and what stays fixed while the levels change.
-struct Ladder<'a> {
+/// Dropping it lifts the QP's step limit for the solves that follow (the brakes').
+pub(super) struct Ladder<'a> {
     qp: &'a mut SafeControlQp,
     rows: &'a mut RowSet,
     settings: &'a SafetySettings,
@@ -161,8 +132,50 @@ struct Ladder<'a> {
     norm: [f64; MAX_QP_ROWS],
 }
 
+impl Drop for Ladder<'_> {
+    fn drop(&mut self) {
+        self.qp.set_step_limit(None);
+    }
+}
+
+impl<'a> Ladder<'a> {
+    /// A ladder over `rows` with the fixed `terms`; `record` starts anew.
+    pub fn new(
+        qp: &'a mut SafeControlQp,
+        rows: &'a mut RowSet,
+        settings: &'a SafetySettings,
+        terms: QpTerms<'a>,
+        record: &'a mut SolveRecord,
+    ) -> Self {
+        *record = SolveRecord::default();
+        Self {
+            qp,
+            rows,
+            settings,
+            terms,
+            record,
+            lowest: [0.0; MAX_QP_ROWS],
+            norm: [0.0; MAX_QP_ROWS],
+        }
+    }
+
+    /// The levels over every row (status 1, or 2 where relaxed).
+    pub fn all_rows(&mut self) -> Option<SafeControl> {
+        self.climb()
+    }
+
+    /// The levels over the closest pair's safety rows and the hard rows (status 2).
+    pub fn closest_pair(&mut self) -> Option<SafeControl> {
+        self.rows.keep_closest_pair_rows();
+        self.climb().map(|found| SafeControl {
+            relaxed: true,
+            ..found
+        })
+    }
+}
+
 impl Ladder<'_> {
-    /// The levels of [`solve_relaxing`] over the current safety rows.
+    /// The levels of the ladder over the current safety rows.
     fn climb(&mut self) -> Option<SafeControl> {
         // The controller sizes its row set to the QP's capacity, at most MAX_QP_ROWS.
         debug_assert!(self.rows.rows().len() <= MAX_QP_ROWS);
@@ -175,7 +188,7 @@ impl Ladder<'_> {
         let bounds = self.terms.bounds;
         if self
             .rows
-            .limit_rows()
+            .hard_rows()
             .iter()
             .any(|r| lowest_in_box(r, bounds) > r.b)
         {

@@ -531,7 +531,20 @@ impl SafeControlQp {
     }
 }
 
-/// `u_ref + du` in the first `n` entries, zero past them.
+/// The answer to a problem without rows whose `u_ref` is inside the box `[lo, hi]`: the
+/// unconstrained path (`u_ref + 0` on the `n` joints, zero past them) without a solve;
+/// `None` when `u_ref` leaves the box. The weight does not matter.
+pub fn unconstrained_answer(
+    u_ref: &JointVector,
+    lo: &JointVector,
+    hi: &JointVector,
+    n: usize,
+) -> Option<JointVector> {
+    let inside = (0..n).all(|j| lo[j] <= u_ref[j] && u_ref[j] <= hi[j]);
+    inside.then(|| control(u_ref, &JointVector::zeros(), n))
+}
+
+/// `u_ref + du` on the `n` joints, zero past them.
 fn control(u_ref: &JointVector, du: &JointVector, n: usize) -> JointVector {
     let mut u = JointVector::zeros();
     for j in 0..n {
