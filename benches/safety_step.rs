@@ -116,7 +116,7 @@ fn per_step_statistics(name: &str, controller: &mut Controller, states: &[Contro
             black_box(controller.step(black_box(s)));
             full.push(t0.elapsed().as_nanos() as f64);
             let t1 = Instant::now();
-            black_box(controller.critical_pair(black_box(s)));
+            black_box(controller.search_pairs(black_box(s)));
             search.push(t1.elapsed().as_nanos() as f64);
             let slot = match controller.last_solve().path {
                 Some(QpPath::Unconstrained) => 0,
@@ -169,7 +169,7 @@ fn table_one(c: &mut Bench) {
         c.bench_function(&format!("critical_pair/{name}"), |b| {
             b.iter(|| {
                 k = (k + 1) % SAMPLES;
-                black_box(controller.critical_pair(black_box(&states[k])))
+                black_box(controller.search_pairs(black_box(&states[k])))
             })
         });
     }

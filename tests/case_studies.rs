@@ -331,7 +331,7 @@ fn culled_critical_pair_search_equals_brute_force() {
         for (slot, c) in inputs.human.iter_mut().zip(&capsules) {
             *slot = *c;
         }
-        let critical = controller.critical_pair(&inputs).unwrap();
+        let critical = controller.search_pairs(&inputs).unwrap();
         let (i, j, d) = (critical.robot, critical.human, critical.distance);
         let kin = robot.forward_kinematics(&inputs.q);
         let mut best = (0, 0, f64::INFINITY);

@@ -147,8 +147,7 @@ pub(super) struct RowSources<'a> {
 }
 
 impl RowSources<'_> {
-    /// Eq. (9) rows for every candidate pair that meets the
-    /// criterion, appended to `rows`.
+    /// Eq. (9) rows for every candidate pair that meets the criterion, appended to `rows`.
     pub fn push_safety_rows(&self, u_ref: &JointVector, rows: &mut RowSet) {
         let (horizon, criterion) = (self.pairs.look_ahead(), self.settings.criterion);
         // Only pairs of near human capsules whose phi can reach zero this sample can meet the
@@ -189,31 +188,46 @@ impl RowSources<'_> {
                     );
                     continue;
                 }
-                let normal = self.normal_gain(pair);
-                let rate_gain = normal.gain * -terms.dphi_ddot;
-                rows.keep_pair_gain(normal);
-                let contact = self.pairs.contact(pair);
-                let closeness = contact.distance / self.pairs.dmin(human);
-                let request = |row| SafetyRequest {
-                    row,
-                    closeness,
-                    pair,
-                };
-                if reactive {
-                    // phi' = c + a u <= -eta in the worst case
-                    let rate_offset = terms.rate_offset + dev.rate;
-                    let phi = terms.phi + dev.phi;
-                    let row = SafetyRow::Reactive { rate_offset, phi };
-                    rows.push_safety(rate_gain, request(row));
-                }
-                let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
-                if criterion.forward() && next + dev.next >= 0.0 {
-                    // phi + h (c + a u) <= -eta h in the worst case
-                    let (phi, rate_offset) = (terms.phi + dev.next, terms.rate_offset);
-                    let row = SafetyRow::Forward { phi, rate_offset };
-                    rows.push_safety(rate_gain, request(row));
-                }
+                self.push_pair_rows(pair, &terms, reactive, u_ref, rows);
             }
+        }
+    }
+
+    /// The rows of `pair` that meet the criterion (`reactive`: the reactive one does), its
+    /// `terms` computed, with the normal gain kept for its no-approach row.
+    fn push_pair_rows(
+        &self,
+        pair: PairIndex,
+        terms: &PairTerms,
+        reactive: bool,
+        u_ref: &JointVector,
+        rows: &mut RowSet,
+    ) {
+        let (horizon, criterion) = (self.pairs.look_ahead(), self.settings.criterion);
+        let dev = terms.uncertainty;
+        let normal = self.normal_gain(pair);
+        let rate_gain = normal.gain * -terms.dphi_ddot;
+        rows.keep_pair_gain(normal);
+        let contact = self.pairs.contact(pair);
+        let closeness = contact.distance / self.pairs.dmin(pair.human);
+        let request = |row| SafetyRequest {
+            row,
+            closeness,
+            pair,
+        };
+        if reactive {
+            // phi' = c + a u <= -eta in the worst case
+            let rate_offset = terms.rate_offset + dev.rate;
+            let phi = terms.phi + dev.phi;
+            let row = SafetyRow::Reactive { rate_offset, phi };
+            rows.push_safety(rate_gain, request(row));
+        }
+        let next = terms.phi + horizon * (terms.rate_offset + rate_gain.dot(u_ref));
+        if criterion.forward() && next + dev.next >= 0.0 {
+            // phi + h (c + a u) <= -eta h in the worst case
+            let (phi, rate_offset) = (terms.phi + dev.next, terms.rate_offset);
+            let row = SafetyRow::Forward { phi, rate_offset };
+            rows.push_safety(rate_gain, request(row));
         }
     }
 
