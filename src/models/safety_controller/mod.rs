@@ -19,8 +19,8 @@ use crate::geometry::Vec3;
 use crate::human::HumanDescription;
 use crate::robot::{Robot, RobotDescription};
 use crate::safety::{
-    Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
-    SafetySettings, Status, VelocitySource,
+    qp::QpSettings, Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion,
+    InvalidInput, SafetyIndex, SafetySettings, Status, VelocitySource,
 };
 use table::{controller_table, ControllerVrs, HUMAN_INPUTS};
 
@@ -190,9 +190,22 @@ impl SafetyControllerModel {
             joint.q_max = at(&self.vr.q_max);
             joint.dq_max = at(&self.vr.dq_max);
         }
-        let robot = Robot::new(description).map_err(config_error)?;
+        // The braking characterisation over sampled postures is done once per robot: a
+        // rebuild with the same limits keeps it.
+        let same_robot = &description == self.controller.robot().description();
+        let robot = if same_robot {
+            None
+        } else {
+            Some(Robot::new(description).map_err(config_error)?)
+        };
         let settings = settings_from(values, &self.vr, self.inputs.human.len())?;
-        self.controller = Controller::new(robot, settings).map_err(config_error)?;
+        settings.validate().map_err(config_error)?;
+        let model = match robot {
+            None => self.controller.model().clone(),
+            Some(robot) => ControllerModel::new(robot).map_err(config_error)?,
+        };
+        self.controller = Controller::with_model(model, settings, QpSettings::default())
+            .map_err(config_error)?;
         Ok(())
     }
 
