@@ -5,7 +5,7 @@
 use crate::robot::{JointMatrix, JointVector, Robot, MAX_DOF};
 
 use super::control_map::{ControlMap, Dynamics, InputBox};
-use super::qp::{LinearConstraint, SafeControlQp};
+use super::qp::{LinearConstraint, QpProblem, SafeControlQp};
 use super::relaxation::answer_keeps;
 use super::validation::JOINT_SPEED_FACTOR;
 
@@ -114,7 +114,14 @@ pub(super) fn brake(
     let rows = hard.map_or(&[][..], |h| h.rows);
     let joint_limits = hard.map_or(&[][..], |h| h.joint_limits);
     let mut solve = |rows: &[LinearConstraint]| {
-        qp.solve_control(&map.a, &wanted, rows, &bounds.lo, &bounds.hi)
+        let problem = QpProblem {
+            weight: &map.a,
+            u_ref: &wanted,
+            rows,
+            lo: &bounds.lo,
+            hi: &bounds.hi,
+        };
+        qp.solve_control(&problem)
             .ok()
             .map(|solution| solution.u)
             .filter(|u| answer_keeps(u, rows, bounds))

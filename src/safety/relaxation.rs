@@ -4,7 +4,7 @@
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
 use super::control_map::InputBox;
-use super::qp::{LinearConstraint, QpError, QpPath, SafeControlQp, MAX_QP_ROWS};
+use super::qp::{LinearConstraint, QpError, QpPath, QpProblem, SafeControlQp, MAX_QP_ROWS};
 use super::row_set::{RowSet, SafetyRow};
 use super::settings::SafetySettings;
 
@@ -320,13 +320,13 @@ impl Ladder<'_> {
         }
         self.record.solves += 1;
         self.qp.set_step_limit(Some(budget));
-        let solved = self.qp.solve_control(
-            terms.weight,
-            terms.u_ref,
-            self.rows.rows(),
-            &terms.bounds.lo,
-            &terms.bounds.hi,
-        );
+        let solved = self.qp.solve_control(&QpProblem {
+            weight: terms.weight,
+            u_ref: terms.u_ref,
+            rows: self.rows.rows(),
+            lo: &terms.bounds.lo,
+            hi: &terms.bounds.hi,
+        });
         self.record.total_steps += self.qp.last_active_set_steps().min(budget);
         let solution = match solved {
             Ok(solution) => solution,

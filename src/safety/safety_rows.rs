@@ -119,6 +119,12 @@ fn gain_along_normal(
     (jac_c * map.b, gain)
 }
 
+/// The part of `phi'` that does not depend on `u`, from the index's partial derivatives
+/// `value` and the pair's `d'` and its rate at zero input.
+fn free_rate(value: &IndexValue, rate: &PairRate) -> f64 {
+    value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
+}
+
 /// How much the worst case over the velocity confidence set adds to each quantity of a pair.
 #[derive(Clone, Copy, Debug, Default)]
 struct Uncertainty {
@@ -377,7 +383,7 @@ impl RowSources<'_> {
             self.settings
                 .index
                 .evaluate(contact.distance, rate.d, dmin, self.settings.gamma);
-        let rate_offset = value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot;
+        let rate_offset = free_rate(&value, &rate);
         let (input_rate, input_bound) = motion.input.along(contact, -value.dphi_ddot);
         let uncertainty = if self.settings.velocity_source == VelocitySource::Estimated {
             self.velocity_uncertainty(j, contact, robot, &motion.direction, human, &value)
@@ -415,22 +421,6 @@ impl RowSources<'_> {
         motion_rate(contact, &robot.motion, human, robot_dir, &human_dir)
     }
 
-    /// The part of `phi'` that does not depend on `u`, the human capsule `j` moving as
-    /// `human`, with the index's partial derivatives `value` at this distance (they do not
-    /// depend on `d'`).
-    fn rate_offset(
-        &self,
-        contact: &CapsuleContact,
-        robot: &RobotCapsuleState,
-        robot_dir: &SegmentDirection,
-        human: &CapsuleMotion,
-        j: usize,
-        value: &IndexValue,
-    ) -> f64 {
-        let rate = self.motion_rate(contact, robot, robot_dir, human, j);
-        value.dphi_dd * rate.d + value.dphi_ddot * rate.d_dot
-    }
-
     /// Worst-case increase of phi, of its rate and of the one-step prediction over the
     /// predictor's confidence set of the two endpoint velocities of human capsule `j` (Safe
     /// Exploration): each linear in the velocities, so the worst case is closed form.
@@ -454,7 +444,8 @@ impl RowSources<'_> {
                     } else {
                         moved.vb[k] += h;
                     }
-                    self.rate_offset(contact, robot, robot_dir, &moved, j, value)
+                    let rate = self.motion_rate(contact, robot, robot_dir, &moved, j);
+                    free_rate(value, &rate)
                 };
                 g[k] = (probe(VELOCITY_PROBE) - probe(-VELOCITY_PROBE)) / (2.0 * VELOCITY_PROBE);
             }

@@ -204,8 +204,8 @@ impl SafetyControllerModel {
             None => self.controller.model().clone(),
             Some(robot) => ControllerModel::new(robot).map_err(config_error)?,
         };
-        self.controller = Controller::with_model(model, settings, QpSettings::default())
-            .map_err(config_error)?;
+        self.controller =
+            Controller::with_model(model, settings, QpSettings::default()).map_err(config_error)?;
         Ok(())
     }
 

@@ -140,28 +140,26 @@ pub(super) fn solve(
     cap: u32,
     taken: &mut u32,
 ) -> DualOutcome {
-    let outcome = solve_counting(rows, metric, tol, cap, taken);
-    *taken = (*taken).min(cap);
-    outcome
-}
-
-fn solve_counting(
-    rows: &mut RowSet,
-    metric: &Metric,
-    tol: f64,
-    cap: u32,
-    taken: &mut u32,
-) -> DualOutcome {
-    let mut working = WorkingSet::default();
-    let mut du = JointVector::zeros();
     let mut steps = Steps {
         taken: 0,
         budget: cap,
     };
+    let outcome = add_violated_rows(rows, metric, tol, &mut steps);
+    *taken = steps.taken.min(cap);
+    outcome
+}
+
+/// The dual active set's loop: add the most violated row until none is, within `steps`.
+fn add_violated_rows(
+    rows: &mut RowSet,
+    metric: &Metric,
+    tol: f64,
+    steps: &mut Steps,
+) -> DualOutcome {
+    let mut working = WorkingSet::default();
+    let mut du = JointVector::zeros();
     while let Some(p) = most_violated_outside(rows, &working, &du, tol) {
-        let added = add_row(rows, metric, &mut working, &mut du, p, &mut steps);
-        *taken = steps.taken;
-        if let Err(outcome) = added {
+        if let Err(outcome) = add_row(rows, metric, &mut working, &mut du, p, steps) {
             return outcome;
         }
     }

@@ -229,6 +229,22 @@ pub enum QpError {
     InvalidProblem(String),
 }
 
+/// One problem of [`SafeControlQp::solve_control`]: `min (u - u_ref)^T weight (u - u_ref)`
+/// subject to `rows` and `lo <= u <= hi`.
+#[derive(Clone, Copy)]
+pub struct QpProblem<'a> {
+    /// `Q`, symmetric positive definite on its leading block.
+    pub weight: &'a JointMatrix,
+    /// The reference control.
+    pub u_ref: &'a JointVector,
+    /// Rows `a^T u <= b`.
+    pub rows: &'a [LinearConstraint],
+    /// Lower bounds (may be infinite).
+    pub lo: &'a JointVector,
+    /// Upper bounds (may be infinite).
+    pub hi: &'a JointVector,
+}
+
 /// The safe-control modification QP with its buffers (and, for
 /// [`QpMethod::InteriorPointOnly`], prebuilt interior-point solvers).
 pub struct SafeControlQp {
@@ -302,7 +318,14 @@ impl SafeControlQp {
         lo: &JointVector,
         hi: &JointVector,
     ) -> Result<QpSolution, QpError> {
-        let control = self.solve_control(q, u_ref, rows, lo, hi)?;
+        let problem = QpProblem {
+            weight: q,
+            u_ref,
+            rows,
+            lo,
+            hi,
+        };
+        let control = self.solve_control(&problem)?;
         Ok(self.solution(control))
     }
 
@@ -310,15 +333,15 @@ impl SafeControlQp {
     /// iterations (what a caller that only applies the control needs, without assembling
     /// [`QpSolution`]'s multiplier arrays). `solve` is this plus the multipliers, so the
     /// control is the same, bit for bit.
-    pub fn solve_control(
-        &mut self,
-        q: &JointMatrix,
-        u_ref: &JointVector,
-        rows: &[LinearConstraint],
-        lo: &JointVector,
-        hi: &JointVector,
-    ) -> Result<QpControl, QpError> {
-        let (du, path, iterations) = self.solve_modification(q, u_ref, rows, lo, hi)?;
+    pub fn solve_control(&mut self, problem: &QpProblem) -> Result<QpControl, QpError> {
+        let QpProblem {
+            weight,
+            u_ref,
+            rows,
+            lo,
+            hi,
+        } = *problem;
+        let (du, path, iterations) = self.solve_modification(weight, u_ref, rows, lo, hi)?;
         Ok(QpControl {
             u: control(u_ref, &du, self.n),
             path,

@@ -97,7 +97,14 @@ fn step_limit_caps_each_solve_and_reports_its_steps() {
                 LinearConstraint::new(a, b)
             })
             .collect();
-        let Ok(free) = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi) else {
+        let problem = QpProblem {
+            weight: &weight,
+            u_ref: &u_ref,
+            rows: &rows,
+            lo: &lo,
+            hi: &hi,
+        };
+        let Ok(free) = qp.solve_control(&problem) else {
             continue;
         };
         let steps = qp.last_active_set_steps();
@@ -113,14 +120,14 @@ fn step_limit_caps_each_solve_and_reports_its_steps() {
             continue;
         }
         qp.set_step_limit(Some(steps));
-        let same = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).unwrap();
+        let same = qp.solve_control(&problem).unwrap();
         assert_eq!(same.u.map(f64::to_bits), free.u.map(f64::to_bits));
         qp.set_step_limit(Some(steps - 1));
-        let capped = qp.solve_control(&weight, &u_ref, &rows, &lo, &hi);
+        let capped = qp.solve_control(&problem);
         assert_eq!(capped, Err(QpError::StepCapReached(steps - 1)));
         assert_eq!(qp.last_active_set_steps(), steps - 1);
         qp.set_step_limit(None);
-        assert!(qp.solve_control(&weight, &u_ref, &rows, &lo, &hi).is_ok());
+        assert!(qp.solve_control(&problem).is_ok());
         limited += 1;
     }
     assert!(limited > 50, "{limited} problems needed two steps or more");
