@@ -34,19 +34,11 @@ enum Body {
     Disk,
 }
 
-/// Value references of one capsule's outputs.
-#[derive(Clone, Debug)]
-struct CapsuleVrs {
-    a: Range<u32>,
-    b: Range<u32>,
-    va: Range<u32>,
-    vb: Range<u32>,
-}
-
 /// Value references of the source's variables.
 #[derive(Clone, Debug)]
 struct HumanVrs {
-    capsules: Vec<CapsuleVrs>,
+    /// Per capsule, `a`, `b`, `va`, `vb`: twelve consecutive references.
+    capsules: Vec<Range<u32>>,
     scenario: u32,
     seed: u32,
     replay_file: u32,
@@ -222,10 +214,10 @@ impl HumanSource {
         let count = self.motions(&mut motions);
         let values = &mut self.state.values;
         for (vrs, m) in self.vr.capsules.iter().zip(&motions[..count]) {
-            values.write_reals(&vrs.a, m.a.as_slice());
-            values.write_reals(&vrs.b, m.b.as_slice());
-            values.write_reals(&vrs.va, m.va.as_slice());
-            values.write_reals(&vrs.vb, m.vb.as_slice());
+            for (k, v) in [m.a, m.b, m.va, m.vb].iter().enumerate() {
+                let first = vrs.start + 3 * k as u32;
+                values.write_reals(&(first..first + 3), v.as_slice());
+            }
         }
     }
 }
@@ -275,30 +267,37 @@ fn random_goal_params(body: Body) -> RandomGoalsParams {
 /// Variables of the source: capsule outputs and the scenario parameters.
 fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs) {
     let mut t = VariableTable::new();
-    let axis = ["x", "y", "z"];
-    let mut capsules = Vec::with_capacity(human.capsules.len());
-    for (i, spec) in human.capsules.iter().enumerate() {
-        let part = &spec.part;
-        let mut output = |field: &str, unit: &'static str, what: &str| {
-            t.real_vector_with(
-                &format!("human[{}].{field}", i + 1),
-                3,
-                Causality::Output,
-                unit,
-                |k| {
-                    format!(
-                        "{} of {what} of the {part} capsule axis (world frame)",
-                        axis[k - 1]
-                    )
-                },
-            )
-        };
-        let a = output("a", "m", "endpoint a");
-        let b = output("b", "m", "endpoint b");
-        let va = output("va", "m/s", "the velocity of endpoint a");
-        let vb = output("vb", "m/s", "the velocity of endpoint b");
-        capsules.push(CapsuleVrs { a, b, va, vb });
-    }
+    let whats = [
+        "endpoint a",
+        "endpoint b",
+        "the velocity of endpoint a",
+        "the velocity of endpoint b",
+    ];
+    let capsules = (human.capsules.iter().enumerate())
+        .map(|(i, spec)| {
+            let part = &spec.part;
+            t.capsule_motion(i + 1, Causality::Output, whats, |what, axis| {
+                format!("{axis} of {what} of the {part} capsule axis (world frame)")
+            })
+        })
+        .collect();
+    let [scenario, seed, replay_file] = scenario_parameters(&mut t);
+    let [center_x, center_y, radius, speed] = scene_parameters(&mut t, body);
+    let vr = HumanVrs {
+        capsules,
+        scenario,
+        seed,
+        replay_file,
+        center_x,
+        center_y,
+        radius,
+        speed,
+    };
+    (t, vr)
+}
+
+/// The choice of motion: `scenario`, `seed` and `replay_file`.
+fn scenario_parameters(t: &mut VariableTable) -> [u32; 3] {
     let scenario = t.enumeration(
         "scenario",
         Causality::Parameter,
@@ -325,6 +324,11 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
             ScenarioKind::Replay.item_name()
         ),
     );
+    [scenario, seed, replay_file]
+}
+
+/// Where and how big the scripted motion is: `center_x`, `center_y`, `radius` and `speed`.
+fn scene_parameters(t: &mut VariableTable, body: Body) -> [u32; 4] {
     // Defaults: the authors' ellipse around the m16ib base; for the disk, an ellipse around the
     // planar arm's base (-0.3, -0.3) that crosses its 0.535 m workspace twice a lap.
     let (center, radius) = match body {
@@ -370,17 +374,7 @@ fn human_table(body: Body, human: &HumanDescription) -> (VariableTable, HumanVrs
     );
     t.set_real_starts(speed..speed + 1, &[random_goal_params(body).max_speed]);
     t.set_bounds(ScalarType::Real, speed..speed + 1, &[(0.0, MAX_SPEED)]);
-    let vr = HumanVrs {
-        capsules,
-        scenario,
-        seed,
-        replay_file,
-        center_x,
-        center_y,
-        radius: radius_vr,
-        speed,
-    };
-    (t, vr)
+    [center_x, center_y, radius_vr, speed]
 }
 
 impl Model for HumanSource {

@@ -301,6 +301,27 @@ impl VariableTable {
         first..first + n as u32
     }
 
+    /// The motion of human capsule `i1` (1-based): `human[i1].a`, `.b` (m) and `.va`, `.vb`
+    /// (m/s), three world coordinates each, twelve consecutive references; `describe(what,
+    /// axis)` words one coordinate, `whats` naming the four vectors.
+    pub fn capsule_motion(
+        &mut self,
+        i1: usize,
+        causality: Causality,
+        whats: [&str; 4],
+        describe: impl Fn(&str, &str) -> String,
+    ) -> Range<u32> {
+        let first = self.count(ScalarType::Real) as u32;
+        let fields = [("a", "m"), ("b", "m"), ("va", "m/s"), ("vb", "m/s")];
+        for ((field, unit), what) in fields.into_iter().zip(whats) {
+            let name = format!("human[{i1}].{field}");
+            self.real_vector_with(&name, 3, causality, unit, |k| {
+                describe(what, ["x", "y", "z"][k - 1])
+            });
+        }
+        first..self.count(ScalarType::Real) as u32
+    }
+
     /// The measured joint state inputs `q[j]` (rad) and `dq[j]` (rad/s) of an `n`-joint robot.
     pub fn joint_state_inputs(&mut self, n: usize) -> (Range<u32>, Range<u32>) {
         let [q, dq] = self.real_vectors(

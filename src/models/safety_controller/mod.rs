@@ -22,7 +22,7 @@ use crate::safety::{
     Controller, ControllerInputs, ControllerOutputs, Criterion, InvalidInput, SafetyIndex,
     SafetySettings, Status, VelocitySource,
 };
-use table::{controller_table, ControllerVrs, HUMAN_INPUTS};
+use table::{controller_table, ControllerVrs, RealParameter, HUMAN_INPUTS};
 
 mod table;
 
@@ -100,11 +100,12 @@ impl SafetyControllerModel {
 
     fn read_inputs(&mut self) {
         let values = &self.state.values;
-        values.read_reals(&self.vr.q, self.inputs.q.as_mut_slice());
-        values.read_reals(&self.vr.dq, self.inputs.dq.as_mut_slice());
-        values.read_reals(&self.vr.u_ref, self.inputs.u_ref.as_mut_slice());
+        let [q, dq, u_ref] = &self.vr.joint_inputs;
+        values.read_reals(q, self.inputs.q.as_mut_slice());
+        values.read_reals(dq, self.inputs.dq.as_mut_slice());
+        values.read_reals(u_ref, self.inputs.u_ref.as_mut_slice());
         // One block of a, b, va, vb per capsule, capsule after capsule (the table's layout).
-        let start = self.vr.human.first().map_or(0, |h| h.a.start as usize);
+        let start = self.vr.human.first().map_or(0, |h| h.motion.start as usize);
         let block = &values.reals[start..start + HUMAN_INPUTS * self.inputs.human.len()];
         for (h, c) in self
             .inputs
@@ -118,16 +119,17 @@ impl SafetyControllerModel {
     }
 
     fn write_outputs(&mut self, out: &ControllerOutputs) {
-        let n = self.vr.u.len();
+        let vr = &self.vr.outputs;
+        let n = vr.u.len();
         let values = &mut self.state.values;
-        values.write_reals(&self.vr.u, &out.u.as_slice()[..n]);
-        values.reals[self.vr.phi as usize] = out.phi;
-        values.reals[self.vr.d as usize] = out.d;
-        values.reals[self.vr.d_dot as usize] = out.d_dot;
-        values.booleans[self.vr.active as usize] = out.active;
-        values.integers[self.vr.critical_robot as usize] = out.critical_robot as i32;
-        values.integers[self.vr.critical_human as usize] = out.critical_human as i32;
-        values.integers[self.vr.status as usize] = out.status.code();
+        values.write_reals(&vr.u, &out.u.as_slice()[..n]);
+        values.reals[vr.phi as usize] = out.phi;
+        values.reals[vr.d as usize] = out.d;
+        values.reals[vr.d_dot as usize] = out.d_dot;
+        values.booleans[vr.active as usize] = out.active;
+        values.integers[vr.critical_robot as usize] = out.critical_robot as i32;
+        values.integers[vr.critical_human as usize] = out.critical_human as i32;
+        values.integers[vr.status as usize] = out.status.code();
     }
 
     /// One log line when the status changes or an input is rejected.
@@ -185,10 +187,11 @@ impl SafetyControllerModel {
         let mut description = self.description.clone();
         for (j, joint) in description.joints.iter_mut().enumerate() {
             let at = |r: &Range<u32>| values.reals[r.start as usize + j];
-            joint.u_max = at(&self.vr.u_max);
-            joint.q_min = at(&self.vr.q_min);
-            joint.q_max = at(&self.vr.q_max);
-            joint.dq_max = at(&self.vr.dq_max);
+            let [u_max, q_min, q_max, dq_max] = &self.vr.limits;
+            joint.u_max = at(u_max);
+            joint.q_min = at(q_min);
+            joint.q_max = at(q_max);
+            joint.dq_max = at(dq_max);
         }
         let robot = Robot::new(description).map_err(config_error)?;
         let settings = settings_from(values, &self.vr, self.inputs.human.len())?;
@@ -223,12 +226,8 @@ impl SafetyControllerModel {
 
 /// One past the largest Real input value reference.
 fn values_len(vr: &ControllerVrs) -> usize {
-    let human_end = vr
-        .human
-        .iter()
-        .map(|h| h.a.end.max(h.b.end).max(h.va.end).max(h.vb.end));
-    [vr.q.end, vr.dq.end, vr.u_ref.end]
-        .into_iter()
+    let human_end = vr.human.iter().map(|h| h.motion.end);
+    (vr.joint_inputs.iter().map(|r| r.end))
         .chain(human_end)
         .max()
         .unwrap_or(0) as usize
@@ -245,14 +244,8 @@ fn consecutive_block(mask: &[bool]) -> Option<Range<usize>> {
 /// human capsules).
 fn input_mask(vr: &ControllerVrs, len: usize) -> Vec<bool> {
     let mut mask = vec![false; len];
-    let human = vr
-        .human
-        .iter()
-        .flat_map(|h| [h.a.clone(), h.b.clone(), h.va.clone(), h.vb.clone()]);
-    for range in [vr.q.clone(), vr.dq.clone(), vr.u_ref.clone()]
-        .into_iter()
-        .chain(human)
-    {
+    let human = vr.human.iter().map(|h| h.motion.clone());
+    for range in (vr.joint_inputs.iter().cloned()).chain(human) {
         for v in range {
             mask[v as usize] = true;
         }
@@ -273,28 +266,31 @@ fn settings_from(
     let real = |v: u32| values.reals[v as usize];
     let int = |v: u32| values.integers[v as usize];
     // 0: from the robot's braking ability.
-    let horizon = Some(real(vr.horizon)).filter(|&h| h != 0.0);
-    let criterion: Criterion = decode("criterion", int(vr.criterion))?;
-    let source: VelocitySource = decode("velocity_source", int(vr.velocity_source))?;
-    let index = match decode("index_form", int(vr.index_form))? {
-        IndexForm::Quadratic => SafetyIndex::Quadratic { k_d: real(vr.k_d) },
+    let horizon = Some(real(vr.real(RealParameter::Horizon))).filter(|&h| h != 0.0);
+    let [criterion, velocity_source, index_form] = vr.modes.map(int);
+    let criterion: Criterion = decode("criterion", criterion)?;
+    let source: VelocitySource = decode("velocity_source", velocity_source)?;
+    let index = match decode("index_form", index_form)? {
+        IndexForm::Quadratic => SafetyIndex::Quadratic {
+            k_d: real(vr.real(RealParameter::KD)),
+        },
         IndexForm::Normalized => SafetyIndex::General {
-            c: real(vr.c),
-            k1: real(vr.k1),
+            c: real(vr.real(RealParameter::C)),
+            k1: real(vr.real(RealParameter::K1)),
         },
     };
     let radius = (0..n_human).map(|i| real(vr.human[i].radius)).collect();
     let dmin = (0..n_human).map(|i| real(vr.human[i].dmin)).collect();
-    let mut settings = SafetySettings::new(radius, dmin, real(vr.dt))
-        .dmin(real(vr.dmin))
-        .gamma(real(vr.gamma))
-        .eta(real(vr.eta))
+    let mut settings = SafetySettings::new(radius, dmin, real(vr.real(RealParameter::Dt)))
+        .dmin(real(vr.real(RealParameter::Dmin)))
+        .gamma(real(vr.real(RealParameter::Gamma)))
+        .eta(real(vr.real(RealParameter::Eta)))
         .index(index)
         .criterion(criterion)
         .velocity_source(source)
         .horizon(horizon)
         .no_approach(values.booleans[vr.no_approach as usize]);
-    settings.epsilon = real(vr.epsilon);
+    settings.epsilon = real(vr.real(RealParameter::Epsilon));
     settings.validate().map_err(config_error)?;
     Ok(settings)
 }
