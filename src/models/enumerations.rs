@@ -64,15 +64,6 @@ const fn item(name: &'static str, value: i32, description: &'static str) -> Enum
     }
 }
 
-/// The form of the safety index: the `index_form` parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum IndexForm {
-    /// `phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot`.
-    Quadratic = 1,
-    /// Eq. (7): `1 + gamma - (d/dmin)^c - k1 d_dot/dmin`.
-    Normalized = 2,
-}
-
 impl IndexForm {
     /// The form of a safety index.
     pub fn of(index: &SafetyIndex) -> Self {
@@ -81,19 +72,6 @@ impl IndexForm {
             SafetyIndex::General { .. } => IndexForm::Normalized,
         }
     }
-}
-
-/// The scripted motion of a human source: the `scenario` parameter.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ScenarioKind {
-    /// Walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s (the authors' run).
-    Ellipse = 1,
-    /// Walk up to the centre at 1.6 m/s, reach in with the arm, turn and leave.
-    Approach = 2,
-    /// Walk to random goals around the centre (deterministic for `seed`).
-    RandomGoals = 3,
-    /// Replay the CSV file `replay_file`.
-    Replay = 4,
 }
 
 /// What the safety controller did: the `status` output.
@@ -166,52 +144,6 @@ pub static VELOCITY_SOURCE: EnumerationType = EnumerationType {
             "estimated",
             VelocitySource::Estimated as i32,
             "the online predictor, over its 1 - epsilon confidence set",
-        ),
-    ],
-};
-
-/// The safety index form: the `index_form` parameter.
-pub static INDEX_FORM: EnumerationType = EnumerationType {
-    name: "IndexForm",
-    description: "form of the safety index phi",
-    items: &[
-        item(
-            "quadratic",
-            IndexForm::Quadratic as i32,
-            "phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot",
-        ),
-        item(
-            "normalized",
-            IndexForm::Normalized as i32,
-            "eq. (7): phi = 1 + gamma - (d/dmin)^c - k1 d_dot/dmin",
-        ),
-    ],
-};
-
-/// The scripted human motion: the `scenario` parameter.
-pub static SCENARIO: EnumerationType = EnumerationType {
-    name: "Scenario",
-    description: "scripted motion of the human source",
-    items: &[
-        item(
-            "ellipse",
-            ScenarioKind::Ellipse as i32,
-            "walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s",
-        ),
-        item(
-            "approach",
-            ScenarioKind::Approach as i32,
-            "walk up at 1.6 m/s, stop at arm's length, reach in, turn and leave",
-        ),
-        item(
-            "random_goals",
-            ScenarioKind::RandomGoals as i32,
-            "walk to random goals around the centre (seed)",
-        ),
-        item(
-            "replay",
-            ScenarioKind::Replay as i32,
-            "replay the CSV file replay_file (time,x,y,yaw[,arm_reach])",
         ),
     ],
 };
@@ -291,21 +223,61 @@ coded!(
     VELOCITY_SOURCE,
     [VelocitySource::Measured, VelocitySource::Estimated]
 );
-coded!(
-    IndexForm,
-    INDEX_FORM,
-    [IndexForm::Quadratic, IndexForm::Normalized]
-);
-coded!(
-    ScenarioKind,
-    SCENARIO,
-    [
-        ScenarioKind::Ellipse,
-        ScenarioKind::Approach,
-        ScenarioKind::RandomGoals,
-        ScenarioKind::Replay,
-    ]
-);
+/// A Rust enum whose discriminants are the items of an FMI enumeration type, declared with
+/// that type's table and [`Coded`] impl from one list: `Variant = code => "item", "meaning";`.
+macro_rules! coded_enum {
+    (
+        $(#[$meta:meta])*
+        pub enum $ty:ident;
+        $(#[$table_meta:meta])*
+        pub static $table:ident = ($name:literal, $description:literal) {
+            $($(#[$variant_meta:meta])* $variant:ident = $code:literal => $item:literal, $meaning:literal;)+
+        }
+    ) => {
+        $(#[$meta])*
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum $ty {
+            $($(#[$variant_meta])* $variant = $code,)+
+        }
+
+        $(#[$table_meta])*
+        pub static $table: EnumerationType = EnumerationType {
+            name: $name,
+            description: $description,
+            items: &[$(item($item, $ty::$variant as i32, $meaning)),+],
+        };
+
+        coded!($ty, $table, [$($ty::$variant),+]);
+    };
+}
+
+coded_enum! {
+    /// The form of the safety index: the `index_form` parameter.
+    pub enum IndexForm;
+    /// The safety index form: the `index_form` parameter.
+    pub static INDEX_FORM = ("IndexForm", "form of the safety index phi") {
+        /// `phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot`.
+        Quadratic = 1 => "quadratic", "phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot";
+        /// Eq. (7): `1 + gamma - (d/dmin)^c - k1 d_dot/dmin`.
+        Normalized = 2 => "normalized", "eq. (7): phi = 1 + gamma - (d/dmin)^c - k1 d_dot/dmin";
+    }
+}
+
+coded_enum! {
+    /// The scripted motion of a human source: the `scenario` parameter.
+    pub enum ScenarioKind;
+    /// The scripted human motion: the `scenario` parameter.
+    pub static SCENARIO = ("Scenario", "scripted motion of the human source") {
+        /// Walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s (the authors' run).
+        Ellipse = 1 => "ellipse", "walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s";
+        /// Walk up to the centre at 1.6 m/s, reach in with the arm, turn and leave.
+        Approach = 2 => "approach", "walk up at 1.6 m/s, stop at arm's length, reach in, turn and leave";
+        /// Walk to random goals around the centre (deterministic for `seed`).
+        RandomGoals = 3 => "random_goals", "walk to random goals around the centre (seed)";
+        /// Replay the CSV file `replay_file`.
+        Replay = 4 => "replay", "replay the CSV file replay_file (time,x,y,yaw[,arm_reach])";
+    }
+}
 
 #[cfg(test)]
 mod tests {
