@@ -3,7 +3,7 @@
 //! implements [`Model`]: it declares its variables, computes its outputs in
 //! [`Model::calculate`] and steps; [`FmuModel`] comes with it.
 
-use super::state::Values;
+use super::state::{Slot, Values};
 use super::variables::{Causality, ScalarType, Variable, VariableTable};
 use super::{FmuModel, LogCategory, ModelError, Phase};
 
@@ -153,6 +153,28 @@ fn set_with<M: Model>(
     Ok(())
 }
 
+/// An Integer or Boolean value, refreshed first when it is an output.
+fn get_slot<M: Model, T: Slot>(model: &mut M, vr: u32) -> Result<T, ModelError> {
+    refresh_for(model, T::TYPE, vr)?;
+    let (core, values) = model.parts();
+    values.get(&core.table, vr)
+}
+
+/// Set an Integer or Boolean through [`set_with`], the old value restored on refusal.
+fn set_slot<M: Model, T: Slot>(
+    model: &mut M,
+    vr: u32,
+    value: T,
+    phase: Phase,
+) -> Result<(), ModelError> {
+    let (core, values) = model.parts();
+    let old: T = values.get(&core.table, vr)?;
+    let write = |table: &VariableTable, values: &mut Values| values.set(table, vr, value, phase);
+    set_with(model, (T::TYPE, vr, phase), write, |values| {
+        T::slots_mut(values)[vr as usize] = old;
+    })
+}
+
 impl<M: Model> FmuModel for M {
     fn variables(&self) -> &[Variable] {
         self.parts().0.table.variables()
@@ -199,37 +221,19 @@ impl<M: Model> FmuModel for M {
     }
 
     fn get_integer(&mut self, vr: u32) -> Result<i32, ModelError> {
-        refresh_for(self, ScalarType::Integer, vr)?;
-        let (core, values) = self.parts();
-        values.get_integer(&core.table, vr)
+        get_slot(self, vr)
     }
 
     fn set_integer(&mut self, vr: u32, value: i32, phase: Phase) -> Result<(), ModelError> {
-        let (core, values) = self.parts();
-        let old = values.get_integer(&core.table, vr)?;
-        let write = |table: &VariableTable, values: &mut Values| {
-            values.set_integer(table, vr, value, phase)
-        };
-        set_with(self, (ScalarType::Integer, vr, phase), write, |values| {
-            values.integers[vr as usize] = old;
-        })
+        set_slot(self, vr, value, phase)
     }
 
     fn get_boolean(&mut self, vr: u32) -> Result<bool, ModelError> {
-        refresh_for(self, ScalarType::Boolean, vr)?;
-        let (core, values) = self.parts();
-        values.get_boolean(&core.table, vr)
+        get_slot(self, vr)
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool, phase: Phase) -> Result<(), ModelError> {
-        let (core, values) = self.parts();
-        let old = values.get_boolean(&core.table, vr)?;
-        let write = |table: &VariableTable, values: &mut Values| {
-            values.set_boolean(table, vr, value, phase)
-        };
-        set_with(self, (ScalarType::Boolean, vr, phase), write, |values| {
-            values.booleans[vr as usize] = old;
-        })
+        set_slot(self, vr, value, phase)
     }
 
     fn get_string(&mut self, vr: u32) -> Result<&str, ModelError> {

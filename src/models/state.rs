@@ -171,41 +171,22 @@ impl Values {
         Ok(())
     }
 
-    /// Read an Integer by value reference.
-    pub fn get_integer(&self, table: &VariableTable, vr: u32) -> Result<i32, ModelError> {
-        table.lookup(ScalarType::Integer, vr)?;
-        Ok(self.integers[vr as usize])
+    /// Read an Integer or a Boolean by value reference.
+    pub fn get<T: Slot>(&self, table: &VariableTable, vr: u32) -> Result<T, ModelError> {
+        table.lookup(T::TYPE, vr)?;
+        Ok(T::slots(self)[vr as usize])
     }
 
-    /// Write an Integer input or parameter.
-    pub fn set_integer(
+    /// Write an Integer or Boolean input or parameter.
+    pub fn set<T: Slot>(
         &mut self,
         table: &VariableTable,
         vr: u32,
-        x: i32,
+        x: T,
         phase: Phase,
     ) -> Result<(), ModelError> {
-        table.check_set(ScalarType::Integer, vr, phase, Some(f64::from(x)))?;
-        self.integers[vr as usize] = x;
-        Ok(())
-    }
-
-    /// Read a Boolean by value reference.
-    pub fn get_boolean(&self, table: &VariableTable, vr: u32) -> Result<bool, ModelError> {
-        table.lookup(ScalarType::Boolean, vr)?;
-        Ok(self.booleans[vr as usize])
-    }
-
-    /// Write a Boolean input or parameter.
-    pub fn set_boolean(
-        &mut self,
-        table: &VariableTable,
-        vr: u32,
-        x: bool,
-        phase: Phase,
-    ) -> Result<(), ModelError> {
-        table.check_set(ScalarType::Boolean, vr, phase, None)?;
-        self.booleans[vr as usize] = x;
+        table.check_set(T::TYPE, vr, phase, x.bounded())?;
+        T::slots_mut(self)[vr as usize] = x;
         Ok(())
     }
 
@@ -228,3 +209,38 @@ impl Values {
         Ok(())
     }
 }
+
+/// A scalar type [`Values`] keeps in a vector of its own and stores as it is set: Integer or
+/// Boolean.
+pub trait Slot: Copy {
+    /// Its FMI type.
+    const TYPE: ScalarType;
+    /// Its values.
+    fn slots(values: &Values) -> &[Self];
+    /// Its values, to write.
+    fn slots_mut(values: &mut Values) -> &mut [Self];
+    /// The value a declared `[min, max]` is checked against; `None`: a type without bounds.
+    fn bounded(self) -> Option<f64>;
+}
+
+/// [`Slot`] of a type: its FMI type, the field of [`Values`] holding it, and its bounded value.
+macro_rules! slot {
+    ($ty:ty, $scalar:ident, $field:ident, |$x:ident| $bounded:expr) => {
+        impl Slot for $ty {
+            const TYPE: ScalarType = ScalarType::$scalar;
+            fn slots(values: &Values) -> &[Self] {
+                &values.$field
+            }
+            fn slots_mut(values: &mut Values) -> &mut [Self] {
+                &mut values.$field
+            }
+            fn bounded(self) -> Option<f64> {
+                let $x = self;
+                $bounded
+            }
+        }
+    };
+}
+
+slot!(i32, Integer, integers, |x| Some(f64::from(x)));
+slot!(bool, Boolean, booleans, |_x| None);
