@@ -70,8 +70,56 @@ unsafe fn out_value<'a, T>(ptr: *mut T, what: &str) -> Result<&'a mut T, Failure
     unsafe { ptr.as_mut() }.ok_or_else(|| Failure::error(format!("{what} is NULL")))
 }
 
+/// Write `value()` through the out pointer `ptr` (checked first): `Ok` once written.
+///
+/// # Safety
+/// As [`out_value`].
+unsafe fn write_out<T>(
+    ptr: *mut T,
+    what: &str,
+    value: impl FnOnce() -> Result<T, Failure>,
+) -> CallResult {
+    // SAFETY: forwarded from the caller's contract.
+    let slot = unsafe { out_value(ptr, what) }?;
+    *slot = value()?;
+    Ok(Status::Ok)
+}
+
+/// Replace the value behind the in-out pointer `ptr` (checked first) with `update` of it:
+/// `Ok` once written.
+///
+/// # Safety
+/// As [`out_value`], and `*ptr` initialised.
+unsafe fn update_out<T: Copy>(
+    ptr: *mut T,
+    what: &str,
+    update: impl FnOnce(T) -> Result<T, Failure>,
+) -> CallResult {
+    // SAFETY: forwarded from the caller's contract.
+    let slot = unsafe { out_value(ptr, what) }?;
+    *slot = update(*slot)?;
+    Ok(Status::Ok)
+}
+
 fn not_supported(message: &str) -> CallResult {
     Err(Failure::error(message))
+}
+
+/// Exported functions whose body runs through [`guarded`]: under the function's own name, in
+/// the call states `allowed::$states`, on the instance behind its first argument `c`.
+macro_rules! guarded_exports {
+    ($(
+        $(#[$doc:meta])*
+        pub unsafe extern "C" fn $name:ident($($arg:ident: $ty:ty),* $(,)?) in $states:ident
+            => $body:expr;
+    )+) => {$(
+        $(#[$doc])*
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
+            // SAFETY: see the module documentation.
+            unsafe { guarded(c, stringify!($name), allowed::$states, $body) }
+        }
+    )+};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -96,25 +144,20 @@ pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
 
-/// Switch log categories; no categories means all of them.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetDebugLogging(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetDebugLogging", allowed::ALIVE, |inst| {
-            let names = input(categories, n_categories, "categories[]")?;
-            let names: Vec<_> = names.iter().map(|&p| c_string_arg(p)).collect();
-            inst.set_debug_logging(logging_on != 0, &names)
-        })
-    }
+guarded_exports! {
+    /// Switch log categories; no categories means all of them.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2SetDebugLogging(
+        logging_on: fmi2Boolean,
+        n_categories: usize,
+        categories: *const fmi2String,
+    ) in ALIVE => |inst| {
+        let names = input(categories, n_categories, "categories[]")?;
+        let names: Vec<_> = names.iter().map(|&p| c_string_arg(p)).collect();
+        inst.set_debug_logging(logging_on != 0, &names)
+    };
 }
 
 /// Create an instance; NULL (with a logged reason) on refusal.
@@ -187,489 +230,269 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let _ = catch_panic(move || drop(instance));
 }
 
-/// Set the start time; tolerance and stop time are accepted and not used.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetupExperiment(
-    c: fmi2Component,
-    _tolerance_defined: fmi2Boolean,
-    _tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    let stop = (stop_time_defined != 0).then_some(stop_time);
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetupExperiment", allowed::INSTANTIATED, |inst| {
-            inst.setup_experiment(start_time, stop)
-        })
-    }
-}
-
-/// Enter initialization mode.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(
-            c,
-            "fmi2EnterInitializationMode",
-            allowed::INSTANTIATED,
-            |inst| inst.enter_initialization(),
-        )
-    }
-}
-
-/// Leave initialization mode: the model checks its parameters.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(
-            c,
-            "fmi2ExitInitializationMode",
-            allowed::INITIALIZATION,
-            |inst| inst.exit_initialization(),
-        )
-    }
-}
-
-/// End the simulation run.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe { guarded(c, "fmi2Terminate", allowed::STEPPING, Instance::terminate) }
-}
-
-/// Back to the state right after instantiation.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe { guarded(c, "fmi2Reset", allowed::ALIVE, Instance::reset) }
+guarded_exports! {
+    /// Set the start time; tolerance and stop time are accepted and not used.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2SetupExperiment(
+        _tolerance_defined: fmi2Boolean,
+        _tolerance: fmi2Real,
+        start_time: fmi2Real,
+        stop_time_defined: fmi2Boolean,
+        stop_time: fmi2Real,
+    ) in INSTANTIATED => |inst| {
+        inst.setup_experiment(start_time, (stop_time_defined != 0).then_some(stop_time))
+    };
+    /// Enter initialization mode.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2EnterInitializationMode() in INSTANTIATED
+        => |inst| inst.enter_initialization();
+    /// Leave initialization mode: the model checks its parameters.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2ExitInitializationMode() in INITIALIZATION
+        => |inst| inst.exit_initialization();
+    /// End the simulation run.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2Terminate() in STEPPING => Instance::terminate;
+    /// Back to the state right after instantiation.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2Reset() in ALIVE => Instance::reset;
 }
 
 // ---------------------------------------------------------------------------------------------
 // Getters and setters
 // ---------------------------------------------------------------------------------------------
 
-/// Read Real variables.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2GetReal", allowed::GET_VALUES, |inst| {
-            inst.get_real(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Read Integer variables.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2GetInteger", allowed::GET_VALUES, |inst| {
-            inst.get_integer(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Read Boolean variables.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2GetBoolean", allowed::GET_VALUES, |inst| {
-            inst.get_boolean(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Read String variables; the strings stay valid until the next `fmi2GetString`.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2GetString", allowed::GET_VALUES, |inst| {
-            inst.get_string(input(vr, nvr, "vr[]")?, output(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Write Real variables (inputs, parameters; the model decides what is settable when).
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetReal(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetReal", allowed::SET_VALUES, |inst| {
-            inst.set_real(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Write Integer variables.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetInteger(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetInteger", allowed::SET_VALUES, |inst| {
-            inst.set_integer(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Write Boolean variables.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetBoolean(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetBoolean", allowed::SET_VALUES, |inst| {
-            inst.set_boolean(input(vr, nvr, "vr[]")?, input(value, nvr, "value[]")?)
-        })
-    }
-}
-
-/// Write String variables (UTF-8; the text is copied).
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetString(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetString", allowed::SET_VALUES, |inst| {
-            let vrs = input(vr, nvr, "vr[]")?;
-            let pointers = input(value, nvr, "value[]")?;
-            let mut texts = Vec::with_capacity(pointers.len());
-            for (i, &p) in pointers.iter().enumerate() {
-                let text =
-                    c_string_arg(p).ok_or_else(|| Failure::error(format!("value[{i}] is NULL")))?;
-                let text = text
-                    .to_str()
-                    .map_err(|_| Failure::error(format!("value[{i}] is not UTF-8")))?;
-                texts.push(text);
+/// The exported functions of one family of value accessors: each one reads its `nvr` value
+/// references and `nvr` values (`$slice`: `input` or `output`) and runs `$method` of the
+/// instance through [`guarded`] in the states `allowed::$states`.
+macro_rules! value_accessors {
+    ($states:ident, $slice:ident; $(
+        $(#[$doc:meta])*
+        pub unsafe extern "C" fn $name:ident(value: $value:ty) => $method:ident;
+    )+) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// See the module documentation.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: $value,
+        ) -> fmi2Status {
+            // SAFETY: see the module documentation.
+            unsafe {
+                guarded(c, stringify!($name), allowed::$states, |inst| {
+                    inst.$method(input(vr, nvr, "vr[]")?, $slice(value, nvr, "value[]")?)
+                })
             }
-            inst.set_string(vrs, &texts)
-        })
-    }
+        }
+    )+};
+}
+
+value_accessors! {
+    GET_VALUES, output;
+    /// Read Real variables.
+    pub unsafe extern "C" fn fmi2GetReal(value: *mut fmi2Real) => get_real;
+    /// Read Integer variables.
+    pub unsafe extern "C" fn fmi2GetInteger(value: *mut fmi2Integer) => get_integer;
+    /// Read Boolean variables.
+    pub unsafe extern "C" fn fmi2GetBoolean(value: *mut fmi2Boolean) => get_boolean;
+    /// Read String variables; the strings stay valid until the next `fmi2GetString`.
+    pub unsafe extern "C" fn fmi2GetString(value: *mut fmi2String) => get_string;
+}
+
+value_accessors! {
+    SET_VALUES, input;
+    /// Write Real variables (inputs, parameters; the model decides what is settable when).
+    pub unsafe extern "C" fn fmi2SetReal(value: *const fmi2Real) => set_real;
+    /// Write Integer variables.
+    pub unsafe extern "C" fn fmi2SetInteger(value: *const fmi2Integer) => set_integer;
+    /// Write Boolean variables.
+    pub unsafe extern "C" fn fmi2SetBoolean(value: *const fmi2Boolean) => set_boolean;
+}
+
+guarded_exports! {
+    /// Write String variables (UTF-8; the text is copied).
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2SetString(
+        vr: *const fmi2ValueReference,
+        nvr: usize,
+        value: *const fmi2String,
+    ) in SET_VALUES => |inst| {
+        let vrs = input(vr, nvr, "vr[]")?;
+        let pointers = input(value, nvr, "value[]")?;
+        let mut texts = Vec::with_capacity(pointers.len());
+        for (i, &p) in pointers.iter().enumerate() {
+            let text =
+                c_string_arg(p).ok_or_else(|| Failure::error(format!("value[{i}] is NULL")))?;
+            let text = text
+                .to_str()
+                .map_err(|_| Failure::error(format!("value[{i}] is not UTF-8")))?;
+            texts.push(text);
+        }
+        inst.set_string(vrs, &texts)
+    };
 }
 
 // ---------------------------------------------------------------------------------------------
 // FMU state
 // ---------------------------------------------------------------------------------------------
 
-/// Save the instance state into `*fmu_state` (a new handle if it is NULL, else overwritten).
-///
-/// # Safety
-/// See the module documentation; `fmu_state` valid for reads and writes of one pointer.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2GetFMUstate", allowed::ALIVE, |inst| {
-            let slot = out_value(fmu_state, "FMUstate")?;
-            *slot = inst.get_fmu_state(*slot)?;
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// Restore a state saved by this instance.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, fmu_state: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SetFMUstate", allowed::ALIVE, |inst| {
-            if fmu_state.is_null() {
-                return Err(Failure::error("FMUstate is NULL"));
-            }
-            inst.set_fmu_state(fmu_state)
-        })
-    }
-}
-
-/// Free a state and set `*fmu_state` to NULL; a NULL state is ignored, an unknown one refused.
-///
-/// # Safety
-/// See the module documentation; `fmu_state` NULL or valid for reads and writes of one pointer.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(
-    c: fmi2Component,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2FreeFMUstate", allowed::ALIVE, |inst| {
-            let Some(slot) = fmu_state.as_mut() else {
-                return Ok(Status::Ok);
-            };
-            if slot.is_null() {
-                return Ok(Status::Ok);
-            }
-            inst.free_fmu_state(*slot)?;
-            *slot = std::ptr::null_mut();
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// Size in bytes of the serialized form of a state.
-///
-/// # Safety
-/// See the module documentation; `size` valid for a write.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SerializedFMUstateSize", allowed::ALIVE, |inst| {
-            let size = out_value(size, "size")?;
-            *size = inst.serialized_size(fmu_state)?;
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// Copy a state into a byte buffer of at least `fmi2SerializedFMUstateSize` bytes.
-///
-/// # Safety
-/// See the module documentation; `serialized_state` writable for `size` bytes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    fmu_state: fmi2FMUstate,
-    serialized_state: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2SerializeFMUstate", allowed::ALIVE, |inst| {
-            let buffer = output(serialized_state.cast::<u8>(), size, "serializedState[]")?;
-            inst.serialize(fmu_state, buffer)
-        })
-    }
-}
-
-/// Rebuild a state from bytes (magic, format version and GUID checked).
-///
-/// # Safety
-/// See the module documentation; `serialized_state` readable for `size` bytes, `fmu_state`
-/// valid for reads and writes of one pointer.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-    c: fmi2Component,
-    serialized_state: *const fmi2Byte,
-    size: usize,
-    fmu_state: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2DeSerializeFMUstate", allowed::ALIVE, |inst| {
-            let bytes = input(serialized_state.cast::<u8>(), size, "serializedState[]")?;
-            let slot = out_value(fmu_state, "FMUstate")?;
-            *slot = inst.deserialize(bytes, *slot)?;
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// Not supported (`providesDirectionalDerivative="false"`): fmi2Error.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
-    c: fmi2Component,
-    _v_unknown_ref: *const fmi2ValueReference,
-    _n_unknown: usize,
-    _v_known_ref: *const fmi2ValueReference,
-    _n_known: usize,
-    _dv_known: *const fmi2Real,
-    _dv_unknown: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(
-            c,
-            "fmi2GetDirectionalDerivative",
-            allowed::GET_VALUES,
-            |_| {
-                not_supported(
-                    "not supported: this FMU declares providesDirectionalDerivative=\"false\"",
-                )
-            },
+guarded_exports! {
+    /// Save the instance state into `*fmu_state` (a new handle if it is NULL, else overwritten).
+    ///
+    /// # Safety
+    /// See the module documentation; `fmu_state` valid for reads and writes of one pointer.
+    pub unsafe extern "C" fn fmi2GetFMUstate(
+        fmu_state: *mut fmi2FMUstate,
+    ) in ALIVE => |inst| {
+        update_out(fmu_state, "FMUstate", |existing| inst.get_fmu_state(existing))
+    };
+    /// Restore a state saved by this instance.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2SetFMUstate(
+        fmu_state: fmi2FMUstate,
+    ) in ALIVE => |inst| {
+        if fmu_state.is_null() {
+            return Err(Failure::error("FMUstate is NULL"));
+        }
+        inst.set_fmu_state(fmu_state)
+    };
+    /// Free a state and set `*fmu_state` to NULL; a NULL state is ignored, an unknown one
+    /// refused.
+    ///
+    /// # Safety
+    /// See the module documentation; `fmu_state` NULL or valid for reads and writes of one
+    /// pointer.
+    pub unsafe extern "C" fn fmi2FreeFMUstate(
+        fmu_state: *mut fmi2FMUstate,
+    ) in ALIVE => |inst| {
+        let Some(slot) = fmu_state.as_mut() else {
+            return Ok(Status::Ok);
+        };
+        if slot.is_null() {
+            return Ok(Status::Ok);
+        }
+        inst.free_fmu_state(*slot)?;
+        *slot = std::ptr::null_mut();
+        Ok(Status::Ok)
+    };
+    /// Size in bytes of the serialized form of a state.
+    ///
+    /// # Safety
+    /// See the module documentation; `size` valid for a write.
+    pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+        fmu_state: fmi2FMUstate,
+        size: *mut usize,
+    ) in ALIVE => |inst| write_out(size, "size", || inst.serialized_size(fmu_state));
+    /// Copy a state into a byte buffer of at least `fmi2SerializedFMUstateSize` bytes.
+    ///
+    /// # Safety
+    /// See the module documentation; `serialized_state` writable for `size` bytes.
+    pub unsafe extern "C" fn fmi2SerializeFMUstate(
+        fmu_state: fmi2FMUstate,
+        serialized_state: *mut fmi2Byte,
+        size: usize,
+    ) in ALIVE => |inst| {
+        let buffer = output(serialized_state.cast::<u8>(), size, "serializedState[]")?;
+        inst.serialize(fmu_state, buffer)
+    };
+    /// Rebuild a state from bytes (magic, format version and GUID checked).
+    ///
+    /// # Safety
+    /// See the module documentation; `serialized_state` readable for `size` bytes, `fmu_state`
+    /// valid for reads and writes of one pointer.
+    pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+        serialized_state: *const fmi2Byte,
+        size: usize,
+        fmu_state: *mut fmi2FMUstate,
+    ) in ALIVE => |inst| {
+        let bytes = input(serialized_state.cast::<u8>(), size, "serializedState[]")?;
+        update_out(fmu_state, "FMUstate", |existing| inst.deserialize(bytes, existing))
+    };
+    /// Not supported (`providesDirectionalDerivative="false"`): fmi2Error.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
+        _v_unknown_ref: *const fmi2ValueReference,
+        _n_unknown: usize,
+        _v_known_ref: *const fmi2ValueReference,
+        _n_known: usize,
+        _dv_known: *const fmi2Real,
+        _dv_unknown: *mut fmi2Real,
+    ) in GET_VALUES => |_| {
+        not_supported(
+            "not supported: this FMU declares providesDirectionalDerivative=\"false\"",
         )
-    }
+    };
 }
 
 // ---------------------------------------------------------------------------------------------
 // Co-simulation
 // ---------------------------------------------------------------------------------------------
 
-/// Not supported (`canInterpolateInputs="false"`): fmi2Error.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(
-            c,
-            "fmi2SetRealInputDerivatives",
-            allowed::SET_VALUES,
-            |_| not_supported("not supported: this FMU declares canInterpolateInputs=\"false\""),
+guarded_exports! {
+    /// Not supported (`canInterpolateInputs="false"`): fmi2Error.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
+        _vr: *const fmi2ValueReference,
+        _nvr: usize,
+        _order: *const fmi2Integer,
+        _value: *const fmi2Real,
+    ) in SET_VALUES => |_| {
+        not_supported("not supported: this FMU declares canInterpolateInputs=\"false\"")
+    };
+    /// Not supported (`maxOutputDerivativeOrder="0"`): fmi2Error.
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
+        _vr: *const fmi2ValueReference,
+        _nvr: usize,
+        _order: *const fmi2Integer,
+        _value: *mut fmi2Real,
+    ) in OUTPUT_DERIVATIVES => |_| {
+        not_supported("not supported: this FMU declares maxOutputDerivativeOrder=\"0\"")
+    };
+    /// Advance from `current_communication_point` (s) by `communication_step_size` (s).
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2DoStep(
+        current_communication_point: fmi2Real,
+        communication_step_size: fmi2Real,
+        _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
+    ) in STEPPING => |inst| {
+        inst.do_step(current_communication_point, communication_step_size)
+    };
+    /// Not supported: fmi2DoStep never returns fmi2Pending (`canRunAsynchronuously="false"`).
+    ///
+    /// # Safety
+    /// See the module documentation.
+    pub unsafe extern "C" fn fmi2CancelStep() in ALIVE => |_| {
+        not_supported(
+            "nothing to cancel: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")",
         )
-    }
-}
-
-/// Not supported (`maxOutputDerivativeOrder="0"`): fmi2Error.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
-    c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(
-            c,
-            "fmi2GetRealOutputDerivatives",
-            allowed::OUTPUT_DERIVATIVES,
-            |_| not_supported("not supported: this FMU declares maxOutputDerivativeOrder=\"0\""),
-        )
-    }
-}
-
-/// Advance from `current_communication_point` (s) by `communication_step_size` (s).
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DoStep(
-    c: fmi2Component,
-    current_communication_point: fmi2Real,
-    communication_step_size: fmi2Real,
-    _no_set_fmu_state_prior_to_current_point: fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2DoStep", allowed::STEPPING, |inst| {
-            inst.do_step(current_communication_point, communication_step_size)
-        })
-    }
-}
-
-/// Not supported: fmi2DoStep never returns fmi2Pending (`canRunAsynchronuously="false"`).
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        guarded(c, "fmi2CancelStep", allowed::ALIVE, |_| {
-            not_supported(
-                "nothing to cancel: fmi2DoStep never returns fmi2Pending (canRunAsynchronuously=\"false\")",
-            )
-        })
-    }
+    };
 }
 
 fn unknown_kind(kind: fmi2StatusKind) -> Failure {
@@ -702,105 +525,59 @@ unsafe fn status_guard(
     unsafe { guarded(c, function, allowed::STATUS, body) }
 }
 
-/// No fmi2Status-valued status exists here (no asynchronous steps): fmi2Discard.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Status,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        status_guard(c, "fmi2GetStatus", |_| {
-            out_value(value, "value")?;
-            Err(no_such_status(kind))
-        })
-    }
-}
-
-/// `fmi2LastSuccessfulTime`: the current communication point (s); other kinds fmi2Discard.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetRealStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Real,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        status_guard(c, "fmi2GetRealStatus", |inst| {
-            let value = out_value(value, "value")?;
-            if kind != fmi2StatusKind_fmi2LastSuccessfulTime {
-                return Err(no_such_status(kind));
+/// The status queries, one per value type: each checks its `value` pointer; the one kind
+/// that has a value of that type here (if any) gets `$answer` of the instance, every other
+/// kind the answer of [`no_such_status`].
+macro_rules! status_queries {
+    ($(
+        $(#[$doc:meta])*
+        pub unsafe extern "C" fn $name:ident(value: *mut $value:ty)
+            $(=> $kind:ident: $answer:path)?;
+    )+) => {$(
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// See the module documentation.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(
+            c: fmi2Component,
+            kind: fmi2StatusKind,
+            value: *mut $value,
+        ) -> fmi2Status {
+            // SAFETY: see the module documentation.
+            unsafe {
+                status_guard(c, stringify!($name), |instance| {
+                    let value = out_value(value, "value")?;
+                    $(
+                        if kind == $kind {
+                            *value = $answer(instance);
+                            return Ok(Status::Ok);
+                        }
+                    )?
+                    let _ = (instance, value);
+                    Err(no_such_status(kind))
+                })
             }
-            *value = inst.time();
-            Ok(Status::Ok)
-        })
-    }
+        }
+    )+};
 }
 
-/// No Integer status exists in FMI 2.0: fmi2Discard.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Integer,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        status_guard(c, "fmi2GetIntegerStatus", |_| {
-            out_value(value, "value")?;
-            Err(no_such_status(kind))
-        })
-    }
+/// `fmi2Terminated`'s answer: false, this FMU never asks to stop.
+fn never_terminated(_: &Instance) -> fmi2Boolean {
+    0
 }
 
-/// `fmi2Terminated`: false, this FMU never asks to stop; other kinds fmi2Discard.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2Boolean,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        status_guard(c, "fmi2GetBooleanStatus", |_| {
-            let value = out_value(value, "value")?;
-            if kind != fmi2StatusKind_fmi2Terminated {
-                return Err(no_such_status(kind));
-            }
-            *value = 0;
-            Ok(Status::Ok)
-        })
-    }
-}
-
-/// No String status applies (no pending step): fmi2Discard.
-///
-/// # Safety
-/// See the module documentation.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetStringStatus(
-    c: fmi2Component,
-    kind: fmi2StatusKind,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: see the module documentation.
-    unsafe {
-        status_guard(c, "fmi2GetStringStatus", |_| {
-            out_value(value, "value")?;
-            Err(no_such_status(kind))
-        })
-    }
+status_queries! {
+    /// No fmi2Status-valued status exists here (no asynchronous steps): fmi2Discard.
+    pub unsafe extern "C" fn fmi2GetStatus(value: *mut fmi2Status);
+    /// `fmi2LastSuccessfulTime`: the current communication point (s); other kinds fmi2Discard.
+    pub unsafe extern "C" fn fmi2GetRealStatus(value: *mut fmi2Real)
+        => fmi2StatusKind_fmi2LastSuccessfulTime: Instance::time;
+    /// No Integer status exists in FMI 2.0: fmi2Discard.
+    pub unsafe extern "C" fn fmi2GetIntegerStatus(value: *mut fmi2Integer);
+    /// `fmi2Terminated`: false, this FMU never asks to stop; other kinds fmi2Discard.
+    pub unsafe extern "C" fn fmi2GetBooleanStatus(value: *mut fmi2Boolean)
+        => fmi2StatusKind_fmi2Terminated: never_terminated;
+    /// No String status applies (no pending step): fmi2Discard.
+    pub unsafe extern "C" fn fmi2GetStringStatus(value: *mut fmi2String);
 }

@@ -283,19 +283,34 @@ impl Instance {
     /// `fmi2GetFMUstate`: a new handle, or the given one overwritten.
     pub fn get_fmu_state(&mut self, existing: *mut c_void) -> Result<*mut c_void, Failure> {
         let snapshot = self.snapshot();
+        self.keep_state(existing, snapshot)
+    }
+
+    /// `state` under a new handle when `existing` is NULL, else in place of that handle's.
+    fn keep_state(
+        &mut self,
+        existing: *mut c_void,
+        state: SavedState,
+    ) -> Result<*mut c_void, Failure> {
         if existing.is_null() {
-            return Ok(self.saved.insert(snapshot));
+            return Ok(self.saved.insert(state));
         }
         let slot = self
             .saved
             .get_mut(existing)
             .ok_or_else(|| unknown_state(existing))?;
-        *slot = snapshot;
+        *slot = state;
         Ok(existing)
+    }
+
+    /// The state saved under a handle of this instance.
+    fn saved_state(&self, handle: *const c_void) -> Result<&SavedState, Failure> {
+        self.saved.get(handle).ok_or_else(|| unknown_state(handle))
     }
 
     /// `fmi2SetFMUstate`: the model first, so a refused model state changes nothing.
     pub fn set_fmu_state(&mut self, handle: *const c_void) -> CallResult {
+        // The saved states and the model are borrowed apart: the model loads from the saved one.
         let saved = self
             .saved
             .get(handle)
@@ -319,19 +334,13 @@ impl Instance {
 
     /// `fmi2SerializedFMUstateSize` (bytes).
     pub fn serialized_size(&self, handle: *const c_void) -> Result<usize, Failure> {
-        let saved = self
-            .saved
-            .get(handle)
-            .ok_or_else(|| unknown_state(handle))?;
+        let saved = self.saved_state(handle)?;
         Ok(saved.encoded_len(&self.guid))
     }
 
     /// `fmi2SerializeFMUstate` into a buffer of at least `fmi2SerializedFMUstateSize` bytes.
     pub fn serialize(&self, handle: *const c_void, out: &mut [u8]) -> CallResult {
-        let saved = self
-            .saved
-            .get(handle)
-            .ok_or_else(|| unknown_state(handle))?;
+        let saved = self.saved_state(handle)?;
         let bytes = saved.encode(&self.guid);
         let Some(target) = out.get_mut(..bytes.len()) else {
             return Err(Failure::error(format!(
@@ -352,15 +361,7 @@ impl Instance {
     ) -> Result<*mut c_void, Failure> {
         let state =
             SavedState::decode(bytes, &self.guid).map_err(|e| Failure::error(e.to_string()))?;
-        if existing.is_null() {
-            return Ok(self.saved.insert(state));
-        }
-        let slot = self
-            .saved
-            .get_mut(existing)
-            .ok_or_else(|| unknown_state(existing))?;
-        *slot = state;
-        Ok(existing)
+        self.keep_state(existing, state)
     }
 
     /// Current communication point (s), for `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
