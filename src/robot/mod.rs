@@ -6,6 +6,7 @@
 mod builtin;
 pub mod capsule_fit;
 mod chain;
+mod chain_dynamics;
 mod crba;
 mod description;
 mod dynamics;
@@ -20,8 +21,8 @@ pub mod urdf_capsules;
 pub use builtin::BUILTIN_NAMES;
 pub use chain::{Chain, ChainJoint};
 pub use description::{
-    DhJoint, Dynamics, InputKind, JointDescription, JointGeometry, LinkCapsule, LinkInertial,
-    Planar2Dynamics, RigidBodyDynamics, RobotDescription,
+    CapsuleOn, DhJoint, Dynamics, InputKind, JointDescription, JointGeometry, LinkCapsule,
+    LinkInertial, Planar2Dynamics, RigidBodyDynamics, RobotDescription,
 };
 pub use kinematics::{ChainVelocities, Kinematics};
 

@@ -10,25 +10,14 @@ use nalgebra::{Isometry3, Point3};
 use serde::{Deserialize, Serialize};
 
 use super::capsule_fit::{fit_capsule, FittedCapsule};
-use super::description::{LinkCapsule, RobotDescription};
+use super::description::{CapsuleOn, LinkCapsule, RobotDescription};
 use super::stl::read_stl_vertices;
 use super::urdf::{pose, read_urdf_chain, UrdfChain, UrdfError, UrdfOptions};
 use super::Robot;
 use crate::geometry::Vec3;
 
-/// One capsule of a capsule file, in the frame of a URDF link.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct NamedCapsule {
-    /// URDF link the endpoints are given in.
-    pub link: String,
-    /// First axis endpoint (m).
-    pub p1: [f64; 3],
-    /// Second axis endpoint (m).
-    pub p2: [f64; 3],
-    /// Radius (m).
-    pub radius: f64,
-}
+/// One capsule of a capsule file, in the frame of the URDF link it names.
+pub type NamedCapsule = CapsuleOn<String>;
 
 /// The capsule file format.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -169,14 +158,8 @@ fn fit_element(
             Err(bad(format!("{name} = {v} must be a positive length (m)")))
         }
     };
-    let place = |p: Vec3| (origin * Point3::from(p)).coords;
     let round = |kind: &str, half_length: f64, radius: f64| {
-        let capsule = FittedCapsule {
-            p1: place(Vec3::new(0.0, 0.0, -half_length)),
-            p2: place(Vec3::new(0.0, 0.0, half_length)),
-            radius,
-        };
-        report(link, kind.into(), capsule, Vec::new(), None)
+        round_capsule(link, kind, origin, half_length, radius)
     };
     match geometry {
         urdf_rs::Geometry::Sphere { radius } => {
@@ -200,19 +183,41 @@ fn fit_element(
                 positive("box y", y)?,
                 positive("box z", z)?,
             ) * 0.5;
-            let corners: Vec<Vec3> = (0..8)
-                .map(|k| {
-                    let sign = |bit: u32| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
-                    Vec3::new(sign(0) * half.x, sign(1) * half.y, sign(2) * half.z)
-                })
-                .collect();
-            fit_points(link, "box".into(), origin, &corners)
+            fit_points(link, "box".into(), origin, &box_corners(half))
         }
         urdf_rs::Geometry::Mesh { filename, scale } => {
             let vertices = mesh_vertices(link, filename, scale.as_ref(), resolve)?;
             fit_points(link, format!("mesh {filename}"), origin, &vertices)
         }
     }
+}
+
+/// The capsule of a round primitive: the segment of `half_length` either side of the origin
+/// along the element's z axis, exact for a sphere, cylinder or capsule of that radius.
+fn round_capsule(
+    link: &str,
+    kind: &str,
+    origin: &Isometry3<f64>,
+    half_length: f64,
+    radius: f64,
+) -> FitReport {
+    let place = |p: Vec3| (origin * Point3::from(p)).coords;
+    let capsule = FittedCapsule {
+        p1: place(Vec3::new(0.0, 0.0, -half_length)),
+        p2: place(Vec3::new(0.0, 0.0, half_length)),
+        radius,
+    };
+    report(link, kind.into(), capsule, Vec::new(), None)
+}
+
+/// The eight corners of a box of half extents `half` centred at the origin.
+fn box_corners(half: Vec3) -> Vec<Vec3> {
+    (0..8)
+        .map(|k| {
+            let sign = |bit: u32| if k & (1 << bit) == 0 { -1.0 } else { 1.0 };
+            Vec3::new(sign(0) * half.x, sign(1) * half.y, sign(2) * half.z)
+        })
+        .collect()
 }
 
 /// The scaled vertices of an STL mesh of link `link`, found by `resolve`.

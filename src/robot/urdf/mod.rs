@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::Isometry3;
 use thiserror::Error;
 
-use super::description::{Dynamics, InputKind, RigidBodyDynamics, RobotDescription};
+use super::description::{DhJoint, Dynamics, InputKind, RigidBodyDynamics, RobotDescription};
 use super::stl::StlError;
 use super::{RobotError, MAX_DOF};
 
@@ -290,21 +290,19 @@ pub fn read_urdf_chain(path: &Path, options: &UrdfOptions) -> Result<UrdfChain, 
     chain_from_urdf(urdf, directory, &file_name, options)
 }
 
-/// The chain of an already parsed URDF; `file_name` only goes into the description text.
-pub fn chain_from_urdf(
-    urdf: urdf_rs::Robot,
-    directory: PathBuf,
-    file_name: &str,
+/// The base and tip links the options name (or the tree implies) and the joints between
+/// them, which must hold 1 to `MAX_DOF` movable joints.
+fn chain_path<'a>(
+    tree: &Tree<'a>,
     options: &UrdfOptions,
-) -> Result<UrdfChain, UrdfError> {
-    let tree = Tree::new(&urdf);
+) -> Result<(String, String, Vec<&'a urdf_rs::Joint>), UrdfError> {
     let base = match &options.base_link {
         Some(name) => tree.link(name, "base link")?.name.clone(),
         None => tree.root()?,
     };
     let tip = match &options.tip_link {
         Some(name) => tree.link(name, "tip link")?.name.clone(),
-        None => only_leaf(&tree, &base)?,
+        None => only_leaf(tree, &base)?,
     };
     let path = tree.path(&base, &tip)?;
     let movable = path.iter().filter(|j| is_movable(j)).count();
@@ -315,6 +313,40 @@ pub fn chain_from_urdf(
             count: movable,
         });
     }
+    Ok((base, tip, path))
+}
+
+/// The description text of an imported chain: file, links, joints and locked joints.
+fn chain_text(
+    file_name: &str,
+    (base, tip): (&str, &str),
+    joints: &[DhJoint],
+    locked_joints: &[String],
+) -> String {
+    let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
+    format!(
+        "imported from URDF '{file_name}': chain {base} -> {tip}, joints {}{}",
+        names.join(", "),
+        if locked_joints.is_empty() {
+            String::new()
+        } else {
+            format!(
+                "; off-chain joints locked at 0: {}",
+                locked_joints.join(", ")
+            )
+        }
+    )
+}
+
+/// The chain of an already parsed URDF; `file_name` only goes into the description text.
+pub fn chain_from_urdf(
+    urdf: urdf_rs::Robot,
+    directory: PathBuf,
+    file_name: &str,
+    options: &UrdfOptions,
+) -> Result<UrdfChain, UrdfError> {
+    let tree = Tree::new(&urdf);
+    let (base, tip, path) = chain_path(&tree, options)?;
     let mut walk = ChainWalk::new(&tree, &base, options);
     for joint in &path {
         walk.step(joint)?;
@@ -342,21 +374,9 @@ pub fn chain_from_urdf(
         })),
         InputKind::Acceleration => None,
     };
-    let names: Vec<&str> = joints.iter().map(|j| j.name.as_str()).collect();
     let description = RobotDescription {
         name: options.name.clone().unwrap_or_else(|| urdf.name.clone()),
-        description: format!(
-            "imported from URDF '{file_name}': chain {base} -> {tip}, joints {}{}",
-            names.join(", "),
-            if locked_joints.is_empty() {
-                String::new()
-            } else {
-                format!(
-                    "; off-chain joints locked at 0: {}",
-                    locked_joints.join(", ")
-                )
-            }
-        ),
+        description: chain_text(file_name, (&base, &tip), &joints, &locked_joints),
         base: [0.0; 3],
         joints,
         capsules: Vec::new(),
