@@ -73,6 +73,17 @@ pub struct SafetySettings {
     pub horizon: Option<f64>,
 }
 
+/// Builder setters `fn field(mut self, field: T) -> Self`, one per listed field.
+macro_rules! builder_setters {
+    ($($(#[$doc:meta])* $field:ident: $ty:ty;)+) => {$(
+        $(#[$doc])*
+        pub fn $field(mut self, $field: $ty) -> Self {
+            self.$field = $field;
+            self
+        }
+    )+};
+}
+
 impl SafetySettings {
     /// Defaults for `h` human capsules with the given radii and minimum distances.
     pub fn new(human_radius: Vec<f64>, min_distance: Vec<f64>, dt: f64) -> Self {
@@ -93,53 +104,24 @@ impl SafetySettings {
         }
     }
 
-    /// Set the uniform minimum distance (m).
-    pub fn dmin(mut self, dmin: f64) -> Self {
-        self.dmin = dmin;
-        self
-    }
-
-    /// Set the safety index form.
-    pub fn index(mut self, index: SafetyIndex) -> Self {
-        self.index = index;
-        self
-    }
-
-    /// Set `gamma`.
-    pub fn gamma(mut self, gamma: f64) -> Self {
-        self.gamma = gamma;
-        self
-    }
-
-    /// Set `eta` (phi per second).
-    pub fn eta(mut self, eta: f64) -> Self {
-        self.eta = eta;
-        self
-    }
-
-    /// Set the criterion.
-    pub fn criterion(mut self, criterion: Criterion) -> Self {
-        self.criterion = criterion;
-        self
-    }
-
-    /// Set the velocity source.
-    pub fn velocity_source(mut self, source: VelocitySource) -> Self {
-        self.velocity_source = source;
-        self
-    }
-
-    /// Set whether the robot may approach a pair below its minimum distance (false: the
-    /// paper's behaviour).
-    pub fn no_approach(mut self, no_approach: bool) -> Self {
-        self.no_approach = no_approach;
-        self
-    }
-
-    /// Set the forward-looking horizon (s); `None`: from the robot's braking ability.
-    pub fn horizon(mut self, horizon: Option<f64>) -> Self {
-        self.horizon = horizon;
-        self
+    builder_setters! {
+        /// Set the uniform minimum distance (m).
+        dmin: f64;
+        /// Set the safety index form.
+        index: SafetyIndex;
+        /// Set `gamma`.
+        gamma: f64;
+        /// Set `eta` (phi per second).
+        eta: f64;
+        /// Set the criterion.
+        criterion: Criterion;
+        /// Set the velocity source.
+        velocity_source: VelocitySource;
+        /// Set whether the robot may approach a pair below its minimum distance (false: the
+        /// paper's behaviour).
+        no_approach: bool;
+        /// Set the forward-looking horizon (s); `None`: from the robot's braking ability.
+        horizon: Option<f64>;
     }
 
     /// Look-ahead of the forward-looking criterion (s): `horizon`, at least `dt`; `dt` when
