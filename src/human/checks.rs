@@ -55,3 +55,22 @@ pub(super) fn check_not_below(
         Ok(())
     }
 }
+
+/// Check that both coordinates of a planar point are finite.
+pub(super) fn check_finite_point(
+    names: [&'static str; 2],
+    point: [f64; 2],
+) -> Result<(), HumanError> {
+    check_finite(names[0], point[0])?;
+    check_finite(names[1], point[1])
+}
+
+/// Check a walk: its peak speed (`speed_name`) and its speed ramps' time, both positive.
+pub(super) fn check_walk(
+    speed_name: &'static str,
+    speed: f64,
+    ramp_time: f64,
+) -> Result<(), HumanError> {
+    check_positive(speed_name, speed, false)?;
+    check_positive("ramp_time", ramp_time, false)
+}

@@ -4,7 +4,9 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::checks::{check_finite, check_not_below, check_positive};
+use super::checks::{
+    check_finite, check_finite_point, check_not_below, check_positive, check_walk,
+};
 use super::profile::{smoothstep, SmoothMove, WALK_SPEED};
 use super::random_goals::{RandomGoals, RandomGoalsParams};
 use super::replay::Trajectory;
@@ -116,12 +118,10 @@ impl Default for ApproachParams {
 impl ApproachParams {
     /// Check every parameter's range.
     pub fn validate(&self) -> Result<(), HumanError> {
-        check_finite("target.x", self.target[0])?;
-        check_finite("target.y", self.target[1])?;
+        check_finite_point(["target.x", "target.y"], self.target)?;
         check_finite("from_direction", self.from_direction)?;
         check_positive("stop_distance", self.stop_distance, true)?;
-        check_positive("walk_speed", self.walk_speed, false)?;
-        check_positive("ramp_time", self.ramp_time, false)?;
+        check_walk("walk_speed", self.walk_speed, self.ramp_time)?;
         check_positive("reach_time", self.reach_time, false)?;
         check_positive("hold_time", self.hold_time, true)?;
         check_positive("turn_time", self.turn_time, false)?;
@@ -350,10 +350,8 @@ impl ScenarioSpec {
     pub fn build(&self) -> Result<Scenario, HumanError> {
         Ok(match self {
             ScenarioSpec::Ellipse(e) => {
-                check_finite("center.x", e.center[0])?;
-                check_finite("center.y", e.center[1])?;
-                check_finite("semi_axes.x", e.semi_axes[0])?;
-                check_finite("semi_axes.y", e.semi_axes[1])?;
+                check_finite_point(["center.x", "center.y"], e.center)?;
+                check_finite_point(["semi_axes.x", "semi_axes.y"], e.semi_axes)?;
                 check_finite("angular_rate", e.angular_rate)?;
                 Scenario::Ellipse(*e)
             }

@@ -13,7 +13,9 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use super::checks::{check_finite, check_not_below, check_positive};
+use super::checks::{
+    check_finite, check_finite_point, check_not_below, check_positive, check_walk,
+};
 use super::profile::{bump, smoothstep, SmoothMove, WALK_SPEED};
 use super::{HumanError, HumanPose, HumanPoseRate};
 use crate::math::{wrap_angle, SplitMix64};
@@ -72,12 +74,10 @@ impl Default for RandomGoalsParams {
 impl RandomGoalsParams {
     /// Check every parameter's range.
     pub fn validate(&self) -> Result<(), HumanError> {
-        check_finite("center.x", self.center[0])?;
-        check_finite("center.y", self.center[1])?;
+        check_finite_point(["center.x", "center.y"], self.center)?;
         check_positive("inner_radius", self.inner_radius, true)?;
         check_positive("outer_radius", self.outer_radius, false)?;
-        check_positive("max_speed", self.max_speed, false)?;
-        check_positive("ramp_time", self.ramp_time, false)?;
+        check_walk("max_speed", self.max_speed, self.ramp_time)?;
         check_positive("max_yaw_rate", self.max_yaw_rate, false)?;
         check_positive("min_pause", self.min_pause, false)?;
         check_positive("max_pause", self.max_pause, false)?;
