@@ -124,8 +124,8 @@ mod tests {
         Shipment::new(libs, GenerationTime { epoch_seconds: 0 }).unwrap()
     }
 
-    #[test]
-    fn the_archive_has_the_fmi_layout() {
+    /// The packaged safety controller of the first builtin configuration, and its archive.
+    fn packaged_controller() -> (PreparedFmu, Shipment, zip::ZipArchive<Cursor<Vec<u8>>>) {
         let config = crate::models::builtin_configs()
             .into_iter()
             .find(|c| c.kind == ModelKind::SafetyController)
@@ -133,17 +133,25 @@ mod tests {
         let fmu = prepare(config).unwrap();
         let shipment = shipment();
         let bytes = fmu_bytes(&fmu, &shipment).unwrap();
-        let mut archive = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
+        let archive = zip::ZipArchive::new(Cursor::new(bytes)).unwrap();
+        (fmu, shipment, archive)
+    }
+
+    /// The bytes of one archive entry.
+    fn read(archive: &mut zip::ZipArchive<Cursor<Vec<u8>>>, name: &str) -> Vec<u8> {
+        let mut text = Vec::new();
+        archive
+            .by_name(name)
+            .unwrap_or_else(|e| panic!("{name}: {e}"))
+            .read_to_end(&mut text)
+            .unwrap();
+        text
+    }
+
+    #[test]
+    fn the_archive_has_the_fmi_layout() {
+        let (fmu, shipment, mut archive) = packaged_controller();
         let names: Vec<String> = archive.file_names().map(str::to_owned).collect();
-        let mut read = |name: &str| {
-            let mut text = Vec::new();
-            archive
-                .by_name(name)
-                .unwrap_or_else(|e| panic!("{name}: {e}"))
-                .read_to_end(&mut text)
-                .unwrap();
-            text
-        };
         let id = &fmu.id;
         assert_eq!(
             names,
@@ -159,18 +167,21 @@ mod tests {
             "platforms in PLATFORMS order, whatever order they were given in"
         );
         for (p, lib) in &shipment.libs {
-            assert_eq!(
-                &read(&format!("binaries/{}/{id}.{}", p.dir, p.lib_ext)),
-                lib
-            );
+            let name = format!("binaries/{}/{id}.{}", p.dir, p.lib_ext);
+            assert_eq!(&read(&mut archive, &name), lib);
         }
-        let xml = String::from_utf8(read("modelDescription.xml")).unwrap();
+        let xml = String::from_utf8(read(&mut archive, "modelDescription.xml")).unwrap();
         assert_eq!(
             xml.replacen("\n  generationDateAndTime=\"1970-01-01T00:00:00Z\"", "", 1),
             fmu.xml,
             "the shipped description is the committed one plus the generation time"
         );
-        let html = String::from_utf8(read("documentation/index.html")).unwrap();
+    }
+
+    #[test]
+    fn the_archive_documents_every_variable_and_ships_its_config() {
+        let (fmu, _, mut archive) = packaged_controller();
+        let html = String::from_utf8(read(&mut archive, "documentation/index.html")).unwrap();
         for var in &fmu.variables {
             assert!(
                 html.contains(&format!("<code>{}</code>", var.name)),
@@ -178,15 +189,14 @@ mod tests {
                 var.name
             );
         }
-        let config =
-            FmuConfig::from_json(std::str::from_utf8(&read("resources/config.json")).unwrap())
-                .unwrap();
+        let config = read(&mut archive, "resources/config.json");
+        let config = FmuConfig::from_json(std::str::from_utf8(&config).unwrap()).unwrap();
         assert_eq!(
             config, fmu.config,
             "fmi2Instantiate reads back exactly the packaged config"
         );
         let robot: RobotDescription =
-            serde_json::from_slice(&read("resources/robot.json")).unwrap();
+            serde_json::from_slice(&read(&mut archive, "resources/robot.json")).unwrap();
         assert_eq!(Some(robot), fmu.config.robot);
     }
 }
