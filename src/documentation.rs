@@ -5,10 +5,11 @@
 use std::fmt::Write as _;
 
 use crate::models::description::{causality_name, escape, variability_name};
-use crate::models::enumerations::EnumerationType;
+use crate::models::enumerations::{Coded, EnumerationType};
+use crate::models::plant::{MAX_INTERNAL_STEP, MAX_INTERNAL_STEPS};
 use crate::models::{Causality, FmuConfig, ModelKind, Start, Variable};
 use crate::robot::{InputKind, Robot};
-use crate::safety::braking_limits;
+use crate::safety::{braking_limits, InputLimits, Status, VelocitySource};
 
 /// The complete HTML page of one FMU. `platforms` are the `binaries/` directories it carries.
 pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]) -> String {
@@ -103,7 +104,9 @@ fn purpose(config: &FmuConfig) -> String {
         ModelKind::ArmPlant if torque_input(config) => format!(
             "<p>Rigid-body dynamics of robot <code>{robot}</code>: \
              <code>M(q) q'' + N(q, q') = u</code> (joint torques), integrated with RK4 in \
-             internal steps of at most 1 ms.</p>"
+             internal steps of at most {step_ms} ms, at most {MAX_INTERNAL_STEPS} of them per \
+             communication step (a longer step is refused).</p>",
+            step_ms = MAX_INTERNAL_STEP * 1e3
         ),
         ModelKind::ArmPlant => format!(
             "<p>Joint double integrator of robot <code>{robot}</code>: <code>q'' = u</code> \
@@ -159,25 +162,32 @@ fn output_semantics(config: &FmuConfig) -> String {
                   master, which reads outputs before it sets new inputs, sees one \
                   communication step of delay. Variable step sizes are accepted.</p>";
     let specific = match config.kind {
-        ModelKind::SafetyController => {
-            "<p><code>status</code>: 0 pass-through (<code>u = u_ref</code>), 1 modified, 2 \
-             modified with a relaxed margin, 3 no feasible safe control (braking), 4 invalid \
-             input (braking). <code>critical_robot</code>, <code>critical_human</code>: the \
-             1-based capsules of the critical pair (smallest <code>d / dmin</code>), 0 when \
-             there is none (status 4). <code>d</code> is the surface distance of that pair \
-             (negative: overlap), <code>phi</code> its safety index, <code>active</code> \
-             whether <code>u</code> differs from <code>u_ref</code>. The online predictor \
-             (<code>velocity_source</code> 2) learns from each committed step.</p>"
-        }
-        ModelKind::ArmPlant => {
-            "<p><code>q</code>, <code>dq</code> are the state at the current communication \
-             point; they do not depend on the current <code>u</code>, which acts over the \
-             next step.</p>"
-        }
+        ModelKind::SafetyController => format!(
+            "<p><code>status</code>: {pass} pass-through (<code>u = u_ref</code>), {modified} \
+             modified, {relaxed} modified with a relaxed margin, {no_feasible} no feasible safe \
+             control (braking), {invalid} invalid input (braking). <code>critical_robot</code>, \
+             <code>critical_human</code>: the 1-based capsules of the critical pair (smallest \
+             <code>d / dmin</code>), 0 when there is none (status {invalid}). <code>d</code> is \
+             the surface distance of that pair (negative: overlap), <code>phi</code> its safety \
+             index, <code>active</code> whether <code>u</code> differs from <code>u_ref</code>. \
+             The online predictor (<code>velocity_source</code> {estimated}) learns from each \
+             committed step.</p>",
+            pass = Status::PassThrough.code(),
+            modified = Status::Modified.code(),
+            relaxed = Status::Relaxed.code(),
+            no_feasible = Status::NoFeasible.code(),
+            invalid = Status::InvalidInput.code(),
+            estimated = VelocitySource::Estimated.code(),
+        ),
+        ModelKind::ArmPlant => "<p><code>q</code>, <code>dq</code> are the state at the \
+                                current communication point; they do not depend on the \
+                                current <code>u</code>, which acts over the next step.</p>"
+            .to_owned(),
         ModelKind::Baseline => {
             "<p><code>u_ref</code> is the baseline control for the current joint state.</p>"
+                .to_owned()
         }
-        ModelKind::Human => "<p>Capsule points and velocities at the current time.</p>",
+        ModelKind::Human => "<p>Capsule points and velocities at the current time.</p>".to_owned(),
     };
     format!("{common}\n{specific}")
 }
@@ -192,22 +202,37 @@ fn faults(config: &FmuConfig) -> String {
                   <code>fmi2Fatal</code> and never crosses the C boundary. No NaN reaches an \
                   output.</p>";
     let specific = match config.kind {
-        ModelKind::SafetyController => {
-            "<p>A NaN, infinite or physically impossible input (a joint more than pi beyond \
-             its limit or faster than ten times its speed limit, a human point farther than \
-             1 km or faster than 15 m/s, a negative radius) is not used: the controller brakes \
-             within the input bounds, answers <code>status</code> 4 and logs the input and \
-             the reason once. When no control meets the safety constraints the margin is \
-             relaxed (<code>status</code> 2), then only the critical pair is kept; only when \
-             even that is impossible within the bounds does it brake (<code>status</code> \
-             3). Interventions are logged in category <code>logSafetyIntervention</code>.</p>"
-        }
-        _ => {
-            "<p>A non-finite input or parameter is refused with <code>fmi2Error</code> and \
-             the reason logged.</p>"
-        }
+        ModelKind::SafetyController => invalid_input_text(&InputLimits::CHECKED),
+        _ => "<p>A non-finite input or parameter is refused with <code>fmi2Error</code> and \
+              the reason logged.</p>"
+            .to_owned(),
     };
     format!("{common}\n{specific}")
+}
+
+/// What the safety controller does with an input beyond `limits` or one it cannot meet.
+fn invalid_input_text(limits: &InputLimits) -> String {
+    format!(
+        "<p>A NaN, infinite or physically impossible input (a joint more than {slack} rad \
+         beyond its limit or faster than {speed} times its speed limit, a baseline control \
+         beyond {u_ref} times its input bound, a human point farther than {position} m from \
+         the origin or faster than {human_speed} m/s, a negative radius) is not used: the \
+         controller brakes within the input bounds, answers <code>status</code> {invalid} \
+         and logs the input and the reason once. A joint beyond its limit by less than that \
+         is a plant that overshot: the control brings it back. When no control meets the \
+         safety constraints the margin is relaxed (<code>status</code> {relaxed}), then only \
+         the critical pair is kept; only when even that is impossible within the bounds does \
+         it brake (<code>status</code> {no_feasible}). Interventions are logged in category \
+         <code>logSafetyIntervention</code>.</p>",
+        slack = limits.joint_range_slack,
+        speed = limits.joint_speed_factor,
+        u_ref = limits.u_ref_factor,
+        position = limits.human_position,
+        human_speed = limits.human_speed,
+        invalid = Status::InvalidInput.code(),
+        relaxed = Status::Relaxed.code(),
+        no_feasible = Status::NoFeasible.code(),
+    )
 }
 
 fn start_text(start: &Start) -> String {
@@ -276,4 +301,120 @@ fn variable_table(html: &mut String, variables: &[Variable]) {
         );
     }
     html.push_str("</table>\n");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Vec3;
+    use crate::human::CapsuleMotion;
+    use crate::models::builtin_configs;
+    use crate::packaging::prepare;
+    use crate::safety::{Controller, ControllerInputs, SafetySettings};
+
+    /// The documentation of every builtin FMU of `kind`.
+    fn pages(kind: ModelKind) -> Vec<String> {
+        let pages: Vec<String> = builtin_configs()
+            .into_iter()
+            .filter(|c| c.kind == kind)
+            .map(|c| {
+                let fmu = prepare(c).unwrap();
+                index_html(&fmu.config, &fmu.variables, &["linux64"])
+            })
+            .collect();
+        assert!(!pages.is_empty(), "no builtin {kind:?}");
+        pages
+    }
+
+    /// The statements a page makes of each input limit, from the limits the code checks.
+    fn limit_statements(limits: &InputLimits) -> [String; 5] {
+        [
+            format!(
+                "more than {} rad beyond its limit",
+                limits.joint_range_slack
+            ),
+            format!(
+                "faster than {} times its speed limit",
+                limits.joint_speed_factor
+            ),
+            format!("beyond {} times its input bound", limits.u_ref_factor),
+            format!("farther than {} m from the origin", limits.human_position),
+            format!("faster than {} m/s", limits.human_speed),
+        ]
+    }
+
+    #[test]
+    fn the_controller_documentation_states_the_checked_input_limits() {
+        let statements = limit_statements(&InputLimits::CHECKED);
+        for page in pages(ModelKind::SafetyController) {
+            for statement in &statements {
+                assert!(page.contains(statement.as_str()), "{statement}");
+            }
+            assert!(!page.contains("pi beyond"), "a stale joint limit statement");
+            let invalid = format!("<code>status</code> {}", Status::InvalidInput.code());
+            assert!(page.contains(&invalid));
+        }
+    }
+
+    #[test]
+    fn the_torque_plant_documentation_states_its_internal_step() {
+        let statement = format!(
+            "internal steps of at most {} ms, at most {MAX_INTERNAL_STEPS} of them",
+            MAX_INTERNAL_STEP * 1e3
+        );
+        let torque = pages(ModelKind::ArmPlant)
+            .into_iter()
+            .filter(|page| page.contains("Rigid-body dynamics"))
+            .collect::<Vec<_>>();
+        assert!(!torque.is_empty());
+        for page in torque {
+            assert!(page.contains(&statement), "{statement}");
+        }
+    }
+
+    /// A change of the inputs that puts one of them at `scale` times its limit.
+    type InputEdit<'a> = dyn Fn(&mut ControllerInputs, f64) + 'a;
+
+    /// The documented limits are those the controller enforces: just inside each one the
+    /// input is used, just beyond it the answer is status 4.
+    #[test]
+    fn the_documented_limits_are_where_inputs_become_invalid() {
+        let limits = InputLimits::CHECKED;
+        let robot = Robot::builtin("m16ib").unwrap();
+        let settings = SafetySettings::new(vec![0.1], vec![0.2], robot.sample_time());
+        let mut controller = Controller::new(robot.clone(), settings).unwrap();
+        let far = CapsuleMotion {
+            a: Vec3::new(20.0, 20.0, 0.0),
+            b: Vec3::new(20.0, 20.0, 1.8),
+            va: Vec3::zeros(),
+            vb: Vec3::zeros(),
+        };
+        let mut at = |edit: &InputEdit<'_>, scale: f64| {
+            let mut inputs = ControllerInputs::new(1);
+            inputs.q = robot.home();
+            inputs.human[0] = far;
+            edit(&mut inputs, scale);
+            controller.step(&inputs).status == Status::InvalidInput
+        };
+        let (q_max, dq_max, u_max) = (robot.q_max()[0], robot.dq_max()[0], robot.u_max()[0]);
+        let edits: [(&str, &InputEdit<'_>); 5] = [
+            ("q", &|i, s| i.q[0] = q_max + s * limits.joint_range_slack),
+            ("dq", &|i, s| {
+                i.dq[0] = s * limits.joint_speed_factor * dq_max
+            }),
+            ("u_ref", &|i, s| {
+                i.u_ref[0] = s * limits.u_ref_factor * u_max
+            }),
+            ("human a", &|i, s| {
+                i.human[0].a = Vec3::new(s * limits.human_position, 0.0, 0.0)
+            }),
+            ("human va", &|i, s| {
+                i.human[0].va = Vec3::new(0.0, s * limits.human_speed, 0.0)
+            }),
+        ];
+        for (what, edit) in edits {
+            assert!(!at(edit, 0.999), "{what} just inside its limit is used");
+            assert!(at(edit, 1.001), "{what} just beyond its limit is status 4");
+        }
+    }
 }

@@ -32,6 +32,7 @@ pub use near_pairs::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
+pub use validation::InputLimits;
 pub use viability::JointRange;
 
 use thiserror::Error;

@@ -19,6 +19,32 @@ const HUMAN_POSITION_LIMIT: f64 = 1.0e3;
 /// No human point moves faster than this (m/s).
 const HUMAN_SPEED_LIMIT: f64 = 15.0;
 
+/// The limits beyond which the controller takes an input for no physical state (status 4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputLimits {
+    /// How far beyond its position limit a joint may be (rad).
+    pub joint_range_slack: f64,
+    /// How many times its speed limit a joint may move.
+    pub joint_speed_factor: f64,
+    /// How many times the input bound `u_max` a baseline control may be.
+    pub u_ref_factor: f64,
+    /// How far from the origin a human point may be (m).
+    pub human_position: f64,
+    /// How fast a human point may move (m/s).
+    pub human_speed: f64,
+}
+
+impl InputLimits {
+    /// The limits [`validate`] checks.
+    pub const CHECKED: InputLimits = InputLimits {
+        joint_range_slack: JOINT_RANGE_SLACK,
+        joint_speed_factor: JOINT_SPEED_FACTOR,
+        u_ref_factor: U_REF_FACTOR,
+        human_position: HUMAN_POSITION_LIMIT,
+        human_speed: HUMAN_SPEED_LIMIT,
+    };
+}
+
 /// First bad input for `robot` and `settings` (one radius per human capsule), if any.
 pub(super) fn validate(
     robot: &Robot,
