@@ -182,12 +182,18 @@ fn radius_at_distance(subject: &Subject, q: &JointVector, azimuth: f64, target: 
     outer
 }
 
-/// Azimuth (rad) of the tool point at `q` about the base.
-fn tool_azimuth(subject: &Subject, q: &JointVector) -> f64 {
+/// The horizontal offset `[x, y]` (m) of the tool point at `q` from the base.
+fn tool_offset(subject: &Subject, q: &JointVector) -> [f64; 2] {
     let robot = &subject.robot;
     let tool = robot.tool_point(&robot.forward_kinematics(q));
     let b = subject.base();
-    (tool.y - b[1]).atan2(tool.x - b[0])
+    [tool.x - b[0], tool.y - b[1]]
+}
+
+/// Azimuth (rad) of the tool point at `q` about the base.
+fn tool_azimuth(subject: &Subject, q: &JointVector) -> f64 {
+    let [x, y] = tool_offset(subject, q);
+    y.atan2(x)
 }
 
 /// Starting inside dmin or overlapping the arm, then retreating slowly, while the arm works.
@@ -242,10 +248,8 @@ fn reaching_postures(subject: &Subject, azimuth: f64, stretch: f64) -> (JointVec
 
 /// Radial distance (m) of the tool from the base.
 fn tool_radius(subject: &Subject, q: &JointVector) -> f64 {
-    let robot = &subject.robot;
-    let tool = robot.tool_point(&robot.forward_kinematics(q));
-    let b = subject.base();
-    (tool.x - b[0]).hypot(tool.y - b[1])
+    let [x, y] = tool_offset(subject, q);
+    x.hypot(y)
 }
 
 /// Backing away in front of an arm whose task (a joint PD) pushes towards a target beyond the

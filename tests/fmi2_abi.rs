@@ -651,22 +651,33 @@ fn the_model_is_told_which_log_categories_reach_the_importer() {
         [false, true, false, false],
         "loggingOn = false: errors only"
     );
-    let intervention = [c"logSafetyIntervention".as_ptr()];
-    unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 1, intervention.as_ptr()), OK) };
-    assert_eq!(
-        last(),
-        [false, true, true, false],
-        "one category switched on"
-    );
-    unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 0, null()), OK) };
-    assert_eq!(last(), [true; 4], "no categories: all of them");
-    let errors = [c"logStatusError".as_ptr()];
-    unsafe { assert_eq!(fmi2SetDebugLogging(c, 0, 1, errors.as_ptr()), OK) };
-    assert_eq!(
-        last(),
-        [true, false, true, true],
-        "errors switched off explicitly"
-    );
+    // fmi2SetDebugLogging(loggingOn, categories) and what the model is told then.
+    let cases: [(i32, &[&CStr], [bool; 4], &str); 3] = [
+        (
+            1,
+            &[c"logSafetyIntervention"],
+            [false, true, true, false],
+            "one category switched on",
+        ),
+        (1, &[], [true; 4], "no categories: all of them"),
+        (
+            0,
+            &[c"logStatusError"],
+            [true, false, true, true],
+            "errors switched off explicitly",
+        ),
+    ];
+    for (logging_on, categories, told_then, why) in cases {
+        let pointers: Vec<_> = categories.iter().map(|n| n.as_ptr()).collect();
+        let categories = if pointers.is_empty() {
+            null()
+        } else {
+            pointers.as_ptr()
+        };
+        let n = pointers.len();
+        unsafe { assert_eq!(fmi2SetDebugLogging(c, logging_on, n, categories), OK) };
+        assert_eq!(last(), told_then, "{why}");
+    }
     let calls = told.lock().unwrap().len();
     let bogus = [c"logBogus".as_ptr()];
     unsafe { assert_eq!(fmi2SetDebugLogging(c, 1, 1, bogus.as_ptr()), ERROR) };

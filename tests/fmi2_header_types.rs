@@ -59,6 +59,13 @@ macro_rules! same_types {
     };
 }
 
+/// Each named constant has the header's value.
+macro_rules! same_values {
+    ($($name:ident),+) => {
+        $(assert_eq!(ours::$name, h::$name, stringify!($name));)+
+    };
+}
+
 /// The function type of fmi2Instantiate with `$callbacks` as its callback-functions struct.
 macro_rules! instantiate_with {
     ($callbacks:ty) => {
@@ -95,41 +102,20 @@ fn scalar_types_and_enum_values_are_the_headers() {
         fmi2CallbackFreeMemory,
         fmi2StepFinished
     );
-    let statuses = [
-        (ours::fmi2Status_fmi2OK, h::fmi2Status_fmi2OK),
-        (ours::fmi2Status_fmi2Warning, h::fmi2Status_fmi2Warning),
-        (ours::fmi2Status_fmi2Discard, h::fmi2Status_fmi2Discard),
-        (ours::fmi2Status_fmi2Error, h::fmi2Status_fmi2Error),
-        (ours::fmi2Status_fmi2Fatal, h::fmi2Status_fmi2Fatal),
-        (ours::fmi2Status_fmi2Pending, h::fmi2Status_fmi2Pending),
-        (
-            ours::fmi2Type_fmi2ModelExchange,
-            h::fmi2Type_fmi2ModelExchange,
-        ),
-        (
-            ours::fmi2Type_fmi2CoSimulation,
-            h::fmi2Type_fmi2CoSimulation,
-        ),
-        (
-            ours::fmi2StatusKind_fmi2DoStepStatus,
-            h::fmi2StatusKind_fmi2DoStepStatus,
-        ),
-        (
-            ours::fmi2StatusKind_fmi2PendingStatus,
-            h::fmi2StatusKind_fmi2PendingStatus,
-        ),
-        (
-            ours::fmi2StatusKind_fmi2LastSuccessfulTime,
-            h::fmi2StatusKind_fmi2LastSuccessfulTime,
-        ),
-        (
-            ours::fmi2StatusKind_fmi2Terminated,
-            h::fmi2StatusKind_fmi2Terminated,
-        ),
-    ];
-    for (mine, header) in statuses {
-        assert_eq!(mine, header);
-    }
+    same_values!(
+        fmi2Status_fmi2OK,
+        fmi2Status_fmi2Warning,
+        fmi2Status_fmi2Discard,
+        fmi2Status_fmi2Error,
+        fmi2Status_fmi2Fatal,
+        fmi2Status_fmi2Pending,
+        fmi2Type_fmi2ModelExchange,
+        fmi2Type_fmi2CoSimulation,
+        fmi2StatusKind_fmi2DoStepStatus,
+        fmi2StatusKind_fmi2PendingStatus,
+        fmi2StatusKind_fmi2LastSuccessfulTime,
+        fmi2StatusKind_fmi2Terminated
+    );
 }
 
 #[test]

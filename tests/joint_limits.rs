@@ -202,31 +202,52 @@ fn far_human() -> CapsuleMotion {
     }
 }
 
+/// The builtin robot `name`, its controller protecting one far human capsule of `radius` and
+/// minimum distance `dmin`, and the controller's inputs with that human.
+fn beside_a_far_human(name: &str, radius: f64, dmin: f64) -> (Robot, Controller, ControllerInputs) {
+    let robot = Robot::builtin(name).unwrap();
+    let settings = SafetySettings::new(vec![radius], vec![dmin], robot.sample_time());
+    let controller = Controller::new(robot.clone(), settings).unwrap();
+    let mut inputs = ControllerInputs::new(1);
+    inputs.human[0] = far_human();
+    (robot, controller, inputs)
+}
+
+/// One step of a baseline that pushes joint 1 out at its full input bound, the double
+/// integrator moving `(q, dq)` over `dt`; the step's status.
+fn push_joint_1_out(
+    robot: &Robot,
+    controller: &mut Controller,
+    inputs: &mut ControllerInputs,
+    (q, dq): (&mut JointVector, &mut JointVector),
+    dt: f64,
+) -> Status {
+    inputs.q = *q;
+    inputs.dq = *dq;
+    inputs.u_ref = JointVector::zeros();
+    inputs.u_ref[0] = robot.u_max()[0];
+    let out = controller.step(inputs);
+    controller.commit(inputs);
+    *q += *dq * dt + out.u * (0.5 * dt * dt);
+    *dq += out.u * dt;
+    out.status
+}
+
 /// Regression (issue 8): a baseline that drives joint 1 of the m16ib into its +pi limit at
 /// full acceleration (as the safety rows did while a human circled the arm). The old
 /// one-sample limits dropped the position limit at speed and the joint went through it;
 /// `plant_dt` other than `dt` is a communication step the controller is told about.
 fn run_push_into_limit(plant_dt: f64, tell_sample: bool) -> (f64, usize) {
-    let robot = Robot::builtin("m16ib").unwrap();
-    let settings = SafetySettings::new(vec![0.2], vec![0.2], robot.sample_time());
-    let mut controller = Controller::new(robot.clone(), settings).unwrap();
+    let (robot, mut controller, mut inputs) = beside_a_far_human("m16ib", 0.2, 0.2);
     if tell_sample {
         controller.set_sample_time(plant_dt).unwrap();
     }
-    let mut inputs = ControllerInputs::new(1);
-    inputs.human[0] = far_human();
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let (mut worst, mut invalid) = (f64::NEG_INFINITY, 0);
     for _ in 0..(20.0 / plant_dt) as usize {
-        inputs.q = q;
-        inputs.dq = dq;
-        inputs.u_ref = JointVector::zeros();
-        inputs.u_ref[0] = robot.u_max()[0];
-        let out = controller.step(&inputs);
-        controller.commit(&inputs);
-        invalid += (out.status == Status::InvalidInput) as usize;
-        q += dq * plant_dt + out.u * (0.5 * plant_dt * plant_dt);
-        dq += out.u * plant_dt;
+        let state = (&mut q, &mut dq);
+        let status = push_joint_1_out(&robot, &mut controller, &mut inputs, state, plant_dt);
+        invalid += (status == Status::InvalidInput) as usize;
         worst = worst.max(q[0] - robot.q_max()[0]);
     }
     (worst, invalid)
@@ -251,12 +272,7 @@ fn a_communication_step_other_than_dt_is_the_sample_of_the_joint_limits() {
 
 #[test]
 fn a_torque_robot_pushed_into_its_limit_stays_within_it() {
-    let robot = Robot::builtin("planar2").unwrap();
-    let dt = robot.sample_time();
-    let settings = SafetySettings::new(vec![0.1], vec![0.05], dt);
-    let mut controller = Controller::new(robot.clone(), settings).unwrap();
-    let mut inputs = ControllerInputs::new(1);
-    inputs.human[0] = far_human();
+    let (robot, mut controller, mut inputs) = beside_a_far_human("planar2", 0.1, 0.05);
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     let mut worst = f64::NEG_INFINITY;
     for k in 0..600 {
@@ -464,31 +480,16 @@ fn near_a_joint_limit(robot: &Robot, q: &JointVector, dq: &JointVector, dt: f64)
 /// status 4, and the baseline (which keeps pushing out) is not obeyed beyond that.
 #[test]
 fn a_joint_run_far_past_its_limit_is_brought_back_not_frozen() {
-    let robot = Robot::builtin("m16ib").unwrap();
+    let (robot, mut controller, mut inputs) = beside_a_far_human("m16ib", 0.2, 0.2);
     let dt = robot.sample_time();
-    let settings = SafetySettings::new(vec![0.2], vec![0.2], dt);
-    let mut controller = Controller::new(robot.clone(), settings).unwrap();
-    let mut inputs = ControllerInputs::new(1);
-    inputs.human[0] = far_human();
     let (mut q, mut dq) = (robot.home(), JointVector::zeros());
     q[0] = 6.3;
     dq[0] = 0.5;
     let mut back_at = None;
     for k in 0..(20.0 / dt) as usize {
-        inputs.q = q;
-        inputs.dq = dq;
-        inputs.u_ref = JointVector::zeros();
-        inputs.u_ref[0] = robot.u_max()[0];
-        let out = controller.step(&inputs);
-        controller.commit(&inputs);
-        assert_ne!(
-            out.status,
-            Status::InvalidInput,
-            "step {k} at q1 = {}",
-            q[0]
-        );
-        q += dq * dt + out.u * (0.5 * dt * dt);
-        dq += out.u * dt;
+        let q1 = q[0];
+        let status = push_joint_1_out(&robot, &mut controller, &mut inputs, (&mut q, &mut dq), dt);
+        assert_ne!(status, Status::InvalidInput, "step {k} at q1 = {q1}");
         if back_at.is_none() && q[0] <= robot.q_max()[0] + 1e-9 {
             back_at = Some(k);
         }

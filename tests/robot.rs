@@ -317,74 +317,81 @@ fn assert_relative(actual: &PointJacobian, expected: &PointJacobian, tolerance: 
     );
 }
 
-#[test]
-fn point_jacobian_matches_central_differences() {
-    let h = 1e-6;
-    let mut rng = StdRng::seed_from_u64(4);
+/// Every robot at ten random postures and speeds (from `seed`), with the test points of every
+/// link: `check(robot, q, dq, link, point in the link frame)`.
+fn at_random_points(
+    seed: u64,
+    mut check: impl FnMut(&Robot, &JointVector, &JointVector, usize, &Point3<f64>),
+) {
+    let mut rng = StdRng::seed_from_u64(seed);
     for robot in [m16ib(), planar2()] {
         for _ in 0..10 {
             let q = random_posture(&robot, &mut rng);
-            let kin = robot.forward_kinematics(&q);
+            let dq = random_speeds(&robot, &mut rng);
             for (link, local) in test_points(&robot, &mut rng) {
-                let p_world = (kin.frames[link] * local).coords;
-                let jacobian = robot.point_jacobian(&kin, link, &p_world);
-                let mut numeric = PointJacobian::zeros();
-                for i in 0..robot.dof() {
-                    let mut plus = q;
-                    let mut minus = q;
-                    plus[i] += h;
-                    minus[i] -= h;
-                    let column = (material_point(&robot, &plus, link, &local)
-                        - material_point(&robot, &minus, link, &local))
-                        / (2.0 * h);
-                    numeric.set_column(i, &column);
-                }
-                assert_relative(
-                    &jacobian,
-                    &numeric,
-                    1e-6,
-                    &format!("{} link {link}", robot.name()),
-                );
-                for i in link..MAX_DOF {
-                    assert_eq!(
-                        jacobian.column(i).norm(),
-                        0.0,
-                        "column {i} past link {link}"
-                    );
-                }
+                check(&robot, &q, &dq, link, &local);
             }
         }
     }
 }
 
+/// The derivative along `q` of a material point's world position, by central differences.
+fn numeric_point_jacobian(
+    robot: &Robot,
+    q: &JointVector,
+    link: usize,
+    local: &Point3<f64>,
+) -> PointJacobian {
+    let h = 1e-6;
+    let mut numeric = PointJacobian::zeros();
+    for i in 0..robot.dof() {
+        let mut plus = *q;
+        let mut minus = *q;
+        plus[i] += h;
+        minus[i] -= h;
+        let column = (material_point(robot, &plus, link, local)
+            - material_point(robot, &minus, link, local))
+            / (2.0 * h);
+        numeric.set_column(i, &column);
+    }
+    numeric
+}
+
+#[test]
+fn point_jacobian_matches_central_differences() {
+    at_random_points(4, |robot, q, _, link, local| {
+        let kin = robot.forward_kinematics(q);
+        let p_world = (kin.frames[link] * local).coords;
+        let jacobian = robot.point_jacobian(&kin, link, &p_world);
+        let numeric = numeric_point_jacobian(robot, q, link, local);
+        let what = format!("{} link {link}", robot.name());
+        assert_relative(&jacobian, &numeric, 1e-6, &what);
+        for i in link..MAX_DOF {
+            assert_eq!(
+                jacobian.column(i).norm(),
+                0.0,
+                "column {i} past link {link}"
+            );
+        }
+    });
+}
+
 #[test]
 fn point_jacobian_dot_matches_central_differences_along_a_trajectory() {
     let h = 1e-6;
-    let mut rng = StdRng::seed_from_u64(5);
-    for robot in [m16ib(), planar2()] {
-        for _ in 0..10 {
-            let q0 = random_posture(&robot, &mut rng);
-            let dq = random_speeds(&robot, &mut rng);
-            let jacobian_at = |t: f64, link: usize, local: &Point3<f64>| {
-                let kin: Kinematics = robot.forward_kinematics(&(q0 + dq * t));
-                let p_world = (kin.frames[link] * local).coords;
-                robot.point_jacobian(&kin, link, &p_world)
-            };
-            let kin = robot.forward_kinematics(&q0);
-            for (link, local) in test_points(&robot, &mut rng) {
-                let p_world = (kin.frames[link] * local).coords;
-                let rate = robot.point_jacobian_dot(&kin, &dq, link, &p_world);
-                let numeric =
-                    (jacobian_at(h, link, &local) - jacobian_at(-h, link, &local)) / (2.0 * h);
-                assert_relative(
-                    &rate,
-                    &numeric,
-                    1e-6,
-                    &format!("{} link {link}", robot.name()),
-                );
-            }
-        }
-    }
+    at_random_points(5, |robot, q0, dq, link, local| {
+        let jacobian_at = |t: f64| {
+            let kin: Kinematics = robot.forward_kinematics(&(q0 + dq * t));
+            let p_world = (kin.frames[link] * local).coords;
+            robot.point_jacobian(&kin, link, &p_world)
+        };
+        let kin = robot.forward_kinematics(q0);
+        let p_world = (kin.frames[link] * local).coords;
+        let rate = robot.point_jacobian_dot(&kin, dq, link, &p_world);
+        let numeric = (jacobian_at(h) - jacobian_at(-h)) / (2.0 * h);
+        let what = format!("{} link {link}", robot.name());
+        assert_relative(&rate, &numeric, 1e-6, &what);
+    });
 }
 
 /// The bias accelerations `J' dq` of both endpoints, summed without forming `J'`, are bit for
@@ -494,31 +501,38 @@ fn planar2_mass_matrix_is_symmetric_positive_definite() {
     }
 }
 
-#[test]
-fn planar2_kinetic_energy_matches_body_model() {
+/// Fifty random postures and speeds of planar2 drawn from `seed`: `check(robot, rng, q, dq)`,
+/// the generator left for further draws.
+fn planar2_random_states(
+    seed: u64,
+    mut check: impl FnMut(&Robot, &mut StdRng, JointVector, JointVector),
+) {
     let robot = planar2();
-    let mut rng = StdRng::seed_from_u64(7);
+    let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..50 {
         let q = random_posture(&robot, &mut rng);
         let dq = random_speeds(&robot, &mut rng);
-        let from_matrix = kinetic_energy(&robot, &q, &dq);
+        check(&robot, &mut rng, q, dq);
+    }
+}
+
+#[test]
+fn planar2_kinetic_energy_matches_body_model() {
+    planar2_random_states(7, |robot, _, q, dq| {
+        let from_matrix = kinetic_energy(robot, &q, &dq);
         let from_bodies = kinetic_energy_from_bodies(&q, &dq);
         let relative = (from_matrix - from_bodies).abs() / from_bodies;
         assert!(
             relative < 1e-8,
             "kinetic energy {from_matrix} vs {from_bodies} (rel {relative:e})"
         );
-    }
+    });
 }
 
 #[test]
 fn planar2_bias_forces_are_christoffel_coriolis_of_mass_matrix() {
-    let robot = planar2();
     let h = 1e-6;
-    let mut rng = StdRng::seed_from_u64(8);
-    for _ in 0..50 {
-        let q = random_posture(&robot, &mut rng);
-        let dq = random_speeds(&robot, &mut rng);
+    planar2_random_states(8, |robot, _, q, dq| {
         // dm[k][(i, j)] = dM_ij / dq_k by central differences.
         let dm: Vec<_> = (0..2)
             .map(|k| {
@@ -545,7 +559,7 @@ fn planar2_bias_forces_are_christoffel_coriolis_of_mass_matrix() {
             );
         }
         assert_eq!(bias.rows(2, MAX_DOF - 2).norm(), 0.0);
-    }
+    });
 }
 
 #[test]
@@ -581,17 +595,13 @@ fn planar2_free_motion_conserves_energy_and_shoulder_momentum() {
 
 #[test]
 fn planar2_forward_dynamics_inverts_the_equation_of_motion() {
-    let robot = planar2();
-    let mut rng = StdRng::seed_from_u64(9);
-    for _ in 0..50 {
-        let q = random_posture(&robot, &mut rng);
-        let dq = random_speeds(&robot, &mut rng);
+    planar2_random_states(9, |robot, rng, q, dq| {
         let u = joint_vector(&[rng.gen_range(-5.0..5.0), rng.gen_range(-2.0..2.0)]);
         let ddq = robot.forward_dynamics(&q, &dq, &u).unwrap();
         let residual =
             robot.mass_matrix(&q).unwrap() * ddq + robot.bias_forces(&q, &dq).unwrap() - u;
         assert!(residual.norm() < 1e-12, "residual {residual}");
-    }
+    });
 }
 
 #[test]

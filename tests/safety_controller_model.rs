@@ -280,13 +280,7 @@ impl Scenario {
 fn run_side_by_side(fixture: &Fixture, source: VelocitySource, steps: usize) -> [usize; 5] {
     let n = fixture.n();
     let mut model = fixture.model();
-    set_int(
-        model.as_mut(),
-        "velocity_source",
-        source as i32,
-        Phase::Instantiated,
-    );
-    model.exit_initialization(0.0).unwrap();
+    start_with(model.as_mut(), source);
     let mut reference = fixture.reference(source);
     let mut scenario = Scenario::new(fixture);
     let mut statuses = [0; 5];
@@ -299,8 +293,7 @@ fn run_side_by_side(fixture: &Fixture, source: VelocitySource, steps: usize) -> 
         assert_same_outputs(&got, &want, &format!("{} step {k}", fixture.robot.name()));
         statuses[got.status as usize] += 1;
 
-        let mut lines = Vec::new();
-        model.drain_log(&mut |category, text| lines.push((category, text.to_owned())));
+        let lines = log_lines(model.as_mut());
         let interventions: Vec<_> = lines
             .iter()
             .filter(|(c, _)| *c == LogCategory::SafetyIntervention)
@@ -375,12 +368,30 @@ fn running_close_model(
     (model, inputs, outputs)
 }
 
+/// A builtin robot's name, fixture, and [`running_close_model`] of it.
+type CloseRun = (
+    &'static str,
+    Fixture,
+    Box<dyn FmuModel>,
+    ControllerInputs,
+    ControllerOutputs,
+);
+
+/// Per builtin robot, its [`CloseRun`].
+fn running_close_models() -> Vec<CloseRun> {
+    (["m16ib", "planar2"].into_iter())
+        .map(|robot| {
+            let fixture = Fixture::new(robot);
+            let (model, inputs, outputs) = running_close_model(&fixture);
+            (robot, fixture, model, inputs, outputs)
+        })
+        .collect()
+}
+
 #[test]
 fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
-    for robot in ["m16ib", "planar2"] {
-        let fixture = Fixture::new(robot);
+    for (robot, fixture, mut model, _inputs, before) in running_close_models() {
         let n = fixture.n();
-        let (mut model, _inputs, before) = running_close_model(&fixture);
         assert_ne!(before.status, Status::InvalidInput);
         model.drain_log(&mut |_, _| {});
 
@@ -407,8 +418,7 @@ fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
             for j in 0..n {
                 assert!(out.u[j].abs() <= fixture.robot.u_max()[j], "{out:?}");
             }
-            let mut lines = Vec::new();
-            model.drain_log(&mut |c, text| lines.push((c, text.to_owned())));
+            let lines = log_lines(model.as_mut());
             let errors: Vec<_> = lines
                 .iter()
                 .filter(|(c, _)| *c == LogCategory::Error)
@@ -425,8 +435,7 @@ fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
                 get_int(model.as_mut(), "status"),
                 Status::InvalidInput as i32
             );
-            let mut repeated = Vec::new();
-            model.drain_log(&mut |c, text| repeated.push((c, text.to_owned())));
+            let repeated = log_lines(model.as_mut());
             assert!(
                 repeated.is_empty(),
                 "{robot}: {name} is reported once, not every step: {repeated:?}"
@@ -446,10 +455,8 @@ fn an_invalid_input_gives_a_logged_safe_stop_and_a_valid_one_recovers() {
 /// is an error, and the status change back from the safe stop is not logged.
 #[test]
 fn warnings_and_errors_are_kept_with_every_log_category_off() {
-    for robot in ["m16ib", "planar2"] {
-        let fixture = Fixture::new(robot);
+    for (robot, fixture, mut model, _inputs, before) in running_close_models() {
         let n = fixture.n();
-        let (mut model, _inputs, before) = running_close_model(&fixture);
         model.set_log_categories(&|_| false);
         model.drain_log(&mut |_, _| {});
         let dt = fixture.robot.sample_time();
@@ -464,8 +471,7 @@ fn warnings_and_errors_are_kept_with_every_log_category_off() {
             Status::InvalidInput,
             "{robot}: {before:?}"
         );
-        let mut lines = Vec::new();
-        model.drain_log(&mut |c, text| lines.push((c, text.to_owned())));
+        let lines = log_lines(model.as_mut());
         let count = |category| lines.iter().filter(|(c, _)| *c == category).count();
         assert_eq!(count(LogCategory::Warning), 1, "{robot}: {lines:?}");
         assert_eq!(count(LogCategory::Error), 1, "{robot}: {lines:?}");
@@ -507,10 +513,8 @@ fn moved(inputs: &ControllerInputs, h: f64) -> ControllerInputs {
 
 #[test]
 fn tunable_parameters_change_phi_by_the_formula_and_fixed_ones_are_refused() {
-    for robot in ["m16ib", "planar2"] {
-        let fixture = Fixture::new(robot);
+    for (robot, fixture, mut model, inputs, start) in running_close_models() {
         let n = fixture.n();
-        let (mut model, inputs, start) = running_close_model(&fixture);
 
         for fixed in ["dt", "u_max[1]", "q_min[2]"] {
             let old = get(model.as_mut(), fixed);
@@ -636,6 +640,19 @@ fn continue_run(
         .collect()
 }
 
+/// Leave initialization with the human velocities from `source`.
+fn start_with(model: &mut dyn FmuModel, source: VelocitySource) {
+    set_int(model, "velocity_source", source as i32, Phase::Instantiated);
+    model.exit_initialization(0.0).unwrap();
+}
+
+/// The log lines the model holds, drained.
+fn log_lines(model: &mut dyn FmuModel) -> Vec<(LogCategory, String)> {
+    let mut lines = Vec::new();
+    model.drain_log(&mut |category, text| lines.push((category, text.to_owned())));
+    lines
+}
+
 /// The scenario's inputs for `steps` steps, the robot following the library controller.
 fn recorded_inputs(fixture: &Fixture, steps: usize) -> Vec<ControllerInputs> {
     let mut scenario = Scenario::new(fixture);
@@ -651,18 +668,24 @@ fn recorded_inputs(fixture: &Fixture, steps: usize) -> Vec<ControllerInputs> {
         .collect()
 }
 
+/// Per builtin robot, its fixture and the scenario's inputs for `steps` steps.
+fn recorded_runs(steps: usize) -> Vec<(&'static str, Fixture, Vec<ControllerInputs>)> {
+    (["m16ib", "planar2"].into_iter())
+        .map(|robot| {
+            let fixture = Fixture::new(robot);
+            let inputs = recorded_inputs(&fixture, steps);
+            (robot, fixture, inputs)
+        })
+        .collect()
+}
+
 #[test]
 fn saved_state_loaded_into_a_fresh_model_continues_bit_identically() {
-    for robot in ["m16ib", "planar2"] {
-        let fixture = Fixture::new(robot);
-        let inputs = recorded_inputs(&fixture, 50);
+    for (robot, fixture, inputs) in recorded_runs(50) {
         let (head, tail) = inputs.split_at(25);
         let dt = fixture.robot.sample_time();
-        let start = |model: &mut dyn FmuModel| {
-            // The predictor's history is the state that matters: use its velocities.
-            set_int(model, "velocity_source", 2, Phase::Instantiated);
-            model.exit_initialization(0.0).unwrap();
-        };
+        // The predictor's history is the state that matters: use its velocities.
+        let start = |model: &mut dyn FmuModel| start_with(model, VelocitySource::Estimated);
         let mut model = fixture.model();
         start(model.as_mut());
         continue_run(model.as_mut(), &fixture, head, 0.0);
@@ -716,9 +739,7 @@ fn all_values(model: &mut dyn FmuModel) -> Vec<(String, u64)> {
 
 #[test]
 fn reset_returns_to_the_construction_values_and_behaviour() {
-    for robot in ["m16ib", "planar2"] {
-        let fixture = Fixture::new(robot);
-        let inputs = recorded_inputs(&fixture, 20);
+    for (robot, fixture, inputs) in recorded_runs(20) {
         let mut fresh = fixture.model();
         let construction = all_values(fresh.as_mut());
         // Reading the outputs evaluated the default inputs, which may have been logged; the
@@ -733,8 +754,7 @@ fn reset_returns_to_the_construction_values_and_behaviour() {
 
         let mut model = fixture.model();
         set(model.as_mut(), "dmin", 0.4, Phase::Instantiated).unwrap();
-        set_int(model.as_mut(), "velocity_source", 2, Phase::Instantiated);
-        model.exit_initialization(0.0).unwrap();
+        start_with(model.as_mut(), VelocitySource::Estimated);
         continue_run(model.as_mut(), &fixture, &inputs, 0.0);
         set(model.as_mut(), "q[1]", f64::INFINITY, Phase::Running).unwrap();
         assert_eq!(
@@ -745,8 +765,7 @@ fn reset_returns_to_the_construction_values_and_behaviour() {
         // The bad input the model saw last is news again after reset, as to a new model.
         set(model.as_mut(), "q[1]", f64::INFINITY, Phase::Instantiated).unwrap();
         get_int(model.as_mut(), "status");
-        let mut lines = Vec::new();
-        model.drain_log(&mut |c, text| lines.push((c, text.to_owned())));
+        let lines = log_lines(model.as_mut());
         assert!(
             lines.len() == 1 && lines[0].0 == LogCategory::Error && lines[0].1.contains("q[1]"),
             "{robot}: {lines:?}"
@@ -757,13 +776,11 @@ fn reset_returns_to_the_construction_values_and_behaviour() {
         model.drain_log(&mut |_, _| {});
 
         let run_after_start = |m: &mut dyn FmuModel| {
-            set_int(m, "velocity_source", 2, Phase::Instantiated);
-            m.exit_initialization(0.0).unwrap();
+            start_with(m, VelocitySource::Estimated);
             let outputs = continue_run(m, &fixture, &inputs, 0.0);
             set(m, "q[1]", f64::NAN, Phase::Running).unwrap();
             get_int(m, "status");
-            let mut log = Vec::new();
-            m.drain_log(&mut |c, text| log.push((c, text.to_owned())));
+            let log = log_lines(m);
             (outputs, log)
         };
         let (after_reset, reset_log) = run_after_start(model.as_mut());

@@ -16,7 +16,7 @@ use corobot_safety::robot::urdf::{UrdfError, UrdfOptions};
 use corobot_safety::robot::urdf_capsules::import_urdf;
 use corobot_safety::robot::{InputKind, JointVector, Robot};
 use corobot_safety::safety::{
-    braking_limits, Controller, ControllerInputs, SafetySettings, Status,
+    braking_limits, Braking, Controller, ControllerInputs, SafetySettings, Status,
 };
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -583,6 +583,15 @@ fn fast_arm(speed: f64) -> Robot {
 /// The speed limits of [`fast_arm`]: slow enough to brake from, and too fast.
 const FAST_ARM_SPEEDS: [f64; 4] = [1.0, 3.0, 6.0, 12.0];
 
+/// Per speed of [`FAST_ARM_SPEEDS`], the [`fast_arm`] and its braking limits.
+fn fast_arms() -> impl Iterator<Item = (f64, Robot, Braking)> {
+    FAST_ARM_SPEEDS.into_iter().map(|speed| {
+        let robot = fast_arm(speed);
+        let braking = braking_limits(&robot).unwrap();
+        (speed, robot, braking)
+    })
+}
+
 /// The largest torque, relative to the effort limit, that braking every joint at once at
 /// `decel` (every sign pattern: the worst is at a corner, `|M a + N|` being convex in `a`)
 /// needs at state (`q`, `dq`): `M(q) a + N(q, dq)` by the robot's dynamics.
@@ -613,6 +622,22 @@ fn braking_torque_share(
     worst
 }
 
+/// The largest [`braking_torque_share`] at `decel` over 4000 [`random_state`]s with speeds
+/// within `dq_max`.
+fn worst_braking_share(
+    rng: &mut StdRng,
+    robot: &Robot,
+    dq_max: &JointVector,
+    decel: &JointVector,
+) -> f64 {
+    (0..4000)
+        .map(|_| {
+            let (q, dq) = random_state(rng, robot, dq_max);
+            braking_torque_share(robot, &q, &dq, decel)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// A random state: positions within the limits, speeds within `dq_max`, a tenth of them at
 /// a corner of the speed box.
 fn random_state(
@@ -640,9 +665,7 @@ fn random_state(
 /// limit, the fastest the bound can always brake from, and says so; a slow arm keeps its own.
 #[test]
 fn a_torque_arm_too_fast_to_brake_from_its_urdf_speed_limit_gets_a_derated_one() {
-    for speed in FAST_ARM_SPEEDS {
-        let robot = fast_arm(speed);
-        let braking = braking_limits(&robot).unwrap();
+    for (speed, robot, braking) in fast_arms() {
         let settings = SafetySettings::new(vec![0.1], vec![0.05], robot.sample_time());
         Controller::new(robot.clone(), settings).unwrap();
         let f = braking.speed_fraction;
@@ -654,38 +677,26 @@ fn a_torque_arm_too_fast_to_brake_from_its_urdf_speed_limit_gets_a_derated_one()
         // Derated exactly where braking from the URDF limit is not available: some state at
         // the URDF speed limit needs more than the effort limits to brake at the same D.
         let mut rng = StdRng::seed_from_u64(speed.to_bits());
-        let worst_at_urdf_speed = (0..4000)
-            .map(|_| {
-                let (q, dq) = random_state(&mut rng, &robot, &robot.dq_max());
-                braking_torque_share(&robot, &q, &dq, &braking.decel)
-            })
-            .fold(0.0, f64::max);
+        let worst_at_urdf_speed =
+            worst_braking_share(&mut rng, &robot, &robot.dq_max(), &braking.decel);
         println!(
             "speed {speed}: fraction {f:.3}, worst braking torque share at the URDF speed limit {worst_at_urdf_speed:.3}; {}",
             braking.summary(robot.dof())
         );
         assert_eq!(f < 1.0, speed >= 6.0, "speed {speed}: fraction {f}");
-        if f < 1.0 {
-            assert!(
-                worst_at_urdf_speed > 1.0,
-                "derated although braking was available"
-            );
-        }
+        let derated = f < 1.0;
+        assert!(
+            !derated || worst_at_urdf_speed > 1.0,
+            "derated although braking was available"
+        );
     }
 }
 
 #[test]
 fn braking_at_the_derived_deceleration_needs_torques_within_the_effort_limits() {
     let mut rng = StdRng::seed_from_u64(10);
-    for speed in FAST_ARM_SPEEDS {
-        let robot = fast_arm(speed);
-        let braking = braking_limits(&robot).unwrap();
-        let worst = (0..4000)
-            .map(|_| {
-                let (q, dq) = random_state(&mut rng, &robot, &braking.dq_max);
-                braking_torque_share(&robot, &q, &dq, &braking.decel)
-            })
-            .fold(0.0, f64::max);
+    for (speed, robot, braking) in fast_arms() {
+        let worst = worst_braking_share(&mut rng, &robot, &braking.dq_max, &braking.decel);
         println!("speed {speed}: worst braking torque share {worst:.3}");
         assert!(
             worst <= 1.0,
