@@ -83,23 +83,25 @@ def _safety_summary(rs: list[dict]) -> dict:
 
 
 COLUMNS = [
-    ("mode", "mode", ""),
-    ("runs", "runs", "{}"),
-    ("min_d_min", "min d, worst run (m)", "{:.3f}"),
-    ("min_d_median", "min d, median run (m)", "{:.3f}"),
-    ("runs_below", "runs with d < dmin", "{}"),
-    ("steps_below", "steps with d < dmin", "{}"),
-    ("steps_closing", "of those, robot closing in", "{}"),
-    ("steps_robot_caused", "robot-caused (closing > 0.05 m/s)", "{}"),
-    ("joint_excursions", "steps beyond a joint limit", "{}"),
-    ("resume_worst", "time to resume, worst run (s)", "{:.2f}"),
-    ("runs_not_resumed", "runs not resumed", "{}"),
-    ("steps", "steps", "{}"),
-    ("share_active", "share of steps active", "{:.1%}"),
-    ("goals_median", "goals reached (median)", "{:.1f}"),
-    ("track_median", "RMS tracking error, human far (median, m)", "{:.4f}"),
-    ("us_median", "safety step median (µs)", "{:.1f}"),
-    ("us_p99", "safety step p99 (µs)", "{:.1f}"),
+    *cases.columns("", mode="mode"),
+    *cases.columns("{}", runs="runs"),
+    *cases.columns(
+        "{:.3f}", min_d_min="min d, worst run (m)", min_d_median="min d, median run (m)"
+    ),
+    *cases.columns(
+        "{}",
+        runs_below="runs with d < dmin",
+        steps_below="steps with d < dmin",
+        steps_closing="of those, robot closing in",
+        steps_robot_caused="robot-caused (closing > 0.05 m/s)",
+        joint_excursions="steps beyond a joint limit",
+    ),
+    *cases.columns("{:.2f}", resume_worst="time to resume, worst run (s)"),
+    *cases.columns("{}", runs_not_resumed="runs not resumed", steps="steps"),
+    *cases.columns("{:.1%}", share_active="share of steps active"),
+    *cases.columns("{:.1f}", goals_median="goals reached (median)"),
+    *cases.columns("{:.4f}", track_median="RMS tracking error, human far (median, m)"),
+    *cases.columns("{:.1f}", us_median="safety step median (µs)", us_p99="safety step p99 (µs)"),
 ]
 
 _COLUMN = {column[0]: column for column in COLUMNS}

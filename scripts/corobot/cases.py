@@ -257,20 +257,27 @@ def format_table(rows: list[dict], columns: list[tuple[str, str, str]]) -> str:
     return "\n".join([head, rule, *body])
 
 
+def columns(fmt: str, **headers: str) -> list[tuple[str, str, str]]:
+    """Table columns that share the format `fmt`, as `key="header"`, in that order."""
+    return [(key, header, fmt) for key, header in headers.items()]
+
+
 SUMMARY_COLUMNS = [
-    ("case", "case", ""),
-    ("mode", "mode", ""),
-    ("dt_ms", "dt (ms)", "{:g}"),
-    ("min_d", "min d (m)", "{:.3f}"),
-    ("min_d_independent", "min d, independent (m)", "{:.3f}"),
-    ("dmin", "dmin (m)", "{:.2f}"),
-    ("steps_below_dmin", "steps d < dmin", "{}"),
-    ("steps_robot_caused", "robot-caused steps", "{}"),
-    ("joint_limit_excursions", "joint-limit excursions", "{}"),
-    ("steps", "steps", "{}"),
-    ("share_active", "share active", "{:.1%}"),
-    ("goals_reached", "goals reached", "{}"),
-    ("rms_tracking_far", "RMS tracking error, human far (m)", "{:.4f}"),
-    ("safety_us_mean", "safety step mean (µs)", "{:.1f}"),
-    ("safety_us_max", "safety step max (µs)", "{:.1f}"),
+    *columns("", case="case", mode="mode"),
+    *columns("{:g}", dt_ms="dt (ms)"),
+    *columns("{:.3f}", min_d="min d (m)", min_d_independent="min d, independent (m)"),
+    *columns("{:.2f}", dmin="dmin (m)"),
+    *columns(
+        "{}",
+        steps_below_dmin="steps d < dmin",
+        steps_robot_caused="robot-caused steps",
+        joint_limit_excursions="joint-limit excursions",
+        steps="steps",
+    ),
+    *columns("{:.1%}", share_active="share active"),
+    *columns("{}", goals_reached="goals reached"),
+    *columns("{:.4f}", rms_tracking_far="RMS tracking error, human far (m)"),
+    *columns(
+        "{:.1f}", safety_us_mean="safety step mean (µs)", safety_us_max="safety step max (µs)"
+    ),
 ]
