@@ -474,10 +474,10 @@ fn near_a_joint_limit(robot: &Robot, q: &JointVector, dq: &JointVector, dt: f64)
 }
 
 /// Regression (issue 8): a joint that a plant ran far past its limit, as the m16ib's joint 1
-/// went to 6.3 rad (+pi limit) while a human circled the arm. The old input check called that
-/// state impossible (more than pi beyond the limit) and answered status 4 with a brake on every
-/// step, so the arm never moved again. Now the joint is brought back into its range, with no
-/// status 4, and the baseline (which keeps pushing out) is not obeyed beyond that.
+/// went to 6.3 rad (+pi limit) while a human circled the arm, is a plant that overshot, not an
+/// impossible state: a status 4 brake on every step would freeze the arm. The joint is brought
+/// back into its range, with no status 4, and the baseline (which keeps pushing out) is not
+/// obeyed beyond that.
 #[test]
 fn a_joint_run_far_past_its_limit_is_brought_back_not_frozen() {
     let (robot, mut controller, mut inputs) = beside_a_far_human("m16ib", 0.2, 0.2);
