@@ -7,12 +7,12 @@ macro_rules! settings_with_setters {
     (
         $(#[$attr:meta])*
         $vis:vis struct $name:ident {
-            $($(#[$doc:meta])* $field:ident: $ty:ty),* $(,)?
+            $($(#[$doc:meta])* $fvis:vis $field:ident: $ty:ty),* $(,)?
         }
     ) => {
         $(#[$attr])*
         $vis struct $name {
-            $($(#[$doc])* $field: $ty,)*
+            $($(#[$doc])* $fvis $field: $ty,)*
         }
 
         impl $name {

@@ -11,6 +11,33 @@ fn vec3(rng: &mut SplitMix64, scale: f64) -> Vec3 {
     Vec3::from_fn(|_, _| rng.uniform(-scale, scale))
 }
 
+/// A refined robot capsule with random endpoint Jacobians, a control map whose entries span
+/// six decades (so that sums cancel), a baseline control, and the joint count.
+fn random_jacobians_and_map(
+    rng: &mut SplitMix64,
+) -> (RobotCapsuleState, JointMatrix, JointVector, usize) {
+    let dof = 1 + (rng.next_u64() % 8) as usize;
+    let spread = 10f64.powf(rng.uniform(-3.0, 3.0));
+    let mut state = RobotCapsuleState {
+        moving: true,
+        refined: true,
+        ..RobotCapsuleState::at_rest()
+    };
+    let mut a = JointMatrix::zeros();
+    let mut u_ref = JointVector::zeros();
+    for j in 0..dof {
+        for r in 0..3 {
+            state.jac_a[(r, j)] = rng.uniform(-2.0, 2.0);
+            state.jac_b[(r, j)] = rng.uniform(-2.0, 2.0);
+        }
+        for k in 0..dof {
+            a[(k, j)] = rng.uniform(-1.0, 1.0) * spread.powf(rng.uniform(-1.0, 1.0));
+        }
+        u_ref[j] = rng.uniform(-100.0, 100.0);
+    }
+    (state, a, u_ref, dof)
+}
+
 /// The forward test before the gain is built never skips a pair whose row the exact sum
 /// `phi + h (c + a^T u_ref)` (+ worst case) asks for, with that sum put at zero to the
 /// last few ulps, over random Jacobians, control maps (entries over six decades, so that
@@ -22,25 +49,7 @@ fn forward_test_before_the_gain_never_skips_a_needed_row() {
     let (mut kept_at_zero, mut skipped_below) = (0, 0);
     let cases = 20000;
     for case in 0..cases {
-        let dof = 1 + (rng.next_u64() % 8) as usize;
-        let spread = 10f64.powf(rng.uniform(-3.0, 3.0));
-        let mut state = RobotCapsuleState {
-            moving: true,
-            refined: true,
-            ..RobotCapsuleState::at_rest()
-        };
-        let mut a = JointMatrix::zeros();
-        let mut u_ref = JointVector::zeros();
-        for j in 0..dof {
-            for r in 0..3 {
-                state.jac_a[(r, j)] = rng.uniform(-2.0, 2.0);
-                state.jac_b[(r, j)] = rng.uniform(-2.0, 2.0);
-            }
-            for k in 0..dof {
-                a[(k, j)] = rng.uniform(-1.0, 1.0) * spread.powf(rng.uniform(-1.0, 1.0));
-            }
-            u_ref[j] = rng.uniform(-100.0, 100.0);
-        }
+        let (state, a, u_ref, dof) = random_jacobians_and_map(&mut rng);
         let robot = Capsule::new(vec3(&mut rng, 1.0), vec3(&mut rng, 1.0), 0.1);
         let human = Capsule::new(vec3(&mut rng, 2.0), vec3(&mut rng, 2.0), 0.1);
         let contact = capsule_distance(&robot, &human);

@@ -66,6 +66,33 @@ fn infeasibility_certificate_only_claims_infeasible_problems() {
     );
 }
 
+/// A reference control and 20 rows on `n` joints that a random control near it keeps,
+/// most of them broken at the reference.
+fn rows_kept_by_a_random_control(
+    rng: &mut SplitMix64,
+    n: usize,
+) -> (JointVector, Vec<LinearConstraint>) {
+    let mut random = |scale: f64| {
+        JointVector::from_fn(|j, _| {
+            if j < n {
+                rng.uniform(-scale, scale)
+            } else {
+                0.0
+            }
+        })
+    };
+    let u_star = random(1.0);
+    let u_ref = u_star + random(2.0);
+    let rows: Vec<LinearConstraint> = (0..20)
+        .map(|_| {
+            let a = random(1.0);
+            let b = a.dot(&u_star) + 0.1 * random(1.0)[0].abs();
+            LinearConstraint::new(a, b)
+        })
+        .collect();
+    (u_ref, rows)
+}
+
 /// A solve that needs `s` dual active-set steps reports them; with the step limit at
 /// `s` it answers the same control bit for bit, at `s - 1` it stops at that cap (and
 /// reports it as the steps taken); clearing the limit restores the settings' cap.
@@ -78,25 +105,7 @@ fn step_limit_caps_each_solve_and_reports_its_steps() {
     let (lo, hi) = (JointVector::repeat(-5.0), JointVector::repeat(5.0));
     let mut limited = 0;
     for _ in 0..300 {
-        // Rows that `u_star` keeps, most of them broken at `u_ref`.
-        let mut random = |scale: f64| {
-            JointVector::from_fn(|j, _| {
-                if j < n {
-                    rng.uniform(-scale, scale)
-                } else {
-                    0.0
-                }
-            })
-        };
-        let u_star = random(1.0);
-        let u_ref = u_star + random(2.0);
-        let rows: Vec<LinearConstraint> = (0..20)
-            .map(|_| {
-                let a = random(1.0);
-                let b = a.dot(&u_star) + 0.1 * random(1.0)[0].abs();
-                LinearConstraint::new(a, b)
-            })
-            .collect();
+        let (u_ref, rows) = rows_kept_by_a_random_control(&mut rng, n);
         let problem = QpProblem {
             weight: &weight,
             u_ref: &u_ref,
