@@ -145,6 +145,9 @@ pub(super) struct Dynamics {
     pub map: ControlMap,
     /// `M(q)` for torque input, the identity for acceleration input: `u = inertia (q'' - b)`.
     pub inertia: JointMatrix,
+    /// The QP weight: `M(q)`'s leading block in an identity for torque input (the Hessian of
+    /// the baseline's cost), else `I`.
+    weight: JointMatrix,
 }
 
 impl Dynamics {
@@ -156,7 +159,16 @@ impl Dynamics {
             InputKind::Torque => {
                 let m = robot.mass_matrix(q).ok()?;
                 let map = ControlMap::of_mass_matrix(robot, &m, q, dq)?;
-                Some(Self { map, inertia: m })
+                let n = robot.dof();
+                let mut weight = JointMatrix::identity();
+                weight
+                    .view_mut((0, 0), (n, n))
+                    .copy_from(&m.view((0, 0), (n, n)));
+                Some(Self {
+                    map,
+                    inertia: m,
+                    weight,
+                })
             }
         }
     }
@@ -166,11 +178,13 @@ impl Dynamics {
         Self {
             map: ControlMap::identity(dof),
             inertia: JointMatrix::identity(),
+            weight: JointMatrix::identity(),
         }
     }
 
     /// [`Dynamics::at`] written into `self`: `false` (and `self` unchanged) when the mass
     /// matrix is singular. An acceleration robot's stays the identity it already is.
+    #[inline]
     pub fn update(&mut self, robot: &Robot, q: &JointVector, dq: &JointVector) -> bool {
         if robot.input_kind() == InputKind::Acceleration && self.map.identity {
             debug_assert_eq!(self.map.dof, robot.dof());
@@ -187,14 +201,8 @@ impl Dynamics {
 
     /// The QP weight: `M(q)`'s leading block in an identity for torque input (the Hessian of
     /// the baseline's cost), else `I`.
-    pub fn qp_weight(&self) -> JointMatrix {
-        let mut w = JointMatrix::identity();
-        if !self.map.identity {
-            let n = self.map.dof;
-            w.view_mut((0, 0), (n, n))
-                .copy_from(&self.inertia.view((0, 0), (n, n)));
-        }
-        w
+    pub fn qp_weight(&self) -> &JointMatrix {
+        &self.weight
     }
 }
 

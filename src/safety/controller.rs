@@ -270,15 +270,16 @@ impl Controller {
     fn build_frame(&mut self, inputs: &ControllerInputs) -> Result<(), StopReason> {
         let frame = &mut self.work.frame;
         let built = frame.update(&self.model.robot, &self.effective, inputs);
-        self.step_validity = Some(!matches!(built, Err(StopReason::InvalidInput(_))));
-        self.last_invalid = match built {
+        let invalid = match built {
             Err(StopReason::InvalidInput(bad)) => Some(bad),
             _ => None,
         };
+        (self.step_validity, self.last_invalid) = (Some(invalid.is_none()), invalid);
         built
     }
 
     /// Stage 2: robot and human capsules of the frame and the pair search over them.
+    #[inline]
     fn search(&mut self, inputs: &ControllerInputs) {
         let (robot, work) = (&self.model.robot, &mut self.work);
         let frame = &work.frame;
@@ -307,6 +308,7 @@ impl Controller {
     }
 
     /// Stages 3 to 5: the problem, the decision and the outputs.
+    #[inline]
     fn control(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
         let work = &mut self.work;
         let assembly = Assembly {

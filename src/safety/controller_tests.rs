@@ -32,7 +32,7 @@ fn pass_through_is_the_qp_answer_without_rows() {
         let work = &mut controller.work;
         work.problem.rows.clear();
         let shortcut = unconstrained_answer(&u_ref, &bounds.lo, &bounds.hi, robot.dof());
-        let weight = work.frame.dynamics.qp_weight();
+        let weight = *work.frame.dynamics.qp_weight();
         let terms = QpTerms {
             weight: &weight,
             u_ref: &u_ref,

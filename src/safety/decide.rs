@@ -82,9 +82,8 @@ impl Assembly<'_> {
             };
             return found(u, Attempt::PassThrough, false);
         }
-        let weight = self.dynamics.qp_weight();
         let terms = QpTerms {
-            weight: &weight,
+            weight: self.dynamics.qp_weight(),
             u_ref: &self.inputs.u_ref,
             bounds: &problem.bounds,
         };
@@ -102,6 +101,7 @@ impl Assembly<'_> {
 
     /// [`Attempt::PassThrough`]: the QP's answer when it has nothing to do, no row at all and
     /// `u_ref` inside the box of an acceleration robot (weight `I`).
+    #[inline]
     fn pass_through(&self, problem: &Problem) -> Option<JointVector> {
         let trivial =
             problem.rows.rows().is_empty() && self.robot.input_kind() == InputKind::Acceleration;

@@ -38,6 +38,7 @@ impl Frame {
     }
 
     /// Validate `inputs` and write their kinematics and dynamics.
+    #[inline(always)]
     pub fn update(
         &mut self,
         robot: &Robot,

@@ -54,6 +54,7 @@ impl Memory {
     /// Commit a sample of valid `inputs`: the human positions to the predictor (into the
     /// ring unless the estimate is `used`), the velocities of the step's human capsules
     /// `human` to the history, the sample `dt` (s) after the last.
+    #[inline]
     pub fn commit(
         &mut self,
         inputs: &ControllerInputs,

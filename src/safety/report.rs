@@ -12,6 +12,7 @@ use super::settings::SafetySettings;
 
 /// The outputs of `decision` for baseline `u_ref` on a `dof`-joint robot, with the critical
 /// pair's outputs where there is one.
+#[inline]
 pub(super) fn report(
     decision: &Decision,
     u_ref: &JointVector,

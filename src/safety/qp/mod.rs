@@ -463,6 +463,7 @@ impl SafeControlQp {
 /// The answer to a problem without rows whose `u_ref` is inside the box `[lo, hi]`: the
 /// unconstrained path (`u_ref + 0` on the `n` joints, zero past them) without a solve;
 /// `None` when `u_ref` leaves the box. The weight does not matter.
+#[inline]
 pub fn unconstrained_answer(
     u_ref: &JointVector,
     lo: &JointVector,
@@ -470,7 +471,8 @@ pub fn unconstrained_answer(
     n: usize,
 ) -> Option<JointVector> {
     let inside = (0..n).all(|j| lo[j] <= u_ref[j] && u_ref[j] <= hi[j]);
-    inside.then(|| control(u_ref, &JointVector::zeros(), n))
+    // `u_ref + 0` as the solver's `u_ref + du` with `du = 0` forms it.
+    inside.then(|| JointVector::from_fn(|j, _| if j < n { u_ref[j] + 0.0 } else { 0.0 }))
 }
 
 /// `u_ref + du` on the `n` joints, zero past them.
