@@ -10,8 +10,9 @@
 use crate::robot::{InputKind, JointVector, Robot};
 
 use super::assemble::{Assembly, BrakingReference, Problem};
-use super::braking::unvalidated_brake;
+use super::braking::{unvalidated_brake, Brake};
 use super::control_map::InputBox;
+use super::decide::Attempt;
 use super::frame::{Frame, StopReason};
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::joint_limits::JointLimits;
@@ -74,6 +75,9 @@ pub struct Controller {
     step_validity: Option<bool>,
     outputs: ControllerOutputs,
     last_solve: SolveRecord,
+    /// The attempt that answered the last step and the brake of a safe stop; `None` for a
+    /// stop before the pair search.
+    last_attempt: Option<(Attempt, Option<Brake>)>,
 }
 
 impl Controller {
@@ -117,6 +121,7 @@ impl Controller {
             step_validity: None,
             outputs: ControllerOutputs::default(),
             last_solve: SolveRecord::default(),
+            last_attempt: None,
             model,
             settings,
         })
@@ -209,6 +214,13 @@ impl Controller {
         self.last_solve
     }
 
+    /// Which of [`ATTEMPTS`](super::ATTEMPTS) answered the last step, and the brake of a safe
+    /// stop; `None` when the step stopped before the pair search (invalid input, singular
+    /// mass matrix).
+    pub fn last_attempt(&self) -> Option<(Attempt, Option<Brake>)> {
+        self.last_attempt
+    }
+
     /// The outputs of the last step.
     pub fn outputs(&self) -> &ControllerOutputs {
         &self.outputs
@@ -298,7 +310,10 @@ impl Controller {
     /// One safety step: the minimally modified safe control for these inputs.
     pub fn step(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
         self.outputs = match self.build_frame(inputs) {
-            Err(reason) => self.stop(inputs, reason),
+            Err(reason) => {
+                self.last_attempt = None;
+                self.stop(inputs, reason)
+            }
             Ok(()) => {
                 self.search(inputs);
                 self.control(inputs)
@@ -327,6 +342,7 @@ impl Controller {
         };
         assembly.assemble(&mut work.problem, &mut work.qp);
         let decision = assembly.decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
+        self.last_attempt = Some((decision.attempt, decision.brake));
         let critical = work.pairs.critical().map(|pair| (pair, &assembly.sources));
         report(&decision, &inputs.u_ref, self.model.robot.dof(), critical)
     }

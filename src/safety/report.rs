@@ -3,7 +3,7 @@
 
 use crate::robot::JointVector;
 
-use super::decide::Decision;
+use super::decide::{Attempt, Decision};
 use super::distance_rate::distance_dot;
 use super::io::{ControllerOutputs, Status};
 use super::near_pairs::PairIndex;
@@ -26,9 +26,11 @@ pub(super) fn report(
     if let Some((pair, sources)) = critical {
         write_critical_pair(sources, pair, &mut out);
     }
-    out.active = match decision.brake {
-        Some(_) => true,
-        None => (0..dof).any(|j| decision.u[j] != u_ref[j]),
+    // A pass-through answers `u_ref` itself; a stop is always active.
+    out.active = match decision.attempt {
+        Attempt::PassThrough => false,
+        Attempt::SafeStop => true,
+        Attempt::AllRows | Attempt::ClosestPair => (0..dof).any(|j| decision.u[j] != u_ref[j]),
     };
     out.status = decision.status(out.active);
     out
