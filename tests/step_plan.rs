@@ -29,7 +29,7 @@ fn random_inputs(
         inputs.u_ref[j] = rng.gen_range(-reach * u_max[j]..reach * u_max[j]);
     }
     let kin = robot.forward_kinematics(&inputs.q);
-    let mut around = |rng: &mut StdRng, scale: f64| {
+    let around = |rng: &mut StdRng, scale: f64| {
         Vec3::new(
             rng.gen_range(-scale..scale),
             rng.gen_range(-scale..scale),
