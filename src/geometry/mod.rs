@@ -4,12 +4,14 @@
 //! Every query here is exact (analytic) and robust for parallel, crossing and degenerate input.
 
 mod approach_cone;
+mod ball;
 mod capsule_capsule;
 mod capsule_motion;
 mod point_segment;
 mod segment_segment;
 
 pub use approach_cone::approach_speed_bound;
+pub use ball::{Ball, BALL_SLACK};
 pub use capsule_capsule::{capsule_distance, unit_perpendicular, CapsuleContact};
 pub use capsule_motion::CapsuleMotion;
 pub use point_segment::{point_segment_closest, PointSegmentClosest};

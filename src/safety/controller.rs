@@ -15,11 +15,10 @@ use super::constraint_rows::{RowSet, RowSources, NO_APPROACH_SLACK};
 use super::human_history::HumanHistory;
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::limits::{ControlMap, InputBox, JointLimits};
-use super::near_pairs::{CriticalPair, NearPairs};
+use super::pair_search::{CriticalPair, PairCulling, PairSearch};
 use super::predictor_feed::PredictorFeed;
 use super::qp::{QpPath, QpSettings, SafeControlQp, MAX_QP_ROWS};
 use super::relaxation::{qp_weight, solve_relaxing, QpTerms, SafeControl, SolveRecord};
-use super::scene::Scene;
 use super::settings::{SafetySettings, VelocitySource};
 use super::validation::validate;
 use super::ControllerError;
@@ -44,12 +43,10 @@ pub struct Controller {
     qp: SafeControlQp,
     /// The online predictor, fed only while its estimate is used.
     predictor: PredictorFeed,
-    /// Robot and human capsules of the last step and how fast they move.
-    scene: Scene,
     /// The robot's frames, joint axes and origins at the last step's `q`.
     kin: Kinematics,
-    /// Pair distances and which pairs get a constraint row.
-    pairs: NearPairs,
+    /// The near-pair search: capsules, pair distances, which pairs get a constraint row.
+    search: PairSearch,
     /// Human endpoint velocities and accelerations between committed samples.
     human_history: HumanHistory,
     /// Human endpoints in predictor order (`a`, `b` of each capsule), m.
@@ -105,9 +102,8 @@ impl Controller {
             effective: resolve(&settings, None, &limits),
             sample: None,
             limits,
-            scene: Scene::new(n_robot, n_human),
             kin: robot.forward_kinematics(&robot.home()),
-            pairs: NearPairs::new(n_robot, n_human),
+            search: PairSearch::new(n_robot, n_human, PairCulling::Culled),
             human_history: HumanHistory::new(n_human),
             positions: vec![Vec3::zeros(); 2 * n_human],
             rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
@@ -140,9 +136,16 @@ impl Controller {
 
     /// With `true`, every pair gets its exact distance and the chance of a constraint row:
     /// the reference without culling that the culled step must answer bit for bit (tests).
+    /// Call before the first step: the search starts anew.
     #[doc(hidden)]
     pub fn set_exhaustive_pairs(&mut self, exhaustive: bool) {
-        self.pairs.set_exhaustive(exhaustive);
+        let culling = if exhaustive {
+            PairCulling::Exhaustive
+        } else {
+            PairCulling::Culled
+        };
+        let n_human = self.settings.human_radius.len();
+        self.search = PairSearch::new(self.robot.capsule_count(), n_human, culling);
     }
 
     /// The robot this controller protects.
@@ -284,7 +287,7 @@ impl Controller {
         };
         self.predictor.commit_with(used, &mut self.positions, fill);
         self.human_history
-            .record(&self.scene.human, self.effective.dt);
+            .record(&self.search.scene().human, self.effective.dt);
     }
 
     /// Critical-pair search: forward kinematics and all capsule distances; the pair with the
@@ -293,7 +296,7 @@ impl Controller {
         if !self.prepare(inputs) {
             return None;
         }
-        self.pairs.critical_pair()
+        self.search.critical_pair()
     }
 
     /// Control map (into `map`), robot and human motion and the pair distances of a step;
@@ -305,56 +308,18 @@ impl Controller {
         }
         let map = &self.map;
         let ddq_ref = map.input_acceleration(&inputs.u_ref) + map.b;
-        self.scene
-            .update_robot(&self.robot, &self.kin, &inputs.dq, &ddq_ref);
         if self.uses_estimate() {
             // Only after a state restore can samples still be held here (bounded work).
             self.predictor.catch_up();
         }
-        self.scene
-            .update_human(inputs, &self.effective, self.predictor.predictor());
-        self.find_near_pairs((&inputs.dq, &ddq_ref));
+        let (settings, predictor) = (&self.effective, self.predictor.predictor());
+        let robot = (&self.robot, &self.kin);
+        self.search
+            .update_scene(robot, inputs, &ddq_ref, (settings, predictor));
+        let (history, motion) = (&mut self.human_history, (&inputs.dq, &ddq_ref));
+        self.search
+            .run(&self.robot, &self.kin, settings, history, motion);
         true
-    }
-
-    /// Candidates and distances: the near human capsules with the whole robot's ball and
-    /// motion bounds (a far human capsule costs that one test), then their pairs in two
-    /// passes: with each robot capsule's cheap speed and acceleration bounds first, then, after
-    /// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
-    /// row, with the exact bounds. The second pass marks what one exact pass would, since the
-    /// cheap bounds are upper bounds and the marking is monotone in them.
-    fn find_near_pairs(&mut self, motion: (&JointVector, &JointVector)) {
-        let kin = &self.kin;
-        let (settings, history) = (&self.effective, &mut self.human_history);
-        self.pairs.bound(&self.scene, settings);
-        self.pairs.mark_near_humans(&self.scene, settings, history);
-        if !self.pairs.near_humans().is_empty() {
-            self.scene.bound_capsules(&self.robot, kin, motion);
-            self.pairs.mark_pairs(&self.scene, settings);
-            let mut refined = false;
-            for i in 0..self.scene.robot.len() {
-                if self.pairs.robot_may_need_row(i) {
-                    self.scene.refine_robot(&self.robot, kin, motion, i);
-                    refined = true;
-                }
-            }
-            // Without a refined capsule the bounds are unchanged and so would be the marks.
-            if refined {
-                self.pairs.mark_refined_pairs(&self.scene, settings);
-            }
-        }
-        self.pairs.measure(&self.scene, settings);
-        // The critical pair's rate needs the robot's velocities, a no-approach row its bias
-        // accelerations too.
-        for i in 0..self.scene.robot.len() {
-            if self.pairs.robot_below_dmin(i) {
-                self.scene.refine_robot(&self.robot, kin, motion, i);
-            }
-        }
-        if let Some(critical) = self.pairs.critical() {
-            self.scene
-                .move_robot(&self.robot, kin, motion.0, critical.robot);
-        }
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -391,13 +356,13 @@ impl Controller {
         }
         let sources = RowSources {
             settings: &self.effective,
-            scene: &self.scene,
-            pairs: &self.pairs,
+            scene: self.search.scene(),
+            pairs: self.search.pairs(),
             predictor: self.predictor.predictor(),
             history: &self.human_history,
             map,
         };
-        if let Some(critical) = self.pairs.critical() {
+        if let Some(critical) = self.search.critical() {
             sources.push_safety_rows(&inputs.u_ref, critical, &mut self.rows, &mut out);
         }
         if self.robot.input_kind() == InputKind::Torque {
@@ -405,7 +370,7 @@ impl Controller {
         }
         // The fixed rows so far are the joint-limit rows; no-approach rows follow them.
         let joint_rows = self.rows.limit_rows().len();
-        let refined = (0..self.scene.robot.len()).any(|i| self.scene.robot[i].refined);
+        let refined = self.search.any_refined();
         let (mut braking_reference, mut reference_deferred) = (None, false);
         if self.effective.no_approach && refined {
             sources.push_no_approach_rows(dt, &bounds, &mut self.rows);

@@ -13,12 +13,12 @@ mod human_history;
 mod index;
 mod io;
 mod limits;
-mod near_pairs;
+mod pair_search;
 mod predictor_feed;
 pub mod qp;
 mod relaxation;
-mod scene;
 mod settings;
+mod tolerances;
 mod validation;
 mod viability;
 
@@ -28,11 +28,14 @@ pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
 pub use limits::{braking_limits, Braking};
-pub use near_pairs::CriticalPair;
+pub use pair_search::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 pub use viability::JointRange;
+
+// The rows name the pair search's parts by these paths.
+use pair_search::{near_pairs, scene};
 
 use thiserror::Error;
 
