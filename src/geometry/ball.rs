@@ -18,7 +18,6 @@ pub struct Ball {
 
 impl Ball {
     /// The ball around the segment `a`-`b`, centred at its midpoint (a point for `a == b`).
-    #[inline]
     pub fn around_segment(a: &Vec3, b: &Vec3) -> Self {
         Self {
             centre: (a + b) * 0.5,
@@ -27,14 +26,12 @@ impl Ball {
     }
 
     /// The ball around `capsule`, centred at its segment's midpoint.
-    #[inline]
     pub fn around_capsule(capsule: &Capsule) -> Self {
         Self::around_segment(&capsule.segment.a, &capsule.segment.b).grown(capsule.radius)
     }
 
     /// This ball with `by` (m) added to its radius: around a segment, the ball around the
     /// capsule of radius `by`.
-    #[inline]
     pub fn grown(self, by: f64) -> Self {
         Self {
             centre: self.centre,
@@ -81,20 +78,17 @@ impl Ball {
 
     /// The distance of the centres less both radii (m): a lower bound of the distance
     /// between what the two balls hold, up to its rounding (negative when they overlap).
-    #[inline]
     pub fn gap(&self, other: &Self) -> f64 {
         (self.centre - other.centre).norm() - self.radius - other.radius
     }
 
     /// [`Ball::gap`] less [`BALL_SLACK`]: below the distance whatever the rounding (m).
-    #[inline]
     pub fn gap_bound(&self, other: &Self) -> f64 {
         self.gap(other) - BALL_SLACK
     }
 
     /// An upper bound of the distance from `point` to every point of the ball, with
     /// [`BALL_SLACK`] against the rounding (m).
-    #[inline]
     pub fn reach_from(&self, point: &Vec3) -> f64 {
         (self.centre - point).norm() + self.radius + BALL_SLACK
     }

@@ -43,6 +43,12 @@ fn axis_gap(robot: &Capsule, centre: &Vec3, reach: f64) -> f64 {
     point_segment_closest(centre, &robot.segment).distance - reach - robot.radius - BOUND_SLACK
 }
 
+/// The ratio of a lower bound to its `dmin` beyond which a pair cannot beat `best`: its ratio,
+/// or infinite before the first (nothing is beyond it, as `None` beats nothing).
+fn cutoff(best: &Option<Best>) -> f64 {
+    best.map_or(f64::INFINITY, |b| b.ratio)
+}
+
 impl NearPairs {
     /// Exact distances of the pairs that may need a row or be below their `dmin`, then the
     /// critical pair by branch and bound over every pair.
@@ -89,7 +95,7 @@ impl NearPairs {
             // Every member is at least the group's gap away: beyond, if positive, at its
             // largest dmin.
             let walker = &self.walkers[g];
-            if walker.gap > 0.0 && best.is_some_and(|b| walker.gap / walker.dmin_high > b.ratio) {
+            if walker.gap > 0.0 && walker.gap / walker.dmin_high > cutoff(best) {
                 continue;
             }
             let front = self.slabs.robot_front[g];
@@ -97,7 +103,7 @@ impl NearPairs {
                 // The slab test of Slabs::human_gap, its group's front read once.
                 let dmin = self.dmins[j];
                 let slab = self.slabs.human_back[j] - front - BOUND_SLACK;
-                if best.is_some_and(|b| slab / dmin > b.ratio) {
+                if slab / dmin > cutoff(best) {
                     continue;
                 }
                 self.branch_and_bound_human(j, dmin, scene, settings, best);
@@ -116,25 +122,27 @@ impl NearPairs {
         best: &mut Option<Best>,
     ) {
         let (n_human, n_robot) = (self.n_human, self.robot_spheres.len());
-        let beyond = |lb: f64, best: &Option<Best>| best.is_some_and(|b| lb / dmin > b.ratio);
+        let mut ratio = cutoff(best);
+        let beyond = |lb: f64, ratio: f64| lb / dmin > ratio;
         let (human, gap) = self.human_bounds(j, scene, settings);
-        if beyond(gap, best) {
+        if beyond(gap, ratio) {
             return;
         }
         for i in 0..n_robot {
             let k = i * n_human + j;
             if self.measured[k]
-                || beyond(self.slabs.pair_gap(i, j, n_robot), best)
-                || beyond(self.robot_spheres[i].gap(&human), best)
+                || beyond(self.slabs.pair_gap(i, j, n_robot), ratio)
+                || beyond(self.robot_spheres[i].gap(&human), ratio)
             {
                 continue;
             }
             let capsule = &scene.robot[i].capsule;
-            if beyond(axis_gap(capsule, &human.centre, human.radius), best) {
+            if beyond(axis_gap(capsule, &human.centre, human.radius), ratio) {
                 continue;
             }
             let contact = measure_pair(scene, settings, i, j);
             self.record(PairIndex { robot: i, human: j }, contact, best);
+            ratio = cutoff(best);
         }
     }
 
@@ -166,7 +174,6 @@ impl NearPairs {
     }
 
     /// The pair with the smallest `d / dmin` (eq. 6), the first in pair order on a tie.
-    #[inline]
     pub fn critical(&self) -> Option<PairIndex> {
         self.critical.map(|b| b.pair)
     }

@@ -12,8 +12,8 @@ impl NearPairs {
     /// A distance (m) beyond which no pair of a robot capsule with endpoint speed bound
     /// `speed` (m/s), acceleration bound `accel` (m/s^2), axis turning bound `turn` (rad/s)
     /// and `radius` (m) and a near human capsule can reach zero, so [`Self::mark_pairs_of`]
-    /// skips the pair's [`PairReach::could_reach_zero`]: the [`reach_limit`] of the near humans' largest
-    /// bounds, which every pair's are at most.
+    /// skips the pair's [`PairReach::could_reach_zero`]: the [`reach_limit`] of the near
+    /// humans' largest bounds, which every pair's are at most.
     pub(super) fn pair_reach_limit(
         &self,
         settings: &SafetySettings,
@@ -119,7 +119,6 @@ impl NearPairs {
     /// Whether robot capsule `i` is in a measured pair below its `dmin` (a no-approach row);
     /// such a pair always belongs to a near human (the others are at least their gap, at
     /// least `dmin`, apart). Call after [`Self::measure`].
-    #[inline]
     pub fn robot_below_dmin(&self, i: usize) -> bool {
         self.below_dmin[i]
     }

@@ -72,13 +72,11 @@ impl PairSearch {
     }
 
     /// The capsules of the last step (what the rows read of them).
-    #[inline]
     pub fn scene(&self) -> &Scene {
         &self.scene
     }
 
     /// The pairs of the last step (what the rows read of them).
-    #[inline]
     pub fn pairs(&self) -> &NearPairs {
         &self.pairs
     }
@@ -119,13 +117,7 @@ impl PairSearch {
                 }
             }
             PairCulling::Exhaustive => {
-                pairs.mark_every_pair(scene, settings, history);
-                if !pairs.near_humans().is_empty() {
-                    scene.bound_capsules(robot, kin, motion);
-                    for i in 0..scene.robot.len() {
-                        scene.refine_robot(robot, kin, motion, i);
-                    }
-                }
+                mark_every_pair(scene, pairs, (robot, kin), (settings, history), motion);
             }
         }
         pairs.measure(scene, settings);
@@ -142,7 +134,6 @@ impl PairSearch {
     }
 
     /// The critical pair of the last [`Self::run`] (the first in pair order on a tie).
-    #[inline]
     pub fn critical(&self) -> Option<PairIndex> {
         self.pairs.critical()
     }
@@ -181,5 +172,27 @@ fn mark_culled_pairs(
     // Without a refined capsule the bounds are unchanged and so would be the marks.
     if refined {
         pairs.mark_refined_pairs(scene, settings);
+    }
+}
+
+/// Steps 2 to 6 of the exhaustive search: every pair marked, every robot capsule refined.
+/// Out of line and cold: only the tests' reference runs it, and the culled step's code stays
+/// as small as without it.
+#[cold]
+#[inline(never)]
+fn mark_every_pair(
+    scene: &mut Scene,
+    pairs: &mut NearPairs,
+    (robot, kin): (&Robot, &Kinematics),
+    (settings, history): (&SafetySettings, &mut HumanHistory),
+    motion: (&JointVector, &JointVector),
+) {
+    pairs.mark_every_pair(scene, settings, history);
+    if pairs.near_humans().is_empty() {
+        return;
+    }
+    scene.bound_capsules(robot, kin, motion);
+    for i in 0..scene.robot.len() {
+        scene.refine_robot(robot, kin, motion, i);
     }
 }

@@ -148,14 +148,12 @@ impl NearPairs {
 
     /// Whether every pair is measured and may need a row (the tests' reference): the rows
     /// then skip their pre-tests too, so that the reference builds every pair's terms.
-    #[inline]
     pub fn exhaustive(&self) -> bool {
         self.culling == PairCulling::Exhaustive
     }
 
     /// The contact of `pair` at the last update; `pair` must be measured (the critical pair,
     /// a pair that may need a row, a pair of a near human below its `dmin`).
-    #[inline]
     pub fn contact(&self, pair: PairIndex) -> &CapsuleContact {
         let k = pair.robot * self.n_human + pair.human;
         debug_assert!(self.measured[k], "pair {pair:?} was not measured");
@@ -163,13 +161,11 @@ impl NearPairs {
     }
 
     /// The human capsules whose pairs may need a row or be below their `dmin` (ascending).
-    #[inline]
     pub fn near_humans(&self) -> &[usize] {
         &self.near_humans
     }
 
     /// The exact contact of `pair` if this step measured it.
-    #[inline]
     pub fn measured_contact(&self, pair: PairIndex) -> Option<&CapsuleContact> {
         let k = pair.robot * self.n_human + pair.human;
         self.measured[k].then(|| &self.contacts[k])
@@ -177,27 +173,23 @@ impl NearPairs {
 
     /// A bound on the turning rate `|vb - va| / |b - a|` of human capsule `j`'s axis this step
     /// (rad/s; 0 for a point), valid for the near human capsules.
-    #[inline]
     pub fn human_turn(&self, j: usize) -> f64 {
         self.human_turns[j]
     }
 
     /// Whether `pair` could meet the criterion this sample (phi or `phi + h phi'` could be
     /// `>= 0`), so it may need a constraint row; `pair.human` must be a near human.
-    #[inline]
     pub fn may_need_row(&self, pair: PairIndex) -> bool {
         self.may_reach_zero[pair.robot * self.n_human + pair.human]
     }
 
     /// `dmin` of human capsule `j` (m): [`SafetySettings::capsule_dmin`] of the settings of
     /// the last [`Self::bound`].
-    #[inline]
     pub fn dmin(&self, j: usize) -> f64 {
         self.dmins[j]
     }
 
     /// [`SafetySettings::look_ahead`] of the settings of the last [`Self::bound`] (s).
-    #[inline]
     pub fn look_ahead(&self) -> f64 {
         self.look_ahead
     }
@@ -237,7 +229,6 @@ impl NearPairs {
     }
 
     /// The capsules of walker `g` (slab group `g`).
-    #[inline]
     pub(super) fn members(&self, g: usize) -> std::ops::Range<usize> {
         let first = g * SLAB_GROUP;
         first..(first + SLAB_GROUP).min(self.n_human)

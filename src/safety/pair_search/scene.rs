@@ -257,7 +257,6 @@ impl Scene {
     }
 
     /// Human capsule `j` as a world capsule of `radius` (m).
-    #[inline]
     pub fn human_capsule(&self, j: usize, radius: f64) -> Capsule {
         self.human[j].capsule(radius)
     }

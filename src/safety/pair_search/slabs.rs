@@ -30,8 +30,8 @@ pub(super) const SLAB_GROUP: usize = 10;
 
 /// Lower bounds of pair distances along one direction `u` (a slab test): any point `p` of a
 /// robot capsule and `h` of a human capsule have
-/// `|h - p| >= u.(h - p) >= min_h u.h - max_p u.p`. For a far walker, with `u` from the robot towards it, this is
-/// nearly its distance and it needs no square root per pair.
+/// `|h - p| >= u.(h - p) >= min_h u.h - max_p u.p`. For a far walker, with `u` from the
+/// robot towards it, this is nearly its distance and it needs no square root per pair.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Slabs {
     /// Per human capsule group and robot capsule (group-major), `max_p u.p` over the robot
@@ -117,7 +117,6 @@ impl Slabs {
     }
 
     /// Lower bound of the distance of robot capsule `i` (of `n_robot`) and human capsule `j`.
-    #[inline]
     pub(super) fn pair_gap(&self, i: usize, j: usize, n_robot: usize) -> f64 {
         let reach = self.robot_reach[(j / SLAB_GROUP) * n_robot + i];
         self.human_back[j] - reach - BOUND_SLACK

@@ -97,6 +97,18 @@ fn bound_margin(
     Some((bound - at.phi.max(next), plain.scale, both))
 }
 
+/// A [`turning_pair`] at up to 8 rad/s (near-parallel three times in ten), the accelerations
+/// of its two capsules and their radii (m).
+fn turning_case(
+    rng: &mut SplitMix64,
+) -> ((CapsuleMotion, CapsuleMotion), (Vec3, Vec3), (f64, f64)) {
+    let parallel = rng.uniform(0.0, 1.0) < 0.3;
+    let pair = turning_pair(rng, 8.0, parallel);
+    let alpha_p = direction(rng) * rng.uniform(0.0, 5.0);
+    let alphas = (alpha_p, direction(rng) * rng.uniform(0.0, 5.0));
+    (pair, alphas, (rng.uniform(0.0, 0.2), 0.1))
+}
+
 /// [`PairReach::bound`], with the plain speed bound and with the cone's
 /// ([`approach_speed_bound`]), is above phi and the controller's `phi + h phi'` of every
 /// pair whose closest points do not both slide, over generated pairs (axes turning at up to 8
@@ -108,24 +120,17 @@ fn reach_bound_holds_unless_both_closest_points_slide() {
     let (mut checked, mut tight) = (0, 0);
     for _ in 0..100_000 {
         let settings = settings(&mut rng, 0.1);
-        let parallel = rng.uniform(0.0, 1.0) < 0.3;
-        let (p, q) = turning_pair(&mut rng, 8.0, parallel);
-        let alphas = (
-            direction(&mut rng) * rng.uniform(0.0, 5.0),
-            direction(&mut rng) * rng.uniform(0.0, 5.0),
-        );
-        let radii = (rng.uniform(0.0, 0.2), 0.1);
-        let Some((margin, scale, both)) = bound_margin(&settings, (&p, &q), alphas, radii) else {
+        let (pair, alphas, radii) = turning_case(&mut rng);
+        // Only the pairs whose closest points do not both slide.
+        let margin = bound_margin(&settings, (&pair.0, &pair.1), alphas, radii);
+        let Some((margin, scale, false)) = margin else {
             continue;
         };
-        if both {
-            continue;
-        }
         checked += 1;
+        let index = settings.index;
         assert!(
             margin >= 0.0,
-            "bound below the prediction by {margin} (scale {scale}): {p:?} {q:?} {:?}",
-            settings.index
+            "bound below by {margin} (scale {scale}): {pair:?} {index:?}"
         );
         tight += (margin < 0.05 * scale) as usize;
     }
