@@ -117,23 +117,24 @@ fn turning_case(
 #[test]
 fn reach_bound_holds_unless_both_closest_points_slide() {
     let mut rng = SplitMix64::new(31);
-    let (mut checked, mut tight) = (0, 0);
-    for _ in 0..100_000 {
-        let settings = settings(&mut rng, 0.1);
-        let (pair, alphas, radii) = turning_case(&mut rng);
-        // Only the pairs whose closest points do not both slide.
-        let margin = bound_margin(&settings, (&pair.0, &pair.1), alphas, radii);
-        let Some((margin, scale, false)) = margin else {
-            continue;
-        };
-        checked += 1;
-        let index = settings.index;
-        assert!(
-            margin >= 0.0,
-            "bound below by {margin} (scale {scale}): {pair:?} {index:?}"
-        );
-        tight += (margin < 0.05 * scale) as usize;
-    }
+    // (margin, scale) of the pairs at their exact distance above the floor whose closest
+    // points do not both slide.
+    let margins: Vec<(f64, f64)> = (0..100_000)
+        .filter_map(|_| {
+            let settings = settings(&mut rng, 0.1);
+            let (pair, alphas, radii) = turning_case(&mut rng);
+            let (margin, scale, both) = bound_margin(&settings, (&pair.0, &pair.1), alphas, radii)?;
+            let index = settings.index;
+            let what = "bound below the prediction by";
+            assert!(
+                both || margin >= 0.0,
+                "{what} {margin} ({scale}): {pair:?} {index:?}"
+            );
+            (!both).then_some((margin, scale))
+        })
+        .collect();
+    let tight = margins.iter().filter(|(m, s)| *m < 0.05 * s).count();
+    let checked = margins.len();
     assert!(
         checked > 30_000 && tight > 100,
         "{checked} checked, {tight} tight"
