@@ -52,8 +52,8 @@ fn culled_and_unculled_controllers_answer_the_same() {
         (13, Criterion::Both),
     ] {
         let culled = settings(&robot).criterion(criterion);
-        let mut everything = Controller::new(robot.clone(), culled.clone()).unwrap();
-        everything.set_exhaustive_pairs(true);
+        let mut everything =
+            Controller::exhaustive_reference(robot.clone(), culled.clone()).unwrap();
         let mut culled = Controller::new(robot.clone(), culled).unwrap();
         let mut rng = StdRng::seed_from_u64(seed);
         for _ in 0..500 {
@@ -279,8 +279,8 @@ fn culled_pairs_answer_as_every_pair_measured_at(dt: f64) {
                     .criterion(criterion)
                     .velocity_source(source);
                 let mut culled = Controller::new(robot.clone(), settings.clone()).unwrap();
-                let mut everything = Controller::new(robot.clone(), settings).unwrap();
-                everything.set_exhaustive_pairs(true);
+                let mut everything =
+                    Controller::exhaustive_reference(robot.clone(), settings).unwrap();
                 let mut rng = StdRng::seed_from_u64(seed);
                 for family in families {
                     for _ in 0..12 {

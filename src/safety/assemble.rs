@@ -68,9 +68,7 @@ impl Assembly<'_> {
             self.limits.push_rows(q, dq, dt, &self.dynamics.map, rows);
         }
         problem.reference = BrakingReference::NotNeeded;
-        let scene = self.sources.scene;
-        let refined = (0..scene.robot.len()).any(|i| scene.robot[i].refined);
-        if self.sources.settings.no_approach && refined {
+        if self.sources.settings.no_approach && self.sources.scene.any_refined() {
             self.sources
                 .push_no_approach_rows(dt, &problem.bounds, rows);
             if !rows.rows_of(RowKind::NoApproach).is_empty() {

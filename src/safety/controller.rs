@@ -17,13 +17,12 @@ use super::frame::{Frame, StopReason};
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::joint_limits::JointLimits;
 use super::memory::Memory;
-use super::near_pairs::{CriticalPair, NearPairs};
+use super::pair_search::{CriticalPair, PairCulling, PairSearch};
 use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
 use super::relaxation::SolveRecord;
 use super::report::{report, stop_outputs};
 use super::row_set::RowSet;
 use super::safety_rows::RowSources;
-use super::scene::Scene;
 use super::settings::{SafetySettings, VelocitySource};
 use super::validation::validate;
 use super::ControllerError;
@@ -52,10 +51,8 @@ impl ControllerModel {
 /// The per-step workspace: written once per step by the stages, in order.
 struct Workspace {
     frame: Frame,
-    /// Robot and human capsules of the step and how fast they move.
-    scene: Scene,
-    /// Pair distances and which pairs get a constraint row.
-    pairs: NearPairs,
+    /// The moving capsules, pair distances and which pairs may need a row.
+    search: PairSearch,
     problem: Problem,
     qp: SafeControlQp,
 }
@@ -95,14 +92,41 @@ impl Controller {
         qp_settings: QpSettings,
     ) -> Result<Self, ControllerError> {
         settings.validate()?;
-        Self::with_model(ControllerModel::new(robot)?, settings, qp_settings)
+        let model = ControllerModel::new(robot)?;
+        Self::with_model(model, settings, qp_settings, PairCulling::Culled)
+    }
+
+    /// The reference without culling: every pair gets its exact distance and the chance of
+    /// a constraint row, which the culled controller must answer bit for bit (tests).
+    #[doc(hidden)]
+    pub fn exhaustive_reference(
+        robot: Robot,
+        settings: SafetySettings,
+    ) -> Result<Self, ControllerError> {
+        settings.validate()?;
+        let model = ControllerModel::new(robot)?;
+        Self::with_model(
+            model,
+            settings,
+            QpSettings::default(),
+            PairCulling::Exhaustive,
+        )
     }
 
     /// A controller of an already characterised `model` (a rebuild that keeps the robot).
-    pub fn with_model(
+    pub fn rebuilt(
+        model: ControllerModel,
+        settings: SafetySettings,
+    ) -> Result<Self, ControllerError> {
+        Self::with_model(model, settings, QpSettings::default(), PairCulling::Culled)
+    }
+
+    /// A controller of `model` whose pair search culls as `culling` says.
+    fn with_model(
         model: ControllerModel,
         settings: SafetySettings,
         qp_settings: QpSettings,
+        culling: PairCulling,
     ) -> Result<Self, ControllerError> {
         settings.validate()?;
         if qp_settings.uses_interior_point() {
@@ -111,7 +135,7 @@ impl Controller {
             ));
         }
         let n_human = settings.human_radius.len();
-        let work = Workspace::new(&model.robot, n_human, qp_settings)?;
+        let work = Workspace::new(&model.robot, n_human, qp_settings, culling)?;
         Ok(Self {
             effective: resolve(&settings, None, &model.limits),
             sample: None,
@@ -130,13 +154,6 @@ impl Controller {
     /// Whether the step uses the predictor's velocity estimates (`velocity_source` 2).
     fn uses_estimate(&self) -> bool {
         self.settings.velocity_source == VelocitySource::Estimated
-    }
-
-    /// With `true`, every pair gets its exact distance and the chance of a constraint row:
-    /// the reference without culling that the culled step must answer bit for bit (tests).
-    #[doc(hidden)]
-    pub fn set_exhaustive_pairs(&mut self, exhaustive: bool) {
-        self.work.pairs.set_exhaustive(exhaustive);
     }
 
     /// The robot this controller protects.
@@ -262,7 +279,7 @@ impl Controller {
         );
         if valid {
             let used = self.uses_estimate();
-            let human = &self.work.scene.human;
+            let human = &self.work.search.scene().human;
             self.memory.commit(inputs, human, used, self.effective.dt);
         }
     }
@@ -275,7 +292,7 @@ impl Controller {
             .update(&self.model.robot, &self.effective, inputs)
             .ok()?;
         self.search(inputs);
-        self.work.pairs.critical_pair()
+        self.work.search.critical_pair()
     }
 
     /// Stage 1: validate `inputs`, their kinematics and dynamics into the frame.
@@ -295,16 +312,17 @@ impl Controller {
     fn search(&mut self, inputs: &ControllerInputs) {
         let (robot, work) = (&self.model.robot, &mut self.work);
         let frame = &work.frame;
-        work.scene
-            .update_robot(robot, &frame.kin, &inputs.dq, &frame.ddq_ref);
         if self.settings.velocity_source == VelocitySource::Estimated {
             // Only after a state restore can samples still be held here (bounded work).
             self.memory.predictor.catch_up();
         }
-        let predictor = self.memory.predictor.predictor();
-        work.scene.update_human(inputs, &self.effective, predictor);
-        let history = &mut self.memory.human_history;
-        find_near_pairs(work, robot, &self.effective, history, &inputs.dq);
+        let (settings, predictor) = (&self.effective, self.memory.predictor.predictor());
+        let robot_at = (robot, &frame.kin);
+        work.search
+            .update_scene(robot_at, inputs, &frame.ddq_ref, (settings, predictor));
+        let (history, motion) = (&mut self.memory.human_history, (&inputs.dq, &frame.ddq_ref));
+        work.search
+            .run(robot, &frame.kin, settings, history, motion);
     }
 
     /// One safety step: the minimally modified safe control for these inputs.
@@ -332,8 +350,8 @@ impl Controller {
             dynamics: &work.frame.dynamics,
             sources: RowSources {
                 settings: &self.effective,
-                scene: &work.scene,
-                pairs: &work.pairs,
+                scene: work.search.scene(),
+                pairs: work.search.pairs(),
                 predictor: self.memory.predictor.predictor(),
                 history: &self.memory.human_history,
                 map: &work.frame.dynamics.map,
@@ -343,7 +361,7 @@ impl Controller {
         assembly.assemble(&mut work.problem, &mut work.qp);
         let decision = assembly.decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
         self.last_attempt = Some((decision.attempt, decision.brake));
-        let critical = work.pairs.critical().map(|pair| (pair, &assembly.sources));
+        let critical = work.search.critical().map(|pair| (pair, &assembly.sources));
         report(&decision, &inputs.u_ref, self.model.robot.dof(), critical)
     }
 
@@ -368,6 +386,7 @@ impl Workspace {
         robot: &Robot,
         n_human: usize,
         qp_settings: QpSettings,
+        culling: PairCulling,
     ) -> Result<Self, ControllerError> {
         let n_robot = robot.capsule_count();
         // Up to one reactive and one forward-looking row per pair (the criterion is tunable).
@@ -384,8 +403,7 @@ impl Workspace {
             .map_err(|e| ControllerError::Qp(e.to_string()))?;
         Ok(Self {
             frame: Frame::new(robot),
-            scene: Scene::new(n_robot, n_human),
-            pairs: NearPairs::new(n_robot, n_human),
+            search: PairSearch::new(n_robot, n_human, culling),
             problem: Problem {
                 bounds: InputBox::of(robot),
                 rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
@@ -393,51 +411,6 @@ impl Workspace {
             },
             qp,
         })
-    }
-}
-
-/// Candidates and distances: the near human capsules with the whole robot's ball and
-/// motion bounds (a far human capsule costs that one test), then their pairs in two
-/// passes: with each robot capsule's cheap speed and acceleration bounds first, then, after
-/// the Jacobians and bias accelerations of every robot capsule with a pair that may need a
-/// row, with the exact bounds. The second pass marks what one exact pass would, since the
-/// cheap bounds are upper bounds and the marking is monotone in them.
-fn find_near_pairs(
-    work: &mut Workspace,
-    robot: &Robot,
-    settings: &SafetySettings,
-    history: &mut super::human_history::HumanHistory,
-    dq: &JointVector,
-) {
-    let (kin, motion) = (&work.frame.kin, (dq, &work.frame.ddq_ref));
-    let (scene, pairs) = (&mut work.scene, &mut work.pairs);
-    pairs.bound(scene, settings);
-    pairs.mark_near_humans(scene, settings, history);
-    if !pairs.near_humans().is_empty() {
-        scene.bound_capsules(robot, kin, motion);
-        pairs.mark_pairs(scene, settings);
-        let mut refined = false;
-        for i in 0..scene.robot.len() {
-            if pairs.robot_may_need_row(i) {
-                scene.refine_robot(robot, kin, motion, i);
-                refined = true;
-            }
-        }
-        // Without a refined capsule the bounds are unchanged and so would be the marks.
-        if refined {
-            pairs.mark_refined_pairs(scene, settings);
-        }
-    }
-    pairs.measure(scene, settings);
-    // The critical pair's rate needs the robot's velocities, a no-approach row its bias
-    // accelerations too.
-    for i in 0..scene.robot.len() {
-        if pairs.robot_below_dmin(i) {
-            scene.refine_robot(robot, kin, motion, i);
-        }
-    }
-    if let Some(critical) = pairs.critical() {
-        scene.move_robot(robot, kin, motion.0, critical.robot);
     }
 }
 

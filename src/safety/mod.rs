@@ -18,16 +18,16 @@ mod index;
 mod io;
 mod joint_limits;
 mod memory;
-mod near_pairs;
 mod no_approach;
+mod pair_search;
 mod predictor_feed;
 pub mod qp;
 mod relaxation;
 mod report;
 mod row_set;
 mod safety_rows;
-mod scene;
 mod settings;
+mod tolerances;
 mod validation;
 mod viability;
 
@@ -39,12 +39,14 @@ pub use distance_rate::{distance_dot, pair_rate, PairRate, SegmentDirection};
 pub use gradient::{pair_phi, phi_gradient, PairState, PhiGradient};
 pub use index::{IndexValue, SafetyIndex};
 pub use io::{ControllerInputs, ControllerOutputs, InvalidInput, Signal, Status};
-pub use near_pairs::CriticalPair;
+pub use pair_search::CriticalPair;
 pub use predictor_feed::PENDING_SAMPLES;
 pub use relaxation::SolveRecord;
 pub use settings::{Criterion, SafetySettings, VelocitySource};
 pub use validation::InputLimits;
 pub use viability::JointRange;
+
+// The rows name the pair search's parts by these paths.
 
 use thiserror::Error;
 

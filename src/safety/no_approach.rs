@@ -6,7 +6,7 @@ use crate::geometry::CapsuleContact;
 use crate::robot::JointVector;
 
 use super::control_map::InputBox;
-use super::near_pairs::PairIndex;
+use super::pair_search::near_pairs::PairIndex;
 use super::qp::LinearConstraint;
 use super::row_set::{NormalGain, RowKind, RowSet};
 use super::safety_rows::RowSources;

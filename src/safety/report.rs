@@ -6,7 +6,7 @@ use crate::robot::JointVector;
 use super::decide::{Attempt, Decision};
 use super::distance_rate::distance_dot;
 use super::io::{ControllerOutputs, Status};
-use super::near_pairs::PairIndex;
+use super::pair_search::near_pairs::PairIndex;
 use super::safety_rows::RowSources;
 use super::settings::SafetySettings;
 

@@ -4,7 +4,7 @@
 use crate::geometry::Vec3;
 use crate::robot::JointVector;
 
-use super::near_pairs::PairIndex;
+use super::pair_search::near_pairs::PairIndex;
 use super::qp::LinearConstraint;
 
 /// What a safety row asks of `phi' = c + a^T u`, its right-hand side set per relaxation level.

@@ -10,9 +10,9 @@ use super::control_map::ControlMap;
 use super::distance_rate::{motion_rate, velocity_rate_floor, PairRate, SegmentDirection};
 use super::human_history::HumanHistory;
 use super::index::IndexValue;
-use super::near_pairs::{NearPairs, PairIndex};
+use super::pair_search::near_pairs::{NearPairs, PairIndex};
+use super::pair_search::scene::{RobotCapsuleState, Scene};
 use super::row_set::{NormalGain, RowSet, SafetyRequest, SafetyRow};
-use super::scene::{RobotCapsuleState, Scene};
 use super::settings::{SafetySettings, VelocitySource};
 
 /// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in

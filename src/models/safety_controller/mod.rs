@@ -19,8 +19,8 @@ use crate::geometry::Vec3;
 use crate::human::HumanDescription;
 use crate::robot::{Robot, RobotDescription};
 use crate::safety::{
-    qp::QpSettings, Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion,
-    InvalidInput, SafetyIndex, SafetySettings, Status, VelocitySource,
+    Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion, InvalidInput,
+    SafetyIndex, SafetySettings, Status, VelocitySource,
 };
 use table::{controller_table, ControllerVrs, RealParameter, HUMAN_INPUTS};
 
@@ -207,8 +207,7 @@ impl SafetyControllerModel {
             None => self.controller.model().clone(),
             Some(robot) => ControllerModel::new(robot).map_err(config_error)?,
         };
-        self.controller =
-            Controller::with_model(model, settings, QpSettings::default()).map_err(config_error)?;
+        self.controller = Controller::rebuilt(model, settings).map_err(config_error)?;
         Ok(())
     }
 

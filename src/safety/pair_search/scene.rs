@@ -1,18 +1,19 @@
 //! The moving capsules of one step: robot capsules with their Jacobians, human capsules with
 //! the velocities the controller uses, and bounds on how fast each moves.
 
-use crate::geometry::{Capsule, CapsuleMotion, Vec3};
+use crate::geometry::{Ball, Capsule, CapsuleMotion, Vec3};
 use crate::predict::HumanPredictor;
 use crate::robot::{ChainVelocities, JointVector, Kinematics, PointJacobian, Robot, MAX_DOF};
 
-use super::io::ControllerInputs;
-use super::settings::{SafetySettings, VelocitySource};
+use super::super::io::ControllerInputs;
+use super::super::settings::{SafetySettings, VelocitySource};
+use super::super::tolerances::{MOTION_BOUND_INFLATION, TURN_INFLATION};
 
 /// Robot capsule `i` at the current state: world capsule, and for a capsule whose pairs may
 /// matter its endpoint Jacobians and velocities (`moving`) and accelerations at zero joint
 /// acceleration (`J' dq`, `refined`); stale or zero for the others.
 #[derive(Clone, Copy, Debug)]
-pub(super) struct RobotCapsuleState {
+pub(in crate::safety) struct RobotCapsuleState {
     /// World capsule.
     pub capsule: Capsule,
     /// The ball around its segment (centred at the midpoint, half the axis length).
@@ -35,13 +36,10 @@ pub(super) struct RobotCapsuleState {
 
 impl RobotCapsuleState {
     /// A zero-size capsule at the origin, at rest (before the first step).
-    pub(super) fn at_rest() -> Self {
+    pub(in crate::safety) fn at_rest() -> Self {
         Self {
             capsule: Capsule::sphere(Vec3::zeros(), 0.0),
-            segment_ball: Ball {
-                centre: Vec3::zeros(),
-                radius: 0.0,
-            },
+            segment_ball: Ball::default(),
             motion: CapsuleMotion::default(),
             jac_a: PointJacobian::zeros(),
             jac_b: PointJacobian::zeros(),
@@ -54,7 +52,7 @@ impl RobotCapsuleState {
 }
 
 /// Robot and human capsules of one step and bounds on their endpoint motion.
-pub(super) struct Scene {
+pub(in crate::safety) struct Scene {
     /// Per robot capsule.
     pub robot: Vec<RobotCapsuleState>,
     /// Per human capsule, with measured or estimated velocities.
@@ -91,6 +89,12 @@ pub(super) struct Scene {
 }
 
 impl Scene {
+    /// Whether the last search refined some robot capsule (every capsule in a pair below
+    /// its `dmin` is, so without one there is no no-approach row).
+    pub fn any_refined(&self) -> bool {
+        self.robot.iter().any(|r| r.refined)
+    }
+
     /// `n_robot` robot and `n_human` human capsules, all at rest at the origin.
     pub fn new(n_robot: usize, n_human: usize) -> Self {
         Self {
@@ -141,9 +145,9 @@ impl Scene {
             };
             state.moving = false;
             state.refined = false;
-            self.robot_turns[i] = turn_sums[robot.capsule(i).link] * (1.0 + 1e-9);
+            self.robot_turns[i] = turn_sums[robot.capsule(i).link] * TURN_INFLATION;
         }
-        self.robot_turn_bound = turn_sums[MAX_DOF] * (1.0 + 1e-9);
+        self.robot_turn_bound = turn_sums[MAX_DOF] * TURN_INFLATION;
         self.capsules_bounded = false;
         self.chain = None;
         (self.robot_speed_bound, self.robot_accel_bound) =
@@ -202,14 +206,15 @@ impl Scene {
         i: usize,
     ) {
         debug_assert!(self.capsules_bounded, "refine after bound_capsules");
+        // A refined capsule has moved too.
+        if self.robot[i].refined {
+            return;
+        }
         self.move_robot(robot, kin, dq, i);
         let link = robot.capsule(i).link;
         let state = &mut self.robot[i];
-        if state.refined {
-            return;
-        }
         state.refined = true;
-        let (a, b) = (state.motion.a, state.motion.b);
+        let [a, b] = [state.motion.a, state.motion.b];
         let chain = self
             .chain
             .get_or_insert_with(|| robot.chain_velocities(kin, dq));
@@ -262,45 +267,6 @@ impl Scene {
     }
 }
 
-/// Added to every reach of [`whole_robot_bounds`] (m): it then holds whatever the rounding of
-/// the balls (errors of a few ulps of the coordinates).
-const REACH_SLACK: f64 = 1e-9;
-
-/// A ball: centre and radius (m).
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Ball {
-    pub centre: Vec3,
-    pub radius: f64,
-}
-
-impl Ball {
-    /// The ball around the segment `a`-`b`, centred at its midpoint.
-    fn around_segment(a: &Vec3, b: &Vec3) -> Self {
-        Self {
-            centre: (a + b) * 0.5,
-            radius: (b - a).norm() * 0.5,
-        }
-    }
-
-    /// The smallest ball holding both balls.
-    fn union(self, other: Self) -> Self {
-        let offset = other.centre - self.centre;
-        let d = offset.norm();
-        if d + other.radius <= self.radius {
-            return self;
-        }
-        if d + self.radius <= other.radius {
-            return other;
-        }
-        // d > 0 here: concentric balls hold one another.
-        let radius = 0.5 * (d + self.radius + other.radius);
-        Self {
-            centre: self.centre + offset * ((radius - self.radius) / d),
-            radius,
-        }
-    }
-}
-
 /// Upper bounds on the speed (m/s) and on the acceleration under the joint acceleration
 /// `ddq` (m/s^2) of every endpoint of `capsules` (the world capsules of `robot` at the posture
 /// of `kin`). Joint `k` moves the capsules of links `> k`; with `R_k` the reach of a ball
@@ -308,7 +274,7 @@ impl Ball {
 /// has `|p - o_k| <= R_k`, so the bounds of [`endpoints_bounds`] are at most
 /// `sum_k |dq_k| R_k`, `sum_k |ddq_k| R_k` and `2 W^2 max_k R_k` (`W` the sum of the moving
 /// joints' `|dq_k|`). One norm per capsule and per joint instead of per endpoint and joint.
-fn whole_robot_bounds(
+pub(super) fn whole_robot_bounds(
     robot: &Robot,
     kin: &Kinematics,
     capsules: &[RobotCapsuleState],
@@ -323,21 +289,20 @@ fn whole_robot_bounds(
             moved = Some(moved.map_or(ball, |m| m.union(ball)));
         }
         let Some(ball) = moved else { continue };
-        let reach_from = |o: Vec3| (ball.centre - o).norm() + ball.radius + REACH_SLACK;
         let (joint, frame) = (kin.joint_origin(k), kin.origin(k));
-        let reach = reach_from(joint);
+        let reach = ball.reach_from(&joint);
         // Equal for a DH chain: the joint sits at its frame's origin.
         let frame_reach = if frame == joint {
             reach
         } else {
-            reach_from(frame)
+            ball.reach_from(&frame)
         };
         speed += dq[k].abs() * reach;
         driven += ddq[k].abs() * reach;
         speed_sum += dq[k].abs();
         reach_max = reach_max.max(frame_reach);
     }
-    let inflate = 1.0 + 1e-6;
+    let inflate = MOTION_BOUND_INFLATION;
     let bias = 2.0 * speed_sum * speed_sum * reach_max;
     (speed * inflate, (driven + bias) * inflate)
 }
@@ -351,7 +316,7 @@ fn whole_robot_bounds(
 /// against rounding. A DH joint sits at its frame's origin: one distance serves both sums.
 /// One pass over the joints serves every point (each point's sums in the same order as
 /// alone).
-fn endpoints_bounds<const N: usize>(
+pub(super) fn endpoints_bounds<const N: usize>(
     kin: &Kinematics,
     link: usize,
     (dq, ddq): (&JointVector, &JointVector),
@@ -373,7 +338,7 @@ fn endpoints_bounds<const N: usize>(
         }
     }
     let speed_sum: f64 = dq.iter().take(link).map(|x| x.abs()).sum();
-    let inflate = 1.0 + 1e-6;
+    let inflate = MOTION_BOUND_INFLATION;
     std::array::from_fn(|n| {
         let bias = 2.0 * speed_sum * speed_sum * reach_max[n] * inflate;
         (speed[n] * inflate, driven[n] * inflate, bias)
@@ -382,129 +347,11 @@ fn endpoints_bounds<const N: usize>(
 
 /// [`endpoints_bounds`] of the one point `p` (tests).
 #[cfg(test)]
-fn endpoint_bounds(
+pub(super) fn endpoint_bounds(
     kin: &Kinematics,
     link: usize,
     motion: (&JointVector, &JointVector),
     p: &Vec3,
 ) -> (f64, f64, f64) {
     endpoints_bounds(kin, link, motion, [p])[0]
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::math::SplitMix64;
-
-    /// The cheap bound holds against the exact `J' dq` at random states and points of every
-    /// link of both built-in robots, and is not vacuous (within a factor 50 on average).
-    #[test]
-    fn bias_acceleration_bound_holds_at_random_states() {
-        for (name, seed) in [("m16ib", 1), ("planar2", 2)] {
-            let robot = Robot::builtin(name).unwrap();
-            let mut rng = SplitMix64::new(seed);
-            let mut ratio_sum = 0.0;
-            let mut count = 0.0;
-            for _ in 0..2000 {
-                let mut q = JointVector::zeros();
-                let mut dq = JointVector::zeros();
-                for j in 0..robot.dof() {
-                    q[j] = rng.uniform(-3.0, 3.0);
-                    dq[j] = rng.uniform(-2.0, 2.0);
-                }
-                let kin = robot.forward_kinematics(&q);
-                let link = 1 + (rng.next_u64() % robot.dof() as u64) as usize;
-                let offset = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.3);
-                let p = kin.frames[link] * nalgebra::Point3::from(offset);
-                let p = p.coords;
-                let exact = (robot.point_jacobian_dot(&kin, &dq, link, &p) * dq).norm();
-                let bound = endpoint_bounds(&kin, link, (&dq, &dq), &p).2;
-                assert!(exact <= bound, "{name}: |J' dq| = {exact} > bound {bound}");
-                if exact > 1e-9 {
-                    ratio_sum += bound / exact;
-                    count += 1.0;
-                }
-            }
-            assert!(ratio_sum / count < 50.0, "{name}: bound too loose");
-        }
-    }
-
-    /// The whole-robot bounds hold against the exact endpoint speeds `|J dq|` and
-    /// accelerations `|J ddq + J' dq|` of every capsule of both built-in robots at random
-    /// states, and are at least every capsule's cheap bounds (so the near set they give holds
-    /// the one those would give).
-    #[test]
-    fn whole_robot_bounds_hold_at_random_states() {
-        for (name, seed) in [("m16ib", 5), ("planar2", 6)] {
-            let robot = Robot::builtin(name).unwrap();
-            let mut rng = SplitMix64::new(seed);
-            let mut scene = Scene::new(robot.capsule_count(), 0);
-            for _ in 0..2000 {
-                let mut q = JointVector::zeros();
-                let (mut dq, mut ddq) = (JointVector::zeros(), JointVector::zeros());
-                for j in 0..robot.dof() {
-                    q[j] = rng.uniform(-3.0, 3.0);
-                    // A quarter of the joints at rest.
-                    let moving = rng.uniform(0.0, 1.0) < 0.75;
-                    dq[j] = if moving { rng.uniform(-2.0, 2.0) } else { 0.0 };
-                    ddq[j] = rng.uniform(-20.0, 20.0);
-                }
-                let kin = robot.forward_kinematics(&q);
-                scene.update_robot(&robot, &kin, &dq, &ddq);
-                scene.bound_capsules(&robot, &kin, (&dq, &ddq));
-                let (speed, accel) = (scene.robot_speed_bound, scene.robot_accel_bound);
-                for i in 0..robot.capsule_count() {
-                    assert!(scene.robot_speed[i] <= speed, "{name}: capsule {i} speed");
-                    assert!(scene.robot_accel[i] <= accel, "{name}: capsule {i} accel");
-                    let link = robot.capsule(i).link;
-                    let segment = scene.robot[i].capsule.segment;
-                    for p in [segment.a, segment.b] {
-                        let jac = robot.point_jacobian(&kin, link, &p);
-                        let bias = robot.point_jacobian_dot(&kin, &dq, link, &p) * dq;
-                        assert!((jac * dq).norm() <= speed, "{name}: exact speed");
-                        assert!((jac * ddq + bias).norm() <= accel, "{name}: exact accel");
-                    }
-                    // The axis's turning rate |vb - va| / |b - a| is at most its joints'.
-                    let e = segment.b - segment.a;
-                    if e.norm() > 1e-9 {
-                        let jac_a = robot.point_jacobian(&kin, link, &segment.a);
-                        let jac_b = robot.point_jacobian(&kin, link, &segment.b);
-                        let turn = ((jac_b - jac_a) * dq).norm() / e.norm();
-                        assert!(turn <= scene.robot_turns[i], "{name}: capsule {i} turn");
-                        assert!(
-                            scene.robot_turns[i] <= scene.robot_turn_bound,
-                            "{name}: turn"
-                        );
-                    }
-                }
-            }
-        }
-    }
-
-    /// The cheap speed and driven-acceleration bounds hold against the exact `|J dq|`,
-    /// `|J ddq|` at random states and points of every link of both built-in robots.
-    #[test]
-    fn motion_bounds_hold_at_random_states() {
-        for (name, seed) in [("m16ib", 3), ("planar2", 4)] {
-            let robot = Robot::builtin(name).unwrap();
-            let mut rng = SplitMix64::new(seed);
-            for _ in 0..2000 {
-                let mut q = JointVector::zeros();
-                let (mut dq, mut ddq) = (JointVector::zeros(), JointVector::zeros());
-                for j in 0..robot.dof() {
-                    q[j] = rng.uniform(-3.0, 3.0);
-                    dq[j] = rng.uniform(-2.0, 2.0);
-                    ddq[j] = rng.uniform(-20.0, 20.0);
-                }
-                let kin = robot.forward_kinematics(&q);
-                let link = 1 + (rng.next_u64() % robot.dof() as u64) as usize;
-                let offset = Vec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), 0.3);
-                let p = (kin.frames[link] * nalgebra::Point3::from(offset)).coords;
-                let jac = robot.point_jacobian(&kin, link, &p);
-                let (speed, driven, _) = endpoint_bounds(&kin, link, (&dq, &ddq), &p);
-                assert!((jac * dq).norm() <= speed, "{name}: speed bound");
-                assert!((jac * ddq).norm() <= driven, "{name}: acceleration bound");
-            }
-        }
-    }
 }
