@@ -8,10 +8,10 @@ use super::braking::{brake, braking_corner, proportional_brake, HardRows};
 use super::control_map::{Dynamics, InputBox};
 use super::io::ControllerInputs;
 use super::joint_limits::JointLimits;
-use super::no_approach::NO_APPROACH_SLACK;
 use super::qp::SafeControlQp;
 use super::row_set::{RowKind, RowSet};
 use super::safety_rows::RowSources;
+use super::tolerances::NO_APPROACH_SLACK;
 
 /// The braking input that the no-approach rows keep (so that they never contradict each
 /// other or the joint limits).

@@ -7,6 +7,7 @@ use crate::robot::{JointMatrix, JointVector, Robot, MAX_DOF};
 use super::control_map::{ControlMap, Dynamics, InputBox};
 use super::qp::{LinearConstraint, QpProblem, SafeControlQp};
 use super::relaxation::answer_keeps;
+use super::tolerances::{BRAKE_ROOM, SINGLE_JOINT_TOLERANCE};
 use super::validation::JOINT_SPEED_FACTOR;
 
 /// One way to brake, as a safe stop tries them.
@@ -189,10 +190,6 @@ pub(super) fn proportional_brake(
     (range.lo <= range.hi).then(|| base + slope * range.hi)
 }
 
-/// Relative room (of `1 + |bound|`, in units of `u`) by which the proportional brake may
-/// miss a bound: rounding, well inside what the QP accepts as keeping it.
-const BRAKE_ROOM: f64 = 1e-10;
-
 /// The braking factors `lambda` of [`proportional_brake`] still allowed.
 struct LambdaRange {
     lo: f64,
@@ -244,10 +241,6 @@ pub(super) fn braking_corner(
         }
     })
 }
-
-/// Relative size below which an entry of a hard row, written in joint accelerations, counts
-/// as zero: the row then bounds one joint's acceleration.
-const SINGLE_JOINT_TOLERANCE: f64 = 1e-9;
 
 /// The last resort of the safe stop, in closed form: every hard row that bounds a single
 /// joint's acceleration (the joint-limit rows of a torque robot, `A_j u + b_j` within the

@@ -7,6 +7,8 @@
 
 use crate::geometry::{CapsuleContact, CapsuleMotion, Vec3, TOLERANCE};
 
+use super::tolerances::{FLOOR_ROUNDING, PARALLEL_AXES};
+
 /// A direction of change of a segment: rates of its endpoints (`rho`, m per unit) and of
 /// their velocities (`alpha`, m/s per unit). Along the real motion, `rho` is the velocity and
 /// `alpha` the acceleration.
@@ -99,10 +101,6 @@ fn rate_given(
     }
 }
 
-/// Relative slack of [`velocity_rate_floor`] against the rounding of the exact rate (a few
-/// ulps of its largest intermediate term).
-const FLOOR_ROUNDING: f64 = 1e-9;
-
 /// A lower bound (m/s^2) of what the velocities alone add to the rate of `d'` that
 /// [`motion_rate`] computes (the turning of the normal and the sliding of the closest points;
 /// the accelerations add `n . alpha_rel` to it), for capsules moving as `p` (capsule 1) and
@@ -181,7 +179,7 @@ fn sliding_rates(
             // -|e_p|^2 s' + (e_p.e_q) t' = -r_p ;  -(e_p.e_q) s' + |e_q|^2 t' = -r_q
             let (pp, qq, pq) = (e_p.norm_squared(), e_q.norm_squared(), e_p.dot(&e_q));
             let det = -pp * qq + pq * pq;
-            if det.abs() <= 1e-12 * pp * qq {
+            if det.abs() <= PARALLEL_AXES * pp * qq {
                 // Parallel: the closest pair is not unique and the distance does not depend
                 // on where along the overlap it is taken.
                 (0.0, 0.0)

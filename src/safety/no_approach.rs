@@ -11,11 +11,6 @@ use super::qp::LinearConstraint;
 use super::row_set::{NormalGain, RowKind, RowSet};
 use super::safety_rows::RowSources;
 
-/// How far below the robot contribution to the distance rate of the braking input a
-/// no-approach row is put (m/s): the braking input, often a corner of the box, then lies
-/// inside every row, and the QP has an interior. Far below the referee's 0.05 m/s.
-pub(super) const NO_APPROACH_SLACK: f64 = 1e-6;
-
 /// Share of the best deceleration along a pair normal this sample that the no-approach rows
 /// above `d_min` count on for the samples to come (the configuration, and so that best,
 /// changes as the arm brakes).

@@ -7,14 +7,7 @@ use super::control_map::InputBox;
 use super::qp::{LinearConstraint, QpError, QpPath, QpProblem, SafeControlQp, MAX_QP_ROWS};
 use super::row_set::{RowSet, SafetyRow};
 use super::settings::SafetySettings;
-
-/// How far above the least achievable value a best-effort row is put (phi per second), so
-/// that several such rows leave the QP a feasible interior.
-const BEST_EFFORT_SLACK: f64 = 1e-6;
-
-/// Relative slack (of `1 + |bound|`, in units of `u`) within which a QP answer counts as
-/// keeping a bound or row: rounding, far below what the joint limits notice.
-const ANSWER_SLACK: f64 = 1e-8;
+use super::tolerances::{ANSWER_SLACK, BEST_EFFORT_SLACK};
 
 /// Whether `u` keeps every row (`a^T u <= b`, measured along the unit direction of `a`) and
 /// the box up to [`ANSWER_SLACK`]: a QP answer is only used when it does.

@@ -14,6 +14,7 @@ use super::pair_search::near_pairs::{NearPairs, PairIndex};
 use super::pair_search::scene::{RobotCapsuleState, Scene};
 use super::row_set::{NormalGain, RowSet, SafetyRequest, SafetyRow};
 use super::settings::{SafetySettings, VelocitySource};
+use super::tolerances::{CRITERION_ROUNDING, PREDICTION_ROUNDING, TURN_INFLATION};
 
 /// Step of the central difference over human velocities (m/s); the rate of phi is quadratic in
 /// them, so the central difference is exact up to rounding.
@@ -35,10 +36,6 @@ struct PairTerms {
     input_bound: f64,
     uncertainty: Uncertainty,
 }
-
-/// Relative rounding allowed between two summation orders of the forward prediction; each
-/// is within a few dozen ulps (1e-14) of the exact value, far inside this.
-const PREDICTION_ROUNDING: f64 = 1e-12;
 
 impl PairTerms {
     /// Whether the forward-looking row `phi + h (c + a^T u_ref) + worst case >= 0` could be
@@ -293,7 +290,8 @@ impl RowSources<'_> {
         let cancelled = -value.dphi_ddot * closing * closing / ad;
         let scale = value.phi.abs() + h * (slope.abs() + weight.abs() + cancelled);
         // A NaN (or an infinite floor) keeps the pair for the exact terms.
-        next >= -(1e-9 * scale + 1e-12) || next.is_nan() || scale.is_nan()
+        let (share, floor) = CRITERION_ROUNDING;
+        next >= -(share * scale + floor) || next.is_nan() || scale.is_nan()
     }
 
     /// Whether the rows of `pair` would meet the criterion (debug checks of the pre-tests).
@@ -362,7 +360,7 @@ impl RowSources<'_> {
         let motion = &self.scene.robot[robot].motion;
         let length_sq = (motion.b - motion.a).norm_squared();
         if length_sq > TOLERANCE * TOLERANCE {
-            ((motion.vb - motion.va).norm_squared() / length_sq).sqrt() * (1.0 + 1e-9)
+            ((motion.vb - motion.va).norm_squared() / length_sq).sqrt() * TURN_INFLATION
         } else {
             0.0
         }

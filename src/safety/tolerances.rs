@@ -36,3 +36,41 @@ pub(super) const FAR_WALKER_MARGIN: f64 = 1e-12;
 /// Factor on the distance beyond which the general index form's bound falls (m): the
 /// bisection bracket then holds the peak whatever the rounding of the powers.
 pub(super) const PEAK_BRACKET_INFLATION: f64 = 1.0 + 1e-9;
+
+/// Relative slack of the velocity floor of the rate of `d'` against the rounding of the exact rate (a few
+/// ulps of its largest intermediate term).
+pub(super) const FLOOR_ROUNDING: f64 = 1e-9;
+
+/// How far above the least achievable value a best-effort row is put (phi per second), so
+/// that several such rows leave the QP a feasible interior.
+pub(super) const BEST_EFFORT_SLACK: f64 = 1e-6;
+
+/// Relative slack (of `1 + |bound|`, in units of `u`) within which a QP answer counts as
+/// keeping a bound or row: rounding, far below what the joint limits notice.
+pub(super) const ANSWER_SLACK: f64 = 1e-8;
+
+/// Relative rounding allowed between two summation orders of the forward prediction; each
+/// is within a few dozen ulps (1e-14) of the exact value, far inside this.
+pub(super) const PREDICTION_ROUNDING: f64 = 1e-12;
+
+/// Relative room (of `1 + |bound|`, in units of `u`) by which the proportional brake may
+/// miss a bound: rounding, well inside what the QP accepts as keeping it.
+pub(super) const BRAKE_ROOM: f64 = 1e-10;
+
+/// Relative size below which an entry of a hard row, written in joint accelerations, counts
+/// as zero: the row then bounds one joint's acceleration.
+pub(super) const SINGLE_JOINT_TOLERANCE: f64 = 1e-9;
+
+/// How far below the robot contribution to the distance rate of the braking input a
+/// no-approach row is put (m/s): the braking input, often a corner of the box, then lies
+/// inside every row, and the QP has an interior. Far below the referee's 0.05 m/s.
+pub(super) const NO_APPROACH_SLACK: f64 = 1e-6;
+
+/// Relative slack of the pre-test of a pair's forward criterion against the rounding of its
+/// exact rate, and the absolute floor of that slack (phi): the exact rate cancels terms of
+/// `|w|^2 / ad`, whose rounding is far inside.
+pub(super) const CRITERION_ROUNDING: (f64, f64) = (1e-9, 1e-12);
+
+/// Relative size of the determinant of the sliding-rate system below which two capsule axes
+/// count as parallel (their closest points are then not unique and do not slide).
+pub(super) const PARALLEL_AXES: f64 = 1e-12;
