@@ -234,6 +234,20 @@ impl InputBox {
         let hi = robot.u_max();
         Self { lo: -hi, hi }
     }
+
+    /// The least `a . u` over the box (at a vertex).
+    pub fn lowest(&self, a: &JointVector) -> f64 {
+        (0..MAX_DOF)
+            .map(|j| (a[j] * self.lo[j]).min(a[j] * self.hi[j]))
+            .sum()
+    }
+
+    /// The largest `a . u` over the box (at a vertex).
+    pub fn highest(&self, a: &JointVector) -> f64 {
+        (0..MAX_DOF)
+            .map(|j| (a[j] * self.lo[j]).max(a[j] * self.hi[j]))
+            .sum()
+    }
 }
 
 #[cfg(test)]

@@ -38,13 +38,6 @@ struct NormalRate {
     human_approach: f64,
 }
 
-/// The largest `g . u` over the box (at a vertex).
-fn highest_in_box(g: &JointVector, bounds: &InputBox) -> f64 {
-    (0..g.len())
-        .map(|j| (g[j] * bounds.lo[j]).max(g[j] * bounds.hi[j]))
-        .sum()
-}
-
 impl RowSources<'_> {
     /// No-approach rows (`no_approach`), hard rows after the safety rows. For every measured
     /// pair below dmin and every pair with a safety row above it, the robot's own separating speed along the pair normal
@@ -77,7 +70,7 @@ impl RowSources<'_> {
                 }
                 let known = rows.pair_gain(pair);
                 let rate = self.normal_rate(pair, contact, dt, known);
-                let lowest = rate.r0 - highest_in_box(&-rate.g, bounds);
+                let lowest = rate.r0 - bounds.highest(&-rate.g);
                 // The allowance is >= 0 (never NaN): a row no input makes negative is out
                 // without it.
                 if lowest >= 0.0 {
@@ -86,7 +79,7 @@ impl RowSources<'_> {
                 let allowance = if gap < 0.0 {
                     0.0
                 } else {
-                    let best = rate.r0 + highest_in_box(&rate.g, bounds);
+                    let best = rate.r0 + bounds.highest(&rate.g);
                     let decel = BRAKING_SHARE * (best - rate.now) / dt;
                     braking_allowance(gap, decel, rate.human_approach, dt)
                 };

@@ -104,13 +104,6 @@ pub(super) fn solve_relaxing(
     ladder.all_rows().or_else(|| ladder.closest_pair())
 }
 
-/// The least `a^T u` over the box `[lo, hi]` (at a vertex).
-fn lowest_in_box(row: &LinearConstraint, bounds: &InputBox) -> f64 {
-    (0..MAX_DOF)
-        .map(|j| (row.a[j] * bounds.lo[j]).min(row.a[j] * bounds.hi[j]))
-        .sum()
-}
-
 /// One step's relaxation: the QP, its rows and what stays fixed while the levels change.
 /// Dropping it lifts the QP's step limit for the solves that follow (the brakes').
 pub(super) struct Ladder<'a> {
@@ -173,7 +166,7 @@ impl Ladder<'_> {
         // The controller sizes its row set to the QP's capacity, at most MAX_QP_ROWS.
         debug_assert!(self.rows.rows().len() <= MAX_QP_ROWS);
         for (i, row) in self.rows.rows().iter().enumerate() {
-            self.lowest[i] = lowest_in_box(row, self.terms.bounds);
+            self.lowest[i] = self.terms.bounds.lowest(&row.a);
             self.norm[i] = row.a.norm();
         }
         // Joint-limit rows (after the safety rows) are fixed: if no input in the box meets
@@ -183,7 +176,7 @@ impl Ladder<'_> {
             .rows
             .hard_rows()
             .iter()
-            .any(|r| lowest_in_box(r, bounds) > r.b)
+            .any(|r| bounds.lowest(&r.a) > r.b)
         {
             return None;
         }

@@ -1,6 +1,6 @@
 //! One active constraint: the exact Q-metric projection onto its half-space.
 
-use super::rows::{Metric, RowSet};
+use super::rows::{LoadedRows, Metric};
 use crate::robot::JointVector;
 
 /// Violated row with the largest Q-metric distance from `u_ref` (`du = 0`), or `None` when
@@ -8,7 +8,7 @@ use crate::robot::JointVector;
 ///
 /// If a single constraint is active at the optimum it must be this one: the projection onto
 /// the feasible set is at least as far as the projection onto every violated half-space.
-pub(super) fn farthest_violated_row(rows: &RowSet, metric: &Metric, tol: f64) -> Option<usize> {
+pub(super) fn farthest_violated_row(rows: &LoadedRows, metric: &Metric, tol: f64) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
     for i in rows.live_rows() {
         let violation = -rows.rhs[i];
@@ -28,7 +28,7 @@ pub(super) fn farthest_violated_row(rows: &RowSet, metric: &Metric, tol: f64) ->
 /// point: stationarity by construction, positive multiplier, others inactive). Writes the
 /// multipliers on success.
 pub(super) fn project_onto_row(
-    rows: &mut RowSet,
+    rows: &mut LoadedRows,
     metric: &Metric,
     i: usize,
     tol: f64,
@@ -37,7 +37,7 @@ pub(super) fn project_onto_row(
     let gain = rows.dir[i].dot(&w);
     let rhs = rows.rhs[i];
     let du = w * (rhs / gain);
-    let reach = RowSet::reach_of(&du, tol);
+    let reach = LoadedRows::reach_of(&du, tol);
     let feasible = rows
         .live_rows()
         .all(|k| k == i || rows.clearly_holds(k, reach) || rows.violation(k, &du) <= tol);

@@ -7,7 +7,7 @@
 //! blocking one. Exact and finite for a positive definite `Q`, and it proves infeasibility: a
 //! violated row that depends on the working set with no positive multiplier to trade.
 
-use super::rows::{LeadingCholesky, Metric, RowSet};
+use super::rows::{LeadingCholesky, LoadedRows, Metric};
 use super::MAX_QP_ROWS;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
@@ -90,7 +90,7 @@ impl Default for WorkingSet {
 }
 
 impl WorkingSet {
-    fn push(&mut self, rows: &RowSet, row: usize, multiplier: f64, inverse_dir: JointVector) {
+    fn push(&mut self, rows: &LoadedRows, row: usize, multiplier: f64, inverse_dir: JointVector) {
         let c = self.count;
         for k in 0..c {
             self.schur[(k, c)] = rows.dir[self.rows[k]].dot(&inverse_dir);
@@ -134,7 +134,7 @@ impl WorkingSet {
 /// [`DualOutcome::CapReached`] when they run out, [`DualOutcome::Stuck`] when rounding breaks
 /// the working set's independence. `taken` receives the steps taken (at most `cap`).
 pub(super) fn solve(
-    rows: &mut RowSet,
+    rows: &mut LoadedRows,
     metric: &Metric,
     tol: f64,
     cap: u32,
@@ -151,7 +151,7 @@ pub(super) fn solve(
 
 /// The dual active set's loop: add the most violated row until none is, within `steps`.
 fn add_violated_rows(
-    rows: &mut RowSet,
+    rows: &mut LoadedRows,
     metric: &Metric,
     tol: f64,
     steps: &mut Steps,
@@ -178,14 +178,14 @@ struct Steps {
 
 /// Select: the most violated live row not in the working set, if any is violated beyond `tol`.
 fn most_violated_outside(
-    rows: &RowSet,
+    rows: &LoadedRows,
     working: &WorkingSet,
     du: &JointVector,
     tol: f64,
 ) -> Option<usize> {
     let mut best: Option<(usize, f64)> = None;
     // A row whose slack exceeds |du| + tol is not violated: no dot product for it.
-    let reach = RowSet::reach_of(du, tol);
+    let reach = LoadedRows::reach_of(du, tol);
     let mut consider = |i: usize, bound_row: bool| {
         if rows.clearly_holds(i, reach) || !rows.is_used(i) || working.holds(i) {
             return;
@@ -211,7 +211,7 @@ fn most_violated_outside(
 // The verdict carries the certificate by value: boxing it would allocate on the hot path.
 #[allow(clippy::result_large_err)]
 fn add_row(
-    rows: &RowSet,
+    rows: &LoadedRows,
     metric: &Metric,
     working: &mut WorkingSet,
     du: &mut JointVector,
@@ -254,7 +254,7 @@ fn add_row(
 /// working rows active) and dual direction `r` (the change of the working multipliers);
 /// `w_p = Q^-1 a_p`. `None` when the working set's Schur complement is not positive definite.
 fn step_directions(
-    rows: &RowSet,
+    rows: &LoadedRows,
     working: &WorkingSet,
     p: usize,
     w_p: &JointVector,
@@ -293,7 +293,7 @@ impl StepLength {
 
 /// Step lengths for row `p` from `du` along `z` (primal) and `r` (dual); `p_gain = a_p^T Q^-1 a_p`.
 fn step_length(
-    rows: &RowSet,
+    rows: &LoadedRows,
     working: &WorkingSet,
     p: usize,
     du: &JointVector,
@@ -324,7 +324,7 @@ fn step_length(
 /// `w_i = Q^-1 a_i` of the rows of `active` and the factor of their Schur complement
 /// `S_ij = a_i^T Q^-1 a_j` (identity-padded; `None` when not positive definite).
 fn schur_complement(
-    rows: &RowSet,
+    rows: &LoadedRows,
     metric: &Metric,
     active: &[usize],
 ) -> ([JointVector; MAX_DOF], Option<LeadingCholesky>) {
@@ -339,7 +339,7 @@ fn schur_complement(
 /// The factor of the Schur complement `S_ij = a_i^T w_j` of the rows of `active`, with
 /// `w_j = Q^-1 a_j` given (identity-padded; `None` when not positive definite).
 fn schur_factor(
-    rows: &RowSet,
+    rows: &LoadedRows,
     active: &[usize],
     w: &[JointVector; MAX_DOF],
 ) -> Option<LeadingCholesky> {
@@ -356,7 +356,7 @@ fn schur_factor(
 /// `w_i = Q^-1 a_i`, from the Schur complement `S l = -rhs`. Returns `(du, l)`; `None` when `S`
 /// is singular or its solution does not hold the rows to `tol`.
 pub(super) fn solve_working_set(
-    rows: &RowSet,
+    rows: &LoadedRows,
     metric: &Metric,
     active: &[usize],
     tol: f64,

@@ -9,7 +9,7 @@ use clarabel::solver::{
 };
 
 use super::dual_active_set::solve_working_set;
-use super::rows::{Metric, RowSet, UNUSED_ROW_RHS};
+use super::rows::{LoadedRows, Metric, UNUSED_ROW_RHS};
 use super::{QpError, QpSettings};
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 
@@ -79,7 +79,7 @@ impl InteriorPoint {
         &mut self,
         q: &JointMatrix,
         metric: &Metric,
-        rows: &mut RowSet,
+        rows: &mut LoadedRows,
     ) -> Result<(JointVector, u32), QpError> {
         let q_scale = self.load_data(q, rows)?;
         self.solvers[self.current].solver.solve();
@@ -113,7 +113,7 @@ impl InteriorPoint {
 
     /// Writes `Q / q_scale` and the rows into the smallest solver that holds them; returns
     /// `q_scale`.
-    fn load_data(&mut self, q: &JointMatrix, rows: &RowSet) -> Result<f64, QpError> {
+    fn load_data(&mut self, q: &JointMatrix, rows: &LoadedRows) -> Result<f64, QpError> {
         let n = self.n;
         let q_scale = (0..n).map(|j| q[(j, j)]).fold(0.0, f64::max);
         let mut k = 0;
@@ -149,7 +149,7 @@ impl InteriorPoint {
     ///
     /// Returns `None` (keep the interior-point answer) when the active set is larger than `n`,
     /// degenerate, has a negative multiplier or its solution violates another row.
-    fn polish(&self, metric: &Metric, rows: &mut RowSet) -> Option<JointVector> {
+    fn polish(&self, metric: &Metric, rows: &mut LoadedRows) -> Option<JointVector> {
         let tol = self.tolerance;
         let mut active = [0usize; MAX_DOF];
         let mut count = 0;
@@ -180,7 +180,7 @@ impl InteriorPoint {
     }
 
     /// Row set index of row `r` of the current solver: its general rows, then the bound rows.
-    fn row_of(&self, r: usize, rows: &RowSet) -> usize {
+    fn row_of(&self, r: usize, rows: &LoadedRows) -> usize {
         let capacity = self.solvers[self.current].capacity;
         if r < capacity {
             r
@@ -191,7 +191,7 @@ impl InteriorPoint {
 }
 
 /// Moves tiny bound violations of the interior-point answer onto the bounds.
-fn clamp_to_bounds(rows: &RowSet, du: &mut JointVector) {
+fn clamp_to_bounds(rows: &LoadedRows, du: &mut JointVector) {
     for j in 0..rows.n {
         for i in [rows.upper_bound_row(j), rows.lower_bound_row(j)] {
             if rows.is_used(i) && rows.violation(i, du) > 0.0 {
@@ -202,7 +202,7 @@ fn clamp_to_bounds(rows: &RowSet, du: &mut JointVector) {
 }
 
 /// An error when `du` violates a live row by more than `tol`.
-fn check_feasible(rows: &RowSet, du: &JointVector, tol: f64) -> Result<(), QpError> {
+fn check_feasible(rows: &LoadedRows, du: &JointVector, tol: f64) -> Result<(), QpError> {
     let worst = rows
         .live_rows()
         .map(|i| rows.violation(i, du))

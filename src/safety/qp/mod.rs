@@ -36,7 +36,7 @@ use thiserror::Error;
 use crate::robot::{JointMatrix, JointVector, MAX_DOF};
 use dual_active_set::{Certificate, DualOutcome};
 use interior_point::InteriorPoint;
-use rows::{Metric, RowSet};
+use rows::{LoadedRows, Metric};
 pub use settings::{default_step_cap, QpMethod, QpSettings, LADDER_STEP_BUDGET};
 
 /// Largest number of general rows (`A u <= b`) a [`SafeControlQp`] can be built for; the
@@ -157,7 +157,7 @@ pub struct SafeControlQp {
     n: usize,
     max_rows: usize,
     settings: QpSettings,
-    rows: RowSet,
+    rows: LoadedRows,
     /// Built only for [`QpMethod::InteriorPointOnly`].
     interior_point: Option<InteriorPoint>,
     /// The certificate of the last solve the dual active set found infeasible, with the
@@ -203,7 +203,7 @@ impl SafeControlQp {
             max_rows,
             interior_point,
             settings,
-            rows: RowSet::new(n, max_rows),
+            rows: LoadedRows::new(n, max_rows),
             infeasibility: None,
             step_limit: None,
             last_steps: 0,

@@ -12,7 +12,7 @@ pub(super) const UNUSED_ROW_RHS: f64 = 1.0;
 ///
 /// Layout: `max_rows` general rows, then `n` upper bounds, then `n` lower bounds. Unused rows
 /// (missing general rows, infinite bounds, zero rows) have `dir = 0`, `rhs = 1`, `norm = 0`.
-pub(super) struct RowSet {
+pub(super) struct LoadedRows {
     /// Number of variables.
     pub(super) n: usize,
     /// Capacity of general rows; the bound rows start here.
@@ -28,7 +28,7 @@ pub(super) struct RowSet {
     /// KKT multipliers of the unit rows, written by the method that solved.
     pub(super) multiplier: Vec<f64>,
     /// The caller's row `a` each general row was last normalised from, and `a^T u_ref` for
-    /// [`RowSet::loaded_reference`]: a row loaded again with the same `a` and `u_ref` (the
+    /// [`LoadedRows::loaded_reference`]: a row loaded again with the same `a` and `u_ref` (the
     /// relaxation ladder changes only right-hand sides) reuses them, bit for bit.
     source: Vec<JointVector>,
     reference_dot: Vec<f64>,
@@ -39,7 +39,7 @@ pub(super) struct RowSet {
     pub(super) generation: u64,
 }
 
-impl RowSet {
+impl LoadedRows {
     /// Row set for `n` variables and `max_rows` general rows, all unused.
     pub(super) fn new(n: usize, max_rows: usize) -> Self {
         let total = max_rows + 2 * n;
@@ -81,21 +81,21 @@ impl RowSet {
     }
 
     /// Whether unit row `i` holds to any `tol >= 0` without its dot product: its right-hand
-    /// side exceeds `reach` ([`RowSet::reach_of`] of a `du` and `tol`), so
+    /// side exceeds `reach` ([`LoadedRows::reach_of`] of a `du` and `tol`), so
     /// `dir_i^T du <= |du| < rhs_i - tol`.
     #[inline]
     pub(super) fn clearly_holds(&self, i: usize, reach: f64) -> bool {
         self.rhs[i] > reach
     }
 
-    /// The `reach` of [`RowSet::clearly_holds`] at `du` and `tol`: `|du| + tol`, with `|du|`
+    /// The `reach` of [`LoadedRows::clearly_holds`] at `du` and `tol`: `|du| + tol`, with `|du|`
     /// inflated far beyond the rounding of the norm, of a unit direction and of the dot
     /// product (a few parts in 1e16). NaN (no row clearly holds) when `du` is not finite.
     pub(super) fn reach_of(du: &JointVector, tol: f64) -> f64 {
         du.norm() * (1.0 + 1e-9) + tol
     }
 
-    /// [`RowSet::violation`] of bound row `i` (`max_rows <= i < max_rows + 2n`), whose
+    /// [`LoadedRows::violation`] of bound row `i` (`max_rows <= i < max_rows + 2n`), whose
     /// direction is `+-e_j`: `+-du_j - rhs_i`, the same value without the eight products
     /// (the dot's other terms are zeros; only the sign of a zero result can differ).
     #[inline]
@@ -205,7 +205,7 @@ impl RowSet {
     }
 
     /// Right-hand side in `du` coordinates that a load of general row `i` (see
-    /// [`RowSet::loaded_from`]) with right-hand side `b` gives.
+    /// [`LoadedRows::loaded_from`]) with right-hand side `b` gives.
     pub(super) fn reloaded_rhs(&self, i: usize, b: f64) -> f64 {
         (b - self.reference_dot[i]) / self.norm[i]
     }

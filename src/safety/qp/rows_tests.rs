@@ -94,7 +94,7 @@ fn identity_metric_solves_like_its_factor() {
 fn reloaded_rows_equal_freshly_loaded_ones() {
     let (n, max_rows) = (6, 12);
     let mut rng = SplitMix64::new(11);
-    let mut reused = RowSet::new(n, max_rows);
+    let mut reused = LoadedRows::new(n, max_rows);
     let random = |rng: &mut SplitMix64| {
         JointVector::from_fn(|j, _| if j < n { rng.uniform(-2.0, 2.0) } else { 0.0 })
     };
@@ -122,7 +122,7 @@ fn reloaded_rows_equal_freshly_loaded_ones() {
         for row in rows.iter_mut() {
             row.b = rng.uniform(-1.0, 1.0);
         }
-        let mut fresh = RowSet::new(n, max_rows);
+        let mut fresh = LoadedRows::new(n, max_rows);
         fresh.load(&u_ref, &rows, &lo, &hi, 1e-9).unwrap();
         reused.load(&u_ref, &rows, &lo, &hi, 1e-9).unwrap();
         for i in fresh.live_rows() {
@@ -133,7 +133,7 @@ fn reloaded_rows_equal_freshly_loaded_ones() {
     }
 }
 
-/// A row that [`RowSet::clearly_holds`] skips has a computed violation at most `tol`,
+/// A row that [`LoadedRows::clearly_holds`] skips has a computed violation at most `tol`,
 /// over random loaded rows (entries over twelve decades, so rounding shows), `du` of
 /// random lengths and tolerances; the test skips a good share of the rows (not vacuous)
 /// and the bound is tight: rows just beyond `|du| + tol` along `du` are violated.
@@ -158,10 +158,10 @@ fn a_row_that_clearly_holds_is_not_violated() {
             .collect();
         let (lo, hi) = (random(&mut rng, 2.0 * scale), random(&mut rng, 2.0 * scale));
         let (lo, hi) = (lo.inf(&hi), lo.sup(&hi));
-        let mut set = RowSet::new(n, max_rows);
+        let mut set = LoadedRows::new(n, max_rows);
         set.load(&JointVector::zeros(), &rows, &lo, &hi, tol)
             .unwrap();
-        let reach = RowSet::reach_of(&du, tol);
+        let reach = LoadedRows::reach_of(&du, tol);
         for i in set.live_rows().filter(|&i| set.is_used(i)) {
             checked += 1;
             if set.clearly_holds(i, reach) {
@@ -171,7 +171,7 @@ fn a_row_that_clearly_holds_is_not_violated() {
         }
         // Along du itself a row with slack just below |du| + tol is violated beyond tol.
         let unit = du / du.norm();
-        let mut along = RowSet::new(n, 1);
+        let mut along = LoadedRows::new(n, 1);
         let slack = du.norm() * (1.0 - 1e-6);
         let row = LinearConstraint::new(unit, slack);
         along
