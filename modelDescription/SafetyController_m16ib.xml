@@ -2029,6 +2029,16 @@
       initial="exact">
       <Enumeration declaredType="IndexForm" min="1" max="2" start="1"/>
     </ScalarVariable>
+    <!-- index 209 -->
+    <ScalarVariable
+      name="communication_step"
+      valueReference="200"
+      description="communication step the importer will use (fmi2DoStep&apos;s step); the controller predicts over it from the first output on. 0: not known, dt until an fmi2DoStep reports another step"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>

@@ -882,3 +882,71 @@ fn batch_set_of_reals_stores_what_value_by_value_stores() {
         "{refused} refused, {accepted} accepted"
     );
 }
+
+/// Issue 23: an importer that announces a communication step longer than `dt` gets, from the
+/// first output on, the control the library controller computes for samples of that step (a
+/// model of `dt` = 50 ms computed its first output for 50 ms, then held it for 200); a step of
+/// 0 (the default) leaves `dt`, and an announced step that is not a finite step >= 0 fails
+/// the initialization with the parameter's name.
+#[test]
+fn the_first_output_is_made_for_the_announced_communication_step() {
+    for robot in ["m16ib", "planar2"] {
+        let fixture = Fixture::new(robot);
+        let inputs = close_inputs(&fixture);
+        let first_output = |step: Option<f64>| {
+            let mut model = fixture.model();
+            if let Some(step) = step {
+                set(
+                    model.as_mut(),
+                    "communication_step",
+                    step,
+                    Phase::Instantiated,
+                )
+                .unwrap();
+            }
+            model.exit_initialization(0.0).unwrap();
+            set_inputs(model.as_mut(), fixture.n(), &inputs);
+            get_outputs(model.as_mut(), fixture.n())
+        };
+        let dt = fixture.robot.sample_time();
+        for step in [4.0 * dt, 0.5 * dt] {
+            let mut reference = fixture.reference(VelocitySource::Measured);
+            reference.set_sample_time(step).unwrap();
+            let want = reference.step(&inputs);
+            assert_same_outputs(
+                &first_output(Some(step)),
+                &want,
+                &format!("{robot} {step} s"),
+            );
+        }
+        let mut reference = fixture.reference(VelocitySource::Measured);
+        let at_dt = reference.step(&inputs);
+        assert_same_outputs(
+            &first_output(Some(0.0)),
+            &at_dt,
+            &format!("{robot}, step 0"),
+        );
+        assert_same_outputs(&first_output(None), &at_dt, &format!("{robot}, default"));
+        let longer = first_output(Some(4.0 * dt));
+        assert!(
+            longer.u != at_dt.u,
+            "{robot}: a 4 dt sample changes nothing near the human"
+        );
+        for bad in [-0.01, f64::NAN, f64::INFINITY] {
+            let mut model = fixture.model();
+            // Refused when set (not finite) or when initialised (negative).
+            let err = set(
+                model.as_mut(),
+                "communication_step",
+                bad,
+                Phase::Instantiated,
+            )
+            .and_then(|()| model.exit_initialization(0.0))
+            .unwrap_err();
+            assert!(
+                format!("{err:?}").contains("communication_step"),
+                "{robot} {bad}: {err}"
+            );
+        }
+    }
+}

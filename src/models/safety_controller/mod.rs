@@ -208,20 +208,45 @@ impl SafetyControllerModel {
             Some(robot) => ControllerModel::new(robot).map_err(config_error)?,
         };
         self.controller = Controller::rebuilt(model, settings).map_err(config_error)?;
+        if let Some(step) = self.announced_step()? {
+            self.controller
+                .set_sample_time(step)
+                .map_err(config_error)?;
+        }
         Ok(())
     }
 
+    /// The `communication_step` parameter: `None` when 0 (not known), an error when it is not
+    /// a finite step >= 0.
+    fn announced_step(&self) -> Result<Option<f64>, ModelError> {
+        let step = self.state.values.reals[self.vr.communication_step as usize];
+        if !(step.is_finite() && step >= 0.0) {
+            return Err(ModelError::InvalidValue {
+                name: "communication_step".into(),
+                value: step.to_string(),
+                why: "must be a finite step >= 0 s (0: not known)".into(),
+            });
+        }
+        Ok((step > 0.0).then_some(step))
+    }
+
     /// The communication step is the actual sample of the prediction; one warning when it
-    /// differs from `dt`.
+    /// differs from the step the outputs so far were computed for (`communication_step`, or
+    /// `dt` when that is 0): those outputs were held longer than they were made for.
     fn use_sample(&mut self, step: f64) -> Result<(), ModelError> {
-        let dt = self.controller.settings().dt;
-        if (step - dt).abs() > 1e-9 * dt && !self.step_warned {
+        let (dt, announced) = (self.controller.settings().dt, self.announced_step()?);
+        let expected = announced.unwrap_or(dt);
+        if (step - expected).abs() > 1e-9 * expected && !self.step_warned {
             self.step_warned = true;
             let t = self.state.time;
+            let (name, advice) = match announced {
+                Some(_) => ("communication_step", ""),
+                None => ("dt", "; set communication_step to it before initialization, so the first output is made for it too"),
+            };
             self.core.log(
                 LogCategory::Warning,
                 format!(
-                    "t = {t} s: communication step {step} s differs from dt = {dt} s; the controller predicts over the actual step"
+                    "t = {t} s: communication step {step} s differs from {name} = {expected} s; the controller predicts over the actual step{advice}"
                 ),
             );
         }

@@ -103,6 +103,9 @@ const REAL_PARAMETERS: [(&str, &str, &str, bool); 9] = [
     ),
 ];
 
+/// What `communication_step` means, for the model description.
+const COMMUNICATION_STEP_WHAT: &str = "communication step the importer will use (fmi2DoStep's step); the controller predicts over it from the first output on. 0: not known, dt until an fmi2DoStep reports another step";
+
 /// Value references of the controller's variables, declared once.
 #[derive(Clone, Debug)]
 pub(super) struct ControllerVrs {
@@ -117,6 +120,8 @@ pub(super) struct ControllerVrs {
     pub(super) modes: [u32; 3],
     /// `u_max`, `q_min`, `q_max`, `dq_max`.
     pub(super) limits: [Range<u32>; 4],
+    /// `communication_step`: the step the importer will call `fmi2DoStep` with (s, 0 unknown).
+    pub(super) communication_step: u32,
 }
 
 impl ControllerVrs {
@@ -157,6 +162,15 @@ pub(super) fn controller_table(
     );
     let limits = joint_limits(&mut t, robot, u_unit);
     let modes = mode_parameters(&mut t, robot, &defaults);
+    // Last in the table, so the value references declared before it stay as they were.
+    let communication_step = parameter(
+        &mut t,
+        "communication_step",
+        "s",
+        COMMUNICATION_STEP_WHAT,
+        0.0,
+        false,
+    );
     let vr = ControllerVrs {
         joint_inputs,
         human,
@@ -165,6 +179,7 @@ pub(super) fn controller_table(
         no_approach,
         modes,
         limits,
+        communication_step,
     };
     (t, vr)
 }
