@@ -103,10 +103,10 @@ impl ArmPlant {
             }
             InputKind::Torque => {
                 let n = internal_steps(step)?;
-                let h = step / f64::from(n);
-                for _ in 0..n {
-                    (q, dq) = self.rk4_step(&q, &dq, &u, h)?;
-                }
+                (q, dq) = self
+                    .robot
+                    .held_input_motion((&q, &dq), &u, step, n)
+                    .map_err(|e| ModelError::Config(e.to_string()))?;
             }
         }
         let n = self.robot.dof();
@@ -124,32 +124,6 @@ impl ArmPlant {
             .values
             .write_reals(&self.vr.dq, &dq.as_slice()[..n]);
         Ok(())
-    }
-
-    /// One classical Runge-Kutta step of (q, dq)' = (dq, q'') over `h` seconds.
-    fn rk4_step(
-        &self,
-        q: &JointVector,
-        dq: &JointVector,
-        u: &JointVector,
-        h: f64,
-    ) -> Result<(JointVector, JointVector), ModelError> {
-        let accel = |q: &JointVector, dq: &JointVector| {
-            self.robot
-                .forward_dynamics(q, dq, u)
-                .map_err(|e| ModelError::Config(e.to_string()))
-        };
-        let k1v = *dq;
-        let k1a = accel(q, dq)?;
-        let k2v = dq + k1a * (0.5 * h);
-        let k2a = accel(&(q + k1v * (0.5 * h)), &k2v)?;
-        let k3v = dq + k2a * (0.5 * h);
-        let k3a = accel(&(q + k2v * (0.5 * h)), &k3v)?;
-        let k4v = dq + k3a * h;
-        let k4a = accel(&(q + k3v * h), &k4v)?;
-        let q_next = q + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
-        let dq_next = dq + (k1a + k2a * 2.0 + k3a * 2.0 + k4a) * (h / 6.0);
-        Ok((q_next, dq_next))
     }
 }
 

@@ -405,4 +405,43 @@ impl Robot {
             }),
         }
     }
+
+    /// The state `(q, dq)` after `duration` (s) under the input `u` held throughout, in `steps`
+    /// equal classical Runge-Kutta steps (at least one).
+    pub fn held_input_motion(
+        &self,
+        state: (&JointVector, &JointVector),
+        u: &JointVector,
+        duration: f64,
+        steps: u32,
+    ) -> Result<(JointVector, JointVector), RobotError> {
+        let h = duration / f64::from(steps.max(1));
+        let (mut q, mut dq) = (*state.0, *state.1);
+        for _ in 0..steps.max(1) {
+            (q, dq) = self.rk4_step(&q, &dq, u, h)?;
+        }
+        Ok((q, dq))
+    }
+
+    /// One classical Runge-Kutta step of `(q, dq)' = (dq, q'')` over `h` (s), `u` held.
+    pub fn rk4_step(
+        &self,
+        q: &JointVector,
+        dq: &JointVector,
+        u: &JointVector,
+        h: f64,
+    ) -> Result<(JointVector, JointVector), RobotError> {
+        let accel = |q: &JointVector, dq: &JointVector| self.forward_dynamics(q, dq, u);
+        let k1v = *dq;
+        let k1a = accel(q, dq)?;
+        let k2v = dq + k1a * (0.5 * h);
+        let k2a = accel(&(q + k1v * (0.5 * h)), &k2v)?;
+        let k3v = dq + k2a * (0.5 * h);
+        let k3a = accel(&(q + k2v * (0.5 * h)), &k3v)?;
+        let k4v = dq + k3a * h;
+        let k4a = accel(&(q + k3v * h), &k4v)?;
+        let q_next = q + (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+        let dq_next = dq + (k1a + k2a * 2.0 + k3a * 2.0 + k4a) * (h / 6.0);
+        Ok((q_next, dq_next))
+    }
 }
