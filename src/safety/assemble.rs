@@ -49,6 +49,9 @@ pub(super) struct Assembly<'a> {
     pub sources: RowSources<'a>,
     /// The step's inputs.
     pub inputs: &'a ControllerInputs,
+    /// How fast a held torque's acceleration drifts over the sample (rad/s^3 per joint), which
+    /// moves the joint-limit rows in: the characterised bound, or what this step measured.
+    pub jerk: JointVector,
 }
 
 impl Assembly<'_> {
@@ -65,7 +68,8 @@ impl Assembly<'_> {
             self.sources.push_safety_rows(&self.inputs.u_ref, rows);
         }
         if self.robot.input_kind() == InputKind::Torque {
-            self.limits.push_rows(q, dq, dt, &self.dynamics.map, rows);
+            let map = &self.dynamics.map;
+            self.limits.push_rows((q, dq), dt, &self.jerk, map, rows);
         }
         problem.reference = BrakingReference::NotNeeded;
         if self.sources.settings.no_approach && self.sources.scene.any_refined() {

@@ -28,7 +28,7 @@ fn closed_form_brake_keeps_the_joint_limit_rows_of_a_torque_robot() {
         let map = ControlMap::new(&robot, &q, &dq).unwrap();
         let inertia = Dynamics::at(&robot, &q, &dq).unwrap().inertia;
         let mut rows = RowSet::with_capacity(0, 4 * n, (0, 0));
-        limits.push_rows(&q, &dq, dt, &map, &mut rows);
+        limits.push_rows((&q, &dq), dt, limits.jerk_bound(), &map, &mut rows);
         let (lo, hi) = single_joint_acceleration_ranges(&map, &inertia, rows.rows());
         assert!((0..n).all(|j| lo[j].is_finite() && hi[j].is_finite()));
         let accel = -dq / dt;
@@ -72,7 +72,7 @@ fn no_approach_row_against_the_return_from_past_a_joint_limit_coasted_to_zero_to
         dq[1] = rng.uniform(-0.95, 0.95);
         let map = ControlMap::new(&robot, &q, &dq).unwrap();
         let mut rows = RowSet::with_capacity(0, 8, (0, 0));
-        limits.push_rows(&q, &dq, dt, &map, &mut rows);
+        limits.push_rows((&q, &dq), dt, limits.jerk_bound(), &map, &mut rows);
         let joint_rows = rows.rows().len();
         // No approach: joint 1's acceleration at most 1 rad/s^2.
         let a_row: JointVector = map.a.row(0).transpose();
@@ -129,7 +129,7 @@ fn the_proportional_brake_slows_every_joint_by_one_factor_within_the_bounds() {
             let mut bounds = InputBox::of(&robot);
             let mut rows = RowSet::with_capacity(0, 4 * n, (0, 0));
             if robot.input_kind() == InputKind::Torque {
-                limits.push_rows(&q, &dq, dt, &map, &mut rows);
+                limits.push_rows((&q, &dq), dt, limits.jerk_bound(), &map, &mut rows);
             } else {
                 limits.tighten_box(&q, &dq, dt, &mut bounds);
             }
@@ -185,7 +185,7 @@ fn a_capped_safe_stop_falls_back_to_the_closed_form() {
     let dq = JointVector::from_column_slice(&[0.9, 0.8, 0., 0., 0., 0., 0., 0.]);
     let map = ControlMap::new(&robot, &q, &dq).unwrap();
     let mut rows = RowSet::with_capacity(0, 8, (0, 0));
-    limits.push_rows(&q, &dq, dt, &map, &mut rows);
+    limits.push_rows((&q, &dq), dt, limits.jerk_bound(), &map, &mut rows);
     let hard = HardRows {
         rows: rows.rows(),
         joint_limits: rows.rows(),

@@ -344,7 +344,7 @@ impl Controller {
     #[inline]
     fn control(&mut self, inputs: &ControllerInputs) -> ControllerOutputs {
         let work = &mut self.work;
-        let assembly = Assembly {
+        let mut assembly = Assembly {
             robot: &self.model.robot,
             limits: &self.model.limits,
             dynamics: &work.frame.dynamics,
@@ -357,9 +357,10 @@ impl Controller {
                 map: &work.frame.dynamics.map,
             },
             inputs,
+            jerk: *self.model.limits.jerk_bound(),
         };
-        assembly.assemble(&mut work.problem, &mut work.qp);
-        let decision = assembly.decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
+        let decision =
+            assembly.assemble_and_decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
         self.last_attempt = Some((decision.attempt, decision.brake));
         let critical = work.search.critical().map(|pair| (pair, &assembly.sources));
         report(&decision, &inputs.u_ref, self.model.robot.dof(), critical)

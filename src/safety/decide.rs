@@ -62,7 +62,7 @@ impl Decision {
 impl Assembly<'_> {
     /// The first attempt of [`ATTEMPTS`] that answers `problem`; `record` says how its QP was
     /// solved.
-    pub fn decide(
+    pub(super) fn decide(
         &self,
         problem: &mut Problem,
         qp: &mut SafeControlQp,

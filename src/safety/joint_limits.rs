@@ -18,6 +18,9 @@ use super::ControllerError;
 /// Largest share of a torque robot's speed limit that the drift margin of a long sample
 /// takes off it.
 const MAX_SPEED_MARGIN: f64 = 0.5;
+/// Share of a speed limit below which the drift of a held torque over a sample is left to the
+/// characterised bound (the margin it costs is negligible).
+const NEGLIGIBLE_DRIFT: f64 = 1e-3;
 
 /// Every joint's limits and the deceleration it can always produce, fixed per robot.
 #[derive(Clone, Debug)]
@@ -61,17 +64,35 @@ impl JointLimits {
         })
     }
 
-    /// Joint `j`'s range for the viability rows of a torque robot over a sample `dt`: the
+    /// The characterised bound on how fast each joint's acceleration drifts under a held
+    /// torque (rad/s^3), for every state; zero for acceleration input.
+    pub fn jerk_bound(&self) -> &JointVector {
+        &self.jerk
+    }
+
+    /// Whether that bound moves a speed limit by more than [`NEGLIGIBLE_DRIFT`] of it over a
+    /// sample of `dt` (s): then a step measures the drift of its own input instead.
+    pub fn drift_matters(&self, dt: f64) -> bool {
+        (0..self.dof)
+            .any(|j| 0.5 * self.jerk[j] * dt * dt > NEGLIGIBLE_DRIFT * self.ranges[j].dq_max)
+    }
+
+    /// Joint `j`'s range, the joint's limits.
+    pub(super) fn range(&self, j: usize) -> &JointRange {
+        &self.ranges[j]
+    }
+
+    /// Joint `j`'s range for the viability rows of a torque robot over a sample `dt`, its
+    /// acceleration drifting at most at `jerk` (rad/s^3): the
     /// position and speed limits moved in by how far the plant can end up from the predicted
     /// state. The rows hold the acceleration of the sample's start; under the held torque it
     /// drifts by at most `J t`, so the end of the sample is off by `J dt^3/6` in position and
     /// `J dt^2/2` in speed, which moves `q + S(v)` by at most
     /// `J dt^3/6 + (v_max/D + dt/2) J dt^2/2`. The speed limit moves in by `J dt^2/2`, at most
-    /// by [`MAX_SPEED_MARGIN`] of it (the drift shrinks with the speed, `J` is its bound at
-    /// the speed limit).
-    fn drift_safe_range(&self, j: usize, dt: f64) -> JointRange {
+    /// by [`MAX_SPEED_MARGIN`] of it.
+    pub(super) fn drift_safe_range(&self, j: usize, dt: f64, jerk: f64) -> JointRange {
         let range = self.ranges[j];
-        let (jerk, dt2) = (self.jerk[j], dt * dt);
+        let dt2 = dt * dt;
         let slope = range.dq_max / range.decel + 0.5 * dt;
         let margin = (jerk * dt2 * dt / 6.0 + slope * jerk * dt2 / 2.0)
             .min(0.25 * (range.q_max - range.q_min));
@@ -111,18 +132,19 @@ impl JointLimits {
     }
 
     /// Rows of a torque-driven robot, appended to `rows` after its safety rows: every joint's
-    /// acceleration `A_j u + b_j` within its viable range over the sample `dt`, a return from
+    /// acceleration `A_j u + b_j` within its viable range over the sample `dt` (the range
+    /// moved in for an acceleration drifting at `jerk`, rad/s^3), a return from
     /// past a limit asked at no more than the guaranteed deceleration `D` (so always met).
     pub fn push_rows(
         &self,
-        q: &JointVector,
-        dq: &JointVector,
+        (q, dq): (&JointVector, &JointVector),
         dt: f64,
+        jerk: &JointVector,
         map: &ControlMap,
         rows: &mut RowSet,
     ) {
         for j in 0..self.dof {
-            let range = self.drift_safe_range(j, dt);
+            let range = self.drift_safe_range(j, dt, jerk[j]);
             let (lo, hi) =
                 range.acceleration_range(q[j], dq[j], dt, f64::NEG_INFINITY, f64::INFINITY);
             // Past a limit (a plant that overshot) the return may ask for more than the drive

@@ -65,7 +65,7 @@ fn held_torque_drift_past_the_speed_limit_within_one_long_sample() {
             let ddq = robot.forward_dynamics(&q, &dq, &u).unwrap();
             let (_, dq_end) = held_torque_end(&robot, q, dq, &u, dt);
             for j in 0..2 {
-                let allowed = limits.drift_safe_range(j, dt).dq_max;
+                let allowed = limits.drift_safe_range(j, dt, limits.jerk[j]).dq_max;
                 if (dq[j] + ddq[j] * dt).abs() > allowed {
                     continue;
                 }
@@ -142,7 +142,7 @@ fn the_drift_margin_covers_the_held_torque_plant_of_planar2() {
                 );
                 let slope = range.dq_max / range.decel + 0.5 * dt;
                 let error = (q_end[j] - q_pred).abs() + slope * (dq_end[j] - v_pred).abs();
-                let margin = range.q_max - limits.drift_safe_range(j, dt).q_max;
+                let margin = range.q_max - limits.drift_safe_range(j, dt, limits.jerk[j]).q_max;
                 assert!(
                     error <= margin,
                     "joint {j}, dt {dt}: error {error} > margin {margin}"

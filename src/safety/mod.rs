@@ -13,6 +13,7 @@ mod decide;
 mod distance_rate;
 mod frame;
 mod gradient;
+mod held_torque;
 mod human_history;
 mod index;
 mod io;

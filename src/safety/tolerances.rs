@@ -74,3 +74,12 @@ pub(super) const CRITERION_ROUNDING: (f64, f64) = (1e-9, 1e-12);
 /// Relative size of the determinant of the sliding-rate system below which two capsule axes
 /// count as parallel (their closest points are then not unique and do not slide).
 pub(super) const PARALLEL_AXES: f64 = 1e-12;
+
+/// Rounding allowed (rad, rad/s) when the start of a sample under a held torque is checked for
+/// viability (a start past it is not held to a viable end).
+pub(super) const HELD_TORQUE_SLACK: f64 = 1e-9;
+
+/// How far inside its limits (rad, rad/s) the end of a sample under a held torque, integrated
+/// on the robot's dynamics, must be for the answer to stand: a plant integrating otherwise
+/// differs by rounding.
+pub(super) const HELD_TORQUE_MARGIN: f64 = 1e-9;
