@@ -454,12 +454,13 @@ fn summary_row(robot: &str, family: &str, reports: &[&RunReport]) -> String {
         .count();
     let failed = reports.iter().filter(|r| !r.passed()).count();
     format!(
-        "| {robot} | {family} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {min_d:+.3} | {worst_resume:.2} | {not_resumed} | {failed} |",
+        "| {robot} | {family} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {min_d:+.3} | {worst_resume:.2} | {not_resumed} | {failed} |",
         reports.len(),
         sum(|r| r.steps),
         sum(|r| r.below_dmin),
         sum(|r| r.closing),
         sum(|r| r.closing_on_entry),
+        sum(|r| r.closing_unavoidable),
         sum(|r| r.position_excursions),
         sum(|r| r.speed_excursions),
         sum(|r| r.non_finite),
@@ -468,7 +469,7 @@ fn summary_row(robot: &str, family: &str, reports: &[&RunReport]) -> String {
     )
 }
 
-const TABLE_HEADER: &str = "| robot | family | runs | steps | steps < dmin | robot closing | closing on entry (exempt) | q beyond limit | dq beyond limit | NaN | status 4 | status 3 | min d (m) | worst resume (s) | not resumed | failed runs |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
+const TABLE_HEADER: &str = "| robot | family | runs | steps | steps < dmin | robot closing | closing on entry (exempt) | closing, no input avoids it (exempt) | q beyond limit | dq beyond limit | NaN | status 4 | status 3 | min d (m) | worst resume (s) | not resumed | failed runs |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|";
 
 /// Run every family for one robot at its own sample time, print the table and the failing
 /// runs, assert all passed.

@@ -84,8 +84,12 @@ fn planar2_at_long_samples_kept_only_half_its_speed_limit() {
                 let range = limits.range(j);
                 inputs.q[j] = rng.uniform(range.q_min + 0.5, range.q_max - 0.5);
                 inputs.dq[j] = rng.uniform(-range.dq_max, range.dq_max);
-                inputs.u_ref[j] =
-                    robot.u_max()[j] * if rng.next_u64() % 2 == 0 { 1.0 } else { -1.0 };
+                inputs.u_ref[j] = robot.u_max()[j]
+                    * if rng.next_u64().is_multiple_of(2) {
+                        1.0
+                    } else {
+                        -1.0
+                    };
             }
             if !(0..2).all(|j| {
                 limits

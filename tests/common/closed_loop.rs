@@ -1,7 +1,12 @@
 //! Closed loop of the shipped FMU models (SafetyController, ArmPlant, Baseline) driven through
 //! their Rust API, against an analytic human, with an independent referee: every distance is
 //! recomputed with parry3d-f64 from the plant state and the human capsules, never taken from
-//! the controller's `d` output.
+//! the controller's `d` output. `CLOSED_LOOP_LOG=1` prints, per step below dmin, every pair
+//! below it with its distance and the robot's closing speed, and for a closing step the least
+//! closing any input could have had.
+
+#[path = "avoidable.rs"]
+mod avoidable;
 
 use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
@@ -431,6 +436,10 @@ pub struct RunReport {
     /// capsule's axis (the pair's direction flipped), with the robot closing (the braking
     /// transient).
     pub closing_on_entry: usize,
+    /// Steps that would count in `closing` but where no input within the robot's bounds and
+    /// speed limits would have kept every pair below dmin from closing faster than the limit
+    /// ([`avoidable::least_worst_closing`], in hindsight): the arm was braking at its limits.
+    pub closing_unavoidable: usize,
     /// Largest closing speed (m/s) counted in `closing`.
     pub worst_closing_speed: f64,
     /// Steps with a joint position beyond its limit.
@@ -682,12 +691,14 @@ struct Loop {
 }
 
 impl Loop {
-    fn new(subject: &Subject, q0: &JointVector, dt: f64) -> Self {
+    /// The models of `subject` from `q0`, the controller told its `dt` and the communication
+    /// step of `sampling`, as an importer that knows its step tells it.
+    fn new(subject: &Subject, q0: &JointVector, sampling: Sampling) -> Self {
         let name = subject.name();
         let n = subject.robot.dof();
         let mut controller = Wired::build(ModelKind::SafetyController, name);
-        let dt_vr = [controller.vr("dt")];
-        controller.set(&dt_vr, &[dt], Phase::Instantiated);
+        let timing = [controller.vr("dt"), controller.vr("communication_step")];
+        controller.set(&timing, &[sampling.dt, sampling.step], Phase::Instantiated);
         let mut plant = Wired::build(ModelKind::ArmPlant, name);
         let baseline = Wired::build(ModelKind::Baseline, name);
         let q0_vrs = plant.vrs("q0", n);
@@ -769,7 +780,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
     let robot = &subject.robot;
     let n = robot.dof();
     let dt = sampling.step;
-    let mut wired = Loop::new(subject, &scenario.q0, sampling.dt);
+    let mut wired = Loop::new(subject, &scenario.q0, sampling);
     let steps = (scenario.duration() / dt).ceil() as usize;
     let human_dmin: Vec<f64> = subject
         .human
@@ -787,6 +798,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
     let mut normals_before = vec![None; robot.capsule_count() * h_count];
     let mut records = Vec::with_capacity(steps);
     let mut goals_at_leave: Option<i32> = None;
+    let mut previous: Option<avoidable::SampleStart> = None;
     for k in 0..steps {
         let t = k as f64 * dt;
         let (q, dq) = plant_state(&mut wired, n);
@@ -809,6 +821,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
             let ahead = pair_distances(&robot_capsules(robot, &(q + dq * RATE_STEP)), &human);
             let behind = pair_distances(&robot_capsules(robot, &(q - dq * RATE_STEP)), &human);
             let (mut closing, mut on_entry) = (0.0f64, 0.0f64);
+            let below_pairs: Vec<usize> = (0..d.len()).filter(|&p| below[p]).collect();
             for p in (0..d.len()).filter(|&p| below[p]) {
                 let speed = -(ahead[p] - behind[p]) / (2.0 * RATE_STEP);
                 // A pair that was below dmin and whose direction did not flip: the braking
@@ -819,6 +832,35 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
                 } else {
                     on_entry = on_entry.max(speed);
                 }
+            }
+            let unavoidable = closing > CLOSING_SPEED_LIMIT
+                && previous.as_ref().is_some_and(|start| {
+                    let gradients = distance_gradients(robot, &q, &human, &below_pairs);
+                    let least = avoidable::least_worst_closing(robot, start, &gradients);
+                    if std::env::var_os("CLOSED_LOOP_LOG").is_some() {
+                        println!("  closing {closing:.3} at t {t:.3}: least worst closing {least:?}, status {status}");
+                    }
+                    least.is_some_and(|least| least > CLOSING_SPEED_LIMIT)
+                });
+            if unavoidable {
+                report.closing_unavoidable += 1;
+                closing = 0.0;
+            }
+            if std::env::var_os("CLOSED_LOOP_LOG").is_some() {
+                let pairs: Vec<String> = (0..d.len())
+                    .filter(|&p| below[p])
+                    .map(|p| {
+                        let speed = -(ahead[p] - behind[p]) / (2.0 * RATE_STEP);
+                        format!(
+                            "{}x{} d {:.3} v {:+.3}",
+                            p / h_count,
+                            p % h_count,
+                            d[p],
+                            speed
+                        )
+                    })
+                    .collect();
+                println!("t {t:.3} status {status} {}", pairs.join(" | "));
             }
             if closing > CLOSING_SPEED_LIMIT {
                 report.closing += 1;
@@ -835,6 +877,7 @@ pub fn run_sampled(subject: &Subject, scenario: &Scenario, sampling: Sampling) -
         report.no_feasible += usize::from(status == 3);
         let task_ok = task_ok(&mut wired, robot, scenario, &q, t, &mut goals_at_leave);
         records.push(StepRecord { status, task_ok });
+        previous = Some(avoidable::SampleStart { q, dq, dt });
         wired
             .plant
             .set(&wired.plant_u.clone(), &u.as_slice()[..n], Phase::Running);
@@ -893,6 +936,27 @@ impl OutputTrace {
             .expect("trace file opens");
         file.write_all(line.as_bytes()).expect("trace written");
     }
+}
+
+/// The gradient over `q` of the distance of each pair in `pairs` (central differences of
+/// the referee's distances), the human held.
+fn distance_gradients(
+    robot: &Robot,
+    q: &JointVector,
+    human: &[([f64; 3], [f64; 3], f64)],
+    pairs: &[usize],
+) -> Vec<JointVector> {
+    let mut gradients = vec![JointVector::zeros(); pairs.len()];
+    for j in 0..robot.dof() {
+        let mut step = JointVector::zeros();
+        step[j] = RATE_STEP;
+        let ahead = pair_distances(&robot_capsules(robot, &(q + step)), human);
+        let behind = pair_distances(&robot_capsules(robot, &(q - step)), human);
+        for (g, &p) in gradients.iter_mut().zip(pairs) {
+            g[j] = (ahead[p] - behind[p]) / (2.0 * RATE_STEP);
+        }
+    }
+    gradients
 }
 
 /// Baseline output (or the test's own PD) for the current state.
