@@ -650,3 +650,28 @@ fn no_approach_rows_of_several_capsules_contradicted_each_other_at_short_samples
         families_at(&Subject::planar2(), &[retreat, stands_still], 0.002, 4),
     ]);
 }
+
+/// The report of the m16ib orbit of `family_scenarios` whose label starts with `label`,
+/// sampled by `sampling`.
+fn m16ib_orbit(label: &str, sampling: Sampling) -> RunReport {
+    let subject = Subject::m16ib();
+    let scenario = family_scenarios(&subject, 0, 8)
+        .into_iter()
+        .find(|s| s.label.starts_with(label))
+        .expect("the orbit of the sweep");
+    closed_loop::run_sampled(&subject, &scenario, sampling)
+}
+
+/// Regression (issue 23, the sweep's fast m16ib orbit at 5 ms): in the safe stop, the braking
+/// reference the no-approach rows were loosened for was the best of three fixed brakes, and
+/// it closed on the wrist's pair at up to 0.13 m/s on 13 steps where another braking input
+/// would have kept every pair below dmin from closing. The reference is now the braking input
+/// that closes least on all of them at once; what is left is within a few cm/s of the limit.
+#[test]
+fn the_braking_reference_closed_on_a_pair_that_another_brake_keeps() {
+    let report = m16ib_orbit("rate -1.17", Sampling::every(0.005));
+    assert!(
+        report.closing <= 1 && report.worst_closing_speed < 0.06,
+        "{report:?}"
+    );
+}

@@ -18,6 +18,7 @@ mod human_history;
 mod index;
 mod io;
 mod joint_limits;
+mod least_closing;
 mod memory;
 mod no_approach;
 mod pair_search;

@@ -1,0 +1,94 @@
+//! The braking input that closes least on the pairs of the no-approach rows: where no input
+//! keeps every row, the rows are loosened for a braking reference, and one that merely beats
+//! a few fixed candidates can still close on a pair while another input keeps them all but a
+//! little. Bisection on a common loosening `t` (m/s) of every no-approach row: the least `t`
+//! for which some braking input keeps `a^T u <= b + t` on all of them.
+
+use crate::robot::{InputKind, JointVector, MAX_DOF};
+
+use super::assemble::{Assembly, Problem};
+use super::control_map::InputBox;
+use super::qp::{LinearConstraint, QpProblem, SafeControlQp, MAX_QP_ROWS};
+use super::relaxation::answer_keeps;
+use super::row_set::RowKind;
+
+/// Bisection steps on the loosening: its resolution is the starting excess over `2^STEPS`.
+const BISECTION_STEPS: usize = 8;
+
+impl Assembly<'_> {
+    /// For an acceleration robot, a braking input (no joint sped up, within the box) whose
+    /// largest no-approach excess is below `excess(start)`, nearest `start` at the least
+    /// common loosening that bisection finds; `None` when none is better.
+    pub(super) fn least_closing_brake(
+        &self,
+        problem: &Problem,
+        start: &JointVector,
+        qp: &mut SafeControlQp,
+    ) -> Option<JointVector> {
+        if self.robot.input_kind() != InputKind::Acceleration {
+            return None;
+        }
+        let rows = problem.rows.rows_of(RowKind::NoApproach);
+        let start_excess = problem.rows.worst_no_approach_excess(start);
+        if rows.is_empty()
+            || rows.len() > MAX_QP_ROWS
+            || start_excess.is_nan()
+            || start_excess <= 0.0
+        {
+            return None;
+        }
+        let bounds = self.braking_box(problem);
+        let mut loosened = [LinearConstraint {
+            a: JointVector::zeros(),
+            b: 0.0,
+        }; MAX_QP_ROWS];
+        let mut solve = |t: f64| {
+            for (slot, row) in loosened.iter_mut().zip(rows) {
+                *slot = LinearConstraint {
+                    b: row.b + t,
+                    ..*row
+                };
+            }
+            let rows = &loosened[..rows.len()];
+            let problem = QpProblem {
+                weight: &self.dynamics.map.a,
+                u_ref: start,
+                rows,
+                lo: &bounds.lo,
+                hi: &bounds.hi,
+            };
+            qp.solve_control(&problem)
+                .ok()
+                .map(|solution| solution.u)
+                .filter(|u| answer_keeps(u, rows, &bounds))
+        };
+        let (mut t_lo, mut t_hi) = (0.0, start_excess);
+        let mut best = solve(0.0);
+        if best.is_none() {
+            for _ in 0..BISECTION_STEPS {
+                let t = 0.5 * (t_lo + t_hi);
+                match solve(t) {
+                    Some(u) => (best, t_hi) = (Some(u), t),
+                    None => t_lo = t,
+                }
+            }
+        }
+        best.filter(|u| problem.rows.worst_no_approach_excess(u) < start_excess)
+    }
+
+    /// The box of braking inputs: within the problem's box, and no joint sped up over the
+    /// sample (`|dq + dt u| <= |dq|`), where the box allows it.
+    fn braking_box(&self, problem: &Problem) -> InputBox {
+        let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
+        let (mut lo, mut hi) = (problem.bounds.lo, problem.bounds.hi);
+        for j in 0..self.robot.dof().min(MAX_DOF) {
+            let v = dq[j];
+            let (b_lo, b_hi) = ((-v.abs() - v) / dt, (v.abs() - v) / dt);
+            let (new_lo, new_hi) = (lo[j].max(b_lo), hi[j].min(b_hi));
+            if new_lo <= new_hi {
+                (lo[j], hi[j]) = (new_lo, new_hi);
+            }
+        }
+        InputBox { lo, hi }
+    }
+}
