@@ -3,7 +3,9 @@
 //! (an interior-point solver, independent of the controller's dual active set).
 //!
 //! In hindsight, with the human where it turned out to be: the sample's input `u` (held from
-//! the previous state) gives the speed `dq' = dq + dt q''(u)`, within the speed limits; each
+//! the previous state) gives the speed `dq' = dq + dt q''(u)`, within the speed limits (and,
+//! for an acceleration robot, a speed from which each joint can still stop before its position
+//! limits braking at its full input bound); each
 //! pair's robot closing speed is `-g . dq'` with `g` the gradient of its distance over `q` at
 //! the new state (finite differences of the referee's own distances). When even the best
 //! input closes some pair faster than the referee's limit, the approach is outside the
@@ -70,7 +72,49 @@ pub fn least_worst_closing(
             rows.push((speed, dq_max[j] - sign * next_free[j]));
         }
     }
+    if robot.input_kind() == InputKind::Acceleration {
+        for j in 0..n {
+            rows.extend(viable_speed_rows(robot, start, j));
+        }
+    }
     solve_lp(n + 1, &rows)
+}
+
+/// For an acceleration robot, joint `j`'s next speed `v' = dq + dt u` bounded so that it can
+/// still stop before its position limits braking at its full input bound `D = u_max`
+/// (Del Prete 2018, discrete time): `q' + S(v') <= q_max` with `S(v) = v^2/(2D) + v dt/2` and
+/// `q' = q + dt (v + v')/2`, i.e. `v' <= 2 D c / (D dt + sqrt(D^2 dt^2 + 2 D c))` with
+/// `c = q_max - q - v dt/2` (mirrored for `q_min`). Left out where the joint is already past
+/// that (`c < 0`): the referee then asks nothing of it.
+fn viable_speed_rows(robot: &Robot, start: &SampleStart, j: usize) -> Vec<(Vec<f64>, f64)> {
+    let n = robot.dof();
+    let (q, v, dt) = (start.q[j], start.dq[j], start.dt);
+    let decel = robot.u_max()[j];
+    let highest = |room: f64| {
+        let c = room - 0.5 * v * dt;
+        (c >= 0.0).then(|| {
+            let d_dt = decel * dt;
+            2.0 * decel * c / (d_dt + (d_dt * d_dt + 2.0 * decel * c).sqrt())
+        })
+    };
+    let mut rows = Vec::new();
+    let mut unit = |sign: f64, bound: f64| {
+        let mut row = vec![0.0; n + 1];
+        row[j] = sign * dt;
+        rows.push((row, bound));
+    };
+    // dq + dt u <= x_hi, and -(dq + dt u) <= x for the mirrored limit.
+    if let Some(x_hi) = highest(robot.q_max()[j] - q) {
+        unit(1.0, x_hi - v);
+    }
+    let mirrored_room = q - robot.q_min()[j];
+    let c = mirrored_room + 0.5 * v * dt;
+    if c >= 0.0 {
+        let d_dt = decel * dt;
+        let x = 2.0 * decel * c / (d_dt + (d_dt * d_dt + 2.0 * decel * c).sqrt());
+        unit(-1.0, x + v);
+    }
+    rows
 }
 
 /// `min s` (the last variable) subject to `rows` (`g . x <= h`).
