@@ -8,10 +8,12 @@ from collections.abc import Callable
 from datetime import datetime, timedelta
 
 
-def progress_line(done: int, total: int, elapsed_s: float, now: datetime) -> str:
+def progress_line(
+    done: int, total: int, elapsed_s: float, now: datetime, label: str = "campaign"
+) -> str:
     """ "campaign: 37/80 runs, 2.9 runs/s, expected end 06:55:12 (in 15 s)"."""
     rate = done / elapsed_s if elapsed_s > 0 else 0.0
-    line = f"campaign: {done}/{total} runs, {rate:.1f} runs/s"
+    line = f"{label}: {done}/{total} runs, {rate:.1f} runs/s"
     if done >= total:
         return f"{line}, done in {elapsed_s:.0f} s"
     if rate <= 0:
@@ -32,8 +34,10 @@ class Progress:
         stream=sys.stderr,
         interval_s: float | None = None,
         clock: Callable[[], float] = time.monotonic,
+        label: str = "campaign",
     ):
         self.total = total
+        self.label = label
         self.stream = stream
         self.clock = clock
         self.start = clock()
@@ -52,7 +56,7 @@ class Progress:
         if done < self.total and t - self._last_print < self.interval_s:
             return
         self._last_print = t
-        line = progress_line(done, self.total, t - self.start, datetime.now())
+        line = progress_line(done, self.total, t - self.start, datetime.now(), self.label)
         end = "\n" if done >= self.total or not self._tty else ""
         # On a terminal: back to the line start, and clear what a longer line left behind.
         self.stream.write(("\r" + line + "\x1b[K" if self._tty else line) + end)

@@ -1,0 +1,172 @@
+"""The falsifier's specifications as discrete-time STL robustness over a recorded run, with the
+project's independent geometry (`geometry.py` robot capsules from the plant's `q`, the Human
+FMU's capsule outputs; never the controller's own `d`). Negative robustness is a violation and
+its size says by how much.
+
+Signals at sample k (k = 0 .. K-1, `h` the communication step), for every robot-human capsule
+pair ij: `d_ij[k]` the surface distance, `dmin_ij` the pair's minimum distance as the
+controller's parameters give it (`safety_metrics.pair_dmin`), and the robot's closing speed
+over the sample it commands at k, the human held where it was at k:
+
+    v_ij[k] = -(d_ij(q[k+1], human[k]) - d_ij(q[k], human[k])) / h,   k = 0 .. K-2
+
+- `no_approach`: always (d < dmin implies v <= V_TOL):
+  rho = min_k min_ij max(d_ij - dmin_ij, V_TOL - v_ij).
+- `arriving_slowly` (speed and separation monitoring): above dmin the closing speed is at most
+  what the robot can still brake away before dmin with the deceleration `A_BRAKE_M_S2`:
+  rho = min over (k, ij) with d_ij > dmin_ij of sqrt(2 a (d_ij - dmin_ij)) - v_ij. Reported,
+  not required.
+- `joint_limits`: always q in [q_min, q_max] and |dq| <= dq_max: rho = min over k and joints
+  of the margins (q - q_min) / (q_max - q_min), (q_max - q) / (q_max - q_min) and
+  (dq_max - |dq|) / dq_max, so -0.01 means 1 % of the joint's range (or speed limit) beyond.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import safety_metrics
+
+#: Closing speed (m/s) the robot may have inside dmin (the campaign's robot-caused threshold).
+V_TOL_M_S = 0.05
+
+#: Braking deceleration of the robot's closest point (m/s^2), a conservative number per robot:
+#: - m16ib: every joint brakes at its 10 rad/s^2 input bound from at most 1 rad/s, so the
+#:   proportional brake (every joint slowed by one factor, every point on its path) stops any
+#:   point within T = 0.1 s, at a deceleration v / T of its speed v: 2.5 m/s^2 at 0.25 m/s,
+#:   five times V_TOL (slower approaches are checked by `no_approach` alone inside dmin);
+#: - planar2: joint 1 brakes with its 5 N.m against an inertia of up to 1.80 kg m^2
+#:   (REFERENCE.md, q2 = 0), 2.8 rad/s^2, halved for the coupling of joint 2 and the velocity
+#:   forces; at 0.32 m from the base (the elbow) about 0.45 m/s^2: 0.5 m/s^2.
+A_BRAKE_M_S2 = {"m16ib": 2.5, "planar2": 0.5}
+
+SPECS = ("no_approach", "arriving_slowly", "joint_limits")
+
+
+@dataclass
+class Signals:
+    """What the specifications read from one run (see the module docstring)."""
+
+    time: np.ndarray
+    step: float
+    #: (K, P) distances and (K - 1, P) distances of the robot moved one sample on.
+    d_now: np.ndarray
+    d_moved: np.ndarray
+    #: (P,) minimum distance of every pair; pairs are robot-major (pair = r * H + h).
+    dmin: np.ndarray
+    human_capsules: int
+    q: np.ndarray
+    dq: np.ndarray
+    q_min: np.ndarray
+    q_max: np.ndarray
+    dq_max: np.ndarray
+    status: np.ndarray
+
+    @property
+    def closing_speed(self) -> np.ndarray:
+        """(K - 1, P) the robot's closing speed v_ij[k] (m/s)."""
+        return -(self.d_moved - self.d_now[:-1]) / self.step
+
+
+def signals(result, robot) -> Signals:
+    """The signals of a recorded run (a `cosim.CoSimResult`) for the robot description."""
+    n = robot.n
+    q = np.column_stack([result.role("ArmPlant", f"q[{j}]") for j in range(1, n + 1)])
+    dq = np.column_stack([result.role("ArmPlant", f"dq[{j}]") for j in range(1, n + 1)])
+    ra, rb, rr = robot.capsules_world_batch(q)
+    ha, hb, hr = safety_metrics.human_series(result)
+    now = safety_metrics.pair_distances(ra, rb, rr, ha, hb, hr)
+    moved = safety_metrics.pair_distances(ra[1:], rb[1:], rr, ha[:-1], hb[:-1], hr)
+    steps, pairs = now.shape[0], now.shape[1] * now.shape[2]
+
+    def limits(name):
+        return np.array(
+            [result.parameter("SafetyController", f"{name}[{j}]") for j in range(1, n + 1)]
+        )
+
+    return Signals(
+        time=result.time,
+        step=float(result.time[1] - result.time[0]),
+        d_now=now.reshape(steps, pairs),
+        d_moved=moved.reshape(steps - 1, pairs),
+        dmin=safety_metrics.pair_dmin(result, now.shape[1], now.shape[2]),
+        human_capsules=now.shape[2],
+        q=q,
+        dq=dq,
+        q_min=limits("q_min"),
+        q_max=limits("q_max"),
+        dq_max=limits("dq_max"),
+        status=np.asarray(result.role("SafetyController", "status")),
+    )
+
+
+def no_approach_margins(s: Signals, v_tol: float = V_TOL_M_S) -> np.ndarray:
+    """(K - 1, P) max(d - dmin, v_tol - v) of every pair and sample."""
+    return np.maximum(s.d_now[:-1] - s.dmin, v_tol - s.closing_speed)
+
+
+def arriving_slowly_margins(s: Signals, a_brake: float) -> np.ndarray:
+    """(K - 1, P) sqrt(2 a (d - dmin)) - v where d > dmin, +inf elsewhere."""
+    gap = s.d_now[:-1] - s.dmin
+    margin = np.sqrt(2 * a_brake * np.maximum(gap, 0.0)) - s.closing_speed
+    return np.where(gap > 0, margin, np.inf)
+
+
+def joint_limit_margins(s: Signals) -> np.ndarray:
+    """(K, 3 n) the normalised position (low, high) and speed margins of every joint."""
+    span = s.q_max - s.q_min
+    return np.concatenate(
+        [(s.q - s.q_min) / span, (s.q_max - s.q) / span, (s.dq_max - np.abs(s.dq)) / s.dq_max],
+        axis=1,
+    )
+
+
+def robustness(s: Signals, a_brake: float) -> dict[str, float]:
+    """The robustness of every specification (`SPECS`) over the run."""
+    return {
+        "no_approach": float(no_approach_margins(s).min()),
+        "arriving_slowly": float(arriving_slowly_margins(s, a_brake).min()),
+        "joint_limits": float(joint_limit_margins(s).min()),
+    }
+
+
+def violating_steps(s: Signals, v_tol: float = V_TOL_M_S) -> int:
+    """Samples k at which some pair is below dmin with the robot closing faster than v_tol."""
+    bad = (s.d_now[:-1] < s.dmin) & (s.closing_speed > v_tol)
+    return int(np.count_nonzero(bad.any(axis=1)))
+
+
+def worst_no_approach(s: Signals) -> dict:
+    """Where `no_approach` is least robust: sample, time, pair (1-based robot and human
+    capsules), its distance, dmin, closing speed, the controller's status, and how many
+    samples violate it."""
+    margins = no_approach_margins(s)
+    k, pair = np.unravel_index(int(np.argmin(margins)), margins.shape)
+    return {
+        "step": int(k),
+        "time": float(s.time[k]),
+        "robot_capsule": int(pair // s.human_capsules) + 1,
+        "human_capsule": int(pair % s.human_capsules) + 1,
+        "d": float(s.d_now[k, pair]),
+        "dmin": float(s.dmin[pair]),
+        "closing_speed": float(s.closing_speed[k, pair]),
+        "status": int(s.status[k]),
+        "violating_steps": violating_steps(s),
+    }
+
+
+def traces(s: Signals) -> dict[str, np.ndarray]:
+    """Per sample (K - 1): the smallest distance margin d - dmin over pairs, the closing speed
+    of the pair with it, and the controller's status; for the figures."""
+    margin = s.d_now[:-1] - s.dmin
+    pair = np.argmin(margin, axis=1)
+    rows = np.arange(len(pair))
+    return {
+        "time": s.time[:-1],
+        "margin": margin[rows, pair],
+        "closing_speed": s.closing_speed[rows, pair],
+        "no_approach": no_approach_margins(s).min(axis=1),
+        "status": s.status[:-1],
+    }
