@@ -34,8 +34,9 @@ class Task:
     index: int = 0
 
 
-def simulate(robot: str, dt: float, replay: Path, duration: float, fmu_dir):
-    """The robot's case study with the human replaying `replay`, at controller `dt`."""
+def simulate(robot: str, dt: float, replay: Path, duration: float, fmu_dir, bypass=False):
+    """The robot's case study with the human replaying `replay`, at controller `dt` (with
+    `bypass`, the controller is evaluated but out of the loop)."""
     case = cases.CASES[CASE_OF[robot]]
     parameters = {
         cases.HUMAN: {"scenario": REPLAY, "replay_file": str(replay)},
@@ -44,22 +45,23 @@ def simulate(robot: str, dt: float, replay: Path, duration: float, fmu_dir):
     return cases.run_case(
         case,
         fmu_dir,
+        bypass=bypass,
         duration=duration,
         parameters=parameters,
         system=cases.case_system(case),
     )
 
 
-def run_task(task: Task, fmu_dir, keep_signals: bool = False) -> dict:
+def run_task(task: Task, fmu_dir, keep_signals: bool = False, bypass: bool = False) -> dict:
     """Simulate one task; its robustness values and the worst `no_approach` sample (and the
-    `stl.Signals` under "signals" when `keep_signals`)."""
+    `stl.Signals` under "signals" when `keep_signals`; `bypass` for tests)."""
     start = time.perf_counter()
     arena = families.arena(task.robot, str(fmu_dir))
     params, samples = families.trajectory(task.family, arena, task.u)
     duration = float(samples[0][-1])
     with tempfile.TemporaryDirectory(prefix="corobot_replay_") as folder:
         replay = families.write_replay(Path(folder) / "replay.csv", samples)
-        result = simulate(task.robot, task.dt, replay, duration, fmu_dir)
+        result = simulate(task.robot, task.dt, replay, duration, fmu_dir, bypass)
     signals = stl.signals(result, controller_robot(str(fmu_dir), task.robot))
     out = {
         "robot": task.robot,
