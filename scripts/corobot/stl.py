@@ -138,12 +138,24 @@ def violating_steps(s: Signals, v_tol: float = V_TOL_M_S) -> int:
     return int(np.count_nonzero(bad.any(axis=1)))
 
 
+def samples_inside(s: Signals, k: int, pair: int) -> int:
+    """How many samples up to k the pair has been below its dmin without a break (1: k is the
+    first sample of an entry; 0: not below dmin at k)."""
+    below = s.d_now[: k + 1, pair] < s.dmin[pair]
+    outside = np.flatnonzero(~below)
+    return int(k + 1 - (outside[-1] + 1 if len(outside) else 0))
+
+
 def worst_no_approach(s: Signals) -> dict:
     """Where `no_approach` is least robust: sample, time, pair (1-based robot and human
-    capsules), its distance, dmin, closing speed, the controller's status, and how many
-    samples violate it."""
+    capsules), its distance, dmin, closing speed, the controller's status, how long the pair
+    has been inside dmin there, and how many samples violate it (all of them, and those that
+    are not the first sample of an entry into dmin: the one-sample braking transient)."""
     margins = no_approach_margins(s)
     k, pair = np.unravel_index(int(np.argmin(margins)), margins.shape)
+    after_entry = safety_metrics.robot_caused_steps(
+        s.d_now, s.d_moved, s.dmin, s.step, speed=V_TOL_M_S
+    )
     return {
         "step": int(k),
         "time": float(s.time[k]),
@@ -153,7 +165,9 @@ def worst_no_approach(s: Signals) -> dict:
         "dmin": float(s.dmin[pair]),
         "closing_speed": float(s.closing_speed[k, pair]),
         "status": int(s.status[k]),
+        "samples_inside": samples_inside(s, int(k), int(pair)),
         "violating_steps": violating_steps(s),
+        "violating_after_entry": after_entry,
     }
 
 

@@ -133,24 +133,27 @@ def test_robustness_equals_rtamt_on_recorded_runs():
 # ---------------------------------------------------------------- sign against a brute force
 
 
-def brute_force_violations(robot_name: str, s: stl.Signals, result_u) -> int:
+def brute_force_violations(robot_name: str, s: stl.Signals, result_u) -> tuple[int, int]:
     """Samples with some pair below dmin and the robot closing faster than V_TOL, from scalar
-    capsule distances of the recorded postures and the Human FMU's capsules (one at a time)."""
+    capsule distances of the recorded postures and the Human FMU's capsules (one at a time):
+    all of them, and those where that pair was below dmin at the sample before too."""
     robot = geometry.load_robot(fmu_path(f"SafetyController_{robot_name}"))
     humans, radii = result_u
-    count = 0
+    count, after_entry, was_below = 0, 0, set()
     for k in range(len(s.q) - 1):
         now, moved = robot.capsules_world(s.q[k]), robot.capsules_world(s.q[k + 1])
-        bad = False
+        bad, bad_after, below = False, False, set()
         for i, (rc, rm) in enumerate(zip(now, moved, strict=True)):
             for j, (a, b) in enumerate(humans[k]):
                 human = geometry.Capsule(a, b, radii[j])
                 d = geometry.capsule_distance(rc, human)
                 v = -(geometry.capsule_distance(rm, human) - d) / s.step
-                dmin = s.dmin[i * len(radii) + j]
-                bad |= d < dmin and v > stl.V_TOL_M_S
-        count += bad
-    return count
+                if d < s.dmin[i * len(radii) + j]:
+                    below.add((i, j))
+                    bad |= v > stl.V_TOL_M_S
+                    bad_after |= v > stl.V_TOL_M_S and (i, j) in was_below
+        count, after_entry, was_below = count + bad, after_entry + bad_after, below
+    return count, after_entry
 
 
 def test_robustness_sign_matches_a_brute_force_count():
@@ -168,9 +171,10 @@ def test_robustness_sign_matches_a_brute_force_count():
         # The motion starts clear of the robot: no pair within its dmin at the first sample.
         assert np.all(s.d_now[0] > s.dmin)
         humans, radii = human_capsules_of(task)
-        count = brute_force_violations(robot, s, (humans, radii))
+        count, after_entry = brute_force_violations(robot, s, (humans, radii))
         assert (run["no_approach"] < 0) == (count > 0), (robot, family, count)
         assert run["worst"]["violating_steps"] == count
+        assert run["worst"]["violating_after_entry"] == after_entry
         seen.add(bool(count > 0))
     assert seen == {True, False}, "the cases must include a violating and a clean run"
 
