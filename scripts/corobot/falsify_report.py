@@ -27,7 +27,7 @@ TABLE_COLUMNS = [
         "{}",
         cma_violations="CMA-ES violating",
         random_violations="random violating",
-        after_entry="violating after entry",
+        beyond="violating beyond braking",
         cma_sims="CMA-ES sims",
         random_sims="random sims",
         cma_restarts="CMA-ES restarts",
@@ -78,7 +78,7 @@ def summary_rows(results: list[dict], searches: dict) -> list[dict]:
                 "random_best": best["random"],
                 "cma_violations": len(violations(cma)),
                 "random_violations": len(violations(rnd)),
-                "after_entry": sum(r["worst"]["violating_after_entry"] > 0 for r in both),
+                "beyond": sum(r["worst"]["violating_beyond_braking"] > 0 for r in both),
                 "cma_sims": len(cma),
                 "random_sims": len(rnd),
                 "cma_restarts": cma_search.restarts if cma_search is not None else None,
@@ -104,7 +104,8 @@ def worst_line(w: dict) -> str:
         f"{w['human_capsule']}: d = {w['d']:.3f} m (dmin {w['dmin']:.2f}), robot closing at "
         f"{w['closing_speed']:.3f} m/s, status {w['status']} ({STATUS.get(w['status'], '?')}), "
         f"sample {w['samples_inside']} inside dmin; {w['violating_steps']} violating samples, "
-        f"{w['violating_after_entry']} after the first of an entry"
+        f"{w['violating_after_entry']} after the first of an entry, "
+        f"{w['violating_beyond_braking']} beyond braking"
     )
 
 
@@ -116,8 +117,9 @@ def write_tables(rows: list[dict], out: Path, args, viol: list[dict]) -> list[Pa
         "",
         f"Seed {args.seed}, budget {args.budget} simulations per method, robot, family and "
         f"sample time; robustness in m (or m/s); negative = violated (stl.py). "
-        "'violating after entry': scenarios (of both methods) with a violating sample that is "
-        "not the first sample of an entry into dmin.",
+        "'violating beyond braking': scenarios (of both methods) with a violating sample at "
+        "which the robot closes faster than braking from its closing speed at the pair's entry "
+        "into dmin allows (stl.beyond_braking).",
         "",
         cases.format_table(rows, TABLE_COLUMNS),
         "",

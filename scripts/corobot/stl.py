@@ -138,6 +138,31 @@ def violating_steps(s: Signals, v_tol: float = V_TOL_M_S) -> int:
     return int(np.count_nonzero(bad.any(axis=1)))
 
 
+def entry_samples(s: Signals) -> np.ndarray:
+    """(K - 1, P) for every sample and pair below dmin the sample at which that stay below
+    dmin began; -1 where the pair is not below dmin."""
+    below = s.d_now[:-1] < s.dmin
+    before = np.zeros_like(below)
+    before[1:] = below[:-1]
+    index = np.arange(len(below))[:, None]
+    start = np.maximum.accumulate(np.where(below & ~before, index, -1), axis=0)
+    return np.where(below, start, -1)
+
+
+def beyond_braking(s: Signals, a_brake: float, v_tol: float = V_TOL_M_S) -> np.ndarray:
+    """(K - 1, P) violating samples at which the robot closes faster than braking at `a_brake`
+    from the closing speed it had when the pair came below dmin allows, one sample of reaction
+    granted: v > max(v_tol, v_entry - a_brake (t - t_entry - h)). What the robot still brings
+    on after it could have braked: the controller's doing, not the human's entry."""
+    start = entry_samples(s)
+    v = s.closing_speed
+    pairs = np.arange(v.shape[1])[None, :]
+    v_entry = np.where(start >= 0, v[np.maximum(start, 0), pairs], 0.0)
+    elapsed = (np.arange(len(v))[:, None] - start) * s.step
+    allowed = np.maximum(v_tol, v_entry - a_brake * (elapsed - s.step))
+    return (start >= 0) & (v > allowed)
+
+
 def samples_inside(s: Signals, k: int, pair: int) -> int:
     """How many samples up to k the pair has been below its dmin without a break (1: k is the
     first sample of an entry; 0: not below dmin at k)."""
@@ -146,11 +171,12 @@ def samples_inside(s: Signals, k: int, pair: int) -> int:
     return int(k + 1 - (outside[-1] + 1 if len(outside) else 0))
 
 
-def worst_no_approach(s: Signals) -> dict:
+def worst_no_approach(s: Signals, a_brake: float) -> dict:
     """Where `no_approach` is least robust: sample, time, pair (1-based robot and human
     capsules), its distance, dmin, closing speed, the controller's status, how long the pair
     has been inside dmin there, and how many samples violate it (all of them, and those that
-    are not the first sample of an entry into dmin: the one-sample braking transient)."""
+    are not the first sample of an entry into dmin, the one-sample braking transient, and
+    those `beyond_braking`)."""
     margins = no_approach_margins(s)
     k, pair = np.unravel_index(int(np.argmin(margins)), margins.shape)
     after_entry = safety_metrics.robot_caused_steps(
@@ -168,6 +194,7 @@ def worst_no_approach(s: Signals) -> dict:
         "samples_inside": samples_inside(s, int(k), int(pair)),
         "violating_steps": violating_steps(s),
         "violating_after_entry": after_entry,
+        "violating_beyond_braking": int(np.count_nonzero(beyond_braking(s, a_brake).any(axis=1))),
     }
 
 

@@ -130,6 +130,29 @@ def test_robustness_equals_rtamt_on_recorded_runs():
             assert ours[name] == pytest.approx(theirs[name], abs=1e-9), (robot, name)
 
 
+def test_beyond_braking_spares_a_braking_arm_and_flags_one_that_keeps_closing():
+    h, dmin, a_brake, steps = 0.01, 0.2, 2.5, 40
+    speeds = {
+        # Enters dmin closing at 0.5 m/s and brakes at a_brake: never beyond.
+        "brakes": np.maximum(0.5 - a_brake * h * np.arange(steps), 0.0),
+        # Keeps closing at 0.5 m/s: beyond from two samples after the entry on (one sample of
+        # reaction, then it should have slowed by a_brake h per sample).
+        "keeps": np.full(steps, 0.5),
+    }
+    flagged = {}
+    for name, v in speeds.items():
+        d = dmin + 0.01 - np.concatenate([[0.0], np.cumsum(v[:-1] * h)])
+        s = random_signals(np.random.default_rng(0), steps=steps + 1, pairs=1)
+        s.step, s.dmin = h, np.array([dmin])
+        s.d_now = np.append(d, d[-1] - v[-1] * h)[:, None]
+        s.d_moved = (s.d_now[:-1, 0] - v * h)[:, None]
+        flagged[name] = np.flatnonzero(stl.beyond_braking(s, a_brake)[:, 0])
+    assert len(flagged["brakes"]) == 0
+    entry = int(np.argmax(s.d_now[:, 0] < dmin))
+    assert flagged["keeps"][0] == entry + 2
+    assert np.all(np.diff(flagged["keeps"]) == 1) and flagged["keeps"][-1] == steps - 1
+
+
 # ---------------------------------------------------------------- sign against a brute force
 
 
