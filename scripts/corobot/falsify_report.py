@@ -183,34 +183,37 @@ def write_violations(viol: list[dict], out: Path, seed: int, fmu_dir) -> list[Pa
 
 
 def plot_best_so_far(results: list[dict], out: Path) -> Path:
-    """One panel per robot and dt, a line per family: CMA-ES solid, random dashed."""
+    """One panel per robot (rows) and dt (columns), a line per family: CMA-ES solid, random
+    dashed; the axis shows the values near zero, where falsification happens."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     groups = group(results)
-    panels = sorted({(robot, dt) for robot, _, dt in groups})
-    fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 4), squeeze=False)
-    for ax, (robot, dt) in zip(axes[0], panels, strict=True):
+    robots = sorted({robot for robot, _, _ in groups})
+    dts = sorted({dt for _, _, dt in groups})
+    fig, axes = plt.subplots(
+        len(robots), len(dts), figsize=(6 * len(dts), 4 * len(robots)), squeeze=False
+    )
+    for (row, robot), (col, dt) in ((r, c) for r in enumerate(robots) for c in enumerate(dts)):
+        ax, lowest = axes[row][col], 0.0
         for n, family in enumerate(sorted({f for r, f, d in groups if (r, d) == (robot, dt)})):
             for method, style in (("cma", "-"), ("random", "--")):
                 values = [r["no_approach"] for r in groups[(robot, family, dt)].get(method, [])]
-                label = f"{family} ({'CMA-ES' if method == 'cma' else 'random'})"
-                ax.plot(
-                    np.arange(1, len(values) + 1),
-                    search.best_so_far(values),
-                    style,
-                    color=f"C{n}",
-                    label=label,
-                )
+                best = search.best_so_far(values)
+                lowest = min(lowest, float(best.min()) if len(best) else 0.0)
+                name = "CMA-ES" if method == "cma" else "random"
+                x = np.arange(1, len(values) + 1)
+                ax.plot(x, best, style, color=f"C{n}", label=f"{family} ({name})")
         ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_ylim(lowest - 0.1 * (0.1 - lowest), 0.1)
         ax.set(
             title=f"{robot}, dt = {dt * 1e3:g} ms",
             xlabel="simulations",
             ylabel="best no_approach robustness",
         )
-        ax.legend(fontsize=7)
+        ax.legend(fontsize=7, ncol=2)
     fig.tight_layout()
     path = out / "falsify_best_so_far.png"
     fig.savefig(path, dpi=110)
@@ -220,7 +223,8 @@ def plot_best_so_far(results: list[dict], out: Path) -> Path:
 
 def plot_worst(r: dict, fmu_dir, out: Path) -> Path:
     """The worst scenario of a robot, simulated again: distance margin of the closest pair,
-    the robot's closing speed along it and the controller's status over time."""
+    the robot's closing speed along it and the controller's status over time (a dotted line
+    at the least robust sample)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -239,7 +243,10 @@ def plot_worst(r: dict, fmu_dir, out: Path) -> Path:
     axes[2].set_yticks(list(STATUS), list(STATUS.values()))
     for ax, unit in zip(axes, ("m", "m/s", "status"), strict=True):
         ax.axhline(0.0, color="k", lw=0.5)
+        ax.axvline(r["worst"]["time"], color="r", lw=0.5, ls=":")
         ax.set_ylabel(unit)
+    # Near zero is what matters: the margins far from the robot are cut off.
+    axes[0].set_ylim(min(-0.05, 1.2 * float(trace["no_approach"].min())), 0.5)
     axes[0].legend(fontsize=8)
     axes[1].legend(fontsize=8)
     axes[0].set_title(f"{scenario_name(r)}: no_approach {r['no_approach']:.4f}")
