@@ -166,10 +166,23 @@ def scenario_name(r: dict) -> str:
     return f"{r['robot']}_{r['dt'] * 1e3:g}ms_{r['family']}_{r['method']}{r['index']:04d}"
 
 
+#: Columns of violations/index.csv: the scenario and its least robust sample.
+INDEX_COLUMNS = ["file", "robot", "dt", "family", "method", "index", "no_approach"]
+WORST_COLUMNS = ["time", "robot_capsule", "human_capsule", "d", "dmin", "closing_speed"]
+WORST_COLUMNS += ["status", "samples_inside", "violating_steps", "violating_beyond_braking"]
+
+
 def write_violations(viol: list[dict], out: Path, seed: int, fmu_dir) -> list[Path]:
-    """Every violating scenario's replay CSV and its JSON sidecar."""
+    """Every violating scenario's replay CSV and its JSON sidecar, and `index.csv` listing
+    them, least robust first, with their worst sample."""
     folder = out / "violations"
     folder.mkdir(parents=True, exist_ok=True)
+    with open(folder / "index.csv", "w", newline="") as f:
+        writer = csv.writer(f)
+        writer.writerow(INDEX_COLUMNS + WORST_COLUMNS)
+        for r in sorted(viol, key=lambda r: r["no_approach"]):
+            head = [f"{scenario_name(r)}.csv"] + [r[k] for k in INDEX_COLUMNS[1:]]
+            writer.writerow(head + [r["worst"][k] for k in WORST_COLUMNS])
     paths = []
     for r in viol:
         arena = families.arena(r["robot"], str(fmu_dir))

@@ -352,6 +352,9 @@ def test_falsify_end_to_end_and_reproducible(tmp_path):
     violating = [r for r in runs if float(r["no_approach"]) < 0]
     files = sorted((out / "violations").glob("*.json"))
     assert len(files) == len(violating)
+    with open(out / "violations" / "index.csv", newline="") as f:
+        index = list(csv.DictReader(f))
+    assert sorted(r["file"] for r in index) == sorted(p.with_suffix(".csv").name for p in files)
     for side_path in files[:2]:
         side = json.loads(side_path.read_text())
         replay = side_path.with_suffix(".csv")
