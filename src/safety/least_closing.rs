@@ -14,6 +14,9 @@ use super::row_set::RowKind;
 
 /// Bisection steps on the loosening: its resolution is the starting excess over `2^STEPS`.
 const BISECTION_STEPS: usize = 8;
+/// Closing speed (m/s) beyond the rows below which the starting brake is kept: a smaller one
+/// is not worth the solves (a tenth of the referee's 0.05 m/s).
+const WORTH_IMPROVING: f64 = 5e-3;
 
 impl Assembly<'_> {
     /// For an acceleration robot, a braking input (no joint sped up, within the box) whose
@@ -33,7 +36,7 @@ impl Assembly<'_> {
         if rows.is_empty()
             || rows.len() > MAX_QP_ROWS
             || start_excess.is_nan()
-            || start_excess <= 0.0
+            || start_excess <= WORTH_IMPROVING
         {
             return None;
         }
