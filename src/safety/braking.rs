@@ -90,6 +90,28 @@ pub(super) fn unvalidated_brake(
     }
 }
 
+/// The QP's answer for `weight`, `u_ref`, `rows` and `bounds`, used only when it keeps every
+/// row and the box ([`answer_keeps`]); `None` otherwise.
+pub(super) fn kept_answer(
+    qp: &mut SafeControlQp,
+    weight: &JointMatrix,
+    u_ref: &JointVector,
+    rows: &[LinearConstraint],
+    bounds: &InputBox,
+) -> Option<JointVector> {
+    let problem = QpProblem {
+        weight,
+        u_ref,
+        rows,
+        lo: &bounds.lo,
+        hi: &bounds.hi,
+    };
+    qp.solve_control(&problem)
+        .ok()
+        .map(|solution| solution.u)
+        .filter(|u| answer_keeps(u, rows, bounds))
+}
+
 /// Safe stop: the input that brings the joints to rest within one sample as far as the input
 /// bounds allow, the first of [`SAFE_STOP_BRAKES`] that answers (and which one). For a torque
 /// robot the bounded torque is the one whose acceleration is closest to the braking one in
@@ -114,19 +136,7 @@ pub(super) fn brake(
     let wanted = inertia * (accel - map.b);
     let rows = hard.map_or(&[][..], |h| h.rows);
     let joint_limits = hard.map_or(&[][..], |h| h.joint_limits);
-    let mut solve = |rows: &[LinearConstraint]| {
-        let problem = QpProblem {
-            weight: &map.a,
-            u_ref: &wanted,
-            rows,
-            lo: &bounds.lo,
-            hi: &bounds.hi,
-        };
-        qp.solve_control(&problem)
-            .ok()
-            .map(|solution| solution.u)
-            .filter(|u| answer_keeps(u, rows, bounds))
-    };
+    let mut solve = |rows: &[LinearConstraint]| kept_answer(qp, &map.a, &wanted, rows, bounds);
     let mut braked = None;
     for brake in SAFE_STOP_BRAKES {
         braked = match brake {

@@ -7,9 +7,9 @@
 use crate::robot::{InputKind, JointVector, MAX_DOF};
 
 use super::assemble::{Assembly, Problem};
+use super::braking::kept_answer;
 use super::control_map::InputBox;
-use super::qp::{LinearConstraint, QpProblem, SafeControlQp, MAX_QP_ROWS};
-use super::relaxation::answer_keeps;
+use super::qp::{LinearConstraint, SafeControlQp, MAX_QP_ROWS};
 use super::row_set::RowKind;
 
 /// Bisection steps on the loosening: its resolution is the starting excess over `2^STEPS`.
@@ -53,17 +53,7 @@ impl Assembly<'_> {
                 };
             }
             let rows = &loosened[..rows.len()];
-            let problem = QpProblem {
-                weight: &self.dynamics.map.a,
-                u_ref: start,
-                rows,
-                lo: &bounds.lo,
-                hi: &bounds.hi,
-            };
-            qp.solve_control(&problem)
-                .ok()
-                .map(|solution| solution.u)
-                .filter(|u| answer_keeps(u, rows, &bounds))
+            kept_answer(qp, &self.dynamics.map.a, start, rows, &bounds)
         };
         let (mut t_lo, mut t_hi) = (0.0, start_excess);
         let mut best = solve(0.0);
