@@ -28,14 +28,24 @@ def stable_seed(seed: int, *names) -> int:
     return zlib.crc32(text.encode()) & 0x7FFFFFFF
 
 
-class RandomSearch:
-    """Uniform random points of [0, 1]^k, `budget` of them."""
+class _Search:
+    """What both searches keep: their generator, the dimension and budget, how many points
+    were asked for and every value told, in evaluation order."""
 
     def __init__(self, dim: int, budget: int, seed: int):
         self.rng = np.random.default_rng(seed)
         self.dim, self.budget = dim, budget
         self.asked = 0
         self.values: list[float] = []
+
+    @property
+    def done(self) -> bool:
+        """Whether every evaluation of the budget has been asked for."""
+        return self.asked >= self.budget
+
+
+class RandomSearch(_Search):
+    """Uniform random points of [0, 1]^k, `budget` of them."""
 
     def ask(self) -> list[np.ndarray]:
         """The next batch of points (empty once the budget is asked for)."""
@@ -47,20 +57,12 @@ class RandomSearch:
         """Record the values of the points of one batch, in their order."""
         self.values += [float(v) for v in values]
 
-    @property
-    def done(self) -> bool:
-        """Whether every evaluation of the budget has been asked for."""
-        return self.asked >= self.budget
 
-
-class CmaSearch:
+class CmaSearch(_Search):
     """CMA-ES in [0, 1]^k (cma's bound transformation), with IPOP restarts."""
 
     def __init__(self, dim: int, budget: int, seed: int):
-        self.rng = np.random.default_rng(seed)
-        self.dim, self.budget = dim, budget
-        self.asked = 0
-        self.values: list[float] = []
+        super().__init__(dim, budget, seed)
         self.restarts = 0
         self.popsize = 4 + int(3 * np.log(dim))
         self.es = self._start()
@@ -98,11 +100,6 @@ class CmaSearch:
         self.values += [float(v) for v in values]
         if len(values) == len(self._pending):
             self.es.tell(self._pending, [float(v) for v in values])
-
-    @property
-    def done(self) -> bool:
-        """Whether every evaluation of the budget has been asked for."""
-        return self.asked >= self.budget
 
 
 SEARCHES = {"cma": CmaSearch, "random": RandomSearch}
