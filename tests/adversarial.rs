@@ -675,3 +675,43 @@ fn the_braking_reference_closed_on_a_pair_that_another_brake_keeps() {
         "{report:?}"
     );
 }
+
+/// The referee's hindsight programme against its closed form: for an acceleration robot far
+/// from its position limits, at a sample short enough that no speed limit binds, the least
+/// closing speed of one pair with distance gradient `g` is `-g . dq - dt sum_j |g_j| u_max_j`
+/// (each joint at the bound that separates most), and of two opposed pairs `g` and `-g`
+/// `max(0, |g . dq| - dt sum_j |g_j| u_max_j)`.
+#[test]
+fn the_hindsight_programme_finds_the_least_closing_of_the_closed_form() {
+    use closed_loop::avoidable::{least_worst_closing, SampleStart};
+    let robot = Subject::m16ib().robot;
+    let (u_max, dq_max) = (robot.u_max(), robot.dq_max());
+    let mut rng = StdRng::seed_from_u64(23);
+    for _ in 0..50 {
+        let mut start = SampleStart {
+            q: JointVector::zeros(),
+            dq: JointVector::zeros(),
+            dt: 1e-3,
+        };
+        let mut g = JointVector::zeros();
+        for j in 0..robot.dof() {
+            let (lo, hi) = (robot.q_min()[j], robot.q_max()[j]);
+            start.q[j] = 0.5 * (lo + hi) + 0.1 * (hi - lo) * rng.gen_range(-1.0..1.0);
+            start.dq[j] = 0.5 * dq_max[j] * rng.gen_range(-1.0..1.0);
+            g[j] = rng.gen_range(-1.0..1.0);
+        }
+        // Each joint at the bound that separates most takes this off the closing speed.
+        let reduction: f64 =
+            start.dt * (0..robot.dof()).map(|j| g[j].abs() * u_max[j]).sum::<f64>();
+        let least = least_worst_closing(&robot, &start, &[g]).expect("solved");
+        let closed = -g.dot(&start.dq) - reduction;
+        assert!((least - closed).abs() < 1e-6, "{least} against {closed}");
+        // Opposed pairs: the worst is |g . dq'|.
+        let both = least_worst_closing(&robot, &start, &[g, -g]).expect("solved");
+        let closed_both = (g.dot(&start.dq).abs() - reduction).max(0.0);
+        assert!(
+            (both - closed_both).abs() < 1e-6,
+            "{both} against {closed_both}"
+        );
+    }
+}

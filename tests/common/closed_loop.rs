@@ -6,7 +6,7 @@
 //! closing any input could have had.
 
 #[path = "avoidable.rs"]
-mod avoidable;
+pub mod avoidable;
 
 use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
