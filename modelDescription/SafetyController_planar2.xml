@@ -39,6 +39,9 @@
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
     </Unit>
+    <Unit name="m4/s2">
+      <BaseUnit m="4" s="-2"/>
+    </Unit>
     <Unit name="rad">
       <BaseUnit rad="1"/>
     </Unit>
@@ -76,6 +79,15 @@
       <Enumeration>
         <Item name="quadratic" value="1" description="phi = dmin^2 (1 + gamma) - d|d| - k_d d_dot"/>
         <Item name="normalized" value="2" description="eq. (7): phi = 1 + gamma - (d/dmin)^c - k1 d_dot/dmin"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Method" description="the safety method of the controller (structural: set before initialization)">
+      <Enumeration>
+        <Item name="ssa_paper" value="1" description="the safe set algorithm as published: the critical pair, phi&apos; &lt;= -eta, the input box"/>
+        <Item name="ssa" value="2" description="this product&apos;s SSA: every pair, viability, no-approach rows, relaxation, brakes"/>
+        <Item name="cbf" value="3" description="exponential control barrier function h&apos;&apos; + (a1 + a2) h&apos; + a1 a2 h &gt;= 0, h = d - dmin"/>
+        <Item name="ssm" value="4" description="ISO/TS 15066 speed and separation monitoring: keep d &gt;= S_p"/>
+        <Item name="pfm" value="5" description="potential field: u_ref plus k_rep (1/d - 1/d0) / d^2 away from each near pair"/>
       </Enumeration>
     </SimpleType>
   </TypeDefinitions>
@@ -578,6 +590,116 @@
       variability="fixed"
       initial="exact">
       <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 52 -->
+    <ScalarVariable
+      name="method"
+      valueReference="6"
+      description="safety method (structural, set before initialization): 1 ssa_paper, 2 ssa, 3 cbf, 4 ssm, 5 pfm"
+      causality="parameter"
+      variability="fixed"
+      initial="exact">
+      <Enumeration declaredType="Method" min="1" max="5" start="2"/>
+    </ScalarVariable>
+    <!-- index 53 -->
+    <ScalarVariable
+      name="cbf_a1"
+      valueReference="43"
+      description="cbf: pole a1 of h&apos;&apos; + (a1 + a2) h&apos; + a1 a2 h &gt;= 0"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1/s" start="2.0"/>
+    </ScalarVariable>
+    <!-- index 54 -->
+    <ScalarVariable
+      name="cbf_a2"
+      valueReference="44"
+      description="cbf: pole a2 of h&apos;&apos; + (a1 + a2) h&apos; + a1 a2 h &gt;= 0"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="1/s" start="4.0"/>
+    </ScalarVariable>
+    <!-- index 55 -->
+    <ScalarVariable
+      name="v_h"
+      valueReference="45"
+      description="ssm: human speed v_h in S_p (ISO 13855: 1.6 m/s walking)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m/s" start="1.6"/>
+    </ScalarVariable>
+    <!-- index 56 -->
+    <ScalarVariable
+      name="T_r"
+      valueReference="46"
+      description="ssm: reaction time T_r of the system in S_p"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="s" start="0.1"/>
+    </ScalarVariable>
+    <!-- index 57 -->
+    <ScalarVariable
+      name="T_s"
+      valueReference="47"
+      description="ssm: stopping time T_s of the robot in S_p; 0: its braking time from its enforced speed limits"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 58 -->
+    <ScalarVariable
+      name="C"
+      valueReference="48"
+      description="ssm: intrusion distance C in S_p (0: the arms are tracked as capsules)"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <!-- index 59 -->
+    <ScalarVariable
+      name="Z_d"
+      valueReference="49"
+      description="ssm: position uncertainty Z_d of the human (sensing) in S_p"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 60 -->
+    <ScalarVariable
+      name="Z_r"
+      valueReference="50"
+      description="ssm: position uncertainty Z_r of the robot in S_p"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.01"/>
+    </ScalarVariable>
+    <!-- index 61 -->
+    <ScalarVariable
+      name="k_rep"
+      valueReference="51"
+      description="pfm: gain k_rep of the repulsion k_rep (1/d - 1/d0) / d^2"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m4/s2" start="0.05"/>
+    </ScalarVariable>
+    <!-- index 62 -->
+    <ScalarVariable
+      name="d0"
+      valueReference="52"
+      description="pfm: reach d0 of the repulsion"
+      causality="parameter"
+      variability="tunable"
+      initial="exact">
+      <Real unit="m" start="0.6"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

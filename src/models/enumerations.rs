@@ -5,7 +5,7 @@
 //! variable refers to one of them (`declaredType`). The values are still read and written with
 //! `fmi2GetInteger` / `fmi2SetInteger`.
 
-use crate::safety::{Criterion, SafetyIndex, Status, VelocitySource};
+use crate::safety::{Criterion, Method, SafetyIndex, Status, VelocitySource};
 
 /// One item of an enumeration: its FMI name, integer value and meaning.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,13 +148,47 @@ pub static VELOCITY_SOURCE: EnumerationType = EnumerationType {
     ],
 };
 
+/// Which safety method the controller runs: the `method` parameter.
+pub static METHOD: EnumerationType = EnumerationType {
+    name: "Method",
+    description: "the safety method of the controller (structural: set before initialization)",
+    items: &[
+        item(
+            "ssa_paper",
+            Method::SsaPaper as i32,
+            "the safe set algorithm as published: the critical pair, phi' <= -eta, the input box",
+        ),
+        item(
+            "ssa",
+            Method::Ssa as i32,
+            "this product's SSA: every pair, viability, no-approach rows, relaxation, brakes",
+        ),
+        item(
+            "cbf",
+            Method::Cbf as i32,
+            "exponential control barrier function h'' + (a1 + a2) h' + a1 a2 h >= 0, h = d - dmin",
+        ),
+        item(
+            "ssm",
+            Method::Ssm as i32,
+            "ISO/TS 15066 speed and separation monitoring: keep d >= S_p",
+        ),
+        item(
+            "pfm",
+            Method::Pfm as i32,
+            "potential field: u_ref plus k_rep (1/d - 1/d0) / d^2 away from each near pair",
+        ),
+    ],
+};
+
 /// Every enumeration type the FMUs declare.
-pub static ALL: [&EnumerationType; 5] = [
+pub static ALL: [&EnumerationType; 6] = [
     &STATUS,
     &CRITERION,
     &VELOCITY_SOURCE,
     &INDEX_FORM,
     &SCENARIO,
+    &METHOD,
 ];
 
 /// A Rust enum whose discriminants are the items of an FMI enumeration type.
@@ -216,6 +250,17 @@ coded!(
         Criterion::Reactive,
         Criterion::ForwardLooking,
         Criterion::Both
+    ]
+);
+coded!(
+    Method,
+    METHOD,
+    [
+        Method::SsaPaper,
+        Method::Ssa,
+        Method::Cbf,
+        Method::Ssm,
+        Method::Pfm
     ]
 );
 coded!(

@@ -8,6 +8,7 @@ use super::braking::{brake, braking_corner, proportional_brake, HardRows};
 use super::control_map::{Dynamics, InputBox};
 use super::io::ControllerInputs;
 use super::joint_limits::JointLimits;
+use super::methods::MethodRows;
 use super::qp::SafeControlQp;
 use super::row_set::{RowKind, RowSet};
 use super::safety_rows::RowSources;
@@ -34,6 +35,8 @@ pub(super) struct Problem {
     pub rows: RowSet,
     /// The braking input the no-approach rows keep.
     pub reference: BrakingReference,
+    /// The rows of a method other than `ssa` (its own and the viability rows).
+    pub method_rows: MethodRows,
 }
 
 /// What assembling a problem reads: the constant robot and limits, this step's frame and

@@ -17,6 +17,7 @@ use super::frame::{Frame, StopReason};
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::joint_limits::JointLimits;
 use super::memory::Memory;
+use super::methods::{Method, MethodDecision, MethodRows};
 use super::pair_search::{CriticalPair, PairCulling, PairSearch};
 use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
 use super::relaxation::SolveRecord;
@@ -135,6 +136,11 @@ impl Controller {
             ));
         }
         let n_human = settings.human_radius.len();
+        // The other methods read every pair: their rows are not the ones the culling bounds.
+        let culling = match settings.method.method {
+            Method::Ssa => culling,
+            _ => PairCulling::Exhaustive,
+        };
         let work = Workspace::new(&model.robot, n_human, qp_settings, culling)?;
         Ok(Self {
             effective: resolve(&settings, None, &model.limits),
@@ -177,6 +183,11 @@ impl Controller {
         if settings.human_radius.len() != self.settings.human_radius.len() {
             return Err(ControllerError::Settings(
                 "the number of human capsules is fixed".into(),
+            ));
+        }
+        if settings.method.method != self.settings.method.method {
+            return Err(ControllerError::Settings(
+                "the method is structural: fixed when the controller is built".into(),
             ));
         }
         let effective = resolve(&settings, self.sample, &self.model.limits);
@@ -359,11 +370,16 @@ impl Controller {
             inputs,
             jerk: *self.model.limits.jerk_bound(),
         };
-        let decision =
-            assembly.assemble_and_decide(&mut work.problem, &mut work.qp, &mut self.last_solve);
+        let (problem, qp, record) = (&mut work.problem, &mut work.qp, &mut self.last_solve);
+        let MethodDecision { decision, margin } =
+            assembly.decide_by(&self.effective.method, problem, qp, record);
         self.last_attempt = Some((decision.attempt, decision.brake));
         let critical = work.search.critical().map(|pair| (pair, &assembly.sources));
-        report(&decision, &inputs.u_ref, self.model.robot.dof(), critical)
+        let mut outputs = report(&decision, &inputs.u_ref, self.model.robot.dof(), critical);
+        if let Some(margin) = margin {
+            outputs.phi = margin;
+        }
+        outputs
     }
 
     /// A stop before the pair search: the brake of the state without hard rows.
@@ -409,6 +425,7 @@ impl Workspace {
                 bounds: InputBox::of(robot),
                 rows: RowSet::with_capacity(safety_rows, limit_rows, (n_robot, n_human)),
                 reference: BrakingReference::NotNeeded,
+                method_rows: MethodRows::with_capacity(n_robot * n_human, max_rows),
             },
             qp,
         })

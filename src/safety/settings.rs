@@ -3,6 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::index::SafetyIndex;
+use super::methods::MethodSettings;
 use super::ControllerError;
 
 /// When the control is modified (paper, section "criteria").
@@ -71,6 +72,8 @@ pub struct SafetySettings {
     /// Look-ahead of the forward-looking criterion (s); `None`: the time the slowest joint
     /// needs to stop from its speed limit. Never shorter than the sample.
     pub horizon: Option<f64>,
+    /// The safety method and its parameters (structural: fixed for a controller's life).
+    pub method: MethodSettings,
 }
 
 /// Builder setters `fn field(mut self, field: T) -> Self`, one per listed field.
@@ -101,6 +104,7 @@ impl SafetySettings {
             eta_relaxations: 4,
             no_approach: true,
             horizon: None,
+            method: MethodSettings::default(),
         }
     }
 
@@ -122,6 +126,8 @@ impl SafetySettings {
         no_approach: bool;
         /// Set the forward-looking horizon (s); `None`: from the robot's braking ability.
         horizon: Option<f64>;
+        /// Set the safety method and its parameters.
+        method: MethodSettings;
     }
 
     /// Look-ahead of the forward-looking criterion (s): `horizon`, at least `dt`; `dt` when
@@ -193,6 +199,7 @@ impl SafetySettings {
             return bad("epsilon", self.epsilon, "must be in (0, 1)");
         }
         self.check_magnitudes()?;
+        self.method.validate()?;
         self.index.validate()
     }
 

@@ -18,11 +18,12 @@ use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::geometry::Vec3;
 use crate::human::HumanDescription;
 use crate::robot::{Robot, RobotDescription};
+use crate::safety::methods::{CbfGains, MethodSettings, PotentialField, SsmParameters};
 use crate::safety::{
     Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion, InvalidInput,
     SafetyIndex, SafetySettings, Status, VelocitySource,
 };
-use table::{controller_table, ControllerVrs, RealParameter, HUMAN_INPUTS};
+use table::{controller_table, ControllerVrs, MethodParameter, RealParameter, HUMAN_INPUTS};
 
 mod table;
 
@@ -328,8 +329,35 @@ fn settings_from(
         .horizon(horizon)
         .no_approach(values.booleans[vr.no_approach as usize]);
     settings.epsilon = real(vr.real(RealParameter::Epsilon));
+    settings.method = method_from(values, vr)?;
     settings.validate().map_err(config_error)?;
     Ok(settings)
+}
+
+/// The method and its parameters that the parameter values describe.
+fn method_from(values: &Values, vr: &ControllerVrs) -> Result<MethodSettings, ModelError> {
+    use MethodParameter as P;
+    let real = |p: MethodParameter| values.reals[vr.method_real(p) as usize];
+    Ok(MethodSettings {
+        method: decode("method", values.integers[vr.method as usize])?,
+        cbf: CbfGains {
+            a1: real(P::CbfA1),
+            a2: real(P::CbfA2),
+        },
+        ssm: SsmParameters {
+            v_h: real(P::VH),
+            t_r: real(P::TR),
+            // 0: from the robot's braking ability.
+            t_s: Some(real(P::TS)).filter(|&t| t != 0.0),
+            c: real(P::C),
+            z_d: real(P::ZD),
+            z_r: real(P::ZR),
+        },
+        pfm: PotentialField {
+            k_rep: real(P::KRep),
+            d0: real(P::D0),
+        },
+    })
 }
 
 /// The variant of an enumeration parameter's value; the error lists the items.

@@ -1,0 +1,148 @@
+//! What the methods share: their own rows beside the viability rows, the closest input to a
+//! target that keeps them, and the safe stop of `ssa`'s brakes.
+
+use crate::robot::{InputKind, JointVector};
+
+use super::super::assemble::{Assembly, Problem};
+use super::super::braking::{brake, kept_answer, HardRows};
+use super::super::control_map::InputBox;
+use super::super::decide::{Attempt, Decision};
+use super::super::qp::{LinearConstraint, SafeControlQp};
+use super::super::row_set::RowKind;
+
+/// A method's constraint rows of one step: the viability rows (torque input) first, then the
+/// method's own, the closest pairs' where more would qualify than the QP holds. Sized once.
+pub(in super::super) struct MethodRows {
+    rows: Vec<LinearConstraint>,
+    /// The method's candidate rows with their pair's distance, before the closest are kept.
+    candidates: Vec<(f64, LinearConstraint)>,
+    /// Most rows the QP holds.
+    capacity: usize,
+}
+
+impl MethodRows {
+    /// Room for `pairs` candidate rows and `capacity` rows in all.
+    pub(in super::super) fn with_capacity(pairs: usize, capacity: usize) -> Self {
+        Self {
+            rows: Vec::with_capacity(capacity),
+            candidates: Vec::with_capacity(pairs),
+            capacity,
+        }
+    }
+
+    /// The rows, viability rows first.
+    pub(in super::super) fn rows(&self) -> &[LinearConstraint] {
+        &self.rows
+    }
+
+    /// Start a step with `viability` rows and no candidate.
+    fn start(&mut self, viability: &[LinearConstraint]) {
+        self.rows.clear();
+        self.candidates.clear();
+        let kept = viability.len().min(self.capacity);
+        self.rows.extend_from_slice(&viability[..kept]);
+    }
+
+    /// A candidate row of a pair at distance `d` (m).
+    pub(super) fn propose(&mut self, d: f64, row: LinearConstraint) {
+        if self.candidates.len() < self.candidates.capacity() {
+            self.candidates.push((d, row));
+        }
+    }
+
+    /// Append the candidates, the closest pairs' first where the QP cannot hold them all.
+    pub(super) fn commit(&mut self) {
+        let room = self.capacity - self.rows.len();
+        if self.candidates.len() > room {
+            self.candidates
+                .select_nth_unstable_by(room, |x, y| x.0.total_cmp(&y.0));
+            self.candidates.truncate(room);
+        }
+        self.rows
+            .extend(self.candidates.iter().map(|(_, row)| *row));
+    }
+
+    /// The index among the method's own rows of the closest pair's row, if any.
+    pub(super) fn closest_own(&self) -> Option<usize> {
+        (0..self.candidates.len())
+            .min_by(|&x, &y| self.candidates[x].0.total_cmp(&self.candidates[y].0))
+    }
+
+    /// Keep the viability rows and the method's own row at `index` among them alone.
+    pub(super) fn keep_only_own(&mut self, viability: usize, index: usize) {
+        let row = self.rows[viability + index];
+        self.rows.truncate(viability);
+        self.rows.push(row);
+    }
+}
+
+impl Assembly<'_> {
+    /// The box and viability rows of `ssa` (the box tightened by the joint limits for
+    /// acceleration input, joint-limit rows for torque input), written into `problem`, and
+    /// the method rows started with them; returns the number of viability rows.
+    pub(super) fn viability(&self, problem: &mut Problem) -> usize {
+        let (q, dq, dt) = (&self.inputs.q, &self.inputs.dq, self.sources.settings.dt);
+        problem.rows.clear();
+        problem.bounds = InputBox::of(self.robot);
+        match self.robot.input_kind() {
+            InputKind::Acceleration => self.limits.tighten_box(q, dq, dt, &mut problem.bounds),
+            InputKind::Torque => {
+                let map = &self.dynamics.map;
+                self.limits
+                    .push_rows((q, dq), dt, &self.jerk, map, &mut problem.rows);
+            }
+        }
+        let viability = problem.rows.rows_of(RowKind::JointLimit);
+        problem.method_rows.start(viability);
+        viability.len()
+    }
+
+    /// The robot's input box alone in `problem`, no viability rows (the paper's `Omega`).
+    pub(super) fn input_box_only(&self, problem: &mut Problem) {
+        problem.rows.clear();
+        problem.bounds = InputBox::of(self.robot);
+        problem.method_rows.start(&[]);
+    }
+
+    /// The input closest to `target` in the QP's metric that keeps the method rows and the
+    /// box; `None` when the QP finds none.
+    pub(super) fn closest_keeping(
+        &self,
+        target: &JointVector,
+        problem: &Problem,
+        qp: &mut SafeControlQp,
+    ) -> Option<JointVector> {
+        let weight = self.dynamics.qp_weight();
+        let rows = problem.method_rows.rows();
+        kept_answer(qp, weight, target, rows, &problem.bounds)
+    }
+
+    /// The full brake of the state, keeping the joint-limit rows and the box.
+    pub(super) fn full_brake(&self, problem: &Problem, qp: &mut SafeControlQp) -> Decision {
+        let joint_limits = problem.rows.rows_of(RowKind::JointLimit);
+        let hard = HardRows {
+            rows: joint_limits,
+            joint_limits,
+            bounds: &problem.bounds,
+            reference: None,
+        };
+        let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
+        let (u, by) = brake(self.dynamics, dq, dt, qp, Some(hard), self.robot);
+        Decision {
+            u,
+            attempt: Attempt::SafeStop,
+            relaxed: false,
+            brake: Some(by),
+        }
+    }
+}
+
+/// A decision found by `attempt` (relaxed where a margin was given up).
+pub(super) fn found(u: JointVector, attempt: Attempt, relaxed: bool) -> Decision {
+    Decision {
+        u,
+        attempt,
+        relaxed,
+        brake: None,
+    }
+}
