@@ -2,6 +2,8 @@
 //! does, every variable (causality, variability, type or enumeration with its items, unit,
 //! start, bounds, meaning), the output semantics, the fault behaviour and how to wire it.
 
+mod methods;
+
 use std::fmt::Write as _;
 
 use crate::models::description::{causality_name, escape, variability_name};
@@ -24,6 +26,9 @@ pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]
     section(&mut html, "How to wire it", &wiring(config));
     section(&mut html, "Output semantics", &output_semantics(config));
     section(&mut html, "Faults", &faults(config));
+    if config.kind == ModelKind::SafetyController {
+        section(&mut html, "Methods", &methods::methods_section());
+    }
     let binaries = platforms
         .iter()
         .map(|p| format!("<code>binaries/{p}/{id}</code>"))

@@ -74,7 +74,7 @@ pub struct SsmParameters {
 /// The parameters of the repulsive potential field.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PotentialField {
-    /// Gain `k_rep` (m^3/s^2 per unit of input along the normal).
+    /// Gain `k_rep` (m^4/s^2: the repulsion is an acceleration, m/s^2).
     pub k_rep: f64,
     /// Reach `d0` of the field (m).
     pub d0: f64,

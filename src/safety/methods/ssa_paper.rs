@@ -1,8 +1,9 @@
 //! The safe set algorithm as the paper publishes it: the critical pair's index alone,
-//! `phi = D - d^2 - k_d d'` (or the general form), the chosen criterion, the set of safe
-//! control `phi' <= -eta` (criterion I) and `phi + dt phi' <= -eta dt` (criterion II), and the
-//! QP of eq. 10 over the input box alone. No viability, no-approach or braking rows, no
-//! relaxation: where no input in the box keeps the rows, the robot brakes within the box.
+//! `phi = D - d^2 - k_d d'` (or the general form), the chosen criterion with its set of
+//! safe control (I: `phi' <= -eta` while `phi >= 0`; II: `phi(t + dt) < 0`, the case
+//! studies' `U_S`), and the QP of eq. 10 over the input box alone; where that is empty,
+//! `eta` shrunk, as the paper says. No viability, no-approach or braking rows: where no
+//! input in the box keeps the rows, the robot brakes within the box.
 
 use crate::robot::JointVector;
 
@@ -15,62 +16,95 @@ use super::pair_motion::PairMotion;
 use super::solve::found;
 use super::MethodDecision;
 
-/// The critical pair's rows: `phi'(u) = dphi/dd d' + dphi/dd' d''(u)`, with
-/// `d''(u) = d''_free - gain . u`, written `a . u <= b`. Reactive: `phi' <= -eta` where
-/// `phi >= 0`; forward-looking: `phi + dt phi' <= -eta dt` where `u_ref` would give
-/// `phi + dt phi' >= 0`. The rows in order (reactive first), at most two.
+/// The critical pair's rows, `a . u <= b`, with `phi'(u) = dphi/dd d' + dphi/dd' d''(u)` and
+/// `d''(u) = d''_free - gain . u`: criterion I's set of safe control (eq. 9),
+/// `phi' <= -eta`, while `phi >= 0` (or always, with `always_reactive`); criterion II's,
+/// `phi(t + dt) = phi + dt phi' <= -eta dt`, when `u_ref` would give `phi(t + dt) >= 0`.
+/// Reactive first; `None` where the criterion does not ask for the row.
 pub fn paper_rows(
     motion: &PairMotion,
     value: &IndexValue,
     (eta, dt): (f64, f64),
     (reactive, forward): (bool, bool),
     u_ref: &JointVector,
-) -> ([Option<LinearConstraint>; 2], f64) {
-    // phi' = c + a . u
-    let c = value.dphi_dd * motion.d_dot + value.dphi_ddot * motion.d_ddot_free;
-    let a = motion.gain * -value.dphi_ddot;
+) -> [Option<LinearConstraint>; 2] {
+    let (c, a) = index_rate(motion, value);
     let reactive_row = (reactive && value.phi >= 0.0).then(|| LinearConstraint::new(a, -eta - c));
     let next = value.phi + dt * (c + a.dot(u_ref));
     let forward_row =
         (forward && next >= 0.0).then(|| LinearConstraint::new(a, -eta - c - value.phi / dt));
-    ([reactive_row, forward_row], c)
+    [reactive_row, forward_row]
+}
+
+/// `phi' = c + a . u` of the pair: `(c, a)`.
+fn index_rate(motion: &PairMotion, value: &IndexValue) -> (f64, JointVector) {
+    let c = value.dphi_dd * motion.d_dot + value.dphi_ddot * motion.d_ddot_free;
+    (c, motion.gain * -value.dphi_ddot)
 }
 
 impl Assembly<'_> {
-    /// `ssa_paper`: eq. 10 with the critical pair's rows of the criterion and the input box.
+    /// `ssa_paper`: eq. 10 with the critical pair's rows and the input box; where no input
+    /// in the box keeps them, `eta` halved as the paper says (up to `eta_relaxations` times),
+    /// then eq. 9's `phi' <= -eta` alone at the last `eta` (status 2); then the brake within
+    /// the box (status 3).
     pub(super) fn ssa_paper(
         &self,
         problem: &mut Problem,
         qp: &mut SafeControlQp,
     ) -> MethodDecision {
-        self.input_box_only(problem);
-        let decision = match self.sources.pairs.critical() {
-            None => found(self.inputs.u_ref, Attempt::AllRows, false),
-            Some(pair) => {
-                let motion = self.sources.pair_motion(pair);
-                let settings = self.sources.settings;
-                let value =
-                    settings
-                        .index
-                        .evaluate(motion.d, motion.d_dot, motion.dmin, settings.gamma);
-                let criterion = (settings.criterion.reactive(), settings.criterion.forward());
-                let (rows, _) = paper_rows(
-                    &motion,
-                    &value,
-                    (settings.eta, settings.dt),
-                    criterion,
-                    &self.inputs.u_ref,
-                );
-                for row in rows.into_iter().flatten() {
-                    problem.method_rows.propose(motion.d, row);
-                }
-                problem.method_rows.commit();
-                self.closest_keeping(&self.inputs.u_ref, problem, qp)
-                    .map_or_else(
-                        || self.box_brake(problem, qp),
-                        |u| found(u, Attempt::AllRows, false),
-                    )
+        let u_ref = self.inputs.u_ref;
+        let Some(pair) = self.sources.pairs.critical() else {
+            self.input_box_only(problem);
+            return MethodDecision {
+                decision: found(u_ref, Attempt::AllRows, false),
+                margin: None,
+            };
+        };
+        let motion = self.sources.pair_motion(pair);
+        let settings = self.sources.settings;
+        let value = settings
+            .index
+            .evaluate(motion.d, motion.d_dot, motion.dmin, settings.gamma);
+        let (reactive, forward) = (settings.criterion.reactive(), settings.criterion.forward());
+        let mut eta = settings.eta;
+        let mut solve = |rows: &[Option<LinearConstraint>]| {
+            self.input_box_only(problem);
+            for row in rows.iter().flatten() {
+                problem.method_rows.propose(motion.d, *row);
             }
+            problem.method_rows.commit();
+            self.closest_keeping(&u_ref, problem, qp)
+        };
+        for relaxation in 0..=settings.eta_relaxations {
+            let rows = paper_rows(
+                &motion,
+                &value,
+                (eta, settings.dt),
+                (reactive, forward),
+                &u_ref,
+            );
+            if rows.iter().all(Option::is_none) {
+                return MethodDecision {
+                    decision: found(u_ref, Attempt::AllRows, false),
+                    margin: None,
+                };
+            }
+            if let Some(u) = solve(&rows) {
+                return MethodDecision {
+                    decision: found(u, Attempt::AllRows, relaxation > 0),
+                    margin: None,
+                };
+            }
+            if relaxation < settings.eta_relaxations {
+                eta *= 0.5;
+            }
+        }
+        // Eq. 9's set alone: phi' <= -eta, whatever phi(t + dt) would be.
+        let (c, a) = index_rate(&motion, &value);
+        let eq9 = LinearConstraint::new(a, -eta - c);
+        let decision = match solve(&[Some(eq9)]) {
+            Some(u) => found(u, Attempt::ClosestPair, true),
+            None => self.box_brake(qp),
         };
         MethodDecision {
             decision,
@@ -79,7 +113,7 @@ impl Assembly<'_> {
     }
 
     /// The brake within the input box alone (the paper has no other fallback).
-    fn box_brake(&self, _problem: &Problem, qp: &mut SafeControlQp) -> Decision {
+    fn box_brake(&self, qp: &mut SafeControlQp) -> Decision {
         let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
         let (u, by) = brake(self.dynamics, dq, dt, qp, None, self.robot);
         Decision {
