@@ -140,7 +140,7 @@ fn enumeration_types_are_the_contract_and_the_rust_enums() {
     use corobot_safety::models::enumerations::{Coded, IndexForm, ScenarioKind, ALL};
     use corobot_safety::safety::{Criterion, Status, VelocitySource};
     // The contract (DESIGN.md and the Python scripts that read these names).
-    let contract: [(&str, &[(&str, i32)]); 5] = [
+    let contract: [(&str, &[(&str, i32)]); 6] = [
         (
             "Status",
             &[
@@ -164,6 +164,16 @@ fn enumeration_types_are_the_contract_and_the_rust_enums() {
                 ("approach", 2),
                 ("random_goals", 3),
                 ("replay", 4),
+            ],
+        ),
+        (
+            "Method",
+            &[
+                ("ssa_paper", 1),
+                ("ssa", 2),
+                ("cbf", 3),
+                ("ssm", 4),
+                ("pfm", 5),
             ],
         ),
     ];
@@ -204,6 +214,7 @@ fn enumeration_types_are_the_contract_and_the_rust_enums() {
         (codes!(VelocitySource), "VelocitySource"),
         (codes!(IndexForm), "IndexForm"),
         (codes!(ScenarioKind), "Scenario"),
+        (codes!(corobot_safety::safety::Method), "Method"),
     ] {
         assert_eq!(variants, codes_of(name), "{name}");
     }
@@ -255,8 +266,8 @@ fn integer_variables_are_bounded_and_enumerations_stay_within_their_items() {
             }
         }
     }
-    // status x2, criterion/velocity_source/index_form x2, scenario x2.
-    assert_eq!(enumerations, 10);
+    // status x2, criterion/velocity_source/index_form x2, method x2, scenario x2.
+    assert_eq!(enumerations, 12);
 }
 
 #[test]

@@ -40,29 +40,42 @@ pub(super) fn methods_section() -> String {
 /// The text of one method, with the default parameters.
 fn method_text(method: Method, d: &MethodSettings) -> String {
     match method {
-        Method::SsaPaper => "<p>The safe set algorithm as published (Liu and Tomizuka, \
-            <em>Algorithmic Safety Measures for Intelligent Industrial Co-Robots</em>, ICRA \
-            2016): the critical pair only, <code>phi = D - d^2 - k_d d'</code> with \
-            <code>D = dmin^2 (1 + gamma)</code> (or the general form, <code>index_form</code>); \
-            the criterion decides when to modify (I: while <code>phi &gt;= 0</code>; II: when \
-            <code>u_ref</code> would give <code>phi + dt phi' &gt;= 0</code>), and the control is \
-            eq. 10, <code>argmin (u - u_ref)^T Q (u - u_ref)</code> over the set of safe control \
-            of eq. 9, <code>phi' &lt;= -eta</code>, and the input box (<code>Q = M(q)</code> for \
-            torque input, <code>I</code> for acceleration input). Where that set is empty, \
-            <code>eta</code> is halved, as the paper says, up to <code>eta_relaxations</code> \
-            times (status 2); then the robot brakes within the box (status 3). No joint-limit \
-            viability, no-approach or braking rows. <code>phi</code>: the critical pair's \
-            safety index. The reproduction baseline.</p>"
-            .to_owned(),
-        Method::Ssa => "<p>This product's safe set algorithm: the rows of eq. 9 for every \
+        Method::SsaPaper => SSA_PAPER.to_owned(),
+        Method::Ssa => SSA.to_owned(),
+        Method::Cbf => cbf_text(d),
+        Method::Ssm => ssm_text(d),
+        Method::Pfm => pfm_text(d),
+    }
+}
+
+/// `ssa_paper`.
+const SSA_PAPER: &str = "<p>The safe set algorithm as published (Liu and Tomizuka, \
+    <em>Algorithmic Safety Measures for Intelligent Industrial Co-Robots</em>, ICRA 2016): the \
+    critical pair only, <code>phi = D - d^2 - k_d d'</code> with <code>D = dmin^2 (1 + \
+    gamma)</code> (or the general form, <code>index_form</code>); criterion I asks eq. 9, \
+    <code>phi' &lt;= -eta</code>, while <code>phi &gt;= 0</code>; criterion II asks \
+    <code>phi(t + dt) = phi + dt phi' &lt;= -eta dt</code> (the case studies' \
+    <code>U_S = {phi(k+1) &lt; 0}</code>) when <code>u_ref</code> would give \
+    <code>phi(t + dt) &gt;= 0</code>; the control is eq. 10, <code>argmin (u - u_ref)^T Q (u - \
+    u_ref)</code> over those rows and the input box (<code>Q = M(q)</code> for torque input, \
+    <code>I</code> for acceleration input). Where that set is empty, <code>eta</code> is \
+    halved, as the paper says, up to <code>eta_relaxations</code> times, then eq. 9 alone is \
+    asked (status 2); then the robot brakes within the box (status 3). No joint-limit \
+    viability, no-approach or braking rows. <code>phi</code>: the critical pair's safety \
+    index. The reproduction baseline.</p>";
+
+/// `ssa`.
+const SSA: &str = "<p>This product's safe set algorithm: the rows of eq. 9 for every \
             pair that meets the criterion, the joints kept viable (they can always stop before \
             their limits), no pair below its <code>dmin</code> brought closer by the robot's \
             own motion (<code>no_approach</code>), a margin relaxed before the robot brakes \
             (status 2), then a safe stop (status 3). <code>phi</code>: the critical pair's \
-            safety index.</p>"
-            .to_owned(),
-        Method::Cbf => format!(
-            "<p>An exponential control barrier function for every pair (Ames et al., \
+            safety index.</p>";
+
+/// `cbf`, with its default gains.
+fn cbf_text(d: &MethodSettings) -> String {
+    format!(
+        "<p>An exponential control barrier function for every pair (Ames et al., \
              <em>Control Barrier Function Based Quadratic Programs for Safety Critical \
              Systems</em>, IEEE TAC 2017; relative degree two by Nguyen and Sreenath, \
              <em>Exponential Control Barrier Functions for Enforcing High Relative-Degree \
@@ -74,11 +87,15 @@ fn method_text(method: Method, d: &MethodSettings) -> String {
              rows cannot all be kept, the closest pair's row alone (status 2); else the safe \
              stop (status 3). <code>phi = -(h' + a1 h)</code>, the first-order barrier that the \
              condition keeps non-negative.</p>",
-            a1 = d.cbf.a1,
-            a2 = d.cbf.a2
-        ),
-        Method::Ssm => format!(
-            "<p>Speed and separation monitoring (ISO/TS 15066:2016, 5.5.4): every pair keeps \
+        a1 = d.cbf.a1,
+        a2 = d.cbf.a2
+    )
+}
+
+/// `ssm`, with its default parameters.
+fn ssm_text(d: &MethodSettings) -> String {
+    format!(
+        "<p>Speed and separation monitoring (ISO/TS 15066:2016, 5.5.4): every pair keeps \
              the protective separation distance <code>S_p = v_h (T_r + T_s) + v_r T_r + S_s + C \
              + Z_d + Z_r</code>, <code>v_r</code> the robot's speed towards the human at the \
              pair (0 when moving away) and <code>S_s = v_r T_s / 2</code> its stopping distance \
@@ -96,14 +113,18 @@ fn method_text(method: Method, d: &MethodSettings) -> String {
              category 2 stop) and may only move away (status 3). Where a cap cannot be met in \
              one sample, no pair's speed towards the human may grow (status 2). Joint viability \
              as <code>ssa</code>. <code>phi = S_p - d</code> at the critical pair.</p>",
-            v_h = d.ssm.v_h,
-            t_r = d.ssm.t_r,
-            c = d.ssm.c,
-            z_d = d.ssm.z_d,
-            z_r = d.ssm.z_r
-        ),
-        Method::Pfm => format!(
-            "<p>A repulsive potential field (Khatib, <em>Real-Time Obstacle Avoidance for \
+        v_h = d.ssm.v_h,
+        t_r = d.ssm.t_r,
+        c = d.ssm.c,
+        z_d = d.ssm.z_d,
+        z_r = d.ssm.z_r
+    )
+}
+
+/// `pfm`, with its default parameters.
+fn pfm_text(d: &MethodSettings) -> String {
+    format!(
+        "<p>A repulsive potential field (Khatib, <em>Real-Time Obstacle Avoidance for \
              Manipulators and Mobile Robots</em>, IJRR 1986): for every pair closer than \
              <code>d0</code> (default {d0} m), the robot's closest point is pushed away from the \
              human at <code>k_rep (1/d - 1/d0) / d^2</code> (<code>k_rep</code> default {k_rep} \
@@ -112,8 +133,7 @@ fn method_text(method: Method, d: &MethodSettings) -> String {
              to <code>u_ref</code> and clipped to the input box (tightened by the joint limits \
              for acceleration input). No constraint and no stop: no guarantee. \
              <code>phi = d0 - d</code> at the critical pair.</p>",
-            d0 = d.pfm.d0,
-            k_rep = d.pfm.k_rep
-        ),
-    }
+        d0 = d.pfm.d0,
+        k_rep = d.pfm.k_rep
+    )
 }

@@ -8,7 +8,7 @@ use super::braking::{brake, braking_corner, proportional_brake, HardRows};
 use super::control_map::{Dynamics, InputBox};
 use super::io::ControllerInputs;
 use super::joint_limits::JointLimits;
-use super::methods::MethodRows;
+use super::methods::rows::MethodRows;
 use super::qp::SafeControlQp;
 use super::row_set::{RowKind, RowSet};
 use super::safety_rows::RowSources;

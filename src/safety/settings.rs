@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::index::SafetyIndex;
-use super::methods::MethodSettings;
+use super::methods::parameters::MethodSettings;
 use super::ControllerError;
 
 /// When the control is modified (paper, section "criteria").

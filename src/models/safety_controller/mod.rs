@@ -23,8 +23,10 @@ use crate::safety::{
     Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion, InvalidInput,
     SafetyIndex, SafetySettings, Status, VelocitySource,
 };
-use table::{controller_table, ControllerVrs, MethodParameter, RealParameter, HUMAN_INPUTS};
+use method_table::MethodParameter;
+use table::{controller_table, ControllerVrs, RealParameter, HUMAN_INPUTS};
 
+mod method_table;
 mod table;
 
 /// Everything that changes while the controller runs.

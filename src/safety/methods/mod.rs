@@ -6,150 +6,24 @@
 
 mod cbf;
 mod pair_motion;
+pub(super) mod parameters;
 mod pfm;
+pub(super) mod rows;
 mod solve;
 mod ssa_paper;
 mod ssm;
-
-use serde::{Deserialize, Serialize};
 
 use super::assemble::{Assembly, Problem};
 use super::decide::Decision;
 use super::qp::SafeControlQp;
 use super::relaxation::SolveRecord;
-use super::ControllerError;
 
 pub use cbf::{barrier_row, first_order_barrier};
 pub use pair_motion::PairMotion;
+pub use parameters::{CbfGains, Method, MethodSettings, PotentialField, SsmParameters};
 pub use pfm::{repulsion, repulsive_acceleration, FIELD_FLOOR};
-pub(super) use solve::MethodRows;
 pub use ssa_paper::paper_rows;
 pub use ssm::{allowed_approach_speed, protective_separation};
-
-/// Which safety method the controller runs (the `method` parameter).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Method {
-    /// The paper as published: the critical pair's safety index only, `phi' <= -eta` (or the
-    /// forward-looking row) and the input box; no viability, no-approach or braking rows.
-    SsaPaper = 1,
-    /// The product: every pair, viability, no-approach rows, relaxation and brakes.
-    Ssa = 2,
-    /// An exponential control barrier function per pair, `h = d - dmin`, with the box,
-    /// viability rows and brakes of `Ssa`.
-    Cbf = 3,
-    /// ISO/TS 15066 speed and separation monitoring.
-    Ssm = 4,
-    /// Khatib's potential field added to the baseline, clipped to the box.
-    Pfm = 5,
-}
-
-/// The gains of the exponential control barrier function
-/// `h'' + (a1 + a2) h' + a1 a2 h >= 0` (poles `-a1`, `-a2`, 1/s).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct CbfGains {
-    /// `a1` (1/s).
-    pub a1: f64,
-    /// `a2` (1/s).
-    pub a2: f64,
-}
-
-/// The parameters of ISO/TS 15066 speed and separation monitoring.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct SsmParameters {
-    /// Human speed `v_h` (m/s).
-    pub v_h: f64,
-    /// Reaction time of the system `T_r` (s).
-    pub t_r: f64,
-    /// Stopping time of the robot `T_s` (s); `None`: the robot's braking time from its
-    /// enforced speed limits.
-    pub t_s: Option<f64>,
-    /// Intrusion distance `C` (m).
-    pub c: f64,
-    /// Position uncertainty of the human from sensing, `Z_d` (m).
-    pub z_d: f64,
-    /// Position uncertainty of the robot, `Z_r` (m).
-    pub z_r: f64,
-}
-
-/// The parameters of the repulsive potential field.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PotentialField {
-    /// Gain `k_rep` (m^4/s^2: the repulsion is an acceleration, m/s^2).
-    pub k_rep: f64,
-    /// Reach `d0` of the field (m).
-    pub d0: f64,
-}
-
-/// The method and the parameters of every method (only the chosen one's are used).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct MethodSettings {
-    /// The method.
-    pub method: Method,
-    /// `cbf`'s gains.
-    pub cbf: CbfGains,
-    /// `ssm`'s parameters.
-    pub ssm: SsmParameters,
-    /// `pfm`'s parameters.
-    pub pfm: PotentialField,
-}
-
-impl Default for MethodSettings {
-    /// `ssa`, with the documented defaults of the others (docs/methods.md gives the sources).
-    fn default() -> Self {
-        Self {
-            method: Method::Ssa,
-            cbf: CbfGains { a1: 2.0, a2: 4.0 },
-            ssm: SsmParameters {
-                v_h: 1.6,
-                t_r: 0.1,
-                t_s: None,
-                c: 0.0,
-                z_d: 0.05,
-                z_r: 0.01,
-            },
-            pfm: PotentialField {
-                k_rep: 0.05,
-                d0: 0.6,
-            },
-        }
-    }
-}
-
-impl MethodSettings {
-    /// Check the chosen method's parameters; the error names the first bad one.
-    pub fn validate(&self) -> Result<(), ControllerError> {
-        let positive = |name: &str, x: f64| {
-            if x.is_finite() && x > 0.0 {
-                Ok(())
-            } else {
-                Err(ControllerError::Settings(format!(
-                    "{name} = {x}: must be finite and > 0"
-                )))
-            }
-        };
-        let non_negative = |name: &str, x: f64| {
-            if x.is_finite() && x >= 0.0 {
-                Ok(())
-            } else {
-                Err(ControllerError::Settings(format!(
-                    "{name} = {x}: must be finite and >= 0"
-                )))
-            }
-        };
-        positive("cbf_a1", self.cbf.a1)?;
-        positive("cbf_a2", self.cbf.a2)?;
-        positive("v_h", self.ssm.v_h)?;
-        non_negative("T_r", self.ssm.t_r)?;
-        if let Some(t_s) = self.ssm.t_s {
-            positive("T_s", t_s)?;
-        }
-        non_negative("C", self.ssm.c)?;
-        non_negative("Z_d", self.ssm.z_d)?;
-        non_negative("Z_r", self.ssm.z_r)?;
-        non_negative("k_rep", self.pfm.k_rep)?;
-        positive("d0", self.pfm.d0)
-    }
-}
 
 /// The control of a method other than [`Method::Ssa`] and its margin, which the controller
 /// reports as `phi` (what each method's margin is: docs/methods.md).

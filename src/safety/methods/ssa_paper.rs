@@ -65,8 +65,25 @@ impl Assembly<'_> {
         let value = settings
             .index
             .evaluate(motion.d, motion.d_dot, motion.dmin, settings.gamma);
-        let (reactive, forward) = (settings.criterion.reactive(), settings.criterion.forward());
-        let mut eta = settings.eta;
+        let criterion = (settings.criterion.reactive(), settings.criterion.forward());
+        let decision = self.paper_ladder(&motion, &value, criterion, problem, qp);
+        MethodDecision {
+            decision,
+            margin: None,
+        }
+    }
+
+    /// The rows at `eta`, halved up to `eta_relaxations` times where no input in the box keeps
+    /// them, then eq. 9's row alone at the last `eta`, then the brake within the box.
+    fn paper_ladder(
+        &self,
+        motion: &PairMotion,
+        value: &IndexValue,
+        criterion: (bool, bool),
+        problem: &mut Problem,
+        qp: &mut SafeControlQp,
+    ) -> Decision {
+        let (u_ref, settings) = (self.inputs.u_ref, self.sources.settings);
         let mut solve = |rows: &[Option<LinearConstraint>]| {
             self.input_box_only(problem);
             for row in rows.iter().flatten() {
@@ -75,40 +92,24 @@ impl Assembly<'_> {
             problem.method_rows.commit();
             self.closest_keeping(&u_ref, problem, qp)
         };
+        let mut eta = settings.eta;
         for relaxation in 0..=settings.eta_relaxations {
-            let rows = paper_rows(
-                &motion,
-                &value,
-                (eta, settings.dt),
-                (reactive, forward),
-                &u_ref,
-            );
+            let rows = paper_rows(motion, value, (eta, settings.dt), criterion, &u_ref);
             if rows.iter().all(Option::is_none) {
-                return MethodDecision {
-                    decision: found(u_ref, Attempt::AllRows, false),
-                    margin: None,
-                };
+                return found(u_ref, Attempt::AllRows, false);
             }
             if let Some(u) = solve(&rows) {
-                return MethodDecision {
-                    decision: found(u, Attempt::AllRows, relaxation > 0),
-                    margin: None,
-                };
+                return found(u, Attempt::AllRows, relaxation > 0);
             }
             if relaxation < settings.eta_relaxations {
                 eta *= 0.5;
             }
         }
         // Eq. 9's set alone: phi' <= -eta, whatever phi(t + dt) would be.
-        let (c, a) = index_rate(&motion, &value);
-        let eq9 = LinearConstraint::new(a, -eta - c);
-        let decision = match solve(&[Some(eq9)]) {
+        let (c, a) = index_rate(motion, value);
+        match solve(&[Some(LinearConstraint::new(a, -eta - c))]) {
             Some(u) => found(u, Attempt::ClosestPair, true),
             None => self.box_brake(qp),
-        };
-        MethodDecision {
-            decision,
-            margin: None,
         }
     }
 
