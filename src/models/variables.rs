@@ -200,14 +200,20 @@ impl VariableTable {
             let below = var.min.is_some_and(|m| x < m);
             let above = var.max.is_some_and(|m| x > m);
             if below || above {
+                let range = format!(
+                    "outside [{}, {}]",
+                    var.min.unwrap_or(f64::NEG_INFINITY),
+                    var.max.unwrap_or(f64::INFINITY)
+                );
+                // An enumeration's refusal names its items, so the user sees what is meant.
+                let why = match var.declared_type {
+                    Some(ty) => format!("{range}: not an item of {} ({})", ty.name, ty.listing()),
+                    None => range,
+                };
                 return Err(ModelError::InvalidValue {
                     name: var.name.clone(),
                     value: x.to_string(),
-                    why: format!(
-                        "outside [{}, {}]",
-                        var.min.unwrap_or(f64::NEG_INFINITY),
-                        var.max.unwrap_or(f64::INFINITY)
-                    ),
+                    why,
                 });
             }
         }

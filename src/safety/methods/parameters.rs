@@ -114,6 +114,7 @@ impl MethodSettings {
                 )))
             }
         };
+        self.check_magnitudes()?;
         positive("cbf_a1", self.cbf.a1)?;
         positive("cbf_a2", self.cbf.a2)?;
         positive("v_h", self.ssm.v_h)?;
@@ -126,5 +127,44 @@ impl MethodSettings {
         non_negative("Z_r", self.ssm.z_r)?;
         non_negative("k_rep", self.pfm.k_rep)?;
         positive("d0", self.pfm.d0)
+    }
+}
+
+/// Largest method gain (`cbf_a1`, `cbf_a2` in 1/s, `k_rep` in m4/s2): beyond it the margins
+/// could overflow.
+pub const MAX_METHOD_GAIN: f64 = 1.0e6;
+/// Largest human speed `v_h` (m/s).
+pub const MAX_HUMAN_SPEED: f64 = 100.0;
+/// Largest distance `C`, `Z_d`, `Z_r`, `d0` (m): as far as a human point may be from the
+/// origin.
+pub const MAX_METHOD_DISTANCE: f64 = 1.0e3;
+/// Largest time `T_r`, `T_s` (s).
+pub const MAX_METHOD_TIME: f64 = 1.0e3;
+
+impl MethodSettings {
+    /// Every parameter within its physical range (NaN is left to the sign checks): no margin
+    /// of any method can overflow to an infinite output.
+    fn check_magnitudes(&self) -> Result<(), ControllerError> {
+        let distance = MAX_METHOD_DISTANCE;
+        let limits = [
+            ("cbf_a1", self.cbf.a1, MAX_METHOD_GAIN, "1/s"),
+            ("cbf_a2", self.cbf.a2, MAX_METHOD_GAIN, "1/s"),
+            ("k_rep", self.pfm.k_rep, MAX_METHOD_GAIN, "m4/s2"),
+            ("v_h", self.ssm.v_h, MAX_HUMAN_SPEED, "m/s"),
+            ("T_r", self.ssm.t_r, MAX_METHOD_TIME, "s"),
+            ("T_s", self.ssm.t_s.unwrap_or(0.0), MAX_METHOD_TIME, "s"),
+            ("C", self.ssm.c, distance, "m"),
+            ("Z_d", self.ssm.z_d, distance, "m"),
+            ("Z_r", self.ssm.z_r, distance, "m"),
+            ("d0", self.pfm.d0, distance, "m"),
+        ];
+        for (name, x, max, unit) in limits {
+            if x > max {
+                return Err(ControllerError::Settings(format!(
+                    "{name} = {x}: more than {max} {unit}"
+                )));
+            }
+        }
+        Ok(())
     }
 }
