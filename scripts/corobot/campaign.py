@@ -9,7 +9,14 @@ copy of the project: the client ships the package and the FMUs. `--sweep NAME=V1
 `campaign.md` (a table per case and configuration), `campaign.csv` (one row per run, with every
 parameter of the run) and the figures `campaign_min_d.png`, `campaign_tradeoff.png`.
 
+`--methods ssa,ssa_paper,cbf,ssm,pfm` compares safety methods instead: every listed method on
+the same seeds (and sweep), the bypass once per seed, into `campaign_methods.md` (a table per
+case, a row per method), `campaign.csv` (with a `method` column) and `campaign_methods.png`
+(safety against productivity); see `campaign_methods`.
+
     python -m corobot.campaign --cases A B --n 200 --seed 0 --duration 20
+    python -m corobot.campaign --cases A B --n 10 --methods ssa,ssa_paper,cbf,ssm,pfm \\
+        --out out/methods
     python -m corobot.campaign --cases A --n 20 --sweep gamma=0.1,1 --sweep eta=0.05,0.2 \\
         --scheduler tcp://scheduler-host:8786 --out out/sweep
 """
@@ -21,7 +28,15 @@ import sys
 import time
 from pathlib import Path
 
-from . import campaign_plots, campaign_report, cases, cluster, enumerations, sweep
+from . import (
+    campaign_methods,
+    campaign_plots,
+    campaign_report,
+    cases,
+    cluster,
+    enumerations,
+    sweep,
+)
 from .campaign_runs import RANDOM_GOALS, Task
 from .progress import Progress
 
@@ -52,8 +67,10 @@ def make_tasks(
     duration: float | None,
     configurations: list[sweep.Configuration],
     fmu_dir: Path,
+    methods: dict[str, int] | None = None,
 ) -> list[Task]:
-    """Every run: configurations x cases x seeds x (with, without the safety controller)."""
+    """Every run: configurations x cases x seeds x (with, without the safety controller); with
+    `methods` (name: code of the controller's `method`), with each method, then without."""
     tasks = []
     for configuration in configurations:
         for key in case_keys:
@@ -64,12 +81,27 @@ def make_tasks(
                 Path(fmu_dir) / f"Human_{case.human}.fmu",
             )
             run_time = duration if duration is not None else case.duration
-            tasks += [
-                Task(key, seed + i, bypass, run_time, parameters, configuration.label)
-                for i in range(n)
-                for bypass in (False, True)
-            ]
+            label = configuration.label
+            if methods is None:
+                tasks += [
+                    Task(key, seed + i, bypass, run_time, parameters, label)
+                    for i in range(n)
+                    for bypass in (False, True)
+                ]
+                continue
+            for i in range(n):
+                tasks += [
+                    Task(key, seed + i, False, run_time, with_method(parameters, code), label, name)
+                    for name, code in methods.items()
+                ]
+                tasks.append(Task(key, seed + i, True, run_time, parameters, label, ""))
     return tasks
+
+
+def with_method(parameters: dict[str, dict], code: int) -> dict[str, dict]:
+    """`parameters` (by component) with the controller's `method` set to `code`."""
+    controller = {**parameters.get(cases.CONTROLLER, {}), campaign_methods.METHOD_PARAMETER: code}
+    return {**parameters, cases.CONTROLLER: controller}
 
 
 def random_goals_code(case_keys: list[str], fmu_dir: Path) -> int:
@@ -91,9 +123,18 @@ def run_campaign(
     scheduler: str | None = None,
     axes: list[sweep.SweepAxis] | None = None,
     progress: bool = True,
+    methods: list[str] | None = None,
 ) -> tuple[list[dict], dict]:
-    """All runs of the campaign in task order, and a summary (runs, wall time, workers)."""
-    tasks = make_tasks(case_keys, n, seed, duration, sweep.grid(axes or []), fmu_dir)
+    """All runs of the campaign in task order, and a summary (runs, wall time, workers);
+    `methods` (names of the controller's `Method` items) compares them on the same runs."""
+    codes = None
+    if methods is not None:
+        if any(axis.name == campaign_methods.METHOD_PARAMETER for axis in axes or []):
+            raise campaign_methods.MethodsError(
+                "--methods and --sweep method both choose the method: give one of them"
+            )
+        codes = campaign_methods.method_codes(methods, case_keys, fmu_dir)
+    tasks = make_tasks(case_keys, n, seed, duration, sweep.grid(axes or []), fmu_dir, codes)
     report = Progress(len(tasks)) if progress else None
     start = time.monotonic()
     with cluster.connect(scheduler, jobs) as client:
@@ -141,6 +182,12 @@ def parser() -> argparse.ArgumentParser:
         metavar="NAME=V1,V2,...",
         help="sweep a SafetyController or Human parameter (repeatable: the full grid runs)",
     )
+    p.add_argument(
+        "--methods",
+        metavar="NAME,NAME,...",
+        help="compare these safety methods (items of the controller's Method, e.g. "
+        "ssa,ssa_paper,cbf,ssm,pfm) on the same seeds: campaign_methods.md, .png",
+    )
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--no-plots", action="store_true", help="skip the figures")
     return p
@@ -152,6 +199,7 @@ def main(argv=None) -> int:
     args = p.parse_args(argv)
     try:
         axes = [sweep.parse_axis(text) for text in args.sweep]
+        methods = None if args.methods is None else campaign_methods.parse_methods(args.methods)
         code = random_goals_code(args.cases, args.fmu_dir)
         results, summary = run_campaign(
             args.cases,
@@ -163,13 +211,21 @@ def main(argv=None) -> int:
             args.scheduler,
             axes,
             not args.no_progress,
+            methods,
         )
-    except (sweep.SweepError, enumerations.EnumerationError, FileNotFoundError) as e:
+    except (
+        sweep.SweepError,
+        campaign_methods.MethodsError,
+        enumerations.EnumerationError,
+        FileNotFoundError,
+    ) as e:
         p.error(str(e))
-    md, path = campaign_report.write_reports(results, args.out, args.n, args.seed, code)
+    report = campaign_report if args.methods is None else campaign_methods
+    plots = campaign_plots if args.methods is None else campaign_methods
+    md, path = report.write_reports(results, args.out, args.n, args.seed, code)
     written = [md, path]
     if not args.no_plots:
-        written += campaign_plots.write_figures(results, args.out)
+        written += plots.write_figures(results, args.out)
     print(md.read_text())
     where = f"scheduler {args.scheduler}" if args.scheduler else "embedded cluster"
     print(summary_line(summary, where))

@@ -186,9 +186,10 @@ def markdown(results: list[dict], n: int, seed: int, scenario_code: int) -> str:
     return "\n".join(parts)
 
 
-def write_csv(results: list[dict], path: Path) -> None:
-    """One row per run: identification, metrics, then every parameter the run read back."""
-    fields = list(CSV_FIELDS)
+def write_csv(results: list[dict], path: Path, first: list[str] = CSV_FIELDS) -> None:
+    """One row per run: identification and metrics (`first`), then every parameter the run
+    read back."""
+    fields = list(first)
     for r in results:
         fields += [k for k in r if k not in fields and k != "safety_us"]
     with path.open("w", newline="") as f:

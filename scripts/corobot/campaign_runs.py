@@ -42,6 +42,10 @@ class Task:
     parameters: dict[str, dict] = field(default_factory=dict)
     #: Label of the configuration, e.g. "gamma=0.1, dmin=0.2" ("default" without a sweep).
     configuration: str = "default"
+    #: In a campaign of several methods (`--methods`): the safety method's name, "" for the
+    #: bypass runs (no method acts); its code is among the controller's parameters. None: a
+    #: campaign without `--methods`, the FMU's own method.
+    method: str | None = None
 
     @property
     def mode(self) -> str:
@@ -88,6 +92,28 @@ def scalar_parameters(result: CoSimResult) -> dict[str, object]:
     return out
 
 
+def method_metrics(result: CoSimResult) -> dict:
+    """What a comparison of methods adds to a run's metrics: the share of steps stopped
+    (braking: no_feasible or invalid_input), the longest time from a stop back to pass-through
+    or modified (s; None without a stop), and the RMS tracking error over every step (m; None
+    without the signal), the task's loss while the method holds the robot back."""
+    status = result.role("SafetyController", "status")
+    codes = result.enumeration("SafetyController", "status")
+    stopped = (codes.no_feasible, codes.invalid_input)
+    step = float(result.time[1] - result.time[0])
+    resume = safety_metrics.stop_resume_times(
+        status, step, stopped, (codes.pass_through, codes.modified)
+    )
+    tracking = None
+    if result.has("Baseline", "tracking_error"):
+        tracking = float(np.sqrt(np.mean(result.role("Baseline", "tracking_error") ** 2)))
+    return {
+        "share_stopped": float(np.mean(np.isin(status, stopped))),
+        "stop_resume_s": max(resume) if resume else None,
+        "rms_tracking": tracking,
+    }
+
+
 def run_task(task: Task, fmu_dir: str | Path) -> dict:
     """Run one seeded scenario; returns its metrics, its parameters and the per-step safety
     times (µs)."""
@@ -114,4 +140,6 @@ def run_task(task: Task, fmu_dir: str | Path) -> dict:
         **safety_metrics.run_safety_metrics(result, robot),
         **scalar_parameters(result),
     )
+    if task.method is not None:
+        m.update(method=task.method, **method_metrics(result))
     return m

@@ -8,6 +8,9 @@ numpy geometry of `geometry.py`, never from the controller's own `d` output.
 - joint-limit excursions: steps with some joint position beyond its limit.
 - time to resume: after the human has left (the distance rises past `RESUME_FAR_M`), the time
   until the controller's status has been 0 (pass-through) for `RESUME_HOLD_S`.
+- time to resume from a stop: from the first step of a stop (status `no_feasible` or
+  `invalid_input`: the controller brakes) to the first step with the status back to
+  pass-through or modified.
 """
 
 from __future__ import annotations
@@ -88,6 +91,27 @@ def resume_times(
         censored = resumed == math.inf and (len(d) - k) * step < observed
         if resumed is not None and not censored:
             times.append(resumed)
+    return times
+
+
+def stop_resume_times(status, step, stopped, going) -> list[float]:
+    """For every stop in `status` (a run of steps whose code is in `stopped`), the time (s) from
+    its first step to the first step whose code is in `going` (a stop left through another
+    code, e.g. relaxed, lasts until then too); a stop the run ends in counts up to the run's
+    end, a lower bound. `step` is the sample time (s)."""
+    status = np.asarray(status)
+    is_stop, is_go = np.isin(status, list(stopped)), np.isin(status, list(going))
+    times = []
+    k = 0
+    while k < len(status):
+        if not is_stop[k]:
+            k += 1
+            continue
+        j = k + 1
+        while j < len(status) and not is_go[j]:
+            j += 1
+        times.append((j - k) * step)
+        k = j
     return times
 
 
