@@ -3,6 +3,8 @@
 - `case_figure`: over time, the critical capsule pair, the distance d (danger zone d < dmin
   shaded, bypass run overlaid), distance to goal (case A) or tracking error (case B), and the
   safety-active strip coloured by status.
+- `methods_figure`: the distance d over time of one case run with each safety method (the
+  bypass and dmin drawn), and its task measure (distance to goal or tracking error).
 - `snapshot_figure`: robot and human capsules at chosen steps, top view (x-y) and side view
   (x-z); each capsule drawn as its exact orthographic outline (a stadium of its radius).
 """
@@ -19,6 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.patches import Patch, Polygon  # noqa: E402
 
+from .campaign_methods import STYLE  # noqa: E402
 from .cosim import CoSimResult  # noqa: E402
 from .geometry import Capsule, Robot  # noqa: E402
 from .scene import human_capsules, robot_capsules  # noqa: E402
@@ -172,6 +175,42 @@ def case_figure(
             ncol=len(handles),
             bbox_to_anchor=(1.0, 1.9),
         )
+    return _save(fig, title, path, dpi=110)
+
+
+def methods_figure(
+    title: str, runs: dict[str, CoSimResult], bypass: CoSimResult | None, path: str | Path
+) -> Path:
+    """d over time of the runs of one case by method (`runs`: name to run), the bypass grey
+    dashed and dmin red dashed; below, the task measure of each run."""
+    first = next(iter(runs.values()))
+    has_goal = first.has("Baseline", "goal[1]")
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6.4), sharex=True, height_ratios=[2, 1.2])
+    dmin = float(first.parameter("SafetyController", "dmin"))
+    ax = axes[0]
+    ax.axhspan(-1.0, dmin, color="tab:red", alpha=0.08)
+    ax.axhline(dmin, color="tab:red", ls="--", lw=1.2, label=f"dmin = {dmin:.2f} m")
+    _plot_without(ax, bypass, lambda r: r.role("SafetyController", "d"), lw=1.0)
+    low = 0.0
+    for name, run in runs.items():
+        d = run.role("SafetyController", "d")
+        low = min(low, float(np.min(d)))
+        colour = STYLE.get(name, (None, None))[1]
+        ax.plot(run.time, d, lw=1.3, color=colour, label=f"{name} (min {np.min(d):.3f} m)")
+    if bypass is not None:
+        low = min(low, float(np.min(bypass.role("SafetyController", "d"))))
+    ax.set_ylim(low - 0.05, None)
+    ax.set_ylabel("minimum distance d (m)")
+    ax.legend(loc="upper right", fontsize=8, ncol=2)
+    ax.grid(alpha=0.3)
+    ax = axes[1]
+    for name, run in runs.items():
+        values = distance_to_goal(run) if has_goal else run.role("Baseline", "tracking_error")
+        ax.plot(run.time, values, lw=1.0, color=STYLE.get(name, (None, None))[1], label=name)
+    ax.set_ylabel("distance to goal (rad)" if has_goal else "tracking error (m)")
+    ax.set_xlabel("time (s)")
+    ax.set_xlim(first.time[0], first.time[-1])
+    ax.grid(alpha=0.3)
     return _save(fig, title, path, dpi=110)
 
 

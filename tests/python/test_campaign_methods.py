@@ -1,6 +1,6 @@
 """The campaign's comparison of safety methods (`--methods`): every method on the same seeds
 end to end, the table and the Pareto figure, the methods telling apart on one seed, refused
-method names; the stop-to-resume metric."""
+method names; the case studies' rows per method; the stop-to-resume metric."""
 
 import csv
 import re
@@ -8,6 +8,10 @@ import re
 import numpy as np
 import pytest
 
+# At import, not in the test: an embedded cluster's scheduler runs in this process and reloads
+# `corobot` from the zip it is sent, which is gone once the cluster closes, so a submodule
+# (corobot.plots) first imported after a campaign would not be found.
+import run_case_studies
 from conftest import FMU_DIR, fmu_path
 from corobot import campaign, campaign_methods, enumerations, safety_metrics, sweep
 
@@ -116,6 +120,17 @@ def test_bad_methods_are_refused_before_any_run(tmp_path, capsys, extra, message
     assert exit_info.value.code == 2
     assert re.search(message, capsys.readouterr().err)
     assert not any(tmp_path.iterdir()), "nothing is written"
+
+
+def test_case_studies_have_a_row_per_method(tmp_path):
+    require_fmus("B")
+    argv = ["--cases", "B", "--duration", "3", "--methods", "ssa,ssm,pfm"]
+    assert run_case_studies.main([*argv, "--fmu-dir", str(FMU_DIR), "--out", str(tmp_path)]) == 0
+    text = (tmp_path / "summary.md").read_text()
+    methods_part = text.split("## Methods compared")[1]
+    lines = [line for line in methods_part.splitlines() if line.startswith("| B |")]
+    assert [line.split("|")[2].strip() for line in lines] == ["ssa", "ssm", "pfm"]
+    assert (tmp_path / "case_b_methods.png").read_bytes()[:8] == PNG
 
 
 def test_stop_resume_times():
