@@ -285,61 +285,63 @@ def _reversed(label: str, lower_better: bool) -> str:
 
 #: The safety measures of the figure's rows: key, axis label, whether lower is better.
 SAFETY_AXES = (
-    ("min_d_min", "min d, worst run (m; higher is better)", False),
+    ("caused_per_1000", "robot-caused steps per 1000\n(lower is better)", True),
     ("below_per_1000", "steps d < dmin per 1000\n(lower is better)", True),
+    ("min_d_min", "min d, worst run\n(m; higher is better)", False),
 )
+
+
+def _panel(ax, rows: list[dict], x, y, several: bool, extra: dict) -> None:
+    """One panel: a point per method and configuration, the measures `x` and `y` as (key,
+    label, lower is better), turned so that right and up are better."""
+    (x_key, x_label, x_lower), (y_key, y_label, y_lower) = x, y
+    for label in dict.fromkeys(r["method"] for r in rows):
+        marker, colour = _style(label, extra)
+        points = [r for r in rows if r["method"] == label and r[x_key] is not None]
+        xs, ys = [r[x_key] for r in points], [r[y_key] for r in points]
+        ax.scatter(xs, ys, marker=marker, color=colour, s=55, label=label, zorder=3)
+        for i, r in enumerate(points if several else []):
+            ax.annotate(
+                r["configuration"],
+                (r[x_key], r[y_key]),
+                textcoords="offset points",
+                xytext=(5, 3 + 8 * (i % 3)),
+                fontsize=6,
+            )
+    if y_lower:
+        ax.invert_yaxis()
+    if x_lower:
+        ax.invert_xaxis()
+    ax.set_xlabel(_reversed(x_label, x_lower))
+    ax.set_ylabel(_reversed(y_label, y_lower))
+    ax.grid(alpha=0.3)
 
 
 def pareto_figure(results: list[dict], path: Path) -> Path:
     """Per case (columns) and safety measure (rows), one point per method and configuration:
     safety against productivity, axes turned so that up and right are better; dmin marked."""
     rows = aggregate(results)
+    for r in rows:
+        r["caused_per_1000"] = 1000.0 * r["steps_robot_caused"] / r["steps"]
     case_keys = sorted({r["case"] for r in rows})
     several = len({r["configuration"] for r in rows}) > 1
     fig, axes = plt.subplots(
-        len(SAFETY_AXES), len(case_keys), figsize=(6.2 * len(case_keys), 8.4), squeeze=False
+        len(SAFETY_AXES), len(case_keys), figsize=(6.2 * len(case_keys), 11.5), squeeze=False
     )
     extra: dict = {}
     for column, key in enumerate(case_keys):
         ours = [r for r in rows if r["case"] == key]
-        x_key, x_label, x_lower = _productivity(ours)
-        for row, (y_key, y_label, y_lower) in enumerate(SAFETY_AXES):
+        for row, y in enumerate(SAFETY_AXES):
             ax = axes[row, column]
-            for label in dict.fromkeys(r["method"] for r in ours):
-                marker, colour = _style(label, extra)
-                points = [r for r in ours if r["method"] == label and r[x_key] is not None]
-                ax.scatter(
-                    [r[x_key] for r in points],
-                    [r[y_key] for r in points],
-                    marker=marker,
-                    color=colour,
-                    s=55,
-                    label=label,
-                    zorder=3,
-                )
-                for i, r in enumerate(points if several else []):
-                    ax.annotate(
-                        r["configuration"],
-                        (r[x_key], r[y_key]),
-                        textcoords="offset points",
-                        xytext=(5, 3 + 8 * (i % 3)),
-                        fontsize=6,
-                    )
-            if y_key == "min_d_min":
+            _panel(ax, ours, _productivity(ours), y, several, extra)
+            if y[0] == "min_d_min":
                 for dmin in sorted({r["dmin"] for r in results if r["case"] == key}):
                     ax.axhline(dmin, color="tab:red", ls="--", lw=1, label=f"dmin {dmin:g} m")
                 ax.axhline(0.0, color="black", lw=0.6)
-            else:
-                ax.set_yscale("symlog", linthresh=1.0)
-            if y_lower:
-                ax.invert_yaxis()
-            if x_lower:
-                ax.invert_xaxis()
-            ax.set_xlabel(_reversed(x_label, x_lower))
-            ax.set_ylabel(_reversed(y_label, y_lower))
-            ax.set_title(f"Case {key} ({cases.CASES[key].robot}): better is up and right")
-            ax.grid(alpha=0.3)
-            ax.legend(fontsize=7, loc="best")
+                ax.legend(fontsize=7, loc="best")
+            if row == 0:
+                ax.set_title(f"Case {key} ({cases.CASES[key].robot}): better is up and right")
+                ax.legend(fontsize=7, loc="best")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
