@@ -104,6 +104,21 @@ def test_without_methods_the_tasks_are_as_before():
         assert t.parameters.get("controller", {}).get("method") == codes.get(t.method)
 
 
+def test_methods_with_a_sweep_run_every_method_at_every_configuration(tmp_path):
+    require_fmus("A")
+    argv = ["--cases", "A", "--n", "1", "--seed", "3", "--duration", "2", "--jobs", "2"]
+    argv += ["--fmu-dir", str(FMU_DIR), "--out", str(tmp_path), "--no-progress"]
+    argv += ["--methods", "cbf,pfm", "--sweep", "dmin=0.05,0.1"]
+    assert campaign.main(argv) == 0
+    with open(tmp_path / "campaign.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    seen = {(r["configuration"], r["method"], float(r["controller.dmin"])) for r in rows}
+    assert seen == {(f"dmin={v}", m, float(v)) for v in ("0.05", "0.1") for m in ("cbf", "pfm", "")}
+    text = (tmp_path / "campaign_methods.md").read_text()
+    assert "| configuration | method |" in text and "| dmin=0.1 | pfm |" in text
+    assert (tmp_path / "campaign_methods.png").read_bytes()[:8] == PNG
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
