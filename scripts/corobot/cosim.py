@@ -23,9 +23,11 @@ from __future__ import annotations
 
 import atexit
 import ctypes
+import itertools
 import shutil
 import tempfile
 import time
+import weakref
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -95,12 +97,14 @@ class LogRecord:
     message: str
 
 
-def make_callbacks(sink: list[LogRecord]):
-    """fmi2CallbackFunctions whose logger appends formatted messages to `sink`.
+#: The log of each live set of callbacks, by the componentEnvironment the FMU passes back.
+_SINKS: dict[int, list[LogRecord]] = {}
+_NEXT_SINK = itertools.count(1)
 
-    Keep the returned object alive as long as the instance lives."""
 
-    def log(_env, instance, status, category, message):
+def _log(env, instance, status, category, message):
+    sink = _SINKS.get(env or 0)
+    if sink is not None:
         sink.append(
             LogRecord(
                 (instance or b"").decode("utf-8", "replace"),
@@ -110,11 +114,27 @@ def make_callbacks(sink: list[LogRecord]):
             )
         )
 
+
+#: One logger for the whole process. fmpy's native proxy, which formats the FMU's printf
+#: message, keeps a single logger for every instance (the last one it was given): a logger per
+#: instance sent every instance's records to the newest instance's log, and to a freed function
+#: once that instance's callbacks were collected. This one finds the log by componentEnvironment.
+_LOGGER = fmi2CallbackLoggerTYPE(_log)
+
+
+def make_callbacks(sink: list[LogRecord]):
+    """fmi2CallbackFunctions whose logger appends formatted messages to `sink`.
+
+    Keep the returned object alive as long as the instance lives. (fmpy's simulate_fmu with a
+    logger takes the native proxy over until the next call of this function.)"""
+    key = next(_NEXT_SINK)
+    _SINKS[key] = sink
     callbacks = fmi2CallbackFunctions()
-    callbacks.logger = fmi2CallbackLoggerTYPE(log)
+    callbacks.logger = _LOGGER
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    # The FMU's message is a printf format; fmpy's native proxy formats it before our logger.
+    callbacks.componentEnvironment = key
+    weakref.finalize(callbacks, _SINKS.pop, key, None)
     from fmpy.logging import addLoggerProxy
 
     addLoggerProxy(ctypes.byref(callbacks))

@@ -1,4 +1,5 @@
-"""The master refuses a system it cannot wire, naming what is wrong."""
+"""The master refuses a system it cannot wire, naming what is wrong; each instance keeps its own
+log."""
 
 import pytest
 
@@ -32,3 +33,23 @@ def test_unknown_parameter_is_reported(fmu_dir):
             sim.run(0.1)
     finally:
         sim.free()
+
+
+def test_each_live_instance_logs_to_its_own_list():
+    """With two instances alive, a refusal of the older one is logged in its own list (fmpy's
+    native logger proxy keeps one logger for all; the master must still tell them apart)."""
+    from helpers import instance
+
+    older = instance("SafetyController_m16ib", instance_name="older")
+    newer = instance("SafetyController_m16ib", instance_name="newer")
+    try:
+        d0 = older.variable("d0").valueReference
+        with pytest.raises(Exception, match="status 3"):
+            older.fmu.setReal([d0], [-1.0])
+        with pytest.raises(Exception, match="status 3"):
+            newer.fmu.setReal([d0], [float("nan")])
+    finally:
+        newer.free()
+        older.free()
+    assert [(r.instance, "d0" in r.message) for r in older.log] == [("older", True)]
+    assert [(r.instance, "NaN" in r.message) for r in newer.log] == [("newer", True)]
