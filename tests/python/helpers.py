@@ -7,9 +7,22 @@ import math
 
 import numpy as np
 
-from conftest import fmu_path
+from conftest import REPO_ROOT, fmu_path
+from corobot import enumerations
 from corobot.cosim import Instance
 from corobot.geometry import body10_capsules, load_robot
+
+#: The safety methods of the controllers (the `method` parameter), in the order of their codes:
+#: the items of the committed model description's Method type, so that a new method joins
+#: every test parametrized over them.
+METHODS = [
+    item.name
+    for item in enumerations.enumeration(
+        REPO_ROOT / "modelDescription" / "SafetyController_m16ib.xml", "Method"
+    )
+]
+#: The controller FMUs with one human (both robots).
+CONTROLLERS = ["SafetyController_m16ib", "SafetyController_planar2"]
 
 
 def instance(

@@ -1,7 +1,11 @@
 """Child process of test_misuse.py: one misuse of SafetyController_m16ib's C API, made with raw
 ctypes calls. Prints one JSON line: the status codes returned, the log records, extra facts.
 
-    python misuse_child.py CASE
+    python misuse_child.py CASE             # the instance keeps the default method
+    python misuse_child.py CASE METHOD...   # once per method, set before initialization
+
+With methods, each line also names its method, and is printed before the next method's case
+starts: a crash loses only the method it happened in.
 """
 
 import ctypes
@@ -15,16 +19,38 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from fmpy.fmi2 import FMU2Slave, fmi2FMUstate  # noqa: E402
 
 from conftest import fmu_path  # noqa: E402
+from corobot import enumerations  # noqa: E402
 from corobot.cosim import extracted, make_callbacks  # noqa: E402
 
 NAME = "SafetyController_m16ib"
 H = 0.05
+#: Codes of the Method items, in order.
+METHOD_CODES = [item.value for item in enumerations.enumeration(fmu_path(NAME), "Method")]
+#: Codes outside the Method items (just outside, and the extremes of an fmi2Integer).
+OUT_OF_RANGE_METHODS = [min(METHOD_CODES) - 1, max(METHOD_CODES) + 1, -1, 2**31 - 1, -(2**31)]
+#: A bad value of each method parameter (cbf, ssm, pfm), one per way of being bad: zero where
+#: the parameter must be > 0, negative, NaN and infinite.
+BAD_METHOD_PARAMETERS = [
+    ("cbf_a1", 0.0),
+    ("cbf_a2", -1.0),
+    ("v_h", math.nan),
+    ("v_h", 0.0),
+    ("T_r", -0.1),
+    ("T_s", -1.0),
+    ("C", -0.5),
+    ("Z_d", math.inf),
+    ("Z_r", -0.01),
+    ("k_rep", -1.0),
+    ("d0", -1.0),
+    ("d0", 0.0),
+]
 
 
 class Raw:
     """An FMU instance driven through raw ctypes calls that return the status codes."""
 
-    def __init__(self, guid=None, initialize=True):
+    def __init__(self, guid=None, initialize=True, method=None):
+        self.method = method
         self.unzip, self.md = extracted(fmu_path(NAME))
         self.log = []
         self.callbacks = make_callbacks(self.log)
@@ -46,6 +72,9 @@ class Raw:
             0,
             1,
         )
+        if self.c and method is not None:
+            code = enumerations.item_value(enumerations.of_variable(self.md, "method"), method)
+            assert self.set_integer("method", code) == 0
         if self.c and initialize:
             assert self.dll.fmi2SetupExperiment(self.c, 0, 0.0, 0.0, 0, 0.0) == 0
             assert self.dll.fmi2EnterInitializationMode(self.c) == 0
@@ -64,6 +93,11 @@ class Raw:
         val = (ctypes.c_double * len(names))()
         status = self.dll.fmi2GetReal(self.c, vr, len(names), val)
         return status, list(val)
+
+    def set_integer(self, name, value):
+        vr = (ctypes.c_uint * 1)(self.vr(name))
+        val = (ctypes.c_int * 1)(value)
+        return self.dll.fmi2SetInteger(self.c, vr, 1, val)
 
     def get_integer(self, name):
         vr = (ctypes.c_uint * 1)(self.vr(name))
@@ -106,6 +140,69 @@ def case_get_before_init(raw):
 def case_set_fixed_parameter_after_init(raw):
     name = fixed_parameter(raw)
     return [raw.set_real([name], [0.123])], {"parameter": name}
+
+
+def case_set_method_after_init(raw):
+    """Every code, the instance's own included: `method` is fixed once initialized."""
+    _, before = raw.get_integer("method")
+    statuses = [raw.set_integer("method", code) for code in METHOD_CODES]
+    _, after = raw.get_integer("method")
+    return statuses, {
+        "before": before,
+        "after": after,
+        "step_status": raw.dll.fmi2DoStep(raw.c, 0.0, H, 1),
+    }
+
+
+def case_method_out_of_range(raw):
+    """Codes outside the items, set before and during initialization; then initialization
+    goes on with the method the instance had."""
+    statuses = [raw.set_integer("method", code) for code in OUT_OF_RANGE_METHODS]
+    assert raw.dll.fmi2SetupExperiment(raw.c, 0, 0.0, 0.0, 0, 0.0) == 0
+    assert raw.dll.fmi2EnterInitializationMode(raw.c) == 0
+    statuses += [raw.set_integer("method", code) for code in OUT_OF_RANGE_METHODS]
+    exit_ = raw.dll.fmi2ExitInitializationMode(raw.c)
+    _, method = raw.get_integer("method")
+    return statuses, {"exit_status": exit_, "method": method, "codes": OUT_OF_RANGE_METHODS}
+
+
+def _bad_parameter(method, name, value, running):
+    """Set `name` = `value` on a fresh instance with `method`, before initialization (then
+    initialize) or while running (then step); the statuses, what the instance holds after and
+    its log."""
+    raw = Raw(initialize=running, method=method)
+    try:
+        _, (old,) = raw.get_real([name]) if running else (0, [None])
+        statuses = {"set": raw.set_real([name], [value])}
+        if running:
+            statuses["step"] = raw.dll.fmi2DoStep(raw.c, 0.0, H, 1)
+        else:
+            assert raw.dll.fmi2SetupExperiment(raw.c, 0, 0.0, 0.0, 0, 0.0) == 0
+            statuses["enter"] = raw.dll.fmi2EnterInitializationMode(raw.c)
+            statuses["exit"] = raw.dll.fmi2ExitInitializationMode(raw.c)
+        held = raw.get_real([name])[1][0] if running else None
+        return {
+            "parameter": name,
+            "value": repr(value),
+            "running": running,
+            "statuses": statuses,
+            "old": old,
+            "held": held,
+            "log": [r.__dict__ for r in raw.log],
+        }
+    finally:
+        raw.free()
+
+
+def case_bad_method_parameter(raw):
+    """Each bad method parameter on its own fresh instance, before initialization and while
+    running."""
+    results = [
+        _bad_parameter(raw.method, name, value, running)
+        for name, value in BAD_METHOD_PARAMETERS
+        for running in (False, True)
+    ]
+    return [], {"results": results}
 
 
 def case_set_output(raw):
@@ -248,19 +345,26 @@ UNINITIALIZED = {
     "enter_init_twice",
     "get_before_init",
     "nan_parameter",
+    "method_out_of_range",
 }
 CASES = {name[5:]: f for name, f in globals().items() if name.startswith("case_")}
 
 
-def main(case):
-    raw = Raw(initialize=case not in UNINITIALIZED)
+def report(case, method=None):
+    """Run `case` on a fresh instance (with `method` set before initialization unless None)."""
+    raw = Raw(initialize=case not in UNINITIALIZED, method=method)
     try:
         statuses, extra = CASES[case](raw)
     finally:
         raw.free()
     log = extra.pop("log", None) or [r.__dict__ for r in raw.log]
-    print(json.dumps({"case": case, "statuses": statuses, "extra": extra, "log": log}))
+    return {"case": case, "method": method, "statuses": statuses, "extra": extra, "log": log}
+
+
+def main(case, methods):
+    for method in methods or [None]:
+        print(json.dumps(report(case, method)), flush=True)
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], sys.argv[2:])
