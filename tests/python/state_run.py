@@ -14,6 +14,11 @@ PARAMETERS = {
 }
 
 
+def parameters(name: str, method: str | None = None) -> dict:
+    """The PARAMETERS of `name`, with the controller's safety `method` when given."""
+    return {**PARAMETERS.get(name, {}), **({"method": method} if method else {})}
+
+
 def step_outputs(inst, name: str, first: int, steps: int) -> np.ndarray:
     """Steps `first`..`first + steps - 1`: set inputs, record every output, fmi2DoStep."""
     robot = m16ib_robot() if name == "SafetyController_m16ib" else None
