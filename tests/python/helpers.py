@@ -70,6 +70,23 @@ def walking_human(x: float, speed: float = 1.0, y: float = 0.0) -> dict[str, flo
     return values
 
 
+def approaching_disk(robot, gap: float, speed: float, capsule: int = 1) -> dict[str, float]:
+    """Inputs human[capsule].a/b/va/vb of a disk human (a point, as Human_disk gives) `gap` m
+    beyond the arm's tip at home, on the horizontal line from the base through the tip, walking
+    towards the tip at `speed` (m/s)."""
+    tip = robot.frames(robot.home)[-1][1]
+    out = tip - robot.base
+    out[2] = 0.0
+    out /= np.linalg.norm(out)
+    p = tip + gap * out
+    values = {}
+    for k in range(3):
+        for end, vel in (("a", "va"), ("b", "vb")):
+            values[f"human[{capsule}].{end}[{k + 1}]"] = p[k]
+            values[f"human[{capsule}].{vel}[{k + 1}]"] = -speed * out[k]
+    return values
+
+
 def controller_inputs(robot, step: int, h: float) -> dict[str, float]:
     """Deterministic inputs of SafetyController_m16ib at `step`: the robot sways about home, a
     human walks in along -x from 3 m at 1 m/s, the baseline pushes joint 2."""
