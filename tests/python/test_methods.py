@@ -1,0 +1,65 @@
+"""The safety methods are different controllers: on the same inputs, where the default `ssa`
+modifies the control (a human close to the arm and walking in), the five methods give pairwise
+different controls (`u` or `status`)."""
+
+import itertools
+
+import numpy as np
+import pytest
+
+from conftest import fmu_path
+from corobot import enumerations
+from corobot.geometry import load_robot
+from helpers import METHODS, approaching_disk, controller_inputs, instance, set_reals
+
+#: Two controls differ when a joint's input differs by more than this (rad/s^2 or N.m).
+DIFFERENT = 1e-3
+
+
+def m16ib_scene(robot) -> dict[str, float]:
+    """The swaying arm of helpers.controller_inputs at step 26 of 50 ms: the body10 human
+    walks in at 1 m/s and is 0.39 m from the arm."""
+    return controller_inputs(robot, 26, 0.05)
+
+
+def planar2_scene(robot) -> dict[str, float]:
+    """The arm at rest at home with a baseline of 1 N.m on both joints; the disk human 0.5 m
+    beyond the tip walks in towards it at 0.3 m/s."""
+    values = {}
+    for j in range(robot.n):
+        values[f"q[{j + 1}]"] = robot.home[j]
+        values[f"dq[{j + 1}]"] = 0.0
+        values[f"u_ref[{j + 1}]"] = 1.0
+    values.update(approaching_disk(robot, 0.5, 0.3))
+    return values
+
+
+SCENES = {"SafetyController_m16ib": m16ib_scene, "SafetyController_planar2": planar2_scene}
+
+
+@pytest.mark.parametrize("name", sorted(SCENES))
+def test_methods_give_pairwise_different_controls_where_ssa_acts(name):
+    robot = load_robot(fmu_path(name))
+    scene = SCENES[name](robot)
+    controls = {}
+    for method in METHODS:
+        inst = instance(name, {"method": method})
+        try:
+            set_reals(inst, scene)
+            u = np.array([inst.get(f"u[{j + 1}]") for j in range(robot.n)])
+            controls[method] = (int(inst.get("status")), u)
+        finally:
+            inst.free()
+    status = enumerations.of_variable(fmu_path(name), "status")
+    table = "\n".join(
+        f"  {m:>9}: {status(s).name:>13} u = {np.round(u, 4).tolist()}"
+        for m, (s, u) in controls.items()
+    )
+    assert controls["ssa"][0] != status.pass_through, f"ssa should act here:\n{table}"
+    same = [
+        (a, b)
+        for a, b in itertools.combinations(METHODS, 2)
+        if controls[a][0] == controls[b][0]
+        and np.max(np.abs(controls[a][1] - controls[b][1])) <= DIFFERENT
+    ]
+    assert not same, f"methods with the same control: {same}\n{table}"
