@@ -1,12 +1,17 @@
 """Child process of test_fuzz.py: random FMI 2.0 call sequences against one packaged FMU, made
 with raw ctypes calls into its shared library, each sequence checked against an oracle.
 
-    python fuzz_child.py run   FMU_NAME FIRST_SEED COUNT   # sequences FIRST_SEED .. + COUNT - 1
-    python fuzz_child.py trace FMU_NAME SEED               # one sequence, every call printed first
+    python fuzz_child.py run   FMU_NAME FIRST_SEED COUNT [METHOD]  # sequences FIRST_SEED ..
+    python fuzz_child.py trace FMU_NAME SEED [METHOD]   # one sequence, every call printed first
+
+METHOD (a controller's safety method) pins it: each instance gets it set right after
+instantiation and after each fmi2Reset, the sequence never sets `method` to another value but
+through its rare pick of any variable, and then sets it back while it still may.
 
 `run` prints `ready`, then per sequence `start SEED` and `done SEED` or `fail SEED <json>` (the
 violations and the call trace). `trace` prints each call before it is made, so the last line
-before a crash or hang is the call that caused it. A sequence depends only on FMU_NAME and SEED.
+before a crash or hang is the call that caused it. A sequence depends only on FMU_NAME, SEED
+and METHOD.
 
 Sequences are mostly legal (instantiate, set parameters, initialize, set inputs, read outputs,
 step, save and restore FMU states, terminate, reset, free) with hostile values mixed in: invalid
@@ -45,6 +50,7 @@ sys.path.insert(0, str(HERE))
 from fmpy import read_model_description  # noqa: E402
 
 from conftest import fmu_path  # noqa: E402
+from corobot import enumerations  # noqa: E402
 from corobot.cosim import make_callbacks  # noqa: E402
 
 OK, WARNING, DISCARD, ERROR, FATAL, PENDING = range(6)
@@ -269,7 +275,7 @@ def decode_state(blob: bytes):
 class Sequence:
     """One seeded random call sequence against a fresh instance, checked call by call."""
 
-    def __init__(self, lib: Library, seed: int, workdir: Path, echo=None):
+    def __init__(self, lib: Library, seed: int, workdir: Path, echo=None, method=None):
         self.lib, self.f, self.seed, self.workdir, self.echo = (
             lib,
             lib.functions,
@@ -277,7 +283,16 @@ class Sequence:
             workdir,
             echo,
         )
-        self.rng = random.Random(f"{lib.md.coSimulation.modelIdentifier}:{seed}")
+        identifier = lib.md.coSimulation.modelIdentifier
+        self.rng = random.Random(
+            f"{identifier}:{seed}" if method is None else f"{identifier}:{method}:{seed}"
+        )
+        #: The pinned method: its variable and code, or None.
+        self.method = None
+        if method is not None:
+            variable = next(v for v in lib.md.modelVariables if v.name == "method")
+            code = enumerations.item_value(enumerations.of_variable(lib.md, "method"), method)
+            self.method = (variable, code)
         self.trace: list[str] = []
         self.log: list = []
         self.callbacks = make_callbacks(self.log)
@@ -383,14 +398,36 @@ class Sequence:
         return self.rng.choice([start, start, start + 1, start - 1, self.rng.randint(0, 4)])
 
     def settable(self, type_):
-        """Variables this state may set (inputs; parameters before running, tunable ones after)."""
+        """Variables this state may set (inputs; parameters before running, tunable ones after;
+        not a pinned method)."""
         running = STEP_COMPLETE in self.states
+        pinned = self.method[0] if self.method else None
         return [
             v
             for v in self.lib.variables[type_]
             if v.causality == "input"
-            or (v.causality == "parameter" and (not running or v.variability == "tunable"))
+            or (
+                v.causality == "parameter"
+                and (not running or v.variability == "tunable")
+                and v is not pinned
+            )
         ]
+
+    def pin_method(self):
+        """Set the pinned method, where the standard allows it (before running)."""
+        if self.method is None or not self.c or not self.states <= {INSTANTIATED, INIT}:
+            return
+        variable, code = self.method
+        status = self.call(
+            "fmi2SetInteger",
+            self.c,
+            (C.c_uint * 1)(variable.valueReference),
+            1,
+            (C.c_int * 1)(code),
+            note=f"method={code} (pinned)",
+        )
+        if status != OK:
+            raise Violation(f"setting the pinned method {code} answered {status}")
 
     def pick_vrs(self, type_, pool):
         """Value references: mostly from `pool`, sometimes any variable or an invalid one."""
@@ -491,6 +528,8 @@ class Sequence:
             f"fmi2Set{type_}", self.c, vr_arr, len(vrs), val_arr, note=f"vr={vrs}, values={values}"
         )
         self.check_refused_arguments(f"fmi2Set{type_}", status, chosen, vr_arr)
+        if self.method and type_ == "Integer" and self.method[0] in chosen:
+            self.pin_method()  # the random pick of any variable set it: pin it again
 
     @staticmethod
     def check_refused_arguments(fname, status, chosen, vr_arr):
@@ -922,6 +961,7 @@ class Sequence:
         try:
             self.c = self.instantiate() or self.instantiate_plain()
             self.states = frozenset({INSTANTIATED})
+            self.pin_method()
             for _ in range(self.rng.randint(10, 60)):
                 self.one_action()
             if self.states & _GET:
@@ -1049,7 +1089,8 @@ class Sequence:
                 self.get_state()
 
     def reset(self):
-        self.call("fmi2Reset", self.c)
+        if self.call("fmi2Reset", self.c) in (OK, WARNING):
+            self.pin_method()
 
     def platform(self):
         for fname, expected in (("fmi2GetTypesPlatform", b"default"), ("fmi2GetVersion", b"2.0")):
@@ -1059,9 +1100,9 @@ class Sequence:
                 raise Violation(f"{fname} returned {got!r}")
 
 
-def run_sequence(lib, seed, workdir, echo=None):
+def run_sequence(lib, seed, workdir, echo=None, method=None):
     """Run one sequence; the violation (with the trace) or None."""
-    seq = Sequence(lib, seed, workdir, echo)
+    seq = Sequence(lib, seed, workdir, echo, method)
     try:
         seq.run()
     except Violation as v:
@@ -1075,16 +1116,19 @@ def main(argv):
         workdir = Path(tmp)
         lib = Library(name, workdir)
         if mode == "trace":
-            seed = int(argv[2])
-            result = run_sequence(lib, seed, workdir, echo=lambda line: print(line, flush=True))
+            seed, method = int(argv[2]), (argv[3] if len(argv) > 3 else None)
+            result = run_sequence(
+                lib, seed, workdir, echo=lambda line: print(line, flush=True), method=method
+            )
             print(json.dumps(result), flush=True)
             return
         first, count = int(argv[2]), int(argv[3])
+        method = argv[4] if len(argv) > 4 else None
         print("ready", flush=True)
         for seed in range(first, first + count):
             print(f"start {seed}", flush=True)
             t0 = time.perf_counter()
-            result = run_sequence(lib, seed, workdir)
+            result = run_sequence(lib, seed, workdir, method=method)
             if result:
                 print(f"fail {seed} {json.dumps(result)}", flush=True)
             else:

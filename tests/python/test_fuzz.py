@@ -4,9 +4,13 @@ The sequences of one FMU run in batches in a child process, so a crash or a hang
 child: it is reported with its seed and the call trace up to the failing call (from a rerun of
 that seed that prints each call first), and a new child carries on with the next seed.
 
-Environment: FUZZ_SEQUENCES sequences per FMU (default 300), FUZZ_SEED the first seed (default
-0), FUZZ_TIMEOUT seconds one sequence may take (default 20). Reproduce one sequence with
-`python tests/python/fuzz_child.py trace FMU_NAME SEED`.
+The controllers are fuzzed once more under each safety method other than the default `ssa`
+(which the first test runs, with `method` among the values it sets), the method pinned.
+
+Environment: FUZZ_SEQUENCES sequences per FMU (default 300), FUZZ_METHOD_SEQUENCES per
+controller and pinned method (default 150), FUZZ_SEED the first seed (default 0), FUZZ_TIMEOUT
+seconds one sequence may take (default 20). Reproduce one sequence with
+`python tests/python/fuzz_child.py trace FMU_NAME SEED [METHOD]`.
 """
 
 from __future__ import annotations
@@ -23,10 +27,12 @@ from pathlib import Path
 import pytest
 
 from conftest import ALL_FMUS, fmu_path
+from helpers import CONTROLLERS, METHODS
 
 HERE = Path(__file__).resolve().parent
 CHILD = HERE / "fuzz_child.py"
 SEQUENCES = int(os.environ.get("FUZZ_SEQUENCES", "300"))
+METHOD_SEQUENCES = int(os.environ.get("FUZZ_METHOD_SEQUENCES", "150"))
 FIRST_SEED = int(os.environ.get("FUZZ_SEED", "0"))
 TIMEOUT = float(os.environ.get("FUZZ_TIMEOUT", "20"))
 #: Time to start a child: import fmpy, extract the FMU, load its library (s).
@@ -76,9 +82,9 @@ class Child:
         return err[-2000:]
 
 
-def replay(fmu: str, seed: int) -> list[str]:
+def replay(fmu: str, seed: int, pinned: list[str]) -> list[str]:
     """The calls of one sequence up to a crash or hang, from a rerun that prints each call first."""
-    child = Child(["trace", fmu, str(seed)])
+    child = Child(["trace", fmu, str(seed), *pinned])
     lines = []
     deadline = time.monotonic() + STARTUP_TIMEOUT + TIMEOUT
     try:
@@ -90,11 +96,13 @@ def replay(fmu: str, seed: int) -> list[str]:
     return lines[-40:]
 
 
-def fuzz(fmu: str, first: int, count: int) -> tuple[list[dict], int]:
-    """Run seeds first .. first + count - 1; the failures and the number of sequences run."""
+def fuzz(fmu: str, first: int, count: int, method: str | None = None) -> tuple[list[dict], int]:
+    """Run seeds first .. first + count - 1 (with `method` pinned unless None); the failures and
+    the number of sequences run."""
     failures, seed, end, ran = [], first, first + count, 0
+    pinned = [method] if method else []
     while seed < end:
-        child = Child(["run", fmu, str(seed), str(end - seed)])
+        child = Child(["run", fmu, str(seed), str(end - seed), *pinned])
         try:
             assert child.line(STARTUP_TIMEOUT) == "ready", f"child did not start: {child.stop()}"
             while (line := child.line(TIMEOUT)) is not None:
@@ -121,17 +129,18 @@ def fuzz(fmu: str, first: int, count: int) -> tuple[list[dict], int]:
                 "kind": f"hang (no answer within {TIMEOUT} s)",
                 "stderr": child.stop(),
             }
-        failure["trace"] = replay(fmu, seed)
+        failure["trace"] = replay(fmu, seed, pinned)
         failures.append(failure)
         ran += 1
         seed += 1
     return failures, ran
 
 
-def describe(fmu: str, failures: list[dict]) -> str:
+def describe(fmu: str, failures: list[dict], method: str | None = None) -> str:
+    pinned = f" {method}" if method else ""
     parts = [
-        f"{len(failures)} failing sequences of {fmu}; reproduce one with "
-        f"`python tests/python/fuzz_child.py trace {fmu} SEED`"
+        f"{len(failures)} failing sequences of {fmu}{pinned}; reproduce one with "
+        f"`python tests/python/fuzz_child.py trace {fmu} SEED{pinned}`"
     ]
     for f in failures[:SHOWN]:
         parts.append(f"--- seed {f['seed']}: {f['kind']}: {f.get('violation', '')}")
@@ -147,3 +156,12 @@ def test_random_call_sequences_break_no_rule(fmu):
     failures, ran = fuzz(fmu, FIRST_SEED, SEQUENCES)
     assert ran == SEQUENCES
     assert not failures, describe(fmu, failures)
+
+
+@pytest.mark.parametrize("method", [m for m in METHODS if m != "ssa"])
+@pytest.mark.parametrize("fmu", CONTROLLERS)
+def test_random_call_sequences_break_no_rule_under_each_method(fmu, method):
+    fmu_path(fmu)
+    failures, ran = fuzz(fmu, FIRST_SEED, METHOD_SEQUENCES, method)
+    assert ran == METHOD_SEQUENCES
+    assert not failures, describe(fmu, failures, method)
