@@ -1,11 +1,14 @@
-"""Two instances with different parameters stepped concurrently in two threads (ctypes
-releases the GIL during the calls) give exactly what each gives when stepped alone."""
+"""Instances with different parameters (two dmin; each safety method) stepped concurrently, one
+thread each (ctypes releases the GIL during the calls), give exactly what each gives when
+stepped alone."""
 
+import itertools
 import threading
 
 import numpy as np
+import pytest
 
-from helpers import controller_inputs, get_outputs, instance, m16ib_robot, set_reals
+from helpers import METHODS, controller_inputs, get_outputs, instance, m16ib_robot, set_reals
 
 STEPS = 60
 H = 0.05
@@ -22,12 +25,21 @@ def run(inst, robot, barrier=None):
     return np.array(rows)
 
 
-def test_concurrent_instances_match_sequential_runs():
-    robot = m16ib_robot()
-    params = [
+#: Parameters of the instances stepped together: two dmin, and one instance per method.
+PARAMETER_SETS = {
+    "dmin": [
         {"dmin": 0.2, "velocity_source": "estimated"},
         {"dmin": 0.35, "velocity_source": "estimated"},
-    ]
+    ],
+    "methods": [{"method": m, "velocity_source": "estimated"} for m in METHODS],
+}
+
+
+@pytest.mark.parametrize("which", sorted(PARAMETER_SETS))
+def test_concurrent_instances_match_sequential_runs(which):
+    robot = m16ib_robot()
+    params = PARAMETER_SETS[which]
+    count = len(params)
     alone = []
     for p in params:
         inst = instance("SafetyController_m16ib", p)
@@ -35,14 +47,17 @@ def test_concurrent_instances_match_sequential_runs():
             alone.append(run(inst, robot))
         finally:
             inst.free()
-    assert not np.array_equal(alone[0], alone[1]), "different dmin must change the outputs"
+    for a, b in itertools.combinations(range(count), 2):
+        assert not np.array_equal(alone[a], alone[b]), (
+            f"{params[a]} and {params[b]} must give different outputs"
+        )
     insts = [
         instance("SafetyController_m16ib", p, instance_name=f"thread{i}")
         for i, p in enumerate(params)
     ]
-    results = [None, None]
+    results = [None] * count
     errors = []
-    barrier = threading.Barrier(2)
+    barrier = threading.Barrier(count)
 
     def worker(i):
         try:
@@ -51,7 +66,7 @@ def test_concurrent_instances_match_sequential_runs():
             errors.append(e)
             barrier.abort()
 
-    threads = [threading.Thread(target=worker, args=(i,)) for i in range(2)]
+    threads = [threading.Thread(target=worker, args=(i,)) for i in range(count)]
     try:
         for t in threads:
             t.start()
@@ -61,5 +76,5 @@ def test_concurrent_instances_match_sequential_runs():
         for inst in insts:
             inst.free()
     assert not errors, errors
-    for i in range(2):
-        assert np.array_equal(results[i], alone[i])
+    for i in range(count):
+        assert np.array_equal(results[i], alone[i]), params[i]
