@@ -1,6 +1,7 @@
 """The safety methods are different controllers: on the same inputs, where the default `ssa`
 modifies the control (a human close to the arm and walking in), the five methods give pairwise
-different controls (`u` or `status`)."""
+different controls (`u` or `status`); and each method's own parameters act when tuned while
+running."""
 
 import itertools
 
@@ -10,7 +11,14 @@ import pytest
 from conftest import fmu_path
 from corobot import enumerations
 from corobot.geometry import load_robot
-from helpers import METHODS, approaching_disk, controller_inputs, instance, set_reals
+from helpers import (
+    METHODS,
+    approaching_disk,
+    controller_inputs,
+    get_outputs,
+    instance,
+    set_reals,
+)
 
 #: Two controls differ when a joint's input differs by more than this (rad/s^2 or N.m).
 DIFFERENT = 1e-3
@@ -63,3 +71,38 @@ def test_methods_give_pairwise_different_controls_where_ssa_acts(name):
         and np.max(np.abs(controls[a][1] - controls[b][1])) <= DIFFERENT
     ]
     assert not same, f"methods with the same control: {same}\n{table}"
+
+
+#: Each method's own tunable parameters with a second valid value (defaults: the model
+#: description's start values; T_s = 0 and C = 0 stand for "from the robot" and "none").
+OWN_PARAMETERS = {
+    "cbf": {"cbf_a1": 6.0, "cbf_a2": 1.0},
+    "ssm": {"v_h": 2.5, "T_r": 0.3, "T_s": 0.5, "C": 0.2, "Z_d": 0.2, "Z_r": 0.1},
+    "pfm": {"k_rep": 0.4, "d0": 1.0},
+}
+
+
+@pytest.mark.parametrize(
+    "method, parameter",
+    [(m, p) for m, values in OWN_PARAMETERS.items() for p in values],
+)
+def test_a_method_parameter_tuned_while_running_acts_as_if_set_at_start(method, parameter):
+    """On the m16ib scene, the new value changes the outputs, to those of an instance that had
+    it from the start."""
+    name = "SafetyController_m16ib"
+    scene = m16ib_scene(load_robot(fmu_path(name)))
+    value = OWN_PARAMETERS[method][parameter]
+    tuned = instance(name, {"method": method})
+    fresh = instance(name, {"method": method, parameter: value})
+    try:
+        set_reals(tuned, scene)
+        before = get_outputs(tuned)
+        set_reals(tuned, {parameter: value})
+        after = get_outputs(tuned)
+        set_reals(fresh, scene)
+        from_start = get_outputs(fresh)
+    finally:
+        fresh.free()
+        tuned.free()
+    assert not np.array_equal(before, after), f"{parameter} = {value} changed nothing"
+    assert np.array_equal(after, from_start)
