@@ -1,9 +1,10 @@
 """The safety methods are different controllers: on the same inputs, where the default `ssa`
 modifies the control (a human close to the arm and walking in), the five methods give pairwise
-different controls (`u` or `status`); and each method's own parameters act when tuned while
-running."""
+different controls (`u` or `status`); each method's own parameters act when tuned while
+running; and huge parameter values are refused or keep the outputs finite."""
 
 import itertools
+import sys
 
 import numpy as np
 import pytest
@@ -17,6 +18,7 @@ from helpers import (
     controller_inputs,
     get_outputs,
     instance,
+    names_of,
     set_reals,
 )
 
@@ -106,3 +108,49 @@ def test_a_method_parameter_tuned_while_running_acts_as_if_set_at_start(method, 
         tuned.free()
     assert not np.array_equal(before, after), f"{parameter} = {value} changed nothing"
     assert np.array_equal(after, from_start)
+
+
+HUGE = sys.float_info.max
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="huge finite method parameters pass MethodSettings::validate (src/safety/methods/"
+    "mod.rs: finite and sign only) and the margin reported as phi overflows: ssm's S_p "
+    "(src/safety/methods/ssm.rs, protective_separation) to +inf, cbf's -(h' + a1 h) to -inf",
+)
+@pytest.mark.parametrize(
+    "method, parameters",
+    [
+        ("ssm", {"T_r": HUGE}),
+        ("ssm", {"v_h": 1e200, "T_r": 1e200}),
+        ("ssm", {"C": HUGE, "Z_d": HUGE}),
+        ("cbf", {"cbf_a1": HUGE, "cbf_a2": HUGE}),
+    ],
+    ids=["ssm-T_r", "ssm-v_h-T_r", "ssm-C-Z_d", "cbf-a1-a2"],
+)
+def test_huge_method_parameters_are_refused_or_keep_the_outputs_finite(method, parameters):
+    """Each value is finite and of the right sign: the instance must refuse them at
+    initialization naming one, or run with every output finite (the fuzzer's rule)."""
+    name = "SafetyController_m16ib"
+    inst = instance(name, initialize=False)
+    try:
+        inst.fmu.setupExperiment(startTime=0.0)
+        for parameter, value in {"method": method, **parameters}.items():
+            inst.set_parameter(parameter, value)
+        inst.fmu.enterInitializationMode()
+        try:
+            inst.fmu.exitInitializationMode()
+        except Exception:
+            errors = [r.message for r in inst.log if r.status >= 3]
+            assert any(p in m for m in errors for p in parameters), errors
+            return
+        # The start of the walk of m16ib_scene: the human 3 m away.
+        set_reals(inst, controller_inputs(load_robot(fmu_path(name)), 0, 0.05))
+        outputs = get_outputs(inst)
+    finally:
+        inst.free()
+    bad = {
+        n: x for n, x in zip(names_of(inst, "output"), outputs, strict=False) if not np.isfinite(x)
+    }
+    assert np.all(np.isfinite(outputs)), f"not finite: {bad}"
