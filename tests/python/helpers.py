@@ -7,9 +7,22 @@ import math
 
 import numpy as np
 
-from conftest import fmu_path
+from conftest import REPO_ROOT, fmu_path
+from corobot import enumerations
 from corobot.cosim import Instance
 from corobot.geometry import body10_capsules, load_robot
+
+#: The safety methods of the controllers (the `method` parameter), in the order of their codes:
+#: the items of the committed model description's Method type, so that a new method joins
+#: every test parametrized over them.
+METHODS = [
+    item.name
+    for item in enumerations.enumeration(
+        REPO_ROOT / "modelDescription" / "SafetyController_m16ib.xml", "Method"
+    )
+]
+#: The controller FMUs with one human (both robots).
+CONTROLLERS = ["SafetyController_m16ib", "SafetyController_planar2"]
 
 
 def instance(
@@ -54,6 +67,23 @@ def walking_human(x: float, speed: float = 1.0, y: float = 0.0) -> dict[str, flo
             values[f"human[{i}].b[{k + 1}]"] = cap.b[k]
             values[f"human[{i}].va[{k + 1}]"] = -speed if k == 0 else 0.0
             values[f"human[{i}].vb[{k + 1}]"] = -speed if k == 0 else 0.0
+    return values
+
+
+def approaching_disk(robot, gap: float, speed: float, capsule: int = 1) -> dict[str, float]:
+    """Inputs human[capsule].a/b/va/vb of a disk human (a point, as Human_disk gives) `gap` m
+    beyond the arm's tip at home, on the horizontal line from the base through the tip, walking
+    towards the tip at `speed` (m/s)."""
+    tip = robot.frames(robot.home)[-1][1]
+    out = tip - robot.base
+    out[2] = 0.0
+    out /= np.linalg.norm(out)
+    p = tip + gap * out
+    values = {}
+    for k in range(3):
+        for end, vel in (("a", "va"), ("b", "vb")):
+            values[f"human[{capsule}].{end}[{k + 1}]"] = p[k]
+            values[f"human[{capsule}].{vel}[{k + 1}]"] = -speed * out[k]
     return values
 
 
