@@ -26,7 +26,7 @@ pub use ssa_paper::paper_rows;
 pub use ssm::{allowed_approach_speed, protective_separation};
 
 /// The control of a method other than [`Method::Ssa`] and its margin, which the controller
-/// reports as `phi` (what each method's margin is: docs/methods.md).
+/// reports as `phi` (each method's margin is on its FMU page).
 pub(super) struct MethodDecision {
     /// The control and how it was found.
     pub decision: Decision,

@@ -72,7 +72,7 @@ pub struct MethodSettings {
 }
 
 impl Default for MethodSettings {
-    /// `ssa`, with the documented defaults of the others (docs/methods.md gives the sources).
+    /// `ssa`, with the documented defaults of the others (the FMU page and docs/methods-compared.md give the sources).
     fn default() -> Self {
         Self {
             method: Method::Ssa,
