@@ -113,12 +113,6 @@ def test_a_method_parameter_tuned_while_running_acts_as_if_set_at_start(method, 
 HUGE = sys.float_info.max
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="huge finite method parameters pass MethodSettings::validate (src/safety/methods/"
-    "mod.rs: finite and sign only) and the margin reported as phi overflows: ssm's S_p "
-    "(src/safety/methods/ssm.rs, protective_separation) to +inf, cbf's -(h' + a1 h) to -inf",
-)
 @pytest.mark.parametrize(
     "method, parameters",
     [

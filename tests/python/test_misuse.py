@@ -126,11 +126,6 @@ def test_an_unknown_method_code_is_refused_and_the_method_kept(method):
         assert "'method'" in message and str(bad) in message, message
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="the refusal says 'outside [1, 5]' (the declared min/max are checked before the "
-    "Method items, src/models/variables.rs check_set) but does not name the items",
-)
 def test_an_unknown_method_code_is_refused_naming_the_items():
     report = run_case("method_out_of_range", "ssa")
     items = [m.name for m in enumerations.enumeration(fmu_path("SafetyController_m16ib"), "Method")]
