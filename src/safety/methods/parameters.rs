@@ -94,7 +94,8 @@ impl Default for MethodSettings {
 }
 
 impl MethodSettings {
-    /// Check the chosen method's parameters; the error names the first bad one.
+    /// Check every method's parameters (all are FMU parameters, whichever method runs); the
+    /// error names the first bad one.
     pub fn validate(&self) -> Result<(), ControllerError> {
         let positive = |name: &str, x: f64| {
             if x.is_finite() && x > 0.0 {
