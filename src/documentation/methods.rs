@@ -59,8 +59,10 @@ const SSA_PAPER: &str = "<p>The safe set algorithm as published (Liu and Tomizuk
     <code>phi(t + dt) &gt;= 0</code>; the control is eq. 10, <code>argmin (u - u_ref)^T Q (u - \
     u_ref)</code> over those rows and the input box (<code>Q = M(q)</code> for torque input, \
     <code>I</code> for acceleration input). Where that set is empty, <code>eta</code> is \
-    halved, as the paper says, up to <code>eta_relaxations</code> times, then eq. 9 alone is \
-    asked (status 2); then the robot brakes within the box (status 3). No joint-limit \
+    halved, as the paper says, up to <code>eta_relaxations</code> times, then shrunk on, \
+    below zero, to the least value some input in the box meets (status 2: the input that \
+    lowers <code>phi</code> most); should the QP still find none, the robot brakes within the \
+    box (status 3). No joint-limit \
     viability, no-approach or braking rows. <code>phi</code>: the critical pair's safety \
     index. The reproduction baseline.</p>";
 

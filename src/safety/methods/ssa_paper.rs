@@ -9,6 +9,7 @@ use crate::robot::JointVector;
 
 use super::super::assemble::{Assembly, Problem};
 use super::super::braking::brake;
+use super::super::control_map::InputBox;
 use super::super::decide::{Attempt, Decision};
 use super::super::index::IndexValue;
 use super::super::qp::{LinearConstraint, SafeControlQp};
@@ -42,11 +43,15 @@ fn index_rate(motion: &PairMotion, value: &IndexValue) -> (f64, JointVector) {
     (c, motion.gain * -value.dphi_ddot)
 }
 
+/// Share of a row's least value over the box (plus one) that a relaxed row keeps above it, so
+/// that the QP's feasibility tolerance finds an input.
+const REACHABLE_ROOM: f64 = 1.0e-9;
+
 impl Assembly<'_> {
     /// `ssa_paper`: eq. 10 with the critical pair's rows and the input box; where no input
-    /// in the box keeps them, `eta` halved as the paper says (up to `eta_relaxations` times),
-    /// then eq. 9's `phi' <= -eta` alone at the last `eta` (status 2); then the brake within
-    /// the box (status 3).
+    /// in the box keeps them, `eta` shrunk as the paper says: halved (up to `eta_relaxations`
+    /// times), then to the least level some input in the box meets (status 2); then the brake
+    /// within the box (status 3).
     pub(super) fn ssa_paper(
         &self,
         problem: &mut Problem,
@@ -74,7 +79,7 @@ impl Assembly<'_> {
     }
 
     /// The rows at `eta`, halved up to `eta_relaxations` times where no input in the box keeps
-    /// them, then eq. 9's row alone at the last `eta`, then the brake within the box.
+    /// them, then at the least level the box admits, then the brake within the box.
     fn paper_ladder(
         &self,
         motion: &PairMotion,
@@ -105,9 +110,19 @@ impl Assembly<'_> {
                 eta *= 0.5;
             }
         }
-        // Eq. 9's set alone: phi' <= -eta, whatever phi(t + dt) would be.
-        let (c, a) = index_rate(motion, value);
-        match solve(&[Some(LinearConstraint::new(a, -eta - c))]) {
+        // Still empty: eta shrunk on, below zero, to the least value the box admits for each
+        // row (the strictest level some input meets; the rows' inputs are then the box's
+        // corner that lowers phi most).
+        let rows = paper_rows(motion, value, (eta, settings.dt), criterion, &u_ref);
+        let bounds = InputBox::of(self.robot);
+        let reachable = rows.map(|row| {
+            row.map(|r| {
+                let least = bounds.lowest(&r.a);
+                let room = REACHABLE_ROOM * (1.0 + least.abs());
+                LinearConstraint::new(r.a, r.b.max(least + room))
+            })
+        });
+        match solve(&reachable) {
             Some(u) => found(u, Attempt::ClosestPair, true),
             None => self.box_brake(qp),
         }
