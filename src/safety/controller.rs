@@ -17,7 +17,7 @@ use super::frame::{Frame, StopReason};
 use super::io::{ControllerInputs, ControllerOutputs, InvalidInput, Status};
 use super::joint_limits::JointLimits;
 use super::memory::Memory;
-use super::methods::{Method, MethodDecision, MethodRows};
+use super::methods::{Method, MethodDecision, MethodRows, PairMotion};
 use super::pair_search::{CriticalPair, PairCulling, PairSearch};
 use super::qp::{QpSettings, SafeControlQp, MAX_QP_ROWS};
 use super::relaxation::SolveRecord;
@@ -304,6 +304,38 @@ impl Controller {
             .ok()?;
         self.search(inputs);
         self.work.search.critical_pair()
+    }
+
+    /// The frame and pair-search stages alone (no control, nothing committed): the motion of
+    /// every measured pair whose robot capsule has its Jacobians, as the methods read it,
+    /// `((robot, human), motion)` robot-major (0-based); empty for invalid inputs. For the
+    /// tests, which check it against finite differences of independent distances.
+    #[doc(hidden)]
+    pub fn pair_motions(&mut self, inputs: &ControllerInputs) -> Vec<((usize, usize), PairMotion)> {
+        let robot = &self.model.robot;
+        if self
+            .work
+            .frame
+            .update(robot, &self.effective, inputs)
+            .is_err()
+        {
+            return Vec::new();
+        }
+        self.search(inputs);
+        let work = &self.work;
+        let sources = RowSources {
+            settings: &self.effective,
+            scene: work.search.scene(),
+            pairs: work.search.pairs(),
+            predictor: self.memory.predictor.predictor(),
+            history: &self.memory.human_history,
+            map: &work.frame.dynamics.map,
+        };
+        sources
+            .measured_pairs()
+            .filter(|pair| sources.scene.robot[pair.robot].refined)
+            .map(|pair| ((pair.robot, pair.human), sources.pair_motion(pair)))
+            .collect()
     }
 
     /// Stage 1: validate `inputs`, their kinematics and dynamics into the frame.
