@@ -3,7 +3,8 @@
 //! capsules, fixed seeds) and along closed loops. The independent truth: distances, closest
 //! points and normals from parry3d-f64, speeds and Jacobians of the robot's closest point by
 //! central differences of the forward kinematics, the robot integrated forward with the input
-//! held.
+//! held, the paper's single-constraint step in closed form and Clarabel (an interior-point
+//! solver, not the controller's dual active set) where the box binds.
 
 mod common;
 
@@ -16,15 +17,19 @@ use corobot_safety::human::{
 };
 use corobot_safety::robot::{InputKind, JointVector};
 use corobot_safety::safety::methods::{
-    barrier_row, CbfGains, Method, MethodSettings, PotentialField, SsmParameters, FIELD_FLOOR,
+    barrier_row, CbfGains, Method, MethodSettings, PairMotion, PotentialField, SsmParameters,
+    FIELD_FLOOR,
 };
-use corobot_safety::safety::{Attempt, Controller, ControllerInputs, ControllerOutputs, Status};
+use corobot_safety::safety::{
+    Attempt, Controller, ControllerInputs, ControllerOutputs, Criterion, SafetyIndex,
+    SafetySettings, Status,
+};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use truth::{
-    closed_loop, contact, fd_rates, human_capsules, random_inputs, robot_capsules, PointRates,
-    Subject,
+    clarabel_qp, closed_loop, contact, fd_rates, human_capsules, random_inputs, robot_capsules,
+    Baseline, PointRates, Subject,
 };
 
 /// `method` with the documented defaults of every method's parameters.
@@ -297,6 +302,7 @@ fn ssm_loop(
     let mut k = 0;
     report.min_distance = closed_loop(
         subject,
+        Baseline::CaseStudies,
         &mut controller,
         track,
         steps,
@@ -516,6 +522,380 @@ fn pfm_output_is_the_clipped_repulsion_of_every_pair() {
 }
 
 // ---------------------------------------------------------------------------------------
+// ssa_paper
+
+/// What the paper's step of the test expects.
+#[derive(Clone, Debug, PartialEq)]
+enum PaperStep {
+    /// No row, or `u_ref` keeps it.
+    PassThrough,
+    /// The Q-metric projection on the row, inside the box.
+    Projection(JointVector),
+    /// The QP solved by Clarabel (the projection leaves the box).
+    BoxBinds(JointVector),
+    /// No input in the box keeps the row.
+    Infeasible,
+}
+
+/// Counts of each kind of [`PaperStep`] compared.
+#[derive(Debug, Default)]
+struct PaperTally {
+    pass: usize,
+    projection: usize,
+    box_binds: usize,
+    infeasible: usize,
+}
+
+/// The paper's step of the critical pair, written from the paper: `phi = D - d^2 - k_d d'`,
+/// `phi' = -2 d d' - k_d d''(u)`, criterion I `phi' <= -eta` where `phi >= 0`, criterion II
+/// `phi + dt phi' <= -eta dt` where `u_ref` gives `phi + dt phi' >= 0`; both rows have the
+/// same gain, so together they are one constraint `a . u <= min b`. Then the closed-form
+/// projection `u = u_ref - Q^-1 a (a . u_ref - b) / (a . Q^-1 a)` when `u_ref` breaks it, and
+/// where that leaves the box the QP by Clarabel.
+fn paper_step(
+    subject: &Subject,
+    settings: &SafetySettings,
+    motion: &PairMotion,
+    inputs: &ControllerInputs,
+) -> PaperStep {
+    let n = subject.robot.dof();
+    let SafetyIndex::Quadratic { k_d } = settings.index else {
+        panic!("the quadratic index of the case studies")
+    };
+    let (d, dd) = (motion.d, motion.d_dot);
+    let phi = motion.dmin * motion.dmin * (1.0 + settings.gamma) - d * d.abs() - k_d * dd;
+    // phi'(u) = c + a . u
+    let c = -2.0 * d.abs() * dd - k_d * motion.d_ddot_free;
+    let a = motion.gain * k_d;
+    let (eta, dt) = (settings.eta, settings.dt);
+    let u_ref = inputs.u_ref;
+    let mut b = f64::INFINITY;
+    if settings.criterion != Criterion::ForwardLooking && phi >= 0.0 {
+        b = b.min(-eta - c);
+    }
+    if settings.criterion != Criterion::Reactive && phi + dt * (c + a.dot(&u_ref)) >= 0.0 {
+        b = b.min(-eta - c - phi / dt);
+    }
+    if a.dot(&u_ref) <= b {
+        return PaperStep::PassThrough;
+    }
+    let q_metric = subject.qp_metric(&inputs.q);
+    let q_inv_a = q_metric
+        .clone()
+        .lu()
+        .solve(&a.rows(0, n).into_owned())
+        .unwrap();
+    let a_n = a.rows(0, n).into_owned();
+    let scale = (a_n.dot(&u_ref.rows(0, n)) - b) / a_n.dot(&q_inv_a);
+    let mut projection = u_ref;
+    for j in 0..n {
+        projection[j] -= q_inv_a[j] * scale;
+    }
+    let u_max = subject.robot.u_max();
+    if (0..n).all(|j| projection[j].abs() <= u_max[j]) {
+        return PaperStep::Projection(projection);
+    }
+    let lo: Vec<f64> = (0..n).map(|j| -u_max[j]).collect();
+    let hi: Vec<f64> = (0..n).map(|j| u_max[j]).collect();
+    let row: Vec<f64> = (0..n).map(|j| a[j]).collect();
+    let u_ref_n: Vec<f64> = (0..n).map(|j| u_ref[j]).collect();
+    match clarabel_qp(&q_metric, &u_ref_n, &[(row, b)], &lo, &hi) {
+        Some(u) => {
+            let mut out = JointVector::zeros();
+            out.rows_mut(0, n).copy_from_slice(&u);
+            PaperStep::BoxBinds(out)
+        }
+        None => PaperStep::Infeasible,
+    }
+}
+
+/// The controller's `ssa_paper` answer `out` equals the paper's step of the test.
+fn check_paper_step(
+    subject: &Subject,
+    settings: &SafetySettings,
+    motions: &[((usize, usize), PairMotion)],
+    inputs: &ControllerInputs,
+    out: &ControllerOutputs,
+    tally: &mut PaperTally,
+    what: &str,
+) {
+    let n = subject.robot.dof();
+    if out.critical_robot == 0 {
+        assert_eq!(out.u, inputs.u_ref, "{what}: no pair");
+        tally.pass += 1;
+        return;
+    }
+    let pair = (
+        out.critical_robot as usize - 1,
+        out.critical_human as usize - 1,
+    );
+    // The critical pair: the smallest d / dmin, by parry.
+    let robot = robot_capsules(&subject.robot, &inputs.q);
+    let human = human_capsules(subject, &inputs.human, 0.0);
+    let ratio = |(i, j): (usize, usize)| {
+        contact(&robot[i], &human[j]).map_or(f64::NEG_INFINITY, |c| c.d) / subject.dmin(j)
+    };
+    let least = (0..robot.len())
+        .flat_map(|i| (0..human.len()).map(move |j| (i, j)))
+        .map(ratio)
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        ratio(pair) <= least + 1e-9,
+        "{what}: critical pair {pair:?} at d / dmin {} while the least is {least}",
+        ratio(pair)
+    );
+    let motion = motions
+        .iter()
+        .find(|(p, _)| *p == pair)
+        .map(|(_, m)| m)
+        .expect("the critical pair is measured");
+    let expected = paper_step(subject, settings, motion, inputs);
+    let differs = |want: &JointVector, tolerance: f64| {
+        let scale = 1.0 + want.amax();
+        (0..n).any(|j| (out.u[j] - want[j]).abs() > tolerance * scale)
+    };
+    match &expected {
+        PaperStep::PassThrough => {
+            assert!(
+                !differs(&inputs.u_ref, 1e-9) && out.status != Status::NoFeasible,
+                "{what}: {expected:?} {out:?}"
+            );
+            tally.pass += 1;
+        }
+        PaperStep::Projection(u) => {
+            assert!(!differs(u, 1e-9), "{what}: {expected:?} {out:?}");
+            assert_eq!(out.status, Status::Modified, "{what}");
+            tally.projection += 1;
+        }
+        PaperStep::BoxBinds(u) => {
+            assert!(!differs(u, 1e-6), "{what}: {expected:?} {out:?}");
+            assert_eq!(out.status, Status::Modified, "{what}");
+            tally.box_binds += 1;
+        }
+        PaperStep::Infeasible => {
+            assert_eq!(out.status, Status::NoFeasible, "{what}: {out:?}");
+            let u_max = subject.robot.u_max();
+            assert!((0..n).all(|j| out.u[j].abs() <= u_max[j] * (1.0 + 1e-12)));
+            tally.infeasible += 1;
+        }
+    }
+}
+
+/// The settings of case A (planar2, both criteria, `Q = M`) or B (m16ib, criterion II), with
+/// the method `ssa_paper`, at the robots' 50 ms.
+fn case_study_settings(subject: &Subject) -> SafetySettings {
+    let criterion = if subject.is_disk() {
+        Criterion::Both
+    } else {
+        Criterion::ForwardLooking
+    };
+    subject
+        .settings(with_method(Method::SsaPaper))
+        .criterion(criterion)
+}
+
+/// Along the closed loops of both case studies at 50 ms, with tests/case_studies.rs's
+/// baselines and with the shipped baseline models (scripts/run.sh's case studies), every
+/// answer of `ssa_paper` is the paper's step of the test on the inputs of that sample (and
+/// the probe that reads the pair motions changes nothing of the step); then on generated
+/// inputs of both robots, where the box binds more often.
+#[test]
+fn ssa_paper_is_the_papers_single_constraint_step() {
+    for subject in Subject::both() {
+        let settings = case_study_settings(&subject);
+        assert_eq!(subject.robot.sample_time(), 0.05);
+        let mut recorded = PaperTally::default();
+        for baseline in [Baseline::CaseStudies, Baseline::Model] {
+            let mut controller =
+                Controller::rebuilt(subject.model.clone(), settings.clone()).unwrap();
+            let mut twin = Controller::rebuilt(subject.model.clone(), settings.clone()).unwrap();
+            let (name, track) = subject.case_study_track(baseline);
+            let mut k = 0;
+            closed_loop(
+                &subject,
+                baseline,
+                &mut controller,
+                track.as_ref(),
+                subject.case_study_steps(baseline),
+                |controller, inputs| {
+                    let motions = controller.pair_motions(inputs);
+                    let out = controller.step(inputs);
+                    let plain = twin.step(inputs);
+                    twin.commit(inputs);
+                    assert_eq!(out, plain, "the probe of the pair motions changed the step");
+                    let what = format!("{} {name} step {k}", subject.name());
+                    check_paper_step(
+                        &subject,
+                        &settings,
+                        &motions,
+                        inputs,
+                        &out,
+                        &mut recorded,
+                        &what,
+                    );
+                    k += 1;
+                    out
+                },
+                |_, _, _| {},
+            );
+        }
+        println!("{} case studies: {recorded:?}", subject.name());
+        assert!(recorded.projection >= 20, "{recorded:?}");
+        // Generated inputs, the human close and approaching, slower than at random.
+        let mut controller = Controller::rebuilt(subject.model.clone(), settings.clone()).unwrap();
+        let mut rng = StdRng::seed_from_u64(2604);
+        let mut generated = PaperTally::default();
+        for case in 0..200 {
+            let Some(mut inputs) = random_inputs(&subject, &mut rng, (0.0, 0.6)) else {
+                continue;
+            };
+            let slower = rng.gen_range(0.0..1.0);
+            inputs.dq *= slower;
+            for h in inputs.human.iter_mut() {
+                (h.va, h.vb) = (h.va * slower, h.vb * slower);
+            }
+            inputs.u_ref = subject.random_input(&mut rng, 1.0);
+            controller.reset();
+            let motions = controller.pair_motions(&inputs);
+            let out = controller.step(&inputs);
+            let what = format!("{} generated case {case}", subject.name());
+            check_paper_step(
+                &subject,
+                &settings,
+                &motions,
+                &inputs,
+                &out,
+                &mut generated,
+                &what,
+            );
+        }
+        println!("{} generated: {generated:?}", subject.name());
+        assert!(
+            generated.projection >= 10 && generated.box_binds + recorded.box_binds >= 10,
+            "{recorded:?} {generated:?}"
+        );
+    }
+}
+
+/// What a case study with `ssa_paper` at 50 ms measured.
+#[derive(Debug)]
+struct CaseStudyRun {
+    name: &'static str,
+    min_distance: f64,
+    dmin: f64,
+    statuses: [usize; 5],
+    /// Fastest joint speed (rad/s).
+    fastest: f64,
+}
+
+/// A case study (A for planar2, B for m16ib) with `ssa_paper` at 50 ms and `baseline`: the
+/// minimum distance measured by parry from the plant state.
+fn ssa_paper_case_study(subject: &Subject, baseline: Baseline) -> CaseStudyRun {
+    let settings = case_study_settings(subject);
+    let mut controller = Controller::rebuilt(subject.model.clone(), settings).unwrap();
+    let (name, track) = subject.case_study_track(baseline);
+    let mut statuses = [0usize; 5];
+    let mut fastest = 0.0f64;
+    let min_distance = closed_loop(
+        subject,
+        baseline,
+        &mut controller,
+        track.as_ref(),
+        subject.case_study_steps(baseline),
+        |controller, inputs| controller.step(inputs),
+        |inputs, out, _| {
+            statuses[out.status as usize] += 1;
+            fastest = fastest.max(inputs.dq.amax());
+        },
+    );
+    let run = CaseStudyRun {
+        name,
+        min_distance,
+        dmin: subject.dmin(0),
+        statuses,
+        fastest,
+    };
+    println!("{} {run:?}", subject.name());
+    run
+}
+
+impl CaseStudyRun {
+    /// The run kept `dmin`.
+    fn assert_keeps_dmin(&self, subject: &Subject) {
+        assert!(
+            self.min_distance >= self.dmin,
+            "{} {}: min d {} below dmin {}, statuses {:?}, fastest joint {:.2} rad/s",
+            subject.name(),
+            self.name,
+            self.min_distance,
+            self.dmin,
+            self.statuses,
+            self.fastest
+        );
+    }
+}
+
+/// Case B as scripts/run.sh runs it (the m16ib's shipped baseline tracking its tool circle,
+/// the body10 on the authors' ellipse, 30 s, criterion II, `Q = I`) with `ssa_paper` at
+/// 50 ms keeps the minimum distance above `dmin` (measured: 0.246 m, dmin 0.2 m).
+#[test]
+fn ssa_paper_case_b_keeps_dmin_at_50_ms() {
+    let [_, m16ib] = Subject::both();
+    ssa_paper_case_study(&m16ib, Baseline::Model).assert_keeps_dmin(&m16ib);
+}
+
+/// Case A with `ssa_paper` at 50 ms (both criteria, `Q = M(q)`), in both loops: the shipped
+/// baseline and the disk's ellipse of scripts/run.sh (60 s), and tests/case_studies.rs's
+/// (40 s). Every step is the paper's step of the test above, yet min d is -0.086 m and
+/// -0.085 m (dmin 0.05 m). Why, with the numbers of the scripts/run.sh loop:
+///
+/// - Only the critical pair is constrained, and only by the box: no speed limit. The
+///   projection keeps link 1's pair with the elbow torque's reaction (in the metric `Q = M`
+///   a torque on the light elbow costs little), and the elbow turns at 2.3 rad/s (limit 1
+///   rad/s; 7.4 rad/s at most over the run, 4.8 rad/s in tests/case_studies.rs's loop
+///   within 0.3 s of the start) when link 2's pair becomes critical
+///   at t = 2.2 s with phi +0.05, then +0.16.
+/// - With phi > 0, criterion II asks `phi + dt phi' <= -eta dt`, phi back below zero within
+///   one 50 ms sample: the row needs `a . u <= -2.8` to `-5.7` where the torque box reaches
+///   `-1.2` to `-2.2`. U1 ∩ U2 is empty for 32 samples in a row, and the paper's step brakes
+///   (status 3): the arm is at rest after two samples and the brake then holds it (zero
+///   torque) while the disk walks at 0.25 to 0.28 m/s through link 2 (d 0.31 m to -0.086
+///   m), though criterion I's row alone (`a . u <= -1.9` to `-0.03`) was within reach every
+///   sample.
+/// - The authors' SCARA code (SCARA_Interactive/robotmove.m) differs in both places: its
+///   projection `U + M vet' (vet M vet')^-1 change` is in the metric `Q = M^-1` (the joint
+///   accelerations' deviation weighted by `M`), and where the rows cannot be met it never
+///   brakes: it projects on each row in turn and clips each torque to its bound. With both,
+///   the same loops keep 0.078 m and 0.131 m; with `Q = M^-1` and the brake, -0.087 m and
+///   0.104 m; with `Q = M` and the clipping, -0.087 m and -0.027 m. Criterion I alone
+///   (tests/case_studies.rs's loop): -0.089 m; the product's `ssa`: 0.145 m.
+///
+/// Ignored: `Q = M(q)` and the brake within the box are this method's definition, not bugs
+/// of its code; which the paper's case A used is for the method's definition to settle.
+#[test]
+#[ignore = "ssa_paper as defined (Q = M, brake when U1 and U2 meet nowhere) reaches min d -0.086 m < dmin 0.05 m in case A"]
+fn ssa_paper_case_a_keeps_dmin_at_50_ms() {
+    let [planar2, _] = Subject::both();
+    for baseline in [Baseline::Model, Baseline::CaseStudies] {
+        ssa_paper_case_study(&planar2, baseline).assert_keeps_dmin(&planar2);
+    }
+}
+
+/// Case B with tests/case_studies.rs's baseline (the joint PD swinging joint 1 on the +y
+/// side, 20 s) and `ssa_paper`: min d -0.236 m (dmin 0.2 m). At t = 2.95 s a new critical
+/// pair (the base and the human's arm) has phi +0.24: criterion II cannot be met within a
+/// sample, the arm brakes to rest in one sample, and the brake holds it while the walker,
+/// at 0.72 m/s, goes through the forearm (phi up to +0.75). With the authors' fallback
+/// (project, then clip the accelerations to the bound) the loop keeps 0.264 m; criterion I
+/// alone, never infeasible here, -0.170 m (`phi' <= -eta` lets an unsafe pair stay unsafe).
+#[test]
+#[ignore = "ssa_paper as defined brakes and holds the arm when criterion II cannot be met: min d -0.236 m < dmin 0.2 m"]
+fn ssa_paper_case_b_with_the_swinging_baseline_keeps_dmin_at_50_ms() {
+    let [_, m16ib] = Subject::both();
+    ssa_paper_case_study(&m16ib, Baseline::CaseStudies).assert_keeps_dmin(&m16ib);
+}
+
+// ---------------------------------------------------------------------------------------
 // All methods
 
 /// On generated inputs where `ssa` modifies the baseline (the human close, outside `dmin`,
@@ -703,29 +1083,44 @@ fn no_method_lets_a_nan_reach_an_output() {
 type HumanTrack = Box<dyn Fn(f64) -> Vec<CapsuleMotion>>;
 
 impl Subject {
-    /// The human motion of this robot's case study (tests/case_studies.rs): B, the authors'
-    /// ellipse of the body10 around the m16ib; A, the disk walking back and forth across the
-    /// planar arm's sweep.
-    fn case_study_track(&self) -> (&'static str, HumanTrack) {
-        if self.is_disk() {
-            let scenario = Scenario::Ellipse(EllipseParams {
-                center: [0.2, -0.6],
-                semi_axes: [0.05, 0.6],
-                angular_rate: 0.5,
-            });
-            ("case A (tests/case_studies.rs)", disk_track(scenario))
-        } else {
-            (
+    /// The human motion of this robot's case study with `baseline`: B, the authors' ellipse of
+    /// the body10 around the m16ib; A, with tests/case_studies.rs's baseline the disk walking
+    /// back and forth across the planar arm's sweep, with the shipped baseline the disk's
+    /// ellipse of scripts/run.sh around the arm's base.
+    fn case_study_track(&self, baseline: Baseline) -> (&'static str, HumanTrack) {
+        match (self.is_disk(), baseline) {
+            (true, Baseline::CaseStudies) => {
+                let scenario = Scenario::Ellipse(EllipseParams {
+                    center: [0.2, -0.6],
+                    semi_axes: [0.05, 0.6],
+                    angular_rate: 0.5,
+                });
+                ("case A (tests/case_studies.rs)", disk_track(scenario))
+            }
+            (true, Baseline::Model) => ("case A", disk_track(Scenario::planar_crossing())),
+            (false, Baseline::CaseStudies) => (
                 "case B (tests/case_studies.rs)",
                 body_track(Scenario::ellipse()),
-            )
+            ),
+            (false, Baseline::Model) => ("case B", body_track(Scenario::ellipse())),
+        }
+    }
+
+    /// The samples of this robot's case study: 40 s and 20 s in tests/case_studies.rs, 60 s
+    /// and 30 s in scripts/run.sh.
+    fn case_study_steps(&self, baseline: Baseline) -> usize {
+        match (self.is_disk(), baseline) {
+            (true, Baseline::CaseStudies) => 800,
+            (true, Baseline::Model) => 1200,
+            (false, Baseline::CaseStudies) => 400,
+            (false, Baseline::Model) => 600,
         }
     }
 
     /// The case study's motion and random walks of three seeds near the robot.
     fn tracks(&self) -> Vec<(String, HumanTrack)> {
         let mut tracks = vec![{
-            let (name, track) = self.case_study_track();
+            let (name, track) = self.case_study_track(Baseline::CaseStudies);
             (name.to_string(), track)
         }];
         for seed in [11, 12, 13] {

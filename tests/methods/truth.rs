@@ -1,19 +1,23 @@
 //! The independent side of tests/methods.rs: the robots and humans under test, parry's
 //! distances and normals, rates of the robot's points by central differences of the forward
-//! kinematics, the robot integrated with its input held, generated inputs and the closed
-//! loops of the case studies.
+//! kinematics, the robot integrated with its input held, generated inputs, Clarabel's QP and
+//! the closed loops of the case studies.
 
 use std::f64::consts::PI;
 
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use corobot_safety::geometry::Vec3;
 use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
 };
+use corobot_safety::models::{builtin_configs, FmuModel, ModelKind, Phase};
 use corobot_safety::robot::{InputKind, JointVector, Robot};
 use corobot_safety::safety::methods::MethodSettings;
 use corobot_safety::safety::{
     Controller, ControllerInputs, ControllerModel, ControllerOutputs, SafetySettings, Status,
 };
+use nalgebra::DMatrix;
 use rand::rngs::StdRng;
 use rand::Rng;
 
@@ -95,6 +99,18 @@ impl Subject {
             }
         }
         (lo, hi)
+    }
+
+    /// The QP's metric: `M(q)` for torque input, `I` for acceleration input.
+    pub fn qp_metric(&self, q: &JointVector) -> DMatrix<f64> {
+        let n = self.robot.dof();
+        match self.robot.input_kind() {
+            InputKind::Acceleration => DMatrix::identity(n, n),
+            InputKind::Torque => {
+                let m = self.robot.mass_matrix(q).unwrap();
+                DMatrix::from_fn(n, n, |i, j| m[(i, j)])
+            }
+        }
     }
 
     /// Every output finite and `u` within the input bounds.
@@ -459,15 +475,138 @@ pub fn random_inputs(
     Some(inputs)
 }
 
-/// A closed loop of the case studies (tests/case_studies.rs) at the robot's sample time, from
-/// home at rest: the m16ib's joint PD swinging joint 1 on the +y side, the planar arm's
-/// computed torque on a speed loop to two alternating goals; the human of `track`; the
-/// double integrator exact, the torque robot by RK4 at 1 ms with the
+/// `min (u - u_ref)' Q (u - u_ref)` over `rows` (`a . u <= b`) and the box `[lo, hi]`, by
+/// Clarabel; `None` where it is infeasible.
+pub fn clarabel_qp(
+    q_metric: &DMatrix<f64>,
+    u_ref: &[f64],
+    rows: &[(Vec<f64>, f64)],
+    lo: &[f64],
+    hi: &[f64],
+) -> Option<Vec<f64>> {
+    let n = u_ref.len();
+    let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+    for c in 0..n {
+        for r in 0..=c {
+            if q_metric[(r, c)] != 0.0 {
+                rowval.push(r);
+                nzval.push(2.0 * q_metric[(r, c)]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
+    let linear: Vec<f64> = (0..n)
+        .map(|i| -2.0 * (0..n).map(|j| q_metric[(i, j)] * u_ref[j]).sum::<f64>())
+        .collect();
+    let mut all: Vec<(Vec<f64>, f64)> = rows.to_vec();
+    for j in 0..n {
+        let mut e = vec![0.0; n];
+        e[j] = 1.0;
+        all.push((e.clone(), hi[j]));
+        e[j] = -1.0;
+        all.push((e, -lo[j]));
+    }
+    let m = all.len();
+    let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
+    for c in 0..n {
+        for (r, row) in all.iter().enumerate() {
+            if row.0[c] != 0.0 {
+                rowval.push(r);
+                nzval.push(row.0[c]);
+            }
+        }
+        colptr.push(rowval.len());
+    }
+    let a = CscMatrix::new(m, n, colptr, rowval, nzval);
+    let b: Vec<f64> = all.iter().map(|r| r.1).collect();
+    let settings = DefaultSettings {
+        verbose: false,
+        tol_gap_abs: 1e-12,
+        tol_gap_rel: 1e-12,
+        tol_feas: 1e-12,
+        ..DefaultSettings::default()
+    };
+    let cones = [NonnegativeConeT(m)];
+    let mut solver = DefaultSolver::new(&p, &linear, &a, &b, &cones, settings).unwrap();
+    solver.solve();
+    match solver.solution.status {
+        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x.clone()),
+        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => None,
+        other => panic!("Clarabel: {other:?}"),
+    }
+}
+
+/// The baseline of a closed loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Baseline {
+    /// tests/case_studies.rs: the m16ib's joint PD swinging joint 1 on the +y side, the planar
+    /// arm's computed torque on a speed loop to two alternating goals.
+    CaseStudies,
+    /// The shipped `Baseline` model of the robot (the FMU of scripts/run.sh's case studies):
+    /// the m16ib tracking its tool circle, the planar arm driving to its goals.
+    Model,
+}
+
+/// The shipped `Baseline` model of `robot`, initialised, and its value references.
+struct BaselineModel {
+    model: Box<dyn FmuModel>,
+    q: Vec<u32>,
+    dq: Vec<u32>,
+    u_ref: Vec<u32>,
+}
+
+impl BaselineModel {
+    fn new(robot: &Robot) -> Self {
+        let id = format!("Baseline_{}", robot.name());
+        let config = builtin_configs()
+            .into_iter()
+            .find(|c| c.kind == ModelKind::Baseline && c.model_identifier() == id)
+            .expect("a built-in baseline");
+        let mut model = config.build().unwrap();
+        let vrs = |model: &dyn FmuModel, name: &str| -> Vec<u32> {
+            (1..=robot.dof())
+                .map(|j| {
+                    let name = format!("{name}[{j}]");
+                    let v = model.variables().iter().find(|v| v.name == name);
+                    v.expect("a baseline variable").value_reference
+                })
+                .collect()
+        };
+        let (q, dq, u_ref) = (
+            vrs(model.as_ref(), "q"),
+            vrs(model.as_ref(), "dq"),
+            vrs(model.as_ref(), "u_ref"),
+        );
+        model.exit_initialization(0.0).unwrap();
+        Self {
+            model,
+            q,
+            dq,
+            u_ref,
+        }
+    }
+
+    /// Its `u_ref` at state (`q`, `dq`).
+    fn u_ref(&mut self, q: &JointVector, dq: &JointVector) -> JointVector {
+        let mut u = JointVector::zeros();
+        for (j, ((&vq, &vdq), &vu)) in self.q.iter().zip(&self.dq).zip(&self.u_ref).enumerate() {
+            self.model.set_real(vq, q[j], Phase::Running).unwrap();
+            self.model.set_real(vdq, dq[j], Phase::Running).unwrap();
+            u[j] = self.model.get_real(vu).unwrap();
+        }
+        u
+    }
+}
+
+/// A closed loop at the robot's sample time from home at rest, with the `baseline` and the
+/// human of `track`: the double integrator exact, the torque robot by RK4 at 1 ms with the
 /// torque held. `decide` answers each sample (the loop commits), and `observe` sees the
 /// inputs, the answer and the state at the sample's end. Returns the smallest distance of the
 /// run at the samples, by parry.
 pub fn closed_loop(
     subject: &Subject,
+    baseline: Baseline,
     controller: &mut Controller,
     track: &dyn Fn(f64) -> Vec<CapsuleMotion>,
     steps: usize,
@@ -486,6 +625,7 @@ pub fn closed_loop(
     let mut inputs = ControllerInputs::new(subject.human.capsules.len());
     let mut min_distance = f64::INFINITY;
     let u_max = robot.u_max();
+    let mut model = (baseline == Baseline::Model).then(|| BaselineModel::new(robot));
     for k in 0..steps {
         let t = k as f64 * dt;
         inputs.human = track(t);
@@ -493,13 +633,14 @@ pub fn closed_loop(
         for d in pair_distances(&robot_capsules(robot, &q), &human) {
             min_distance = min_distance.min(d);
         }
-        let u_ref = match robot.input_kind() {
-            InputKind::Acceleration => {
+        let u_ref = match (&mut model, robot.input_kind()) {
+            (Some(model), _) => model.u_ref(&q, &dq),
+            (None, InputKind::Acceleration) => {
                 let mut target = robot.home();
                 target[0] = std::f64::consts::FRAC_PI_2 + 0.4 * (0.5 * t).sin();
                 (target - q) * 4.0 - dq * 4.0
             }
-            InputKind::Torque => {
+            (None, InputKind::Torque) => {
                 if (q - goals[goal]).norm() < 0.05 && dq.norm() < 0.05 {
                     goal = 1 - goal;
                 }
@@ -535,6 +676,9 @@ pub fn closed_loop(
             }
         };
         observe(&inputs, &out, (&q1, &dq1));
+        if let Some(model) = &mut model {
+            model.model.do_step(t, dt).unwrap();
+        }
         (q, dq) = (q1, dq1);
     }
     min_distance
