@@ -28,8 +28,8 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 use truth::{
-    clarabel_qp, closed_loop, contact, fd_rates, human_capsules, random_inputs, robot_capsules,
-    Baseline, PointRates, Subject,
+    closed_loop, contact, fd_rates, human_capsules, random_inputs, robot_capsules, Baseline,
+    PointRates, Subject,
 };
 
 /// `method` with the documented defaults of every method's parameters.
@@ -529,12 +529,10 @@ fn pfm_output_is_the_clipped_repulsion_of_every_pair() {
 enum PaperStep {
     /// No row, or `u_ref` keeps it.
     PassThrough,
-    /// The Q-metric projection on the row, inside the box.
+    /// The projection on the row inside the box.
     Projection(JointVector),
-    /// The QP solved by Clarabel (the projection leaves the box).
-    BoxBinds(JointVector),
-    /// No input in the box keeps the row.
-    Infeasible,
+    /// The projection clipped to the box; whether the clipped input still keeps the row.
+    Clipped(JointVector, bool),
 }
 
 /// Counts of each kind of [`PaperStep`] compared.
@@ -542,16 +540,17 @@ enum PaperStep {
 struct PaperTally {
     pass: usize,
     projection: usize,
-    box_binds: usize,
-    infeasible: usize,
+    clipped: usize,
+    given_up: usize,
 }
 
-/// The paper's step of the critical pair, written from the paper: `phi = D - d^2 - k_d d'`,
-/// `phi' = -2 d d' - k_d d''(u)`, criterion I `phi' <= -eta` where `phi >= 0`, criterion II
-/// `phi + dt phi' <= -eta dt` where `u_ref` gives `phi + dt phi' >= 0`; both rows have the
-/// same gain, so together they are one constraint `a . u <= min b`. Then the closed-form
-/// projection `u = u_ref - Q^-1 a (a . u_ref - b) / (a . Q^-1 a)` when `u_ref` breaks it, and
-/// where that leaves the box the QP by Clarabel.
+/// The paper's step of the critical pair, written from the paper and its authors' code
+/// (`robotmove.m`): `phi = D - d^2 - k_d d'`, `phi' = -2 d d' - k_d d''(u)`, criterion I
+/// `phi' <= -eta` where `phi >= 0`, criterion II `phi + dt phi' <= -eta dt` where `u_ref`
+/// gives `phi + dt phi' >= 0`; both rows have the same gain, so projecting on each in turn is
+/// projecting on `a . u <= min b`: `u = u_ref - W a (a . u_ref - b) / (a . W a)` with the
+/// code's `W = M(q)` (`Q = I`, so `W = I`, for acceleration input), then each entry clipped to
+/// `[-u_max, u_max]`.
 fn paper_step(
     subject: &Subject,
     settings: &SafetySettings,
@@ -579,34 +578,28 @@ fn paper_step(
     if a.dot(&u_ref) <= b {
         return PaperStep::PassThrough;
     }
-    let q_metric = subject.qp_metric(&inputs.q);
-    let q_inv_a = q_metric
-        .clone()
-        .lu()
-        .solve(&a.rows(0, n).into_owned())
-        .unwrap();
+    let w = subject.qp_metric(&inputs.q);
     let a_n = a.rows(0, n).into_owned();
-    let scale = (a_n.dot(&u_ref.rows(0, n)) - b) / a_n.dot(&q_inv_a);
+    let w_a = &w * &a_n;
+    if a_n.dot(&w_a) <= 0.0 {
+        // No input moves the row (the pair's gain is zero): u_ref stays, within the box.
+        return PaperStep::PassThrough;
+    }
+    let scale = (a_n.dot(&u_ref.rows(0, n)) - b) / a_n.dot(&w_a);
     let mut projection = u_ref;
     for j in 0..n {
-        projection[j] -= q_inv_a[j] * scale;
+        projection[j] -= w_a[j] * scale;
     }
     let u_max = subject.robot.u_max();
     if (0..n).all(|j| projection[j].abs() <= u_max[j]) {
         return PaperStep::Projection(projection);
     }
-    let lo: Vec<f64> = (0..n).map(|j| -u_max[j]).collect();
-    let hi: Vec<f64> = (0..n).map(|j| u_max[j]).collect();
-    let row: Vec<f64> = (0..n).map(|j| a[j]).collect();
-    let u_ref_n: Vec<f64> = (0..n).map(|j| u_ref[j]).collect();
-    match clarabel_qp(&q_metric, &u_ref_n, &[(row, b)], &lo, &hi) {
-        Some(u) => {
-            let mut out = JointVector::zeros();
-            out.rows_mut(0, n).copy_from_slice(&u);
-            PaperStep::BoxBinds(out)
-        }
-        None => PaperStep::Infeasible,
+    let mut clipped = projection;
+    for j in 0..n {
+        clipped[j] = clipped[j].clamp(-u_max[j], u_max[j]);
     }
+    let keeps = a.dot(&clipped) <= b + 1e-8 * (1.0 + b.abs()) * (1.0 + a.norm());
+    PaperStep::Clipped(clipped, keeps)
 }
 
 /// The controller's `ssa_paper` answer `out` equals the paper's step of the test.
@@ -620,8 +613,13 @@ fn check_paper_step(
     what: &str,
 ) {
     let n = subject.robot.dof();
+    let u_max = subject.robot.u_max();
+    let mut boxed_u_ref = inputs.u_ref;
+    for j in 0..n {
+        boxed_u_ref[j] = boxed_u_ref[j].clamp(-u_max[j], u_max[j]);
+    }
     if out.critical_robot == 0 {
-        assert_eq!(out.u, inputs.u_ref, "{what}: no pair");
+        assert_eq!(out.u, boxed_u_ref, "{what}: no pair");
         tally.pass += 1;
         return;
     }
@@ -654,12 +652,14 @@ fn check_paper_step(
         let scale = 1.0 + want.amax();
         (0..n).any(|j| (out.u[j] - want[j]).abs() > tolerance * scale)
     };
+    assert_ne!(
+        out.status,
+        Status::NoFeasible,
+        "{what}: the paper's step never stops"
+    );
     match &expected {
         PaperStep::PassThrough => {
-            assert!(
-                !differs(&inputs.u_ref, 1e-9) && out.status != Status::NoFeasible,
-                "{what}: {expected:?} {out:?}"
-            );
+            assert!(!differs(&boxed_u_ref, 1e-9), "{what}: {expected:?} {out:?}");
             tally.pass += 1;
         }
         PaperStep::Projection(u) => {
@@ -667,16 +667,19 @@ fn check_paper_step(
             assert_eq!(out.status, Status::Modified, "{what}");
             tally.projection += 1;
         }
-        PaperStep::BoxBinds(u) => {
-            assert!(!differs(u, 1e-6), "{what}: {expected:?} {out:?}");
-            assert_eq!(out.status, Status::Modified, "{what}");
-            tally.box_binds += 1;
-        }
-        PaperStep::Infeasible => {
-            assert_eq!(out.status, Status::NoFeasible, "{what}: {out:?}");
-            let u_max = subject.robot.u_max();
-            assert!((0..n).all(|j| out.u[j].abs() <= u_max[j] * (1.0 + 1e-12)));
-            tally.infeasible += 1;
+        PaperStep::Clipped(u, keeps) => {
+            assert!(!differs(u, 1e-9), "{what}: {expected:?} {out:?}");
+            // The status follows from u: 0 where the box cut the projection back to u_ref.
+            let status = if !differs(&inputs.u_ref, 0.0) {
+                Status::PassThrough
+            } else if *keeps {
+                Status::Modified
+            } else {
+                Status::Relaxed
+            };
+            assert_eq!(out.status, status, "{what}: {expected:?} {out:?}");
+            tally.clipped += 1;
+            tally.given_up += usize::from(!keeps);
         }
     }
 }
@@ -771,7 +774,7 @@ fn ssa_paper_is_the_papers_single_constraint_step() {
         }
         println!("{} generated: {generated:?}", subject.name());
         assert!(
-            generated.projection >= 10 && generated.box_binds + recorded.box_binds >= 10,
+            generated.projection >= 10 && generated.clipped + recorded.clipped >= 10,
             "{recorded:?} {generated:?}"
         );
     }
@@ -837,43 +840,20 @@ impl CaseStudyRun {
 
 /// Case B as scripts/run.sh runs it (the m16ib's shipped baseline tracking its tool circle,
 /// the body10 on the authors' ellipse, 30 s, criterion II, `Q = I`) with `ssa_paper` at
-/// 50 ms keeps the minimum distance above `dmin` (measured: 0.246 m, dmin 0.2 m).
+/// 50 ms keeps the minimum distance above `dmin` (measured: 0.270 m, dmin 0.2 m).
 #[test]
 fn ssa_paper_case_b_keeps_dmin_at_50_ms() {
     let [_, m16ib] = Subject::both();
     ssa_paper_case_study(&m16ib, Baseline::Model).assert_keeps_dmin(&m16ib);
 }
 
-/// Case A with `ssa_paper` at 50 ms (both criteria, `Q = M(q)`), in both loops: the shipped
-/// baseline and the disk's ellipse of scripts/run.sh (60 s), and tests/case_studies.rs's
-/// (40 s). Every step is the paper's step of the test above, yet min d is -0.086 m and
-/// -0.085 m (dmin 0.05 m). Why, with the numbers of the scripts/run.sh loop:
-///
-/// - Only the critical pair is constrained, and only by the box: no speed limit. The
-///   projection keeps link 1's pair with the elbow torque's reaction (in the metric `Q = M`
-///   a torque on the light elbow costs little), and the elbow turns at 2.3 rad/s (limit 1
-///   rad/s; 7.4 rad/s at most over the run, 4.8 rad/s in tests/case_studies.rs's loop
-///   within 0.3 s of the start) when link 2's pair becomes critical
-///   at t = 2.2 s with phi +0.05, then +0.16.
-/// - With phi > 0, criterion II asks `phi + dt phi' <= -eta dt`, phi back below zero within
-///   one 50 ms sample: the row needs `a . u <= -2.8` to `-5.7` where the torque box reaches
-///   `-1.2` to `-2.2`. U1 ∩ U2 is empty for 32 samples in a row, and the paper's step brakes
-///   (status 3): the arm is at rest after two samples and the brake then holds it (zero
-///   torque) while the disk walks at 0.25 to 0.28 m/s through link 2 (d 0.31 m to -0.086
-///   m), though criterion I's row alone (`a . u <= -1.9` to `-0.03`) was within reach every
-///   sample.
-/// - The authors' SCARA code (SCARA_Interactive/robotmove.m) differs in both places: its
-///   projection `U + M vet' (vet M vet')^-1 change` is in the metric `Q = M^-1` (the joint
-///   accelerations' deviation weighted by `M`), and where the rows cannot be met it never
-///   brakes: it projects on each row in turn and clips each torque to its bound. With both,
-///   the same loops keep 0.078 m and 0.131 m; with `Q = M^-1` and the brake, -0.087 m and
-///   0.104 m; with `Q = M` and the clipping, -0.087 m and -0.027 m. Criterion I alone
-///   (tests/case_studies.rs's loop): -0.089 m; the product's `ssa`: 0.145 m.
-///
-/// Ignored: `Q = M(q)` and the brake within the box are this method's definition, not bugs
-/// of its code; which the paper's case A used is for the method's definition to settle.
+/// Case A with `ssa_paper` at 50 ms (both criteria, the authors' projection in the metric
+/// `Q = M(q)^-1`, then clipped), in both loops: the shipped baseline and the disk's ellipse of
+/// scripts/run.sh (60 s), and tests/case_studies.rs's (40 s). The paper's figure keeps the
+/// disk above `dmin`; measured: 0.088 m and 0.132 m (dmin 0.05 m). The same loops with the
+/// paper text's `Q = M(q)` and a brake where the rows meet nowhere reached -0.086 m and
+/// -0.085 m: the brake held the arm still while the disk walked through link 2.
 #[test]
-#[ignore = "ssa_paper as defined (Q = M, brake when U1 and U2 meet nowhere) reaches min d -0.086 m < dmin 0.05 m in case A"]
 fn ssa_paper_case_a_keeps_dmin_at_50_ms() {
     let [planar2, _] = Subject::both();
     for baseline in [Baseline::Model, Baseline::CaseStudies] {
@@ -882,14 +862,13 @@ fn ssa_paper_case_a_keeps_dmin_at_50_ms() {
 }
 
 /// Case B with tests/case_studies.rs's baseline (the joint PD swinging joint 1 on the +y
-/// side, 20 s) and `ssa_paper`: min d -0.236 m (dmin 0.2 m). At t = 2.95 s a new critical
-/// pair (the base and the human's arm) has phi +0.24: criterion II cannot be met within a
-/// sample, the arm brakes to rest in one sample, and the brake holds it while the walker,
-/// at 0.72 m/s, goes through the forearm (phi up to +0.75). With the authors' fallback
-/// (project, then clip the accelerations to the bound) the loop keeps 0.264 m; criterion I
-/// alone, never infeasible here, -0.170 m (`phi' <= -eta` lets an unsafe pair stay unsafe).
+/// side, 20 s) and `ssa_paper` keeps `dmin` (dmin 0.2 m). At t = 2.95 s a new critical pair
+/// (the base and the human's arm) has phi +0.24: criterion II cannot be met within a sample,
+/// and a brake there held the arm while the walker, at 0.72 m/s, went through the forearm
+/// (phi up to +0.75). With the authors' step (project,
+/// then clip the accelerations to the bound) the loop keeps 0.264 m; with a brake where
+/// criterion II cannot be met it reached -0.236 m, and with criterion I alone -0.170 m.
 #[test]
-#[ignore = "ssa_paper as defined brakes and holds the arm when criterion II cannot be met: min d -0.236 m < dmin 0.2 m"]
 fn ssa_paper_case_b_with_the_swinging_baseline_keeps_dmin_at_50_ms() {
     let [_, m16ib] = Subject::both();
     ssa_paper_case_study(&m16ib, Baseline::CaseStudies).assert_keeps_dmin(&m16ib);
@@ -902,8 +881,8 @@ fn ssa_paper_case_b_with_the_swinging_baseline_keeps_dmin_at_50_ms() {
 /// and approaching; the baseline within the bounds, so a safety row acts and not the box),
 /// the five methods answer differently: every two of them differ, in `u` or in status, on
 /// at least half of those inputs, and no input gets fewer than three different answers.
-/// (Two methods may rightly agree where both stop the robot with the same full brake:
-/// `ssa_paper` where its row cannot be met, `ssm` below `S_p` at rest.)
+/// (Two methods may rightly agree where both answer the same full brake or the same clip of
+/// the baseline to the box.)
 #[test]
 fn the_five_methods_answer_differently_where_ssa_acts() {
     let methods = [

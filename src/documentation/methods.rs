@@ -50,21 +50,21 @@ fn method_text(method: Method, d: &MethodSettings) -> String {
 
 /// `ssa_paper`.
 const SSA_PAPER: &str = "<p>The safe set algorithm as published (Liu and Tomizuka, \
-    <em>Algorithmic Safety Measures for Intelligent Industrial Co-Robots</em>, ICRA 2016): the \
+    <em>Algorithmic Safety Measures for Intelligent Industrial Co-Robots</em>, ICRA 2016) and \
+    as its authors' code computes it (SafeSetAlgorithm, <code>robotmove.m</code>): the \
     critical pair only, <code>phi = D - d^2 - k_d d'</code> with <code>D = dmin^2 (1 + \
-    gamma)</code> (or the general form, <code>index_form</code>); criterion I asks eq. 9, \
-    <code>phi' &lt;= -eta</code>, while <code>phi &gt;= 0</code>; criterion II asks \
+    gamma)</code> (or the general form, <code>index_form</code>); criterion II asks \
     <code>phi(t + dt) = phi + dt phi' &lt;= -eta dt</code> (the case studies' \
     <code>U_S = {phi(k+1) &lt; 0}</code>) when <code>u_ref</code> would give \
-    <code>phi(t + dt) &gt;= 0</code>; the control is eq. 10, <code>argmin (u - u_ref)^T Q (u - \
-    u_ref)</code> over those rows and the input box (<code>Q = M(q)</code> for torque input, \
-    <code>I</code> for acceleration input). Where that set is empty, <code>eta</code> is \
-    halved, as the paper says, up to <code>eta_relaxations</code> times, then shrunk on, \
-    below zero, to the least value some input in the box meets (status 2: the input that \
-    lowers <code>phi</code> most); should the QP still find none, the robot brakes within the \
-    box (status 3). No joint-limit \
-    viability, no-approach or braking rows. <code>phi</code>: the critical pair's safety \
-    index. The reproduction baseline.</p>";
+    <code>phi(t + dt) &gt;= 0</code>; criterion I asks eq. 9, <code>phi' &lt;= -eta</code>, \
+    while <code>phi &gt;= 0</code>. Eq. 10 is taken as the code takes it: <code>u_ref</code> \
+    projected on each row it breaks, in turn, <code>u + W a (b - a u) / (a W a)</code> with \
+    <code>W = M(q)</code> for torque input (the metric <code>Q = M(q)^-1</code>; the paper's \
+    text says <code>Q = M(q)</code>, its code, which made its figures, projects with \
+    <code>M</code>) and <code>W = I</code> for acceleration input, then every entry \
+    clipped to the input box. Where the clip breaks a row, the row is given up (status 2); \
+    the method never stops. No joint-limit viability, no-approach or braking rows. \
+    <code>phi</code>: the critical pair's safety index. The reproduction baseline.</p>";
 
 /// `ssa`.
 const SSA: &str = "<p>This product's safe set algorithm: the rows of eq. 9 for every \

@@ -5,8 +5,6 @@
 
 use std::f64::consts::PI;
 
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
 use corobot_safety::geometry::Vec3;
 use corobot_safety::human::{
     body10_motion, disk_motion, CapsuleMotion, HumanDescription, HumanPose, HumanPoseRate,
@@ -473,68 +471,6 @@ pub fn random_inputs(
         }
     }
     Some(inputs)
-}
-
-/// `min (u - u_ref)' Q (u - u_ref)` over `rows` (`a . u <= b`) and the box `[lo, hi]`, by
-/// Clarabel; `None` where it is infeasible.
-pub fn clarabel_qp(
-    q_metric: &DMatrix<f64>,
-    u_ref: &[f64],
-    rows: &[(Vec<f64>, f64)],
-    lo: &[f64],
-    hi: &[f64],
-) -> Option<Vec<f64>> {
-    let n = u_ref.len();
-    let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
-    for c in 0..n {
-        for r in 0..=c {
-            if q_metric[(r, c)] != 0.0 {
-                rowval.push(r);
-                nzval.push(2.0 * q_metric[(r, c)]);
-            }
-        }
-        colptr.push(rowval.len());
-    }
-    let p = CscMatrix::new(n, n, colptr, rowval, nzval);
-    let linear: Vec<f64> = (0..n)
-        .map(|i| -2.0 * (0..n).map(|j| q_metric[(i, j)] * u_ref[j]).sum::<f64>())
-        .collect();
-    let mut all: Vec<(Vec<f64>, f64)> = rows.to_vec();
-    for j in 0..n {
-        let mut e = vec![0.0; n];
-        e[j] = 1.0;
-        all.push((e.clone(), hi[j]));
-        e[j] = -1.0;
-        all.push((e, -lo[j]));
-    }
-    let m = all.len();
-    let (mut colptr, mut rowval, mut nzval) = (vec![0], Vec::new(), Vec::new());
-    for c in 0..n {
-        for (r, row) in all.iter().enumerate() {
-            if row.0[c] != 0.0 {
-                rowval.push(r);
-                nzval.push(row.0[c]);
-            }
-        }
-        colptr.push(rowval.len());
-    }
-    let a = CscMatrix::new(m, n, colptr, rowval, nzval);
-    let b: Vec<f64> = all.iter().map(|r| r.1).collect();
-    let settings = DefaultSettings {
-        verbose: false,
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-12,
-        ..DefaultSettings::default()
-    };
-    let cones = [NonnegativeConeT(m)];
-    let mut solver = DefaultSolver::new(&p, &linear, &a, &b, &cones, settings).unwrap();
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved | SolverStatus::AlmostSolved => Some(solver.solution.x.clone()),
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => None,
-        other => panic!("Clarabel: {other:?}"),
-    }
 }
 
 /// The baseline of a closed loop.

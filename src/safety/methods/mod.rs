@@ -22,7 +22,7 @@ pub use cbf::{barrier_row, first_order_barrier};
 pub use pair_motion::PairMotion;
 pub use parameters::{CbfGains, Method, MethodSettings, PotentialField, SsmParameters};
 pub use pfm::{repulsion, repulsive_acceleration, FIELD_FLOOR};
-pub use ssa_paper::paper_rows;
+pub use ssa_paper::{paper_rows, project_then_clip};
 pub use ssm::{allowed_approach_speed, protective_separation};
 
 /// The control of a method other than [`Method::Ssa`] and its margin, which the controller
@@ -52,7 +52,7 @@ impl Assembly<'_> {
                 decision: self.assemble_and_decide(problem, qp, record),
                 margin: None,
             },
-            Method::SsaPaper => self.ssa_paper(problem, qp),
+            Method::SsaPaper => self.ssa_paper(problem),
             Method::Cbf => self.cbf(&method.cbf, problem, qp),
             Method::Ssm => self.ssm(&method.ssm, problem, qp),
             Method::Pfm => self.pfm(&method.pfm, problem),

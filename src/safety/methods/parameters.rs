@@ -7,8 +7,9 @@ use super::super::ControllerError;
 /// Which safety method the controller runs (the `method` parameter).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Method {
-    /// The paper as published: the critical pair's safety index only, `phi' <= -eta` (or the
-    /// forward-looking row) and the input box; no viability, no-approach or braking rows.
+    /// The paper as published and as its authors' code steps it: the critical pair's safety
+    /// index only, its criterion's rows, `u_ref` projected on them and clipped to the input
+    /// box; no viability, no-approach or braking rows.
     SsaPaper = 1,
     /// The product: every pair, viability, no-approach rows, relaxation and brakes.
     Ssa = 2,

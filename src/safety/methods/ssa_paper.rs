@@ -1,27 +1,28 @@
-//! The safe set algorithm as the paper publishes it: the critical pair's index alone,
-//! `phi = D - d^2 - k_d d'` (or the general form), the chosen criterion with its set of
-//! safe control (I: `phi' <= -eta` while `phi >= 0`; II: `phi(t + dt) < 0`, the case
-//! studies' `U_S`), and the QP of eq. 10 over the input box alone; where that is empty,
-//! `eta` shrunk, as the paper says. No viability, no-approach or braking rows: where no
-//! input in the box keeps the rows, the robot brakes within the box.
+//! The safe set algorithm as the paper publishes it and as its authors' code computes it: the
+//! critical pair's index alone, `phi = D - d^2 - k_d d'` (or the general form), the chosen
+//! criterion with its set of safe control (II: `phi(t + dt) < 0`, the case studies' `U_S`;
+//! I: `phi' <= -eta` while `phi >= 0`), and the step of eq. 10 as the authors' code takes it:
+//! `u_ref` projected on each row it breaks in turn, in the metric `Q = M(q)^-1` (the code's
+//! `U + M a' (a M a')^-1 change`; `Q = I` for acceleration input), then clipped to the input
+//! box. No viability, no-approach or braking rows, no stop: where the box cuts a projection
+//! back, the row is given up (status 2).
 
-use crate::robot::JointVector;
+use crate::robot::{JointMatrix, JointVector};
 
 use super::super::assemble::{Assembly, Problem};
-use super::super::braking::brake;
-use super::super::control_map::InputBox;
-use super::super::decide::{Attempt, Decision};
+use super::super::decide::Attempt;
 use super::super::index::IndexValue;
-use super::super::qp::{LinearConstraint, SafeControlQp};
+use super::super::qp::LinearConstraint;
+use super::super::relaxation::answer_keeps;
 use super::pair_motion::PairMotion;
 use super::solve::found;
 use super::MethodDecision;
 
 /// The critical pair's rows, `a . u <= b`, with `phi'(u) = dphi/dd d' + dphi/dd' d''(u)` and
-/// `d''(u) = d''_free - gain . u`: criterion I's set of safe control (eq. 9),
-/// `phi' <= -eta`, while `phi >= 0` (or always, with `always_reactive`); criterion II's,
-/// `phi(t + dt) = phi + dt phi' <= -eta dt`, when `u_ref` would give `phi(t + dt) >= 0`.
-/// Reactive first; `None` where the criterion does not ask for the row.
+/// `d''(u) = d''_free - gain . u`, in the order the authors' code applies them: criterion II's
+/// `phi(t + dt) = phi + dt phi' <= -eta dt` when `u_ref` would give `phi(t + dt) >= 0`, then
+/// criterion I's set of safe control (eq. 9), `phi' <= -eta`, while `phi >= 0`. `None` where
+/// the criterion does not ask for the row.
 pub fn paper_rows(
     motion: &PairMotion,
     value: &IndexValue,
@@ -29,114 +30,81 @@ pub fn paper_rows(
     (reactive, forward): (bool, bool),
     u_ref: &JointVector,
 ) -> [Option<LinearConstraint>; 2] {
-    let (c, a) = index_rate(motion, value);
-    let reactive_row = (reactive && value.phi >= 0.0).then(|| LinearConstraint::new(a, -eta - c));
+    // phi' = c + a . u
+    let c = value.dphi_dd * motion.d_dot + value.dphi_ddot * motion.d_ddot_free;
+    let a = motion.gain * -value.dphi_ddot;
     let next = value.phi + dt * (c + a.dot(u_ref));
     let forward_row =
         (forward && next >= 0.0).then(|| LinearConstraint::new(a, -eta - c - value.phi / dt));
-    [reactive_row, forward_row]
+    let reactive_row = (reactive && value.phi >= 0.0).then(|| LinearConstraint::new(a, -eta - c));
+    [forward_row, reactive_row]
 }
 
-/// `phi' = c + a . u` of the pair: `(c, a)`.
-fn index_rate(motion: &PairMotion, value: &IndexValue) -> (f64, JointVector) {
-    let c = value.dphi_dd * motion.d_dot + value.dphi_ddot * motion.d_ddot_free;
-    (c, motion.gain * -value.dphi_ddot)
+/// The authors' step: from `u_ref`, each row that the current `u` breaks projected on in the
+/// metric whose inverse is `metric` (`u += metric a (b - a . u) / (a . metric a)`), in order;
+/// then every entry clipped to `[lo, hi]` (a non-finite one becomes 0 first).
+pub fn project_then_clip(
+    u_ref: &JointVector,
+    rows: &[LinearConstraint],
+    metric: &JointMatrix,
+    (lo, hi): (&JointVector, &JointVector),
+) -> JointVector {
+    let mut u = *u_ref;
+    for row in rows {
+        let excess = row.a.dot(&u) - row.b;
+        let toward = metric * row.a;
+        let weight = row.a.dot(&toward);
+        // A row without a gain on u (weight 0) cannot be met by any input: left as it is.
+        if excess > 0.0 && weight > 0.0 {
+            u -= toward * (excess / weight);
+        }
+    }
+    let finite = u.map(|x| if x.is_finite() { x } else { 0.0 });
+    finite.zip_zip_map(lo, hi, |x, lo, hi| x.clamp(lo, hi))
 }
-
-/// Share of a row's least value over the box (plus one) that a relaxed row keeps above it, so
-/// that the QP's feasibility tolerance finds an input.
-const REACHABLE_ROOM: f64 = 1.0e-9;
 
 impl Assembly<'_> {
-    /// `ssa_paper`: eq. 10 with the critical pair's rows and the input box; where no input
-    /// in the box keeps them, `eta` shrunk as the paper says: halved (up to `eta_relaxations`
-    /// times), then to the least level some input in the box meets (status 2); then the brake
-    /// within the box (status 3).
-    pub(super) fn ssa_paper(
-        &self,
-        problem: &mut Problem,
-        qp: &mut SafeControlQp,
-    ) -> MethodDecision {
+    /// `ssa_paper`: the authors' step on the critical pair's rows, within the input box.
+    pub(super) fn ssa_paper(&self, problem: &mut Problem) -> MethodDecision {
+        self.input_box_only(problem);
         let u_ref = self.inputs.u_ref;
-        let Some(pair) = self.sources.pairs.critical() else {
-            self.input_box_only(problem);
-            return MethodDecision {
-                decision: found(u_ref, Attempt::AllRows, false),
-                margin: None,
-            };
+        let rows = match self.sources.pairs.critical() {
+            None => [None, None],
+            Some(pair) => {
+                let motion = self.sources.pair_motion(pair);
+                let settings = self.sources.settings;
+                let value =
+                    settings
+                        .index
+                        .evaluate(motion.d, motion.d_dot, motion.dmin, settings.gamma);
+                let criterion = (settings.criterion.reactive(), settings.criterion.forward());
+                paper_rows(
+                    &motion,
+                    &value,
+                    (settings.eta, settings.dt),
+                    criterion,
+                    &u_ref,
+                )
+            }
         };
-        let motion = self.sources.pair_motion(pair);
-        let settings = self.sources.settings;
-        let value = settings
-            .index
-            .evaluate(motion.d, motion.d_dot, motion.dmin, settings.gamma);
-        let criterion = (settings.criterion.reactive(), settings.criterion.forward());
-        let decision = self.paper_ladder(&motion, &value, criterion, problem, qp);
+        let mut asked = [LinearConstraint::new(JointVector::zeros(), 0.0); 2];
+        let mut count = 0;
+        for row in rows.into_iter().flatten() {
+            asked[count] = row;
+            count += 1;
+        }
+        let asked = &asked[..count];
+        let bounds = &problem.bounds;
+        let u = project_then_clip(
+            &u_ref,
+            asked,
+            &self.dynamics.inertia,
+            (&bounds.lo, &bounds.hi),
+        );
+        let kept = answer_keeps(&u, asked, bounds);
         MethodDecision {
-            decision,
+            decision: found(u, Attempt::AllRows, !kept),
             margin: None,
-        }
-    }
-
-    /// The rows at `eta`, halved up to `eta_relaxations` times where no input in the box keeps
-    /// them, then at the least level the box admits, then the brake within the box.
-    fn paper_ladder(
-        &self,
-        motion: &PairMotion,
-        value: &IndexValue,
-        criterion: (bool, bool),
-        problem: &mut Problem,
-        qp: &mut SafeControlQp,
-    ) -> Decision {
-        let (u_ref, settings) = (self.inputs.u_ref, self.sources.settings);
-        let mut solve = |rows: &[Option<LinearConstraint>]| {
-            self.input_box_only(problem);
-            for row in rows.iter().flatten() {
-                problem.method_rows.propose(motion.d, *row);
-            }
-            problem.method_rows.commit();
-            self.closest_keeping(&u_ref, problem, qp)
-        };
-        let mut eta = settings.eta;
-        for relaxation in 0..=settings.eta_relaxations {
-            let rows = paper_rows(motion, value, (eta, settings.dt), criterion, &u_ref);
-            if rows.iter().all(Option::is_none) {
-                return found(u_ref, Attempt::AllRows, false);
-            }
-            if let Some(u) = solve(&rows) {
-                return found(u, Attempt::AllRows, relaxation > 0);
-            }
-            if relaxation < settings.eta_relaxations {
-                eta *= 0.5;
-            }
-        }
-        // Still empty: eta shrunk on, below zero, to the least value the box admits for each
-        // row (the strictest level some input meets; the rows' inputs are then the box's
-        // corner that lowers phi most).
-        let rows = paper_rows(motion, value, (eta, settings.dt), criterion, &u_ref);
-        let bounds = InputBox::of(self.robot);
-        let reachable = rows.map(|row| {
-            row.map(|r| {
-                let least = bounds.lowest(&r.a);
-                let room = REACHABLE_ROOM * (1.0 + least.abs());
-                LinearConstraint::new(r.a, r.b.max(least + room))
-            })
-        });
-        match solve(&reachable) {
-            Some(u) => found(u, Attempt::ClosestPair, true),
-            None => self.box_brake(qp),
-        }
-    }
-
-    /// The brake within the input box alone (the paper has no other fallback).
-    fn box_brake(&self, qp: &mut SafeControlQp) -> Decision {
-        let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
-        let (u, by) = brake(self.dynamics, dq, dt, qp, None, self.robot);
-        Decision {
-            u,
-            attempt: Attempt::SafeStop,
-            relaxed: false,
-            brake: Some(by),
         }
     }
 }
