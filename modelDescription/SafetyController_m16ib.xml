@@ -2105,7 +2105,7 @@
     <ScalarVariable
       name="T_s"
       valueReference="205"
-      description="ssm: stopping time T_s of the robot in S_p; 0: its braking time from its enforced speed limits"
+      description="ssm: stopping time T_s of the robot in S_p; 0: its braking time from its enforced speed limits at the deceleration it can guarantee"
       causality="parameter"
       variability="tunable"
       initial="exact">

@@ -113,8 +113,8 @@ impl JointLimits {
         self.nominal_stop
     }
 
-    /// The time to stop from the speed limit at the guaranteed deceleration, slowest joint (s).
-    #[cfg(test)]
+    /// The time to stop from the speed limit at the guaranteed deceleration, slowest joint (s):
+    /// `ssm`'s default stopping time `T_s`.
     pub fn stopping_time(&self) -> f64 {
         self.ranges[..self.dof]
             .iter()

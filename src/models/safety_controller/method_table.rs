@@ -26,7 +26,7 @@ const METHOD_PARAMETERS: [(&str, &str, &str); 10] = [
     ("cbf_a2", "1/s", "cbf: pole a2 of h'' + (a1 + a2) h' + a1 a2 h >= 0"),
     ("v_h", "m/s", "ssm: human speed v_h in S_p (ISO 13855: 1.6 m/s walking)"),
     ("T_r", "s", "ssm: reaction time T_r of the system in S_p"),
-    ("T_s", "s", "ssm: stopping time T_s of the robot in S_p; 0: its braking time from its enforced speed limits"),
+    ("T_s", "s", "ssm: stopping time T_s of the robot in S_p; 0: its braking time from its enforced speed limits at the deceleration it can guarantee"),
     ("C", "m", "ssm: intrusion distance C in S_p (0: the arms are tracked as capsules)"),
     ("Z_d", "m", "ssm: position uncertainty Z_d of the human (sensing) in S_p"),
     ("Z_r", "m", "ssm: position uncertainty Z_r of the robot in S_p"),

@@ -39,8 +39,8 @@ pub struct SsmParameters {
     pub v_h: f64,
     /// Reaction time of the system `T_r` (s).
     pub t_r: f64,
-    /// Stopping time of the robot `T_s` (s); `None`: the robot's braking time from its
-    /// enforced speed limits.
+    /// Stopping time of the robot `T_s` (s); `None`: its braking time from its enforced speed
+    /// limits at the deceleration it can guarantee.
     pub t_s: Option<f64>,
     /// Intrusion distance `C` (m).
     pub c: f64,

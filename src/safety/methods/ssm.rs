@@ -37,7 +37,7 @@ impl Assembly<'_> {
         problem: &mut Problem,
         qp: &mut SafeControlQp,
     ) -> MethodDecision {
-        let t_s = p.t_s.unwrap_or(self.limits.nominal_stopping_time());
+        let t_s = p.t_s.unwrap_or(self.limits.stopping_time());
         let stopping = self.push_speed_caps(p, t_s, problem, false);
         let margin =
             self.critical_margin(|m| protective_separation(p, m.robot_approach, t_s) - m.d);
