@@ -324,15 +324,8 @@ impl Controller {
             return Vec::new();
         }
         self.search(inputs);
-        let work = &self.work;
-        let sources = RowSources {
-            settings: &self.effective,
-            scene: work.search.scene(),
-            pairs: work.search.pairs(),
-            predictor: self.memory.predictor.predictor(),
-            history: &self.memory.human_history,
-            map: &work.frame.dynamics.map,
-        };
+        let (search, frame) = (&self.work.search, &self.work.frame);
+        let sources = row_sources(&self.effective, (search, frame), &self.memory);
         sources
             .measured_pairs()
             .filter(|pair| sources.scene.robot[pair.robot].refined)
@@ -393,14 +386,7 @@ impl Controller {
             robot: &self.model.robot,
             limits: &self.model.limits,
             dynamics: &work.frame.dynamics,
-            sources: RowSources {
-                settings: &self.effective,
-                scene: work.search.scene(),
-                pairs: work.search.pairs(),
-                predictor: self.memory.predictor.predictor(),
-                history: &self.memory.human_history,
-                map: &work.frame.dynamics.map,
-            },
+            sources: row_sources(&self.effective, (&work.search, &work.frame), &self.memory),
             inputs,
             jerk: *self.model.limits.jerk_bound(),
         };
@@ -463,6 +449,23 @@ impl Workspace {
             },
             qp,
         })
+    }
+}
+
+/// What the rows of a step read: its settings, the search's scene and pairs, the frame's
+/// control map, and the memory's predictor and human history.
+fn row_sources<'a>(
+    settings: &'a SafetySettings,
+    (search, frame): (&'a PairSearch, &'a Frame),
+    memory: &'a Memory,
+) -> RowSources<'a> {
+    RowSources {
+        settings,
+        scene: search.scene(),
+        pairs: search.pairs(),
+        predictor: memory.predictor.predictor(),
+        history: &memory.human_history,
+        map: &frame.dynamics.map,
     }
 }
 

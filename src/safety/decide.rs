@@ -129,6 +129,11 @@ impl Assembly<'_> {
             bounds: &problem.bounds,
             reference,
         };
+        self.stop_keeping(hard, qp)
+    }
+
+    /// A safe stop: the first brake of the list that keeps `hard`.
+    pub(super) fn stop_keeping(&self, hard: HardRows, qp: &mut SafeControlQp) -> Decision {
         let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
         let (u, by) = brake(self.dynamics, dq, dt, qp, Some(hard), self.robot);
         Decision {

@@ -4,7 +4,7 @@
 use crate::robot::{InputKind, JointVector};
 
 use super::super::assemble::{Assembly, Problem};
-use super::super::braking::{brake, kept_answer, HardRows};
+use super::super::braking::{kept_answer, HardRows};
 use super::super::control_map::InputBox;
 use super::super::decide::{Attempt, Decision};
 use super::super::qp::SafeControlQp;
@@ -60,14 +60,7 @@ impl Assembly<'_> {
             bounds: &problem.bounds,
             reference: None,
         };
-        let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
-        let (u, by) = brake(self.dynamics, dq, dt, qp, Some(hard), self.robot);
-        Decision {
-            u,
-            attempt: Attempt::SafeStop,
-            relaxed: false,
-            brake: Some(by),
-        }
+        self.stop_keeping(hard, qp)
     }
 }
 
