@@ -96,6 +96,28 @@ def connect(scheduler: str | None, jobs: int):
         yield client
 
 
+def ship(client, fmu_paths: list[Path]) -> Path:
+    """Upload the `corobot` package and one archive of `fmu_paths` to the cluster (a worker that
+    joins later gets them too); the FMU archive's path (gone when this returns; its name is what
+    the workers know it by). An existing cluster's scheduler gets the package as well, to read
+    the tasks. An embedded cluster's scheduler runs in this process and already has it: sent
+    there, it would reload `corobot` from a zip deleted with the cluster, and a submodule first
+    imported after a campaign could not be found."""
+    from distributed.diagnostics.plugin import UploadFile
+
+    embedded = client.cluster is not None
+    with tempfile.TemporaryDirectory(prefix="corobot_ship_") as folder:
+        package = package_archive(Path(folder))
+        archive = fmu_archive(fmu_paths, Path(folder))
+        for path, load in ((package, True), (archive, False)):
+            if embedded:
+                plugin = UploadFile(str(path), load=load)
+                client.register_plugin(plugin, name=f"{path.name}-{uuid.uuid4().hex[:8]}")
+            else:
+                client.upload_file(str(path), load=load)
+    return archive
+
+
 def workers(client) -> set[str]:
     """Addresses of the workers the scheduler currently knows."""
     return set(client.scheduler_info().get("workers", {}))
@@ -111,10 +133,7 @@ def run_tasks(
     the cluster meanwhile. `on_result(done)` is called after each result."""
     from distributed import as_completed
 
-    with tempfile.TemporaryDirectory(prefix="corobot_ship_") as folder:
-        client.upload_file(str(package_archive(Path(folder))))
-        archive = fmu_archive(fmu_paths, Path(folder))
-        client.upload_file(str(archive), load=False)
+    archive = ship(client, fmu_paths)
     token = uuid.uuid4().hex[:8]
     keys = [f"corobot-run-{token}-{i}" for i in range(len(tasks))]
     futures = client.map(run_shipped, tasks, archive_name=archive.name, key=keys, pure=False)

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-import tempfile
 import time
 import uuid
 from pathlib import Path
@@ -45,11 +44,7 @@ def make_searches(robots, families_, dts, budget: int, seed: int, fmu_dir) -> di
 def ship(client, fmu_dir: Path, robots) -> str:
     """Upload the package and the robots' FMUs to the cluster; the FMU archive's name."""
     paths = case_fmus([CASE_OF[r] for r in robots], fmu_dir)
-    with tempfile.TemporaryDirectory(prefix="corobot_ship_") as folder:
-        client.upload_file(str(cluster.package_archive(Path(folder))))
-        archive = cluster.fmu_archive(paths, Path(folder))
-        client.upload_file(str(archive), load=False)
-    return archive.name
+    return cluster.ship(client, paths).name
 
 
 class Driver:

@@ -12,6 +12,7 @@ import threading
 import time
 import zipfile
 from datetime import datetime
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -359,3 +360,25 @@ def test_cluster_campaign_survives_a_killed_worker(tmp_path):
     campaign_report.write_csv(local, tmp_path / "local.csv")
     remote_rows = read_rows(out / "campaign.csv")
     assert without_timing(remote_rows) == without_timing(read_rows(tmp_path / "local.csv"))
+
+
+def test_a_submodule_first_imported_after_a_campaign_is_found(tmp_path):
+    """An embedded cluster's scheduler runs in the client's process and puts the package zip
+    it is sent first on sys.path: that zip was deleted when the campaign ended, so a `corobot`
+    submodule first imported afterwards was not found (ModuleNotFoundError)."""
+    scripts = Path(__file__).resolve().parents[2] / "scripts"
+    code = (
+        "import sys\n"
+        f"sys.path.insert(0, {str(scripts)!r})\n"
+        "from corobot import campaign\n"
+        "rc = campaign.main(['--cases', 'A', '--n', '1', '--duration', '0.5', '--jobs', '1',\n"
+        f"    '--fmu-dir', {str(FMU_DIR)!r}, '--out', {str(tmp_path)!r},\n"
+        "    '--no-progress', '--no-plots'])\n"
+        "assert 'corobot.stl' not in sys.modules\n"
+        "import corobot.stl\n"
+        "print('imported after campaign', rc)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=300, check=False
+    )
+    assert "imported after campaign 0" in done.stdout, done.stderr[-2000:]

@@ -8,9 +8,6 @@ import re
 import numpy as np
 import pytest
 
-# At import, not in the test: an embedded cluster's scheduler runs in this process and reloads
-# `corobot` from the zip it is sent, which is gone once the cluster closes, so a submodule
-# (corobot.plots) first imported after a campaign would not be found.
 import run_case_studies
 from conftest import FMU_DIR, fmu_path
 from corobot import campaign, campaign_methods, enumerations, safety_metrics, sweep
