@@ -139,19 +139,22 @@ fn cbf_rows_are_the_finite_differences_of_h_and_the_answer_keeps_them() {
             }
             // The answer on a fresh history keeps every row (all of them, or the closest
             // pair's alone where they cannot all be kept: status 2, or 0 where u_ref keeps
-            // that row, whatever the other rows).
+            // that row, whatever the other rows), but those of a point the input cannot move
+            // (a joint axis: its gain is zero), which no input could keep.
             controller.reset();
             let out = controller.step(&inputs);
             statuses[out.status as usize] += 1;
+            let movable = |x: usize| motions[x].1.gain != JointVector::zeros();
             let kept: Vec<usize> = match controller.last_attempt() {
                 Some((Attempt::AllRows, _)) => {
                     all_rows += 1;
                     acted += usize::from(out.status == Status::Modified);
-                    (0..motions.len()).collect()
+                    (0..motions.len()).filter(|&x| movable(x)).collect()
                 }
                 Some((Attempt::ClosestPair, _)) => {
                     closest_only += 1;
                     let closest = (0..motions.len())
+                        .filter(|&x| movable(x))
                         .min_by(|&x, &y| motions[x].1.d.total_cmp(&motions[y].1.d))
                         .unwrap();
                     vec![closest]

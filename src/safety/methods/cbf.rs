@@ -2,6 +2,8 @@
 //! two, kept by the exponential condition `h'' + (a1 + a2) h' + a1 a2 h >= 0` (Nguyen and
 //! Sreenath, ACC 2016), in eq. 10's QP with `ssa`'s box, viability rows and brakes.
 
+use crate::robot::JointVector;
+
 use super::super::assemble::{Assembly, Problem};
 use super::super::decide::Attempt;
 use super::super::qp::{LinearConstraint, SafeControlQp};
@@ -36,8 +38,9 @@ impl Assembly<'_> {
         for pair in self.sources.measured_pairs() {
             let motion = self.sources.pair_motion(pair);
             let row = barrier_row(&motion, gains);
-            // A row that every input in the box keeps changes nothing.
-            if problem.bounds.highest(&row.a) <= row.b {
+            // A row that every input in the box keeps changes nothing; one of a capsule the
+            // input cannot move (a fixed base) no input could keep, and would only stop the arm.
+            if problem.bounds.highest(&row.a) <= row.b || row.a == JointVector::zeros() {
                 continue;
             }
             problem.method_rows.propose(motion.d, row);
