@@ -672,13 +672,14 @@ fn check_paper_step(
         }
         PaperStep::Clipped(u, keeps) => {
             assert!(!differs(u, 1e-9), "{what}: {expected:?} {out:?}");
-            // The status follows from u: 0 where the box cut the projection back to u_ref.
-            let status = if !differs(&inputs.u_ref, 0.0) {
-                Status::PassThrough
-            } else if *keeps {
-                Status::Modified
-            } else {
+            // A row given up is status 2, even where the box cut the projection back to
+            // u_ref; a row kept is 1, or 0 where the clip is u_ref itself.
+            let status = if !*keeps {
                 Status::Relaxed
+            } else if !differs(&inputs.u_ref, 0.0) {
+                Status::PassThrough
+            } else {
+                Status::Modified
             };
             assert_eq!(out.status, status, "{what}: {expected:?} {out:?}");
             tally.clipped += 1;

@@ -32,8 +32,9 @@ pub(super) fn methods_section() -> String {
          <code>critical_human</code> are those of the critical pair (smallest \
          <code>d / dmin</code>) for every method; <code>phi</code> is each method's own margin, \
          as stated below (positive: the method acts or the pair is unsafe). \
-         <code>status</code> 0 is pass-through, 1 modified, 2 modified with a requirement given \
-         up, 3 braking, 4 invalid input (braking).</p>\n{items}"
+         <code>status</code> 0 is pass-through, 1 modified, 2 a requirement of the method given \
+         up (even where <code>u</code> is <code>u_ref</code>), 3 braking, 4 invalid input \
+         (braking).</p>\n{items}"
     )
 }
 

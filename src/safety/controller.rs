@@ -399,6 +399,12 @@ impl Controller {
         if let Some(margin) = margin {
             outputs.phi = margin;
         }
+        // Another method that gave up one of its rows says so even where its answer is u_ref
+        // (the baseline was not safe by that method's rows).
+        let other = self.effective.method.method != Method::Ssa;
+        if other && decision.relaxed && outputs.status == Status::PassThrough {
+            outputs.status = Status::Relaxed;
+        }
         outputs
     }
 
