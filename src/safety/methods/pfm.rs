@@ -32,7 +32,7 @@ pub fn repulsive_acceleration(field: &PotentialField, motion: &PairMotion) -> Jo
 impl Assembly<'_> {
     /// `pfm`: `u_ref` plus every near pair's repulsion, clipped to the box.
     pub(super) fn pfm(&self, field: &PotentialField, problem: &mut Problem) -> MethodDecision {
-        self.viability(problem);
+        self.input_box(problem, true);
         let mut accel = JointVector::zeros();
         for pair in self.sources.measured_pairs() {
             let motion = self.sources.pair_motion(pair);

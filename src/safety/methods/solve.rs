@@ -15,26 +15,27 @@ impl Assembly<'_> {
     /// acceleration input, joint-limit rows for torque input), written into `problem`, and
     /// the method rows started with them; returns the number of viability rows.
     pub(super) fn viability(&self, problem: &mut Problem) -> usize {
-        let (q, dq, dt) = (&self.inputs.q, &self.inputs.dq, self.sources.settings.dt);
-        problem.rows.clear();
-        problem.bounds = InputBox::of(self.robot);
-        match self.robot.input_kind() {
-            InputKind::Acceleration => self.limits.tighten_box(q, dq, dt, &mut problem.bounds),
-            InputKind::Torque => {
-                let map = &self.dynamics.map;
-                self.limits
-                    .push_rows((q, dq), dt, &self.jerk, map, &mut problem.rows);
-            }
+        self.input_box(problem, true);
+        if self.robot.input_kind() == InputKind::Torque {
+            let (q, dq, dt) = (&self.inputs.q, &self.inputs.dq, self.sources.settings.dt);
+            let map = &self.dynamics.map;
+            self.limits
+                .push_rows((q, dq), dt, &self.jerk, map, &mut problem.rows);
         }
         let viability = problem.rows.rows_of(RowKind::JointLimit);
         problem.method_rows.start(viability);
         viability.len()
     }
 
-    /// The robot's input box alone in `problem`, no viability rows (the paper's `Omega`).
-    pub(super) fn input_box_only(&self, problem: &mut Problem) {
+    /// The robot's input box in `problem` (the paper's `Omega`), tightened by the joint limits
+    /// for acceleration input where `viable`; no rows.
+    pub(super) fn input_box(&self, problem: &mut Problem, viable: bool) {
         problem.rows.clear();
         problem.bounds = InputBox::of(self.robot);
+        if viable && self.robot.input_kind() == InputKind::Acceleration {
+            let (q, dq, dt) = (&self.inputs.q, &self.inputs.dq, self.sources.settings.dt);
+            self.limits.tighten_box(q, dq, dt, &mut problem.bounds);
+        }
         problem.method_rows.start(&[]);
     }
 

@@ -66,7 +66,7 @@ pub fn project_then_clip(
 impl Assembly<'_> {
     /// `ssa_paper`: the authors' step on the critical pair's rows, within the input box.
     pub(super) fn ssa_paper(&self, problem: &mut Problem) -> MethodDecision {
-        self.input_box_only(problem);
+        self.input_box(problem, false);
         let u_ref = self.inputs.u_ref;
         let rows = match self.sources.pairs.critical() {
             None => [None, None],
