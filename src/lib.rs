@@ -8,6 +8,7 @@
 
 mod builder;
 pub mod documentation;
+pub mod fmi_common;
 pub mod geometry;
 pub mod human;
 pub mod math;

@@ -16,10 +16,12 @@ use super::c_types::{
 };
 
 use super::call_state as allowed;
-use super::guard::{catch_panic, guarded, install_panic_hook, log_failure};
-use super::instance::{CallResult, Failure, Instance};
+use super::guard::guarded;
+use super::instance::Instance;
 use super::instantiate::{instantiate, logger_for, InstantiateRequest};
-use super::logging::{c_string_arg, Status};
+use super::logging::c_string_arg;
+use crate::fmi_common::panic::{catch_panic, install_panic_hook};
+use crate::fmi_common::status::{CallResult, Failure, Status};
 
 /// The slice behind an input array; empty for a zero count whatever the pointer.
 ///
@@ -114,7 +116,7 @@ macro_rules! guarded_exports {
             => $body:expr;
     )+) => {$(
         $(#[$doc])*
-        #[no_mangle]
+        #[cfg_attr(feature = "fmi2", no_mangle)]
         pub unsafe extern "C" fn $name(c: fmi2Component, $($arg: $ty),*) -> fmi2Status {
             // SAFETY: see the module documentation.
             unsafe { guarded(c, stringify!($name), allowed::$states, $body) }
@@ -130,7 +132,7 @@ macro_rules! guarded_exports {
 ///
 /// # Safety
 /// None: no arguments; the string is static.
-#[no_mangle]
+#[cfg_attr(feature = "fmi2", no_mangle)]
 pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
     c"default".as_ptr()
 }
@@ -139,7 +141,7 @@ pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
 ///
 /// # Safety
 /// None: no arguments; the string is static.
-#[no_mangle]
+#[cfg_attr(feature = "fmi2", no_mangle)]
 pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
     c"2.0".as_ptr()
 }
@@ -165,7 +167,7 @@ guarded_exports! {
 /// # Safety
 /// Strings NULL or NUL-terminated; `functions` NULL or valid, its callbacks callable for the
 /// instance's lifetime.
-#[no_mangle]
+#[cfg_attr(feature = "fmi2", no_mangle)]
 pub unsafe extern "C" fn fmi2Instantiate(
     instance_name: fmi2String,
     fmu_type: fmi2Type,
@@ -190,7 +192,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // SAFETY: the importer's callbacks, per the function's contract.
         let logger = unsafe { logger_for(functions, name_for_log, logging_on != 0) };
         let refuse = |why: &str| {
-            log_failure(&logger, "fmi2Instantiate", &Failure::error(why));
+            logger.log_failure("fmi2Instantiate", &Failure::error(why));
             std::ptr::null_mut()
         };
         if name.is_none() {
@@ -219,7 +221,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 ///
 /// # Safety
 /// `c` NULL or a live instance; it must not be used afterwards.
-#[no_mangle]
+#[cfg_attr(feature = "fmi2", no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     if c.is_null() {
         return;
@@ -284,7 +286,7 @@ macro_rules! value_accessors {
         ///
         /// # Safety
         /// See the module documentation.
-        #[no_mangle]
+        #[cfg_attr(feature = "fmi2", no_mangle)]
         pub unsafe extern "C" fn $name(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -538,7 +540,7 @@ macro_rules! status_queries {
         ///
         /// # Safety
         /// See the module documentation.
-        #[no_mangle]
+        #[cfg_attr(feature = "fmi2", no_mangle)]
         pub unsafe extern "C" fn $name(
             c: fmi2Component,
             kind: fmi2StatusKind,

@@ -9,43 +9,9 @@ use crate::models::{FmuModel, ModelError, Phase};
 
 use super::call_state::CallState;
 use super::fmu_state::{SavedState, StateRegistry};
-use super::logging::{Category, Logger, Status};
-
-/// Why a call was refused: the status to answer and the reason to log.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
-    /// fmi2Error, or fmi2Discard for the status queries.
-    pub status: Status,
-    /// The reason, without the function name (the guard prefixes it).
-    pub message: String,
-}
-
-impl Failure {
-    /// An fmi2Error with this reason.
-    pub fn error(message: impl Into<String>) -> Failure {
-        Failure {
-            status: Status::Error,
-            message: message.into(),
-        }
-    }
-
-    /// An fmi2Discard with this reason.
-    pub fn discard(message: impl Into<String>) -> Failure {
-        Failure {
-            status: Status::Discard,
-            message: message.into(),
-        }
-    }
-}
-
-impl From<ModelError> for Failure {
-    fn from(e: ModelError) -> Failure {
-        Failure::error(e.to_string())
-    }
-}
-
-/// What every instance method answers.
-pub type CallResult = Result<Status, Failure>;
+use super::logging::Logger;
+use crate::fmi_common::logging::Category;
+use crate::fmi_common::status::{CallResult, Failure, Status};
 
 /// Relative tolerance on `currentCommunicationPoint` (times max(1, |t|)).
 const TIME_TOLERANCE_REL: f64 = 1e-9;

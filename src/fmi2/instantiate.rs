@@ -2,16 +2,18 @@
 //! configuration with the same GUID) and construction of the instance.
 
 use std::ffi::CString;
-use std::path::Path;
 
 use super::c_types::{fmi2CallbackFunctions, fmi2Component, fmi2Type, fmi2Type_fmi2CoSimulation};
 
-use crate::models::{builtin_configs, FmuConfig, FmuModel};
+use crate::models::{FmuConfig, FmuModel};
 
-use super::guard::{catch_panic, install_panic_hook, log_failure};
-use super::instance::{Failure, Instance};
-use super::logging::{Category, Logger, Status};
-use super::resource::resource_dir_from_uri;
+use super::instance::Instance;
+use super::logging::{new_logger, Logger};
+use crate::fmi_common::config_lookup::{self, TokenNames};
+use crate::fmi_common::logging::Category;
+use crate::fmi_common::panic::{catch_panic, install_panic_hook};
+use crate::fmi_common::resource::resource_dir_from_uri;
+use crate::fmi_common::status::{Failure, Status};
 
 /// What `fmi2Instantiate` received, already copied out of C memory.
 pub struct InstantiateRequest<'a> {
@@ -35,7 +37,7 @@ pub fn instantiate(request: &InstantiateRequest<'_>, logger: Logger) -> fmi2Comp
     match built {
         Ok((model, guid)) => into_component(Instance::new(model, guid, logger)),
         Err(failure) => {
-            log_failure(&logger, "fmi2Instantiate", &failure);
+            logger.log_failure("fmi2Instantiate", &failure);
             std::ptr::null_mut()
         }
     }
@@ -74,9 +76,9 @@ pub unsafe fn logger_for(
     match functions {
         // SAFETY: forwarded from the caller's contract.
         Some(f) => unsafe {
-            Logger::new(f.logger, f.componentEnvironment, instance_name, logging_on)
+            new_logger(f.logger, f.componentEnvironment, instance_name, logging_on)
         },
-        None => Logger::silent(instance_name),
+        None => Logger::silent(),
     }
 }
 
@@ -112,47 +114,21 @@ fn find_config(
     guid: &str,
     logger: &Logger,
 ) -> Result<FmuConfig, Failure> {
-    let from_resources = match resource_location {
-        Some(uri) => read_resource_config(uri),
+    let dir = match resource_location {
+        Some(uri) => resource_dir_from_uri(uri).map_err(|e| e.to_string()),
         None => Err("no fmuResourceLocation given".to_owned()),
     };
-    let config = match from_resources {
-        Ok(config) => config,
-        Err(why) => {
-            let builtin = builtin_configs().into_iter().find(|c| c.guid() == guid);
-            let Some(config) = builtin else {
-                return Err(Failure::error(format!(
-                    "{why}, and no built-in configuration has GUID {guid}"
-                )));
-            };
-            logger.log(
-                Status::Warning,
-                Category::StatusWarning,
-                &format!(
-                    "fmi2Instantiate: {why}; using the built-in configuration with GUID {guid}"
-                ),
-            );
-            config
-        }
+    let names = TokenNames {
+        argument: "fmuGUID",
+        noun: "GUID",
     };
-    let expected = config.guid();
-    if expected != guid {
-        return Err(Failure::error(format!(
-            "fmuGUID {guid} does not match this FMU's GUID {expected} (from resources/config.json): \
-             the modelDescription.xml and the FMU resources come from different builds"
-        )));
+    let found = config_lookup::find_config(dir, guid, &names)?;
+    if let Some(why) = found.fallback_reason {
+        logger.log(
+            Status::Warning,
+            Category::StatusWarning,
+            &format!("fmi2Instantiate: {why}; using the built-in configuration with GUID {guid}"),
+        );
     }
-    Ok(config)
-}
-
-fn read_resource_config(uri: &str) -> Result<FmuConfig, String> {
-    let dir = resource_dir_from_uri(uri).map_err(|e| e.to_string())?;
-    let path = dir.join("config.json");
-    let text = std::fs::read_to_string(&path)
-        .map_err(|e| format!("cannot read {}: {e}", display(&path)))?;
-    FmuConfig::from_json(&text).map_err(|e| format!("{}: {e}", display(&path)))
-}
-
-fn display(path: &Path) -> String {
-    path.display().to_string()
+    Ok(found.config)
 }

@@ -4,7 +4,9 @@
 //! around one guarded call; `guard` is the single entry-point guard (NULL instance,
 //! call-sequence state machine, panic boundary, logging, status merging); `instance` is the safe
 //! Rust instance driving any [`crate::models::FmuModel`]; `fmu_state` the serializable FMU
-//! state; `instantiate` the configuration lookup; `resource` the `file:` URI decoding.
+//! state; `instantiate` the configuration lookup. What the fmi3 layer shares with this one (panic
+//! boundary, statuses, logger core, saved-state format, `file:` URI decoding) is in
+//! [`crate::fmi_common`].
 //!
 //! Policy, where the standard leaves a choice:
 //! - A call refused for its arguments or its place in the call sequence answers fmi2Error,
@@ -31,11 +33,10 @@ mod guard;
 mod instance;
 mod instantiate;
 mod logging;
-mod resource;
 
+pub use crate::fmi_common::logging::Category;
+pub use crate::fmi_common::resource::{resource_dir_from_uri, ResourceUriError};
+pub use crate::fmi_common::saved_state::StateBlobError;
 pub use c_types::*;
 pub use exports::*;
-pub use fmu_state::StateBlobError;
 pub use instantiate::instantiate_with_model;
-pub use logging::Category;
-pub use resource::{resource_dir_from_uri, ResourceUriError};
