@@ -20,3 +20,5 @@ pub mod safety;
 
 #[allow(unsafe_code)]
 pub mod fmi2;
+#[allow(unsafe_code)]
+pub mod fmi3;
