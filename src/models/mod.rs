@@ -4,6 +4,8 @@
 //! layer ([`crate::fmi2`]) drives any [`FmuModel`] through the standard's call sequence, and the
 //! modelDescription.xml is generated from the same [`Variable`] table ([`description`]).
 
+pub mod array_model;
+pub mod array_table;
 pub mod baseline;
 pub mod config;
 pub mod description;
@@ -12,7 +14,7 @@ pub mod human_source;
 mod model_core;
 pub mod plant;
 mod safety_controller;
-mod state;
+pub(crate) mod state;
 mod table_check;
 mod units;
 pub mod variables;
@@ -142,6 +144,9 @@ pub trait FmuModel: Send {
     /// Hand over the log messages produced since the last call.
     fn drain_log(&mut self, sink: &mut dyn FnMut(LogCategory, &str));
 }
+
+/// The most humans one FMI 3.0 safety controller can be sized for (`humans`).
+pub const MAX_HUMANS: usize = 16;
 
 /// A communication step must be positive and finite (the FMI layer checks it too; a model used
 /// directly from Rust gets the same answer).
