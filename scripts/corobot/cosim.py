@@ -209,6 +209,18 @@ class Instance:
         cast = {"Real": float, "Integer": int, "Boolean": bool, "String": str}[kind]
         setter([v.valueReference], [cast(value)])
 
+    def send(self, kind: str, vrs, n: int, buf) -> None:
+        """fmi2Set<kind> of `n` values."""
+        getattr(self.fmu, f"fmi2Set{kind}")(self.fmu.component, vrs, n, buf)
+
+    def begin_initialization(self, start_time: float) -> None:
+        """fmi2SetupExperiment: before the parameters."""
+        self.fmu.setupExperiment(startTime=start_time)
+
+    def enter_initialization(self) -> None:
+        """fmi2EnterInitializationMode."""
+        self.fmu.enterInitializationMode()
+
     def initialize(self, start_time: float, parameters: dict) -> None:
         """setupExperiment, parameters, enter and exit initialization mode."""
         self.fmu.setupExperiment(startTime=start_time)
@@ -266,6 +278,22 @@ class Instance:
         self.fmu.freeInstance()
 
 
+#: FMI 3.0 structural parameters: set when the instance is made, not with the parameters.
+STRUCTURAL_PARAMETERS = ("humans",)
+
+
+def open_instance(name: str, fmu_path: str | Path, logging_on: bool, parameters: dict):
+    """An FMI 2.0 `Instance` or, for an FMI 3.0 FMU, an `Instance3` with the same interface,
+    its structural parameters (from `parameters`) set first."""
+    unzip_dir, md = extracted(fmu_path)
+    if not md.fmiVersion.startswith("3."):
+        return Instance(name, fmu_path, logging_on)
+    from .fmi3_instance import Instance3
+
+    structural = {k: v for k, v in parameters.items() if k in STRUCTURAL_PARAMETERS}
+    return Instance3(name, fmu_path, unzip_dir, md, logging_on, structural)
+
+
 def _c_type(variable) -> str:
     """The FMI C type a variable is read and written with: an Enumeration is an Integer."""
     return "Integer" if variable.type == "Enumeration" else variable.type
@@ -294,9 +322,8 @@ class _InputPlan:
             self.values[dst] = src[idx]
 
     def send(self, inst: Instance) -> None:
-        """fmi2Set<Type> of the gathered values."""
-        setter = getattr(inst.fmu, f"fmi2Set{self.type}")
-        setter(inst.fmu.component, self.vr, len(self.values), self.buf)
+        """Set the gathered values on the instance."""
+        inst.send(self.type, self.vr, len(self.values), self.buf)
 
 
 @dataclass
@@ -363,8 +390,8 @@ class CoSimulation:
             self.parameters[comp].update(values)
         try:
             for comp in system.components:
-                self.instances[comp.name] = Instance(
-                    comp.name, Path(fmu_dir) / comp.source, logging_on
+                self.instances[comp.name] = open_instance(
+                    comp.name, Path(fmu_dir) / comp.source, logging_on, self.parameters[comp.name]
                 )
             self.order = self._evaluation_order()
             self.roles = {}
@@ -563,10 +590,11 @@ class CoSimulation:
                 plan.gather()
 
         for inst in self.order:
-            inst.fmu.setupExperiment(startTime=start_time)
+            inst.begin_initialization(start_time)
             for name, value in self.parameters.get(inst.name, {}).items():
-                inst.set_parameter(name, value)
-            inst.fmu.enterInitializationMode()
+                if name not in STRUCTURAL_PARAMETERS:
+                    inst.set_parameter(name, value)
+            inst.enter_initialization()
         for round_ in range(len(self.order)):
             exchange(send=round_ > 0)
         for inst, plan in plans:
