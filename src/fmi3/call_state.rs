@@ -233,7 +233,11 @@ mod tests {
         }
         // Every setter mode has a model mode, and no other state has one.
         for state in CallState::ALL {
-            assert_eq!(SET_VALUES.contains(state), state.mode().is_some(), "{state:?}");
+            assert_eq!(
+                SET_VALUES.contains(state),
+                state.mode().is_some(),
+                "{state:?}"
+            );
         }
         assert_eq!(INSTANTIATED.names(), "Instantiated");
     }

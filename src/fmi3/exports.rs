@@ -11,8 +11,8 @@ use std::ffi::{c_char, CStr};
 
 use super::c_types::{
     fmi3Boolean, fmi3ClockUpdateCallback, fmi3Float64, fmi3Instance, fmi3InstanceEnvironment,
-    fmi3IntermediateUpdateCallback, fmi3LockPreemptionCallback, fmi3LogMessageCallback,
-    fmi3String, fmi3UnlockPreemptionCallback, fmi3ValueReference,
+    fmi3IntermediateUpdateCallback, fmi3LockPreemptionCallback, fmi3LogMessageCallback, fmi3String,
+    fmi3UnlockPreemptionCallback, fmi3ValueReference,
 };
 
 use super::instance::Instance;

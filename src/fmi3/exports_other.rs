@@ -8,7 +8,7 @@ use super::c_types::{
     fmi3IntervalQualifier, fmi3UInt64, fmi3ValueReference,
 };
 
-use super::slices::{input, output, out_value, update_out};
+use super::slices::{input, out_value, output, update_out};
 use crate::fmi_common::status::{CallResult, Failure, Status};
 
 guarded_exports! {

@@ -4,9 +4,9 @@
 //! reference is given. Safety contract: see [`super::exports`].
 
 use super::c_types::{
-    fmi3Binary, fmi3Boolean, fmi3Clock, fmi3Float32, fmi3Float64, fmi3Int16, fmi3Int32,
-    fmi3Int64, fmi3Int8, fmi3IntervalQualifier, fmi3String, fmi3UInt16, fmi3UInt32, fmi3UInt64,
-    fmi3UInt8, fmi3ValueReference,
+    fmi3Binary, fmi3Boolean, fmi3Clock, fmi3Float32, fmi3Float64, fmi3Int16, fmi3Int32, fmi3Int64,
+    fmi3Int8, fmi3IntervalQualifier, fmi3String, fmi3UInt16, fmi3UInt32, fmi3UInt64, fmi3UInt8,
+    fmi3ValueReference,
 };
 
 use super::logging::c_string_arg;

@@ -264,9 +264,8 @@ impl Instance {
         }
         let mut strings = Vec::with_capacity(texts.len());
         for (i, text) in texts.into_iter().enumerate() {
-            let text = CString::new(text).map_err(|_| {
-                Failure::error(format!("String element {i} contains a NUL byte"))
-            })?;
+            let text = CString::new(text)
+                .map_err(|_| Failure::error(format!("String element {i} contains a NUL byte")))?;
             strings.push(text);
         }
         for (slot, text) in out.iter_mut().zip(&strings) {

@@ -84,7 +84,10 @@ fn build_model(
 /// FMI 3.0 passes the resource directory as a path (with a trailing separator), not as the
 /// `file:` URI of FMI 2.0; a URI is refused rather than guessed at.
 fn resource_dir(path: &str) -> Result<PathBuf, String> {
-    if path.get(..5).is_some_and(|s| s.eq_ignore_ascii_case("file:")) {
+    if path
+        .get(..5)
+        .is_some_and(|s| s.eq_ignore_ascii_case("file:"))
+    {
         return Err(format!(
             "resourcePath '{path}' is a URI; FMI 3.0 passes the resource directory as a path"
         ));

@@ -28,8 +28,7 @@ pub trait Fmi3Model: Send {
     /// Read Boolean variables.
     fn get_boolean(&mut self, vrs: &[u32], values: &mut [bool]) -> Result<(), ModelError>;
     /// Write Boolean variables.
-    fn set_boolean(&mut self, vrs: &[u32], values: &[bool], mode: Mode)
-        -> Result<(), ModelError>;
+    fn set_boolean(&mut self, vrs: &[u32], values: &[bool], mode: Mode) -> Result<(), ModelError>;
     /// Read String variables, one string per element.
     fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, ModelError>;
     /// Write String variables.
