@@ -4,14 +4,9 @@
 
 use std::ffi::c_void;
 
-use super::call_state::CallState;
+use super::call_state::{CallState, SavedState};
 use super::instance::Instance;
 use crate::fmi_common::status::{CallResult, Failure, Status};
-
-/// A snapshot of one fmi3 instance.
-pub type SavedState = crate::fmi_common::saved_state::SavedState<CallState>;
-/// The FMU states one fmi3 instance handed out.
-pub type StateRegistry = crate::fmi_common::saved_state::StateRegistry<SavedState>;
 
 impl Instance {
     fn snapshot(&self) -> SavedState {

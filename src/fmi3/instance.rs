@@ -8,8 +8,7 @@ use std::ffi::{c_char, CStr, CString};
 
 use crate::models::array_model::{DiscreteStates, Mode};
 
-use super::call_state::CallState;
-use super::fmu_state::StateRegistry;
+use super::call_state::{CallState, StateRegistry};
 use super::logging::Logger;
 use super::model::Fmi3Model;
 use crate::fmi_common::logging::Category;
