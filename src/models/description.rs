@@ -8,15 +8,15 @@
 
 use std::fmt::Write as _;
 
-use crate::fmi2::Category;
-use crate::robot::InputKind;
-
-use super::config::{FmuConfig, ModelKind};
-use super::enumerations::EnumerationType;
-use super::human_source::DEFAULT_STEP_SIZE as HUMAN_STEP_SIZE;
+use super::config::FmuConfig;
+pub(crate) use super::description_common::escape;
+use super::description_common::{
+    distinct_types, header_metadata, model_text, real, stamp_generation_time,
+    write_default_experiment, write_enumeration_items, write_log_categories,
+    write_unit_definitions,
+};
 pub use super::table_check::{check_variable_table, DescriptionError};
 use super::table_check::{effective_initial, real_input_indices, writes_start};
-use super::units::{parse_unit, BASE_NAMES};
 use super::variables::{Causality, Initial, ScalarType, Start, Variability, Variable};
 
 /// The modelDescription.xml of the FMU `config` describes, whose model has `variables`.
@@ -33,7 +33,7 @@ pub fn model_description_xml(config: &FmuConfig, variables: &[Variable]) -> Stri
     }
     let mut xml = String::with_capacity(256 * variables.len() + 4096);
     write_header(&mut xml, config);
-    write_unit_definitions(&mut xml, variables);
+    write_units(&mut xml, variables);
     write_type_definitions(&mut xml, variables);
     write_log_categories(&mut xml);
     write_default_experiment(&mut xml, config);
@@ -41,48 +41,6 @@ pub fn model_description_xml(config: &FmuConfig, variables: &[Variable]) -> Stri
     write_model_structure(&mut xml, variables);
     xml.push_str("</fmiModelDescription>\n");
     xml
-}
-
-/// XML-escape text for an attribute value (also fine as element text, and as HTML).
-pub(crate) fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&apos;"),
-            '\t' | '\n' | '\r' => {
-                let _ = write!(out, "&#{};", c as u32);
-            }
-            // Other control characters are not allowed in XML 1.0 at all.
-            c if (c as u32) < 0x20 => {}
-            c => out.push(c),
-        }
-    }
-    out
-}
-
-/// A Real as xs:double (shortest round-trip form).
-fn real(v: f64) -> String {
-    format!("{v:?}")
-}
-
-fn model_text(config: &FmuConfig) -> String {
-    let robot = config.robot.as_ref().map_or("?", |r| r.name.as_str());
-    let human = config.human.as_ref().map_or("?", |h| h.name.as_str());
-    match config.kind {
-        ModelKind::SafetyController => format!(
-            "Safe set algorithm safety controller (Liu & Tomizuka) for robot {robot} and human {human}"
-        ),
-        ModelKind::ArmPlant => match config.robot.as_ref().map(|r| r.input) {
-            Some(InputKind::Torque) => format!("Rigid-body dynamics plant of robot {robot}"),
-            _ => format!("Double-integrator plant of robot {robot}"),
-        },
-        ModelKind::Baseline => format!("Baseline (efficiency) controller of robot {robot}"),
-        ModelKind::Human => format!("Human motion source {human}"),
-    }
 }
 
 fn write_header(xml: &mut String, config: &FmuConfig) {
@@ -119,19 +77,6 @@ fn write_header(xml: &mut String, config: &FmuConfig) {
     );
 }
 
-/// `author`, `version`, `copyright` and `license` of the header. `generationDateAndTime` is
-/// added only to the copy shipped in an FMU ([`shipped_model_description_xml`]), so that the
-/// committed copies do not change with every commit.
-fn header_metadata() -> String {
-    format!(
-        "  author=\"{AUTHOR}\"\n  version=\"{}\"\n  copyright=\"Copyright the {AUTHOR}\"\n  license=\"{}\"",
-        env!("CARGO_PKG_VERSION"),
-        escape(env!("CARGO_PKG_LICENSE")),
-    )
-}
-
-const AUTHOR: &str = "corobot_safety contributors";
-
 /// The modelDescription.xml shipped inside an FMU: [`model_description_xml`] with
 /// `generationDateAndTime` (an xs:dateTime) after `generationTool`.
 pub fn shipped_model_description_xml(
@@ -140,56 +85,23 @@ pub fn shipped_model_description_xml(
     generation_date_and_time: &str,
 ) -> String {
     let xml = model_description_xml(config, variables);
-    let anchor = "\n  variableNamingConvention=";
-    assert!(xml.contains(anchor), "the header writer writes {anchor:?}");
-    let stamped = format!(
-        "\n  generationDateAndTime=\"{}\"{anchor}",
-        escape(generation_date_and_time)
-    );
-    xml.replacen(anchor, &stamped, 1)
+    stamp_generation_time(
+        &xml,
+        "\n  variableNamingConvention=",
+        generation_date_and_time,
+    )
 }
 
-fn write_unit_definitions(xml: &mut String, variables: &[Variable]) {
-    let mut units: Vec<&str> = variables
+fn write_units(xml: &mut String, variables: &[Variable]) {
+    let units = variables
         .iter()
         .filter(|v| v.scalar_type() == ScalarType::Real)
-        .filter_map(|v| v.unit)
-        .collect();
-    units.sort_unstable();
-    units.dedup();
-    if units.is_empty() {
-        return;
-    }
-    xml.push_str("  <UnitDefinitions>\n");
-    for unit in units {
-        let base = parse_unit(unit).expect("units were checked");
-        let _ = write!(xml, "    <Unit name=\"{}\">\n      <BaseUnit", escape(unit));
-        for (name, exponent) in BASE_NAMES.iter().zip(base.exponents) {
-            if exponent != 0 {
-                let _ = write!(xml, " {name}=\"{exponent}\"");
-            }
-        }
-        if base.factor != 1.0 {
-            let _ = write!(xml, " factor=\"{}\"", real(base.factor));
-        }
-        xml.push_str("/>\n    </Unit>\n");
-    }
-    xml.push_str("  </UnitDefinitions>\n");
-}
-
-/// The enumeration types the variables declare, each once, in order of first use.
-fn declared_types(variables: &[Variable]) -> Vec<&'static EnumerationType> {
-    let mut types: Vec<&'static EnumerationType> = Vec::new();
-    for ty in variables.iter().filter_map(|v| v.declared_type) {
-        if !types.iter().any(|t| t.name == ty.name) {
-            types.push(ty);
-        }
-    }
-    types
+        .filter_map(|v| v.unit);
+    write_unit_definitions(xml, units);
 }
 
 fn write_type_definitions(xml: &mut String, variables: &[Variable]) {
-    let types = declared_types(variables);
+    let types = distinct_types(variables.iter().filter_map(|v| v.declared_type));
     if types.is_empty() {
         return;
     }
@@ -201,43 +113,10 @@ fn write_type_definitions(xml: &mut String, variables: &[Variable]) {
             escape(ty.name),
             escape(ty.description)
         );
-        for item in ty.items {
-            let _ = writeln!(
-                xml,
-                "        <Item name=\"{}\" value=\"{}\" description=\"{}\"/>",
-                escape(item.name),
-                item.value,
-                escape(item.description)
-            );
-        }
+        write_enumeration_items(xml, ty, "        ");
         xml.push_str("      </Enumeration>\n    </SimpleType>\n");
     }
     xml.push_str("  </TypeDefinitions>\n");
-}
-
-fn write_log_categories(xml: &mut String) {
-    xml.push_str("  <LogCategories>\n");
-    for category in Category::ALL {
-        let _ = writeln!(
-            xml,
-            "    <Category name=\"{}\" description=\"{}\"/>",
-            category.name(),
-            escape(category.description())
-        );
-    }
-    xml.push_str("  </LogCategories>\n");
-}
-
-fn write_default_experiment(xml: &mut String, config: &FmuConfig) {
-    let step = config
-        .robot
-        .as_ref()
-        .map_or(HUMAN_STEP_SIZE, |robot| robot.sample_time);
-    let _ = writeln!(
-        xml,
-        "  <DefaultExperiment startTime=\"0.0\" stepSize=\"{}\"/>",
-        real(step)
-    );
 }
 
 /// The causality as the XML writes it.
@@ -400,18 +279,4 @@ fn write_model_structure(xml: &mut String, variables: &[Variable]) {
         xml.push_str("    </InitialUnknowns>\n");
     }
     xml.push_str("  </ModelStructure>\n");
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn escaping_covers_markup_and_whitespace() {
-        assert_eq!(
-            escape("a<b & \"c\" 'd'>"),
-            "a&lt;b &amp; &quot;c&quot; &apos;d&apos;&gt;"
-        );
-        assert_eq!(escape("x\ny\u{1}"), "x&#10;y");
-    }
 }

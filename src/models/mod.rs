@@ -9,6 +9,7 @@ pub mod array_table;
 pub mod baseline;
 pub mod config;
 pub mod description;
+mod description_common;
 pub mod enumerations;
 pub mod human_source;
 mod model_core;
