@@ -9,6 +9,7 @@ pub mod array_table;
 pub mod baseline;
 pub mod config;
 pub mod description;
+pub mod description3;
 mod description_common;
 pub mod enumerations;
 pub mod human_source;
@@ -17,6 +18,7 @@ pub mod plant;
 mod safety_controller;
 pub(crate) mod state;
 mod table_check;
+pub mod terminals;
 mod units;
 pub mod variables;
 
