@@ -2,7 +2,10 @@
 //! does, every variable (causality, variability, type or enumeration with its items, unit,
 //! start, bounds, meaning), the output semantics, the fault behaviour and how to wire it.
 
+mod fmi3;
 mod methods;
+
+pub use fmi3::index_html3;
 
 use std::fmt::Write as _;
 
@@ -16,19 +19,7 @@ use crate::safety::{braking_limits, InputLimits, Status, VelocitySource};
 /// The complete HTML page of one FMU. `platforms` are the `binaries/` directories it carries.
 pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]) -> String {
     let id = config.model_identifier();
-    let mut html = String::with_capacity(512 * variables.len() + 8192);
-    let _ = write!(
-        html,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
-         <title>{id}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{id}</h1>\n"
-    );
-    section(&mut html, "What it does", &purpose(config));
-    section(&mut html, "How to wire it", &wiring(config));
-    section(&mut html, "Output semantics", &output_semantics(config));
-    section(&mut html, "Faults", &faults(config));
-    if config.kind == ModelKind::SafetyController {
-        section(&mut html, "Methods", &methods::methods_section());
-    }
+    let mut html = page_start(config, 512 * variables.len() + 8192);
     let binaries = platforms
         .iter()
         .map(|p| format!("<code>binaries/{p}/{id}</code>"))
@@ -46,6 +37,26 @@ pub fn index_html(config: &FmuConfig, variables: &[Variable], platforms: &[&str]
     html.push_str("<h2>Variables</h2>\n");
     variable_table(&mut html, variables);
     html.push_str("</body>\n</html>\n");
+    html
+}
+
+/// The page up to its platform and variable sections, which differ between FMI 2.0 and 3.0:
+/// title, what the model does, wiring, output semantics, faults and (controllers) methods.
+fn page_start(config: &FmuConfig, capacity: usize) -> String {
+    let id = config.model_identifier();
+    let mut html = String::with_capacity(capacity);
+    let _ = write!(
+        html,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
+         <title>{id}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{id}</h1>\n"
+    );
+    section(&mut html, "What it does", &purpose(config));
+    section(&mut html, "How to wire it", &wiring(config));
+    section(&mut html, "Output semantics", &output_semantics(config));
+    section(&mut html, "Faults", &faults(config));
+    if config.kind == ModelKind::SafetyController {
+        section(&mut html, "Methods", &methods::methods_section());
+    }
     html
 }
 

@@ -10,6 +10,7 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 use super::{PackageError, PreparedFmu, Shipment};
 use crate::documentation::index_html;
 use crate::models::description::shipped_model_description_xml;
+use crate::models::FmuConfig;
 
 fn pretty<T: serde::Serialize>(value: &T) -> String {
     serde_json::to_string_pretty(value).expect("descriptions serialize")
@@ -32,17 +33,30 @@ pub fn fmu_bytes(fmu: &PreparedFmu, shipment: &Shipment) -> Result<Vec<u8>, zip:
         entries.push((format!("binaries/{}/{}.{}", p.dir, fmu.id, p.lib_ext), lib));
     }
     let documentation = index_html(&fmu.config, &fmu.variables, &dirs);
-    let config = fmu.config.to_json();
     entries.push(("documentation/index.html".into(), documentation.as_bytes()));
-    entries.push(("resources/config.json".into(), config.as_bytes()));
-    let robot = fmu.config.robot.as_ref().map(pretty);
-    let human = fmu.config.human.as_ref().map(pretty);
-    if let Some(robot) = &robot {
-        entries.push(("resources/robot.json".into(), robot.as_bytes()));
+    let resources = resource_files(&fmu.config);
+    for (name, text) in &resources {
+        entries.push((name.clone(), text.as_bytes()));
     }
-    if let Some(human) = &human {
-        entries.push(("resources/human.json".into(), human.as_bytes()));
+    zip_bytes(entries)
+}
+
+/// `resources/config.json` (read at instantiation) and, for information,
+/// `resources/robot.json` and `resources/human.json`: name and text of each.
+pub(crate) fn resource_files(config: &FmuConfig) -> Vec<(String, String)> {
+    let mut files = vec![("resources/config.json".to_owned(), config.to_json())];
+    if let Some(robot) = &config.robot {
+        files.push(("resources/robot.json".into(), pretty(robot)));
     }
+    if let Some(human) = &config.human {
+        files.push(("resources/human.json".into(), pretty(human)));
+    }
+    files
+}
+
+/// The zip archive of `entries` (name, bytes), in the given order, with a fixed time stamp
+/// and fixed permissions (binaries executable), so the same entries give the same bytes.
+pub(crate) fn zip_bytes(entries: Vec<(String, &[u8])>) -> Result<Vec<u8>, zip::result::ZipError> {
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(DateTime::default());
@@ -113,7 +127,7 @@ mod tests {
 
     use super::super::{prepare, GenerationTime, LINUX64, WIN64};
     use super::*;
-    use crate::models::{FmuConfig, ModelKind};
+    use crate::models::ModelKind;
     use crate::robot::RobotDescription;
 
     fn shipment() -> Shipment {

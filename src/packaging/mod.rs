@@ -4,7 +4,7 @@
 //!
 //! Its parts: [`platform`] (the `binaries/` layout and the libraries one run ships),
 //! [`generation_time`] (the reproducible `generationDateAndTime`), [`archive`] (the `.fmu`
-//! zip and the files written); this file holds the configurations and their preparation.
+//! zip and the files written), [`fmi3`] (the FMI 3.0 archives); this file holds the configurations and their preparation.
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -18,11 +18,15 @@ use crate::robot::urdf::UrdfError;
 use crate::robot::{InputKind, RobotDescription};
 
 pub mod archive;
+pub mod fmi3;
 pub mod generation_time;
 pub mod platform;
 pub mod urdf;
 
 pub use archive::{fmu_bytes, read_lib, write_fmu, write_model_description};
+pub use fmi3::{
+    fmu3_bytes, prepare3, prepare_all3, write_fmu3, write_model_description3, PreparedFmu3,
+};
 pub use generation_time::GenerationTime;
 pub use platform::{
     cdylib_file_name, platform, Platform, Shipment, DARWIN64, LINUX64, PLATFORMS, WIN64,

@@ -1,4 +1,5 @@
-//! The FMI 2.0 `binaries/<platform>` layout and the libraries one packaging run ships.
+//! The FMI 2.0 `binaries/<platform>` layout (and its FMI 3.0 platform tuples) and the
+//! libraries one packaging run ships.
 
 use super::{GenerationTime, PackageError};
 
@@ -33,6 +34,18 @@ pub const DARWIN64: Platform = Platform {
 };
 /// Every platform FMUs are shipped for, in archive order.
 pub const PLATFORMS: [Platform; 3] = [LINUX64, WIN64, DARWIN64];
+
+impl Platform {
+    /// The FMI 3.0 `binaries/<tuple>` directories this platform's library goes into: the
+    /// universal darwin dylib serves both Mac architectures, so it goes into both.
+    pub fn fmi3_dirs(self) -> &'static [&'static str] {
+        match self.dir {
+            "win64" => &["x86_64-windows"],
+            "darwin64" => &["x86_64-darwin", "aarch64-darwin"],
+            _ => &["x86_64-linux"],
+        }
+    }
+}
 
 /// The platform this crate is compiled for.
 pub fn platform() -> Platform {
