@@ -67,9 +67,12 @@ fn committed_directory_holds_no_stale_file() {
         builtin_configs().len(),
         "model identifiers are unique"
     );
+    // Subdirectories hold other versions' descriptions (fmi3/), checked by their own test.
     let present: BTreeSet<String> = std::fs::read_dir(committed_dir())
         .expect("modelDescription/ exists")
-        .map(|entry| entry.unwrap().file_name().to_string_lossy().into_owned())
+        .map(|entry| entry.unwrap())
+        .filter(|entry| entry.file_type().unwrap().is_file())
+        .map(|entry| entry.file_name().to_string_lossy().into_owned())
         .collect();
     let stale: Vec<_> = present.difference(&expected).collect();
     let missing: Vec<_> = expected.difference(&present).collect();

@@ -5,26 +5,33 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use corobot_safety::models::builtin_configs;
+use corobot_safety::models::{builtin_configs, FmuConfig};
 use corobot_safety::packaging::urdf::{
     braking_summary, fit_summary, import_request, write_fitted_capsules, UrdfRequest,
 };
 use corobot_safety::packaging::{
-    cdylib_file_name, multi_human_configs, platform, prepare_all, read_lib, read_robot,
-    robot_configs, write_fmu, write_model_description, GenerationTime, PackageError, Platform,
-    Shipment, DARWIN64, LINUX64, WIN64,
+    cdylib_file_name, multi_human_configs, platform, prepare_all, prepare_all3, read_lib,
+    read_robot, robot_configs, write_fmu, write_fmu3, write_model_description,
+    write_model_description3, GenerationTime, PackageError, Platform, Shipment, DARWIN64, LINUX64,
+    WIN64,
 };
 use corobot_safety::robot::urdf::UrdfOptions;
 use thiserror::Error;
 
 const HELP: &str = "\
-package_fmus: build the FMI 2.0 co-simulation FMUs of corobot_safety
+package_fmus: build the FMI 2.0 (or, with --fmi3, FMI 3.0) co-simulation FMUs of corobot_safety
 
 USAGE:
     cargo run --release --bin package_fmus -- [OPTIONS]
 
 OPTIONS:
-    --out DIR                       where the .fmu files go (default: target/fmu)
+    --out DIR                       where the .fmu files go (default: target/fmu, with
+                                    --fmi3 target/fmu3)
+    --fmi3                          package FMI 3.0 FMUs instead of FMI 2.0 ones (the same
+                                    models; arrays, the structural parameter humans, the
+                                    clock sample, terminals; binaries/x86_64-linux,
+                                    x86_64-windows, x86_64-darwin and aarch64-darwin, the
+                                    --lib-darwin64 dylib in both darwin folders)
     --robot FILE.json               also package SafetyController_<robot>, ArmPlant_<robot> and
                                     Baseline_<robot> for this robot description (repeatable).
                                     The safety controller is paired with the built-in human
@@ -45,8 +52,10 @@ OPTIONS:
                                     from (printed; derated below the URDF's where needed)
       --name NAME                   robot name in the FMU names (default: the URDF robot name)
     --humans N                      also package SafetyController_<robot>_h<N> for N humans
-                                    (N times the human's capsules; repeatable, N >= 2)
+                                    (N times the human's capsules; repeatable, N >= 2);
+                                    not with --fmi3, whose humans parameter replaces them
     --write-model-descriptions DIR  also write DIR/<modelIdentifier>.xml for every FMU
+                                    (the FMI 3.0 ones with --fmi3)
     --lib PATH                      the FMU binary of this host's platform, for development
                                     (default, when no --lib-* is given: the cdylib next to
                                     this executable or in its deps/ directory, whichever is
@@ -58,7 +67,8 @@ OPTIONS:
 
 Each FMU holds modelDescription.xml, binaries/<platform>/<modelIdentifier>.<ext> (a copy of
 each library), documentation/index.html, resources/config.json (read by fmi2Instantiate) and,
-for information, resources/robot.json and resources/human.json. generationDateAndTime is
+for information, resources/robot.json and resources/human.json; an FMI 3.0 FMU also
+terminalsAndIcons/terminalsAndIcons.xml. generationDateAndTime is
 SOURCE_DATE_EPOCH, else the time of the last git commit; the archives have fixed time stamps,
 so packaging the same inputs twice gives identical files.
 ";
@@ -75,7 +85,10 @@ enum CliError {
 /// Command-line options.
 #[derive(Debug, PartialEq)]
 struct Options {
-    out: PathBuf,
+    /// `None` for the default directory, which depends on `fmi3`.
+    out: Option<PathBuf>,
+    /// Package FMI 3.0 instead of FMI 2.0 (`--fmi3`).
+    fmi3: bool,
     robots: Vec<PathBuf>,
     urdfs: Vec<UrdfRequest>,
     descriptions: Option<PathBuf>,
@@ -88,7 +101,8 @@ struct Options {
 
 fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliError> {
     let mut options = Options {
-        out: PathBuf::from("target/fmu"),
+        out: None,
+        fmi3: false,
         robots: Vec::new(),
         urdfs: Vec::new(),
         descriptions: None,
@@ -105,7 +119,8 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
                 .ok_or_else(|| CliError::Usage(format!("{arg} needs a value")))
         };
         match arg.as_str() {
-            "--out" => options.out = value()?,
+            "--out" => options.out = Some(value()?),
+            "--fmi3" => options.fmi3 = true,
             "--robot" => options.robots.push(value()?),
             "--write-model-descriptions" => options.descriptions = Some(value()?),
             "--lib" => options.lib = Some(value()?),
@@ -128,7 +143,25 @@ fn parse_args(args: impl IntoIterator<Item = String>) -> Result<Options, CliErro
             other => urdf_option(&mut options.urdfs, other, value()?)?,
         }
     }
+    if options.fmi3 && !options.humans.is_empty() {
+        return Err(CliError::Usage(
+            "--humans is for FMI 2.0: an FMI 3.0 controller's humans parameter sizes it".into(),
+        ));
+    }
     Ok(options)
+}
+
+impl Options {
+    /// Where the FMUs go: `--out`, else `target/fmu` (FMI 2.0) or `target/fmu3` (FMI 3.0).
+    fn out_dir(&self) -> PathBuf {
+        self.out.clone().unwrap_or_else(|| {
+            PathBuf::from(if self.fmi3 {
+                "target/fmu3"
+            } else {
+                "target/fmu"
+            })
+        })
+    }
 }
 
 /// Apply a URDF option to the last `--urdf`; anything else is an unknown argument.
@@ -203,25 +236,48 @@ fn run(options: &Options) -> Result<(), PackageError> {
     for &humans in &options.humans {
         configs.extend(multi_human_configs(&single, humans));
     }
+    let out = options.out_dir();
+    if options.fmi3 {
+        write_fmi3(configs, options, &out)?;
+    } else {
+        write_fmi2(configs, options, &out)?;
+    }
+    for robot in &imported {
+        if let Some(line) = braking_summary(robot) {
+            println!("{line}");
+        }
+        if let Some(path) = write_fitted_capsules(robot, &out)? {
+            println!("wrote {} (fitted capsules):", path.display());
+            for line in fit_summary(robot) {
+                println!("    {line}");
+            }
+        }
+    }
+    Ok(())
+}
+
+fn write_fmi2(configs: Vec<FmuConfig>, options: &Options, out: &Path) -> Result<(), PackageError> {
     let prepared = prepare_all(configs)?;
     let shipment = Shipment::new(read_libs(options)?, GenerationTime::from_environment()?)?;
     for fmu in &prepared {
         if let Some(dir) = &options.descriptions {
             write_model_description(fmu, dir)?;
         }
-        let path = write_fmu(fmu, &shipment, &options.out)?;
+        let path = write_fmu(fmu, &shipment, out)?;
         println!("wrote {}", path.display());
     }
-    for robot in &imported {
-        if let Some(line) = braking_summary(robot) {
-            println!("{line}");
+    Ok(())
+}
+
+fn write_fmi3(configs: Vec<FmuConfig>, options: &Options, out: &Path) -> Result<(), PackageError> {
+    let prepared = prepare_all3(configs)?;
+    let shipment = Shipment::new(read_libs(options)?, GenerationTime::from_environment()?)?;
+    for fmu in &prepared {
+        if let Some(dir) = &options.descriptions {
+            write_model_description3(fmu, dir)?;
         }
-        if let Some(path) = write_fitted_capsules(robot, &options.out)? {
-            println!("wrote {} (fitted capsules):", path.display());
-            for line in fit_summary(robot) {
-                println!("    {line}");
-            }
-        }
+        let path = write_fmu3(fmu, &shipment, out)?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }
@@ -257,10 +313,17 @@ mod tests {
         .unwrap();
         assert_eq!(o.robots, [PathBuf::from("a.json"), PathBuf::from("b.json")]);
         assert_eq!(
-            (o.out, o.lib),
+            (o.out_dir(), o.lib),
             (PathBuf::from("x"), Some(PathBuf::from("l.so")))
         );
-        assert_eq!(args(&[]).unwrap().out, PathBuf::from("target/fmu"));
+        assert_eq!(args(&[]).unwrap().out_dir(), PathBuf::from("target/fmu"));
+        assert_eq!(
+            args(&["--fmi3"]).unwrap().out_dir(),
+            PathBuf::from("target/fmu3")
+        );
+        assert!(
+            matches!(args(&["--fmi3", "--humans", "2"]), Err(CliError::Usage(m)) if m.contains("humans parameter"))
+        );
         assert!(
             matches!(args(&["--robot"]), Err(CliError::Usage(m)) if m.contains("--robot needs a value"))
         );
