@@ -13,6 +13,8 @@ sys.path.insert(0, str(REPO_ROOT / "scripts"))
 
 #: Packaged FMUs; COROBOT_FMU_DIR overrides (e.g. FMUs packaged elsewhere).
 FMU_DIR = Path(os.environ.get("COROBOT_FMU_DIR", REPO_ROOT / "target" / "fmu"))
+#: Packaged FMI 3.0 FMUs (the same models); COROBOT_FMU3_DIR overrides.
+FMU3_DIR = Path(os.environ.get("COROBOT_FMU3_DIR", REPO_ROOT / "target" / "fmu3"))
 PACKAGE_HINT = (
     "build and package the FMUs first: bash scripts/build_binaries.sh (scripts/test.sh runs it)"
 )
@@ -31,6 +33,14 @@ ALL_FMUS = [
 def fmu_path(name: str) -> Path:
     """Path of a packaged FMU; fails the test (not skips) when it is missing."""
     path = FMU_DIR / f"{name}.fmu"
+    if not path.is_file():
+        pytest.fail(f"{path} is missing: {PACKAGE_HINT}", pytrace=False)
+    return path
+
+
+def fmu3_path(name: str) -> Path:
+    """Path of a packaged FMI 3.0 FMU; fails the test (not skips) when it is missing."""
+    path = FMU3_DIR / f"{name}.fmu"
     if not path.is_file():
         pytest.fail(f"{path} is missing: {PACKAGE_HINT}", pytrace=False)
     return path
