@@ -317,13 +317,6 @@ mod tests {
             (PathBuf::from("x"), Some(PathBuf::from("l.so")))
         );
         assert_eq!(args(&[]).unwrap().out_dir(), PathBuf::from("target/fmu"));
-        assert_eq!(
-            args(&["--fmi3"]).unwrap().out_dir(),
-            PathBuf::from("target/fmu3")
-        );
-        assert!(
-            matches!(args(&["--fmi3", "--humans", "2"]), Err(CliError::Usage(m)) if m.contains("humans parameter"))
-        );
         assert!(
             matches!(args(&["--robot"]), Err(CliError::Usage(m)) if m.contains("--robot needs a value"))
         );
@@ -366,5 +359,17 @@ mod tests {
             ]
         );
         assert_eq!(o.lib, None);
+    }
+
+    #[test]
+    fn fmi3_has_its_own_default_directory_and_no_humans_variants() {
+        let args = |a: &[&str]| parse_args(a.iter().map(|s| s.to_string()));
+        assert_eq!(
+            args(&["--fmi3"]).unwrap().out_dir(),
+            PathBuf::from("target/fmu3")
+        );
+        assert!(
+            matches!(args(&["--fmi3", "--humans", "2"]), Err(CliError::Usage(m)) if m.contains("humans parameter"))
+        );
     }
 }
