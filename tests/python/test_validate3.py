@@ -1,6 +1,9 @@
-"""Every packaged FMI 3.0 FMU passes fmpy's validation, declares the contract's arrays and
+"""Every packaged FMI 3.0 FMU passes fmpy's validation and the FMU Manipulation Toolbox's
+-check, declares the contract's arrays and
 their shapes, and ships a terminalsAndIcons.xml that is valid and names its own variables."""
 
+import subprocess
+import sys
 import zipfile
 from pathlib import Path
 
@@ -19,6 +22,20 @@ SCHEMA = Path(fmpy.__file__).parent / "schema" / "fmi3" / "fmi3TerminalsAndIcons
 @pytest.mark.parametrize("name", ALL_FMUS)
 def test_fmpy_validate_fmu_finds_no_problem(name):
     assert validate_fmu(str(fmu3_path(name))) == []
+
+
+@pytest.mark.parametrize("name", ALL_FMUS)
+def test_fmutool_check_passes(name):
+    fmutool = Path(sys.executable).with_name("fmutool")
+    proc = subprocess.run(
+        [str(fmutool), "-input", str(fmu3_path(name)), "-check"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0, output
+    assert "ERROR" not in output and "compliant with FMI-3.0" in output, output
 
 
 @pytest.mark.parametrize("name", ALL_FMUS)
