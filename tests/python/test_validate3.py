@@ -1,6 +1,6 @@
 """Every packaged FMI 3.0 FMU passes fmpy's validation and the FMU Manipulation Toolbox's
--check, declares the contract's arrays and
-their shapes, and ships a terminalsAndIcons.xml that is valid and names its own variables."""
+-check, declares the contract's arrays and their shapes, and ships a terminalsAndIcons.xml
+that is valid and names its own variables."""
 
 import subprocess
 import sys
