@@ -13,7 +13,7 @@ sys.path.insert(0, str(REPO_ROOT / "scripts"))
 
 #: Packaged FMUs; COROBOT_FMU_DIR overrides (e.g. FMUs packaged elsewhere).
 FMU_DIR = Path(os.environ.get("COROBOT_FMU_DIR", REPO_ROOT / "target" / "fmu"))
-#: The FMI 3.0 FMUs; COROBOT_FMU3_DIR overrides.
+#: Packaged FMI 3.0 FMUs (the same models); COROBOT_FMU3_DIR overrides.
 FMU3_DIR = Path(os.environ.get("COROBOT_FMU3_DIR", REPO_ROOT / "target" / "fmu3"))
 PACKAGE_HINT = (
     "build and package the FMUs first: bash scripts/build_binaries.sh (scripts/test.sh runs it)"
