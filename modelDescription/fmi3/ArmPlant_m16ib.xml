@@ -40,6 +40,12 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad_per_s" unit="rad/s"/>
+    <Float64Type name="rad_per_s2" unit="rad/s2"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
@@ -54,14 +60,14 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <Float64
       name="u"
       valueReference="10"
       description="commanded acceleration of each joint"
       causality="input"
       variability="continuous"
-      unit="rad/s2"
+      declaredType="rad_per_s2"
       start="0.0 0.0 0.0 0.0 0.0 0.0">
       <Dimension start="6"/>
     </Float64>
@@ -72,7 +78,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad">
+      declaredType="rad">
       <Dimension start="6"/>
     </Float64>
     <Float64
@@ -82,7 +88,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad/s">
+      declaredType="rad_per_s">
       <Dimension start="6"/>
     </Float64>
     <Float64
@@ -92,7 +98,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad"
+      declaredType="rad"
       start="0.0 1.5707963267948966 0.0 0.0 -1.5707963267948966 3.141592653589793">
       <Dimension start="6"/>
     </Float64>
@@ -103,7 +109,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="0.0 0.0 0.0 0.0 0.0 0.0">
       <Dimension start="6"/>
     </Float64>

@@ -40,6 +40,12 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="N_m" unit="N.m"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad_per_s" unit="rad/s"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
@@ -54,14 +60,14 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <Float64
       name="u"
       valueReference="10"
       description="applied torque of each joint"
       causality="input"
       variability="continuous"
-      unit="N.m"
+      declaredType="N_m"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>
@@ -72,7 +78,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad">
+      declaredType="rad">
       <Dimension start="2"/>
     </Float64>
     <Float64
@@ -82,7 +88,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad/s">
+      declaredType="rad_per_s">
       <Dimension start="2"/>
     </Float64>
     <Float64
@@ -92,7 +98,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad"
+      declaredType="rad"
       min="-3.141592653589793"
       max="3.141592653589793"
       start="0.5 0.8">
@@ -105,7 +111,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>

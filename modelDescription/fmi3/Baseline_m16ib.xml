@@ -49,6 +49,15 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="1_per_s" unit="1/s"/>
+    <Float64Type name="1_per_s2" unit="1/s2"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad_per_s" unit="rad/s"/>
+    <Float64Type name="rad_per_s2" unit="rad/s2"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
@@ -63,14 +72,14 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <Float64
       name="q"
       valueReference="10"
       description="measured position of each joint"
       causality="input"
       variability="continuous"
-      unit="rad"
+      declaredType="rad"
       start="0.0 0.0 0.0 0.0 0.0 0.0">
       <Dimension start="6"/>
     </Float64>
@@ -80,7 +89,7 @@
       description="measured speed of each joint"
       causality="input"
       variability="continuous"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="0.0 0.0 0.0 0.0 0.0 0.0">
       <Dimension start="6"/>
     </Float64>
@@ -91,7 +100,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad/s2">
+      declaredType="rad_per_s2">
       <Dimension start="6"/>
     </Float64>
     <Float64
@@ -101,7 +110,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s2"
+      declaredType="1_per_s2"
       min="0.0"
       start="16.0"/>
     <Float64
@@ -111,7 +120,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s"
+      declaredType="1_per_s"
       min="0.0"
       start="8.0"/>
     <Float64
@@ -121,7 +130,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="rad">
+      declaredType="rad">
       <Dimension start="6"/>
     </Float64>
     <Float64
@@ -131,7 +140,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="m"/>
+      declaredType="m"/>
     <Float64
       name="path_center"
       valueReference="17"
@@ -139,7 +148,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.9 0.0 1.0">
       <Dimension start="3"/>
     </Float64>
@@ -150,7 +159,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m"
+      declaredType="m"
       min="0.0"
       max="10.0"
       start="0.4"/>
@@ -161,7 +170,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="s"
+      declaredType="s"
       min="0.1"
       max="600.0"
       start="8.0"/>
@@ -172,7 +181,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="s"
+      declaredType="s"
       min="0.0"
       max="600.0"
       start="3.0"/>

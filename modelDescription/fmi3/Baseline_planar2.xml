@@ -46,6 +46,14 @@
       <BaseUnit s="1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="1_per_s" unit="1/s"/>
+    <Float64Type name="1_per_s2" unit="1/s2"/>
+    <Float64Type name="N_m" unit="N.m"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad_per_s" unit="rad/s"/>
+    <Float64Type name="s" unit="s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: the model continues but the user should look"/>
     <Category name="logStatusError" description="Errors: rejected calls, arguments and values"/>
@@ -60,14 +68,14 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <Float64
       name="q"
       valueReference="10"
       description="measured position of each joint"
       causality="input"
       variability="continuous"
-      unit="rad"
+      declaredType="rad"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>
@@ -77,7 +85,7 @@
       description="measured speed of each joint"
       causality="input"
       variability="continuous"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>
@@ -88,7 +96,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="N.m">
+      declaredType="N_m">
       <Dimension start="2"/>
     </Float64>
     <Float64
@@ -98,7 +106,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s2"
+      declaredType="1_per_s2"
       min="0.0"
       start="9.0"/>
     <Float64
@@ -108,7 +116,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s"
+      declaredType="1_per_s"
       min="0.0"
       start="6.0"/>
     <Float64
@@ -118,7 +126,7 @@
       causality="output"
       variability="discrete"
       initial="calculated"
-      unit="rad">
+      declaredType="rad">
       <Dimension start="2"/>
     </Float64>
     <Int32
@@ -147,7 +155,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad"
+      declaredType="rad"
       min="0.0"
       start="0.02"/>
     <Float64
@@ -157,7 +165,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad/s"
+      declaredType="rad_per_s"
       min="0.0"
       start="0.05"/>
   </ModelVariables>

@@ -38,6 +38,9 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m_per_s" unit="m/s"/>
+    <Float64Type name="s" unit="s"/>
     <EnumerationType name="Scenario" description="scripted motion of the human source">
       <Item name="ellipse" value="1" description="walk an ellipse with semi-axes (2 radius, radius) at 0.4 rad/s"/>
       <Item name="approach" value="2" description="walk up at 1.6 m/s, stop at arm&apos;s length, reach in, turn and leave"/>
@@ -59,7 +62,7 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <Float64
       name="human_a"
       valueReference="10"
@@ -67,7 +70,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="m">
+      declaredType="m">
       <Dimension start="10"/>
       <Dimension start="3"/>
     </Float64>
@@ -78,7 +81,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="m">
+      declaredType="m">
       <Dimension start="10"/>
       <Dimension start="3"/>
     </Float64>
@@ -89,7 +92,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="m/s">
+      declaredType="m_per_s">
       <Dimension start="10"/>
       <Dimension start="3"/>
     </Float64>
@@ -100,7 +103,7 @@
       causality="output"
       variability="continuous"
       initial="calculated"
-      unit="m/s">
+      declaredType="m_per_s">
       <Dimension start="10"/>
       <Dimension start="3"/>
     </Float64>
@@ -141,7 +144,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m"
+      declaredType="m"
       min="-1000.0"
       max="1000.0"
       start="0.0"/>
@@ -152,7 +155,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m"
+      declaredType="m"
       min="-1000.0"
       max="1000.0"
       start="0.0"/>
@@ -163,7 +166,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m"
+      declaredType="m"
       min="0.0"
       max="1000.0"
       start="1.0"/>
@@ -174,7 +177,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="m/s"
+      declaredType="m_per_s"
       min="0.0"
       max="15.0"
       start="1.6"/>

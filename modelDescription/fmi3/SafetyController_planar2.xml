@@ -56,6 +56,15 @@
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
+    <Float64Type name="dimensionless" unit="1"/>
+    <Float64Type name="1_per_s" unit="1/s"/>
+    <Float64Type name="N_m" unit="N.m"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m_per_s" unit="m/s"/>
+    <Float64Type name="m4_per_s2" unit="m4/s2"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="rad_per_s" unit="rad/s"/>
+    <Float64Type name="s" unit="s"/>
     <EnumerationType name="Status" description="what the safety controller did this step">
       <Item name="pass_through" value="0" description="u = u_ref: the baseline control is safe"/>
       <Item name="modified" value="1" description="u is the minimally modified safe control"/>
@@ -98,7 +107,7 @@
       description="simulation time"
       causality="independent"
       variability="continuous"
-      unit="s"/>
+      declaredType="s"/>
     <UInt64
       name="humans"
       valueReference="1"
@@ -122,7 +131,7 @@
       description="measured position of each joint"
       causality="input"
       variability="continuous"
-      unit="rad"
+      declaredType="rad"
       start="0.5 0.8">
       <Dimension start="2"/>
     </Float64>
@@ -132,7 +141,7 @@
       description="measured speed of each joint"
       causality="input"
       variability="continuous"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>
@@ -142,7 +151,7 @@
       description="baseline control of each joint"
       causality="input"
       variability="continuous"
-      unit="N.m"
+      declaredType="N_m"
       start="0.0 0.0">
       <Dimension start="2"/>
     </Float64>
@@ -152,7 +161,7 @@
       description="segment endpoint a of each human capsule, world x, y, z"
       causality="input"
       variability="continuous"
-      unit="m"
+      declaredType="m"
       start="0.0 0.0 0.0">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -164,7 +173,7 @@
       description="segment endpoint b of each human capsule, world x, y, z"
       causality="input"
       variability="continuous"
-      unit="m"
+      declaredType="m"
       start="0.0 0.0 0.0">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -176,7 +185,7 @@
       description="velocity of endpoint a of each human capsule, world x, y, z"
       causality="input"
       variability="continuous"
-      unit="m/s"
+      declaredType="m_per_s"
       start="0.0 0.0 0.0">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -188,7 +197,7 @@
       description="velocity of endpoint b of each human capsule, world x, y, z"
       causality="input"
       variability="continuous"
-      unit="m/s"
+      declaredType="m_per_s"
       start="0.0 0.0 0.0">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -202,7 +211,7 @@
       variability="discrete"
       initial="calculated"
       clocks="2"
-      unit="N.m">
+      declaredType="N_m">
       <Dimension start="2"/>
     </Float64>
     <Float64
@@ -213,7 +222,7 @@
       variability="discrete"
       initial="calculated"
       clocks="2"
-      unit="1"/>
+      declaredType="dimensionless"/>
     <Float64
       name="d"
       valueReference="19"
@@ -222,7 +231,7 @@
       variability="discrete"
       initial="calculated"
       clocks="2"
-      unit="m"/>
+      declaredType="m"/>
     <Float64
       name="d_dot"
       valueReference="20"
@@ -231,7 +240,7 @@
       variability="discrete"
       initial="calculated"
       clocks="2"
-      unit="m/s"/>
+      declaredType="m_per_s"/>
     <Boolean
       name="active"
       valueReference="21"
@@ -278,7 +287,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.05"/>
     <Float64
       name="gamma"
@@ -287,7 +296,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1"
+      declaredType="dimensionless"
       start="0.1"/>
     <Float64
       name="k_d"
@@ -296,7 +305,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="1.0"/>
     <Float64
       name="c"
@@ -305,7 +314,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1"
+      declaredType="dimensionless"
       start="2.0"/>
     <Float64
       name="k1"
@@ -314,7 +323,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="1.0"/>
     <Float64
       name="eta"
@@ -323,7 +332,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s"
+      declaredType="1_per_s"
       start="0.01"/>
     <Float64
       name="dt"
@@ -332,7 +341,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="0.05"/>
     <Float64
       name="epsilon"
@@ -341,7 +350,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1"
+      declaredType="dimensionless"
       start="0.05"/>
     <Float64
       name="horizon"
@@ -350,7 +359,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="0.0"/>
     <Float64
       name="human_radius"
@@ -359,7 +368,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.05">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -371,7 +380,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.05">
       <Dimension valueReference="1"/>
       <Dimension start="1"/>
@@ -391,7 +400,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="N.m"
+      declaredType="N_m"
       start="5.0 2.0">
       <Dimension start="2"/>
     </Float64>
@@ -402,7 +411,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad"
+      declaredType="rad"
       start="-3.141592653589793 -3.141592653589793">
       <Dimension start="2"/>
     </Float64>
@@ -413,7 +422,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad"
+      declaredType="rad"
       start="3.141592653589793 3.141592653589793">
       <Dimension start="2"/>
     </Float64>
@@ -424,7 +433,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="rad/s"
+      declaredType="rad_per_s"
       start="1.0 1.0">
       <Dimension start="2"/>
     </Float64>
@@ -468,7 +477,7 @@
       causality="parameter"
       variability="fixed"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="0.0"/>
     <Enumeration
       name="method"
@@ -488,7 +497,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s"
+      declaredType="1_per_s"
       start="2.0"/>
     <Float64
       name="cbf_a2"
@@ -497,7 +506,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="1/s"
+      declaredType="1_per_s"
       start="4.0"/>
     <Float64
       name="v_h"
@@ -506,7 +515,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m/s"
+      declaredType="m_per_s"
       start="1.6"/>
     <Float64
       name="T_r"
@@ -515,7 +524,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="0.1"/>
     <Float64
       name="T_s"
@@ -524,7 +533,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="s"
+      declaredType="s"
       start="0.0"/>
     <Float64
       name="C"
@@ -533,7 +542,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.0"/>
     <Float64
       name="Z_d"
@@ -542,7 +551,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.05"/>
     <Float64
       name="Z_r"
@@ -551,7 +560,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.01"/>
     <Float64
       name="k_rep"
@@ -560,7 +569,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m4/s2"
+      declaredType="m4_per_s2"
       start="0.05"/>
     <Float64
       name="d0"
@@ -569,7 +578,7 @@
       causality="parameter"
       variability="tunable"
       initial="exact"
-      unit="m"
+      declaredType="m"
       start="0.6"/>
   </ModelVariables>
   <ModelStructure>

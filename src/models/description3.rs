@@ -98,15 +98,40 @@ fn write_header(xml: &mut String, config: &FmuConfig, event_mode: bool) {
     );
 }
 
+/// A Float64 variable's unit goes through a `<Float64Type>` named after it (`rad/s2` is
+/// `rad_per_s2`), as the Reference FMUs declare units: importers whose schema knows units
+/// only on types (the `fmi` crate's) read the description as every other importer does.
+pub fn float64_type_name(unit: &str) -> String {
+    match unit {
+        "1" => "dimensionless".into(),
+        _ => unit.replace('/', "_per_").replace('.', "_"),
+    }
+}
+
 fn write_type_definitions(xml: &mut String, variables: &[ArrayVariable]) {
     let types = distinct_types(variables.iter().filter_map(|v| match v.ty {
         ArrayType::Enumeration(ty) => Some(ty),
         _ => None,
     }));
-    if types.is_empty() {
+    let mut units: Vec<&str> = variables
+        .iter()
+        .filter(|v| v.ty == ArrayType::Float64)
+        .filter_map(|v| v.unit)
+        .collect();
+    units.sort_unstable();
+    units.dedup();
+    if types.is_empty() && units.is_empty() {
         return;
     }
     xml.push_str("  <TypeDefinitions>\n");
+    for unit in units {
+        let _ = writeln!(
+            xml,
+            "    <Float64Type name=\"{}\" unit=\"{}\"/>",
+            escape(&float64_type_name(unit)),
+            escape(unit)
+        );
+    }
     for ty in types {
         let _ = writeln!(
             xml,
@@ -278,7 +303,8 @@ fn write_type_attributes(xml: &mut String, v: &ArrayVariable) {
         let _ = write!(xml, "\n      declaredType=\"{}\"", escape(ty.name));
     }
     if let Some(unit) = v.unit.filter(|_| v.ty == ArrayType::Float64) {
-        let _ = write!(xml, "\n      unit=\"{}\"", escape(unit));
+        let name = float64_type_name(unit);
+        let _ = write!(xml, "\n      declaredType=\"{}\"", escape(&name));
     }
     let integer = !matches!(v.ty, ArrayType::Float64);
     for (attr, value) in [("min", v.min), ("max", v.max)] {

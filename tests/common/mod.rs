@@ -1,5 +1,7 @@
 //! Fixtures shared by the integration tests.
 
+pub mod cdylib;
+
 use corobot_safety::geometry::{CapsuleMotion, Vec3};
 use corobot_safety::human::HumanDescription;
 use corobot_safety::models::{Causality, FmuModel, Start, Variability, Variable};
