@@ -3,6 +3,7 @@
 #  - libclang-dev (bindgen needs it for fmi-sys), installed with apt only when missing;
 #  - the cross-build and its checks (scripts/build_binaries.sh): Debian's llvm (llvm-lipo-14,
 #    llvm-nm-14, llvm-objdump-14) and wine64, the rustup targets, cargo-zigbuild (pinned);
+#  - valgrind, for the memcheck of both C ABIs (tests/python/test_valgrind.py);
 #  - .venv at the repository root with scripts/requirements.txt, reinstalled only when the
 #    requirements file changed (a hash stamp lives inside .venv).
 # Runnable from any working directory.
@@ -25,8 +26,9 @@ fi
 apt_missing=()
 command -v llvm-lipo-14 >/dev/null 2>&1 || apt_missing+=(llvm)
 [ -x /usr/lib/wine/wine64 ] || apt_missing+=(wine64)
+command -v valgrind >/dev/null 2>&1 || apt_missing+=(valgrind)
 if [ "${#apt_missing[@]}" -gt 0 ]; then
-    echo "setup: installing ${apt_missing[*]} (cross-build checks, Wine test)"
+    echo "setup: installing ${apt_missing[*]} (cross-build checks, Wine test, memcheck test)"
     apt-get update
     DEBIAN_FRONTEND=noninteractive apt-get install -y "${apt_missing[@]}"
 fi

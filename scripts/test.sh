@@ -22,8 +22,8 @@ cargo test
 echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
 bash scripts/build_binaries.sh
 
-echo "== cargo build --release --lib --bins (the library, urdf_dump and package_fmus for the URDF tests)"
-cargo build --release --lib --bins
+echo "== cargo build --release --lib --bins --example fmi_memcheck (the library, urdf_dump and package_fmus for the URDF tests, the memcheck driver)"
+cargo build --release --lib --bins --example fmi_memcheck
 
 echo "== pytest tests/python"
 .venv/bin/python -m pytest -q tests/python
