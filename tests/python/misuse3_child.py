@@ -165,6 +165,19 @@ class Raw3:
             status = call() if call.__name__ in ("enter_initialization",) else call(self.c)
             assert status == 0, (state, call, status, self.log)
 
+    def configure(self, humans):
+        """`humans` in Configuration Mode, each call asserted OK."""
+        assert self.dll.fmi3EnterConfigurationMode(self.c) == 0, self.log
+        assert self.set("UInt64", fmi3UInt64, ["humans"], [humans]) == 0, self.log
+        assert self.dll.fmi3ExitConfigurationMode(self.c) == 0, self.log
+        self.humans = humans
+
+    def read_humans(self):
+        """`humans` as the instance has it now (after a state restore, say)."""
+        status, (humans,) = self.get("UInt64", fmi3UInt64, ["humans"])
+        assert status == 0, self.log
+        self.humans = int(humans)
+
     def free(self):
         if self.c:
             self.dll.fmi3FreeInstance(self.c)
