@@ -491,3 +491,23 @@ fn state_saved_with_two_humans_restores_into_a_one_human_instance() {
     assert!(other.load_state(&bytes[..bytes.len() / 2]).is_err());
     assert_eq!(other.humans(), 2, "a refused state changes nothing");
 }
+
+#[test]
+fn configuration_mode_sets_only_the_structural_parameter() {
+    let mut model = ArrayModel::new(config("SafetyController_planar2")).unwrap();
+    let q = vr3(&model, "q");
+    let err = model
+        .set_float64(&[q], &[0.1, 0.2], Mode::Configuration)
+        .unwrap_err();
+    assert!(err.to_string().contains("configuration mode"), "{err}");
+    let method = vr3(&model, "method");
+    assert!(model
+        .set_int64(&[method], &[3], Mode::Configuration)
+        .is_err());
+    model
+        .set_uint64(&[HUMANS_VR], &[2], Mode::Configuration)
+        .unwrap();
+    model
+        .set_float64(&[q], &[0.1, 0.2], Mode::Instantiated)
+        .unwrap();
+}

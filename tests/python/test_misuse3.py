@@ -124,9 +124,6 @@ def test_every_call_answers_as_the_state_machine_says(state):
     assert not wrong, wrong
 
 
-@pytest.mark.xfail(
-    strict=True, reason="ArrayModel lets Configuration Mode set any variable Instantiated can"
-)
 def test_an_input_is_not_settable_in_configuration_mode():
     results = run_case("state_machine")["extra"]["results"]
     (r,) = [

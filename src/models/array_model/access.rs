@@ -65,6 +65,18 @@ macro_rules! for_each_array {
     }};
 }
 
+/// Configuration mode is for structural parameters (`humans`) only.
+fn only_structural_in_configuration(mode: Mode) -> Result<(), ModelError> {
+    if mode == Mode::Configuration {
+        Err(refused(
+            "a variable other than humans",
+            "only structural parameters are set in configuration mode",
+        ))
+    } else {
+        Ok(())
+    }
+}
+
 impl ArrayModel {
     /// `fmi3GetFloat64`.
     pub fn get_float64(&mut self, vrs: &[u32], values: &mut [f64]) -> Result<(), ModelError> {
@@ -91,6 +103,7 @@ impl ArrayModel {
         values: &[f64],
         mode: Mode,
     ) -> Result<(), ModelError> {
+        only_structural_in_configuration(mode)?;
         self.check_count(vrs, values.len(), FLOAT64, "Float64")?;
         let mut at = 0;
         for &vr in vrs {
@@ -122,6 +135,7 @@ impl ArrayModel {
 
     /// `fmi3SetInt32`.
     pub fn set_int32(&mut self, vrs: &[u32], values: &[i32], mode: Mode) -> Result<(), ModelError> {
+        only_structural_in_configuration(mode)?;
         self.check_count(vrs, values.len(), INT32, "Int32")?;
         let mut at = 0;
         for &vr in vrs {
@@ -158,6 +172,7 @@ impl ArrayModel {
 
     /// `fmi3SetInt64`: the enumerations, whose values are checked against their items.
     pub fn set_int64(&mut self, vrs: &[u32], values: &[i64], mode: Mode) -> Result<(), ModelError> {
+        only_structural_in_configuration(mode)?;
         self.check_count(vrs, values.len(), INT64, "Int64 (enumeration)")?;
         let mut at = 0;
         for &vr in vrs {
@@ -219,6 +234,7 @@ impl ArrayModel {
         values: &[bool],
         mode: Mode,
     ) -> Result<(), ModelError> {
+        only_structural_in_configuration(mode)?;
         self.check_count(vrs, values.len(), BOOLEAN, "Boolean")?;
         let mut at = 0;
         for &vr in vrs {
@@ -250,6 +266,7 @@ impl ArrayModel {
         values: &[&str],
         mode: Mode,
     ) -> Result<(), ModelError> {
+        only_structural_in_configuration(mode)?;
         self.check_count(vrs, values.len(), STRING, "String")?;
         let mut at = 0;
         for &vr in vrs {
