@@ -8,11 +8,11 @@
 # shellcheck source=scripts/prologue.sh
 source "$(dirname "${BASH_SOURCE[0]}")/prologue.sh"
 
-echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
+echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/fmu3/*.fmu, target/ssp/*.ssp"
 bash scripts/build_binaries.sh
 
-echo "== case studies at 50, 10 and 1 ms and per method (out/summary.md, .csv, .png)"
-.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --out out --dt 0.05 0.01 0.001
+echo "== case studies at 50, 10 and 1 ms, per method and from the FMI 3.0 FMUs (out/summary.md, .csv, .png)"
+.venv/bin/python scripts/run_case_studies.py --fmu-dir target/fmu --fmu3-dir target/fmu3 --out out --dt 0.05 0.01 0.001
 
 echo "== validation campaign on an embedded Dask cluster (out/campaign.md, .csv, .png)"
 (cd scripts && ../.venv/bin/python -m corobot.campaign --cases A B --n "${CAMPAIGN_N:-200}" \

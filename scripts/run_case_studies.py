@@ -22,6 +22,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from corobot import (  # noqa: E402
@@ -33,6 +35,39 @@ from corobot import (  # noqa: E402
     safety_metrics,
 )
 from corobot.geometry import load_robot  # noqa: E402
+
+#: Columns of the FMI 3.0 agreement table.
+FMI3_COLUMNS = cases.columns(
+    "{}",
+    case="case",
+    dt_ms="dt (ms)",
+    steps="steps",
+    max_difference="max abs difference",
+    wall_s="wall (s)",
+)
+
+
+def fmi3_row(case, fmu3_dir, duration, dt, fmi2_result) -> dict:
+    """The safe run of `case` at `dt` from the FMI 3.0 FMUs against its FMI 2.0 run: the
+    largest absolute difference over every recorded signal."""
+    parameters = {cases.CONTROLLER: {"dt": dt}}
+    t0 = time.perf_counter()
+    result = cases.run_case(case, fmu3_dir, duration=duration, parameters=parameters)
+    wall = time.perf_counter() - t0
+    if set(result.signals) != set(fmi2_result.signals):
+        raise RuntimeError(f"case {case.key}: the FMI 3.0 run records other signals")
+    worst = max(
+        float(np.max(np.abs(result.signals[n].astype(float) - s.astype(float))))
+        for n, s in fmi2_result.signals.items()
+    )
+    print(f"  FMI 3.0 at {1e3 * dt:g} ms: max difference {worst:g} ({wall:.1f} s wall)", flush=True)
+    return {
+        "case": case.key,
+        "dt_ms": f"{1e3 * dt:g}",
+        "steps": len(result.time),
+        "max_difference": f"{worst:.3g}",
+        "wall_s": f"{wall:.1f}",
+    }
 
 
 def run_row(case, fmu_dir, bypass: bool, duration, dt=None, method=None):
@@ -148,6 +183,13 @@ def main(argv=None) -> int:
         metavar="NAME,NAME,...",
         help="safety methods to compare (default: every item of the controller's Method)",
     )
+    parser.add_argument(
+        "--fmu3-dir",
+        type=Path,
+        default=None,
+        help="also run each case's safe runs from the FMI 3.0 FMUs in this directory and "
+        "report their largest difference from the FMI 2.0 runs",
+    )
     parser.add_argument("--no-methods", action="store_true", help="no comparison of methods")
     parser.add_argument("--no-plots", action="store_true", help="skip the figures")
     args = parser.parse_args(argv)
@@ -164,7 +206,7 @@ def main(argv=None) -> int:
             parser.error(str(e))
 
     args.out.mkdir(parents=True, exist_ok=True)
-    rows, by_method = [], []
+    rows, by_method, fmi3 = [], [], []
     for key in args.cases:
         case = cases.CASES[key]
         print(f"{case.title}: {case.ssd.name}, FMUs from {args.fmu_dir}", flush=True)
@@ -178,9 +220,16 @@ def main(argv=None) -> int:
             )
             by_method += ours
         own_dt = float(runs["safe"].parameter("SafetyController", "dt"))
+        safe_runs = {own_dt: runs["safe"]}
         for dt in sorted(args.dt, reverse=True):
             if abs(dt - own_dt) > 1e-12:
-                rows.append(run_row(case, args.fmu_dir, False, args.duration, dt)[1])
+                safe_runs[dt], row = run_row(case, args.fmu_dir, False, args.duration, dt)
+                rows.append(row)
+        if args.fmu3_dir is not None:
+            fmi3 += [
+                fmi3_row(case, args.fmu3_dir, args.duration, dt, result)
+                for dt, result in safe_runs.items()
+            ]
         stem = f"case_{key.lower()}"
         runs["safe"].write_csv(args.out / f"{stem}.csv")
         runs["bypass"].write_csv(args.out / f"{stem}_bypass.csv")
@@ -238,7 +287,18 @@ def main(argv=None) -> int:
             "method holds the robot back; the figures case_*_methods.png overlay the distance "
             "of every method's run.\n\n" + methods_table + "\n"
         )
-    (args.out / "summary.md").write_text("# Case studies\n\n" + table + notes + methods_part)
+    fmi3_part = ""
+    if fmi3:
+        fmi3_part = (
+            "\n## FMI 3.0\n\nThe safe runs again from the FMI 3.0 FMUs (arrays, `humans` = 1), "
+            "through the same master and system description: the largest difference of any "
+            "recorded signal from the FMI 2.0 run.\n\n"
+            + cases.format_table(fmi3, FMI3_COLUMNS)
+            + "\n"
+        )
+    (args.out / "summary.md").write_text(
+        "# Case studies\n\n" + table + notes + methods_part + fmi3_part
+    )
     print()
     print(table)
     if by_method:

@@ -19,7 +19,7 @@ cargo clippy --all-targets -- -D warnings
 echo "== cargo test"
 cargo test
 
-echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/ssp/*.ssp"
+echo "== shipped binaries (linux64, win64, darwin64), target/fmu/*.fmu, target/fmu3/*.fmu, target/ssp/*.ssp"
 bash scripts/build_binaries.sh
 
 echo "== cargo build --release --lib --bins --example fmi_memcheck (the library, urdf_dump and package_fmus for the URDF tests, the memcheck driver)"

@@ -470,7 +470,7 @@ class CoSimulation:
             else:
                 feeds[dst.name][dv.name] = (src, sv)
         for inst in self.instances.values():
-            for v in inst.md.modelVariables:
+            for v in inst.variables.values():
                 if v.causality == "input" and v.name not in feeds[inst.name]:
                     problems.append(f"{inst.name}.{v.name} is an input but not connected")
         if problems:

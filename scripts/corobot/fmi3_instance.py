@@ -275,19 +275,19 @@ class Instance3:
         )
 
     def begin_initialization(self, start_time: float) -> None:
-        """Nothing to do before parameters in FMI 3.0 (the start time comes with initialization)."""
-        self._start_time = start_time
+        """fmi3EnterInitializationMode: parameters follow, read-modify-write of their arrays
+        needs the getters that Instantiated does not allow."""
+        self.fmu.enterInitializationMode(startTime=start_time)
 
     def enter_initialization(self) -> None:
-        """fmi3EnterInitializationMode at the start time given before."""
-        self.fmu.enterInitializationMode(startTime=getattr(self, "_start_time", 0.0))
+        """Nothing: initialization mode began with `begin_initialization`."""
 
     def initialize(self, start_time: float, parameters: dict) -> None:
-        """Parameters, enter and exit initialization mode."""
+        """Enter initialization mode, set the parameters, exit it."""
+        self.begin_initialization(start_time)
         for name, value in parameters.items():
             if name != "humans":
                 self.set_parameter(name, value)
-        self.fmu.enterInitializationMode(startTime=start_time)
         self.fmu.exitInitializationMode()
 
     def get(self, name: str):

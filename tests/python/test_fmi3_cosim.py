@@ -13,8 +13,8 @@ from conftest import FMU3_DIR, FMU_DIR, fmu3_path, fmu_path
 from corobot import cases
 from corobot.cosim import CoSimulation
 
-#: Simulated time per case (s): the whole case at 50 ms, long enough to act at 1 ms.
-DURATION = {("A", 0.05): 40.0, ("B", 0.05): 20.0, ("A", 0.001): 6.0, ("B", 0.001): 6.0}
+#: Simulated time per case (s), at either sample time.
+DURATION = {"A": 40.0, "B": 20.0}
 
 
 def run(case, fmu_dir, dt):
@@ -22,7 +22,7 @@ def run(case, fmu_dir, dt):
     parameters = {cases.CONTROLLER: {"dt": dt}}
     sim = CoSimulation(cases.case_system(case), fmu_dir, parameters=parameters)
     try:
-        return sim.run(DURATION[(case.key, dt)])
+        return sim.run(DURATION[case.key])
     finally:
         sim.free()
 
