@@ -19,7 +19,7 @@ impl LayerState for CallState {
 /// A snapshot of one fmi2 instance.
 pub type SavedState = crate::fmi_common::saved_state::SavedState<CallState>;
 /// The FMU states one fmi2 instance handed out.
-pub type StateRegistry = crate::fmi_common::saved_state::StateRegistry<SavedState>;
+pub type FmuStates = crate::fmi_common::fmu_states::FmuStates<CallState>;
 
 #[cfg(test)]
 mod tests {
@@ -94,7 +94,7 @@ mod tests {
 
     #[test]
     fn registry_rejects_unknown_and_freed_handles() {
-        let mut registry = StateRegistry::default();
+        let mut registry = crate::fmi_common::saved_state::StateRegistry::default();
         let a = registry.insert(sample());
         let b = registry.insert(SavedState {
             time: 2.0,

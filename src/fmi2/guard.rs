@@ -5,7 +5,7 @@ use super::c_types::{fmi2Component, fmi2Status, fmi2Status_fmi2Error};
 
 use super::call_state::{Allowed, CallState};
 use super::instance::Instance;
-use crate::fmi_common::panic::catch_panic;
+use crate::fmi_common::guard::{run_guarded, GuardedInstance};
 use crate::fmi_common::status::{CallResult, Failure, Status};
 
 /// The guard. `function` names the entry point in log messages; `allowed` are the call states
@@ -23,39 +23,32 @@ pub unsafe fn guarded(
         // No instance, so no logger to say why.
         return fmi2Status_fmi2Error;
     }
-    // SAFETY: per the caller's contract `c` is a live `Box<Instance>` from fmi2Instantiate, and
-    // FMI forbids concurrent calls on one instance, so this is the only reference.
+    // SAFETY: per the caller's contract this is a live `Box<Instance>` from instantiation,
+    // and FMI forbids concurrent calls on one instance, so this is the only reference.
     let instance = unsafe { &mut *c.cast::<Instance>() };
-    if !allowed.contains(instance.state) {
-        let failure = Failure::error(format!(
-            "not allowed in state {} (allowed in: {})",
-            instance.state.name(),
-            allowed.names()
-        ));
-        instance.logger.log_failure(function, &failure);
-        return failure.status.to_fmi();
-    }
-    let outcome = catch_panic(|| {
-        let result = body(instance);
-        let log_status = instance.drain_model_log();
-        (result, log_status)
-    });
-    let status = match outcome {
-        Ok((Ok(status), log_status)) => status.merge(log_status),
-        Ok((Err(failure), log_status)) => {
-            instance.logger.log_failure(function, &failure);
-            failure.status.merge(log_status)
-        }
-        Err(panic) => {
-            // The model may be half-updated: only fmi2FreeInstance is accepted from now on.
-            instance.state = CallState::Fatal;
-            let failure = Failure {
-                status: Status::Fatal,
-                message: format!("internal error, the instance is unusable: {panic}"),
-            };
-            instance.logger.log_failure(function, &failure);
-            Status::Fatal
-        }
+    let permitted = if allowed.contains(instance.state) {
+        Ok(())
+    } else {
+        Err(allowed.names())
     };
-    status.to_fmi()
+    run_guarded(instance, function, permitted, body).to_fmi()
+}
+
+impl GuardedInstance for Instance {
+    fn state_name(&self) -> &'static str {
+        self.state.name()
+    }
+
+    fn enter_fatal(&mut self) {
+        // Only fmi2FreeInstance is accepted from now on.
+        self.state = CallState::Fatal;
+    }
+
+    fn drain_model_log(&mut self) -> Status {
+        Instance::drain_model_log(self)
+    }
+
+    fn log_failure(&self, function: &str, failure: &Failure) {
+        self.logger.log_failure(function, failure);
+    }
 }

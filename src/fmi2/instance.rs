@@ -8,7 +8,7 @@ use std::ffi::{c_char, c_void, CString};
 use crate::models::{FmuModel, ModelError, Phase};
 
 use super::call_state::CallState;
-use super::fmu_state::{SavedState, StateRegistry};
+use super::fmu_state::{FmuStates, SavedState};
 use super::logging::Logger;
 use crate::fmi_common::logging::Category;
 use crate::fmi_common::status::{CallResult, Failure, Status};
@@ -21,14 +21,14 @@ const TIME_TOLERANCE_ABS: f64 = 1e-12;
 /// An FMI 2.0 co-simulation slave around one model.
 pub struct Instance {
     model: Box<dyn FmuModel>,
-    guid: String,
     /// Where the instance is in the call sequence; the guard reads it, panics set `Fatal`.
     pub(super) state: CallState,
     time: f64,
     start_time: f64,
     /// Logging through the importer's callback.
     pub(super) logger: Logger,
-    saved: StateRegistry,
+    /// The FMU states handed out, serialized with the GUID.
+    saved: FmuStates,
     /// Strings handed out by the last `fmi2GetString`, kept alive until the next one.
     strings: Vec<CString>,
 }
@@ -38,12 +38,11 @@ impl Instance {
     pub fn new(model: Box<dyn FmuModel>, guid: String, logger: Logger) -> Instance {
         let mut instance = Instance {
             model,
-            guid,
             state: CallState::Instantiated,
             time: 0.0,
             start_time: 0.0,
             logger,
-            saved: StateRegistry::default(),
+            saved: FmuStates::new(guid, "fmi2SerializedFMUstateSize"),
             strings: Vec::new(),
         };
         instance.tell_model_the_log_categories();
@@ -249,38 +248,12 @@ impl Instance {
     /// `fmi2GetFMUstate`: a new handle, or the given one overwritten.
     pub fn get_fmu_state(&mut self, existing: *mut c_void) -> Result<*mut c_void, Failure> {
         let snapshot = self.snapshot();
-        self.keep_state(existing, snapshot)
-    }
-
-    /// `state` under a new handle when `existing` is NULL, else in place of that handle's.
-    fn keep_state(
-        &mut self,
-        existing: *mut c_void,
-        state: SavedState,
-    ) -> Result<*mut c_void, Failure> {
-        if existing.is_null() {
-            return Ok(self.saved.insert(state));
-        }
-        let slot = self
-            .saved
-            .get_mut(existing)
-            .ok_or_else(|| unknown_state(existing))?;
-        *slot = state;
-        Ok(existing)
-    }
-
-    /// The state saved under a handle of this instance.
-    fn saved_state(&self, handle: *const c_void) -> Result<&SavedState, Failure> {
-        self.saved.get(handle).ok_or_else(|| unknown_state(handle))
+        self.saved.keep(existing, snapshot)
     }
 
     /// `fmi2SetFMUstate`: the model first, so a refused model state changes nothing.
     pub fn set_fmu_state(&mut self, handle: *const c_void) -> CallResult {
-        // The saved states and the model are borrowed apart: the model loads from the saved one.
-        let saved = self
-            .saved
-            .get(handle)
-            .ok_or_else(|| unknown_state(handle))?;
+        let saved = self.saved.saved(handle)?;
         let (call_state, time, start_time) = (saved.call_state, saved.time, saved.start_time);
         self.model.load_state(&saved.model)?;
         self.state = call_state;
@@ -291,32 +264,17 @@ impl Instance {
 
     /// `fmi2FreeFMUstate` of a non-NULL handle.
     pub fn free_fmu_state(&mut self, handle: *const c_void) -> CallResult {
-        if self.saved.remove(handle) {
-            Ok(Status::Ok)
-        } else {
-            Err(unknown_state(handle))
-        }
+        self.saved.free(handle)
     }
 
     /// `fmi2SerializedFMUstateSize` (bytes).
     pub fn serialized_size(&self, handle: *const c_void) -> Result<usize, Failure> {
-        let saved = self.saved_state(handle)?;
-        Ok(saved.encoded_len(&self.guid))
+        self.saved.serialized_size(handle)
     }
 
     /// `fmi2SerializeFMUstate` into a buffer of at least `fmi2SerializedFMUstateSize` bytes.
     pub fn serialize(&self, handle: *const c_void, out: &mut [u8]) -> CallResult {
-        let saved = self.saved_state(handle)?;
-        let bytes = saved.encode(&self.guid);
-        let Some(target) = out.get_mut(..bytes.len()) else {
-            return Err(Failure::error(format!(
-                "buffer of {} bytes is smaller than the serialized state ({} bytes, see fmi2SerializedFMUstateSize)",
-                out.len(),
-                bytes.len()
-            )));
-        };
-        target.copy_from_slice(&bytes);
-        Ok(Status::Ok)
+        self.saved.serialize(handle, out)
     }
 
     /// `fmi2DeSerializeFMUstate`: a new handle, or the given one overwritten.
@@ -325,21 +283,13 @@ impl Instance {
         bytes: &[u8],
         existing: *mut c_void,
     ) -> Result<*mut c_void, Failure> {
-        let state =
-            SavedState::decode(bytes, &self.guid).map_err(|e| Failure::error(e.to_string()))?;
-        self.keep_state(existing, state)
+        self.saved.deserialize(bytes, existing)
     }
 
     /// Current communication point (s), for `fmi2GetRealStatus(fmi2LastSuccessfulTime)`.
     pub fn time(&self) -> f64 {
         self.time
     }
-}
-
-fn unknown_state(handle: *const c_void) -> Failure {
-    Failure::error(format!(
-        "unknown FMU state {handle:p}: not created by this instance or already freed"
-    ))
 }
 
 fn get_each<T>(

@@ -98,7 +98,7 @@ impl LayerState for CallState {
 /// A snapshot of one fmi3 instance (its call state stored as [`LayerState::code`]).
 pub type SavedState = crate::fmi_common::saved_state::SavedState<CallState>;
 /// The FMU states one fmi3 instance handed out.
-pub type StateRegistry = crate::fmi_common::saved_state::StateRegistry<SavedState>;
+pub type FmuStates = crate::fmi_common::fmu_states::FmuStates<CallState>;
 
 /// A set of call states, the states in which one FMI function may be called.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -21,36 +21,12 @@ impl Instance {
     /// `fmi3GetFMUState`: a new handle, or the given one overwritten.
     pub fn get_fmu_state(&mut self, existing: *mut c_void) -> Result<*mut c_void, Failure> {
         let snapshot = self.snapshot();
-        self.keep_state(existing, snapshot)
-    }
-
-    /// `state` under a new handle when `existing` is NULL, else in place of that handle's.
-    fn keep_state(
-        &mut self,
-        existing: *mut c_void,
-        state: SavedState,
-    ) -> Result<*mut c_void, Failure> {
-        if existing.is_null() {
-            return Ok(self.saved.insert(state));
-        }
-        let slot = self
-            .saved
-            .get_mut(existing)
-            .ok_or_else(|| unknown_state(existing))?;
-        *slot = state;
-        Ok(existing)
-    }
-
-    fn saved_state(&self, handle: *const c_void) -> Result<&SavedState, Failure> {
-        self.saved.get(handle).ok_or_else(|| unknown_state(handle))
+        self.saved.keep(existing, snapshot)
     }
 
     /// `fmi3SetFMUState`: the model first, so a refused model state changes nothing.
     pub fn set_fmu_state(&mut self, handle: *const c_void) -> CallResult {
-        let saved = self
-            .saved
-            .get(handle)
-            .ok_or_else(|| unknown_state(handle))?;
+        let saved = self.saved.saved(handle)?;
         if saved.call_state == CallState::EventMode && !self.event_mode_used {
             return Err(Failure::error(
                 "the state was saved in Event Mode, which this instance (eventModeUsed = false) does not have",
@@ -66,30 +42,17 @@ impl Instance {
 
     /// `fmi3FreeFMUState` of a non-NULL handle.
     pub fn free_fmu_state(&mut self, handle: *const c_void) -> CallResult {
-        if self.saved.remove(handle) {
-            Ok(Status::Ok)
-        } else {
-            Err(unknown_state(handle))
-        }
+        self.saved.free(handle)
     }
 
     /// `fmi3SerializedFMUStateSize` (bytes).
     pub fn serialized_size(&self, handle: *const c_void) -> Result<usize, Failure> {
-        Ok(self.saved_state(handle)?.encoded_len(&self.token))
+        self.saved.serialized_size(handle)
     }
 
     /// `fmi3SerializeFMUState` into a buffer of at least `fmi3SerializedFMUStateSize` bytes.
     pub fn serialize(&self, handle: *const c_void, out: &mut [u8]) -> CallResult {
-        let bytes = self.saved_state(handle)?.encode(&self.token);
-        let Some(target) = out.get_mut(..bytes.len()) else {
-            return Err(Failure::error(format!(
-                "buffer of {} bytes is smaller than the serialized state ({} bytes, see fmi3SerializedFMUStateSize)",
-                out.len(),
-                bytes.len()
-            )));
-        };
-        target.copy_from_slice(&bytes);
-        Ok(Status::Ok)
+        self.saved.serialize(handle, out)
     }
 
     /// `fmi3DeserializeFMUState`: a new handle, or the given one overwritten.
@@ -98,14 +61,6 @@ impl Instance {
         bytes: &[u8],
         existing: *mut c_void,
     ) -> Result<*mut c_void, Failure> {
-        let state =
-            SavedState::decode(bytes, &self.token).map_err(|e| Failure::error(e.to_string()))?;
-        self.keep_state(existing, state)
+        self.saved.deserialize(bytes, existing)
     }
-}
-
-fn unknown_state(handle: *const c_void) -> Failure {
-    Failure::error(format!(
-        "unknown FMU state {handle:p}: not created by this instance or already freed"
-    ))
 }

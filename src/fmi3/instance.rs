@@ -8,7 +8,7 @@ use std::ffi::{c_char, CStr, CString};
 
 use crate::models::array_model::{DiscreteStates, Mode};
 
-use super::call_state::{CallState, StateRegistry};
+use super::call_state::{CallState, FmuStates};
 use super::logging::Logger;
 use super::model::Fmi3Model;
 use crate::fmi_common::logging::Category;
@@ -22,8 +22,6 @@ const TIME_TOLERANCE_ABS: f64 = 1e-12;
 /// An FMI 3.0 co-simulation instance around one model.
 pub struct Instance {
     pub(super) model: Box<dyn Fmi3Model>,
-    /// The instantiation token (the configuration's GUID), written into saved states.
-    pub(super) token: String,
     /// Where the instance is in the call sequence; the guard reads it, panics set `Fatal`.
     pub(super) state: CallState,
     /// `eventModeUsed` of the instantiation: whether Event Mode exists for this instance.
@@ -32,7 +30,8 @@ pub struct Instance {
     pub(super) start_time: f64,
     /// Logging through the importer's callback.
     pub(super) logger: Logger,
-    pub(super) saved: StateRegistry,
+    /// The FMU states handed out, serialized with the instantiation token.
+    pub(super) saved: FmuStates,
     /// Strings handed out by the last `fmi3GetString`, kept alive until the next one.
     strings: Vec<CString>,
 }
@@ -47,13 +46,12 @@ impl Instance {
     ) -> Instance {
         let mut instance = Instance {
             model,
-            token,
             state: CallState::Instantiated,
             event_mode_used,
             time: 0.0,
             start_time: 0.0,
             logger,
-            saved: StateRegistry::default(),
+            saved: FmuStates::new(token, "fmi3SerializedFMUStateSize"),
             strings: Vec::new(),
         };
         instance.tell_model_the_log_categories();

@@ -5,6 +5,8 @@
 //! sequences.
 
 pub mod config_lookup;
+pub mod fmu_states;
+pub mod guard;
 pub mod logging;
 pub mod panic;
 pub mod resource;
