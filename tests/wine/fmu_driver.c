@@ -20,15 +20,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#ifdef _WIN32
-#include <windows.h>
-#define LOAD(path) ((void *)LoadLibraryA(path))
-#define SYM(lib, name) ((void *)GetProcAddress((HMODULE)(lib), name))
-#else
-#include <dlfcn.h>
-#define LOAD(path) dlopen(path, RTLD_NOW | RTLD_LOCAL)
-#define SYM(lib, name) dlsym(lib, name)
-#endif
+#include "fmu_loader.h"
 
 typedef void *Component;
 typedef unsigned int Vr;
@@ -81,21 +73,8 @@ static size_t n_in, n_real, n_int, n_steps;
 static double *times, *dts, *inputs, *reals; /* inputs: n_steps x n_in; reals: n_steps x n_real */
 static int *ints;
 
-static void *need(void *lib, const char *name) {
-    void *f = SYM(lib, name);
-    if (!f) {
-        fprintf(stderr, "missing symbol %s\n", name);
-        exit(2);
-    }
-    return f;
-}
-
 static void load(const char *path) {
-    void *lib = LOAD(path);
-    if (!lib) {
-        fprintf(stderr, "cannot load %s\n", path);
-        exit(2);
-    }
+    void *lib = load_library(path);
     *(void **)&fmi.instantiate = need(lib, "fmi2Instantiate");
     *(void **)&fmi.free_instance = need(lib, "fmi2FreeInstance");
     *(void **)&fmi.setup = need(lib, "fmi2SetupExperiment");
