@@ -75,6 +75,8 @@ def drivers(tmp_path_factory):
 def wine_env():
     """A Wine prefix of its own (created on first use), quiet, preferring the shim DLL."""
     prefix = REPO_ROOT / "target" / "wine-prefix"
+    # Wine creates its prefix but not the prefix's parent.
+    prefix.parent.mkdir(parents=True, exist_ok=True)
     env = dict(
         os.environ,
         WINEPREFIX=str(prefix),

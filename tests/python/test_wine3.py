@@ -71,14 +71,6 @@ def drivers(tmp_path_factory):
     return win, linux
 
 
-@pytest.fixture(scope="module")
-def wine3_env(request):
-    """test_wine.py's environment; Wine creates its prefix but not the prefix's parent."""
-    env = request.getfixturevalue("wine_env")
-    Path(env["WINEPREFIX"]).parent.mkdir(parents=True, exist_ok=True)
-    return env
-
-
 def record_inputs(key: str, humans: int, path: Path):
     """Record case `key` with the project's master from the FMI 3.0 FMUs and write the
     controller's input arrays of every step in the driver's format to `path`; returns
@@ -156,7 +148,7 @@ def run_driver(command, **kwargs) -> subprocess.CompletedProcess:
 
 
 @pytest.mark.parametrize(("key", "humans"), RUNS, ids=[f"{k}-humans{h}" for k, h in RUNS])
-def test_fmi3_win64_dll_under_wine_matches_linux64(tmp_path, drivers, wine3_env, key, humans):
+def test_fmi3_win64_dll_under_wine_matches_linux64(tmp_path, drivers, wine_env, key, humans):
     win_dir, linux_driver = drivers
     case = cases.CASES[key]
     inputs = tmp_path / "inputs.txt"
@@ -194,7 +186,7 @@ def test_fmi3_win64_dll_under_wine_matches_linux64(tmp_path, drivers, wine3_env,
             windows(inputs),
             windows(wine_out),
         ],
-        env=wine3_env,
+        env=wine_env,
         cwd=win_dir,
     )
     report = wine.stdout + wine.stderr[-4000:]
