@@ -316,6 +316,34 @@ fn values_set_before_humans_changes_are_kept() {
     }
 }
 
+/// Found by the FMI 3.0 fuzzer: `fmi3SetUInt64` of `humans` twice, `[7, 0]`, answered Error
+/// and left the controller resized for 7 humans.
+#[test]
+fn a_humans_list_with_a_bad_value_is_refused_and_changes_nothing() {
+    let mut model = ArrayModel::new(config("SafetyController_m16ib")).unwrap();
+    for (values, mode) in [
+        (&[7, 0][..], Mode::Configuration),
+        (&[2, 17], Mode::Instantiated),
+        (&[3, u64::MAX], Mode::Configuration),
+    ] {
+        let humans = vec![HUMANS_VR; values.len()];
+        assert!(
+            model.set_uint64(&humans, values, mode).is_err(),
+            "{values:?}"
+        );
+        assert_eq!(model.humans(), 1, "{values:?}");
+    }
+    // The capsule arrays are still one human's 10 capsules.
+    let mut a = vec![0.0; 30];
+    model
+        .get_float64(&[vr3(&model, "human_a")], &mut a)
+        .unwrap();
+    model
+        .set_uint64(&[HUMANS_VR, HUMANS_VR], &[4, 2], Mode::Configuration)
+        .unwrap();
+    assert_eq!(model.humans(), 2, "the last value of a list is the one set");
+}
+
 #[test]
 fn a_value_count_that_does_not_match_the_arrays_is_refused_naming_both() {
     let mut model = ArrayModel::new(config("SafetyController_m16ib")).unwrap();

@@ -207,10 +207,14 @@ impl ArrayModel {
         mode: Mode,
     ) -> Result<(), ModelError> {
         self.check_count(vrs, values.len(), UINT64, "UInt64")?;
+        // Every value is checked before the first resize, so a refused list changes nothing.
         for &humans in values {
-            self.resize(humans, mode)?;
+            self.check_humans(humans, mode)?;
         }
-        Ok(())
+        match values.last() {
+            Some(&humans) => self.resize(humans, mode),
+            None => Ok(()),
+        }
     }
 
     /// `fmi3GetBoolean`.

@@ -137,8 +137,8 @@ impl ArrayModel {
         }
     }
 
-    /// `humans = n`: the model rebuilt for `n` copies of its human, the values set so far kept.
-    fn resize(&mut self, humans: u64, mode: Mode) -> Result<(), ModelError> {
+    /// Whether `humans = n` may be set in `mode`: the split it changes, or why not.
+    fn check_humans(&self, humans: u64, mode: Mode) -> Result<HumanSplit, ModelError> {
         let Some(split) = self.split else {
             return Err(refused("humans", "this model has no humans parameter"));
         };
@@ -155,6 +155,12 @@ impl ArrayModel {
                 why: format!("must be 1 to {}", super::MAX_HUMANS),
             });
         }
+        Ok(split)
+    }
+
+    /// `humans = n`: the model rebuilt for `n` copies of its human, the values set so far kept.
+    fn resize(&mut self, humans: u64, mode: Mode) -> Result<(), ModelError> {
+        let split = self.check_humans(humans, mode)?;
         if humans as usize == split.humans {
             return Ok(());
         }
