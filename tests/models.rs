@@ -840,3 +840,92 @@ fn declared_dependencies_match_the_feedthrough() {
         }
     }
 }
+
+/// Regression (found by the FMI 3.0 fuzzer): the sample time a step predicted over was not in
+/// the saved state, so a restore after steps of another length made outputs for `dt` instead.
+/// A state saved after a step of 0.2 s, restored after one of 0.05 s, gives the outputs read
+/// when it was saved, and steps on as the original does.
+#[test]
+fn a_restored_controller_predicts_over_the_step_it_was_saved_after() {
+    for name in ["m16ib", "planar2"] {
+        let mut model = build(ModelKind::SafetyController, name);
+        model.exit_initialization(0.0).unwrap();
+        let n = if name == "m16ib" { 6 } else { 2 };
+        // A joint running at its upper limit: the braking that keeps it viable depends on the
+        // step it predicts over.
+        let q_max = get(model.as_mut(), "q_max[1]");
+        let dq_max = get(model.as_mut(), "dq_max[1]");
+        let u_max = get(model.as_mut(), "u_max[1]");
+        set(model.as_mut(), "q[1]", q_max - 0.05, Phase::Running);
+        set(model.as_mut(), "dq[1]", 0.5 * dq_max, Phase::Running);
+        set(model.as_mut(), "u_ref[1]", u_max, Phase::Running);
+        model.do_step(0.0, 0.2).unwrap();
+        let saved_outputs = get_vector(model.as_mut(), "u", n);
+        let saved = model.save_state();
+        model.do_step(0.2, 0.05).unwrap();
+        let other_step = get_vector(model.as_mut(), "u", n);
+        assert_ne!(
+            other_step, saved_outputs,
+            "{name}: the step length should matter"
+        );
+        model.load_state(&saved).unwrap();
+        assert_eq!(get_vector(model.as_mut(), "u", n), saved_outputs, "{name}");
+        let mut fresh = build(ModelKind::SafetyController, name);
+        fresh.load_state(&saved).unwrap();
+        assert_eq!(get_vector(fresh.as_mut(), "u", n), saved_outputs, "{name}");
+    }
+}
+
+/// Regression (found by the FMI 3.0 fuzzer): a tunable Integer or Boolean parameter set while
+/// running was stored but not applied until the next rebuild, because the hook asked the mask of
+/// Real inputs with its Integer or Boolean value reference. Set while running, `index_form`
+/// now gives the outputs of a controller initialized with it.
+#[test]
+fn a_tunable_enumeration_set_while_running_takes_effect_at_once() {
+    let outputs = |model: &mut dyn FmuModel| (get(model, "phi"), get(model, "u[1]"));
+    let prepared = |index_form: Option<i32>| {
+        let mut model = build(ModelKind::SafetyController, "planar2");
+        if let Some(form) = index_form {
+            let index_vr = vr(model.as_ref(), "index_form");
+            model
+                .set_integer(index_vr, form, Phase::Instantiated)
+                .unwrap();
+        }
+        model.exit_initialization(0.0).unwrap();
+        set(model.as_mut(), "u_ref[1]", 40.0, Phase::Running);
+        model
+    };
+    let mut initialized_with = prepared(Some(2));
+    let mut running = prepared(None);
+    let before = outputs(running.as_mut());
+    let index_vr = vr(running.as_ref(), "index_form");
+    running.set_integer(index_vr, 2, Phase::Running).unwrap();
+    let expected = outputs(initialized_with.as_mut());
+    assert_ne!(before, expected, "the index form should matter here");
+    assert_eq!(outputs(running.as_mut()), expected);
+}
+
+/// Regression (found by the FMI 3.0 fuzzer): outputs read in initialization mode were made
+/// with the parameters of instantiation, not those set since, so a state saved there restored
+/// other outputs. Now initialization mode reads outputs made with the parameters set.
+#[test]
+fn outputs_read_before_initialization_ends_use_the_parameters_set() {
+    let mut set_before = build(ModelKind::SafetyController, "planar2");
+    set(set_before.as_mut(), "u_ref[1]", 40.0, Phase::Instantiated);
+    set(set_before.as_mut(), "dq_max[1]", 0.3, Phase::Initialization);
+    set(set_before.as_mut(), "dq[1]", 0.29, Phase::Initialization);
+    let in_initialization = (
+        get(set_before.as_mut(), "u[1]"),
+        get(set_before.as_mut(), "phi"),
+    );
+    set_before.exit_initialization(0.0).unwrap();
+    let after = (
+        get(set_before.as_mut(), "u[1]"),
+        get(set_before.as_mut(), "phi"),
+    );
+    assert_eq!(in_initialization, after);
+    assert!(
+        after.0 < 40.0,
+        "the speed limit should hold the joint back: {after:?}"
+    );
+}

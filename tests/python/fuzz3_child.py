@@ -148,10 +148,6 @@ STATE_CODES = [
 MAGIC3 = b"CRBTSAF3"
 #: The verdict on a state whose model part is damaged: a restore of it must be refused.
 UNLOADABLE = "unloadable"
-#: A step longer than this (s) leaves the controller's restored outputs unequal to the saved
-#: ones when its inputs are extreme too (the shared controller model does not restore what such
-#: a step left): outputs are compared after a restore only in sequences without one.
-EXTREME_STEP = 1e3
 HUMANS_BAD = [0, 17, 2**32, 2**63, 2**64 - 1]
 LOG_CATEGORIES = [b"logStatusWarning", b"logStatusError", b"logAll", b"logSafetyIntervention"]
 
@@ -203,7 +199,6 @@ class Sequence:
         self.dead_handles: list[int] = []
         #: serialized states: (bytes, state, time, humans, outputs).
         self.blobs: list[tuple] = []
-        self.extreme_step = False
 
     # ------------------------------------------------------------------ the checked call
 
@@ -683,7 +678,6 @@ class Sequence:
 
         def done(_status):
             self.state, self.time = STEP, t + h
-            self.extreme_step |= h > EXTREME_STEP
 
         self.call(
             "fmi3DoStep",
@@ -762,7 +756,7 @@ class Sequence:
         state, t, humans, outputs, dirty = saved
         self.state, self.time, self.humans, self.params_dirty = state, t, humans, dirty
         now = self.read_outputs() if outputs is not None else None
-        if now != outputs and not self.extreme_step:
+        if now != outputs:
             diff = [
                 (k, a, b)
                 for k, (a, b) in enumerate(

@@ -7,7 +7,7 @@ ones and with its machinery: a crash or a hang ends only the child and is report
 FMU, the seed and the call trace up to the failing call (from a rerun of that seed that prints
 each call first), and a new child carries on with the next seed.
 
-Environment: FUZZ3_SEQUENCES sequences per FMU (default 120, about 15 s for all eight
+Environment: FUZZ3_SEQUENCES sequences per FMU (default 300, about 30 s for all eight
 FMUs), FUZZ3_SEED the first seed (default 0), FUZZ3_TIMEOUT seconds one sequence
 may take (default 20). Reproduce one sequence with
 `python tests/python/fuzz3_child.py trace FMU_NAME SEED` (COROBOT_FMU3_DIR as for the tests).
@@ -24,7 +24,7 @@ import test_fuzz
 from conftest import ALL_FMUS, fmu3_path
 
 CHILD = Path(__file__).resolve().parent / "fuzz3_child.py"
-SEQUENCES = int(os.environ.get("FUZZ3_SEQUENCES", "120"))
+SEQUENCES = int(os.environ.get("FUZZ3_SEQUENCES", "300"))
 FIRST_SEED = int(os.environ.get("FUZZ3_SEED", "0"))
 TIMEOUT = float(os.environ.get("FUZZ3_TIMEOUT", "20"))
 

@@ -39,6 +39,11 @@ struct ControllerState {
     predictor: Vec<u8>,
     /// Status of the last evaluation (for logging changes).
     last_status: i32,
+    /// The communication step (s, as bits) the last `fmi2DoStep` predicted over, which the
+    /// next outputs are made for; `None` before the first step (then `communication_step`
+    /// or `dt` decides). Part of the state: a restore must predict over the same step.
+    #[serde(default)]
+    sample_time: Option<u64>,
 }
 
 /// The safety controller FMU model.
@@ -62,6 +67,10 @@ pub struct SafetyControllerModel {
     block_references: Vec<u32>,
     /// Whether a communication step other than `dt` has been reported.
     step_warned: bool,
+    /// Parameters were set before initialization ended and the controller is not yet built
+    /// from them: the next outputs build it first, so what initialization mode reads (and
+    /// what a state saved there restores) is made with the parameters set.
+    parameters_pending: bool,
 }
 
 impl SafetyControllerModel {
@@ -76,6 +85,7 @@ impl SafetyControllerModel {
             time: 0.0,
             predictor: controller.save_state(),
             last_status: Status::PassThrough.code(),
+            sample_time: None,
         };
         Ok(Self {
             description: robot.description().clone(),
@@ -90,6 +100,7 @@ impl SafetyControllerModel {
             vr,
             last_invalid: None,
             step_warned: false,
+            parameters_pending: false,
         }
         .with_block_references())
     }
@@ -211,7 +222,8 @@ impl SafetyControllerModel {
             Some(robot) => ControllerModel::new(robot).map_err(config_error)?,
         };
         self.controller = Controller::rebuilt(model, settings).map_err(config_error)?;
-        if let Some(step) = self.announced_step()? {
+        let last_step = self.state.sample_time.map(f64::from_bits);
+        if let Some(step) = last_step.or(self.announced_step()?) {
             self.controller
                 .set_sample_time(step)
                 .map_err(config_error)?;
@@ -253,7 +265,11 @@ impl SafetyControllerModel {
                 ),
             );
         }
-        self.controller.set_sample_time(step).map_err(config_error)
+        self.controller
+            .set_sample_time(step)
+            .map_err(config_error)?;
+        self.state.sample_time = Some(step.to_bits());
+        Ok(())
     }
 
     fn is_input(&self, vr: u32) -> bool {
@@ -379,6 +395,11 @@ impl Model for SafetyControllerModel {
 
     /// The safe control for the current inputs.
     fn calculate(&mut self) -> Result<(), ModelError> {
+        // Parameters that do not build a controller yet (a user midway through setting
+        // them) keep the previous one; initialization reports them.
+        if self.parameters_pending && self.rebuild().is_ok() {
+            self.parameters_pending = false;
+        }
         self.read_inputs();
         let out = self.controller.step(&self.inputs);
         self.write_outputs(&out);
@@ -387,9 +408,13 @@ impl Model for SafetyControllerModel {
     }
 
     /// A parameter changed while running reconfigures the controller.
-    fn after_set(&mut self, _ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
-        if phase == Phase::Running && !self.is_input(vr) {
-            self.apply_settings()?;
+    fn after_set(&mut self, ty: ScalarType, vr: u32, phase: Phase) -> Result<(), ModelError> {
+        // The input mask is of Real references: an Integer or Boolean one is a parameter.
+        let input = ty == ScalarType::Real && self.is_input(vr);
+        match phase {
+            _ if input => {}
+            Phase::Running => self.apply_settings()?,
+            Phase::Instantiated | Phase::Initialization => self.parameters_pending = true,
         }
         Ok(())
     }
@@ -427,6 +452,7 @@ impl Model for SafetyControllerModel {
 
     fn initialize(&mut self, start_time: f64) -> Result<(), ModelError> {
         self.rebuild()?;
+        self.parameters_pending = false;
         self.state.time = start_time;
         Ok(())
     }
@@ -443,6 +469,7 @@ impl Model for SafetyControllerModel {
         self.state = self.initial.clone();
         // The initial parameters always build (they did at construction).
         let _ = self.rebuild();
+        self.parameters_pending = false;
         self.controller.reset();
         self.last_invalid = None;
     }
@@ -466,6 +493,7 @@ impl Model for SafetyControllerModel {
             let _ = self.rebuild();
             return Err(e);
         }
+        self.parameters_pending = false;
         Ok(())
     }
 }
