@@ -11,7 +11,8 @@
 //! Policy, where the standard leaves a choice:
 //! - A call refused for its arguments or its place in the call sequence answers fmi2Error,
 //!   logs why and changes nothing, so an importer may correct itself (as the Reference FMUs
-//!   do). A model failure in `fmi2ExitInitializationMode` or `fmi2DoStep` moves the instance
+//!   do); a setter refused at one value of its array keeps the values before it, as if they
+//!   had been set one by one. A model failure in `fmi2ExitInitializationMode` or `fmi2DoStep` moves the instance
 //!   to state `error`; from there only getters, `fmi2SetFMUstate`, `fmi2Reset` and
 //!   `fmi2FreeInstance` work.
 //! - A panic becomes fmi2Fatal and state `fatal`; it never unwinds into the importer and is

@@ -9,7 +9,8 @@
 //! [`crate::fmi_common`].
 //!
 //! Policy, as in the fmi2 layer: a call refused for its arguments or its place in the call
-//! sequence answers fmi3Error, logs `"<function>: <reason>"` and changes nothing; a model
+//! sequence answers fmi3Error, logs `"<function>: <reason>"` and changes nothing (a setter
+//! refused at one value keeps the values before it, as if set one by one); a model
 //! failure in `fmi3ExitInitializationMode`, `fmi3DoStep` or `fmi3UpdateDiscreteStates` moves
 //! the instance to state Error; a panic becomes fmi3Fatal and state Fatal and never unwinds.
 //! Functions of model exchange and scheduled execution, and the value types this FMU has no
