@@ -10,7 +10,7 @@ use std::ops::Range;
 
 use serde::{Deserialize, Serialize};
 
-use super::enumerations::{Coded, EnumerationType, IndexForm};
+use super::enumerations::Coded;
 use super::model_core::{core_and_state_values, Model, ModelCore};
 use super::state::{self, f64_bits, Values};
 use super::variables::ScalarType;
@@ -18,15 +18,14 @@ use super::{FmuConfig, FmuModel, LogCategory, ModelError, Phase};
 use crate::geometry::Vec3;
 use crate::human::HumanDescription;
 use crate::robot::{Robot, RobotDescription};
-use crate::safety::methods::{CbfGains, MethodSettings, PotentialField, SsmParameters};
 use crate::safety::{
-    Controller, ControllerInputs, ControllerModel, ControllerOutputs, Criterion, InvalidInput,
-    SafetyIndex, SafetySettings, Status, VelocitySource,
+    Controller, ControllerInputs, ControllerModel, ControllerOutputs, InvalidInput, Status,
 };
-use method_table::MethodParameter;
-use table::{controller_table, ControllerVrs, RealParameter, HUMAN_INPUTS};
+use settings::settings_from;
+use table::{controller_table, ControllerVrs, HUMAN_INPUTS};
 
 mod method_table;
+mod settings;
 mod table;
 
 /// Everything that changes while the controller runs.
@@ -311,83 +310,6 @@ fn input_mask(vr: &ControllerVrs, len: usize) -> Vec<bool> {
 
 fn config_error(e: impl std::fmt::Display) -> ModelError {
     ModelError::Config(e.to_string())
-}
-
-/// The controller settings that the parameter values describe.
-fn settings_from(
-    values: &Values,
-    vr: &ControllerVrs,
-    n_human: usize,
-) -> Result<SafetySettings, ModelError> {
-    let real = |v: u32| values.reals[v as usize];
-    let int = |v: u32| values.integers[v as usize];
-    // 0: from the robot's braking ability.
-    let horizon = Some(real(vr.real(RealParameter::Horizon))).filter(|&h| h != 0.0);
-    let [criterion, velocity_source, index_form] = vr.modes.map(int);
-    let criterion: Criterion = decode("criterion", criterion)?;
-    let source: VelocitySource = decode("velocity_source", velocity_source)?;
-    let index = match decode("index_form", index_form)? {
-        IndexForm::Quadratic => SafetyIndex::Quadratic {
-            k_d: real(vr.real(RealParameter::KD)),
-        },
-        IndexForm::Normalized => SafetyIndex::General {
-            c: real(vr.real(RealParameter::C)),
-            k1: real(vr.real(RealParameter::K1)),
-        },
-    };
-    let radius = (0..n_human).map(|i| real(vr.human[i].radius)).collect();
-    let dmin = (0..n_human).map(|i| real(vr.human[i].dmin)).collect();
-    let mut settings = SafetySettings::new(radius, dmin, real(vr.real(RealParameter::Dt)))
-        .dmin(real(vr.real(RealParameter::Dmin)))
-        .gamma(real(vr.real(RealParameter::Gamma)))
-        .eta(real(vr.real(RealParameter::Eta)))
-        .index(index)
-        .criterion(criterion)
-        .velocity_source(source)
-        .horizon(horizon)
-        .no_approach(values.booleans[vr.no_approach as usize]);
-    settings.epsilon = real(vr.real(RealParameter::Epsilon));
-    settings.method = method_from(values, vr)?;
-    settings.validate().map_err(config_error)?;
-    Ok(settings)
-}
-
-/// The method and its parameters that the parameter values describe.
-fn method_from(values: &Values, vr: &ControllerVrs) -> Result<MethodSettings, ModelError> {
-    use MethodParameter as P;
-    let real = |p: MethodParameter| values.reals[vr.method_real(p) as usize];
-    Ok(MethodSettings {
-        method: decode("method", values.integers[vr.method as usize])?,
-        cbf: CbfGains {
-            a1: real(P::CbfA1),
-            a2: real(P::CbfA2),
-        },
-        ssm: SsmParameters {
-            v_h: real(P::VH),
-            t_r: real(P::TR),
-            // 0: from the robot's braking ability.
-            t_s: Some(real(P::TS)).filter(|&t| t != 0.0),
-            c: real(P::C),
-            z_d: real(P::ZD),
-            z_r: real(P::ZR),
-        },
-        pfm: PotentialField {
-            k_rep: real(P::KRep),
-            d0: real(P::D0),
-        },
-    })
-}
-
-/// The variant of an enumeration parameter's value; the error lists the items.
-fn decode<T: Coded>(name: &str, value: i32) -> Result<T, ModelError> {
-    T::from_code(value).ok_or_else(|| {
-        let ty: &EnumerationType = T::TYPE;
-        ModelError::InvalidValue {
-            name: name.into(),
-            value: value.to_string(),
-            why: format!("must be one of {}: {}", ty.name, ty.listing()),
-        }
-    })
 }
 
 impl Model for SafetyControllerModel {
