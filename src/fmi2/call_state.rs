@@ -67,47 +67,9 @@ impl CallState {
             .into_iter()
             .find(|s| s.code() == code && *s != CallState::Fatal)
     }
-
-    const fn bit(self) -> u8 {
-        1 << (self as u8)
-    }
 }
 
-/// A set of call states, the states in which one FMI function may be called.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Allowed(u8);
-
-impl Allowed {
-    /// The set of the given states.
-    pub const fn of(states: &[CallState]) -> Allowed {
-        let mut bits = 0;
-        let mut i = 0;
-        while i < states.len() {
-            bits |= states[i].bit();
-            i += 1;
-        }
-        Allowed(bits)
-    }
-
-    /// Whether `state` is in the set.
-    pub fn contains(self, state: CallState) -> bool {
-        self.0 & state.bit() != 0
-    }
-
-    /// The names of the states in the set, e.g. `"instantiated, initializationMode"`.
-    pub fn names(self) -> String {
-        let names: Vec<&str> = CallState::ALL
-            .into_iter()
-            .filter(|s| self.contains(*s))
-            .map(CallState::name)
-            .collect();
-        if names.is_empty() {
-            "none".to_owned()
-        } else {
-            names.join(", ")
-        }
-    }
-}
+crate::fmi_common::call_states::call_state_set!(CallState);
 
 use CallState::{Error, InitializationMode, Instantiated, StepComplete, Terminated};
 

@@ -74,10 +74,6 @@ impl CallState {
             | CallState::Fatal => None,
         }
     }
-
-    const fn bit(self) -> u16 {
-        1 << (self as u16)
-    }
 }
 
 impl LayerState for CallState {
@@ -100,41 +96,7 @@ pub type SavedState = crate::fmi_common::saved_state::SavedState<CallState>;
 /// The FMU states one fmi3 instance handed out.
 pub type FmuStates = crate::fmi_common::fmu_states::FmuStates<CallState>;
 
-/// A set of call states, the states in which one FMI function may be called.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Allowed(u16);
-
-impl Allowed {
-    /// The set of the given states.
-    pub const fn of(states: &[CallState]) -> Allowed {
-        let mut bits = 0;
-        let mut i = 0;
-        while i < states.len() {
-            bits |= states[i].bit();
-            i += 1;
-        }
-        Allowed(bits)
-    }
-
-    /// Whether `state` is in the set.
-    pub fn contains(self, state: CallState) -> bool {
-        self.0 & state.bit() != 0
-    }
-
-    /// The names of the states in the set, e.g. `"Instantiated, Initialization Mode"`.
-    pub fn names(self) -> String {
-        let names: Vec<&str> = CallState::ALL
-            .into_iter()
-            .filter(|s| self.contains(*s))
-            .map(CallState::name)
-            .collect();
-        if names.is_empty() {
-            "none".to_owned()
-        } else {
-            names.join(", ")
-        }
-    }
-}
+crate::fmi_common::call_states::call_state_set!(CallState);
 
 use CallState::{
     ConfigurationMode, Error, EventMode, InitializationMode, Instantiated, ReconfigurationMode,

@@ -4,6 +4,7 @@
 //! ([`crate::fmi2`], [`crate::fmi3`]) keep only their C types, pointer handling and call
 //! sequences.
 
+pub mod call_states;
 pub mod config_lookup;
 pub mod fmu_states;
 pub mod guard;
