@@ -27,7 +27,8 @@ TABLE_COLUMNS = [
         "{}",
         cma_violations="CMA-ES violating",
         random_violations="random violating",
-        beyond="violating beyond braking",
+        strict="violating strictly",
+        joint_violations="joint-limit violating",
         cma_sims="CMA-ES sims",
         random_sims="random sims",
         cma_restarts="CMA-ES restarts",
@@ -78,7 +79,10 @@ def summary_rows(results: list[dict], searches: dict) -> list[dict]:
                 "random_best": best["random"],
                 "cma_violations": len(violations(cma)),
                 "random_violations": len(violations(rnd)),
-                "beyond": sum(r["worst"]["violating_beyond_braking"] > 0 for r in both),
+                "strict": sum(r["no_approach_strict"] < 0 for r in both),
+                "joint_violations": sum(
+                    r["joint_limits"] < -stl.JOINT_LIMIT_ROUNDING for r in both
+                ),
                 "cma_sims": len(cma),
                 "random_sims": len(rnd),
                 "cma_restarts": cma_search.restarts if cma_search is not None else None,
@@ -103,9 +107,9 @@ def worst_line(w: dict) -> str:
         f"t = {w['time']:.2f} s, robot capsule {w['robot_capsule']} / human capsule "
         f"{w['human_capsule']}: d = {w['d']:.3f} m (dmin {w['dmin']:.2f}), robot closing at "
         f"{w['closing_speed']:.3f} m/s, status {w['status']} ({STATUS.get(w['status'], '?')}), "
-        f"sample {w['samples_inside']} inside dmin; {w['violating_steps']} violating samples, "
-        f"{w['violating_after_entry']} after the first of an entry, "
-        f"{w['violating_beyond_braking']} beyond braking"
+        f"allowed {w['allowed']:.3f} m/s, sample {w['samples_inside']} inside dmin; "
+        f"{w['robot_caused_steps']} robot-caused samples, {w['violating_steps']} violating "
+        f"strictly ({w['violating_after_entry']} after the first of an entry)"
     )
 
 
@@ -116,10 +120,12 @@ def write_tables(rows: list[dict], out: Path, args, viol: list[dict]) -> list[Pa
         "# Falsification of no_approach",
         "",
         f"Seed {args.seed}, budget {args.budget} simulations per method, robot, family and "
-        f"sample time; robustness in m (or m/s); negative = violated (stl.py). "
-        "'violating beyond braking': scenarios (of both methods) with a violating sample at "
-        "which the robot closes faster than braking from its closing speed at the pair's entry "
-        "into dmin allows (stl.beyond_braking).",
+        f"sample time; robustness in m (or m/s); negative = violated (stl.py). 'violating': "
+        "scenarios with a robot-caused approach inside dmin (closing faster than 0.05 m/s where "
+        "an admissible input, in hindsight, would have closed slower; hindsight.py). "
+        "'violating strictly': scenarios (of both methods) with any sample inside dmin closing "
+        "faster than 0.05 m/s, those the human caused too. 'joint-limit violating': scenarios "
+        "(of both methods) with a joint beyond a position or speed limit."
         "",
         cases.format_table(rows, TABLE_COLUMNS),
         "",
@@ -169,7 +175,7 @@ def scenario_name(r: dict) -> str:
 #: Columns of violations/index.csv: the scenario and its least robust sample.
 INDEX_COLUMNS = ["file", "robot", "dt", "family", "method", "index", "no_approach"]
 WORST_COLUMNS = ["time", "robot_capsule", "human_capsule", "d", "dmin", "closing_speed"]
-WORST_COLUMNS += ["status", "samples_inside", "violating_steps", "violating_beyond_braking"]
+WORST_COLUMNS += ["status", "samples_inside", "allowed", "robot_caused_steps", "violating_steps"]
 
 
 def write_violations(viol: list[dict], out: Path, seed: int, fmu_dir) -> list[Path]:

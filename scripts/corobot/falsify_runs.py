@@ -73,7 +73,7 @@ def run_task(task: Task, fmu_dir, keep_signals: bool = False, bypass: bool = Fal
         "params": params,
         "duration": duration,
         **stl.robustness(signals, stl.A_BRAKE_M_S2[task.robot]),
-        "worst": stl.worst_no_approach(signals, stl.A_BRAKE_M_S2[task.robot]),
+        "worst": stl.worst_no_approach(signals),
         "wall_s": time.perf_counter() - start,
     }
     if keep_signals:

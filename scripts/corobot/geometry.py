@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import math
 import zipfile
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -170,6 +170,8 @@ class Robot:
     joints: list[dict]
     capsules: list[dict]
     home: np.ndarray
+    #: The whole JSON object it was built from (input kind, dynamics, limits).
+    description: dict = field(default_factory=dict, repr=False)
 
     @property
     def n(self) -> int:
@@ -185,6 +187,7 @@ class Robot:
             joints=list(data["joints"]),
             capsules=list(data["capsules"]),
             home=np.asarray(data.get("home", [0.0] * len(data["joints"])), dtype=float),
+            description=dict(data),
         )
 
     def frames(self, q) -> list[tuple[np.ndarray, np.ndarray]]:

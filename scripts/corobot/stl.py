@@ -10,8 +10,15 @@ over the sample it commands at k, the human held where it was at k:
 
     v_ij[k] = -(d_ij(q[k+1], human[k]) - d_ij(q[k], human[k])) / h,   k = 0 .. K-2
 
-- `no_approach`: always (d < dmin implies v <= V_TOL):
-  rho = min_k min_ij max(d_ij - dmin_ij, V_TOL - v_ij).
+- `no_approach` (no robot-caused approach, the guarantee): always (d < dmin implies
+  v <= v_allowed): rho = min_k min_ij max(d_ij - dmin_ij, v_allowed[k] - v_ij), with
+  v_allowed[k] = V_TOL unless the robot was braking at its limits at k: when no input within
+  its bounds, speed limits and joint viability would have closed the pairs below dmin slower
+  than it did (`hindsight.py`, a linear programme in hindsight), v_allowed[k] is that least
+  worst closing speed plus `hindsight.HINDSIGHT_SLACK_M_S`. Such samples are outside the
+  guarantee: the human walked into an arm that could not do better.
+- `no_approach_strict`: the same with v_allowed = V_TOL at every sample: every sample inside
+  dmin counts, those the human caused too. Reported, not required.
 - `arriving_slowly` (speed and separation monitoring): above dmin the closing speed is at most
   what the robot can still brake away before dmin with the deceleration `A_BRAKE_M_S2`:
   rho = min over (k, ij) with d_ij > dmin_ij of sqrt(2 a (d_ij - dmin_ij)) - v_ij. Reported,
@@ -27,7 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import safety_metrics
+from . import hindsight, safety_metrics
 
 #: Closing speed (m/s) the robot may have inside dmin (the campaign's robot-caused threshold).
 V_TOL_M_S = 0.05
@@ -42,7 +49,10 @@ V_TOL_M_S = 0.05
 #:   forces; at 0.32 m from the base (the elbow) about 0.45 m/s^2: 0.5 m/s^2.
 A_BRAKE_M_S2 = {"m16ib": 2.5, "planar2": 0.5}
 
-SPECS = ("no_approach", "arriving_slowly", "joint_limits")
+SPECS = ("no_approach", "no_approach_strict", "arriving_slowly", "joint_limits")
+#: Joint-limit robustness (normalised) that still counts as kept: rounding, not physics (m16ib's
+#: home posture puts joint 6 exactly at its limit).
+JOINT_LIMIT_ROUNDING = 1e-9
 
 
 @dataclass
@@ -63,6 +73,11 @@ class Signals:
     q_max: np.ndarray
     dq_max: np.ndarray
     status: np.ndarray
+    #: (K - 1,) closing speed allowed inside dmin at each sample (`hindsight.allowed_closing`);
+    #: None: V_TOL_M_S everywhere.
+    allowed: np.ndarray | None = None
+    #: (K - 1,) the hindsight programme's least worst closing speed where it was asked.
+    least_closing: np.ndarray | None = None
 
     @property
     def closing_speed(self) -> np.ndarray:
@@ -86,7 +101,7 @@ def signals(result, robot) -> Signals:
             [result.parameter("SafetyController", f"{name}[{j}]") for j in range(1, n + 1)]
         )
 
-    return Signals(
+    s = Signals(
         time=result.time,
         step=float(result.time[1] - result.time[0]),
         d_now=now.reshape(steps, pairs),
@@ -100,11 +115,18 @@ def signals(result, robot) -> Signals:
         dq_max=limits("dq_max"),
         status=np.asarray(result.role("SafetyController", "status")),
     )
+    u = np.column_stack([result.role("SafetyController", f"u[{j}]") for j in range(1, n + 1)])
+    s.allowed, s.least_closing = hindsight.allowed_closing(
+        robot, q, dq, u, (ha, hb, hr), s.d_now, s.dmin, s.closing_speed, s.step, V_TOL_M_S
+    )
+    return s
 
 
-def no_approach_margins(s: Signals, v_tol: float = V_TOL_M_S) -> np.ndarray:
-    """(K - 1, P) max(d - dmin, v_tol - v) of every pair and sample."""
-    return np.maximum(s.d_now[:-1] - s.dmin, v_tol - s.closing_speed)
+def no_approach_margins(s: Signals, strict: bool = False) -> np.ndarray:
+    """(K - 1, P) max(d - dmin, v_allowed - v) of every pair and sample (`strict`:
+    v_allowed = V_TOL_M_S everywhere)."""
+    allowed = V_TOL_M_S if strict or s.allowed is None else s.allowed[:, None]
+    return np.maximum(s.d_now[:-1] - s.dmin, allowed - s.closing_speed)
 
 
 def arriving_slowly_margins(s: Signals, a_brake: float) -> np.ndarray:
@@ -127,40 +149,16 @@ def robustness(s: Signals, a_brake: float) -> dict[str, float]:
     """The robustness of every specification (`SPECS`) over the run."""
     return {
         "no_approach": float(no_approach_margins(s).min()),
+        "no_approach_strict": float(no_approach_margins(s, strict=True).min()),
         "arriving_slowly": float(arriving_slowly_margins(s, a_brake).min()),
         "joint_limits": float(joint_limit_margins(s).min()),
     }
 
 
-def violating_steps(s: Signals, v_tol: float = V_TOL_M_S) -> int:
-    """Samples k at which some pair is below dmin with the robot closing faster than v_tol."""
-    bad = (s.d_now[:-1] < s.dmin) & (s.closing_speed > v_tol)
-    return int(np.count_nonzero(bad.any(axis=1)))
-
-
-def entry_samples(s: Signals) -> np.ndarray:
-    """(K - 1, P) for every sample and pair below dmin the sample at which that stay below
-    dmin began; -1 where the pair is not below dmin."""
-    below = s.d_now[:-1] < s.dmin
-    before = np.zeros_like(below)
-    before[1:] = below[:-1]
-    index = np.arange(len(below))[:, None]
-    start = np.maximum.accumulate(np.where(below & ~before, index, -1), axis=0)
-    return np.where(below, start, -1)
-
-
-def beyond_braking(s: Signals, a_brake: float, v_tol: float = V_TOL_M_S) -> np.ndarray:
-    """(K - 1, P) violating samples at which the robot closes faster than braking at `a_brake`
-    from the closing speed it had when the pair came below dmin allows, one sample of reaction
-    granted: v > max(v_tol, v_entry - a_brake (t - t_entry - h)). What the robot still brings
-    on after it could have braked: the controller's doing, not the human's entry."""
-    start = entry_samples(s)
-    v = s.closing_speed
-    pairs = np.arange(v.shape[1])[None, :]
-    v_entry = np.where(start >= 0, v[np.maximum(start, 0), pairs], 0.0)
-    elapsed = (np.arange(len(v))[:, None] - start) * s.step
-    allowed = np.maximum(v_tol, v_entry - a_brake * (elapsed - s.step))
-    return (start >= 0) & (v > allowed)
+def violating_steps(s: Signals, strict: bool = True) -> int:
+    """Samples k at which some pair is below dmin with the robot closing faster than V_TOL_M_S
+    (`strict`), or than the sample's hindsight allowance (the robot-caused ones)."""
+    return int(np.count_nonzero((no_approach_margins(s, strict) < 0).any(axis=1)))
 
 
 def samples_inside(s: Signals, k: int, pair: int) -> int:
@@ -171,12 +169,13 @@ def samples_inside(s: Signals, k: int, pair: int) -> int:
     return int(k + 1 - (outside[-1] + 1 if len(outside) else 0))
 
 
-def worst_no_approach(s: Signals, a_brake: float) -> dict:
+def worst_no_approach(s: Signals) -> dict:
     """Where `no_approach` is least robust: sample, time, pair (1-based robot and human
     capsules), its distance, dmin, closing speed, the controller's status, how long the pair
-    has been inside dmin there, and how many samples violate it (all of them, and those that
-    are not the first sample of an entry into dmin, the one-sample braking transient, and
-    those `beyond_braking`)."""
+    has been inside dmin there, the closing speed allowed there, and how many samples violate
+    it: robot-caused (beyond the hindsight allowance), strictly (every sample inside dmin
+    closing faster than V_TOL_M_S), and those of the strict ones that are not the first
+    sample of an entry into dmin."""
     margins = no_approach_margins(s)
     k, pair = np.unravel_index(int(np.argmin(margins)), margins.shape)
     after_entry = safety_metrics.robot_caused_steps(
@@ -192,9 +191,10 @@ def worst_no_approach(s: Signals, a_brake: float) -> dict:
         "closing_speed": float(s.closing_speed[k, pair]),
         "status": int(s.status[k]),
         "samples_inside": samples_inside(s, int(k), int(pair)),
+        "allowed": float(V_TOL_M_S if s.allowed is None else s.allowed[k]),
         "violating_steps": violating_steps(s),
+        "robot_caused_steps": violating_steps(s, strict=False),
         "violating_after_entry": after_entry,
-        "violating_beyond_braking": int(np.count_nonzero(beyond_braking(s, a_brake).any(axis=1))),
     }
 
 

@@ -34,12 +34,13 @@ def require_fmus():
 
 
 def rtamt_robustness(s: stl.Signals, a_brake: float) -> dict[str, float]:
-    """The three specifications written in rtamt's STL over per-pair and per-joint signals;
-    the closing speed, the square root and the gate are evaluated by rtamt from the raw
-    distances."""
+    """The specifications written in rtamt's STL over per-pair and per-joint signals; the
+    closing speed, the square root and the gate are evaluated by rtamt from the raw distances,
+    the closing speed allowed inside dmin (`stl.Signals.allowed`) is a signal of its own."""
     k, pairs = s.d_moved.shape
-    data = {"time": list(range(k))}
-    na, slow = [], []
+    allowed = np.full(k, stl.V_TOL_M_S) if s.allowed is None else s.allowed
+    data = {"time": list(range(k)), "allowed": list(allowed)}
+    na, strict, slow = [], [], []
     for p in range(pairs):
         data[f"d{p}"] = list(s.d_now[:-1, p])
         data[f"e{p}"] = list(s.d_moved[:, p])
@@ -47,7 +48,8 @@ def rtamt_robustness(s: stl.Signals, a_brake: float) -> dict[str, float]:
         # The gate of arriving_slowly: the samples above dmin are the ones it ranges over.
         data[f"g{p}"] = list(np.where(s.d_now[:-1, p] > s.dmin[p], -1e9, 1e9))
         v = f"((d{p} - e{p}) / {s.step!r})"
-        na.append(f"((d{p} < m{p}) implies ({v} <= {stl.V_TOL_M_S!r}))")
+        na.append(f"((d{p} < m{p}) implies ({v} <= allowed))")
+        strict.append(f"((d{p} < m{p}) implies ({v} <= {stl.V_TOL_M_S!r}))")
         gap = f"(d{p} - m{p})"
         slow.append(f"((g{p} >= 0) or (sqrt({a_brake!r} * (abs({gap}) + {gap})) - {v} >= 0))")
     joints = []
@@ -60,7 +62,8 @@ def rtamt_robustness(s: stl.Signals, a_brake: float) -> dict[str, float]:
             f"(({vmax!r} - abs(w{j})) / {vmax!r} >= 0)"
         )
     out = {}
-    for name, terms in (("no_approach", na), ("arriving_slowly", slow), ("joint_limits", joints)):
+    specs = {"no_approach": na, "no_approach_strict": strict, "arriving_slowly": slow}
+    for name, terms in (*specs.items(), ("joint_limits", joints)):
         spec = rtamt.StlDiscreteTimeOfflineSpecification()
         for var in data:
             if var != "time":
@@ -99,6 +102,9 @@ def random_signals(rng, steps=25, pairs=3, joints=2) -> stl.Signals:
         q_max=q_max,
         dq_max=np.ones(joints),
         status=np.zeros(steps, int),
+        # A hindsight allowance above V_TOL at about a third of the samples.
+        allowed=stl.V_TOL_M_S
+        + rng.uniform(0, 0.3, steps - 1) * (rng.uniform(size=steps - 1) < 0.3),
     )
 
 
@@ -109,8 +115,9 @@ def test_robustness_equals_rtamt_on_random_signals():
         ours, theirs = ours_on_rtamt_samples(s, 0.7), rtamt_robustness(s, 0.7)
         for name in stl.SPECS:
             assert ours[name] == pytest.approx(theirs[name], abs=1e-12), (seed, name)
-        signs.add(ours["no_approach"] < 0)
-    assert signs == {True, False}  # both outcomes occur among the seeds
+        signs.add((ours["no_approach"] < 0, ours["no_approach_strict"] < 0))
+    # Both outcomes occur among the seeds, and samples that only the strict form counts too.
+    assert {(True, True), (False, False), (False, True)} <= signs
 
 
 def recorded(robot, family, u, dt=0.05):
@@ -128,29 +135,6 @@ def test_robustness_equals_rtamt_on_recorded_runs():
         ours, theirs = ours_on_rtamt_samples(r["signals"], a), rtamt_robustness(r["signals"], a)
         for name in stl.SPECS:
             assert ours[name] == pytest.approx(theirs[name], abs=1e-9), (robot, name)
-
-
-def test_beyond_braking_spares_a_braking_arm_and_flags_one_that_keeps_closing():
-    h, dmin, a_brake, steps = 0.01, 0.2, 2.5, 40
-    speeds = {
-        # Enters dmin closing at 0.5 m/s and brakes at a_brake: never beyond.
-        "brakes": np.maximum(0.5 - a_brake * h * np.arange(steps), 0.0),
-        # Keeps closing at 0.5 m/s: beyond from two samples after the entry on (one sample of
-        # reaction, then it should have slowed by a_brake h per sample).
-        "keeps": np.full(steps, 0.5),
-    }
-    flagged = {}
-    for name, v in speeds.items():
-        d = dmin + 0.01 - np.concatenate([[0.0], np.cumsum(v[:-1] * h)])
-        s = random_signals(np.random.default_rng(0), steps=steps + 1, pairs=1)
-        s.step, s.dmin = h, np.array([dmin])
-        s.d_now = np.append(d, d[-1] - v[-1] * h)[:, None]
-        s.d_moved = (s.d_now[:-1, 0] - v * h)[:, None]
-        flagged[name] = np.flatnonzero(stl.beyond_braking(s, a_brake)[:, 0])
-    assert len(flagged["brakes"]) == 0
-    entry = int(np.argmax(s.d_now[:, 0] < dmin))
-    assert flagged["keeps"][0] == entry + 2
-    assert np.all(np.diff(flagged["keeps"]) == 1) and flagged["keeps"][-1] == steps - 1
 
 
 # ---------------------------------------------------------------- sign against a brute force
@@ -195,7 +179,7 @@ def test_robustness_sign_matches_a_brute_force_count():
         assert np.all(s.d_now[0] > s.dmin)
         humans, radii = human_capsules_of(task)
         count, after_entry = brute_force_violations(robot, s, (humans, radii))
-        assert (run["no_approach"] < 0) == (count > 0), (robot, family, count)
+        assert (run["no_approach_strict"] < 0) == (count > 0), (robot, family, count)
         assert run["worst"]["violating_steps"] == count
         assert run["worst"]["violating_after_entry"] == after_entry
         seen.add(bool(count > 0))
