@@ -486,6 +486,7 @@ fn resolve(settings: &SafetySettings, sample: Option<f64>, limits: &JointLimits)
     SafetySettings {
         dt,
         horizon: Some(horizon),
+        braking_time: Some(limits.stopping_time()),
         ..settings.clone()
     }
 }

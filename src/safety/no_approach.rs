@@ -40,7 +40,10 @@ struct NormalRate {
 
 impl RowSources<'_> {
     /// No-approach rows (`no_approach`), hard rows after the safety rows. For every measured
-    /// pair below dmin and every pair with a safety row above it, the robot's own separating speed along the pair normal
+    /// pair below dmin, and above it every pair within its row reach
+    /// (`NearPairs::row_reach`, the gap in which braking may have to begin) or with a safety
+    /// row, whatever its criterion says (a human moving away does not let the robot chase it
+    /// up to `dmin` at speed), the robot's own separating speed along the pair normal
     /// after this sample, the human held still and the closest point fixed on its link,
     /// `r(u) = -n . (v_c + dt a_c(u))` (m/s), must be `>= -allowance`: below `d_min` the
     /// allowance is zero (the robot only moves away or sideways); above it, the closing speed
@@ -51,9 +54,9 @@ impl RowSources<'_> {
     /// [`RowSet::loosen_no_approach_rows_for`]. Rows no input in `bounds` can violate are left out.
     pub fn push_no_approach_rows(&self, dt: f64, bounds: &InputBox, rows: &mut RowSet) {
         for robot in 0..self.scene.robot.len() {
-            // A capsule with no pair below its dmin and no safety row has no such row (rows are
-            // only ever dropped here, never added).
-            let none = !self.pairs.robot_below_dmin(robot) && !rows.has_safety_row_of(robot);
+            // A capsule with no pair within its row reach and no safety row has no such row
+            // (rows are only ever dropped here, never added).
+            let none = !self.pairs.robot_in_row_reach(robot) && !rows.has_safety_row_of(robot);
             if !self.scene.robot[robot].refined || none {
                 continue;
             }
@@ -63,9 +66,11 @@ impl RowSources<'_> {
                     continue;
                 };
                 let gap = contact.distance - self.pairs.dmin(human);
-                // Above dmin only pairs that met the criterion (the set culling provably
-                // keeps, so that a culled controller answers as one measuring every pair).
-                if gap >= 0.0 && !rows.has_safety_row(pair) {
+                // Beyond the row reach only pairs that met the criterion: both sets are ones
+                // culling provably measures, so a culled controller answers as one measuring
+                // every pair.
+                let within = contact.distance < self.pairs.row_reach(human);
+                if gap >= 0.0 && !within && !rows.has_safety_row(pair) {
                     continue;
                 }
                 let known = rows.pair_gain(pair);

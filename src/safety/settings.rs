@@ -72,6 +72,12 @@ pub struct SafetySettings {
     /// Look-ahead of the forward-looking criterion (s); `None`: the time the slowest joint
     /// needs to stop from its speed limit. Never shorter than the sample.
     pub horizon: Option<f64>,
+    /// Time (s) the robot needs to stop from its enforced speed limit at the deceleration it
+    /// can guarantee, slowest joint: resolved by the controller from the robot's braking
+    /// characterisation (`None`: the look-ahead). Within a pair's braking reach
+    /// ([`Self::braking_reach`]) above `dmin`, the pair gets a no-approach row.
+    #[serde(default)]
+    pub braking_time: Option<f64>,
     /// The safety method and its parameters (structural: fixed for a controller's life).
     pub method: MethodSettings,
 }
@@ -104,6 +110,7 @@ impl SafetySettings {
             eta_relaxations: 4,
             no_approach: true,
             horizon: None,
+            braking_time: None,
             method: MethodSettings::default(),
         }
     }
@@ -134,6 +141,16 @@ impl SafetySettings {
     /// unset (the controller sets it from the robot before a step).
     pub fn look_ahead(&self) -> f64 {
         self.horizon.unwrap_or(self.dt).max(self.dt)
+    }
+
+    /// The gap over `dmin` (m) within which a robot point closing at up to `robot_speed`
+    /// (m/s) on a human capsule approaching at up to `human_speed` (m/s) may have to brake
+    /// now to stop closing before `dmin`: braking takes the robot's braking time (half of it
+    /// at full closing speed, the speed falling linearly) after one sample of reaction, and
+    /// the human keeps coming all that time. Beyond it no no-approach row is needed.
+    pub fn braking_reach(&self, robot_speed: f64, human_speed: f64) -> f64 {
+        let stop = self.braking_time.unwrap_or_else(|| self.look_ahead());
+        robot_speed * (0.5 * stop + self.dt) + human_speed * (stop + self.dt)
     }
 
     /// Effective minimum distance of human capsule `i` (m).

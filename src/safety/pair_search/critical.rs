@@ -41,17 +41,17 @@ fn cutoff(best: &Option<Best>) -> f64 {
 }
 
 impl NearPairs {
-    /// Exact distances of the pairs that may need a row or be below their `dmin`, then the
+    /// Exact distances of the pairs that may need a row or be within their `row_reach`, then the
     /// critical pair by branch and bound over every pair.
     pub fn measure(&mut self, scene: &Scene, settings: &SafetySettings) {
         let n_human = self.n_human;
         let mut best: Option<Best> = None;
         for n in 0..self.near_humans.len() {
             let j = self.near_humans[n];
-            let dmin = self.dmins[j];
+            let reach = self.row_reach[j];
             for i in 0..self.robot_spheres.len() {
                 let k = i * n_human + j;
-                if self.may_reach_zero[k] || self.lower_bounds[k] < dmin {
+                if self.may_reach_zero[k] || self.lower_bounds[k] < reach {
                     let contact = measure_pair(scene, settings, i, j);
                     self.record(PairIndex { robot: i, human: j }, contact, &mut best);
                 }
@@ -143,7 +143,7 @@ impl NearPairs {
         self.contacts[k] = contact;
         self.measured[k] = true;
         let dmin = self.dmins[pair.human];
-        self.below_dmin[pair.robot] |= contact.distance < dmin;
+        self.in_row_reach[pair.robot] |= contact.distance < self.row_reach[pair.human];
         let ratio = contact.distance / dmin;
         if best.is_none_or(|b| b.beaten_by(ratio, pair)) {
             *best = Some(Best { ratio, pair });

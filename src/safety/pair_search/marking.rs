@@ -115,13 +115,6 @@ impl NearPairs {
             .iter()
             .any(|&j| self.may_reach_zero[row + j])
     }
-
-    /// Whether robot capsule `i` is in a measured pair below its `dmin` (a no-approach row);
-    /// such a pair always belongs to a near human (the others are at least their gap, at
-    /// least `dmin`, apart). Call after [`Self::measure`].
-    pub fn robot_below_dmin(&self, i: usize) -> bool {
-        self.below_dmin[i]
-    }
 }
 
 /// The bounds of one robot capsule that the marking of its pairs reads (of

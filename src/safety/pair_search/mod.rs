@@ -123,7 +123,7 @@ impl PairSearch {
         // The critical pair's rate needs the robot's velocities, a no-approach row its bias
         // accelerations too.
         for i in 0..scene.robot.len() {
-            if pairs.robot_below_dmin(i) {
+            if pairs.robot_in_row_reach(i) {
                 scene.refine_robot(robot, kin, motion, i);
             }
         }

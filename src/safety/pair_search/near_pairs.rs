@@ -34,8 +34,13 @@ pub(in crate::safety) struct NearPairs {
     pub(super) contacts: Vec<CapsuleContact>,
     /// Per pair, whether `contacts` holds its exact contact of this step.
     pub(super) measured: Vec<bool>,
-    /// Per robot capsule, whether a pair of it measured this step is below its `dmin`.
-    pub(super) below_dmin: Vec<bool>,
+    /// Per human capsule, its `dmin` plus its braking reach
+    /// ([`SafetySettings::braking_reach`] of the robot's speed-limit bound and the capsule's
+    /// speed) (m): a pair closer than this may need a no-approach row, so it is measured.
+    pub(super) row_reach: Vec<f64>,
+    /// Per robot capsule, whether a pair of it measured this step is within its
+    /// `row_reach` (its capsule then needs its bias accelerations).
+    pub(super) in_row_reach: Vec<bool>,
     /// Per pair of a near human capsule, the bounding-sphere lower bound of its distance (m).
     pub(super) lower_bounds: Vec<f64>,
     /// Per pair of a near human capsule, whether its phi or `phi + h phi'` could be `>= 0`:
@@ -49,6 +54,8 @@ pub(in crate::safety) struct NearPairs {
     pub(super) robot_speed: f64,
     /// Bound on the acceleration of every robot capsule endpoint (m/s^2).
     pub(super) robot_accel: f64,
+    /// Bound on the speed of every robot capsule endpoint at the speed limits (m/s).
+    pub(super) robot_speed_limit: f64,
     /// Per robot capsule, its axis length (m; 0 for a point, see [`axis_length`]).
     pub(super) robot_lengths: Vec<f64>,
     /// The shortest robot capsule axis that is not a point (m; infinite if none).
@@ -83,7 +90,7 @@ pub(in crate::safety) struct NearPairs {
     pub(super) near_before: Vec<bool>,
     /// Slab bounds of the critical-pair search.
     pub(super) slabs: Slabs,
-    /// Human capsules some pair of which may need a row or be below its `dmin`, ascending:
+    /// Human capsules some pair of which may need a row or be within its `row_reach`, ascending:
     /// the only ones whose pairs the rows look at.
     pub(super) near_humans: Vec<usize>,
     /// Per human capsule, whether its phi could reach zero against the whole robot (valid
@@ -143,13 +150,15 @@ impl NearPairs {
             culling,
             contacts: vec![placeholder; n_pairs],
             measured: vec![false; n_pairs],
-            below_dmin: vec![false; n_robot],
+            row_reach: vec![0.0; n_human],
+            in_row_reach: vec![false; n_robot],
             lower_bounds: vec![0.0; n_pairs],
             may_reach_zero: vec![false; n_pairs],
             robot_spheres: vec![Ball::default(); n_robot],
             robot_sphere: Ball::default(),
             robot_speed: 0.0,
             robot_accel: 0.0,
+            robot_speed_limit: 0.0,
             robot_lengths: vec![0.0; n_robot],
             robot_shortest: f64::INFINITY,
             robot_measured: false,
@@ -216,6 +225,18 @@ impl NearPairs {
         self.dmins[j]
     }
 
+    /// The distance (m) within which a pair of human capsule `j` may need a no-approach row
+    /// (its `dmin` plus its braking reach, of the last [`Self::bound`]).
+    pub fn row_reach(&self, j: usize) -> f64 {
+        self.row_reach[j]
+    }
+
+    /// Whether robot capsule `i` is in a measured pair within its [`Self::row_reach`] (a
+    /// no-approach row may need its bias accelerations). Call after [`Self::measure`].
+    pub fn robot_in_row_reach(&self, i: usize) -> bool {
+        self.in_row_reach[i]
+    }
+
     /// [`SafetySettings::look_ahead`] of the settings of the last [`Self::bound`] (s).
     pub fn look_ahead(&self) -> f64 {
         self.look_ahead
@@ -229,8 +250,11 @@ impl NearPairs {
         if !self.robot_measured {
             self.measure_robot(scene);
         }
+        self.robot_speed_limit = scene.robot_speed_limit_bound;
         for (j, dmin) in self.dmins.iter_mut().enumerate() {
             *dmin = settings.capsule_dmin(j);
+            let reach = settings.braking_reach(self.robot_speed_limit, scene.human_speed[j]);
+            self.row_reach[j] = *dmin + reach;
         }
         self.look_ahead = settings.look_ahead();
         for (sphere, r) in self.robot_spheres.iter_mut().zip(&scene.robot) {
@@ -252,7 +276,7 @@ impl NearPairs {
             self.detailed[g] = false;
         }
         self.measured.fill(false);
-        self.below_dmin.fill(false);
+        self.in_row_reach.fill(false);
     }
 
     /// The capsules of walker `g` (slab group `g`).

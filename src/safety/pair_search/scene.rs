@@ -9,6 +9,10 @@ use super::super::io::ControllerInputs;
 use super::super::settings::{SafetySettings, VelocitySource};
 use super::super::tolerances::{MOTION_BOUND_INFLATION, TURN_INFLATION};
 
+/// Share by which a joint may exceed its speed limit at a sample's end: a torque robot's
+/// acceleration drifts under the held torque (the controller keeps it within a few percent).
+const SPEED_LIMIT_DRIFT: f64 = 1.1;
+
 /// Robot capsule `i` at the current state: world capsule, and for a capsule whose pairs may
 /// matter its endpoint Jacobians and velocities (`moving`) and accelerations at zero joint
 /// acceleration (`J' dq`, `refined`); stale or zero for the others.
@@ -70,6 +74,10 @@ pub(in crate::safety) struct Scene {
     /// Upper bound on the acceleration under `u_ref` of every robot capsule endpoint (m/s^2),
     /// as `robot_speed_bound`.
     pub robot_accel_bound: f64,
+    /// Upper bound on the speed of every robot capsule endpoint with every joint at its speed
+    /// limit (m/s), inflated by `SPEED_LIMIT_DRIFT`: how fast a point can close after any
+    /// sample, for the reach of the no-approach rows.
+    pub robot_speed_limit_bound: f64,
     /// Upper bound on the turning rate of every robot capsule axis (rad/s): the sum of the
     /// joint speeds (every joint revolute), inflated against rounding.
     pub robot_turn_bound: f64,
@@ -103,6 +111,7 @@ impl Scene {
             robot_accel: vec![0.0; n_robot],
             robot_speed: vec![0.0; n_robot],
             robot_speed_bound: 0.0,
+            robot_speed_limit_bound: 0.0,
             robot_accel_bound: 0.0,
             robot_turn_bound: 0.0,
             robot_turns: vec![0.0; n_robot],
@@ -152,6 +161,9 @@ impl Scene {
         self.chain = None;
         (self.robot_speed_bound, self.robot_accel_bound) =
             whole_robot_bounds(robot, kin, &self.robot, (dq, ddq_ref));
+        let at_limits = robot.dq_max() * SPEED_LIMIT_DRIFT;
+        self.robot_speed_limit_bound =
+            whole_robot_bounds(robot, kin, &self.robot, (&at_limits, &JointVector::zeros())).0;
     }
 
     /// Cheap upper bounds on the speed and the acceleration (under the baseline control) of

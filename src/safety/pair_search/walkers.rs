@@ -14,7 +14,7 @@ use super::slabs::larger;
 impl NearPairs {
     /// Mark the near human capsules: those whose phi could reach zero within a sample
     /// against the whole robot (its ball and the scene's whole-robot bounds) or that could be
-    /// within their `dmin` of it. Only their pairs can need a row or be below `dmin`. The
+    /// within their `row_reach` of it. Only their pairs can need a row. The
     /// capsules of a walker that is not far get their accelerations computed in `history`.
     pub fn mark_near_humans(
         &mut self,
@@ -30,9 +30,9 @@ impl NearPairs {
                 continue;
             };
             for j in members {
-                // Beyond the walker's limit and its dmin, a capsule is not near: no history.
+                // Beyond the walker's limit and its row reach, a capsule is not near: no history.
                 let gap = self.human_gaps[j];
-                if gap > limit && gap >= self.dmins[j] {
+                if gap > limit && gap >= self.row_reach[j] {
                     self.group_reaches[j] = false;
                     continue;
                 }
@@ -154,7 +154,8 @@ impl NearPairs {
     }
 
     /// `None` if no capsule of the walker `members` (a slab group of equal `dmin`) can be
-    /// near: beyond its `dmin` and, with the bounds of `walker` (a lower bound of every
+    /// near: beyond its row reach (its `dmin` and the braking reach of its speed bound) and,
+    /// with the bounds of `walker` (a lower bound of every
     /// member's distance, upper bounds of their speeds, turning and radii) and the human
     /// acceleration limit (every capsule's bounded acceleration is at most that, up to
     /// rounding), phi below zero by more than the rounding of the bound (a millionth of a
@@ -177,7 +178,8 @@ impl NearPairs {
         if dmin != dmin_high {
             return Some(f64::INFINITY);
         }
-        if gap <= NEAR_PAIR_FLOOR || gap < dmin {
+        let row_reach = dmin + settings.braking_reach(self.robot_speed_limit, speed);
+        if gap <= NEAR_PAIR_FLOOR || gap < row_reach {
             return Some(f64::INFINITY);
         }
         let human_accel = HUMAN_ACCELERATION_LIMIT * HUMAN_ACCEL_INFLATION;
@@ -210,7 +212,7 @@ impl NearPairs {
     }
 
     /// Mark human capsule `j` near if its phi could reach zero against the whole robot or it
-    /// could be within its `dmin` of it.
+    /// could be within its `row_reach` of it.
     pub(super) fn mark_if_near(
         &mut self,
         j: usize,
@@ -237,7 +239,7 @@ impl NearPairs {
         };
         let reaches = pair.could_reach_zero(settings, gap);
         self.group_reaches[j] = reaches;
-        if reaches || gap < dmin {
+        if reaches || gap < self.row_reach[j] {
             self.near_humans.push(j);
         }
     }
