@@ -66,8 +66,17 @@ def segment_distance(p1, q1, p2, q2) -> float:
 
 def segment_distances(p1, q1, p2, q2) -> np.ndarray:
     """Distances (m) between segments [p1, q1] and [p2, q2], vectorised: the arguments are
-    arrays of points (shape (..., 3), broadcast against each other). The same clamped
-    closed form as `closest_points_segments`, branch by branch with `np.where`."""
+    arrays of points (shape (..., 3), broadcast against each other)."""
+    p1, q1, p2, q2 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (p1, q1, p2, q2)))
+    s, t = segment_closest_parameters(p1, q1, p2, q2)
+    gap = p1 + (q1 - p1) * s[..., None] - (p2 + (q2 - p2) * t[..., None])
+    return np.sqrt(np.einsum("...k,...k", gap, gap))
+
+
+def segment_closest_parameters(p1, q1, p2, q2) -> tuple[np.ndarray, np.ndarray]:
+    """The parameters s, t in [0, 1] of the closest points of segments [p1, q1] and [p2, q2],
+    vectorised (points of shape (..., 3), broadcast): the same clamped closed form as
+    `closest_points_segments`, branch by branch with `np.where`."""
     p1, q1, p2, q2 = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (p1, q1, p2, q2)))
     d1, d2, r = q1 - p1, q2 - p2, p1 - p2
     a = np.einsum("...k,...k", d1, d1)
@@ -91,8 +100,7 @@ def segment_distances(p1, q1, p2, q2) -> np.ndarray:
         # One segment a point: project the point onto the other.
         s = np.where(point1, 0.0, np.where(~point1 & point2, np.clip(-c / a, 0.0, 1.0), s))
         t = np.where(point1 & ~point2, np.clip(f / e, 0.0, 1.0), np.where(point2, 0.0, t))
-    gap = p1 + d1 * s[..., None] - (p2 + d2 * t[..., None])
-    return np.sqrt(np.einsum("...k,...k", gap, gap))
+    return s, t
 
 
 def segment_distance_brute(p1, q1, p2, q2, samples: int = 2001) -> float:

@@ -2,14 +2,15 @@
 
 At a sample k at which some pair is below dmin, the arm's state (q, dq) is what earlier
 samples made it; the only choice left is the input u held over the sample. With the human
-held where it was at k, every pair's closing speed over the sample is affine in u to first
-order,
+held where it was at k, every pair's closing speed over the sample (along its normal at k,
+as `stl.py` measures it) is affine in u to first order,
 
     v_p(u) = v_p(u_k) - (h / 2) g_p . A (u - u_k),
 
-with `g_p` the gradient over q of the pair's distance at the recorded next posture (central
-differences of the project's numpy geometry), `A` the control map (q'' = A u + b: the identity
-for an acceleration robot, M(q)^-1 for a torque robot) and `u_k` the input the controller gave.
+with `g_p` the gradient over q, at the recorded next posture, of how far the pair's robot
+closest point has moved from where it was at k, against the normal (central differences of
+the project's numpy kinematics), `A` the control map (q'' = A u + b: the identity for an
+acceleration robot, M(q)^-1 for a torque robot) and `u_k` the input the controller gave.
 A linear programme finds the least, over inputs within the robot's bounds, speed limits and
 (acceleration input) joint viability, of the largest closing speed over the pairs below dmin.
 When even that is above the closing speed the specification allows, no controller could have
@@ -28,8 +29,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import linprog
-
-from . import safety_metrics
 
 #: Closing speed (m/s) granted beyond the hindsight optimum: the first-order model of the
 #: distances over one sample (at 2 m/s and 50 ms, the posture moves 0.1 m) and, for a torque
@@ -172,8 +171,8 @@ def viable_speed_rows(arm: ArmModel, sample: Sample):
 
 
 def distance_gradients(distance_of_postures, q_next: np.ndarray) -> np.ndarray:
-    """(P, n) central-difference gradients over q of the pair distances that
-    `distance_of_postures` ((m, n) postures -> (m, P) distances) gives, at `q_next`."""
+    """(P, n) central-difference gradients over q of what `distance_of_postures` ((m, n)
+    postures -> (m, P)) gives for each pair, at `q_next`."""
     n = len(q_next)
     step = GRADIENT_STEP_RAD * np.eye(n)
     postures = np.concatenate([q_next + step, q_next - step])
@@ -181,44 +180,54 @@ def distance_gradients(distance_of_postures, q_next: np.ndarray) -> np.ndarray:
     return ((d[:n] - d[n:]) / (2 * GRADIENT_STEP_RAD)).T
 
 
-def allowed_closing(
-    robot, q, dq, u, human, d_now, dmin, closing, h: float, v_tol: float
-) -> tuple[np.ndarray, np.ndarray]:
+def allowed_closing(robot, motion, contacts, signals, v_tol: float):
     """Per sample k = 0 .. K-2: the closing speed (m/s) the specification allows inside dmin,
     `v_tol` unless the robot closed some pair below dmin faster and no admissible input would
     have closed them slower than it did (then the least worst closing plus
     `HINDSIGHT_SLACK_M_S`); and that least worst closing at each such sample: the largest
-    closing speed of those pairs, with exact distances, under the programme's input (NaN
-    elsewhere, and where the programme had no solution: those samples keep `v_tol`, so they
-    count).
+    closing speed of those pairs under the programme's input (NaN elsewhere, and where the
+    programme had no solution: those samples keep `v_tol`, so they count).
 
-    `robot` a `geometry.Robot`; `q`, `dq`, `u` (K, n); `human` the (K, c, 3) endpoints and
-    (c,) radii of the human capsules; `d_now` (K, P) and `closing` (K - 1, P) robot-major."""
+    `robot` a `geometry.Robot`; `motion` its (K, n) `q`, `dq` and the input `u` held over
+    each sample; `contacts` the (K, P) closest-point parameters along each robot capsule and
+    the (K, P, 3) pair normals, robot-major; `signals` the `stl.Signals` of the run (its
+    distances, dmin and closing speeds along the normals)."""
+    q, dq, u = motion
+    s_robot, normal = contacts
     arm = ArmModel.from_description(robot.description)
+    h, closing = signals.step, signals.closing_speed
     allowed = np.full(len(closing), float(v_tol))
     least = np.full(len(closing), np.nan)
-    below = d_now[:-1] < dmin
-    ha, hb, hr = human
+    below = signals.d_now[:-1] < signals.dmin
+    humans = signals.human_capsules
     for k in np.flatnonzero((below & (closing > v_tol)).any(axis=1)):
         pairs = np.flatnonzero(below[k])
+        capsule, s, n = pairs // humans, s_robot[k, pairs], normal[k, pairs]
+        start = _points(robot, q[k][None], capsule, s)[0]
 
-        def distances(postures, k=k, pairs=pairs):
-            ra, rb, rr = robot.capsules_world_batch(postures)
-            m = len(postures)
-            d = safety_metrics.pair_distances(
-                ra, rb, rr, np.repeat(ha[k : k + 1], m, 0), np.repeat(hb[k : k + 1], m, 0), hr
-            )
-            return d.reshape(m, -1)[:, pairs]
+        def separation(postures, start=start, capsule=capsule, s=s, n=n):
+            """(m, pairs) how far each pair's robot point is from where it started, against
+            its normal (closing over the sample = -separation / h)."""
+            moved = _points(robot, postures, capsule, s) - start
+            return -np.einsum("pk,mpk->mp", n, moved)
 
         sample = Sample(q[k], dq[k], u[k], q[k + 1], dq[k + 1], h)
-        gradients = distance_gradients(distances, q[k + 1])
+        gradients = distance_gradients(separation, q[k + 1])
         answer = least_worst_closing(arm, sample, gradients, closing[k, pairs])
         if answer is None:
             continue
-        # The programme's input, measured with the exact distances: a witness of what the
-        # robot could have done (the first-order model can promise more near a kink of d).
-        moved = distances(next_posture(arm, sample, answer[1])[None, :])[0]
-        witness = float(np.max(-(moved - d_now[k, pairs]) / h))
+        # The programme's input, measured on the exact kinematics: a witness of what the
+        # robot could have done.
+        moved = separation(next_posture(arm, sample, answer[1])[None, :])[0]
+        witness = float(np.max(-moved / h))
         least[k] = witness
         allowed[k] = max(v_tol, witness + HINDSIGHT_SLACK_M_S)
     return allowed, least
+
+
+def _points(robot, postures, capsule, s):
+    """(m, pairs, 3) the robot capsule axis points at parameters `s` of capsules `capsule`
+    at each of the postures (m, n)."""
+    ra, rb, _ = robot.capsules_world_batch(postures)
+    a, b = ra[:, capsule], rb[:, capsule]
+    return a + (b - a) * s[None, :, None]

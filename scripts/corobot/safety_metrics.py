@@ -44,6 +44,33 @@ def pair_distances(robot_a, robot_b, robot_r, human_a, human_b, human_r) -> np.n
     return axis - robot_r[None, :, None] - human_r[None, None, :]
 
 
+def pair_contacts(robot_a, robot_b, robot_r, human_a, human_b, human_r):
+    """`pair_distances` with where each pair touches: the distances (steps, R, H), the robot
+    capsules' closest-point parameters s (steps, R, H) in [0, 1] along a -> b, and the unit
+    normals (steps, R, H, 3) from the robot's closest axis point to the human's (zero where
+    the axes meet: no direction)."""
+    ra, rb = robot_a[:, :, None], robot_b[:, :, None]
+    ha, hb = human_a[:, None], human_b[:, None]
+    s, t = geometry.segment_closest_parameters(ra, rb, ha, hb)
+    gap = ha + (hb - ha) * t[..., None] - (ra + (rb - ra) * s[..., None])
+    axis = np.sqrt(np.einsum("...k,...k", gap, gap))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        normal = np.where(axis[..., None] > 0, gap / axis[..., None], 0.0)
+    return axis - robot_r[None, :, None] - human_r[None, None, :], s, normal
+
+
+def normal_displacement(robot_a, robot_b, robot_a_next, robot_b_next, s, normal):
+    """How far (m) each pair's robot closest point (the material point at parameter s, shape
+    (steps, R, H)) moves towards the human along the pair's normal (steps, R, H, 3) when the
+    robot capsules go from (robot_a, robot_b) to (robot_a_next, robot_b_next), (steps, R, 3)."""
+
+    def point(a, b):
+        return a[:, :, None] + (b - a)[:, :, None] * s[..., None]
+
+    moved = point(robot_a_next, robot_b_next) - point(robot_a, robot_b)
+    return np.einsum("...k,...k", normal, moved)
+
+
 def robot_caused_steps(d_now, d_moved, dmin, step, speed=CLOSING_SPEED_M_S) -> int:
     """Steps below dmin with the robot closing a pair faster than `speed` (m/s).
 

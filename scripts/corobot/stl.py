@@ -6,9 +6,15 @@ its size says by how much.
 Signals at sample k (k = 0 .. K-1, `h` the communication step), for every robot-human capsule
 pair ij: `d_ij[k]` the surface distance, `dmin_ij` the pair's minimum distance as the
 controller's parameters give it (`safety_metrics.pair_dmin`), and the robot's closing speed
-over the sample it commands at k, the human held where it was at k:
+along the pair normal over the sample it commands at k, the human held where it was at k:
 
-    v_ij[k] = -(d_ij(q[k+1], human[k]) - d_ij(q[k], human[k])) / h,   k = 0 .. K-2
+    v_ij[k] = n_ij[k] . (p_ij(q[k+1]) - p_ij(q[k])) / h,   k = 0 .. K-2
+
+with `p_ij` the robot capsule's closest axis point at k (the material point, carried with
+the capsule) and `n_ij[k]` the unit normal from it to the human capsule's closest axis point.
+Along the normal, not as the change of the distance: where the human capsule's axis lies
+within one sample's motion of the robot's (deep overlap), the distance has a kink, and a link
+swept through the human would count as moving away.
 
 - `no_approach` (no robot-caused approach, the guarantee): always (d < dmin implies
   v <= v_allowed): rho = min_k min_ij max(d_ij - dmin_ij, v_allowed[k] - v_ij), with
@@ -61,7 +67,9 @@ class Signals:
 
     time: np.ndarray
     step: float
-    #: (K, P) distances and (K - 1, P) distances of the robot moved one sample on.
+    #: (K, P) distances and (K - 1, P) the distances less how far the robot's motion over the
+    #: sample brings each pair closer along its normal (`closing_speed` = their difference
+    #: over `step`).
     d_now: np.ndarray
     d_moved: np.ndarray
     #: (P,) minimum distance of every pair; pairs are robot-major (pair = r * H + h).
@@ -92,8 +100,11 @@ def signals(result, robot) -> Signals:
     dq = np.column_stack([result.role("ArmPlant", f"dq[{j}]") for j in range(1, n + 1)])
     ra, rb, rr = robot.capsules_world_batch(q)
     ha, hb, hr = safety_metrics.human_series(result)
-    now = safety_metrics.pair_distances(ra, rb, rr, ha, hb, hr)
-    moved = safety_metrics.pair_distances(ra[1:], rb[1:], rr, ha[:-1], hb[:-1], hr)
+    now, s_robot, normal = safety_metrics.pair_contacts(ra, rb, rr, ha, hb, hr)
+    closer = safety_metrics.normal_displacement(
+        ra[:-1], rb[:-1], ra[1:], rb[1:], s_robot[:-1], normal[:-1]
+    )
+    moved = now[:-1] - closer
     steps, pairs = now.shape[0], now.shape[1] * now.shape[2]
 
     def limits(name):
@@ -101,7 +112,7 @@ def signals(result, robot) -> Signals:
             [result.parameter("SafetyController", f"{name}[{j}]") for j in range(1, n + 1)]
         )
 
-    s = Signals(
+    signals_ = Signals(
         time=result.time,
         step=float(result.time[1] - result.time[0]),
         d_now=now.reshape(steps, pairs),
@@ -116,10 +127,11 @@ def signals(result, robot) -> Signals:
         status=np.asarray(result.role("SafetyController", "status")),
     )
     u = np.column_stack([result.role("SafetyController", f"u[{j}]") for j in range(1, n + 1)])
-    s.allowed, s.least_closing = hindsight.allowed_closing(
-        robot, q, dq, u, (ha, hb, hr), s.d_now, s.dmin, s.closing_speed, s.step, V_TOL_M_S
+    contacts = (s_robot.reshape(steps, pairs), normal.reshape(steps, pairs, 3))
+    signals_.allowed, signals_.least_closing = hindsight.allowed_closing(
+        robot, (q, dq, u), contacts, signals_, V_TOL_M_S
     )
-    return s
+    return signals_
 
 
 def no_approach_margins(s: Signals, strict: bool = False) -> np.ndarray:

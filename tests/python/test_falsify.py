@@ -141,9 +141,10 @@ def test_robustness_equals_rtamt_on_recorded_runs():
 
 
 def brute_force_violations(robot_name: str, s: stl.Signals, result_u) -> tuple[int, int]:
-    """Samples with some pair below dmin and the robot closing faster than V_TOL, from scalar
-    capsule distances of the recorded postures and the Human FMU's capsules (one at a time):
-    all of them, and those where that pair was below dmin at the sample before too."""
+    """Samples with some pair below dmin and the robot closing faster than V_TOL along the
+    pair's normal, from scalar capsule distances of the recorded postures and the Human FMU's
+    capsules (one at a time): all of them, and those where that pair was below dmin at the
+    sample before too."""
     robot = geometry.load_robot(fmu_path(f"SafetyController_{robot_name}"))
     humans, radii = result_u
     count, after_entry, was_below = 0, 0, set()
@@ -154,7 +155,11 @@ def brute_force_violations(robot_name: str, s: stl.Signals, result_u) -> tuple[i
             for j, (a, b) in enumerate(humans[k]):
                 human = geometry.Capsule(a, b, radii[j])
                 d = geometry.capsule_distance(rc, human)
-                v = -(geometry.capsule_distance(rm, human) - d) / s.step
+                # Closing along the normal of the closest axis points, the robot's point
+                # carried with its capsule.
+                c1, c2, t, _ = geometry.closest_points_segments(rc.a, rc.b, a, b)
+                normal = (c2 - c1) / np.linalg.norm(c2 - c1)
+                v = normal @ (rm.a + t * (rm.b - rm.a) - c1) / s.step
                 if d < s.dmin[i * len(radii) + j]:
                     below.add((i, j))
                     bad |= v > stl.V_TOL_M_S

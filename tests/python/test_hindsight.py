@@ -22,20 +22,6 @@ def shipped_robot(name):
     return geometry.load_robot(fmu_path(f"SafetyController_{name}"))
 
 
-def pair_distance_function(robot, human_a, human_b, human_r):
-    """(m, n) postures -> (m, P) distances to fixed human capsules (c, 3), (c,)."""
-
-    def distances(postures):
-        ra, rb, rr = robot.capsules_world_batch(postures)
-        m = len(postures)
-        d = safety_metrics.pair_distances(
-            ra, rb, rr, np.repeat(human_a[None], m, 0), np.repeat(human_b[None], m, 0), human_r
-        )
-        return d.reshape(m, -1)
-
-    return distances
-
-
 def joint_intervals(arm, sample):
     """Per joint of an acceleration robot, the admissible inputs: box, speed limit and
     viability, each an interval (the closed form's own reading of the constraints)."""
@@ -163,41 +149,78 @@ def test_the_first_order_posture_of_planar2_follows_its_dynamics():
 def test_an_arm_at_its_best_brake_is_outside_the_guarantee_and_a_coasting_one_is_not():
     robot = shipped_robot("planar2")
     arm = hindsight.ArmModel.from_description(robot.description)
-    h, dmin = 0.05, np.array([0.05, 0.05])
+    h = 0.05
     q0, dq0 = np.array([0.5, 0.8]), np.array([0.9, 0.9])
     # A disk centred on the elbow link's tip where it will be a sample on: inside dmin, in
     # the way of the arm's motion.
     _, rb, _ = robot.capsules_world_batch(np.array([q0 + h * dq0]))
     human_a = human_b = rb[0, 1][None]
     human_r = np.array([0.05])
-    distances = pair_distance_function(robot, human_a, human_b, human_r)
-    human = (np.repeat(human_a[None], 2, 0), np.repeat(human_b[None], 2, 0), human_r)
 
     def run(u):
-        """Closing speed of the worst pair below dmin, the allowance and the programme's least
-        worst closing, for input u held over the sample on the dynamics."""
+        """Closing speed of the worst pair below dmin, the allowance, the programme's least
+        worst closing and its input, for input u held over the sample on the dynamics."""
         q1, dq1 = rk4_next(arm, q0, dq0, u, h)
-        q, dq = np.array([q0, q1]), np.array([dq0, dq1])
-        d_now = distances(q)
-        closing = -(distances(q[1:]) - d_now[:1]) / h
-        allowed, least = hindsight.allowed_closing(
-            robot, q, dq, np.array([u, u]), human, d_now, dmin, closing, h, V_TOL
+        s = synthetic_signals(robot, np.array([q0, q1]), (human_a, human_b, human_r), h)
+        s.allowed, s.least_closing = hindsight.allowed_closing(
+            robot, (s.q, np.array([dq0, dq1]), np.array([u, u])), s.contacts, s, V_TOL
         )
-        below = d_now[0] < dmin
+        below = s.d_now[0] < s.dmin
         assert below.any()
-        return float(closing[0][below].max()), float(allowed[0]), float(least[0])
+        return float(s.closing_speed[0][below].max()), float(s.allowed[0]), s
 
-    coast = np.zeros(2)
-    coast_closing, coast_allowed, least = run(coast)
+    coast_closing, coast_allowed, s = run(np.zeros(2))
     assert coast_closing > coast_allowed > V_TOL  # robot-caused: it could have braked
-    # The programme's own input, played on the dynamics.
-    q1, dq1 = rk4_next(arm, q0, dq0, coast, h)
-    sample = hindsight.Sample(q0, dq0, coast, q1, dq1, h)
-    below = np.flatnonzero(distances(q0[None])[0] < dmin)
-    g = hindsight.distance_gradients(lambda p: distances(p)[:, below], q1)
-    closing = -(distances(q1[None])[0, below] - distances(q0[None])[0, below]) / h
-    best = hindsight.least_worst_closing(arm, sample, g, closing)[1]
+    # The programme's own input, played on the dynamics: what the witness measured.
+    coast = np.zeros(2)
+    best = best_input(robot, arm, s, (q0, dq0, coast), rk4_next(arm, q0, dq0, coast, h))
     brake_closing, brake_allowed, _ = run(best)
     assert brake_closing > V_TOL  # it still closes: the human stands in its way
     assert brake_closing <= brake_allowed  # and that is outside the guarantee
-    assert least < coast_closing - 0.05
+    assert s.least_closing[0] < coast_closing - 0.05
+
+
+def synthetic_signals(robot, q, human, h):
+    """`stl.Signals` of a robot at postures q (K, n) against fixed human capsules, as
+    `stl.signals` builds them from a run, with the contacts kept under `contacts`."""
+    ha, hb = (np.repeat(x[None], len(q), 0) for x in human[:2])
+    hr = human[2]
+    ra, rb, rr = robot.capsules_world_batch(q)
+    now, s_robot, normal = safety_metrics.pair_contacts(ra, rb, rr, ha, hb, hr)
+    closer = safety_metrics.normal_displacement(
+        ra[:-1], rb[:-1], ra[1:], rb[1:], s_robot[:-1], normal[:-1]
+    )
+    steps, pairs = now.shape[0], now.shape[1] * now.shape[2]
+    s = stl.Signals(
+        time=np.arange(steps) * h,
+        step=h,
+        d_now=now.reshape(steps, pairs),
+        d_moved=(now[:-1] - closer).reshape(steps - 1, pairs),
+        dmin=np.full(pairs, 0.05),
+        human_capsules=now.shape[2],
+        q=q,
+        dq=np.zeros_like(q),
+        q_min=np.full(q.shape[1], -np.pi),
+        q_max=np.full(q.shape[1], np.pi),
+        dq_max=np.ones(q.shape[1]),
+        status=np.zeros(steps, int),
+    )
+    s.contacts = (s_robot.reshape(steps, pairs), normal.reshape(steps, pairs, 3))
+    return s
+
+
+def best_input(robot, arm, s, start_state, next_state):
+    """The hindsight programme's input at the signals' first sample, from the state and
+    input (q, dq, u) there to the state after it."""
+    sample = hindsight.Sample(*start_state, *next_state, s.step)
+    pairs = np.flatnonzero(s.d_now[0] < s.dmin)
+    capsule = pairs // s.human_capsules
+    start = hindsight._points(robot, s.q[:1], capsule, s.contacts[0][0, pairs])[0]
+    n = s.contacts[1][0, pairs]
+
+    def separation(postures):
+        moved = hindsight._points(robot, postures, capsule, s.contacts[0][0, pairs]) - start
+        return -np.einsum("pk,mpk->mp", n, moved)
+
+    g = hindsight.distance_gradients(separation, next_state[0])
+    return hindsight.least_worst_closing(arm, sample, g, s.closing_speed[0, pairs])[1]
