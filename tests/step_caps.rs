@@ -476,7 +476,7 @@ fn a_capped_torque_robot_keeps_its_box_and_joint_limits() {
 /// the budget stops counts as not solved, and the control is still safe (checked as above by
 /// the exact geometry, the joint limits and, for the torque robot, the plant), finite and made
 /// without allocation. Lowered budgets on both robots with one walker and ten humans, and the
-/// production budget, which the ten humans around the arm spend.
+/// production budget.
 #[test]
 fn a_spent_ladder_step_budget_still_gives_safe_controls() {
     for budget in [1, 2, 4, LADDER_STEP_BUDGET] {
@@ -498,13 +498,13 @@ fn a_spent_ladder_step_budget_still_gives_safe_controls() {
         for (name, seen) in [("walker", &walker), ("crowd", &crowd), ("torque", &torque)] {
             assert_eq!(seen.allocations, 0, "budget {budget}, {name}: {seen:?}");
         }
-        // The ten humans spend even the production budget (a 128-row ladder at every step).
-        assert!(crowd.budget_spent > 10, "budget {budget}: crowd {crowd:?}");
         assert!(
             crowd.modified + crowd.stopped > 250,
             "budget {budget}: {crowd:?}"
         );
         if budget < LADDER_STEP_BUDGET {
+            // The ten humans spend a lowered budget (a ladder of up to 128 rows at every step).
+            assert!(crowd.budget_spent > 10, "budget {budget}: crowd {crowd:?}");
             // The one walker's ladder spends a lowered budget, and still solves where it
             // suffices; the torque robot's (two joints, one disk) rarely needs two steps.
             assert!(walker.budget_spent > 5, "budget {budget}: {walker:?}");

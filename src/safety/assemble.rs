@@ -117,8 +117,8 @@ impl Assembly<'_> {
     /// brake (every point slows along its path, `proportional`), the safe stop's brake within
     /// the joint-limit rows and, for an acceleration robot, the braking corner of the row the
     /// better of those closes most on, the one that closes least beyond the rows (at long
-    /// samples the bias accelerations of a fast arm can make any one close on a pair); then,
-    /// for an acceleration robot, the braking input that closes least on all of them at once
+    /// samples the bias accelerations of a fast arm can make any one close on a pair); then
+    /// the braking input that closes least on all of them at once
     /// ([`Self::least_closing_brake`]).
     pub fn braking_reference(
         &self,

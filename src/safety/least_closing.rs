@@ -19,54 +19,23 @@ const BISECTION_STEPS: usize = 8;
 const WORTH_IMPROVING: f64 = 5e-3;
 
 impl Assembly<'_> {
-    /// For an acceleration robot, a braking input (no joint sped up, within the box) whose
-    /// largest no-approach excess is below `excess(start)`, nearest `start` at the least
-    /// common loosening that bisection finds; `None` when none is better.
+    /// A braking input whose largest no-approach excess is below `excess(start)`, nearest
+    /// `start` at the least common loosening that bisection finds; `None` when none is better.
+    /// For an acceleration robot within the braking box (no joint sped up); for a torque
+    /// robot within the torque box and its joint-limit rows (no box of joint accelerations is
+    /// one of torques), so a joint may be driven where that makes the pairs close less.
     pub(super) fn least_closing_brake(
         &self,
         problem: &Problem,
         start: &JointVector,
         qp: &mut SafeControlQp,
     ) -> Option<JointVector> {
-        if self.robot.input_kind() != InputKind::Acceleration {
-            return None;
+        if self.robot.input_kind() == InputKind::Torque {
+            let joint_limits = problem.rows.rows_of(RowKind::JointLimit);
+            return least_closing_within(problem, start, qp, (&problem.bounds, joint_limits), self);
         }
-        let rows = problem.rows.rows_of(RowKind::NoApproach);
-        let start_excess = problem.rows.worst_no_approach_excess(start);
-        if rows.is_empty()
-            || rows.len() > MAX_QP_ROWS
-            || start_excess.is_nan()
-            || start_excess <= WORTH_IMPROVING
-        {
-            return None;
-        }
-        let bounds = self.braking_box(problem);
-        let mut loosened = [LinearConstraint {
-            a: JointVector::zeros(),
-            b: 0.0,
-        }; MAX_QP_ROWS];
-        let mut solve = |t: f64| {
-            for (slot, row) in loosened.iter_mut().zip(rows) {
-                *slot = LinearConstraint {
-                    b: row.b + t,
-                    ..*row
-                };
-            }
-            let rows = &loosened[..rows.len()];
-            kept_answer(qp, &self.dynamics.map.a, start, rows, &bounds)
-        };
-        let (mut t_lo, mut t_hi) = (0.0, start_excess);
-        let mut best = solve(0.0);
-        if best.is_none() {
-            for _ in 0..BISECTION_STEPS {
-                let t = 0.5 * (t_lo + t_hi);
-                match solve(t) {
-                    Some(u) => (best, t_hi) = (Some(u), t),
-                    None => t_lo = t,
-                }
-            }
-        }
-        best.filter(|u| problem.rows.worst_no_approach_excess(u) < start_excess)
+        let braking = self.braking_box(problem);
+        least_closing_within(problem, start, qp, (&braking, &[]), self)
     }
 
     /// The box of braking inputs: within the problem's box, and no joint sped up over the
@@ -84,4 +53,52 @@ impl Assembly<'_> {
         }
         InputBox { lo, hi }
     }
+}
+
+/// [`Assembly::least_closing_brake`] within `bounds`, keeping the rows `kept`: `None` when
+/// `start` already closes by at most [`WORTH_IMPROVING`] beyond the rows or nothing there
+/// closes less.
+fn least_closing_within(
+    problem: &Problem,
+    start: &JointVector,
+    qp: &mut SafeControlQp,
+    (bounds, kept): (&InputBox, &[LinearConstraint]),
+    assembly: &Assembly<'_>,
+) -> Option<JointVector> {
+    let rows = problem.rows.rows_of(RowKind::NoApproach);
+    let start_excess = problem.rows.worst_no_approach_excess(start);
+    if rows.is_empty()
+        || rows.len() + kept.len() > MAX_QP_ROWS
+        || start_excess.is_nan()
+        || start_excess <= WORTH_IMPROVING
+    {
+        return None;
+    }
+    let mut loosened = [LinearConstraint {
+        a: JointVector::zeros(),
+        b: 0.0,
+    }; MAX_QP_ROWS];
+    loosened[..kept.len()].copy_from_slice(kept);
+    let mut solve = |t: f64| {
+        for (slot, row) in loosened[kept.len()..].iter_mut().zip(rows) {
+            *slot = LinearConstraint {
+                b: row.b + t,
+                ..*row
+            };
+        }
+        let rows = &loosened[..kept.len() + rows.len()];
+        kept_answer(qp, &assembly.dynamics.map.a, start, rows, bounds)
+    };
+    let (mut t_lo, mut t_hi) = (0.0, start_excess);
+    let mut best = solve(0.0);
+    if best.is_none() {
+        for _ in 0..BISECTION_STEPS {
+            let t = 0.5 * (t_lo + t_hi);
+            match solve(t) {
+                Some(u) => (best, t_hi) = (Some(u), t),
+                None => t_lo = t,
+            }
+        }
+    }
+    best.filter(|u| problem.rows.worst_no_approach_excess(u) < start_excess)
 }

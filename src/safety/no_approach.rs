@@ -76,19 +76,21 @@ impl RowSources<'_> {
                 let known = rows.pair_gain(pair);
                 let rate = self.normal_rate(pair, contact, dt, known);
                 let lowest = rate.r0 - bounds.highest(&-rate.g);
-                // The allowance is >= 0 (never NaN): a row no input makes negative is out
-                // without it.
-                if lowest >= 0.0 {
-                    continue;
-                }
-                let allowance = if gap < 0.0 {
-                    0.0
+                let floor = if gap < 0.0 {
+                    // Below dmin, the robot's motion over the sample, not only its end, may
+                    // not close: the mean separating speed (now + r(u)) / 2 >= 0 asks an arm
+                    // still closing to reverse, r(u) >= -now.
+                    (-rate.now).max(0.0)
                 } else {
+                    // The allowance is >= 0 (never NaN): a row no input makes negative is
+                    // out without it.
+                    if lowest >= 0.0 {
+                        continue;
+                    }
                     let best = rate.r0 + bounds.highest(&rate.g);
                     let decel = BRAKING_SHARE * (best - rate.now) / dt;
-                    braking_allowance(gap, decel, rate.human_approach, dt)
+                    -braking_allowance(gap, decel, rate.human_approach, dt)
                 };
-                let floor = -allowance;
                 if lowest >= floor {
                     continue;
                 }
