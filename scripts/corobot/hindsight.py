@@ -170,7 +170,7 @@ def viable_speed_rows(arm: ArmModel, sample: Sample):
             yield row, highest - sign * v
 
 
-def distance_gradients(distance_of_postures, q_next: np.ndarray) -> np.ndarray:
+def central_gradients(distance_of_postures, q_next: np.ndarray) -> np.ndarray:
     """(P, n) central-difference gradients over q of what `distance_of_postures` ((m, n)
     postures -> (m, P)) gives for each pair, at `q_next`."""
     n = len(q_next)
@@ -202,17 +202,11 @@ def allowed_closing(robot, motion, contacts, signals, v_tol: float):
     humans = signals.human_capsules
     for k in np.flatnonzero((below & (closing > v_tol)).any(axis=1)):
         pairs = np.flatnonzero(below[k])
-        capsule, s, n = pairs // humans, s_robot[k, pairs], normal[k, pairs]
-        start = _points(robot, q[k][None], capsule, s)[0]
-
-        def separation(postures, start=start, capsule=capsule, s=s, n=n):
-            """(m, pairs) how far each pair's robot point is from where it started, against
-            its normal (closing over the sample = -separation / h)."""
-            moved = _points(robot, postures, capsule, s) - start
-            return -np.einsum("pk,mpk->mp", n, moved)
-
+        separation = pair_separation(
+            robot, q[k], pairs // humans, s_robot[k, pairs], normal[k, pairs]
+        )
         sample = Sample(q[k], dq[k], u[k], q[k + 1], dq[k + 1], h)
-        gradients = distance_gradients(separation, q[k + 1])
+        gradients = central_gradients(separation, q[k + 1])
         answer = least_worst_closing(arm, sample, gradients, closing[k, pairs])
         if answer is None:
             continue
@@ -225,9 +219,20 @@ def allowed_closing(robot, motion, contacts, signals, v_tol: float):
     return allowed, least
 
 
-def _points(robot, postures, capsule, s):
-    """(m, pairs, 3) the robot capsule axis points at parameters `s` of capsules `capsule`
-    at each of the postures (m, n)."""
-    ra, rb, _ = robot.capsules_world_batch(postures)
-    a, b = ra[:, capsule], rb[:, capsule]
-    return a + (b - a) * s[None, :, None]
+def pair_separation(robot, q_start, capsule, s, normal):
+    """For pairs of robot capsules `capsule` touching at parameters `s` with unit normals
+    `normal` (pairs, 3) at posture `q_start`: the function (m, n) postures -> (m, pairs) of how
+    far each pair's robot point (carried with its capsule) is from where it was at `q_start`,
+    against the normal (the closing over a sample is minus that over its length)."""
+
+    def points(postures):
+        ra, rb, _ = robot.capsules_world_batch(postures)
+        a, b = ra[:, capsule], rb[:, capsule]
+        return a + (b - a) * s[None, :, None]
+
+    start = points(np.asarray(q_start, dtype=float)[None])[0]
+
+    def separation(postures):
+        return -np.einsum("pk,mpk->mp", normal, points(postures) - start)
+
+    return separation

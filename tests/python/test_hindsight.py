@@ -214,13 +214,8 @@ def best_input(robot, arm, s, start_state, next_state):
     input (q, dq, u) there to the state after it."""
     sample = hindsight.Sample(*start_state, *next_state, s.step)
     pairs = np.flatnonzero(s.d_now[0] < s.dmin)
-    capsule = pairs // s.human_capsules
-    start = hindsight._points(robot, s.q[:1], capsule, s.contacts[0][0, pairs])[0]
-    n = s.contacts[1][0, pairs]
-
-    def separation(postures):
-        moved = hindsight._points(robot, postures, capsule, s.contacts[0][0, pairs]) - start
-        return -np.einsum("pk,mpk->mp", n, moved)
-
-    g = hindsight.distance_gradients(separation, next_state[0])
+    separation = hindsight.pair_separation(
+        robot, s.q[0], pairs // s.human_capsules, s.contacts[0][0, pairs], s.contacts[1][0, pairs]
+    )
+    g = hindsight.central_gradients(separation, next_state[0])
     return hindsight.least_worst_closing(arm, sample, g, s.closing_speed[0, pairs])[1]
