@@ -125,7 +125,7 @@ def write_tables(rows: list[dict], out: Path, args, viol: list[dict]) -> list[Pa
         "an admissible input, in hindsight, would have closed slower; hindsight.py). "
         "'violating strictly': scenarios (of both methods) with any sample inside dmin closing "
         "faster than 0.05 m/s, those the human caused too. 'joint-limit violating': scenarios "
-        "(of both methods) with a joint beyond a position or speed limit."
+        "(of both methods) with a joint beyond a position or speed limit.",
         "",
         cases.format_table(rows, TABLE_COLUMNS),
         "",

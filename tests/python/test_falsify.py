@@ -335,7 +335,10 @@ def test_falsify_end_to_end_and_reproducible(tmp_path):
             for m in ("cma", "random")
         }
         assert float(r["cma_best"]) == best["cma"] and float(r["random_best"]) == best["random"]
-    assert "| planar2 | 50 | walk |" in (out / "falsify.md").read_text()
+    text = (out / "falsify.md").read_text()
+    assert "| planar2 | 50 | walk |" in text
+    # The table stands apart from the paragraph before it, or Markdown runs them together.
+    assert "\n\n| robot | dt (ms) |" in text
     for name in ("falsify_best_so_far.png", "falsify_worst_planar2.png"):
         assert (out / name).stat().st_size > 10_000
     violating = [r for r in runs if float(r["no_approach"]) < 0]
