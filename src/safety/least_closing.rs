@@ -17,6 +17,10 @@ const BISECTION_STEPS: usize = 8;
 /// Closing speed (m/s) beyond the rows below which the starting brake is kept: a smaller one
 /// is not worth the solves (a tenth of the referee's 0.05 m/s).
 const WORTH_IMPROVING: f64 = 5e-3;
+/// Closing speed (m/s) by which an input that speeds a joint up must close less than the best
+/// braking input to be taken instead (a fifth of the referee's 0.05 m/s): braking is what
+/// a stop should do unless it closes on a pair where driving a joint would not.
+const SPEEDING_UP_WORTH: f64 = 1e-2;
 
 impl Assembly<'_> {
     /// A braking input whose largest no-approach excess is below `excess(start)`, nearest
@@ -32,10 +36,25 @@ impl Assembly<'_> {
     ) -> Option<JointVector> {
         if self.robot.input_kind() == InputKind::Torque {
             let joint_limits = problem.rows.rows_of(RowKind::JointLimit);
-            return least_closing_within(problem, start, qp, (&problem.bounds, joint_limits), self);
+            let kept = (&problem.bounds, joint_limits);
+            return least_closing_within(problem, start, qp, kept, None, self);
         }
         let braking = self.braking_box(problem);
-        least_closing_within(problem, start, qp, (&braking, &[]), self)
+        let braked = least_closing_within(problem, start, qp, (&braking, &[]), None, self);
+        let from = braked.unwrap_or(*start);
+        let excess = |u: &JointVector| problem.rows.worst_no_approach_excess(u);
+        // Driving a joint to move one capsule away may not swing another into a human: no
+        // row is loosened beyond what the brake `from` closes on it.
+        let whole = least_closing_within(
+            problem,
+            &from,
+            qp,
+            (&problem.bounds, &[]),
+            Some(&from),
+            self,
+        )
+        .filter(|u| excess(u) < excess(&from) - SPEEDING_UP_WORTH);
+        whole.or(braked)
     }
 
     /// The box of braking inputs: within the problem's box, and no joint sped up over the
@@ -55,14 +74,15 @@ impl Assembly<'_> {
     }
 }
 
-/// [`Assembly::least_closing_brake`] within `bounds`, keeping the rows `kept`: `None` when
-/// `start` already closes by at most [`WORTH_IMPROVING`] beyond the rows or nothing there
-/// closes less.
+/// [`Assembly::least_closing_brake`] within `bounds`, keeping the rows `kept`, and with
+/// `no_worse_than` no row loosened beyond that input's excess on it: `None` when `start`
+/// already closes by at most [`WORTH_IMPROVING`] beyond the rows or nothing there closes less.
 fn least_closing_within(
     problem: &Problem,
     start: &JointVector,
     qp: &mut SafeControlQp,
     (bounds, kept): (&InputBox, &[LinearConstraint]),
+    no_worse_than: Option<&JointVector>,
     assembly: &Assembly<'_>,
 ) -> Option<JointVector> {
     let rows = problem.rows.rows_of(RowKind::NoApproach);
@@ -81,8 +101,9 @@ fn least_closing_within(
     loosened[..kept.len()].copy_from_slice(kept);
     let mut solve = |t: f64| {
         for (slot, row) in loosened[kept.len()..].iter_mut().zip(rows) {
+            let cap = no_worse_than.map_or(t, |u| (row.a.dot(u) - row.b).max(0.0));
             *slot = LinearConstraint {
-                b: row.b + t,
+                b: row.b + t.min(cap),
                 ..*row
             };
         }

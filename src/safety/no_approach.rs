@@ -16,15 +16,26 @@ use super::safety_rows::RowSources;
 /// changes as the arm brakes).
 const BRAKING_SHARE: f64 = 0.5;
 
-/// Closing speed (m/s) the robot may have along a pair normal at `gap` (m) over `d_min` and
-/// still stop closing before `d_min`, braking at `decel` (m/s^2) from the next sample on
-/// (samples of `dt`, s) while the human approaches along the normal at `human` (m/s, >= 0):
-/// the largest `v` with `v^2 + 2 human v <= 2 decel (gap - dt (v + human))`, the robot's
-/// braking distance plus what the human covers meanwhile. Zero at `gap = 0` or no deceleration.
-pub(super) fn braking_allowance(gap: f64, decel: f64, human: f64, dt: f64) -> f64 {
-    let (decel, human) = (decel.max(0.0), human.max(0.0));
-    let reach = (gap - dt * human).max(0.0);
-    let half_b = human + decel * dt;
+/// Closing speed (m/s) the robot may have along a pair normal at the end of this sample, at
+/// `gap` (m) over `d_min` now, and still stop closing before `d_min`, braking at `decel`
+/// (m/s^2) from the next sample on (samples of `dt`, s) while the human approaches along the
+/// normal at `human` (m/s, >= 0): the largest `v` with
+/// `v^2 + 2 human v <= 2 decel (gap - dt (human + (closing_now + v) / 2))`, the robot's
+/// braking distance plus what the human covers meanwhile within what is left of the gap after
+/// this sample. This sample is covered at the mean of the closing speed now (`closing_now`,
+/// m/s, counted as >= 0) and at its end: an arm braking hard to the curve still covers more
+/// than its end speed would, and would arrive inside `d_min` faster than one sample there can
+/// brake. Zero where this sample uses up the gap, or with no deceleration.
+pub(super) fn braking_allowance(
+    gap: f64,
+    decel: f64,
+    human: f64,
+    closing_now: f64,
+    dt: f64,
+) -> f64 {
+    let (decel, human, closing_now) = (decel.max(0.0), human.max(0.0), closing_now.max(0.0));
+    let reach = (gap - dt * (human + 0.5 * closing_now)).max(0.0);
+    let half_b = human + 0.5 * decel * dt;
     ((half_b * half_b + 2.0 * decel * reach).sqrt() - half_b).max(0.0)
 }
 
@@ -89,7 +100,7 @@ impl RowSources<'_> {
                     }
                     let best = rate.r0 + bounds.highest(&rate.g);
                     let decel = BRAKING_SHARE * (best - rate.now) / dt;
-                    -braking_allowance(gap, decel, rate.human_approach, dt)
+                    -braking_allowance(gap, decel, rate.human_approach, -rate.now, dt)
                 };
                 if lowest >= floor {
                     continue;

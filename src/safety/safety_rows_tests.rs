@@ -143,11 +143,12 @@ fn identity_gain_is_the_matrix_product() {
     }
 }
 
-/// Whether a robot closing at `v0` (m/s) on a human approaching at `human` (m/s) stops
-/// closing before the `gap` (m) is used up, braking at `decel` from the next sample of
-/// `dt` on: the discrete motion itself, step by step.
-fn stops_within(v0: f64, gap: f64, decel: f64, human: f64, dt: f64) -> bool {
-    let (mut v, mut left) = (v0, gap - dt * (v0 + human));
+/// Whether a robot closing at `now` (m/s) and at `v0` after this sample, on a human
+/// approaching at `human` (m/s), stops closing before the `gap` (m) is used up, braking at
+/// `decel` from the next sample of `dt` on: the discrete motion itself, step by step, this
+/// sample at constant acceleration from `now` to `v0`.
+fn stops_within(v0: f64, gap: f64, decel: f64, human: f64, now: f64, dt: f64) -> bool {
+    let (mut v, mut left) = (v0, gap - dt * (0.5 * (now + v0) + human));
     while v > 0.0 {
         let next = (v - decel * dt).max(0.0);
         // Exact distance over the sample at constant deceleration.
@@ -160,31 +161,49 @@ fn stops_within(v0: f64, gap: f64, decel: f64, human: f64, dt: f64) -> bool {
 
 /// The allowance is the braking curve: a robot at it stops within the gap while the
 /// human keeps coming, and one a little faster does not (simulated, over a family of
-/// gaps, decelerations, human speeds and samples).
+/// gaps, decelerations, human speeds, closing speeds now and samples).
 #[test]
 fn the_braking_allowance_is_the_largest_speed_that_stops_within_the_gap() {
     for dt in [0.001, 0.01, 0.05] {
         for decel in [0.5, 2.0, 10.0] {
             for human in [0.0, 0.5, 1.6] {
-                for gap in [0.0, 0.01, 0.1, 0.5] {
-                    let v = braking_allowance(gap, decel, human, dt);
-                    let case = format!("dt {dt} a {decel} human {human} gap {gap}: {v}");
-                    // Within one sample of the human no speed is enough: zero.
-                    if gap >= dt * human {
-                        assert!(stops_within(v, gap, decel, human, dt), "{case}");
-                    } else {
-                        assert_eq!(v, 0.0, "{case}");
+                for now in [0.0, 0.1, 0.4] {
+                    for gap in [0.0, 0.002, 0.01, 0.1, 0.5] {
+                        check_braking_allowance(gap, decel, human, now, dt);
                     }
-                    let over = v * 1.05 + 0.02;
-                    if v > 0.0 || gap > dt * human + 0.01 {
-                        assert!(!stops_within(over, gap, decel, human, dt), "{case}");
-                    }
-                    // The human's approach only ever takes allowance away.
-                    assert!(v <= braking_allowance(gap, decel, 0.0, dt) + 1e-12);
                 }
             }
         }
     }
-    assert_eq!(braking_allowance(0.0, 3.0, 0.0, 0.01), 0.0);
-    assert_eq!(braking_allowance(0.2, 0.0, 0.0, 0.01), 0.0);
+    assert_eq!(braking_allowance(0.0, 3.0, 0.0, 0.0, 0.01), 0.0);
+    assert_eq!(braking_allowance(0.2, 0.0, 0.0, 0.0, 0.01), 0.0);
+    // A separating arm is counted as still: its allowance is that of one at rest.
+    let still = braking_allowance(0.05, 3.0, 0.2, 0.0, 0.01);
+    assert_eq!(braking_allowance(0.05, 3.0, 0.2, -0.3, 0.01), still);
+}
+
+/// One case of the braking-allowance family: at the allowance the arm stops within the gap
+/// (zero where this sample alone uses it up), a little over it does not, and the human's
+/// approach and the arm's closing speed now only ever take allowance away.
+fn check_braking_allowance(gap: f64, decel: f64, human: f64, now: f64, dt: f64) {
+    let v = braking_allowance(gap, decel, human, now, dt);
+    let case = format!("dt {dt} a {decel} human {human} now {now} gap {gap}: {v}");
+    let this_sample = dt * (human + 0.5 * now);
+    if gap >= this_sample {
+        assert!(stops_within(v, gap, decel, human, now, dt), "{case}");
+    } else {
+        assert_eq!(v, 0.0, "{case}");
+    }
+    let over = v * 1.05 + 0.02;
+    if v > 0.0 || gap > this_sample + 0.01 {
+        assert!(!stops_within(over, gap, decel, human, now, dt), "{case}");
+    }
+    assert!(
+        v <= braking_allowance(gap, decel, 0.0, now, dt) + 1e-12,
+        "{case}"
+    );
+    assert!(
+        v <= braking_allowance(gap, decel, human, 0.0, dt) + 1e-12,
+        "{case}"
+    );
 }
