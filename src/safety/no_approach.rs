@@ -20,12 +20,13 @@ const BRAKING_SHARE: f64 = 0.5;
 /// `gap` (m) over `d_min` now, and still stop closing before `d_min`, braking at `decel`
 /// (m/s^2) from the next sample on (samples of `dt`, s) while the human approaches along the
 /// normal at `human` (m/s, >= 0): the largest `v` with
-/// `v^2 + 2 human v <= 2 decel (gap - dt (human + (closing_now + v) / 2))`, the robot's
-/// braking distance plus what the human covers meanwhile within what is left of the gap after
-/// this sample. This sample is covered at the mean of the closing speed now (`closing_now`,
-/// m/s, counted as >= 0) and at its end: an arm braking hard to the curve still covers more
-/// than its end speed would, and would arrive inside `d_min` faster than one sample there can
-/// brake. Zero where this sample uses up the gap, or with no deceleration.
+/// `v^2 + 2 human v <= 2 decel (gap - dt (human + max(v, (closing_now + v) / 2)))`, the
+/// robot's braking distance plus what the human covers meanwhile within what is left of the
+/// gap after this sample. This sample is covered at its end speed, or at the mean of the
+/// closing speed now (`closing_now`, m/s, counted as >= 0) and at its end where that is more:
+/// an arm braking hard to the curve still covers more than its end speed would, and would
+/// arrive inside `d_min` faster than one sample there can brake. Zero where this sample uses
+/// up the gap, or with no deceleration.
 pub(super) fn braking_allowance(
     gap: f64,
     decel: f64,
@@ -34,9 +35,18 @@ pub(super) fn braking_allowance(
     dt: f64,
 ) -> f64 {
     let (decel, human, closing_now) = (decel.max(0.0), human.max(0.0), closing_now.max(0.0));
-    let reach = (gap - dt * (human + 0.5 * closing_now)).max(0.0);
-    let half_b = human + 0.5 * decel * dt;
-    ((half_b * half_b + 2.0 * decel * reach).sqrt() - half_b).max(0.0)
+    let at_end = braking_curve(gap - dt * human, decel, human + decel * dt);
+    let at_mean = braking_curve(
+        gap - dt * (human + 0.5 * closing_now),
+        decel,
+        human + 0.5 * decel * dt,
+    );
+    at_end.min(at_mean)
+}
+
+/// The largest `v >= 0` with `v^2 + 2 half_b v <= 2 decel reach` (0 where `reach <= 0`).
+fn braking_curve(reach: f64, decel: f64, half_b: f64) -> f64 {
+    ((half_b * half_b + 2.0 * decel * reach.max(0.0)).sqrt() - half_b).max(0.0)
 }
 
 /// The robot's own separating speed along a pair normal after one sample, `r(u) = r0 + g . u`

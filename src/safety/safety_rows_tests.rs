@@ -146,9 +146,10 @@ fn identity_gain_is_the_matrix_product() {
 /// Whether a robot closing at `now` (m/s) and at `v0` after this sample, on a human
 /// approaching at `human` (m/s), stops closing before the `gap` (m) is used up, braking at
 /// `decel` from the next sample of `dt` on: the discrete motion itself, step by step, this
-/// sample at constant acceleration from `now` to `v0`.
+/// sample at constant acceleration from `now` to `v0`, or at `v0` throughout where that
+/// covers more (the linear model of the sample does not know how the speed gets there).
 fn stops_within(v0: f64, gap: f64, decel: f64, human: f64, now: f64, dt: f64) -> bool {
-    let (mut v, mut left) = (v0, gap - dt * (0.5 * (now + v0) + human));
+    let (mut v, mut left) = (v0, gap - dt * (v0.max(0.5 * (now + v0)) + human));
     while v > 0.0 {
         let next = (v - decel * dt).max(0.0);
         // Exact distance over the sample at constant deceleration.
