@@ -42,7 +42,7 @@ impl Assembly<'_> {
         let braking = self.braking_box(problem);
         let braked = least_closing_within(problem, start, qp, (&braking, &[]), None, self);
         let from = braked.unwrap_or(*start);
-        let excess = |u: &JointVector| problem.rows.worst_no_approach_excess(u);
+        let excess = |u: &JointVector| problem.rows.worst_mean_closing_excess(u);
         // Driving a joint to move one capsule away may not swing another into a human: no
         // row is loosened beyond what the brake `from` closes on it.
         let whole = least_closing_within(
@@ -75,8 +75,11 @@ impl Assembly<'_> {
 }
 
 /// [`Assembly::least_closing_brake`] within `bounds`, keeping the rows `kept`, and with
-/// `no_worse_than` no row loosened beyond that input's excess on it: `None` when `start`
-/// already closes by at most [`WORTH_IMPROVING`] beyond the rows or nothing there closes less.
+/// `no_worse_than` no row loosened beyond that input's excess on it: an input keeping every
+/// row where one does, else the least common loosening of the rows beyond their mean credits
+/// (the worst closing over the sample of a pair below `dmin`, what a pair closes on now).
+/// `None` when `start` already closes by at most [`WORTH_IMPROVING`] beyond the rows (or over
+/// the sample) or nothing there closes less.
 fn least_closing_within(
     problem: &Problem,
     start: &JointVector,
@@ -85,12 +88,16 @@ fn least_closing_within(
     no_worse_than: Option<&JointVector>,
     assembly: &Assembly<'_>,
 ) -> Option<JointVector> {
-    let rows = problem.rows.rows_of(RowKind::NoApproach);
-    let start_excess = problem.rows.worst_no_approach_excess(start);
+    let (rows, credits) = (
+        problem.rows.rows_of(RowKind::NoApproach),
+        problem.rows.mean_credits(),
+    );
+    let excess = |u: &JointVector| problem.rows.worst_mean_closing_excess(u);
+    let raw_excess = problem.rows.worst_no_approach_excess(start);
     if rows.is_empty()
         || rows.len() + kept.len() > MAX_QP_ROWS
-        || start_excess.is_nan()
-        || start_excess <= WORTH_IMPROVING
+        || raw_excess.is_nan()
+        || raw_excess <= WORTH_IMPROVING
     {
         return None;
     }
@@ -99,18 +106,38 @@ fn least_closing_within(
         b: 0.0,
     }; MAX_QP_ROWS];
     loosened[..kept.len()].copy_from_slice(kept);
-    let mut solve = |t: f64| {
-        for (slot, row) in loosened[kept.len()..].iter_mut().zip(rows) {
-            let cap = no_worse_than.map_or(t, |u| (row.a.dot(u) - row.b).max(0.0));
-            *slot = LinearConstraint {
-                b: row.b + t.min(cap),
-                ..*row
-            };
+    // `t = None`: the rows as they are; `Some(t)`: each beyond its credit by `t` (capped).
+    let mut solve = |t: Option<f64>| {
+        let rows_now = loosened[kept.len()..]
+            .iter_mut()
+            .zip(rows.iter().zip(credits));
+        for (slot, (row, credit)) in rows_now {
+            let b = t.map_or(row.b, |t| {
+                let cap = no_worse_than.map_or(t, |u| (row.a.dot(u) - row.b - credit).max(0.0));
+                row.b + credit + t.min(cap)
+            });
+            *slot = LinearConstraint { b, ..*row };
         }
         let rows = &loosened[..kept.len() + rows.len()];
         kept_answer(qp, &assembly.dynamics.map.a, start, rows, bounds)
     };
-    let (mut t_lo, mut t_hi) = (0.0, start_excess);
+    if let Some(u) = solve(None) {
+        return Some(u);
+    }
+    let start_excess = excess(start);
+    if start_excess <= WORTH_IMPROVING {
+        return None;
+    }
+    least_loosening(|t| solve(Some(t)), start_excess).filter(|u| excess(u) < start_excess)
+}
+
+/// The answer of `solve` at the least loosening in `[0, most]` that bisection finds (`0`
+/// first); `None` when none answers below `most`.
+fn least_loosening(
+    mut solve: impl FnMut(f64) -> Option<JointVector>,
+    most: f64,
+) -> Option<JointVector> {
+    let (mut t_lo, mut t_hi) = (0.0, most);
     let mut best = solve(0.0);
     if best.is_none() {
         for _ in 0..BISECTION_STEPS {
@@ -121,5 +148,5 @@ fn least_closing_within(
             }
         }
     }
-    best.filter(|u| problem.rows.worst_no_approach_excess(u) < start_excess)
+    best
 }

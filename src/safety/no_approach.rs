@@ -8,7 +8,7 @@ use crate::robot::JointVector;
 use super::control_map::InputBox;
 use super::pair_search::near_pairs::PairIndex;
 use super::qp::LinearConstraint;
-use super::row_set::{NormalGain, RowKind, RowSet};
+use super::row_set::{NormalGain, RowSet};
 use super::safety_rows::RowSources;
 
 /// Share of the best deceleration along a pair normal this sample that the no-approach rows
@@ -116,13 +116,14 @@ impl RowSources<'_> {
                     continue;
                 }
                 // r(u) = r0 + g . u >= floor, i.e. -g . u <= r0 - floor.
-                rows.push_hard(
-                    RowKind::NoApproach,
-                    LinearConstraint {
-                        a: -rate.g,
-                        b: rate.r0 - floor,
-                    },
-                );
+                // Below dmin, a pair separating now may end the sample closing at up to
+                // that speed with the mean over the sample not closing.
+                let mean_credit = if gap < 0.0 { rate.now.max(0.0) } else { 0.0 };
+                let row = LinearConstraint {
+                    a: -rate.g,
+                    b: rate.r0 - floor,
+                };
+                rows.push_no_approach(row, mean_credit);
             }
         }
     }

@@ -71,6 +71,10 @@ pub(super) struct RowSet {
     pair_rows: Vec<u8>,
     /// Per pair, its entry in `pair_gains` (`NO_GAIN`: none).
     gain_slot: Vec<u32>,
+    /// One per no-approach row, in their order: how far (m/s) the row's separating speed
+    /// after the sample may fall below its bound while the mean over the sample still does
+    /// not close (a pair separating now), for [`Self::worst_mean_closing_excess`].
+    mean_credits: Vec<f64>,
 }
 
 /// `RowSet::gain_slot` of a pair without a kept gain.
@@ -94,6 +98,7 @@ impl RowSet {
             n_human,
             pair_rows: vec![0; n_robot * n_human],
             gain_slot: vec![NO_GAIN; n_robot * n_human],
+            mean_credits: Vec::with_capacity(safety_rows + limit_rows),
         }
     }
 
@@ -111,6 +116,7 @@ impl RowSet {
         self.joint_limits = 0;
         self.requests.clear();
         self.pair_gains.clear();
+        self.mean_credits.clear();
     }
 
     /// The entry of `pair` in the per-pair tables.
@@ -179,19 +185,52 @@ impl RowSet {
     /// every safety row. When the set is full (the QP's capacity, e.g. many humans near) the
     /// farthest pair's safety row gives way to it; with no safety row left it is not added.
     /// Never beyond the capacity: no allocation, and the QP always holds the rows.
-    pub fn push_hard(&mut self, kind: RowKind, row: LinearConstraint) {
+    pub fn push_hard(&mut self, kind: RowKind, row: LinearConstraint) -> bool {
         debug_assert!(kind != RowKind::Safety, "safety rows come with a request");
         debug_assert!(
             kind == RowKind::NoApproach || self.rows_of(RowKind::NoApproach).is_empty(),
             "joint limits come first"
         );
         if self.rows.len() >= self.capacity && !self.drop_farthest_safety_row() {
-            return;
+            return false;
         }
         self.rows.push(row);
-        if kind == RowKind::JointLimit {
-            self.joint_limits += 1;
+        match kind {
+            RowKind::JointLimit => self.joint_limits += 1,
+            RowKind::NoApproach => self.mean_credits.push(0.0),
+            RowKind::Safety => {}
         }
+        true
+    }
+
+    /// Append a no-approach row ([`Self::push_hard`]) with its mean credit (m/s, >= 0): what
+    /// its pair separates at now, below `dmin`, else 0.
+    pub fn push_no_approach(&mut self, row: LinearConstraint, mean_credit: f64) {
+        if self.push_hard(RowKind::NoApproach, row) {
+            if let Some(last) = self.mean_credits.last_mut() {
+                *last = mean_credit;
+            }
+        }
+    }
+
+    /// The no-approach rows' mean credits, in their order.
+    pub fn mean_credits(&self) -> &[f64] {
+        debug_assert_eq!(
+            self.mean_credits.len(),
+            self.rows_of(RowKind::NoApproach).len()
+        );
+        &self.mean_credits
+    }
+
+    /// The largest excess of `u` over the no-approach rows less each row's mean credit: twice
+    /// the closing speed over the sample of the pair below `dmin` that `u` closes most on,
+    /// or the excess of an above-`dmin` row (`-inf` when there are none).
+    pub fn worst_mean_closing_excess(&self, u: &JointVector) -> f64 {
+        self.rows_of(RowKind::NoApproach)
+            .iter()
+            .zip(self.mean_credits())
+            .map(|(r, c)| r.a.dot(u) - r.b - c)
+            .fold(f64::NEG_INFINITY, f64::max)
     }
 
     /// Removes the safety row of the farthest pair; `false` when there is none.
@@ -328,4 +367,54 @@ pub(super) struct NormalGain {
     /// `J_c b` (m/s^2; zero, unused, for acceleration input).
     pub input_drift: Vec3,
     pub gain: JointVector,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn request(closeness: f64, robot: usize) -> SafetyRequest {
+        SafetyRequest {
+            row: SafetyRow::Reactive {
+                rate_offset: 0.0,
+                phi: 0.0,
+            },
+            closeness,
+            pair: PairIndex { robot, human: 0 },
+        }
+    }
+
+    fn row(k: usize) -> LinearConstraint {
+        let mut a = JointVector::zeros();
+        a[k % 3] = 1.0 + k as f64;
+        LinearConstraint {
+            a,
+            b: 0.1 * k as f64,
+        }
+    }
+
+    /// Each no-approach row keeps its own mean credit when a full set displaces safety rows
+    /// for it, and a row that finds no room adds no credit: the worst excess beyond the
+    /// credits is the largest of `a . u - b - credit`, row by row.
+    #[test]
+    fn no_approach_rows_keep_their_mean_credits_when_safety_rows_give_way() {
+        let mut rows = RowSet::with_capacity(2, 3, (3, 1));
+        rows.push_safety(row(0).a, request(0.3, 0));
+        rows.push_safety(row(1).a, request(0.1, 1));
+        let credits = [0.0, 0.3, 0.1, 0.2, 0.5, 0.7];
+        for (k, credit) in credits.iter().enumerate() {
+            rows.push_no_approach(row(k + 2), *credit);
+        }
+        // Three fit beside the safety rows, two more displace them, the sixth finds no room.
+        assert_eq!(rows.rows_of(RowKind::Safety).len(), 0);
+        assert_eq!(rows.mean_credits(), &credits[..5]);
+        let u = JointVector::from_fn(|j, _| 0.2 * j as f64 - 0.1);
+        let brute = (0..5)
+            .map(|k| row(k + 2).a.dot(&u) - row(k + 2).b - credits[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(rows.worst_mean_closing_excess(&u), brute);
+        rows.clear();
+        assert!(rows.mean_credits().is_empty());
+        assert_eq!(rows.worst_mean_closing_excess(&u), f64::NEG_INFINITY);
+    }
 }
