@@ -27,6 +27,17 @@ pub(super) enum BrakingReference {
     Deferred,
 }
 
+/// Which inputs a braking reference may be, for an acceleration robot (a torque robot's is
+/// always within its torque box and joint-limit rows).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum ReferenceInputs {
+    /// For the rows a decision keeps: also an input that drives a joint, where that closes
+    /// clearly less.
+    ForRows,
+    /// For a safe stop: braking inputs only, no joint sped up.
+    ForStop,
+}
+
 /// The problem a step hands to the decision: the box, the rows and the braking reference.
 pub(super) struct Problem {
     /// Input bounds (Omega), tightened by the joint limits for an acceleration robot.
@@ -95,7 +106,9 @@ impl Assembly<'_> {
         let proportional = self.proportional_brake(problem);
         let rows = &problem.rows;
         let keeping = proportional.filter(|p| rows.worst_no_approach_excess(p) <= 0.0);
-        let u = keeping.unwrap_or_else(|| self.braking_reference(problem, proportional, qp));
+        let u = keeping.unwrap_or_else(|| {
+            self.braking_reference(problem, proportional, qp, ReferenceInputs::ForRows)
+        });
         problem
             .rows
             .loosen_no_approach_rows_for(&u, NO_APPROACH_SLACK);
@@ -125,6 +138,7 @@ impl Assembly<'_> {
         problem: &Problem,
         proportional: Option<JointVector>,
         qp: &mut SafeControlQp,
+        inputs: ReferenceInputs,
     ) -> JointVector {
         let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
         let (rows, bounds) = (&problem.rows, &problem.bounds);
@@ -151,6 +165,7 @@ impl Assembly<'_> {
                 }
             }
         }
-        self.least_closing_brake(problem, &best, qp).unwrap_or(best)
+        self.least_closing_brake(problem, &best, qp, inputs)
+            .unwrap_or(best)
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::robot::{InputKind, JointVector};
 
-use super::assemble::{Assembly, BrakingReference, Problem};
+use super::assemble::{Assembly, BrakingReference, Problem, ReferenceInputs};
 use super::braking::{brake, Brake, HardRows};
 use super::io::Status;
 use super::qp::{unconstrained_answer, QpPath, SafeControlQp};
@@ -115,12 +115,15 @@ impl Assembly<'_> {
     /// [`Attempt::SafeStop`]: brake within every hard row, the no-approach rows' braking
     /// reference first (computed now where it was deferred).
     fn safe_stop(&self, problem: &Problem, qp: &mut SafeControlQp) -> Decision {
+        // A stop brakes: a reference the rows were loosened for that drives a joint gives way
+        // to the braking one.
         let reference = match problem.reference {
             BrakingReference::NotNeeded => None,
-            BrakingReference::Known(u) => Some(u),
-            BrakingReference::Deferred => {
+            BrakingReference::Known(u) if !self.speeds_a_joint_up(&u) => Some(u),
+            BrakingReference::Known(_) | BrakingReference::Deferred => {
                 let proportional = self.proportional_brake(problem);
-                Some(self.braking_reference(problem, proportional, qp))
+                let stop = ReferenceInputs::ForStop;
+                Some(self.braking_reference(problem, proportional, qp, stop))
             }
         };
         let hard = HardRows {

@@ -6,7 +6,7 @@
 
 use crate::robot::{InputKind, JointVector, MAX_DOF};
 
-use super::assemble::{Assembly, Problem};
+use super::assemble::{Assembly, Problem, ReferenceInputs};
 use super::braking::kept_answer;
 use super::control_map::InputBox;
 use super::qp::{LinearConstraint, SafeControlQp, MAX_QP_ROWS};
@@ -33,6 +33,7 @@ impl Assembly<'_> {
         problem: &Problem,
         start: &JointVector,
         qp: &mut SafeControlQp,
+        inputs: ReferenceInputs,
     ) -> Option<JointVector> {
         if self.robot.input_kind() == InputKind::Torque {
             let joint_limits = problem.rows.rows_of(RowKind::JointLimit);
@@ -41,6 +42,9 @@ impl Assembly<'_> {
         }
         let braking = self.braking_box(problem);
         let braked = least_closing_within(problem, start, qp, (&braking, &[]), None, self);
+        if inputs == ReferenceInputs::ForStop {
+            return braked;
+        }
         let from = braked.unwrap_or(*start);
         let excess = |u: &JointVector| problem.rows.worst_mean_closing_excess(u);
         // Driving a joint to move one capsule away may not swing another into a human: no
@@ -55,6 +59,13 @@ impl Assembly<'_> {
         )
         .filter(|u| excess(u) < excess(&from) - SPEEDING_UP_WORTH);
         whole.or(braked)
+    }
+
+    /// Whether `u` speeds some joint of an acceleration robot up over the sample.
+    pub(super) fn speeds_a_joint_up(&self, u: &JointVector) -> bool {
+        let (dq, dt) = (&self.inputs.dq, self.sources.settings.dt);
+        self.robot.input_kind() == InputKind::Acceleration
+            && (0..self.robot.dof().min(MAX_DOF)).any(|j| (dq[j] + dt * u[j]).abs() > dq[j].abs())
     }
 
     /// The box of braking inputs: within the problem's box, and no joint sped up over the
@@ -77,7 +88,8 @@ impl Assembly<'_> {
 /// [`Assembly::least_closing_brake`] within `bounds`, keeping the rows `kept`, and with
 /// `no_worse_than` no row loosened beyond that input's excess on it: an input keeping every
 /// row where one does, else the least common loosening of the rows beyond their mean credits
-/// (the worst closing over the sample of a pair below `dmin`, what a pair closes on now).
+/// (each what its pair below `dmin` separates at now, so that the loosening bounds the worst
+/// closing over the sample).
 /// `None` when `start` already closes by at most [`WORTH_IMPROVING`] beyond the rows (or over
 /// the sample) or nothing there closes less.
 fn least_closing_within(
