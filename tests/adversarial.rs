@@ -666,16 +666,12 @@ fn m16ib_orbit(label: &str, sampling: Sampling) -> RunReport {
 /// reference the no-approach rows were loosened for was the best of three fixed brakes, and
 /// it closed on the wrist's pair at up to 0.13 m/s on 13 steps where another braking input
 /// would have kept every pair below dmin from closing. The reference is now the braking input
-/// that closes least on all of them at once (or, where that is clearly better, an input that
-/// drives a joint but closes no pair more than the brake does). What is left is one step
-/// within 3 cm/s of the limit: the forearm's closest point to a near-parallel human capsule
-/// jumps from one end of the link to the other within the sample, and the row of the old
-/// closest point does not see the other end approach.
+/// that closes least on all of them at once; what is left is within a few cm/s of the limit.
 #[test]
 fn the_braking_reference_closed_on_a_pair_that_another_brake_keeps() {
     let report = m16ib_orbit("rate -1.17", Sampling::every(0.005));
     assert!(
-        report.closing <= 1 && report.worst_closing_speed < 0.08,
+        report.closing <= 1 && report.worst_closing_speed < 0.06,
         "{report:?}"
     );
 }
