@@ -30,8 +30,10 @@ SHIM_SOURCE = REPO_ROOT / "tests" / "wine" / "bcryptprimitives_shim.c"
 #: ellipse walk passes near and far in one lap.
 DURATION = {"A": 20.0, "B": 16.0}
 #: Relative: the two platforms' libm round sin/cos/sqrt differently in the last bit, which a
-#: 20 s closed loop grows to about 2e-12.
-TOLERANCE = 1e-11
+#: 20 s closed loop grows to about 2e-12, and the bisection of the no-approach rows' braking
+#: reference (its QP solves at the loosening it settles on) to about 2.5e-11 in case B with
+#: two humans.
+TOLERANCE = 1e-10
 
 
 def zig_cc(*args: str) -> None:
